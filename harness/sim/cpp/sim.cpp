@@ -1,0 +1,128 @@
+// sim.cpp: SimModel implementation (Verilator runtime glue).
+#include "ivisnav-sim/cpp/sim.h"
+
+#include <stdexcept>
+
+#include "verilated.h"
+#include "verilated_fst_c.h"
+
+namespace ivisnav {
+
+SimModel::SimModel() = default;
+
+SimModel::~SimModel() {
+    if (tfp) {
+        tfp->close();
+        tfp.reset();
+    }
+    if (final_fn) final_fn();
+    top.reset();
+    ctx.reset();
+}
+
+size_t SimModel::port_count() const { return ports.size(); }
+rust::String SimModel::port_name(size_t idx) const { return rust::String(ports.at(idx).name); }
+uint32_t SimModel::port_bits(size_t idx) const { return ports.at(idx).bits; }
+bool SimModel::port_is_input(size_t idx) const { return ports.at(idx).input; }
+rust::String SimModel::top_name() const { return rust::String(name); }
+
+void SimModel::set(size_t idx, uint64_t value) {
+    const PortEntry& p = ports.at(idx);
+    if (!p.input) throw std::runtime_error("port " + p.name + " is an output");
+    const uint64_t mask = p.bits >= 64 ? ~0ULL : ((1ULL << p.bits) - 1);
+    value &= mask;
+    if (p.bits <= 8)
+        *static_cast<CData*>(p.ptr) = static_cast<CData>(value);
+    else if (p.bits <= 16)
+        *static_cast<SData*>(p.ptr) = static_cast<SData>(value);
+    else if (p.bits <= 32)
+        *static_cast<IData*>(p.ptr) = static_cast<IData>(value);
+    else
+        *static_cast<QData*>(p.ptr) = static_cast<QData>(value);
+}
+
+uint64_t SimModel::get(size_t idx) const {
+    const PortEntry& p = ports.at(idx);
+    if (p.bits <= 8) return *static_cast<const CData*>(p.ptr);
+    if (p.bits <= 16) return *static_cast<const SData*>(p.ptr);
+    if (p.bits <= 32) return *static_cast<const IData*>(p.ptr);
+    return *static_cast<const QData*>(p.ptr);
+}
+
+void SimModel::check() const {
+    if (ctx->gotError())
+        throw std::runtime_error("simulation error ($stop, assertion or fatal) in " + name +
+                                 " at time " + std::to_string(ctx->time()));
+}
+
+void SimModel::dump() {
+    if (tfp) tfp->dump(ctx->time());
+}
+
+void SimModel::eval() {
+    eval_fn();
+    check();
+}
+
+void SimModel::tick(size_t clk_idx, uint32_t n) {
+    for (uint32_t i = 0; i < n; ++i) {
+        set(clk_idx, 1);
+        eval_fn();
+        ctx->timeInc(5);
+        dump();
+        set(clk_idx, 0);
+        eval_fn();
+        ctx->timeInc(5);
+        dump();
+        ++ncycles;
+        check();
+    }
+}
+
+uint64_t SimModel::cycles() const { return ncycles; }
+
+void SimModel::open_trace(rust::Str path) {
+    if (!trace_enabled)
+        throw std::runtime_error("model " + name + " was created without tracing enabled");
+    if (tfp) tfp->close();
+    tfp = std::make_unique<VerilatedFstC>();
+    trace_fn(tfp.get());
+    tfp->open(std::string(path).c_str());
+    if (!tfp->isOpen()) {
+        tfp.reset();
+        throw std::runtime_error("cannot open FST file " + std::string(path));
+    }
+    dump();
+}
+
+void SimModel::close_trace() {
+    if (tfp) {
+        tfp->close();
+        tfp.reset();
+    }
+}
+
+std::unique_ptr<SimModel> new_model(rust::Str top, int32_t rand_reset, uint32_t seed,
+                                    bool trace_enabled) {
+    auto ctx = std::make_unique<VerilatedContext>();
+    ctx->fatalOnError(false);
+    ctx->randReset(rand_reset);
+    ctx->randSeed(static_cast<int>(seed));
+    if (trace_enabled) ctx->traceEverOn(true);
+    VerilatedContext* raw = ctx.get();
+    std::unique_ptr<SimModel> m = make_generated(std::string(top), raw);
+    if (!m) throw std::runtime_error("unknown Verilated top '" + std::string(top) + "'");
+    m->ctx = std::move(ctx);
+    m->trace_enabled = trace_enabled;
+    m->eval_fn();
+    m->check();
+    return m;
+}
+
+rust::Vec<rust::String> model_names() {
+    rust::Vec<rust::String> out;
+    for (const auto& n : generated_names()) out.push_back(rust::String(n));
+    return out;
+}
+
+}  // namespace ivisnav

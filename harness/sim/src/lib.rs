@@ -1,0 +1,361 @@
+//! The Verilator bridge: safe Rust handles on the Verilated RTL models.
+//!
+//! `build.rs` verilates every top it lists and links them here. A [`Model`]
+//! owns one instance of one top; ports are looked up once by name into a
+//! [`Port`] handle, then set and read by handle. [`Model::tick`] runs whole
+//! clock cycles (rising edge, then falling edge) and counts them.
+//!
+//! Waveforms: when the environment variable `IVISNAV_WAVES` names a file,
+//! every model created with [`Model::new`] writes an FST trace. The first
+//! model of the process writes exactly that path; later ones insert `.N`
+//! before the extension (`waves.fst`, `waves.1.fst`, ...). Tracing can also
+//! be asked for explicitly with [`ModelOptions::waves`].
+//!
+//! Errors: `$stop`, failed immediate assertions and `$fatal` are not fatal
+//! to the process (the context runs with `fatalOnError(false)`); they come
+//! back as [`SimError::Simulation`] from the call that ran the edge.
+//!
+//! Randomness: Verilator 5.006 keeps one random generator per process and
+//! reseeds it globally when a context sets a seed, so every model here is
+//! created with an explicit, deterministic seed ([`ModelOptions::seed`],
+//! default 1) and the reset-value policy of [`RandReset`].
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+#[cxx::bridge(namespace = "ivisnav")]
+mod ffi {
+    unsafe extern "C++" {
+        include!("ivisnav-sim/cpp/sim.h");
+
+        type SimModel;
+
+        fn new_model(
+            top: &str,
+            rand_reset: i32,
+            seed: u32,
+            trace_enabled: bool,
+        ) -> Result<UniquePtr<SimModel>>;
+        fn model_names() -> Vec<String>;
+
+        fn port_count(self: &SimModel) -> usize;
+        fn port_name(self: &SimModel, idx: usize) -> String;
+        fn port_bits(self: &SimModel, idx: usize) -> u32;
+        fn port_is_input(self: &SimModel, idx: usize) -> bool;
+        fn set(self: Pin<&mut SimModel>, idx: usize, value: u64) -> Result<()>;
+        fn get(self: &SimModel, idx: usize) -> u64;
+        fn eval(self: Pin<&mut SimModel>) -> Result<()>;
+        fn tick(self: Pin<&mut SimModel>, clk_idx: usize, n: u32) -> Result<()>;
+        fn cycles(self: &SimModel) -> u64;
+        fn open_trace(self: Pin<&mut SimModel>, path: &str) -> Result<()>;
+        fn close_trace(self: Pin<&mut SimModel>);
+    }
+}
+
+// SAFETY: a SimModel owns its VerilatedContext and model outright and has no
+// thread affinity; it is only ever used through &mut from one thread at a
+// time, which the borrow rules of `Model` enforce.
+unsafe impl Send for ffi::SimModel {}
+
+/// Errors from the bridge.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The requested top is not among the verilated ones.
+    #[error("unknown RTL top '{0}' (built tops: {1})")]
+    UnknownTop(String, String),
+    /// The top has no port of that name.
+    #[error("top '{top}' has no port named '{port}'")]
+    NoSuchPort { top: String, port: String },
+    /// The port exists but is an output.
+    #[error("port '{port}' of top '{top}' is an output and cannot be driven")]
+    NotAnInput { top: String, port: String },
+    /// `$stop`, an assertion, `$fatal` or another runtime error in the model.
+    #[error("simulation error in '{top}' after {cycles} cycles: {msg}")]
+    Simulation {
+        top: String,
+        cycles: u64,
+        msg: String,
+    },
+    /// A waveform file could not be opened.
+    #[error("cannot trace to {path}: {msg}")]
+    Trace { path: PathBuf, msg: String },
+}
+
+/// Initial values of variables that the RTL does not reset
+/// (`--x-initial unique` builds only; other builds use zeros).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RandReset {
+    /// All zeros.
+    #[default]
+    Zeros,
+    /// All ones.
+    Ones,
+    /// Random, from the model's seed.
+    Random,
+}
+
+/// Options for [`Model::with_options`].
+#[derive(Debug, Clone)]
+pub struct ModelOptions {
+    /// Write an FST trace here.
+    pub waves: Option<PathBuf>,
+    /// Reset-value policy for unreset state.
+    pub rand_reset: RandReset,
+    /// Seed of the Verilator random generator (must be nonzero to be fixed).
+    pub seed: u32,
+    /// Name of the clock port driven by [`Model::tick`].
+    pub clock: String,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            waves: None,
+            rand_reset: RandReset::Zeros,
+            seed: 1,
+            clock: "clk".to_string(),
+        }
+    }
+}
+
+/// A handle on one port of one top.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Port {
+    idx: usize,
+    bits: u32,
+    input: bool,
+}
+
+impl Port {
+    /// Width in bits.
+    pub fn bits(&self) -> u32 {
+        self.bits
+    }
+    /// True for inputs.
+    pub fn is_input(&self) -> bool {
+        self.input
+    }
+}
+
+/// One instance of a Verilated top.
+pub struct Model {
+    inner: cxx::UniquePtr<ffi::SimModel>,
+    clk: Port,
+    top: String,
+}
+
+static WAVE_COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// The path for the next auto-named waveform under `IVISNAV_WAVES`.
+fn env_wave_path() -> Option<PathBuf> {
+    let base = std::env::var_os("IVISNAV_WAVES")?;
+    let base = PathBuf::from(base);
+    let n = WAVE_COUNTER.fetch_add(1, Ordering::SeqCst);
+    Some(numbered(&base, n))
+}
+
+fn numbered(base: &Path, n: usize) -> PathBuf {
+    if n == 0 {
+        return base.to_path_buf();
+    }
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = base.extension().map(|s| s.to_string_lossy().into_owned());
+    let name = match ext {
+        Some(e) => format!("{stem}.{n}.{e}"),
+        None => format!("{stem}.{n}"),
+    };
+    base.with_file_name(name)
+}
+
+impl Model {
+    /// Names of the tops this build contains.
+    pub fn tops() -> Vec<String> {
+        ffi::model_names()
+    }
+
+    /// A new instance of `top`, clocked on `clk`, with waves if
+    /// `IVISNAV_WAVES` is set.
+    pub fn new(top: &str) -> Result<Model, SimError> {
+        let opts = ModelOptions {
+            waves: env_wave_path(),
+            ..ModelOptions::default()
+        };
+        Model::with_options(top, &opts)
+    }
+
+    /// A new instance of `top` with explicit options.
+    pub fn with_options(top: &str, opts: &ModelOptions) -> Result<Model, SimError> {
+        let tops = ffi::model_names();
+        if !tops.iter().any(|t| t == top) {
+            return Err(SimError::UnknownTop(top.to_string(), tops.join(", ")));
+        }
+        let rr = match opts.rand_reset {
+            RandReset::Zeros => 0,
+            RandReset::Ones => 1,
+            RandReset::Random => 2,
+        };
+        let inner = ffi::new_model(top, rr, opts.seed, opts.waves.is_some()).map_err(|e| {
+            SimError::Simulation {
+                top: top.to_string(),
+                cycles: 0,
+                msg: e.what().to_string(),
+            }
+        })?;
+        let placeholder = Port {
+            idx: 0,
+            bits: 1,
+            input: true,
+        };
+        let mut m = Model {
+            inner,
+            clk: placeholder,
+            top: top.to_string(),
+        };
+        m.clk = m.input(&opts.clock)?;
+        if let Some(path) = &opts.waves {
+            m.inner
+                .pin_mut()
+                .open_trace(&path.to_string_lossy())
+                .map_err(|e| SimError::Trace {
+                    path: path.clone(),
+                    msg: e.what().to_string(),
+                })?;
+        }
+        Ok(m)
+    }
+
+    /// The top's name.
+    pub fn top(&self) -> &str {
+        &self.top
+    }
+
+    /// Looks up a port by name.
+    pub fn port(&self, name: &str) -> Result<Port, SimError> {
+        let n = self.inner.port_count();
+        (0..n)
+            .find(|&i| self.inner.port_name(i) == name)
+            .map(|i| Port {
+                idx: i,
+                bits: self.inner.port_bits(i),
+                input: self.inner.port_is_input(i),
+            })
+            .ok_or_else(|| SimError::NoSuchPort {
+                top: self.top.clone(),
+                port: name.to_string(),
+            })
+    }
+
+    /// Looks up an input port by name.
+    pub fn input(&self, name: &str) -> Result<Port, SimError> {
+        let p = self.port(name)?;
+        if !p.input {
+            return Err(SimError::NotAnInput {
+                top: self.top.clone(),
+                port: name.to_string(),
+            });
+        }
+        Ok(p)
+    }
+
+    /// All port names with their widths and directions (true = input).
+    pub fn ports(&self) -> Vec<(String, u32, bool)> {
+        (0..self.inner.port_count())
+            .map(|i| {
+                (
+                    self.inner.port_name(i),
+                    self.inner.port_bits(i),
+                    self.inner.port_is_input(i),
+                )
+            })
+            .collect()
+    }
+
+    /// Drives an input (masked to its width). Takes effect at the next
+    /// [`Model::eval`] or [`Model::tick`].
+    ///
+    /// # Panics
+    /// If `port` is an output (a handle from [`Model::input`] never is).
+    pub fn set(&mut self, port: Port, value: u64) {
+        assert!(port.input, "set() on an output port");
+        // cannot fail: the index came from this model and the port is an input
+        let _ = self.inner.pin_mut().set(port.idx, value);
+    }
+
+    /// Reads a port.
+    pub fn get(&self, port: Port) -> u64 {
+        self.inner.get(port.idx)
+    }
+
+    /// Settles combinational logic without a clock edge.
+    pub fn eval(&mut self) -> Result<(), SimError> {
+        let cycles = self.cycles();
+        let top = self.top.clone();
+        self.inner
+            .pin_mut()
+            .eval()
+            .map_err(|e| SimError::Simulation {
+                top,
+                cycles,
+                msg: e.what().to_string(),
+            })
+    }
+
+    /// One clock cycle: rising edge, then falling edge.
+    pub fn tick(&mut self) -> Result<(), SimError> {
+        self.ticks(1)
+    }
+
+    /// `n` clock cycles.
+    pub fn ticks(&mut self, n: u32) -> Result<(), SimError> {
+        let clk = self.clk.idx;
+        let res = self.inner.pin_mut().tick(clk, n);
+        res.map_err(|e| SimError::Simulation {
+            top: self.top.clone(),
+            cycles: self.cycles(),
+            msg: e.what().to_string(),
+        })
+    }
+
+    /// Clock cycles run so far.
+    pub fn cycles(&self) -> u64 {
+        self.inner.cycles()
+    }
+
+    /// Flushes and closes the waveform, if any.
+    pub fn close_waves(&mut self) {
+        self.inner.pin_mut().close_trace();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wave_names_are_numbered() {
+        assert_eq!(
+            numbered(Path::new("/t/w.fst"), 0),
+            PathBuf::from("/t/w.fst")
+        );
+        assert_eq!(
+            numbered(Path::new("/t/w.fst"), 2),
+            PathBuf::from("/t/w.2.fst")
+        );
+        assert_eq!(numbered(Path::new("w"), 1), PathBuf::from("w.1"));
+    }
+
+    #[test]
+    fn unknown_top_and_port_are_errors() {
+        assert!(matches!(Model::new("nope"), Err(SimError::UnknownTop(..))));
+        let m = Model::new("fp_units_tb").expect("fp_units_tb is built");
+        assert!(matches!(m.port("nope"), Err(SimError::NoSuchPort { .. })));
+        assert!(matches!(
+            m.input("add_result"),
+            Err(SimError::NotAnInput { .. })
+        ));
+        assert_eq!(m.port("fix").map(|p| p.bits()).ok(), Some(64));
+    }
+}

@@ -1,0 +1,93 @@
+// fp_units_tb.v: Verilator test top for the binary32 units.
+//
+// Purpose: drives one operand stream into every floating-point unit at once,
+// so the harness can check a vector per cycle per unit against SoftFloat and
+// exact integer arithmetic. The conversions are instantiated at several
+// parameter sets (fix2fp: X0..X3, fp2fix: F0..F3); their fixed-point operand
+// is the low bits of i_fix.
+//   X0 fix2fp  W=32 F=16    F0 fp2fix W=32 F=16
+//   X1 fix2fp  W=64 F=40    F1 fp2fix W=64 F=40
+//   X2 fix2fp  W=20 F=0     F2 fp2fix W=16 F=0
+//   X3 fix2fp  W=32 F=150   F3 fp2fix W=32 F=40
+`default_nettype none
+
+module fp_units_tb (
+    input  wire        clk,          // clock
+    input  wire        rst,          // synchronous reset
+    input  wire        in_valid,     // operands valid
+    input  wire [31:0] a,            // binary32 operand a
+    input  wire [31:0] b,            // binary32 operand b
+    input  wire        sub,          // adder: 1 = a - b
+    input  wire [63:0] fix,          // fixed-point operand (low bits used)
+    output wire        add_valid,
+    output wire [31:0] add_result,
+    output wire [3:0]  add_flags,
+    output wire        mul_valid,
+    output wire [31:0] mul_result,
+    output wire [3:0]  mul_flags,
+    output wire        div_valid,
+    output wire [31:0] div_result,
+    output wire [3:0]  div_flags,
+    output wire        x0_valid,
+    output wire [31:0] x0_result,
+    output wire [3:0]  x0_flags,
+    output wire        x1_valid,
+    output wire [31:0] x1_result,
+    output wire [3:0]  x1_flags,
+    output wire        x2_valid,
+    output wire [31:0] x2_result,
+    output wire [3:0]  x2_flags,
+    output wire        x3_valid,
+    output wire [31:0] x3_result,
+    output wire [3:0]  x3_flags,
+    output wire        f0_valid,
+    output wire [31:0] f0_result,
+    output wire [3:0]  f0_flags,
+    output wire        f1_valid,
+    output wire [63:0] f1_result,
+    output wire [3:0]  f1_flags,
+    output wire        f2_valid,
+    output wire [15:0] f2_result,
+    output wire [3:0]  f2_flags,
+    output wire        f3_valid,
+    output wire [31:0] f3_result,
+    output wire [3:0]  f3_flags
+);
+
+    // ------------------------------------------------------------------
+    // Arithmetic units
+    // ------------------------------------------------------------------
+    fp32_add u_add (.i_clk(clk), .i_reset(rst), .i_valid(in_valid), .i_a(a), .i_b(b),
+                    .i_sub(sub), .o_valid(add_valid), .o_result(add_result), .o_flags(add_flags));
+    fp32_mul u_mul (.i_clk(clk), .i_reset(rst), .i_valid(in_valid), .i_a(a), .i_b(b),
+                    .o_valid(mul_valid), .o_result(mul_result), .o_flags(mul_flags));
+    fp32_div u_div (.i_clk(clk), .i_reset(rst), .i_valid(in_valid), .i_a(a), .i_b(b),
+                    .o_valid(div_valid), .o_result(div_result), .o_flags(div_flags));
+
+    // ------------------------------------------------------------------
+    // Fixed -> float at four parameter sets
+    // ------------------------------------------------------------------
+    fix2fp #(.WIDTH(32), .FRAC(16)) u_x0 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_fix(fix[31:0]), .o_valid(x0_valid), .o_result(x0_result), .o_flags(x0_flags));
+    fix2fp #(.WIDTH(64), .FRAC(40)) u_x1 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_fix(fix[63:0]), .o_valid(x1_valid), .o_result(x1_result), .o_flags(x1_flags));
+    fix2fp #(.WIDTH(20), .FRAC(0)) u_x2 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_fix(fix[19:0]), .o_valid(x2_valid), .o_result(x2_result), .o_flags(x2_flags));
+    fix2fp #(.WIDTH(32), .FRAC(150)) u_x3 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_fix(fix[31:0]), .o_valid(x3_valid), .o_result(x3_result), .o_flags(x3_flags));
+
+    // ------------------------------------------------------------------
+    // Float -> fixed at four parameter sets
+    // ------------------------------------------------------------------
+    fp2fix #(.WIDTH(32), .FRAC(16)) u_f0 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_a(a), .o_valid(f0_valid), .o_fix(f0_result), .o_flags(f0_flags));
+    fp2fix #(.WIDTH(64), .FRAC(40)) u_f1 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_a(a), .o_valid(f1_valid), .o_fix(f1_result), .o_flags(f1_flags));
+    fp2fix #(.WIDTH(16), .FRAC(0)) u_f2 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_a(a), .o_valid(f2_valid), .o_fix(f2_result), .o_flags(f2_flags));
+    fp2fix #(.WIDTH(32), .FRAC(40)) u_f3 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+        .i_a(a), .o_valid(f3_valid), .o_fix(f3_result), .o_flags(f3_flags));
+
+endmodule
+
+`default_nettype wire
