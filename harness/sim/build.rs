@@ -25,13 +25,22 @@ struct Top {
     flags: &'static [&'static str],
 }
 
-const TOPS: &[Top] = &[Top {
-    name: "fp_units_tb",
-    module: "fp_units_tb",
-    file: "rtl/tb/fp_units_tb.v",
-    params: &[],
-    flags: &[],
-}];
+const TOPS: &[Top] = &[
+    Top {
+        name: "fp_units_tb",
+        module: "fp_units_tb",
+        file: "rtl/tb/fp_units_tb.v",
+        params: &[],
+        flags: &[],
+    },
+    Top {
+        name: "sim_probe_tb",
+        module: "sim_probe_tb",
+        file: "rtl/tb/sim_probe_tb.v",
+        params: &[],
+        flags: &[],
+    },
+];
 
 /// RTL library directories searched for modules (relative to the repo root).
 const RTL_DIRS: &[&str] = &["rtl/common", "rtl/fp", "rtl/tb"];

@@ -10,7 +10,14 @@ namespace ivisnav {
 
 SimModel::SimModel() = default;
 
+// Verilator 5 keeps a per-thread "current context" that scope destruction
+// and some runtime calls use. With several models in one thread (or a model
+// moved between threads) it must point at this model's context whenever we
+// call into the model, or destruction touches a freed context.
+static inline void bind(VerilatedContext* ctx) { Verilated::threadContextp(ctx); }
+
 SimModel::~SimModel() {
+    if (ctx) bind(ctx.get());
     if (tfp) {
         tfp->close();
         tfp.reset();
@@ -60,11 +67,13 @@ void SimModel::dump() {
 }
 
 void SimModel::eval() {
+    bind(ctx.get());
     eval_fn();
     check();
 }
 
 void SimModel::tick(size_t clk_idx, uint32_t n) {
+    bind(ctx.get());
     for (uint32_t i = 0; i < n; ++i) {
         set(clk_idx, 1);
         eval_fn();
@@ -84,6 +93,7 @@ uint64_t SimModel::cycles() const { return ncycles; }
 void SimModel::open_trace(rust::Str path) {
     if (!trace_enabled)
         throw std::runtime_error("model " + name + " was created without tracing enabled");
+    bind(ctx.get());
     if (tfp) tfp->close();
     tfp = std::make_unique<VerilatedFstC>();
     trace_fn(tfp.get());
@@ -110,6 +120,7 @@ std::unique_ptr<SimModel> new_model(rust::Str top, int32_t rand_reset, uint32_t 
     ctx->randSeed(static_cast<int>(seed));
     if (trace_enabled) ctx->traceEverOn(true);
     VerilatedContext* raw = ctx.get();
+    bind(raw);
     std::unique_ptr<SimModel> m = make_generated(std::string(top), raw);
     if (!m) throw std::runtime_error("unknown Verilated top '" + std::string(top) + "'");
     m->ctx = std::move(ctx);
