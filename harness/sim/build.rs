@@ -34,6 +34,13 @@ const TOPS: &[Top] = &[
         flags: &[],
     },
     Top {
+        name: "fpe",
+        module: "fpe",
+        file: "rtl/core/fpe.v",
+        params: &[],
+        flags: &[],
+    },
+    Top {
         name: "sim_probe_tb",
         module: "sim_probe_tb",
         file: "rtl/tb/sim_probe_tb.v",
@@ -43,7 +50,7 @@ const TOPS: &[Top] = &[
 ];
 
 /// RTL library directories searched for modules (relative to the repo root).
-const RTL_DIRS: &[&str] = &["rtl/common", "rtl/fp", "rtl/tb"];
+const RTL_DIRS: &[&str] = &["rtl/common", "rtl/fp", "rtl/core", "rtl/tb"];
 
 struct Port {
     name: String,

@@ -1,10 +1,14 @@
 //! Pure-Rust models of the iVisNav rate-estimation core.
 //!
 //! Nothing in this crate depends on Verilator. It owns:
+//! - [`core_model`]: the bit-true model of the whole core (register image in,
+//!   register image out);
 //! - [`fp32`]: the bit-true model of the core's IEEE-754 binary32 units
 //!   (round to nearest even, flush-to-zero, canonical NaN, sticky flags);
+//! - [`fpe`]: the binary32 engine's programs, static schedule and ROM;
 //! - [`fpvec`]: directed and random operand streams for the fp campaigns;
 //! - [`fixed`]: the fixed-point formats and the fixed<->float converters;
+//! - [`quantize`]: the driver's power-of-two scaling and Q1.31 quantization;
 //! - [`sensor`]: the iVisNav measurement model (beacons, H rows, y);
 //! - [`reference`]: the double-precision weighted least-squares reference;
 //! - [`csvio`]: readers and writers for the documented CSV formats;
@@ -15,11 +19,14 @@
 //! - [`stats`]: consistency statistics (3-sigma fraction, NEES).
 
 pub mod benchtop;
+pub mod core_model;
 pub mod csvio;
 pub mod fixed;
 pub mod fp32;
+pub mod fpe;
 pub mod fpvec;
 pub mod generators;
+pub mod quantize;
 pub mod reference;
 pub mod sensor;
 pub mod softfloat_ref;

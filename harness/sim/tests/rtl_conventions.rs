@@ -106,7 +106,7 @@ fn icarus_accepts_every_file() {
         let mut cmd = Command::new("iverilog");
         cmd.args(["-g2012", "-Wall", "-o"]).arg(&tmp);
         for d in &dirs {
-            cmd.arg("-y").arg(d);
+            cmd.arg("-y").arg(d).arg(format!("-I{d}"));
         }
         let out = cmd.arg(&f).output().expect("run iverilog");
         assert!(

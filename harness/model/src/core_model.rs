@@ -1,0 +1,457 @@
+//! Bit-true model of the full iVisNav core.
+//!
+//! [`run`] takes the exact register contents the driver writes (H, W, y as
+//! Q1.31 words) and returns the exact contents the RTL produces (x and P as
+//! binary32 bit patterns, and the status flags). It is written from the
+//! arithmetic documented in `docs/numerics.md` ("The core"), with the
+//! binary32 operations of [`crate::fp32`] and the conversions of
+//! [`crate::fixed`]:
+//!
+//! 1. `G = W [H | y]`, exact products and sums, rounded half-up to the
+//!    48-bit G format;
+//! 2. `A = H^T G_H`, `b = H^T g_y`, exact, rounded half-up to the 48-bit A
+//!    format;
+//! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
+//!    (operation order given in [`ldl_inverse`]), with the pivot test
+//!    `d_k > 2^-24 * a_kk` (else SINGULAR);
+//! 4. `ITERS` passes of `r = b - A x` (exact, wide fixed point), `r` to
+//!    binary32, `dx = P r` in binary32, `dx` to the 48-bit x format, and
+//!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
+//!    plain binary32 solve, and the later ones are iterative refinement,
+//!    guarded against divergence (ILL_CONDITIONED);
+//! 5. `x` to binary32.
+
+// Index loops below mirror the documented formulas (a_ij, l_ik, ...).
+#![allow(clippy::needless_range_loop)]
+
+use crate::fixed::{self, FixFormat};
+use crate::fp32::{self, Flags};
+
+/// Width of the input registers (H, W, y): Q1.31.
+pub const IN_FRAC: i32 = 31;
+/// Width of the G, A, b and x words.
+pub const WORD48: u32 = 48;
+/// binary32 2^-24, the relative pivot threshold.
+pub const PIVOT_REL: u32 = 0x3380_0000;
+/// binary32 1.0.
+pub const ONE: u32 = 0x3F80_0000;
+
+/// Build-time parameters of the core (Verilog parameters of the top).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CoreParams {
+    /// Number of beacons (rows of H), 6..=16.
+    pub n: usize,
+    /// Solve passes: 1 = plain binary32 solve, each further pass is one
+    /// step of iterative refinement.
+    pub iters: usize,
+    /// Integer bits of the x format (excluding the sign).
+    pub x_int: u32,
+}
+
+impl Default for CoreParams {
+    fn default() -> Self {
+        CoreParams {
+            n: 6,
+            iters: 3,
+            x_int: 12,
+        }
+    }
+}
+
+/// ceil(log2(v + 1)): bits needed for magnitudes up to v.
+fn bits_for(v: u64) -> u32 {
+    64 - v.leading_zeros()
+}
+
+impl CoreParams {
+    /// Integer bits of G (|G| <= N for Q1.31 inputs).
+    pub fn g_int(&self) -> u32 {
+        bits_for(self.n as u64)
+    }
+    /// G format: 48 bits, fraction 47 - g_int.
+    pub fn g_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.g_int() as i32)
+    }
+    /// Integer bits of A and b (|A|, |b| <= N^2).
+    pub fn a_int(&self) -> u32 {
+        bits_for((self.n * self.n) as u64)
+    }
+    /// A and b format: 48 bits, fraction 47 - a_int.
+    pub fn a_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.a_int() as i32)
+    }
+    /// x format: 48 bits, fraction 47 - x_int.
+    pub fn x_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.x_int as i32)
+    }
+    /// Residual format: exact `b - A x`, fraction a_frac + x_frac.
+    pub fn r_fmt(&self) -> FixFormat {
+        // |A x| <= 6 * 2^47 * 2^47, plus |b| << x_frac: 96 + 3 + 1 bits
+        FixFormat::new(2 * WORD48 + 4, self.a_fmt().frac + self.x_fmt().frac)
+    }
+}
+
+/// Status flags of a run (the STATUS register's error bits).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CoreFlags {
+    /// A pivot failed `d_k > 2^-24 a_kk`; x and P are zero.
+    pub singular: bool,
+    /// x or a correction saturated its fixed-point format.
+    pub overflow: bool,
+    /// A refinement step failed to contract; it was not applied.
+    pub ill_conditioned: bool,
+}
+
+/// Register contents written by the driver.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CoreInput {
+    /// H, N rows of 6 Q1.31 words.
+    pub h: Vec<[i32; 6]>,
+    /// W, N x N, symmetric; only the upper triangle (j >= i) is read.
+    pub w: Vec<Vec<i32>>,
+    /// y, N Q1.31 words.
+    pub y: Vec<i32>,
+}
+
+/// Register contents produced by the core.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CoreOutput {
+    /// x as binary32 bits.
+    pub x: [u32; 6],
+    /// P = A^-1 upper triangle, row-major (P00, P01, ..., P05, P11, ...).
+    pub p: [u32; 21],
+    /// Status flags.
+    pub flags: CoreFlags,
+    /// Solve passes completed (a refused refinement step is not counted).
+    pub passes: usize,
+}
+
+/// Index of (i, j), i <= j, in the row-major upper triangle of a 6x6.
+pub fn tri_index(i: usize, j: usize) -> usize {
+    let (i, j) = if i <= j { (i, j) } else { (j, i) };
+    i * 6 - i * (i.saturating_sub(1)) / 2 - if i > 0 { i } else { 0 } + j
+}
+
+/// Arithmetic shift right by `s` with rounding half up: floor(v/2^s + 1/2).
+pub fn round_half_up(v: i128, s: u32) -> i128 {
+    if s == 0 {
+        v
+    } else {
+        (v + (1i128 << (s - 1))) >> s
+    }
+}
+
+/// Stage 1 and 2: G = W [H | y], then A = H^T G_H and b = H^T g_y, exact
+/// and rounded half-up. Returns (A as 6x6 symmetric raw words, b raw).
+pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i128; 6]) {
+    let n = p.n;
+    let wij = |i: usize, j: usize| -> i128 {
+        if i <= j {
+            i128::from(inp.w[i][j])
+        } else {
+            i128::from(inp.w[j][i])
+        }
+    };
+    // products of two Q1.31 words carry 62 fraction bits
+    let g_shift = (2 * IN_FRAC - p.g_fmt().frac) as u32;
+    let mut g = vec![[0i128; 7]; n];
+    for (i, gi) in g.iter_mut().enumerate() {
+        for (c, gic) in gi.iter_mut().enumerate() {
+            let mut acc: i128 = 0;
+            for k in 0..n {
+                let m = if c < 6 {
+                    i128::from(inp.h[k][c])
+                } else {
+                    i128::from(inp.y[k])
+                };
+                acc += wij(i, k) * m;
+            }
+            *gic = round_half_up(acc, g_shift);
+        }
+    }
+    // products H (31) x G (g_frac)
+    let a_shift = (IN_FRAC + p.g_fmt().frac - p.a_fmt().frac) as u32;
+    let mut a = [[0i128; 6]; 6];
+    let mut b = [0i128; 6];
+    for j in 0..6 {
+        for c in 0..7 {
+            let mut acc: i128 = 0;
+            for (hi, gi) in inp.h.iter().zip(&g) {
+                acc += i128::from(hi[j]) * gi[c];
+            }
+            let v = round_half_up(acc, a_shift);
+            if c < 6 {
+                a[j][c] = v;
+            } else {
+                b[j] = v;
+            }
+        }
+    }
+    (a, b)
+}
+
+/// The binary32 LDL^T inverse of a symmetric 6x6 (lower triangle of `a`
+/// read). Returns P's upper triangle and whether a pivot failed.
+///
+/// Operation order (each line is one rounded binary32 operation):
+/// - for k = 0..6 (factorization, right-looking):
+///   `t_k = a0_kk * 2^-24`; pivot test `d_k > t_k` where `d_k = a_kk`;
+///   `inv_k = 1 / d_k`; for i = k+1..6: `l_ik = a_ik * inv_k`;
+///   for j = k+1..6, i = j..6: `a_ij = a_ij - l_ik * a_jk`
+///   (`a_jk` the value before this step's scaling, i.e. unchanged);
+/// - for j = 0..6, i = j+1..6 (M = L^-1, unit lower):
+///   `s = l_ij`; for k = j+1..i: `s = s + l_ik * m_kj`; `m_ij = -s`;
+/// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
+/// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
+///   for k = j+1..6: `s = s + m_ki * w_kj`; `P_ij = s`.
+pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
+    let mul = |x: u32, y: u32| fp32::mul(x, y).0;
+    let add = |x: u32, y: u32| fp32::add(x, y).0;
+    let sub = |x: u32, y: u32| fp32::sub(x, y).0;
+    let gt = |x: u32, y: u32| fp32_gt(x, y);
+    let mut a = *a_in;
+    let mut l = [[0u32; 6]; 6];
+    let mut inv = [0u32; 6];
+    let mut singular = false;
+    for k in 0..6 {
+        let t = mul(a_in[k][k], PIVOT_REL);
+        if !gt(a[k][k], t) {
+            singular = true;
+        }
+        inv[k] = fp32::div(ONE, a[k][k]).0;
+        for i in k + 1..6 {
+            l[i][k] = mul(a[i][k], inv[k]);
+        }
+        for j in k + 1..6 {
+            for i in j..6 {
+                a[i][j] = sub(a[i][j], mul(l[i][k], a[j][k]));
+            }
+        }
+    }
+    let mut m = [[0u32; 6]; 6];
+    for j in 0..6 {
+        for i in j + 1..6 {
+            let mut s = l[i][j];
+            for k in j + 1..i {
+                s = add(s, mul(l[i][k], m[k][j]));
+            }
+            m[i][j] = s ^ 0x8000_0000;
+        }
+    }
+    let mut w = [[0u32; 6]; 6];
+    for j in 0..6 {
+        for k in j + 1..6 {
+            w[k][j] = mul(m[k][j], inv[k]);
+        }
+    }
+    let mut p = [0u32; 21];
+    for i in 0..6 {
+        for j in i..6 {
+            let mut s = if i == j { inv[j] } else { w[j][i] };
+            for k in j + 1..6 {
+                s = add(s, mul(m[k][i], w[k][j]));
+            }
+            p[tri_index(i, j)] = s;
+        }
+    }
+    (p, singular)
+}
+
+/// binary32 `x > y` with the units' FTZ input rule; false if either is NaN.
+pub fn fp32_gt(x: u32, y: u32) -> bool {
+    if fp32::is_nan(x) || fp32::is_nan(y) {
+        return false;
+    }
+    let key = |v: u32| -> i64 {
+        let v = fp32::ftz(v);
+        let mag = i64::from(v & 0x7FFF_FFFF);
+        if v & 0x8000_0000 != 0 {
+            -mag
+        } else {
+            mag
+        }
+    };
+    key(x) > key(y)
+}
+
+/// `dx = P r` in binary32: for each j, `s = P_j0 * r_0`, then
+/// `s = s + P_jl * r_l` for l = 1..6.
+pub fn solve_p(p: &[u32; 21], r: &[u32; 6]) -> [u32; 6] {
+    let mut dx = [0u32; 6];
+    for (j, d) in dx.iter_mut().enumerate() {
+        let mut s = fp32::mul(p[tri_index(j, 0)], r[0]).0;
+        for l in 1..6 {
+            s = fp32::add(s, fp32::mul(p[tri_index(j, l)], r[l]).0).0;
+        }
+        *d = s;
+    }
+    dx
+}
+
+/// The refinement guard: a step is refused when it did not halve the
+/// largest correction and is still above the noise floor
+/// `(max |x| >> 22) + 2` LSBs of the x format.
+pub fn step_refused(prev_max: u128, this_max: u128, x_max: u128) -> bool {
+    2 * this_max > prev_max && this_max > (x_max >> 22) + 2
+}
+
+/// Runs the whole core on one register image.
+pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
+    let (a, b) = normal_equations(p, inp);
+    let afmt = p.a_fmt();
+    let xfmt = p.x_fmt();
+    let rfmt = p.r_fmt();
+    let mut af = [[0u32; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
+        }
+    }
+    let (pm, singular) = ldl_inverse(&af);
+    let mut flags = CoreFlags {
+        singular,
+        ..CoreFlags::default()
+    };
+    if singular {
+        return CoreOutput {
+            x: [0; 6],
+            p: [0; 21],
+            flags,
+            passes: 0,
+        };
+    }
+    let mut x = [0i128; 6];
+    let mut prev_max: u128 = 0;
+    let mut passes = 0;
+    for pass in 0..p.iters {
+        let mut r = [0u32; 6];
+        for j in 0..6 {
+            let mut acc = b[j] << xfmt.frac;
+            for l in 0..6 {
+                acc -= a[j][l] * x[l];
+            }
+            r[j] = fixed::fix_to_f32(acc, rfmt).0;
+        }
+        let dxf = solve_p(&pm, &r);
+        let mut dx = [0i128; 6];
+        for j in 0..6 {
+            let (v, f) = fixed::f32_to_fix(dxf[j], xfmt);
+            if f.contains(Flags::OF) || f.contains(Flags::NV) {
+                flags.overflow = true;
+            }
+            dx[j] = v;
+        }
+        let this_max = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let x_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        if pass > 0 && step_refused(prev_max, this_max, x_max) {
+            flags.ill_conditioned = true;
+            break;
+        }
+        for j in 0..6 {
+            let s = x[j] + dx[j];
+            x[j] = if s > xfmt.max_raw() {
+                flags.overflow = true;
+                xfmt.max_raw()
+            } else if s < xfmt.min_raw() {
+                flags.overflow = true;
+                xfmt.min_raw()
+            } else {
+                s
+            };
+        }
+        prev_max = this_max;
+        passes += 1;
+    }
+    let mut xo = [0u32; 6];
+    for j in 0..6 {
+        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
+    }
+    CoreOutput {
+        x: xo,
+        p: pm,
+        flags,
+        passes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tri_index_is_row_major_upper() {
+        let mut k = 0;
+        for i in 0..6 {
+            for j in i..6 {
+                assert_eq!(tri_index(i, j), k);
+                assert_eq!(tri_index(j, i), k);
+                k += 1;
+            }
+        }
+        assert_eq!(k, 21);
+    }
+
+    #[test]
+    fn formats_for_n6() {
+        let p = CoreParams::default();
+        assert_eq!(p.g_fmt().frac, 44);
+        assert_eq!(p.a_fmt().frac, 41);
+        assert_eq!(p.x_fmt().frac, 35);
+        assert_eq!(p.r_fmt().frac, 76);
+    }
+
+    #[test]
+    fn rounding_half_up() {
+        assert_eq!(round_half_up(3, 1), 2);
+        assert_eq!(round_half_up(-3, 1), -1);
+        assert_eq!(round_half_up(5, 2), 1);
+        assert_eq!(round_half_up(6, 2), 2);
+    }
+
+    #[test]
+    fn identity_problem_solves_exactly() {
+        // H = [I; 0], W = I/2 (0.5 = 2^30), y = 0.25 e_j: x = 0.25 per channel
+        let params = CoreParams::default();
+        let mut h = vec![[0i32; 6]; 6];
+        for (i, row) in h.iter_mut().enumerate() {
+            row[i] = 1 << 30; // 0.5
+        }
+        let w: Vec<Vec<i32>> = (0..6)
+            .map(|i| (0..6).map(|j| if i == j { 1 << 30 } else { 0 }).collect())
+            .collect();
+        let y = vec![1 << 29; 6]; // 0.25
+        let out = run(&params, &CoreInput { h, w, y });
+        assert_eq!(out.flags, CoreFlags::default());
+        // x = y / h = 0.5 exactly
+        for v in out.x {
+            assert_eq!(v, 0.5f32.to_bits());
+        }
+        // A = 0.125 I, P = 8 I
+        assert_eq!(out.p[tri_index(0, 0)], 8.0f32.to_bits());
+        assert_eq!(out.p[tri_index(0, 1)], 0);
+    }
+
+    #[test]
+    fn zero_column_is_singular_with_zero_outputs() {
+        let params = CoreParams::default();
+        let mut h = vec![[1 << 29; 6]; 6];
+        for (i, row) in h.iter_mut().enumerate() {
+            row[i] = 1 << 30;
+            row[5] = 0;
+        }
+        let w: Vec<Vec<i32>> = (0..6)
+            .map(|i| (0..6).map(|j| if i == j { 1 << 30 } else { 0 }).collect())
+            .collect();
+        let out = run(
+            &params,
+            &CoreInput {
+                h,
+                w,
+                y: vec![1 << 28; 6],
+            },
+        );
+        assert!(out.flags.singular);
+        assert_eq!(out.x, [0; 6]);
+        assert_eq!(out.p, [0; 21]);
+    }
+}

@@ -1,0 +1,666 @@
+//! The binary32 engine's programs, their static schedule and ROM.
+//!
+//! The LDL^T inverse and the `dx = P r` solve run on `rtl/core/fpe.v`, a
+//! small statically scheduled engine: a 64-entry register file, one
+//! multiplier, one adder/subtractor, one reciprocal unit (`1 / b` through
+//! `fp32_div`) and a misc unit (sign flip, pivot compare). This module owns:
+//! - the programs, as operation lists in the order documented in
+//!   `docs/numerics.md` (built from their own loops, independently of
+//!   `core_model`, and checked against it by [`execute`]);
+//! - the list scheduler and register allocator that turn a program into a
+//!   per-cycle ROM ([`schedule`]), with a cycle-accurate check of the
+//!   result ([`run_schedule`]);
+//! - the Verilog ROM include, `rtl/core/fpe_rom.vh` ([`emit_rom`]).
+//!
+//! Timing contract with the RTL: an operation issued from ROM slot t reads
+//! its operands at edge t+2 and its result is written at edge t+L+3, where
+//! L is the unit latency; a consumer may therefore issue at slot >= t+L+2,
+//! and a register may be rewritten at the edge of its last read.
+
+// Index loops below mirror the documented formulas (a_ij, l_ik, ...).
+#![allow(clippy::needless_range_loop)]
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use crate::core_model::{tri_index, ONE, PIVOT_REL};
+use crate::fp32;
+
+/// Functional units of the engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Unit {
+    /// fp32_mul, latency 3.
+    Mul,
+    /// fp32_add, latency 4 (add or subtract).
+    Add,
+    /// fp32_div with dividend 1.0, latency 15.
+    Rcp,
+    /// sign flip or compare, latency 1.
+    Misc,
+}
+
+impl Unit {
+    /// Pipeline latency of the unit itself.
+    pub fn latency(self) -> usize {
+        match self {
+            Unit::Mul => 3,
+            Unit::Add => 4,
+            Unit::Rcp => 15,
+            Unit::Misc => 1,
+        }
+    }
+    /// Slots from issue to the first slot that may read the result.
+    pub fn ready_after(self) -> usize {
+        self.latency() + 2
+    }
+    const ALL: [Unit; 4] = [Unit::Mul, Unit::Add, Unit::Rcp, Unit::Misc];
+}
+
+/// Operation kinds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// a * b
+    Mul,
+    /// a + b
+    Add,
+    /// a - b
+    Sub,
+    /// 1 / b
+    Rcp,
+    /// -a (exact sign flip)
+    Neg,
+    /// singular |= !(a > b); no result
+    CmpGt,
+}
+
+impl Kind {
+    fn unit(self) -> Unit {
+        match self {
+            Kind::Mul => Unit::Mul,
+            Kind::Add | Kind::Sub => Unit::Add,
+            Kind::Rcp => Unit::Rcp,
+            Kind::Neg | Kind::CmpGt => Unit::Misc,
+        }
+    }
+}
+
+/// Register numbers of the engine's fixed layout.
+pub mod layout {
+    /// Registers in the file.
+    pub const NREG: usize = 64;
+    /// Read-only constant +0.0.
+    pub const ZERO: usize = 0;
+    /// Read-only constant 1.0.
+    pub const ONE: usize = 1;
+    /// Read-only constant 2^-24 (pivot threshold factor).
+    pub const TINY: usize = 2;
+    /// P (21 entries, upper triangle row-major), written by INV.
+    pub const P: usize = 3;
+    /// dx (6), written by SOLVE.
+    pub const DX: usize = 24;
+    /// r (6), loaded before SOLVE.
+    pub const R: usize = 30;
+    /// A lower triangle (21, index tri_index(j, i) for i >= j), loaded before INV.
+    pub const A: usize = 36;
+    /// First register never pinned.
+    pub const FREE: usize = 57;
+}
+
+/// An operand: a constant register, a pinned input register, or a value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Src {
+    /// A fixed register (constant or pinned input).
+    Reg(usize),
+    /// The result of op `id`.
+    Val(usize),
+}
+
+/// One operation.
+#[derive(Clone, Debug)]
+pub struct Op {
+    /// What it computes.
+    pub kind: Kind,
+    /// First operand (unused by Rcp).
+    pub a: Src,
+    /// Second operand (unused by Neg).
+    pub b: Src,
+    /// The result must land in this register (a program output).
+    pub pin: Option<usize>,
+}
+
+/// A program: operations in a valid (topological) order.
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    /// Name used in the ROM.
+    pub name: &'static str,
+    /// Operations; `Src::Val(i)` refers to `ops[i]`.
+    pub ops: Vec<Op>,
+    /// Registers the program reads as inputs (pinned inputs).
+    pub inputs: Vec<usize>,
+    /// Registers that are live and read-only during the program and must
+    /// not be used for temporaries (e.g. P during SOLVE).
+    pub reserved: Vec<usize>,
+}
+
+impl Program {
+    fn push(&mut self, kind: Kind, a: Src, b: Src) -> Src {
+        self.ops.push(Op {
+            kind,
+            a,
+            b,
+            pin: None,
+        });
+        Src::Val(self.ops.len() - 1)
+    }
+    fn pin(&mut self, v: Src, reg: usize) {
+        match v {
+            Src::Val(i) if self.ops[i].pin.is_none() => self.ops[i].pin = Some(reg),
+            // every output is a distinct operation by construction
+            _ => panic!("program output {reg} is not a fresh value"),
+        }
+    }
+}
+
+const ZERO_SRC: Src = Src::Reg(layout::ZERO);
+
+/// The LDL^T inverse program (order of `docs/numerics.md`).
+pub fn inv_program() -> Program {
+    use layout::*;
+    let mut p = Program {
+        name: "inv",
+        ..Program::default()
+    };
+    let a_in = |i: usize, j: usize| Src::Reg(A + tri_index(j.min(i), j.max(i)));
+    let mut a: Vec<Vec<Src>> = (0..6)
+        .map(|i| (0..6).map(|j| a_in(i, j)).collect())
+        .collect();
+    let mut l = [[ZERO_SRC; 6]; 6];
+    let mut inv = [ZERO_SRC; 6];
+    for k in 0..6 {
+        let t = p.push(Kind::Mul, a_in(k, k), Src::Reg(TINY));
+        p.push(Kind::CmpGt, a[k][k], t);
+        inv[k] = p.push(Kind::Rcp, ZERO_SRC, a[k][k]);
+        for i in k + 1..6 {
+            l[i][k] = p.push(Kind::Mul, a[i][k], inv[k]);
+        }
+        for j in k + 1..6 {
+            for i in j..6 {
+                let prod = p.push(Kind::Mul, l[i][k], a[j][k]);
+                a[i][j] = p.push(Kind::Sub, a[i][j], prod);
+            }
+        }
+    }
+    let mut m = [[ZERO_SRC; 6]; 6];
+    for j in 0..6 {
+        for i in j + 1..6 {
+            let mut s = l[i][j];
+            for k in j + 1..i {
+                let prod = p.push(Kind::Mul, l[i][k], m[k][j]);
+                s = p.push(Kind::Add, s, prod);
+            }
+            m[i][j] = p.push(Kind::Neg, s, ZERO_SRC);
+        }
+    }
+    let mut w = [[ZERO_SRC; 6]; 6];
+    for j in 0..6 {
+        for k in j + 1..6 {
+            w[k][j] = p.push(Kind::Mul, m[k][j], inv[k]);
+        }
+    }
+    for i in 0..6 {
+        for j in i..6 {
+            let mut s = if i == j { inv[j] } else { w[j][i] };
+            for k in j + 1..6 {
+                let prod = p.push(Kind::Mul, m[k][i], w[k][j]);
+                s = p.push(Kind::Add, s, prod);
+            }
+            p.pin(s, P + tri_index(i, j));
+        }
+    }
+    p.inputs = (0..21).map(|k| A + k).collect();
+    p
+}
+
+/// The `dx = P r` program.
+pub fn solve_program() -> Program {
+    use layout::*;
+    let mut p = Program {
+        name: "solve",
+        ..Program::default()
+    };
+    for j in 0..6 {
+        let mut s = p.push(Kind::Mul, Src::Reg(P + tri_index(j, 0)), Src::Reg(R));
+        for l in 1..6 {
+            let prod = p.push(Kind::Mul, Src::Reg(P + tri_index(j, l)), Src::Reg(R + l));
+            s = p.push(Kind::Add, s, prod);
+        }
+        p.pin(s, DX + j);
+    }
+    p.inputs = (0..6).map(|k| R + k).collect();
+    p.reserved = (0..21).map(|k| P + k).collect();
+    p
+}
+
+/// Executes a program on the fp32 model: `regs` holds the register file
+/// (inputs and constants); pinned results are written back into it.
+/// Returns the singular flag.
+pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
+    regs[layout::ZERO] = 0;
+    regs[layout::ONE] = ONE;
+    regs[layout::TINY] = PIVOT_REL;
+    let mut vals = vec![0u32; p.ops.len()];
+    let mut singular = false;
+    for (i, op) in p.ops.iter().enumerate() {
+        let get = |s: Src| match s {
+            Src::Reg(r) => regs[r],
+            Src::Val(v) => vals[v],
+        };
+        let (a, b) = (get(op.a), get(op.b));
+        vals[i] = match op.kind {
+            Kind::Mul => fp32::mul(a, b).0,
+            Kind::Add => fp32::add(a, b).0,
+            Kind::Sub => fp32::sub(a, b).0,
+            Kind::Rcp => fp32::div(ONE, b).0,
+            Kind::Neg => a ^ 0x8000_0000,
+            Kind::CmpGt => {
+                if !crate::core_model::fp32_gt(a, b) {
+                    singular = true;
+                }
+                0
+            }
+        };
+        if let Some(r) = op.pin {
+            regs[r] = vals[i];
+        }
+    }
+    singular
+}
+
+/// Why a program could not be scheduled.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SchedError {
+    /// Not enough registers for the live values.
+    #[error("program {0}: out of registers at slot {1}")]
+    OutOfRegisters(&'static str, usize),
+    /// A pinned register was still in use when its value arrived.
+    #[error("program {0}: pinned register {1} busy at edge {2}")]
+    PinBusy(&'static str, usize, usize),
+}
+
+/// One ROM slot: what each unit issues.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Issue {
+    /// (a, b, dst) register numbers.
+    pub ops: [Option<(usize, usize, usize, bool)>; 4],
+}
+
+/// A scheduled program.
+#[derive(Clone, Debug)]
+pub struct Schedule {
+    /// Program name.
+    pub name: &'static str,
+    /// One entry per slot; the program ends at `slots.len()`.
+    pub slots: Vec<Issue>,
+    /// Issue slot of each op.
+    pub issue: Vec<usize>,
+    /// Register of each op's result (None for compares).
+    pub reg: Vec<Option<usize>>,
+}
+
+impl Schedule {
+    /// Length in cycles from start to done.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+    /// True if empty.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+}
+
+/// List-schedules a program (critical path first) and allocates registers.
+pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
+    let n = p.ops.len();
+    let srcs = |op: &Op| -> Vec<usize> {
+        let mut v = Vec::new();
+        let uses_a = !matches!(op.kind, Kind::Rcp);
+        let uses_b = !matches!(op.kind, Kind::Neg);
+        if uses_a {
+            if let Src::Val(i) = op.a {
+                v.push(i);
+            }
+        }
+        if uses_b {
+            if let Src::Val(i) = op.b {
+                v.push(i);
+            }
+        }
+        v
+    };
+    // priority: longest latency-weighted path to any sink
+    let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, op) in p.ops.iter().enumerate() {
+        for s in srcs(op) {
+            users[s].push(i);
+        }
+    }
+    let mut prio = vec![0usize; n];
+    for i in (0..n).rev() {
+        let own = p.ops[i].kind.unit().ready_after();
+        prio[i] = own + users[i].iter().map(|&u| prio[u]).max().unwrap_or(0);
+    }
+    let mut issue = vec![usize::MAX; n];
+    let mut ready_at = vec![usize::MAX; n];
+    let mut done = 0;
+    let mut slot = 0;
+    let mut slots: Vec<Issue> = Vec::new();
+    while done < n {
+        for unit in Unit::ALL {
+            let mut best: Option<usize> = None;
+            for i in 0..n {
+                if issue[i] != usize::MAX || p.ops[i].kind.unit() != unit {
+                    continue;
+                }
+                if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
+                    && best.is_none_or(|b| prio[i] > prio[b])
+                {
+                    best = Some(i);
+                }
+            }
+            if let Some(i) = best {
+                issue[i] = slot;
+                ready_at[i] = slot + unit.ready_after();
+                done += 1;
+            }
+        }
+        slot += 1;
+    }
+    // register allocation over [write edge, last read edge]
+    let write_edge = |i: usize| issue[i] + p.ops[i].kind.unit().latency() + 3;
+    let mut last_read = vec![0usize; n];
+    for (i, op) in p.ops.iter().enumerate() {
+        for s in srcs(op) {
+            last_read[s] = last_read[s].max(issue[i] + 2);
+        }
+    }
+    let end = (0..n).map(|i| write_edge(i) + 1).max().unwrap_or(0);
+    let mut free_at = vec![0usize; layout::NREG];
+    // pinned inputs are live until their last read
+    for (i, op) in p.ops.iter().enumerate() {
+        for (s, used) in [
+            (op.a, !matches!(op.kind, Kind::Rcp)),
+            (op.b, !matches!(op.kind, Kind::Neg)),
+        ] {
+            if let (Src::Reg(r), true) = (s, used) {
+                if !(layout::P..layout::FREE).contains(&r) {
+                    continue;
+                }
+                free_at[r] = free_at[r].max(issue[i] + 2);
+            }
+        }
+    }
+    let mut blocked = [false; layout::NREG];
+    for b in blocked.iter_mut().take(layout::P) {
+        *b = true; // constants
+    }
+    for &r in &p.reserved {
+        blocked[r] = true;
+    }
+    for op in &p.ops {
+        if let Some(r) = op.pin {
+            blocked[r] = true; // outputs: never temporaries
+        }
+    }
+    let mut order: Vec<usize> = (0..n).filter(|&i| p.ops[i].kind != Kind::CmpGt).collect();
+    order.sort_by_key(|&i| write_edge(i));
+    let mut reg = vec![None; n];
+    for i in order {
+        let w = write_edge(i);
+        let r = if let Some(pr) = p.ops[i].pin {
+            if free_at[pr] > w {
+                return Err(SchedError::PinBusy(p.name, pr, w));
+            }
+            pr
+        } else {
+            (0..layout::NREG)
+                .find(|&r| !blocked[r] && free_at[r] <= w)
+                .ok_or(SchedError::OutOfRegisters(p.name, issue[i]))?
+        };
+        // a value nobody reads (only possible for pinned outputs) holds its
+        // register to the end
+        free_at[r] = if p.ops[i].pin.is_some() {
+            usize::MAX
+        } else {
+            last_read[i].max(w)
+        };
+        reg[i] = Some(r);
+    }
+    slots.resize(end, Issue::default());
+    for (i, op) in p.ops.iter().enumerate() {
+        let rd = |s: Src| match s {
+            Src::Reg(r) => r,
+            Src::Val(v) => reg[v].unwrap_or(0),
+        };
+        let u = op.kind.unit() as usize;
+        let flag = matches!(op.kind, Kind::Sub | Kind::CmpGt);
+        let a = if op.kind == Kind::Rcp { 0 } else { rd(op.a) };
+        let b = if op.kind == Kind::Neg { 0 } else { rd(op.b) };
+        slots[issue[i]].ops[u] = Some((a, b, reg[i].unwrap_or(0), flag));
+    }
+    Ok(Schedule {
+        name: p.name,
+        slots,
+        issue,
+        reg,
+    })
+}
+
+/// Runs a schedule cycle by cycle with the RTL's timing contract (reads at
+/// edge t+2, writes at edge t+L+3) on a register file. Returns the singular
+/// flag. This checks the allocation independently of [`execute`].
+pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
+    regs[layout::ZERO] = 0;
+    regs[layout::ONE] = ONE;
+    regs[layout::TINY] = PIVOT_REL;
+    // pending writes: edge -> list of (reg, value)
+    let mut pending: BTreeMap<usize, Vec<(usize, u32)>> = BTreeMap::new();
+    let mut singular = false;
+    let horizon = s.slots.len() + 32;
+    for edge in 0..horizon {
+        // reads of slot edge-2 see the file before this edge's writes
+        if edge >= 2 && edge - 2 < s.slots.len() {
+            let slot = &s.slots[edge - 2];
+            for (u, unit) in Unit::ALL.iter().enumerate() {
+                if let Some((a, b, dst, flag)) = slot.ops[u] {
+                    let (va, vb) = (regs[a], regs[b]);
+                    let res = match (unit, flag) {
+                        (Unit::Mul, _) => fp32::mul(va, vb).0,
+                        (Unit::Add, false) => fp32::add(va, vb).0,
+                        (Unit::Add, true) => fp32::sub(va, vb).0,
+                        (Unit::Rcp, _) => fp32::div(ONE, vb).0,
+                        (Unit::Misc, false) => va ^ 0x8000_0000,
+                        (Unit::Misc, true) => {
+                            if !crate::core_model::fp32_gt(va, vb) {
+                                singular = true;
+                            }
+                            continue;
+                        }
+                    };
+                    let at = edge - 2 + unit.latency() + 3;
+                    pending.entry(at).or_default().push((dst, res));
+                }
+            }
+        }
+        if let Some(ws) = pending.remove(&edge) {
+            for (r, v) in ws {
+                if r >= layout::P {
+                    regs[r] = v;
+                }
+            }
+        }
+    }
+    singular
+}
+
+/// The ROM include for `rtl/core/fpe.v`: every program, back to back.
+pub fn emit_rom(scheds: &[Schedule]) -> String {
+    let mut out = String::new();
+    let total: usize = scheds.iter().map(|s| s.len()).sum();
+    let _ = writeln!(
+        out,
+        "// fpe_rom.vh: generated by `cargo run -p ivisnav-model --bin gen-fpe-rom`; do not edit.\n\
+         // Word layout (MSB first): end | mul{{en,a,b,dst}} | add{{en,sub,a,b,dst}} |\n\
+         // rcp{{en,b,dst}} | misc{{en,cmp,a,b,dst}}; register fields 6 bits."
+    );
+    let mut base = 0;
+    for s in scheds {
+        let _ = writeln!(
+            out,
+            "localparam integer FPE_{}_START = {base};\nlocalparam integer FPE_{}_LEN = {};",
+            s.name.to_uppercase(),
+            s.name.to_uppercase(),
+            s.len()
+        );
+        base += s.len();
+    }
+    let _ = writeln!(out, "localparam integer FPE_ROM_DEPTH = {total};");
+    out.push_str(
+        "function [72:0] fpe_rom;\n    input [8:0] addr;\n    begin\n        case (addr)\n",
+    );
+    let mut addr = 0;
+    for s in scheds {
+        for (k, slot) in s.slots.iter().enumerate() {
+            let end = k + 1 == s.len();
+            let w = encode(slot, end);
+            if w != 0 {
+                let _ = writeln!(out, "            9'd{addr}: fpe_rom = 73'h{w:019x};");
+            }
+            addr += 1;
+        }
+    }
+    out.push_str("            default: fpe_rom = 73'h0;\n        endcase\n    end\nendfunction\n");
+    out
+}
+
+/// Packs one slot into the 73-bit ROM word.
+pub fn encode(slot: &Issue, end: bool) -> u128 {
+    let f = |v: usize| (v as u128) & 0x3F;
+    let mut w: u128 = u128::from(end);
+    // mul: en a b dst (19)
+    w <<= 19;
+    if let Some((a, b, d, _)) = slot.ops[Unit::Mul as usize] {
+        w |= (1 << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    }
+    // add: en sub a b dst (20)
+    w <<= 20;
+    if let Some((a, b, d, s)) = slot.ops[Unit::Add as usize] {
+        w |= (1 << 19) | (u128::from(s) << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    }
+    // rcp: en b dst (13)
+    w <<= 13;
+    if let Some((_, b, d, _)) = slot.ops[Unit::Rcp as usize] {
+        w |= (1 << 12) | (f(b) << 6) | f(d);
+    }
+    // misc: en cmp a b dst (20)
+    w <<= 20;
+    if let Some((a, b, d, c)) = slot.ops[Unit::Misc as usize] {
+        w |= (1 << 19) | (u128::from(c) << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    }
+    w
+}
+
+/// Both programs scheduled, in ROM order (INV first).
+pub fn programs() -> Result<Vec<Schedule>, SchedError> {
+    Ok(vec![schedule(&inv_program())?, schedule(&solve_program())?])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core_model;
+
+    fn spd_input(seed: u32) -> [[u32; 6]; 6] {
+        // a well-conditioned SPD matrix: diagonally dominant
+        let mut a = [[0u32; 6]; 6];
+        for i in 0..6 {
+            for j in 0..=i {
+                let v = if i == j {
+                    3.0 + i as f32 * 0.25
+                } else {
+                    0.1 * ((i * 7 + j * 3 + seed as usize) % 11) as f32 - 0.5
+                };
+                a[i][j] = v.to_bits();
+                a[j][i] = v.to_bits();
+            }
+        }
+        a
+    }
+
+    fn load(a: &[[u32; 6]; 6]) -> [u32; layout::NREG] {
+        let mut regs = [0u32; layout::NREG];
+        for i in 0..6 {
+            for j in 0..=i {
+                regs[layout::A + tri_index(j, i)] = a[i][j];
+            }
+        }
+        regs
+    }
+
+    #[test]
+    fn inv_program_follows_the_documented_order() {
+        for seed in 0..20 {
+            let a = spd_input(seed);
+            let (p_model, sing) = core_model::ldl_inverse(&a);
+            let mut regs = load(&a);
+            let s = execute(&inv_program(), &mut regs);
+            assert_eq!(s, sing);
+            for k in 0..21 {
+                assert_eq!(regs[layout::P + k], p_model[k], "P[{k}] seed {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn schedules_are_correct_cycle_by_cycle() {
+        let progs = programs().expect("schedulable");
+        for seed in 0..20 {
+            let a = spd_input(seed);
+            let (p_model, _) = core_model::ldl_inverse(&a);
+            let mut regs = load(&a);
+            assert!(!run_schedule(&progs[0], &mut regs));
+            for k in 0..21 {
+                assert_eq!(regs[layout::P + k], p_model[k], "P[{k}] seed {seed}");
+            }
+            let r: [u32; 6] = core::array::from_fn(|j| (0.5 - j as f32 * 0.1).to_bits());
+            regs[layout::R..layout::R + 6].copy_from_slice(&r);
+            run_schedule(&progs[1], &mut regs);
+            let dx = core_model::solve_p(&p_model, &r);
+            for j in 0..6 {
+                assert_eq!(regs[layout::DX + j], dx[j], "dx[{j}]");
+            }
+        }
+    }
+
+    #[test]
+    fn schedule_lengths_and_registers() {
+        let progs = programs().expect("schedulable");
+        for s in &progs {
+            let used = s.reg.iter().flatten().max().copied().unwrap_or(0);
+            eprintln!(
+                "fpe program {}: {} cycles, highest register {used}",
+                s.name,
+                s.len()
+            );
+            assert!(used < layout::NREG);
+        }
+    }
+
+    #[test]
+    fn singular_pivot_is_flagged() {
+        let mut a = spd_input(1);
+        a[3][3] = 0;
+        let progs = programs().expect("schedulable");
+        let mut regs = load(&a);
+        assert!(run_schedule(&progs[0], &mut regs));
+    }
+}

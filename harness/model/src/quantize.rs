@@ -1,0 +1,178 @@
+//! The driver's scaling and quantization (the paper's PS side, pure).
+//!
+//! The core's inputs are Q1.31 words, so every value must lie in [-1, 1).
+//! Before quantizing, the driver scales by powers of two, which are exact
+//! and are undone exactly on the outputs:
+//! - each column j of H by 2^c_j, so that max_i |H_ij| 2^c_j is in [0.5, 1)
+//!   (diagonal equilibration of the columns; this is the paper's own
+//!   proposed fix for its near-zero-channel errors);
+//! - W by 2^w, so that max |W_ij| 2^w is in [0.5, 1);
+//! - y by 2^u, so that max |y_i| 2^u is in [0.5, 1) (u = 0 if y = 0).
+//!
+//! Then `H' = H D`, `W' = 2^w W`, `y' = 2^u y` with `D = diag(2^c_j)`, and
+//! the core solves `x' = 2^u D^-1 x`, `P' = 2^-w D^-1 P D^-1`, so
+//! `x_j = x'_j 2^(c_j - u)` and `P_ij = P'_ij 2^(w + c_i + c_j)`.
+//!
+//! Quantization is `round(v * 2^31)`, ties to even, clamped to
+//! [-2^31, 2^31 - 1] (a value within 2^-32 of 1 becomes 1 - 2^-31).
+
+use nalgebra::{Matrix6, Vector6};
+
+use crate::core_model::{tri_index, CoreInput, CoreOutput};
+use crate::sensor::Problem;
+
+/// Why a problem cannot be quantized.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum QuantizeError {
+    /// The core is built for a fixed N.
+    #[error("problem has {got} rows but the core is built for N = {want}")]
+    WrongN { got: usize, want: usize },
+    /// A value is NaN or infinite.
+    #[error("{what} contains a non-finite value at ({row}, {col})")]
+    NonFinite {
+        what: &'static str,
+        row: usize,
+        col: usize,
+    },
+    /// W is all zero.
+    #[error("W is zero")]
+    ZeroWeight,
+}
+
+/// A quantized problem and the scalings to undo.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scaled {
+    /// The register image.
+    pub input: CoreInput,
+    /// Column exponents c_j of H.
+    pub col_exp: [i32; 6],
+    /// Exponent w of W.
+    pub w_exp: i32,
+    /// Exponent u of y.
+    pub y_exp: i32,
+}
+
+/// The exponent e with m * 2^e in [0.5, 1), for finite m > 0.
+pub fn unit_exponent(m: f64) -> i32 {
+    let mut e = -(m.log2().floor() as i32) - 1;
+    while m * 2f64.powi(e) >= 1.0 {
+        e -= 1;
+    }
+    while m * 2f64.powi(e) < 0.5 {
+        e += 1;
+    }
+    e
+}
+
+/// `round(v * 2^31)` to nearest even, clamped to the Q1.31 range.
+pub fn q31(v: f64) -> i32 {
+    let r = (v * 2f64.powi(31)).round_ties_even();
+    r.clamp(-2_147_483_648.0, 2_147_483_647.0) as i32
+}
+
+fn check_finite(what: &'static str, v: f64, row: usize, col: usize) -> Result<(), QuantizeError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(QuantizeError::NonFinite { what, row, col })
+    }
+}
+
+/// Scales and quantizes a problem for a core built with `n` rows.
+pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
+    let rows = p.h.nrows();
+    if rows != n || p.y.len() != n || p.w.nrows() != n || p.w.ncols() != n {
+        return Err(QuantizeError::WrongN { got: rows, want: n });
+    }
+    for i in 0..n {
+        for j in 0..6 {
+            check_finite("H", p.h[(i, j)], i, j)?;
+        }
+        check_finite("y", p.y[i], i, 0)?;
+        for j in 0..n {
+            check_finite("W", p.w[(i, j)], i, j)?;
+        }
+    }
+    let mut col_exp = [0i32; 6];
+    for (j, c) in col_exp.iter_mut().enumerate() {
+        let m = (0..n).map(|i| p.h[(i, j)].abs()).fold(0.0, f64::max);
+        *c = if m > 0.0 { unit_exponent(m) } else { 0 };
+    }
+    // only the upper triangle is written; it is what the core reads
+    let wmax = (0..n)
+        .flat_map(|i| (i..n).map(move |j| (i, j)))
+        .map(|(i, j)| p.w[(i, j)].abs())
+        .fold(0.0, f64::max);
+    if wmax == 0.0 {
+        return Err(QuantizeError::ZeroWeight);
+    }
+    let w_exp = unit_exponent(wmax);
+    let ymax = p.y.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let y_exp = if ymax > 0.0 { unit_exponent(ymax) } else { 0 };
+
+    let h = (0..n)
+        .map(|i| {
+            let mut row = [0i32; 6];
+            for (j, r) in row.iter_mut().enumerate() {
+                *r = q31(p.h[(i, j)] * 2f64.powi(col_exp[j]));
+            }
+            row
+        })
+        .collect();
+    let w = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| {
+                    let (a, b) = if i <= j { (i, j) } else { (j, i) };
+                    q31(p.w[(a, b)] * 2f64.powi(w_exp))
+                })
+                .collect()
+        })
+        .collect();
+    let y = (0..n).map(|i| q31(p.y[i] * 2f64.powi(y_exp))).collect();
+    Ok(Scaled {
+        input: CoreInput { h, w, y },
+        col_exp,
+        w_exp,
+        y_exp,
+    })
+}
+
+/// Undoes the scalings on the core's outputs (exact in f64).
+pub fn unscale(s: &Scaled, out: &CoreOutput) -> (Vector6<f64>, Matrix6<f64>) {
+    let mut x = Vector6::zeros();
+    let mut p = Matrix6::zeros();
+    for j in 0..6 {
+        x[j] = f64::from(f32::from_bits(out.x[j])) * 2f64.powi(s.col_exp[j] - s.y_exp);
+    }
+    for i in 0..6 {
+        for j in 0..6 {
+            p[(i, j)] = f64::from(f32::from_bits(out.p[tri_index(i, j)]))
+                * 2f64.powi(s.w_exp + s.col_exp[i] + s.col_exp[j]);
+        }
+    }
+    (x, p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_exponents() {
+        assert_eq!(unit_exponent(1.0), -1);
+        assert_eq!(unit_exponent(0.5), 0);
+        assert_eq!(unit_exponent(0.499), 1);
+        assert_eq!(unit_exponent(3.0), -2);
+        assert_eq!(unit_exponent(1e-300), 996);
+    }
+
+    #[test]
+    fn q31_rounds_and_clamps() {
+        assert_eq!(q31(0.5), 1 << 30);
+        assert_eq!(q31(-1.0), i32::MIN);
+        assert_eq!(q31(1.0 - 2f64.powi(-33)), i32::MAX);
+        assert_eq!(q31(2f64.powi(-32)), 0); // tie to even
+        assert_eq!(q31(3.0 * 2f64.powi(-32)), 2);
+    }
+}

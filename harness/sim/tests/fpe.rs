@@ -1,0 +1,179 @@
+//! The binary32 engine (`rtl/core/fpe.v` running `fpe_rom.vh`) against the
+//! bit-true model: the LDL^T inverse and the `P r` solve of
+//! `ivisnav_model::core_model`, bit for bit, on random symmetric matrices
+//! (well conditioned, ill conditioned up to cond ~1e9, indefinite, singular),
+//! plus the run length in cycles.
+
+// Index loops below mirror the matrix formulas.
+#![allow(clippy::needless_range_loop)]
+
+use ivisnav_model::core_model::{self, tri_index};
+use ivisnav_model::fpe::{self, layout};
+use ivisnav_sim::{Model, ModelOptions, Port};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+struct Fpe {
+    m: Model,
+    start: Port,
+    prog: Port,
+    busy: Port,
+    done: Port,
+    singular: Port,
+    wr_en: Port,
+    wr_addr: Port,
+    wr_data: Port,
+    rd_addr: Port,
+    rd_data: Port,
+}
+
+impl Fpe {
+    fn new() -> Fpe {
+        let opts = ModelOptions {
+            clock: "i_clk".into(),
+            waves: std::env::var_os("IVISNAV_WAVES").map(Into::into),
+            ..ModelOptions::default()
+        };
+        let m = Model::with_options("fpe", &opts).expect("fpe model");
+        let p = |n: &str| m.port(n).expect(n);
+        let mut f = Fpe {
+            start: p("i_start"),
+            prog: p("i_prog"),
+            busy: p("o_busy"),
+            done: p("o_done"),
+            singular: p("o_singular"),
+            wr_en: p("i_wr_en"),
+            wr_addr: p("i_wr_addr"),
+            wr_data: p("i_wr_data"),
+            rd_addr: p("i_rd_addr"),
+            rd_data: p("o_rd_data"),
+            m,
+        };
+        let rst = f.m.input("i_reset").expect("i_reset");
+        f.m.set(rst, 1);
+        f.m.ticks(2).expect("reset");
+        f.m.set(rst, 0);
+        f
+    }
+
+    fn write(&mut self, reg: usize, v: u32) {
+        self.m.set(self.wr_en, 1);
+        self.m.set(self.wr_addr, reg as u64);
+        self.m.set(self.wr_data, u64::from(v));
+        self.m.tick().expect("tick");
+        self.m.set(self.wr_en, 0);
+    }
+
+    fn read(&mut self, reg: usize) -> u32 {
+        self.m.set(self.rd_addr, reg as u64);
+        self.m.eval().expect("eval");
+        self.m.get(self.rd_data) as u32
+    }
+
+    /// Runs the program at `start`; returns (cycles from start to done, singular).
+    fn run(&mut self, start: usize) -> (u64, bool) {
+        self.m.set(self.prog, start as u64);
+        self.m.set(self.start, 1);
+        self.m.tick().expect("tick");
+        self.m.set(self.start, 0);
+        let mut n = 1;
+        while self.m.get(self.done) == 0 {
+            self.m.tick().expect("tick");
+            n += 1;
+            assert!(n < 10_000, "engine never finished");
+        }
+        assert_eq!(self.m.get(self.busy), 0);
+        (n, self.m.get(self.singular) != 0)
+    }
+}
+
+fn random_symmetric(rng: &mut ChaCha8Rng, kind: usize) -> [[u32; 6]; 6] {
+    let mut q = [[0f64; 6]; 6];
+    // random orthogonal-ish basis via Gram-Schmidt
+    for i in 0..6 {
+        for j in 0..6 {
+            q[i][j] = rng.gen_range(-1.0..1.0);
+        }
+        for k in 0..i {
+            let d: f64 = (0..6).map(|t| q[i][t] * q[k][t]).sum();
+            for t in 0..6 {
+                q[i][t] -= d * q[k][t];
+            }
+        }
+        let n: f64 = (0..6).map(|t| q[i][t] * q[i][t]).sum::<f64>().sqrt();
+        for t in 0..6 {
+            q[i][t] /= n;
+        }
+    }
+    let lcond: f64 = rng.gen_range(0.0..9.0);
+    let mut lam: [f64; 6] = core::array::from_fn(|i| 10f64.powf(-lcond * i as f64 / 5.0));
+    match kind {
+        1 => lam[rng.gen_range(0..6)] = 0.0,   // singular
+        2 => lam[rng.gen_range(0..6)] *= -1.0, // indefinite
+        _ => {}
+    }
+    let scale = 10f64.powf(rng.gen_range(-3.0..3.0));
+    let mut a = [[0u32; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            let v: f64 = (0..6).map(|k| q[k][i] * lam[k] * q[k][j]).sum::<f64>() * scale;
+            a[i][j] = (v as f32).to_bits();
+            a[j][i] = a[i][j];
+        }
+    }
+    a
+}
+
+#[test]
+fn engine_matches_model() {
+    let progs = fpe::programs().expect("schedule");
+    let (inv_len, solve_len) = (progs[0].len() as u64, progs[1].len() as u64);
+    let mut f = Fpe::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x0F9E);
+    let cases = 300;
+    let mut singulars = 0;
+    for case in 0..cases {
+        let a = random_symmetric(&mut rng, case % 5);
+        for i in 0..6 {
+            for j in 0..=i {
+                f.write(layout::A + tri_index(j, i), a[i][j]);
+            }
+        }
+        let (cycles, sing) = f.run(0);
+        assert_eq!(
+            cycles,
+            inv_len + 2,
+            "INV run length (start edge to done, inclusive)"
+        );
+        let (pm, sing_model) = core_model::ldl_inverse(&a);
+        assert_eq!(sing, sing_model, "case {case}: singular flag");
+        singulars += usize::from(sing);
+        for (k, want) in pm.iter().enumerate() {
+            let got = f.read(layout::P + k);
+            assert_eq!(
+                got, *want,
+                "case {case}: P[{k}] rtl {got:08x} model {want:08x}"
+            );
+        }
+        let r: [u32; 6] = core::array::from_fn(|_| (rng.gen_range(-1.0f32..1.0)).to_bits());
+        for (j, v) in r.iter().enumerate() {
+            f.write(layout::R + j, *v);
+        }
+        let (cycles, _) = f.run(progs[0].len());
+        assert_eq!(cycles, solve_len + 2, "SOLVE run length");
+        let dx = core_model::solve_p(&pm, &r);
+        for (j, want) in dx.iter().enumerate() {
+            let got = f.read(layout::DX + j);
+            assert_eq!(
+                got, *want,
+                "case {case}: dx[{j}] rtl {got:08x} model {want:08x}"
+            );
+        }
+    }
+    eprintln!(
+        "fpe: {cases} matrices ({singulars} flagged singular), INV {} cycles, SOLVE {} cycles",
+        inv_len + 2,
+        solve_len + 2
+    );
+    assert!(singulars > 0 && singulars < cases, "flag coverage");
+}
