@@ -41,6 +41,20 @@ const TOPS: &[Top] = &[
         flags: &[],
     },
     Top {
+        name: "ivisnav_core",
+        module: "ivisnav_core",
+        file: "rtl/core/ivisnav_core.v",
+        params: &[],
+        flags: &[],
+    },
+    Top {
+        name: "ivisnav_core_n8",
+        module: "ivisnav_core",
+        file: "rtl/core/ivisnav_core.v",
+        params: &[("N", "8")],
+        flags: &[],
+    },
+    Top {
         name: "sim_probe_tb",
         module: "sim_probe_tb",
         file: "rtl/tb/sim_probe_tb.v",
@@ -56,6 +70,8 @@ struct Port {
     name: String,
     bits: u32,
     input: bool,
+    /// VL_INW/VL_OUTW: a VlWide array of 32-bit words
+    wide: bool,
 }
 
 fn main() {
@@ -213,11 +229,6 @@ fn parse_ports(text: &str, header: &Path) -> Vec<Port> {
             continue;
         };
         let kind = &rest[..open];
-        assert!(
-            kind != "W",
-            "{}: port wider than 64 bits is not supported by the bridge: {l}",
-            header.display()
-        );
         let args: Vec<&str> = rest[open + 2..]
             .trim_end_matches(';')
             .trim_end_matches(')')
@@ -229,6 +240,7 @@ fn parse_ports(text: &str, header: &Path) -> Vec<Port> {
             name: args[0].trim().to_string(),
             bits: msb - lsb + 1,
             input,
+            wide: kind == "W",
         });
     }
     assert!(!ports.is_empty(), "{}: no ports found", header.display());
@@ -250,10 +262,15 @@ fn write_factory(out: &mut String, name: &str, prefix: &str, ports: &[Port]) {
     )
     .unwrap();
     for p in ports {
+        let ptr = if p.wide {
+            format!("raw->{}.data()", p.name)
+        } else {
+            format!("&raw->{}", p.name)
+        };
         writeln!(
             out,
-            "    m->ports.push_back(PortEntry{{\"{}\", &raw->{}, {}, {}}});",
-            p.name, p.name, p.bits, p.input
+            "    m->ports.push_back(PortEntry{{\"{}\", {ptr}, {}, {}}});",
+            p.name, p.bits, p.input
         )
         .unwrap();
     }

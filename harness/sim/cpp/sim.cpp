@@ -33,9 +33,29 @@ uint32_t SimModel::port_bits(size_t idx) const { return ports.at(idx).bits; }
 bool SimModel::port_is_input(size_t idx) const { return ports.at(idx).input; }
 rust::String SimModel::top_name() const { return rust::String(name); }
 
+void SimModel::set_word(size_t idx, size_t w, uint32_t value) {
+    const PortEntry& p = ports.at(idx);
+    if (!p.input) throw std::runtime_error("port " + p.name + " is an output");
+    const size_t words = (p.bits + 31) / 32;
+    if (p.bits <= 64 || w >= words)
+        throw std::runtime_error("port " + p.name + " has no word " + std::to_string(w));
+    const uint32_t top = p.bits % 32;
+    if (w + 1 == words && top != 0) value &= (1u << top) - 1;
+    static_cast<EData*>(p.ptr)[w] = value;
+}
+
+uint32_t SimModel::get_word(size_t idx, size_t w) const {
+    const PortEntry& p = ports.at(idx);
+    const size_t words = (p.bits + 31) / 32;
+    if (p.bits <= 64 || w >= words)
+        throw std::runtime_error("port " + p.name + " has no word " + std::to_string(w));
+    return static_cast<const EData*>(p.ptr)[w];
+}
+
 void SimModel::set(size_t idx, uint64_t value) {
     const PortEntry& p = ports.at(idx);
     if (!p.input) throw std::runtime_error("port " + p.name + " is an output");
+    if (p.bits > 64) throw std::runtime_error("port " + p.name + " is wide: use set_word");
     const uint64_t mask = p.bits >= 64 ? ~0ULL : ((1ULL << p.bits) - 1);
     value &= mask;
     if (p.bits <= 8)
@@ -50,6 +70,7 @@ void SimModel::set(size_t idx, uint64_t value) {
 
 uint64_t SimModel::get(size_t idx) const {
     const PortEntry& p = ports.at(idx);
+    if (p.bits > 64) return static_cast<const EData*>(p.ptr)[0];
     if (p.bits <= 8) return *static_cast<const CData*>(p.ptr);
     if (p.bits <= 16) return *static_cast<const SData*>(p.ptr);
     if (p.bits <= 32) return *static_cast<const IData*>(p.ptr);

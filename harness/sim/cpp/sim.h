@@ -22,7 +22,7 @@ namespace ivisnav {
 struct PortEntry {
     std::string name;
     void* ptr;      // CData/SData/IData/QData member of the model
-    uint32_t bits;  // width in bits (1..64)
+    uint32_t bits;  // width in bits (above 64: a VlWide array of EData words)
     bool input;     // true for inputs
 };
 
@@ -39,6 +39,9 @@ class SimModel {
     bool port_is_input(size_t idx) const;
     void set(size_t idx, uint64_t value);
     uint64_t get(size_t idx) const;
+    // 32-bit word w of a port (ports wider than 64 bits; word 0 = LSBs)
+    void set_word(size_t idx, size_t w, uint32_t value);
+    uint32_t get_word(size_t idx, size_t w) const;
 
     // Evaluate combinational settling; throws on $stop / assertion / error.
     void eval();

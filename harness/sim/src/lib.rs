@@ -44,6 +44,8 @@ mod ffi {
         fn port_is_input(self: &SimModel, idx: usize) -> bool;
         fn set(self: Pin<&mut SimModel>, idx: usize, value: u64) -> Result<()>;
         fn get(self: &SimModel, idx: usize) -> u64;
+        fn set_word(self: Pin<&mut SimModel>, idx: usize, w: usize, value: u32) -> Result<()>;
+        fn get_word(self: &SimModel, idx: usize, w: usize) -> Result<u32>;
         fn eval(self: Pin<&mut SimModel>) -> Result<()>;
         fn tick(self: Pin<&mut SimModel>, clk_idx: usize, n: u32) -> Result<()>;
         fn cycles(self: &SimModel) -> u64;
@@ -284,9 +286,40 @@ impl Model {
         let _ = self.inner.pin_mut().set(port.idx, value);
     }
 
-    /// Reads a port.
+    /// Reads a port (the low 32 bits of a port wider than 64 bits).
     pub fn get(&self, port: Port) -> u64 {
         self.inner.get(port.idx)
+    }
+
+    /// Drives a port wider than 64 bits from 32-bit words, LSB word first.
+    /// Missing words are zero; extra words are an error.
+    pub fn set_wide(&mut self, port: Port, words: &[u32]) -> Result<(), SimError> {
+        let n = port.bits.div_ceil(32) as usize;
+        if port.bits <= 64 || words.len() > n || !port.input {
+            return Err(SimError::Simulation {
+                top: self.top.clone(),
+                cycles: self.cycles(),
+                msg: format!(
+                    "set_wide: port of {} bits (input: {}) given {} words",
+                    port.bits,
+                    port.input,
+                    words.len()
+                ),
+            });
+        }
+        for w in 0..n {
+            let v = words.get(w).copied().unwrap_or(0);
+            let _ = self.inner.pin_mut().set_word(port.idx, w, v);
+        }
+        Ok(())
+    }
+
+    /// Reads a port wider than 64 bits as 32-bit words, LSB word first.
+    pub fn get_wide(&self, port: Port) -> Vec<u32> {
+        let n = port.bits.div_ceil(32) as usize;
+        (0..n)
+            .map(|w| self.inner.get_word(port.idx, w).unwrap_or(0))
+            .collect()
     }
 
     /// Settles combinational logic without a clock edge.

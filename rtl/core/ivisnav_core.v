@@ -1,0 +1,518 @@
+// ivisnav_core.v: the iVisNav weighted least-squares datapath.
+//
+// Purpose: from H (N x 6), W (N x N, symmetric) and y (N), all Q1.31,
+// computes x = (H^T W H)^-1 H^T W y and P = (H^T W H)^-1 as binary32, with
+// the arithmetic of docs/numerics.md ("The core"), bit for bit equal to
+// harness/model/src/core_model.rs:
+//   P1   G = W [H | y]              mac_array, exact, rounded half up to 48 b
+//   P2   [A | b] = H^T G            mac_array ("transpose" by addressing),
+//                                   exact, rounded half up to 48 b
+//   CA   A -> binary32              fix2fp, loaded into the engine
+//   INV  P = A^-1 (LDL^T)           fpe, program INV; pivot test -> SINGULAR
+//   then ITERS passes of
+//   RES  r = (b << XF) - A x        mac_array, exact (x = 0 on pass 0)
+//   CR   r -> binary32              fix2fp
+//   SOL  dx = P r                   fpe, program SOLVE
+//   DX   dx -> fixed (48 b)         fp2fix, saturation -> OVERFLOW
+//   UPD  guard, x += dx             refused step -> ILL_CONDITIONED
+//   OUT  x -> binary32, P read out  fix2fp; zeros if SINGULAR
+// o_done pulses with the results; they stay valid until the next start.
+`default_nettype none
+
+module ivisnav_core #(
+    parameter integer N     = 6,   // beacons (rows of H), 6..16
+    parameter integer ITERS = 3,   // solve passes (1 = plain binary32 solve)
+    parameter integer X_INT = 12   // integer bits of the x format (sign excluded)
+) (
+    input  wire               i_clk,      // clock
+    input  wire               i_reset,    // synchronous, active high
+    input  wire               i_start,    // one-cycle pulse: start a run
+    input  wire [N*6*32-1:0]  i_h_flat,   // H[i][j] at [(6*i+j)*32 +: 32]
+    input  wire [N*N*32-1:0]  i_w_flat,   // W[i][j] at [(N*i+j)*32 +: 32], symmetric
+    input  wire [N*32-1:0]    i_y_flat,   // y[i] at [i*32 +: 32]
+    output reg                o_busy,     // a run is in progress
+    output reg                o_done,     // one-cycle pulse: results valid
+    output reg  [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
+    output reg  [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
+    output reg  [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
+    output reg  [7:0]         o_passes    // solve passes applied
+);
+
+    // ==================================================================
+    // Formats (docs/numerics.md): 48-bit G, A/b and x words
+    // ==================================================================
+    localparam integer G_INT  = $clog2(N + 1);          // |G| <= N
+    localparam integer A_INT  = $clog2(N * N + 1);      // |A|, |b| <= N^2
+    localparam integer G_FRAC = 47 - G_INT;
+    localparam integer A_FRAC = 47 - A_INT;
+    localparam integer X_FRAC = 47 - X_INT;
+    localparam integer R_FRAC = A_FRAC + X_FRAC;
+    localparam integer RW     = 100;                    // residual / accumulator width
+    localparam integer G_SH   = 62 - G_FRAC;            // W*M products carry 62 fraction bits
+    localparam integer A_SH   = 31 + G_FRAC - A_FRAC;   // H*G products carry 31+G_FRAC
+    localparam integer NC     = 7;                      // array columns: [H | y]
+    localparam integer CW     = 8;                      // counter width
+    localparam integer  NM1_I = N - 1;
+    localparam [CW-1:0] NM1   = NM1_I[CW-1:0];          // last row / term index
+    localparam [CW-1:0] C5    = 8'd5;
+    localparam [CW-1:0] C6    = 8'd6;
+    localparam [CW-1:0] C20   = 8'd20;
+    localparam [CW-1:0] C21   = 8'd21;
+
+    // engine register layout (harness/model/src/fpe.rs, `layout`)
+    localparam [5:0] REG_P  = 6'd3;
+    localparam [5:0] REG_DX = 6'd24;
+    localparam [5:0] REG_R  = 6'd30;
+    localparam [5:0] REG_A  = 6'd36;
+
+    /* verilator lint_off UNUSEDPARAM */
+`include "fpe_rom.vh"
+    /* verilator lint_on UNUSEDPARAM */
+
+    localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_CA = 4'd3,
+                     S_INV = 4'd4, S_RES = 4'd5, S_CR = 4'd6, S_SOL = 4'd7,
+                     S_DX = 4'd8, S_UPD = 4'd9, S_ADD = 4'd10, S_OUT = 4'd11;
+
+    reg  [3:0]    state;
+    reg  [CW-1:0] ci, ck;          // issue counters (row, term)
+    reg  [CW-1:0] cr;              // result counter
+    reg  [7:0]    pass;
+    reg           running;         // issuing terms / conversions this phase
+
+    // ------------------------------------------------------------------
+    // Stored intermediate words
+    // ------------------------------------------------------------------
+    reg  [47:0] g   [0:N*NC-1];   // G[i][c] at i*7+c
+    reg  [47:0] a   [0:35];       // A[j][l] at j*6+l
+    reg  [47:0] bv  [0:5];
+    reg  [47:0] x   [0:5];
+    reg  [47:0] dx  [0:5];
+    reg  [RW-1:0] r [0:5];
+
+    // ------------------------------------------------------------------
+    // Input accessors
+    // ------------------------------------------------------------------
+    function [31:0] h_at(input [CW-1:0] i, input [CW-1:0] j);
+        h_at = i_h_flat[(6*{24'd0, i} + {24'd0, j})*32 +: 32];
+    endfunction
+    function [31:0] w_at(input [CW-1:0] i, input [CW-1:0] j);
+        w_at = i_w_flat[(N*{24'd0, i} + {24'd0, j})*32 +: 32];
+    endfunction
+    function [31:0] y_at(input [CW-1:0] i);
+        y_at = i_y_flat[i*32 +: 32];
+    endfunction
+    function [47:0] sx32(input [31:0] v);
+        sx32 = {{16{v[31]}}, v};
+    endfunction
+    // round half up and keep 48 bits: floor(v / 2^s + 1/2)
+    // (only the low 48 bits of the shifted sum are kept: the caller's bound
+    // guarantees the rounded value fits)
+    function [47:0] rhu(input [RW-1:0] v, input integer s);
+        /* verilator lint_off UNUSEDSIGNAL */
+        reg [RW-1:0] t;
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            t   = $signed(v + ({{(RW-1){1'b0}}, 1'b1} << (s - 1))) >>> s;
+            rhu = t[47:0];
+        end
+    endfunction
+
+    // ==================================================================
+    // MAC array
+    // ==================================================================
+    reg            m_valid, m_first, m_last;
+    reg  [47:0]    m_a;
+    reg  [NC*48-1:0] m_b;
+    wire           m_ovalid;
+    wire [NC*RW-1:0] m_acc;
+
+    mac_array #(.COLS(NC), .AW(48), .BW(48), .ACCW(RW)) u_array (
+        .i_clk(i_clk), .i_reset(i_reset), .i_valid(m_valid), .i_first(m_first),
+        .i_last(m_last), .i_a(m_a), .i_b(m_b), .o_valid(m_ovalid), .o_acc(m_acc));
+
+    // ==================================================================
+    // Conversions
+    // ==================================================================
+    reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
+    reg          cr_v;  reg [RW-1:0] cr_in;  reg [5:0] cr_tag [0:3];
+    reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
+    reg          cd_v;  reg [31:0]   cd_in;  reg [2:0] cd_tag [0:3];
+    wire         ca_ov, cr_ov, cx_ov, cd_ov;
+    wire [31:0]  ca_out, cr_out, cx_out;
+    wire [47:0]  cd_out;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [3:0]   cd_flags;   // only OF and NV matter here
+    wire         e_busy;     // the sequencer waits for e_done instead
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    /* verilator lint_off PINCONNECTEMPTY */
+    fix2fp #(.WIDTH(48), .FRAC(A_FRAC)) u_ca (.i_clk(i_clk), .i_reset(i_reset),
+        .i_valid(ca_v), .i_fix(ca_in), .o_valid(ca_ov), .o_result(ca_out), .o_flags());
+    fix2fp #(.WIDTH(RW), .FRAC(R_FRAC)) u_cr (.i_clk(i_clk), .i_reset(i_reset),
+        .i_valid(cr_v), .i_fix(cr_in), .o_valid(cr_ov), .o_result(cr_out), .o_flags());
+    fix2fp #(.WIDTH(48), .FRAC(X_FRAC)) u_cx (.i_clk(i_clk), .i_reset(i_reset),
+        .i_valid(cx_v), .i_fix(cx_in), .o_valid(cx_ov), .o_result(cx_out), .o_flags());
+    /* verilator lint_on PINCONNECTEMPTY */
+    fp2fix #(.WIDTH(48), .FRAC(X_FRAC)) u_cd (.i_clk(i_clk), .i_reset(i_reset),
+        .i_valid(cd_v), .i_a(cd_in), .o_valid(cd_ov), .o_fix(cd_out), .o_flags(cd_flags));
+
+    // tags travel with the 3-cycle conversions
+    integer t;
+    always @(posedge i_clk) begin
+        for (t = 3; t > 0; t = t - 1) begin
+            ca_tag[t] <= ca_tag[t-1];
+            cr_tag[t] <= cr_tag[t-1];
+            cx_tag[t] <= cx_tag[t-1];
+            cd_tag[t] <= cd_tag[t-1];
+        end
+    end
+
+    // ==================================================================
+    // Engine
+    // ==================================================================
+    reg          e_start;
+    reg  [8:0]   e_prog;
+    wire         e_done, e_sing;
+    reg          e_wr;
+    reg  [5:0]   e_wa;
+    reg  [31:0]  e_wd;
+    reg  [5:0]   e_ra;
+    wire [31:0]  e_rd;
+
+    fpe u_fpe (.i_clk(i_clk), .i_reset(i_reset), .i_start(e_start), .i_prog(e_prog),
+        .o_busy(e_busy), .o_done(e_done), .o_singular(e_sing),
+        .i_wr_en(e_wr), .i_wr_addr(e_wa), .i_wr_data(e_wd),
+        .i_rd_addr(e_ra), .o_rd_data(e_rd));
+
+    // ==================================================================
+    // Refinement bookkeeping
+    // ==================================================================
+    reg  [47:0] this_max, prev_max, x_max;
+    reg         flag_sing, flag_ovf, flag_ill;
+    wire [47:0] cd_abs = cd_out[47] ? (~cd_out + 48'd1) : cd_out;
+    // a refused step: did not halve the largest correction, and is still
+    // above the noise floor (x_max >> 22) + 2 (core_model::step_refused)
+    wire        refused = (pass != 8'd0) &&
+                          ({this_max, 1'b0} > {1'b0, prev_max}) &&
+                          ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
+
+    // lower-triangle walk for CA: (ci = i, ck = j), j <= i
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [CW-1:0] tri_ij = ck * 8'd6 - ((ck * (ck - 8'd1)) >> 1) + (ci - ck);  // < 21
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    // saturating x + dx
+    reg  [48:0] xs [0:5];
+    integer j;
+    always @(*) begin
+        for (j = 0; j < 6; j = j + 1)
+            xs[j] = {x[j][47], x[j]} + {dx[j][47], dx[j]};
+    end
+
+    // ==================================================================
+    // Sequencer
+    // ==================================================================
+    integer c;
+    always @(posedge i_clk) begin
+        if (i_reset) begin
+            state   <= S_IDLE;
+            o_busy  <= 1'b0;
+            o_done  <= 1'b0;
+            running <= 1'b0;
+            m_valid <= 1'b0;
+            ca_v    <= 1'b0;
+            cr_v    <= 1'b0;
+            cx_v    <= 1'b0;
+            cd_v    <= 1'b0;
+            e_start <= 1'b0;
+            e_wr    <= 1'b0;
+            o_x_flat <= {6*32{1'b0}};
+            o_p_flat <= {21*32{1'b0}};
+            o_flags  <= 3'd0;
+            o_passes <= 8'd0;
+        end else begin
+            o_done  <= 1'b0;
+            m_valid <= 1'b0;
+            ca_v    <= 1'b0;
+            cr_v    <= 1'b0;
+            cx_v    <= 1'b0;
+            cd_v    <= 1'b0;
+            e_start <= 1'b0;
+            e_wr    <= 1'b0;
+
+            case (state)
+            // ----------------------------------------------------------
+            S_IDLE: if (i_start) begin
+                o_busy    <= 1'b1;
+                state     <= S_P1;
+                running   <= 1'b1;
+                ci <= 0; ck <= 0; cr <= 0;
+                pass      <= 8'd0;
+                flag_sing <= 1'b0;
+                flag_ovf  <= 1'b0;
+                flag_ill  <= 1'b0;
+                prev_max  <= 48'd0;
+                for (c = 0; c < 6; c = c + 1)
+                    x[c] <= 48'd0;
+            end
+            // ----------------------------------------------------------
+            // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
+            S_P1: begin
+                if (running) begin
+                    m_valid <= 1'b1;
+                    m_first <= (ck == 8'd0);
+                    m_last  <= (ck == NM1);
+                    m_a     <= sx32(w_at(ci, ck));
+                    for (c = 0; c < 6; c = c + 1)
+                        m_b[c*48 +: 48] <= sx32(h_at(ck, c[CW-1:0]));
+                    m_b[6*48 +: 48] <= sx32(y_at(ck));
+                    if (ck == NM1) begin
+                        ck <= 0;
+                        ci <= ci + 1;
+                        if (ci == NM1) running <= 1'b0;
+                    end else begin
+                        ck <= ck + 1;
+                    end
+                end
+                if (m_ovalid) begin
+                    for (c = 0; c < NC; c = c + 1)
+                        g[cr*NC + c] <= rhu(m_acc[c*RW +: RW], G_SH);
+                    if (cr == NM1) begin
+                        cr <= 0; ci <= 0; ck <= 0;
+                        running <= 1'b1;
+                        state <= S_P2;
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            // P2: row j of [A | b], term i: a = H[i][j], b_c = G[i][c]
+            S_P2: begin
+                if (running) begin
+                    m_valid <= 1'b1;
+                    m_first <= (ck == 8'd0);
+                    m_last  <= (ck == NM1);
+                    m_a     <= sx32(h_at(ck, ci));
+                    for (c = 0; c < NC; c = c + 1)
+                        m_b[c*48 +: 48] <= g[ck*NC + c];
+                    if (ck == NM1) begin
+                        ck <= 0;
+                        ci <= ci + 1;
+                        if (ci == C5) running <= 1'b0;
+                    end else begin
+                        ck <= ck + 1;
+                    end
+                end
+                if (m_ovalid) begin
+                    for (c = 0; c < 6; c = c + 1)
+                        a[cr*6 + c] <= rhu(m_acc[c*RW +: RW], A_SH);
+                    bv[cr[2:0]] <= rhu(m_acc[6*RW +: RW], A_SH);
+                    if (cr == C5) begin
+                        cr <= 0; ci <= 0; ck <= 0;
+                        running <= 1'b1;
+                        state <= S_CA;
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            // CA: A[i][j], j <= i, to binary32 into engine register A + tri(j, i)
+            S_CA: begin
+                if (running) begin
+                    ca_v      <= 1'b1;
+                    ca_in     <= a[ci*6 + ck];
+                    ca_tag[0] <= REG_A + tri_ij[5:0];
+                    if (ck == ci) begin
+                        ck <= 0;
+                        ci <= ci + 1;
+                        if (ci == C5) running <= 1'b0;
+                    end else begin
+                        ck <= ck + 1;
+                    end
+                end
+                if (ca_ov) begin
+                    e_wr <= 1'b1;
+                    e_wa <= ca_tag[3];
+                    e_wd <= ca_out;
+                    if (cr == C20) begin
+                        cr <= 0;
+                        state <= S_INV;
+                        e_start <= 1'b1;
+                        e_prog  <= FPE_INV_START[8:0];
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            S_INV: if (e_done) begin
+                if (e_sing) begin
+                    flag_sing <= 1'b1;
+                    state     <= S_OUT;
+                    running   <= 1'b1;
+                    ci <= 0; cr <= 0;
+                end else begin
+                    state   <= S_RES;
+                    running <= 1'b1;
+                    ci <= 0; ck <= 0; cr <= 0;
+                end
+            end
+            // ----------------------------------------------------------
+            // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
+            S_RES: begin
+                if (pass == 8'd0) begin
+                    for (c = 0; c < 6; c = c + 1)
+                        r[c] <= {{(RW-48){bv[c][47]}}, bv[c]} << X_FRAC;
+                    state   <= S_CR;
+                    running <= 1'b1;
+                    ci <= 0; cr <= 0;
+                end else begin
+                    if (running) begin
+                        m_valid <= 1'b1;
+                        m_first <= (ck == 8'd0);
+                        m_last  <= (ck == C5);
+                        m_a     <= x[ck[2:0]];
+                        for (c = 0; c < 6; c = c + 1)
+                            m_b[c*48 +: 48] <= a[c*6 + {29'd0, ck[2:0]}];
+                        m_b[6*48 +: 48] <= 48'd0;
+                        if (ck == C5) running <= 1'b0;
+                        ck <= ck + 1;
+                    end
+                    if (m_ovalid) begin
+                        for (c = 0; c < 6; c = c + 1)
+                            r[c] <= ({{(RW-48){bv[c][47]}}, bv[c]} << X_FRAC) - m_acc[c*RW +: RW];
+                        state   <= S_CR;
+                        running <= 1'b1;
+                        ci <= 0; cr <= 0;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            // CR: r to binary32 into engine registers R..R+5
+            S_CR: begin
+                if (running) begin
+                    cr_v      <= 1'b1;
+                    cr_in     <= r[ci[2:0]];
+                    cr_tag[0] <= REG_R + ci[5:0];
+                    ci <= ci + 1;
+                    if (ci == C5) running <= 1'b0;
+                end
+                if (cr_ov) begin
+                    e_wr <= 1'b1;
+                    e_wa <= cr_tag[3];
+                    e_wd <= cr_out;
+                    if (cr == C5) begin
+                        cr <= 0;
+                        state   <= S_SOL;
+                        e_start <= 1'b1;
+                        e_prog  <= FPE_SOLVE_START[8:0];
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            S_SOL: if (e_done) begin
+                state    <= S_DX;
+                running  <= 1'b1;
+                ci <= 0; cr <= 0;
+                this_max <= 48'd0;
+                x_max    <= 48'd0;
+            end
+            // ----------------------------------------------------------
+            // DX: dx_j to fixed; running maxima of |dx| and |x|
+            S_DX: begin
+                if (running) begin
+                    cd_v      <= 1'b1;
+                    cd_in     <= e_rd;
+                    cd_tag[0] <= ci[2:0];
+                    ci <= ci + 1;
+                    if (ci == C5) running <= 1'b0;
+                end
+                if (cd_ov) begin
+                    dx[cd_tag[3]] <= cd_out;
+                    if (cd_flags[1] || cd_flags[3]) flag_ovf <= 1'b1;
+                    if (cd_abs > this_max) this_max <= cd_abs;
+                    begin : xabs
+                        reg [47:0] xa;
+                        xa = x[cd_tag[3]][47] ? (~x[cd_tag[3]] + 48'd1) : x[cd_tag[3]];
+                        if (xa > x_max) x_max <= xa;
+                    end
+                    if (cr == C5) begin
+                        cr <= 0;
+                        state <= S_UPD;
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            S_UPD: begin
+                if (refused) begin
+                    flag_ill <= 1'b1;
+                    state    <= S_OUT;
+                    running  <= 1'b1;
+                    ci <= 0; cr <= 0;
+                end else begin
+                    state <= S_ADD;
+                end
+            end
+            S_ADD: begin
+                for (c = 0; c < 6; c = c + 1) begin
+                    if (xs[c][48] != xs[c][47]) begin
+                        flag_ovf <= 1'b1;
+                        x[c] <= xs[c][48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
+                    end else begin
+                        x[c] <= xs[c][47:0];
+                    end
+                end
+                prev_max <= this_max;
+                pass     <= pass + 8'd1;
+                running  <= 1'b1;
+                ci <= 0; ck <= 0; cr <= 0;
+                state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
+            end
+            // ----------------------------------------------------------
+            // OUT: x to binary32 (6) and P read out (21); zeros if singular
+            S_OUT: begin
+                if (running) begin
+                    if (ci < C6) begin
+                        cx_v      <= !flag_sing;
+                        cx_in     <= x[ci[2:0]];
+                        cx_tag[0] <= ci[2:0];
+                    end
+                    if (ci < C21)
+                        o_p_flat[ci*32 +: 32] <= flag_sing ? 32'd0 : e_rd;
+                    if (ci == C20) running <= 1'b0;
+                    ci <= ci + 1;
+                end
+                if (flag_sing && ci < C6)
+                    o_x_flat[ci*32 +: 32] <= 32'd0;
+                if (cx_ov)
+                    o_x_flat[cx_tag[3]*32 +: 32] <= cx_out;
+                if (!running && !cx_ov && ci >= C21) begin
+                    o_flags  <= {flag_ill, flag_ovf, flag_sing};
+                    o_passes <= pass;
+                    o_done   <= 1'b1;
+                    o_busy   <= 1'b0;
+                    state    <= S_IDLE;
+                end
+            end
+            default: state <= S_IDLE;
+            endcase
+        end
+    end
+
+    // engine read address: dx during DX, P during OUT
+    always @(*) begin
+        if (state == S_OUT)
+            e_ra = REG_P + ci[5:0];
+        else
+            e_ra = REG_DX + ci[5:0];
+    end
+
+endmodule
+
+`default_nettype wire
