@@ -35,7 +35,8 @@ module ivisnav_core #(
     output reg  [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
     output reg  [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
     output reg  [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
-    output reg  [7:0]         o_passes    // solve passes applied
+    output reg  [7:0]         o_passes,   // solve passes applied
+    output wire [3:0]         o_state     // sequencer state (debug, coverage)
 );
 
     // ==================================================================
@@ -504,6 +505,8 @@ module ivisnav_core #(
             endcase
         end
     end
+
+    assign o_state = state;
 
     // engine read address: dx during DX, P during OUT
     always @(*) begin

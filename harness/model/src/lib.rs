@@ -3,6 +3,7 @@
 //! Nothing in this crate depends on Verilator. It owns:
 //! - [`core_model`]: the bit-true model of the whole core (register image in,
 //!   register image out);
+//! - [`evaluate`]: bench-top figures (percent error, error/sigma, consistency);
 //! - [`fp32`]: the bit-true model of the core's IEEE-754 binary32 units
 //!   (round to nearest even, flush-to-zero, canonical NaN, sticky flags);
 //! - [`fpe`]: the binary32 engine's programs, static schedule and ROM;
@@ -21,6 +22,7 @@
 pub mod benchtop;
 pub mod core_model;
 pub mod csvio;
+pub mod evaluate;
 pub mod fixed;
 pub mod fp32;
 pub mod fpe;

@@ -20,6 +20,9 @@ struct Core {
     p: Port,
     flags: Port,
     passes: Port,
+    state: Port,
+    /// cycles spent in each sequencer state during the last run
+    phase_cycles: [u64; 16],
 }
 
 impl Core {
@@ -44,6 +47,8 @@ impl Core {
             p: p("o_p_flat"),
             flags: p("o_flags"),
             passes: p("o_passes"),
+            state: p("o_state"),
+            phase_cycles: [0; 16],
             m,
             n,
         }
@@ -72,8 +77,11 @@ impl Core {
         self.m.tick().expect("tick");
         self.m.set(self.start, 0);
         let mut cycles = 1;
+        self.phase_cycles = [0; 16];
+        self.phase_cycles[self.m.get(self.state) as usize] += 1;
         while self.m.get(self.done) == 0 {
             self.m.tick().expect("tick");
+            self.phase_cycles[self.m.get(self.state) as usize] += 1;
             cycles += 1;
             assert!(cycles < 5000, "core never finished");
         }
@@ -121,6 +129,18 @@ fn benchtop_samples_match_model() {
         );
         max_cycles = max_cycles.max(c);
     }
+    const NAMES: [&str; 12] = [
+        "IDLE", "P1", "P2", "CA", "INV", "RES", "CR", "SOL", "DX", "UPD", "ADD", "OUT",
+    ];
+    let breakdown: Vec<String> = NAMES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| format!("{n} {}", core.phase_cycles[i]))
+        .collect();
+    eprintln!(
+        "core datapath: cycles per state (last sample): {}",
+        breakdown.join(", ")
+    );
     eprintln!("core datapath: bench-top subset bit-exact, latency {max_cycles} cycles");
     assert!(
         max_cycles <= 710,

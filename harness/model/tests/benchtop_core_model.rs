@@ -1,0 +1,75 @@
+//! The whole bench-top set through the bit-true core model (the RTL is
+//! bit-identical to it; `harness/sim/tests/benchtop_rtl.rs` runs the RTL),
+//! against the f64 reference and the truth.
+//!
+//! Bounds:
+//! - percent error on v_z, w_z (moving samples) <= 0.05% (issue target; the
+//!   paper reached < 0.8%);
+//! - |x_core - x_f64| <= 0.01 sigma_j on every channel;
+//! - the 3-sigma coverage and mean NEES checks of the reference
+//!   (`stats`, 4 standard deviations) pass for the core's errors too.
+
+use ivisnav_model::benchtop;
+use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::evaluate::{self, SampleResult, CHANNELS};
+use ivisnav_model::quantize;
+use ivisnav_model::reference;
+use ivisnav_model::sensor::DEFAULT_F0_HZ;
+
+#[test]
+fn benchtop_through_the_model_meets_the_targets() {
+    let set = benchtop::generate(benchtop::DEFAULT_SEED);
+    let params = CoreParams::default();
+    let truth = set.truth_rows();
+    let mut rows = Vec::new();
+    for ((id, meas), t) in set.sensor_samples().iter().zip(&truth) {
+        let prob = meas.to_problem(DEFAULT_F0_HZ).expect("problem");
+        let rs = reference::solve(&prob).expect("reference");
+        let s = quantize::quantize(&prob, 6).expect("quantize");
+        let out = core_model::run(&params, &s.input);
+        assert_eq!(out.flags, core_model::CoreFlags::default(), "sample {id}");
+        let (x, p) = quantize::unscale(&s, &out);
+        rows.push(SampleResult {
+            sample: *id,
+            x,
+            p,
+            x_ref: rs.x,
+            p_ref: rs.p,
+            truth: t.x,
+        });
+    }
+    let m = evaluate::evaluate(&rows);
+    for (j, c) in m.channels.iter().enumerate() {
+        eprintln!(
+            "{:>2}: moving {:>4} max% {:.2e} mean% {:.2e} max|err|/sigma {:.2e} in3sigma {:.4}",
+            CHANNELS[j], c.moving, c.max_pct, c.mean_pct, c.max_err_sigma, c.within_3sigma
+        );
+    }
+    eprintln!(
+        "coverage {:.4} (expected {:.4} +- {:.4}), mean NEES {:.3}, max P rel diff {:.2e}",
+        m.coverage.fraction, m.coverage.expected, m.coverage.tol, m.nees.mean, m.max_p_rel
+    );
+    for j in [2, 5] {
+        assert!(
+            m.channels[j].moving > 1000,
+            "{}: moving samples",
+            CHANNELS[j]
+        );
+        assert!(
+            m.channels[j].max_pct <= 0.05,
+            "{}: {}%",
+            CHANNELS[j],
+            m.channels[j].max_pct
+        );
+    }
+    for (j, c) in m.channels.iter().enumerate() {
+        assert!(
+            c.max_err_sigma <= 0.01,
+            "{}: {} sigma",
+            CHANNELS[j],
+            c.max_err_sigma
+        );
+    }
+    assert!(m.coverage.pass, "3-sigma coverage {:?}", m.coverage);
+    assert!(m.nees.pass, "NEES {:?}", m.nees);
+}
