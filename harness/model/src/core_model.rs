@@ -374,6 +374,39 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
     }
 }
 
+/// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for a
+/// run that ended as `out` did (docs/architecture.md, "Latency"):
+/// `1 + (N^2 + 5) + (6N + 5) + 25 + (INV + 3)`, then, unless SINGULAR,
+/// pass 0 `1 + 10 + (SOLVE + 3) + 10 + 2`, each later applied pass
+/// `11 + 10 + (SOLVE + 3) + 10 + 2`, a refused pass `11 + 10 + (SOLVE + 3) +
+/// 10 + 1`, and finally 22 for the output stage. INV and SOLVE are the engine
+/// program lengths of [`crate::fpe::programs`].
+pub fn latency(p: &CoreParams, out: &CoreOutput, inv_len: usize, solve_len: usize) -> u64 {
+    let n = p.n as u64;
+    let (inv, sol) = (inv_len as u64, solve_len as u64);
+    let mut c = 1 + (n * n + 5) + (6 * n + 5) + 25 + (inv + 3);
+    if !out.flags.singular {
+        let passes = out.passes as u64;
+        c += 1 + 10 + (sol + 3) + 10 + 2; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (11 + 10 + (sol + 3) + 10 + 2);
+        if out.flags.ill_conditioned {
+            c += 11 + 10 + (sol + 3) + 10 + 1;
+        }
+    }
+    c + 22
+}
+
+/// The latency of a clean run (no flag): the CONFIG2 value.
+pub fn nominal_latency(p: &CoreParams, inv_len: usize, solve_len: usize) -> u64 {
+    let clean = CoreOutput {
+        x: [0; 6],
+        p: [0; 21],
+        flags: CoreFlags::default(),
+        passes: p.iters,
+    };
+    latency(p, &clean, inv_len, solve_len)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,3 +73,21 @@ fn benchtop_through_the_model_meets_the_targets() {
     assert!(m.coverage.pass, "3-sigma coverage {:?}", m.coverage);
     assert!(m.nees.pass, "NEES {:?}", m.nees);
 }
+
+#[test]
+fn benchtop_through_driver_and_model_device() {
+    use ivisnav_model::bench;
+    use ivisnav_model::driver::Estimator;
+    use ivisnav_model::model_device::ModelDevice;
+    let set = benchtop::generate(benchtop::DEFAULT_SEED);
+    let samples: Vec<_> = set.sensor_samples().into_iter().step_by(10).collect();
+    let truth: Vec<_> = set.truth_rows().into_iter().step_by(10).collect();
+    let mut est = Estimator::new(ModelDevice::new(CoreParams::default())).expect("driver");
+    let r = bench::run_set(&mut est, &samples, &truth, DEFAULT_F0_HZ).expect("run");
+    eprintln!("{}", bench::format_report(&r, 100.0));
+    assert_eq!(r.mismatches, 0);
+    assert_eq!(r.cycles, (est.nominal_cycles, est.nominal_cycles));
+    for j in [2, 5] {
+        assert!(r.metrics.channels[j].max_pct <= 0.05);
+    }
+}

@@ -102,10 +102,21 @@ impl Core {
     }
 }
 
+fn lens() -> (usize, usize) {
+    let progs = ivisnav_model::fpe::programs().expect("schedule");
+    (progs[0].len(), progs[1].len())
+}
+
 fn check(core: &mut Core, params: &CoreParams, inp: &CoreInput, what: &str) -> u64 {
     let (got, cycles) = core.run(inp);
     let want = core_model::run(params, inp);
     assert_eq!(got, want, "{what}: RTL and model differ");
+    let (inv, sol) = lens();
+    assert_eq!(
+        cycles,
+        core_model::latency(params, &want, inv, sol),
+        "{what}: latency model"
+    );
     cycles
 }
 

@@ -1,0 +1,269 @@
+//! The ARM-side driver (the paper's PS software), generic over the bus.
+//!
+//! [`Estimator`] owns a [`RegisterBus`] and runs one estimate at a time:
+//! build H from the beacons and W from the sigmas (or a full Sigma,
+//! inverted in f64), scale by powers of two and quantize to Q1.31
+//! ([`crate::quantize`]), write the registers, start, wait for DONE, read x,
+//! P, the flags and the cycle count, undo the scaling and turn the flags into
+//! typed errors or warnings. The same code drives the Verilated RTL (through
+//! the AXI4-Lite master of `ivisnav-sim`) and real hardware.
+
+use nalgebra::{Matrix6, Vector6};
+
+use crate::bus::RegisterBus;
+use crate::core_model::{CoreFlags, CoreInput, CoreOutput, CoreParams};
+use crate::quantize::{self, QuantizeError};
+use crate::regs::{self, ctrl, status, Config0, State};
+use crate::sensor::{Measurements, ModelError, Problem};
+
+/// Driver errors; `E` is the bus's error type.
+#[derive(Debug, thiserror::Error)]
+pub enum DriverError<E: std::error::Error> {
+    /// A bus transaction failed.
+    #[error("register bus: {0}")]
+    Bus(E),
+    /// The ID register does not identify an iVisNav core.
+    #[error("ID register reads {0:#010x}, expected {want:#010x}", want = regs::ID_VALUE)]
+    BadId(u32),
+    /// The core's configuration is not one this driver can drive.
+    #[error("unsupported core configuration: {0}")]
+    Config(String),
+    /// The measurements are invalid.
+    #[error("invalid measurements: {0}")]
+    Measurements(#[from] ModelError),
+    /// The problem cannot be put into the core's registers.
+    #[error("cannot quantize: {0}")]
+    Quantize(#[from] QuantizeError),
+    /// The normal matrix is singular to working precision.
+    #[error("the core reports SINGULAR (a pivot at or below 2^-24 of its diagonal) after {cycles} cycles")]
+    Singular {
+        /// START to DONE cycles.
+        cycles: u32,
+    },
+    /// x or a correction saturated the core's fixed-point x format.
+    #[error(
+        "the core reports OVERFLOW (the estimate does not fit the x format) after {cycles} cycles"
+    )]
+    Overflow {
+        /// START to DONE cycles.
+        cycles: u32,
+    },
+    /// DONE did not arrive.
+    #[error("no DONE after {polls} STATUS polls (state {state:?})")]
+    Timeout {
+        /// Polls made.
+        polls: u32,
+        /// Last state seen.
+        state: State,
+    },
+}
+
+/// A warning attached to a successful estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    /// A refinement step failed to contract and was not applied: the
+    /// estimate is the last accepted one, with roughly cond * 2^-24 accuracy.
+    IllConditioned,
+}
+
+/// The raw result of one run: the register image read back.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RawRun {
+    /// x, P, flags and passes as the core left them.
+    pub out: CoreOutput,
+    /// The CYCLES register: START accepted to DONE.
+    pub cycles: u32,
+}
+
+/// A rate estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// (v_x, v_y, v_z, w_x, w_y, w_z), m/s and rad/s.
+    pub x: Vector6<f64>,
+    /// Covariance of x, P = (H^T W H)^-1.
+    pub p: Matrix6<f64>,
+    /// Square roots of P's diagonal.
+    pub sigma: Vector6<f64>,
+    /// START to DONE cycles.
+    pub cycles: u32,
+    /// Solve passes applied (1 + refinement steps).
+    pub passes: usize,
+    /// Warnings (empty for a clean run).
+    pub warnings: Vec<Warning>,
+    /// The register image the core produced.
+    pub raw: RawRun,
+}
+
+/// Drives one iVisNav core.
+pub struct Estimator<B: RegisterBus> {
+    bus: B,
+    params: CoreParams,
+    /// Nominal latency read from CONFIG2.
+    pub nominal_cycles: u32,
+    /// STATUS polls before giving up.
+    pub max_polls: u32,
+}
+
+impl<B: RegisterBus> Estimator<B> {
+    /// Identifies the core and reads its configuration.
+    pub fn new(mut bus: B) -> Result<Self, DriverError<B::Error>> {
+        let id = bus.read32(regs::ID).map_err(DriverError::Bus)?;
+        if id != regs::ID_VALUE {
+            return Err(DriverError::BadId(id));
+        }
+        let c0 = Config0::from_word(bus.read32(regs::CONFIG0).map_err(DriverError::Bus)?);
+        let n = usize::from(c0.n);
+        if !(regs::N_MIN..=regs::NMAX).contains(&n) {
+            return Err(DriverError::Config(format!("N = {n} is outside 6..=16")));
+        }
+        if c0.in_frac != 31 {
+            return Err(DriverError::Config(format!(
+                "input format Q.{} (this driver writes Q1.31)",
+                c0.in_frac
+            )));
+        }
+        if !(1..=47).contains(&c0.x_frac) {
+            return Err(DriverError::Config(format!("x fraction {}", c0.x_frac)));
+        }
+        let params = CoreParams {
+            n,
+            iters: usize::from(c0.iters),
+            x_int: 47 - u32::from(c0.x_frac),
+        };
+        let nominal_cycles = bus.read32(regs::CONFIG2).map_err(DriverError::Bus)?;
+        Ok(Estimator {
+            bus,
+            params,
+            nominal_cycles,
+            max_polls: 100_000,
+        })
+    }
+
+    /// The core's build parameters, as read back.
+    pub fn params(&self) -> CoreParams {
+        self.params
+    }
+
+    /// The bus, for direct register access.
+    pub fn bus(&mut self) -> &mut B {
+        &mut self.bus
+    }
+
+    /// Gives the bus back.
+    pub fn into_bus(self) -> B {
+        self.bus
+    }
+
+    /// Writes a register image: H (N x 6), W's upper triangle, y.
+    pub fn write_image(&mut self, inp: &CoreInput) -> Result<(), DriverError<B::Error>> {
+        let n = self.params.n;
+        for (i, row) in inp.h.iter().enumerate().take(n) {
+            for (j, v) in row.iter().enumerate() {
+                self.bus
+                    .write32(regs::h_addr(i, j), *v as u32)
+                    .map_err(DriverError::Bus)?;
+            }
+        }
+        for i in 0..n {
+            for j in i..n {
+                self.bus
+                    .write32(regs::w_addr(i, j), inp.w[i][j] as u32)
+                    .map_err(DriverError::Bus)?;
+            }
+        }
+        for (i, v) in inp.y.iter().enumerate().take(n) {
+            self.bus
+                .write32(regs::y_addr(i), *v as u32)
+                .map_err(DriverError::Bus)?;
+        }
+        Ok(())
+    }
+
+    /// Starts a run and polls STATUS until DONE; reads the results back.
+    pub fn start_and_wait(&mut self) -> Result<RawRun, DriverError<B::Error>> {
+        self.bus
+            .write32(regs::CTRL, ctrl::START)
+            .map_err(DriverError::Bus)?;
+        let mut polls = 0;
+        let st = loop {
+            let st = self.bus.read32(regs::STATUS).map_err(DriverError::Bus)?;
+            polls += 1;
+            if State::from_status(st) == State::Done {
+                break st;
+            }
+            if polls >= self.max_polls {
+                return Err(DriverError::Timeout {
+                    polls,
+                    state: State::from_status(st),
+                });
+            }
+        };
+        let mut x = [0u32; 6];
+        for (j, v) in x.iter_mut().enumerate() {
+            *v = self.bus.read32(regs::x_addr(j)).map_err(DriverError::Bus)?;
+        }
+        let mut p = [0u32; 21];
+        for (k, v) in p.iter_mut().enumerate() {
+            *v = self.bus.read32(regs::p_addr(k)).map_err(DriverError::Bus)?;
+        }
+        let cycles = self.bus.read32(regs::CYCLES).map_err(DriverError::Bus)?;
+        let passes = self.bus.read32(regs::PASSES).map_err(DriverError::Bus)? as usize;
+        let flags = CoreFlags {
+            singular: st & status::SINGULAR != 0,
+            overflow: st & status::OVERFLOW != 0,
+            ill_conditioned: st & status::ILL_COND != 0,
+        };
+        Ok(RawRun {
+            out: CoreOutput {
+                x,
+                p,
+                flags,
+                passes,
+            },
+            cycles,
+        })
+    }
+
+    /// Runs one register image (write, start, wait, read).
+    pub fn run_image(&mut self, inp: &CoreInput) -> Result<RawRun, DriverError<B::Error>> {
+        self.write_image(inp)?;
+        self.start_and_wait()
+    }
+
+    /// Estimates the rates of one least-squares problem.
+    pub fn estimate_problem(&mut self, p: &Problem) -> Result<Estimate, DriverError<B::Error>> {
+        let s = quantize::quantize(p, self.params.n)?;
+        let raw = self.run_image(&s.input)?;
+        if raw.out.flags.singular {
+            return Err(DriverError::Singular { cycles: raw.cycles });
+        }
+        if raw.out.flags.overflow {
+            return Err(DriverError::Overflow { cycles: raw.cycles });
+        }
+        let (x, pm) = quantize::unscale(&s, &raw.out);
+        let mut warnings = Vec::new();
+        if raw.out.flags.ill_conditioned {
+            warnings.push(Warning::IllConditioned);
+        }
+        Ok(Estimate {
+            x,
+            sigma: pm.diagonal().map(f64::sqrt),
+            p: pm,
+            cycles: raw.cycles,
+            passes: raw.out.passes,
+            warnings,
+            raw,
+        })
+    }
+
+    /// Estimates the rates from sensor-level measurements at modulation
+    /// frequency `f0` (Hz).
+    pub fn estimate(
+        &mut self,
+        m: &Measurements,
+        f0: f64,
+    ) -> Result<Estimate, DriverError<B::Error>> {
+        let p = m.to_problem(f0)?;
+        self.estimate_problem(&p)
+    }
+}
