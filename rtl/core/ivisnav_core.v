@@ -83,9 +83,11 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     // Stored intermediate words
     // ------------------------------------------------------------------
-    reg  [47:0] g   [0:N*NC-1];   // G[i][c] at i*7+c
-    reg  [47:0] a   [0:35];       // A[j][l] at j*6+l
-    reg  [47:0] bv  [0:5];
+    // G[i][c] at word i*7+c of g_flat; [A | b][j][l] at word j*7+l of
+    // ab_flat (l = 6 is b). Each word has one source (its column of the
+    // array) and a row enable, so the captures below are plain registers.
+    wire [N*NC*48-1:0] g_flat;
+    wire [6*NC*48-1:0] ab_flat;
     reg  [47:0] x   [0:5];
     reg  [47:0] dx  [0:5];
     reg  [RW-1:0] r [0:5];
@@ -93,14 +95,32 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     // Input accessors
     // ------------------------------------------------------------------
+    // The flat input buses are split into word arrays once, so that every
+    // variable-index read below is a word multiplexer (a bit-offset select
+    // on the flat bus would synthesize into a barrel shifter per read).
+    wire [31:0] h_w [0:N*6-1];
+    wire [31:0] w_w [0:N*N-1];
+    wire [31:0] y_w [0:N-1];
+    genvar gi;
+    generate
+        for (gi = 0; gi < N * 6; gi = gi + 1) begin : g_hw
+            assign h_w[gi] = i_h_flat[gi*32 +: 32];
+        end
+        for (gi = 0; gi < N * N; gi = gi + 1) begin : g_ww
+            assign w_w[gi] = i_w_flat[gi*32 +: 32];
+        end
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_yw
+            assign y_w[gi] = i_y_flat[gi*32 +: 32];
+        end
+    endgenerate
     function [31:0] h_at(input [CW-1:0] i, input [CW-1:0] j);
-        h_at = i_h_flat[(6*{24'd0, i} + {24'd0, j})*32 +: 32];
+        h_at = h_w[6*{24'd0, i} + {24'd0, j}];
     endfunction
     function [31:0] w_at(input [CW-1:0] i, input [CW-1:0] j);
-        w_at = i_w_flat[(N*{24'd0, i} + {24'd0, j})*32 +: 32];
+        w_at = w_w[N*{24'd0, i} + {24'd0, j}];
     endfunction
     function [31:0] y_at(input [CW-1:0] i);
-        y_at = i_y_flat[i*32 +: 32];
+        y_at = y_w[{24'd0, i} + 32'd0];
     endfunction
     function [47:0] sx32(input [31:0] v);
         sx32 = {{16{v[31]}}, v};
@@ -130,6 +150,40 @@ module ivisnav_core #(
     mac_array #(.COLS(NC), .AW(48), .BW(48), .ACCW(RW)) u_array (
         .i_clk(i_clk), .i_reset(i_reset), .i_valid(m_valid), .i_first(m_first),
         .i_last(m_last), .i_a(m_a), .i_b(m_b), .o_valid(m_ovalid), .o_acc(m_acc));
+
+    // ------------------------------------------------------------------
+    // Row captures of P1 (G) and P2 ([A | b]), rounded half up
+    // ------------------------------------------------------------------
+    wire g_we  = (state == S_P1) && m_ovalid;
+    wire ab_we = (state == S_P2) && m_ovalid;
+    genvar gr, gc;
+    generate
+        for (gc = 0; gc < NC; gc = gc + 1) begin : g_cap_col
+            wire [47:0] g_val  = rhu(m_acc[gc*RW +: RW], G_SH);
+            wire [47:0] ab_val = rhu(m_acc[gc*RW +: RW], A_SH);
+            for (gr = 0; gr < N; gr = gr + 1) begin : g_cap_g
+                reg [47:0] q;
+                always @(posedge i_clk)
+                    if (g_we && cr == gr) q <= g_val;
+                assign g_flat[(gr*NC + gc)*48 +: 48] = q;
+            end
+            for (gr = 0; gr < 6; gr = gr + 1) begin : g_cap_ab
+                reg [47:0] q;
+                always @(posedge i_clk)
+                    if (ab_we && cr == gr) q <= ab_val;
+                assign ab_flat[(gr*NC + gc)*48 +: 48] = q;
+            end
+        end
+    endgenerate
+
+    // b_j sign-extended to the residual width
+    function [RW-1:0] bvx(input integer j);
+        reg [47:0] v;
+        begin
+            v   = ab_flat[(j*NC + 6)*48 +: 48];
+            bvx = {{(RW-48){v[47]}}, v};
+        end
+    endfunction
 
     // ==================================================================
     // Conversions
@@ -276,8 +330,6 @@ module ivisnav_core #(
                     end
                 end
                 if (m_ovalid) begin
-                    for (c = 0; c < NC; c = c + 1)
-                        g[cr*NC + c] <= rhu(m_acc[c*RW +: RW], G_SH);
                     if (cr == NM1) begin
                         cr <= 0; ci <= 0; ck <= 0;
                         running <= 1'b1;
@@ -296,7 +348,7 @@ module ivisnav_core #(
                     m_last  <= (ck == NM1);
                     m_a     <= sx32(h_at(ck, ci));
                     for (c = 0; c < NC; c = c + 1)
-                        m_b[c*48 +: 48] <= g[ck*NC + c];
+                        m_b[c*48 +: 48] <= g_flat[({24'd0, ck}*NC + c)*48 +: 48];
                     if (ck == NM1) begin
                         ck <= 0;
                         ci <= ci + 1;
@@ -306,9 +358,6 @@ module ivisnav_core #(
                     end
                 end
                 if (m_ovalid) begin
-                    for (c = 0; c < 6; c = c + 1)
-                        a[cr*6 + c] <= rhu(m_acc[c*RW +: RW], A_SH);
-                    bv[cr[2:0]] <= rhu(m_acc[6*RW +: RW], A_SH);
                     if (cr == C5) begin
                         cr <= 0; ci <= 0; ck <= 0;
                         running <= 1'b1;
@@ -323,7 +372,7 @@ module ivisnav_core #(
             S_CA: begin
                 if (running) begin
                     ca_v      <= 1'b1;
-                    ca_in     <= a[ci*6 + ck];
+                    ca_in     <= ab_flat[({24'd0, ci}*NC + {24'd0, ck})*48 +: 48];
                     ca_tag[0] <= REG_A + tri_ij[5:0];
                     if (ck == ci) begin
                         ck <= 0;
@@ -365,7 +414,7 @@ module ivisnav_core #(
             S_RES: begin
                 if (pass == 8'd0) begin
                     for (c = 0; c < 6; c = c + 1)
-                        r[c] <= {{(RW-48){bv[c][47]}}, bv[c]} << X_FRAC;
+                        r[c] <= bvx(c) << X_FRAC;
                     state   <= S_CR;
                     running <= 1'b1;
                     ci <= 0; cr <= 0;
@@ -376,14 +425,14 @@ module ivisnav_core #(
                         m_last  <= (ck == C5);
                         m_a     <= x[ck[2:0]];
                         for (c = 0; c < 6; c = c + 1)
-                            m_b[c*48 +: 48] <= a[c*6 + {29'd0, ck[2:0]}];
+                            m_b[c*48 +: 48] <= ab_flat[(c*NC + {24'd0, ck})*48 +: 48];
                         m_b[6*48 +: 48] <= 48'd0;
                         if (ck == C5) running <= 1'b0;
                         ck <= ck + 1;
                     end
                     if (m_ovalid) begin
                         for (c = 0; c < 6; c = c + 1)
-                            r[c] <= ({{(RW-48){bv[c][47]}}, bv[c]} << X_FRAC) - m_acc[c*RW +: RW];
+                            r[c] <= (bvx(c) << X_FRAC) - m_acc[c*RW +: RW];
                         state   <= S_CR;
                         running <= 1'b1;
                         ci <= 0; cr <= 0;

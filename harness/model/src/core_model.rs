@@ -374,6 +374,10 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
     }
 }
 
+/// Cycles between the accepted START write and the datapath's START pulse:
+/// the CYCLES register counts `latency + START_TO_PULSE` (docs/registers.md).
+pub const START_TO_PULSE: u32 = 1;
+
 /// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for a
 /// run that ended as `out` did (docs/architecture.md, "Latency"):
 /// `1 + (N^2 + 5) + (6N + 5) + 25 + (INV + 3)`, then, unless SINGULAR,

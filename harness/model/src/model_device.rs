@@ -105,7 +105,10 @@ impl RegisterBus for ModelDevice {
                 res_frac: p.r_fmt().frac as u8,
             }
             .to_word(),
-            Reg::Config2 => core_model::nominal_latency(p, self.inv_len, self.solve_len) as u32,
+            Reg::Config2 => {
+                core_model::nominal_latency(p, self.inv_len, self.solve_len) as u32
+                    + core_model::START_TO_PULSE
+            }
             Reg::Ctrl => {
                 if self.irq_en {
                     ctrl::IRQ_EN
@@ -145,7 +148,8 @@ impl RegisterBus for ModelDevice {
                     self.out = core_model::run(&self.params, &self.input);
                     self.cycles =
                         core_model::latency(&self.params, &self.out, self.inv_len, self.solve_len)
-                            as u32;
+                            as u32
+                            + core_model::START_TO_PULSE;
                     self.state = State::Done;
                 } else if value & ctrl::CLEAR != 0 && self.state == State::Done {
                     self.state = State::Idle;
