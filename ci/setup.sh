@@ -4,7 +4,7 @@
 # Installs (only when missing): verilator (Debian's package, 5.006 on
 # bookworm), zlib1g-dev (FST tracing), g++, cmake (builds Berkeley
 # SoftFloat for the softfloat-sys crate), iverilog (second simulator) and
-# yosys (synthesis checks). Runs as root, or through sudo when available.
+# yosys (synthesis checks) and fonts-dejavu-core (plot labels). Runs as root, or through sudo when available.
 set -euo pipefail
 
 SUDO=""
@@ -21,6 +21,8 @@ command -v cmake >/dev/null 2>&1 || need+=(cmake)
 command -v iverilog >/dev/null 2>&1 || need+=(iverilog)
 command -v yosys >/dev/null 2>&1 || need+=(yosys)
 dpkg -s zlib1g-dev >/dev/null 2>&1 || need+=(zlib1g-dev)
+# the bench-top plots render text with this font (harness/cli/src/plots.rs)
+[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need+=(fonts-dejavu-core)
 
 if [ "${#need[@]}" -gt 0 ]; then
     echo "ci/setup.sh: installing ${need[*]}"

@@ -55,6 +55,34 @@ const TOPS: &[Top] = &[
         flags: &[],
     },
     Top {
+        name: "regs_tb",
+        module: "regs_tb",
+        file: "rtl/tb/regs_tb.v",
+        params: &[],
+        flags: &[],
+    },
+    Top {
+        name: "regs_tb_n8",
+        module: "regs_tb",
+        file: "rtl/tb/regs_tb.v",
+        params: &[("N", "8")],
+        flags: &[],
+    },
+    Top {
+        name: "ivisnav_top",
+        module: "ivisnav_top",
+        file: "rtl/core/ivisnav_top.v",
+        params: &[],
+        flags: &[],
+    },
+    Top {
+        name: "ivisnav_top_n8",
+        module: "ivisnav_top",
+        file: "rtl/core/ivisnav_top.v",
+        params: &[("N", "8")],
+        flags: &[],
+    },
+    Top {
         name: "sim_probe_tb",
         module: "sim_probe_tb",
         file: "rtl/tb/sim_probe_tb.v",
@@ -64,7 +92,7 @@ const TOPS: &[Top] = &[
 ];
 
 /// RTL library directories searched for modules (relative to the repo root).
-const RTL_DIRS: &[&str] = &["rtl/common", "rtl/fp", "rtl/core", "rtl/tb"];
+const RTL_DIRS: &[&str] = &["rtl/common", "rtl/fp", "rtl/core", "rtl/axi", "rtl/tb"];
 
 struct Port {
     name: String,

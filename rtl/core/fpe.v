@@ -12,7 +12,8 @@
 // program's last slot carries the END bit; o_done pulses one cycle after it
 // is fetched.
 //
-// Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and 2^-24.
+// Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and 2^-18 (the
+// relative pivot threshold of docs/numerics.md).
 // i_wr_* loads registers and o_rd_data reads them (combinationally) while
 // the engine is idle; o_singular is the sticky result of the compares of
 // the last run (a pivot d with !(d > t)).
@@ -110,7 +111,7 @@ module fpe #(
     wire [NREG*32-1:0] rf;
     assign rf[31:0]  = 32'h0000_0000;  // +0.0
     assign rf[63:32] = 32'h3F80_0000;  // 1.0
-    assign rf[95:64] = 32'h3380_0000;  // 2^-24
+    assign rf[95:64] = 32'h3680_0000;  // 2^-18
 
     wire        mul_ov, add_ov, rcp_ov;
     wire [31:0] mul_res, add_res, rcp_res;

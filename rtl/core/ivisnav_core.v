@@ -83,11 +83,13 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     // Stored intermediate words
     // ------------------------------------------------------------------
-    // G[i][c] at word i*7+c of g_flat; [A | b][j][l] at word j*7+l of
+    // G[i][c] at word i*7+c of g_w; [A | b][j][l] at word j*7+l of ab_w and
     // ab_flat (l = 6 is b). Each word has one source (its column of the
     // array) and a row enable, so the captures below are plain registers.
-    wire [N*NC*48-1:0] g_flat;
     wire [6*NC*48-1:0] ab_flat;
+    // word views for variable-index reads (word multiplexers, not shifters)
+    wire [47:0] g_w  [0:N*NC-1];
+    wire [47:0] ab_w [0:6*NC-1];
     reg  [47:0] x   [0:5];
     reg  [47:0] dx  [0:5];
     reg  [RW-1:0] r [0:5];
@@ -113,11 +115,23 @@ module ivisnav_core #(
             assign y_w[gi] = i_y_flat[gi*32 +: 32];
         end
     endgenerate
+    // row * 7 as shifts and adds on small words (no multiplier inference)
+    function integer row7(input [CW-1:0] i);
+        row7 = {21'd0, i, 3'd0} - {24'd0, i};
+    endfunction
     function [31:0] h_at(input [CW-1:0] i, input [CW-1:0] j);
-        h_at = h_w[6*{24'd0, i} + {24'd0, j}];
+        reg [CW+3:0] idx;
+        begin
+            idx  = {2'b00, i, 2'b00} + {3'b000, i, 1'b0} + {4'd0, j};   // 6i + j
+            h_at = h_w[{{(28-CW){1'b0}}, idx}];
+        end
     endfunction
     function [31:0] w_at(input [CW-1:0] i, input [CW-1:0] j);
-        w_at = w_w[N*{24'd0, i} + {24'd0, j}];
+        reg [2*CW-1:0] idx;
+        begin
+            idx  = i * N[CW-1:0] + {{CW{1'b0}}, j};
+            w_at = w_w[{{(32-2*CW){1'b0}}, idx}];
+        end
     endfunction
     function [31:0] y_at(input [CW-1:0] i);
         y_at = y_w[{24'd0, i} + 32'd0];
@@ -165,13 +179,14 @@ module ivisnav_core #(
                 reg [47:0] q;
                 always @(posedge i_clk)
                     if (g_we && cr == gr) q <= g_val;
-                assign g_flat[(gr*NC + gc)*48 +: 48] = q;
+                assign g_w[gr*NC + gc] = q;
             end
             for (gr = 0; gr < 6; gr = gr + 1) begin : g_cap_ab
                 reg [47:0] q;
                 always @(posedge i_clk)
                     if (ab_we && cr == gr) q <= ab_val;
                 assign ab_flat[(gr*NC + gc)*48 +: 48] = q;
+                assign ab_w[gr*NC + gc] = q;
             end
         end
     endgenerate
@@ -348,7 +363,7 @@ module ivisnav_core #(
                     m_last  <= (ck == NM1);
                     m_a     <= sx32(h_at(ck, ci));
                     for (c = 0; c < NC; c = c + 1)
-                        m_b[c*48 +: 48] <= g_flat[({24'd0, ck}*NC + c)*48 +: 48];
+                        m_b[c*48 +: 48] <= g_w[row7(ck) + c];
                     if (ck == NM1) begin
                         ck <= 0;
                         ci <= ci + 1;
@@ -372,7 +387,7 @@ module ivisnav_core #(
             S_CA: begin
                 if (running) begin
                     ca_v      <= 1'b1;
-                    ca_in     <= ab_flat[({24'd0, ci}*NC + {24'd0, ck})*48 +: 48];
+                    ca_in     <= ab_w[row7(ci) + {24'd0, ck}];
                     ca_tag[0] <= REG_A + tri_ij[5:0];
                     if (ck == ci) begin
                         ck <= 0;
@@ -425,7 +440,7 @@ module ivisnav_core #(
                         m_last  <= (ck == C5);
                         m_a     <= x[ck[2:0]];
                         for (c = 0; c < 6; c = c + 1)
-                            m_b[c*48 +: 48] <= ab_flat[(c*NC + {24'd0, ck})*48 +: 48];
+                            m_b[c*48 +: 48] <= ab_w[c*NC + {24'd0, ck}];
                         m_b[6*48 +: 48] <= 48'd0;
                         if (ck == C5) running <= 1'b0;
                         ck <= ck + 1;

@@ -13,7 +13,7 @@
 //!    format;
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
-//!    `d_k > 2^-24 * a_kk` (else SINGULAR);
+//!    `d_k > 2^-18 * a_kk` (else SINGULAR);
 //! 4. `ITERS` passes of `r = b - A x` (exact, wide fixed point), `r` to
 //!    binary32, `dx = P r` in binary32, `dx` to the 48-bit x format, and
 //!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
@@ -31,8 +31,10 @@ use crate::fp32::{self, Flags};
 pub const IN_FRAC: i32 = 31;
 /// Width of the G, A, b and x words.
 pub const WORD48: u32 = 48;
-/// binary32 2^-24, the relative pivot threshold.
-pub const PIVOT_REL: u32 = 0x3380_0000;
+/// binary32 2^-18, the relative pivot threshold: a pivot d_k <= 2^-18 a_kk
+/// (about 64 n 2^-24: beyond binary32 rounding noise of an equilibrated
+/// matrix) is SINGULAR; no matrix with cond(A) < 2^18 can trip it.
+pub const PIVOT_REL: u32 = 0x3680_0000;
 /// binary32 1.0.
 pub const ONE: u32 = 0x3F80_0000;
 
@@ -94,7 +96,7 @@ impl CoreParams {
 /// Status flags of a run (the STATUS register's error bits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
-    /// A pivot failed `d_k > 2^-24 a_kk`; x and P are zero.
+    /// A pivot failed `d_k > 2^-18 a_kk`; x and P are zero.
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
@@ -195,7 +197,7 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 ///
 /// Operation order (each line is one rounded binary32 operation):
 /// - for k = 0..6 (factorization, right-looking):
-///   `t_k = a0_kk * 2^-24`; pivot test `d_k > t_k` where `d_k = a_kk`;
+///   `t_k = a0_kk * 2^-18`; pivot test `d_k > t_k` where `d_k = a_kk`;
 ///   `inv_k = 1 / d_k`; for i = k+1..6: `l_ik = a_ik * inv_k`;
 ///   for j = k+1..6, i = j..6: `a_ij = a_ij - l_ik * a_jk`
 ///   (`a_jk` the value before this step's scaling, i.e. unchanged);

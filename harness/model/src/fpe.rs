@@ -92,7 +92,7 @@ pub mod layout {
     pub const ZERO: usize = 0;
     /// Read-only constant 1.0.
     pub const ONE: usize = 1;
-    /// Read-only constant 2^-24 (pivot threshold factor).
+    /// Read-only constant 2^-18 (pivot threshold factor).
     pub const TINY: usize = 2;
     /// P (21 entries, upper triangle row-major), written by INV.
     pub const P: usize = 3;

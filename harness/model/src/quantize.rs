@@ -4,8 +4,10 @@
 //! Before quantizing, the driver scales by powers of two, which are exact
 //! and are undone exactly on the outputs:
 //! - each column j of H by 2^c_j, so that max_i |H_ij| 2^c_j is in [0.5, 1)
-//!   (diagonal equilibration of the columns; this is the paper's own
-//!   proposed fix for its near-zero-channel errors);
+//!   (this is the paper's own proposed fix for its near-zero-channel errors),
+//!   then further down by 2^-k_j so that the diagonal of A = H^T W H is
+//!   within a factor 4 of its smallest entry (Jacobi-like equilibration,
+//!   which the core's relative pivot test relies on);
 //! - W by 2^w, so that max |W_ij| 2^w is in [0.5, 1);
 //! - y by 2^u, so that max |y_i| 2^u is in [0.5, 1) (u = 0 if y = 0).
 //!
@@ -25,7 +27,7 @@ use crate::sensor::Problem;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QuantizeError {
     /// The core is built for a fixed N.
-    #[error("problem has {got} rows but the core is built for N = {want}")]
+    #[error("problem has {got} rows but the core is built for N = {want} (6..=N rows accepted)")]
     WrongN { got: usize, want: usize },
     /// A value is NaN or infinite.
     #[error("{what} contains a non-finite value at ({row}, {col})")]
@@ -79,10 +81,24 @@ fn check_finite(what: &'static str, v: f64, row: usize, col: usize) -> Result<()
 }
 
 /// Scales and quantizes a problem for a core built with `n` rows.
+///
+/// A problem with fewer rows (but at least 6) is padded with zero rows of H
+/// and y and zero rows and columns of W: a beacon of weight zero changes
+/// neither H^T W H nor H^T W y, so the padded problem has exactly the same
+/// solution, and the core's registers are fully defined.
 pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
     let rows = p.h.nrows();
-    if rows != n || p.y.len() != n || p.w.nrows() != n || p.w.ncols() != n {
+    if rows > n || rows < 6 || p.y.len() != rows || p.w.nrows() != rows || p.w.ncols() != rows {
         return Err(QuantizeError::WrongN { got: rows, want: n });
+    }
+    if rows < n {
+        let mut h = nalgebra::DMatrix::zeros(n, 6);
+        h.view_mut((0, 0), (rows, 6)).copy_from(&p.h);
+        let mut w = nalgebra::DMatrix::zeros(n, n);
+        w.view_mut((0, 0), (rows, rows)).copy_from(&p.w);
+        let mut y = nalgebra::DVector::zeros(n);
+        y.rows_mut(0, rows).copy_from(&p.y);
+        return quantize(&Problem { h, y, w }, n);
     }
     for i in 0..n {
         for j in 0..6 {
@@ -99,6 +115,37 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
         *c = if m > 0.0 { unit_exponent(m) } else { 0 };
     }
     // only the upper triangle is written; it is what the core reads
+    // Balance the diagonal of A = H^T W H: scale down (never up, so the
+    // Q1.31 range still holds) every column whose diagonal entry exceeds the
+    // smallest by 4x or more, by whole factors of 2 per factor of 4. With
+    // A's diagonal within a factor 4, binary32 rounding noise in a pivot is
+    // ~n 2^-24 of its diagonal, which the core's 2^-24 relative pivot test
+    // separates from genuine pivots (docs/numerics.md).
+    let diag: Vec<f64> = (0..6)
+        .map(|j| {
+            let s = 2f64.powi(col_exp[j]);
+            let mut acc = 0.0;
+            for i in 0..n {
+                for k in 0..n {
+                    acc += p.h[(i, j)] * s * p.w[(i, k)] * p.h[(k, j)] * s;
+                }
+            }
+            acc
+        })
+        .collect();
+    let dmin = diag
+        .iter()
+        .copied()
+        .filter(|d| *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if dmin.is_finite() {
+        for j in 0..6 {
+            if diag[j] > 0.0 {
+                let k = ((diag[j] / dmin).log2() / 2.0).floor() as i32;
+                col_exp[j] -= k.max(0);
+            }
+        }
+    }
     let wmax = (0..n)
         .flat_map(|i| (i..n).map(move |j| (i, j)))
         .map(|(i, j)| p.w[(i, j)].abs())

@@ -44,6 +44,7 @@ struct Case {
     e_orig: f64,
     kappa: f64,
     flagged: bool,
+    singular: bool,
 }
 
 fn measure(g: &Generated, params: &CoreParams) -> Option<Case> {
@@ -69,6 +70,7 @@ fn measure(g: &Generated, params: &CoreParams) -> Option<Case> {
         e_orig: num_o / den,
         kappa: rq.cond,
         flagged: out.flags.ill_conditioned || out.flags.singular || out.flags.overflow,
+        singular: out.flags.singular,
     })
 }
 
@@ -100,6 +102,11 @@ fn model_meets_error_bounds() {
         };
         if c.kappa * 2f64.powi(-24) > 0.25 {
             // beyond the refinement's reach: only the flag logic applies
+            continue;
+        }
+        if c.singular && c.kappa >= 2f64.powi(17) {
+            // the pivot test d_k <= 2^-18 a_kk may fire once cond(A') nears
+            // 2^18 (it cannot below: d_k / a_kk >= 1 / cond(A'))
             continue;
         }
         checked += 1;

@@ -23,6 +23,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+pub mod axil;
+
 #[cxx::bridge(namespace = "ivisnav")]
 mod ffi {
     unsafe extern "C++" {

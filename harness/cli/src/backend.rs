@@ -1,0 +1,89 @@
+//! Backends: where the register traffic of the driver goes.
+//!
+//! [`AnyBus`] is either the Verilated RTL top (`ivisnav_top`, or
+//! `ivisnav_top_n8` for N = 8) behind the AXI4-Lite master of `ivisnav-sim`,
+//! or the bit-true software device of `ivisnav-model`. Both implement
+//! [`RegisterBus`], so the same [`Estimator`] drives either.
+
+use ivisnav_model::bus::RegisterBus;
+use ivisnav_model::core_model::CoreParams;
+use ivisnav_model::driver::{DriverError, Estimator};
+use ivisnav_model::model_device::{DeviceError, ModelDevice};
+use ivisnav_sim::axil::{AxiConfig, AxiError, AxiLiteMaster};
+
+/// Which core to drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// The RTL, through Verilator and AXI4-Lite.
+    Rtl,
+    /// The bit-true model (no Verilator).
+    Model,
+}
+
+/// A bus to either backend.
+pub enum AnyBus {
+    /// The software device.
+    Model(Box<ModelDevice>),
+    /// The Verilated top.
+    Rtl(Box<AxiLiteMaster>),
+}
+
+/// Errors of [`AnyBus`].
+#[derive(Debug, thiserror::Error)]
+pub enum AnyBusError {
+    /// From the software device.
+    #[error(transparent)]
+    Model(#[from] DeviceError),
+    /// From the AXI master or the simulation.
+    #[error(transparent)]
+    Rtl(#[from] AxiError),
+}
+
+impl RegisterBus for AnyBus {
+    type Error = AnyBusError;
+    fn read32(&mut self, addr: u32) -> Result<u32, AnyBusError> {
+        Ok(match self {
+            AnyBus::Model(d) => d.read32(addr)?,
+            AnyBus::Rtl(m) => m.read32(addr)?,
+        })
+    }
+    fn write32(&mut self, addr: u32, value: u32) -> Result<(), AnyBusError> {
+        match self {
+            AnyBus::Model(d) => d.write32(addr, value)?,
+            AnyBus::Rtl(m) => m.write32(addr, value)?,
+        }
+        Ok(())
+    }
+}
+
+/// The Verilated top for a beacon count.
+pub fn rtl_top(n: usize) -> Option<&'static str> {
+    match n {
+        6 => Some("ivisnav_top"),
+        8 => Some("ivisnav_top_n8"),
+        _ => None,
+    }
+}
+
+/// Opens a backend for `n` beacons and identifies the core.
+pub fn open(backend: Backend, n: usize) -> Result<Estimator<AnyBus>, String> {
+    let bus = match backend {
+        Backend::Model => AnyBus::Model(Box::new(ModelDevice::new(CoreParams {
+            n,
+            ..CoreParams::default()
+        }))),
+        Backend::Rtl => {
+            let top = rtl_top(n).ok_or_else(|| {
+                format!(
+                    "no RTL build for N = {n} (built: N = 6 `ivisnav_top`, N = 8 `ivisnav_top_n8`)"
+                )
+            })?;
+            let mut m = AxiLiteMaster::open(top, AxiConfig::default())
+                .map_err(|e| format!("cannot open RTL top {top}: {e}"))?;
+            m.reset(4).map_err(|e| format!("reset of {top}: {e}"))?;
+            AnyBus::Rtl(Box::new(m))
+        }
+    };
+    Estimator::new(bus)
+        .map_err(|e: DriverError<AnyBusError>| format!("cannot identify the core: {e}"))
+}

@@ -1,0 +1,263 @@
+//! `ivisnav`: the command-line front end of the iVisNav core harness.
+//!
+//! Subcommands: `benchtop` (the main job: the bench-top set through the RTL,
+//! checked against the bit-true model and the f64 reference) and `solve`
+//! (estimates for a recorded CSV). Exit codes: 0 success; 1 bad input or
+//! environment (the message names file, line and column); 2 a sample was
+//! flagged singular or overflow (all rows are still written); 3 the RTL and
+//! the bit-true model disagree.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use ivisnav::backend::{self, Backend};
+use ivisnav_model::bench;
+use ivisnav_model::csvio::{self, EstimateRow, InputSet};
+use ivisnav_model::driver::{DriverError, Warning};
+use ivisnav_model::sensor::{Problem, DEFAULT_F0_HZ};
+
+#[derive(Parser)]
+#[command(
+    name = "ivisnav",
+    version,
+    about = "iVisNav rate-estimation core: RTL harness"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run the bench-top set through the core; print per-channel figures.
+    Benchtop {
+        /// Sensor-level measurements.
+        #[arg(long, default_value = "vectors/benchtop.csv")]
+        input: PathBuf,
+        /// True rates per sample.
+        #[arg(long, default_value = "vectors/benchtop_truth.csv")]
+        truth: PathBuf,
+        /// Directory for the per-sample CSV and the plots.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Which core to run.
+        #[arg(long, value_enum, default_value = "rtl")]
+        backend: Backend,
+        /// Clock for the latency in microseconds.
+        #[arg(long, default_value_t = 100.0)]
+        clock_mhz: f64,
+        /// ToF modulation frequency, Hz.
+        #[arg(long, default_value_t = DEFAULT_F0_HZ)]
+        f0: f64,
+    },
+    /// Estimate every sample of a CSV (sensor-level or problem-level).
+    Solve {
+        /// Input CSV (format detected from the header).
+        #[arg(long)]
+        input: PathBuf,
+        /// Output CSV (written atomically); stdout when absent.
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// ToF modulation frequency, Hz (sensor-level input).
+        #[arg(long, default_value_t = DEFAULT_F0_HZ)]
+        f0: f64,
+        /// Which core to run.
+        #[arg(long, value_enum, default_value = "rtl")]
+        backend: Backend,
+    },
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("ivisnav: error: {msg}");
+    ExitCode::from(1)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Benchtop {
+            input,
+            truth,
+            out,
+            backend,
+            clock_mhz,
+            f0,
+        } => benchtop(&input, &truth, out.as_deref(), backend, clock_mhz, f0),
+        Cmd::Solve {
+            input,
+            output,
+            f0,
+            backend,
+        } => solve(&input, output.as_deref(), f0, backend),
+    }
+}
+
+fn benchtop(
+    input: &Path,
+    truth: &Path,
+    out: Option<&Path>,
+    backend: Backend,
+    clock_mhz: f64,
+    f0: f64,
+) -> ExitCode {
+    let samples = match csvio::read_input(input) {
+        Ok(InputSet::Sensor(s)) => s,
+        Ok(InputSet::Problem(_)) => {
+            return fail(format!(
+                "{}: benchtop needs sensor-level rows",
+                input.display()
+            ))
+        }
+        Err(e) => return fail(e),
+    };
+    let truth = match csvio::read_truth(truth) {
+        Ok(t) => t,
+        Err(e) => return fail(e),
+    };
+    let n = samples.first().map(|(_, m)| m.beacons.len()).unwrap_or(6);
+    let mut est = match backend::open(backend, n) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    eprintln!(
+        "ivisnav: {} samples through the {} (N = {n}, {} passes)",
+        samples.len(),
+        match backend {
+            Backend::Rtl => "RTL",
+            Backend::Model => "bit-true model",
+        },
+        est.params().iters
+    );
+    let report = match bench::run_set(&mut est, &samples, &truth, f0) {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    print!("{}", bench::format_report(&report, clock_mhz));
+    if let Some(dir) = out {
+        if let Err(e) = write_benchtop_outputs(dir, &report) {
+            return fail(e);
+        }
+    }
+    if report.mismatches > 0 {
+        return ExitCode::from(3);
+    }
+    ExitCode::SUCCESS
+}
+
+fn write_benchtop_outputs(dir: &Path, r: &bench::Report) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let rows: Vec<EstimateRow> = r
+        .rows
+        .iter()
+        .map(|s| {
+            let mut extra = vec![s.cycles.to_string()];
+            extra.extend((0..6).map(|j| csvio::fmt_f64(s.p[(j, j)].sqrt())));
+            extra.extend((0..6).map(|j| csvio::fmt_f64(s.x_ref[j])));
+            extra.extend((0..6).map(|j| csvio::fmt_f64(s.truth[j])));
+            extra.push(u8::from(s.bit_exact).to_string());
+            EstimateRow {
+                sample: s.sample,
+                x: s.x,
+                status: "ok".to_string(),
+                extra,
+            }
+        })
+        .collect();
+    let mut header: Vec<String> = vec!["cycles".into()];
+    for p in ["sigma", "ref", "true"] {
+        header.extend(
+            ["vx", "vy", "vz", "wx", "wy", "wz"]
+                .iter()
+                .map(|c| format!("{p}_{c}")),
+        );
+    }
+    header.push("bit_exact".into());
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    let path = dir.join("benchtop_results.csv");
+    csvio::write_estimates(&path, &h, &rows).map_err(|e| e.to_string())?;
+    eprintln!("ivisnav: wrote {}", path.display());
+    let plots =
+        ivisnav::plots::write_benchtop_plots(r, dir, ivisnav_model::benchtop::SAMPLE_RATE_HZ)
+            .map_err(|e| e.to_string())?;
+    for p in plots {
+        eprintln!("ivisnav: wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn solve(input: &Path, output: Option<&Path>, f0: f64, backend: Backend) -> ExitCode {
+    let problems: Vec<(u64, Result<Problem, String>)> = match csvio::read_input(input) {
+        Ok(InputSet::Sensor(s)) => s
+            .into_iter()
+            .map(|(id, m)| (id, m.to_problem(f0).map_err(|e| e.to_string())))
+            .collect(),
+        Ok(InputSet::Problem(p)) => p.into_iter().map(|(id, p)| (id, Ok(p))).collect(),
+        Err(e) => return fail(e),
+    };
+    let n = match problems.first() {
+        Some((_, Ok(p))) => p.n(),
+        Some((id, Err(e))) => return fail(format!("{}: sample {id}: {e}", input.display())),
+        None => return fail(format!("{}: no samples", input.display())),
+    };
+    let mut est = match backend::open(backend, n) {
+        Ok(e) => e,
+        Err(e) => return fail(e),
+    };
+    let mut rows = Vec::with_capacity(problems.len());
+    let mut flagged = false;
+    for (id, p) in problems {
+        let p = match p {
+            Ok(p) => p,
+            Err(e) => return fail(format!("{}: sample {id}: {e}", input.display())),
+        };
+        let nan = nalgebra::Vector6::repeat(f64::NAN);
+        let (x, status, cycles, sigma) = match est.estimate_problem(&p) {
+            Ok(e) => {
+                let status = if e.warnings.contains(&Warning::IllConditioned) {
+                    "ill_conditioned"
+                } else {
+                    "ok"
+                };
+                (e.x, status, e.cycles, e.sigma)
+            }
+            Err(DriverError::Singular { cycles }) => {
+                flagged = true;
+                (nan, "singular", cycles, nan)
+            }
+            Err(DriverError::Overflow { cycles }) => {
+                flagged = true;
+                (nan, "overflow", cycles, nan)
+            }
+            Err(DriverError::Quantize(e)) => {
+                return fail(format!("{}: sample {id}: {e}", input.display()))
+            }
+            Err(e) => return fail(format!("sample {id}: {e}")),
+        };
+        let mut extra = vec![cycles.to_string()];
+        extra.extend((0..6).map(|j| csvio::fmt_f64(sigma[j])));
+        rows.push(EstimateRow {
+            sample: id,
+            x,
+            status: status.to_string(),
+            extra,
+        });
+    }
+    let header = [
+        "cycles", "sigma_vx", "sigma_vy", "sigma_vz", "sigma_wx", "sigma_wy", "sigma_wz",
+    ];
+    let res = match output {
+        Some(path) => csvio::write_estimates(path, &header, &rows).map_err(|e| e.to_string()),
+        None => csvio::estimates_csv_string(&header, &rows)
+            .map(|s| print!("{s}"))
+            .map_err(|e| e.to_string()),
+    };
+    if let Err(e) = res {
+        return fail(e);
+    }
+    if flagged {
+        return ExitCode::from(2);
+    }
+    ExitCode::SUCCESS
+}

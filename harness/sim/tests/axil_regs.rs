@@ -1,0 +1,1355 @@
+//! `ivisnav_regs` (the AXI4-Lite register file, control FSM and interrupt)
+//! through the `regs_tb` top, with its fake datapath, driven by the
+//! AXI4-Lite master of `ivisnav_sim::axil` with the protocol monitor on
+//! every cycle.
+//!
+//! - every register reads back what it should: inputs (with partial
+//!   strobes), the W mirror, ID/CONFIG, read-only errors, DECERR holes;
+//! - the FSM and the fake datapath round trip (results, flags, CYCLES);
+//! - the interrupt; busy writes and START while busy; ARESETN and
+//!   SOFT_RESET in the middle of a run;
+//! - back-to-back bursts at one transaction per cycle;
+//! - a randomized run of 100,000 transactions against a shadow model of
+//!   the register file, with random pauses on all five channels and random
+//!   AW/W order (and a shorter one at N = 8);
+//! - the Verilog map (`localparam` lines) equals `ivisnav_model::regs`.
+//!
+//! The fake datapath (see `rtl/tb/regs_tb.v`) reports, when it finishes,
+//! `x[j] = H[0][j] ^ y[j]`, `P[k] = W[0][k % N] + k`, `flags = y[0] & 7`
+//! and `passes = (y[1] & 0xFF) ^ 3`; without `fake_hold`, CYCLES is
+//! `fake_delay + 3`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::time::Instant;
+
+use ivisnav_model::bus::RegisterBus;
+use ivisnav_model::regs::{self, ctrl, status, Config0, Config1, Reg, State};
+use ivisnav_sim::axil::{
+    AxiConfig, AxiError, AxiLiteMaster, Backpressure, Op, Resp, Rule, WriteOrder,
+};
+use ivisnav_sim::Port;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+// ----------------------------------------------------------------------
+// test bench handle
+// ----------------------------------------------------------------------
+
+struct Tb {
+    m: AxiLiteMaster,
+    n: usize,
+    fake_delay: Port,
+    fake_hold: Port,
+    irq: Port,
+    core_busy: Port,
+    start_count: Port,
+    done_count: Port,
+    run_latency: Port,
+    tb_errors: Port,
+}
+
+impl Tb {
+    fn open(top: &str, n: usize, cfg: AxiConfig) -> Tb {
+        let m = AxiLiteMaster::open(top, cfg).expect("open regs_tb");
+        let md = m.model();
+        let fake_delay = md.input("fake_delay").expect("fake_delay");
+        let fake_hold = md.input("fake_hold").expect("fake_hold");
+        let irq = md.port("irq").expect("irq");
+        let core_busy = md.port("core_busy").expect("core_busy");
+        let start_count = md.port("start_count").expect("start_count");
+        let done_count = md.port("done_count").expect("done_count");
+        let run_latency = md.port("run_latency").expect("run_latency");
+        let tb_errors = md.port("tb_errors").expect("tb_errors");
+        let mut tb = Tb {
+            m,
+            n,
+            fake_delay,
+            fake_hold,
+            irq,
+            core_busy,
+            start_count,
+            done_count,
+            run_latency,
+            tb_errors,
+        };
+        tb.m.reset(2).expect("reset");
+        tb
+    }
+
+    fn n6() -> Tb {
+        Tb::open("regs_tb", 6, AxiConfig::default())
+    }
+
+    fn get(&self, p: Port) -> u64 {
+        self.m.model().get(p)
+    }
+
+    fn set_delay(&mut self, d: u16) {
+        let p = self.fake_delay;
+        self.m.model_mut().set(p, u64::from(d));
+    }
+
+    fn set_hold(&mut self, hold: bool) {
+        let p = self.fake_hold;
+        self.m.model_mut().set(p, u64::from(hold));
+    }
+
+    fn rd(&mut self, addr: u32) -> u32 {
+        self.m
+            .read32(addr)
+            .unwrap_or_else(|e| panic!("read 0x{addr:03X}: {e}"))
+    }
+
+    fn wr(&mut self, addr: u32, v: u32) {
+        self.m
+            .write32(addr, v)
+            .unwrap_or_else(|e| panic!("write 0x{addr:03X}: {e}"));
+    }
+
+    fn status(&mut self) -> u32 {
+        self.rd(regs::STATUS)
+    }
+
+    fn state(&mut self) -> State {
+        State::from_status(self.status())
+    }
+
+    fn irq(&self) -> bool {
+        self.get(self.irq) != 0
+    }
+
+    /// Idles until the fake datapath's done pulse has been counted.
+    fn wait_done(&mut self, max: u32) -> u32 {
+        let before = self.get(self.done_count);
+        for k in 0..max {
+            if self.get(self.done_count) != before {
+                return k;
+            }
+            self.m.idle(1).expect("idle");
+        }
+        panic!("no done within {max} cycles");
+    }
+
+    fn errors(&self) -> u64 {
+        self.get(self.tb_errors)
+    }
+}
+
+/// The values written to the inputs by `fill_inputs`.
+fn h_val(i: usize, j: usize) -> u32 {
+    0x1000_0000 | ((i as u32) << 8) | j as u32
+}
+fn w_val(i: usize, j: usize) -> u32 {
+    0x2000_0000 | ((i as u32) << 8) | j as u32
+}
+fn y_val(i: usize) -> u32 {
+    0x3000_0000 | (0x0101_0000 * (i as u32 + 1)) | (i as u32)
+}
+
+fn fill_inputs(tb: &mut Tb) {
+    let n = tb.n;
+    for i in 0..n {
+        for j in 0..regs::H_COLS {
+            tb.wr(regs::h_addr(i, j), h_val(i, j));
+        }
+        for j in i..n {
+            tb.wr(regs::w_addr(i, j), w_val(i, j));
+        }
+        tb.wr(regs::y_addr(i), y_val(i));
+    }
+}
+
+// ----------------------------------------------------------------------
+// shadow model of the register file and FSM
+// ----------------------------------------------------------------------
+
+#[derive(Clone, Debug)]
+struct Shadow {
+    n: usize,
+    h: [[u32; regs::H_COLS]; regs::NMAX],
+    w: [[u32; regs::NMAX]; regs::NMAX],
+    y: [u32; regs::NMAX],
+    x: [u32; regs::NX],
+    p: [u32; regs::NP],
+    state: State,
+    irq_en: bool,
+    flags: u32,
+    passes: u32,
+    cycles: u32,
+    err_w: bool,
+    err_s: bool,
+    /// o_core_start pulses since ARESETN.
+    starts: u16,
+}
+
+fn merge(old: u32, data: u32, strb: u8) -> u32 {
+    let mut v = old;
+    for lane in 0..4 {
+        if strb >> lane & 1 != 0 {
+            let m = 0xFFu32 << (8 * lane);
+            v = (v & !m) | (data & m);
+        }
+    }
+    v
+}
+
+impl Shadow {
+    fn new(n: usize) -> Shadow {
+        Shadow {
+            n,
+            h: [[0; regs::H_COLS]; regs::NMAX],
+            w: [[0; regs::NMAX]; regs::NMAX],
+            y: [0; regs::NMAX],
+            x: [0; regs::NX],
+            p: [0; regs::NP],
+            state: State::Idle,
+            irq_en: false,
+            flags: 0,
+            passes: 0,
+            cycles: 0,
+            err_w: false,
+            err_s: false,
+            starts: 0,
+        }
+    }
+
+    fn reset(&mut self) {
+        *self = Shadow::new(self.n);
+    }
+
+    fn soft_reset(&mut self) {
+        let (irq_en, starts) = (self.irq_en, self.starts);
+        self.reset();
+        self.irq_en = irq_en;
+        self.starts = starts;
+    }
+
+    fn w_full(&self, i: usize, j: usize) -> u32 {
+        if j >= i {
+            self.w[i][j]
+        } else {
+            self.w[j][i]
+        }
+    }
+
+    fn status(&self) -> u32 {
+        self.state.code() << status::STATE_LSB
+            | self.flags << status::FLAGS_SHIFT
+            | u32::from(self.err_w) << status::ERR_WRITE_BUSY_BIT
+            | u32::from(self.err_s) << status::ERR_START_BUSY_BIT
+    }
+
+    fn irq(&self) -> bool {
+        self.state == State::Done && self.irq_en
+    }
+
+    fn read(&self, addr: u32) -> (u32, Resp) {
+        let Some(r) = regs::decode(addr, self.n) else {
+            return (0, Resp::DecErr);
+        };
+        let v = match r {
+            Reg::Id => regs::ID_VALUE,
+            Reg::Config0 => Config0 {
+                n: self.n as u8,
+                iters: 3,
+                in_frac: 31,
+                x_frac: 35,
+            }
+            .to_word(),
+            Reg::Config1 => Config1 {
+                g_frac: 44,
+                a_frac: 41,
+                res_frac: 76,
+            }
+            .to_word(),
+            Reg::Config2 => 0,
+            Reg::Ctrl => u32::from(self.irq_en) << ctrl::IRQ_EN_BIT,
+            Reg::Status => self.status(),
+            Reg::Cycles => self.cycles,
+            Reg::Passes => self.passes,
+            Reg::H { i, j } => self.h[i][j],
+            Reg::W { i, j } => self.w_full(i, j),
+            Reg::Y { i } => self.y[i],
+            Reg::X { j } => self.x[j],
+            Reg::P { k } => self.p[k],
+        };
+        (v, Resp::Okay)
+    }
+
+    fn write(&mut self, addr: u32, data: u32, strb: u8) -> Resp {
+        let Some(r) = regs::decode(addr, self.n) else {
+            return Resp::DecErr;
+        };
+        if r == Reg::Ctrl {
+            if strb & 1 != 0 {
+                self.ctrl(data);
+            }
+            return Resp::Okay;
+        }
+        if !r.is_input() {
+            return Resp::SlvErr;
+        }
+        if self.state == State::Compute {
+            self.err_w = true;
+            return Resp::SlvErr;
+        }
+        let slot = match r {
+            Reg::H { i, j } => &mut self.h[i][j],
+            Reg::W { i, j } => &mut self.w[i][j],
+            Reg::Y { i } => &mut self.y[i],
+            _ => unreachable!("inputs are H, W upper, y"),
+        };
+        *slot = merge(*slot, data, strb);
+        self.state = State::SendData;
+        Resp::Okay
+    }
+
+    fn ctrl(&mut self, data: u32) {
+        self.irq_en = data & ctrl::IRQ_EN != 0;
+        if data & ctrl::SOFT_RESET != 0 {
+            self.soft_reset();
+            return;
+        }
+        if data & ctrl::CLEAR != 0 {
+            self.err_w = false;
+            self.err_s = false;
+            if self.state == State::Done {
+                self.state = State::Idle;
+            }
+        }
+        if data & ctrl::START != 0 {
+            if self.state == State::Compute {
+                self.err_s = true;
+            } else {
+                self.state = State::Compute;
+                self.flags = 0;
+                self.starts = self.starts.wrapping_add(1);
+            }
+        }
+    }
+
+    /// The fake datapath finished a run that took `cycles` (CYCLES).
+    fn finish(&mut self, cycles: u32) {
+        assert_eq!(self.state, State::Compute);
+        for j in 0..regs::NX {
+            self.x[j] = self.h[0][j] ^ self.y[j];
+        }
+        for k in 0..regs::NP {
+            self.p[k] = self.w_full(0, k % self.n).wrapping_add(k as u32);
+        }
+        self.flags = self.y[0] & 7;
+        self.passes = (self.y[1] & 0xFF) ^ 3;
+        self.cycles = cycles;
+        self.state = State::Done;
+    }
+}
+
+// ----------------------------------------------------------------------
+// directed tests
+// ----------------------------------------------------------------------
+
+#[test]
+fn id_and_config_read_back() {
+    for (top, n) in [("regs_tb", 6usize), ("regs_tb_n8", 8)] {
+        let mut tb = Tb::open(top, n, AxiConfig::default());
+        assert_eq!(tb.rd(regs::ID), regs::ID_VALUE);
+        let c0 = Config0::from_word(tb.rd(regs::CONFIG0));
+        assert_eq!(
+            c0,
+            Config0 {
+                n: n as u8,
+                iters: 3,
+                in_frac: 31,
+                x_frac: 35
+            }
+        );
+        let c1 = Config1::from_word(tb.rd(regs::CONFIG1));
+        assert_eq!(
+            c1,
+            Config1 {
+                g_frac: 44,
+                a_frac: 41,
+                res_frac: 76
+            }
+        );
+        assert_eq!(tb.rd(regs::CONFIG1) >> 24, 0);
+        assert_eq!(tb.rd(regs::CONFIG2), 0, "LAT_NOMINAL default");
+        // reset values
+        assert_eq!(tb.rd(regs::CTRL), 0);
+        assert_eq!(tb.rd(regs::STATUS), 0);
+        assert_eq!(tb.rd(regs::CYCLES), 0);
+        assert_eq!(tb.rd(regs::PASSES), 0);
+        for r in regs::all(n) {
+            if !matches!(r, Reg::Id | Reg::Config0 | Reg::Config1) {
+                assert_eq!(tb.rd(r.addr()), 0, "{r:?} after reset");
+            }
+        }
+    }
+}
+
+#[test]
+fn inputs_read_back_with_mirror_and_partial_strobes() {
+    for (top, n) in [("regs_tb", 6usize), ("regs_tb_n8", 8)] {
+        let mut tb = Tb::open(top, n, AxiConfig::default());
+        fill_inputs(&mut tb);
+        assert_eq!(tb.state(), State::SendData);
+        for i in 0..n {
+            for j in 0..regs::H_COLS {
+                assert_eq!(tb.rd(regs::h_addr(i, j)), h_val(i, j));
+            }
+            for j in 0..n {
+                let want = if j >= i { w_val(i, j) } else { w_val(j, i) };
+                assert_eq!(tb.rd(regs::w_addr(i, j)), want, "W[{i}][{j}]");
+            }
+            assert_eq!(tb.rd(regs::y_addr(i)), y_val(i));
+        }
+        // address bits [1:0] are ignored
+        assert_eq!(tb.rd(regs::h_addr(1, 2) | 3), h_val(1, 2));
+        // partial writes, every strobe pattern, on each block
+        for (k, addr) in [
+            regs::h_addr(n - 1, 5),
+            regs::w_addr(1, n - 1),
+            regs::y_addr(2),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let mut v = tb.rd(addr);
+            for strb in 0u8..16 {
+                let data = 0xA5C3_0F96u32.rotate_left(strb as u32 + 7 * k as u32);
+                tb.m.write32_strb(addr, data, strb).expect("partial write");
+                v = merge(v, data, strb);
+                assert_eq!(tb.rd(addr), v, "0x{addr:03X} strb {strb:#x}");
+            }
+        }
+        // the mirror follows a partial write to the upper triangle
+        tb.m.write32_strb(regs::w_addr(0, 3), 0x0000_7700, 0b0010)
+            .expect("partial");
+        assert_eq!(tb.rd(regs::w_addr(3, 0)), tb.rd(regs::w_addr(0, 3)));
+        assert_eq!(tb.errors(), 0, "tb checkers");
+    }
+}
+
+#[test]
+fn read_only_registers_mirror_and_holes() {
+    for (top, n) in [("regs_tb", 6usize), ("regs_tb_n8", 8)] {
+        let mut tb = Tb::open(top, n, AxiConfig::default());
+        fill_inputs(&mut tb);
+        tb.wr(regs::CTRL, ctrl::CLEAR); // leaves SEND_DATA alone
+        let before: Vec<(u32, u32)> = regs::all(n)
+            .into_iter()
+            .map(|r| (r.addr(), tb.rd(r.addr())))
+            .collect();
+        // writes to read-only registers and to the W lower triangle: SLVERR
+        let mut ro = vec![
+            regs::ID,
+            regs::CONFIG0,
+            regs::CONFIG1,
+            regs::CONFIG2,
+            regs::STATUS,
+            regs::CYCLES,
+            regs::PASSES,
+            regs::w_addr(1, 0),
+            regs::w_addr(n - 1, n - 2),
+        ];
+        ro.extend((0..regs::NX).map(regs::x_addr));
+        ro.extend((0..regs::NP).map(regs::p_addr));
+        for &a in &ro {
+            match tb.m.write32(a, 0xFFFF_FFFF) {
+                Err(AxiError::WriteResponse {
+                    addr,
+                    resp: Resp::SlvErr,
+                }) => assert_eq!(addr, a),
+                other => panic!("write 0x{a:03X}: expected SLVERR, got {other:?}"),
+            }
+        }
+        // holes: DECERR on read and write, rows >= N included
+        let mut holes = vec![
+            0x020,
+            0x0FC,
+            regs::h_addr(n, 0),
+            regs::h_addr(31, 5),
+            regs::w_addr(0, n),
+            regs::w_addr(n, 0),
+            regs::w_addr(15, 15),
+            regs::y_addr(n),
+            regs::y_addr(255),
+            regs::x_addr(regs::NX),
+            0xC3C,
+            regs::p_addr(regs::NP),
+            0xFFC,
+        ];
+        if n == 16 {
+            holes.retain(|&a| regs::decode(a, n).is_none());
+        }
+        for &a in &holes {
+            assert_eq!(regs::decode(a, n), None, "0x{a:03X} is a hole");
+            match tb.m.read32(a) {
+                Err(AxiError::ReadResponse {
+                    addr,
+                    resp: Resp::DecErr,
+                }) => assert_eq!(addr, a),
+                other => panic!("read 0x{a:03X}: expected DECERR, got {other:?}"),
+            }
+            let (v, resp) = tb.m.read32_resp(a).expect("read");
+            assert_eq!((v, resp), (0, Resp::DecErr));
+            assert_eq!(
+                tb.m.write32_resp(a, 0x1234_5678, 0xF).expect("write"),
+                Resp::DecErr
+            );
+        }
+        // nothing changed, no state change
+        for (a, v) in before {
+            assert_eq!(tb.rd(a), v, "0x{a:03X} changed");
+        }
+        assert_eq!(tb.state(), State::SendData);
+        // errors of the master itself
+        assert!(matches!(
+            tb.m.read32(0x1000),
+            Err(AxiError::AddressRange {
+                addr: 0x1000,
+                bits: 12
+            })
+        ));
+        assert!(matches!(
+            tb.m.write32_strb(regs::y_addr(0), 0, 0x10),
+            Err(AxiError::BadStrobe { strb: 0x10 })
+        ));
+    }
+}
+
+#[test]
+fn fsm_and_fake_datapath_round_trip() {
+    for (top, n) in [("regs_tb", 6usize), ("regs_tb_n8", 8)] {
+        let mut tb = Tb::open(top, n, AxiConfig::default());
+        let mut sh = Shadow::new(n);
+        assert_eq!(tb.state(), State::Idle);
+        fill_inputs(&mut tb);
+        for i in 0..n {
+            for j in 0..regs::H_COLS {
+                sh.write(regs::h_addr(i, j), h_val(i, j), 0xF);
+            }
+            for j in i..n {
+                sh.write(regs::w_addr(i, j), w_val(i, j), 0xF);
+            }
+            sh.write(regs::y_addr(i), y_val(i), 0xF);
+        }
+        assert_eq!(tb.state(), State::SendData);
+        for (run, delay) in [0u16, 1, 7, 50, 3].into_iter().enumerate() {
+            // make the flags differ run to run
+            let y0 = y_val(0) & !7 | (run as u32 % 8);
+            tb.wr(regs::y_addr(0), y0);
+            sh.write(regs::y_addr(0), y0, 0xF);
+            tb.set_delay(delay);
+            tb.set_hold(true);
+            tb.wr(regs::CTRL, ctrl::START);
+            sh.ctrl(ctrl::START);
+            // COMPUTE: flags cleared, previous results still readable
+            let st = tb.status();
+            assert_eq!(State::from_status(st), State::Compute, "run {run}");
+            assert_eq!(st & status::FLAGS_MASK, 0);
+            assert_eq!(tb.rd(regs::x_addr(0)), sh.x[0]);
+            assert_eq!(tb.rd(regs::CYCLES), sh.cycles);
+            tb.m.idle(u32::from(delay) + 10).expect("idle");
+            assert_eq!(tb.state(), State::Compute, "held");
+            // held for at least the idle time plus the four reads
+            let held = u32::from(delay) + 10 + 4 * 2;
+            tb.set_hold(false);
+            tb.wait_done(100);
+            let lat = tb.get(tb.run_latency) as u32;
+            sh.finish(lat + 1);
+            assert!(lat + 1 >= held, "CYCLES {} < {held}", lat + 1);
+            for r in regs::all(n) {
+                assert_eq!(tb.m.read32_resp(r.addr()).expect("read"), sh.read(r.addr()));
+            }
+            // without hold, CYCLES = delay + 3 exactly
+            tb.wr(regs::CTRL, ctrl::START);
+            sh.ctrl(ctrl::START);
+            tb.wait_done(u32::from(delay) + 20);
+            assert_eq!(tb.rd(regs::CYCLES), u32::from(delay) + 3, "delay {delay}");
+            assert_eq!(
+                tb.get(tb.run_latency) as u32 + 1,
+                u32::from(delay) + 3,
+                "TB latency"
+            );
+            sh.finish(u32::from(delay) + 3);
+            assert_eq!(tb.state(), State::Done);
+            let st = tb.status();
+            assert_eq!(
+                (st & status::FLAGS_MASK) >> status::FLAGS_SHIFT,
+                run as u32 % 8
+            );
+            assert_eq!(tb.rd(regs::PASSES), (y_val(1) & 0xFF) ^ 3);
+            for j in 0..regs::NX {
+                assert_eq!(
+                    tb.rd(regs::x_addr(j)),
+                    h_val(0, j) ^ if j == 0 { y0 } else { y_val(j) }
+                );
+            }
+            for k in 0..regs::NP {
+                let c = k % n;
+                assert_eq!(tb.rd(regs::p_addr(k)), w_val(0, c).wrapping_add(k as u32));
+            }
+            // DONE -> CLEAR -> IDLE, results stay
+            match run % 3 {
+                0 => {
+                    tb.wr(regs::CTRL, ctrl::CLEAR);
+                    sh.ctrl(ctrl::CLEAR);
+                    assert_eq!(tb.state(), State::Idle);
+                }
+                1 => {
+                    // DONE -> input write -> SEND_DATA
+                    tb.wr(regs::h_addr(2, 2), h_val(2, 2));
+                    sh.write(regs::h_addr(2, 2), h_val(2, 2), 0xF);
+                    assert_eq!(tb.state(), State::SendData);
+                }
+                _ => {} // DONE -> START directly on the next run
+            }
+            for r in regs::all(n) {
+                assert_eq!(tb.m.read32_resp(r.addr()).expect("read"), sh.read(r.addr()));
+            }
+        }
+        assert_eq!(tb.get(tb.start_count), 10);
+        assert_eq!(tb.get(tb.done_count), 10);
+        assert_eq!(tb.errors(), 0, "tb checkers");
+    }
+}
+
+#[test]
+fn start_with_no_data_is_accepted() {
+    let mut tb = Tb::n6();
+    tb.set_delay(4);
+    assert_eq!(tb.state(), State::Idle);
+    tb.wr(regs::CTRL, ctrl::START);
+    assert_eq!(tb.state(), State::Compute);
+    tb.wait_done(50);
+    assert_eq!(tb.state(), State::Done);
+    assert_eq!(tb.rd(regs::CYCLES), 7);
+    for j in 0..regs::NX {
+        assert_eq!(tb.rd(regs::x_addr(j)), 0);
+    }
+    assert_eq!(tb.rd(regs::PASSES), 3);
+    assert_eq!(tb.get(tb.start_count), 1);
+}
+
+#[test]
+fn interrupt_is_a_level_of_done_and_irq_en() {
+    let mut tb = Tb::n6();
+    tb.set_delay(5);
+    // disabled: DONE without irq
+    tb.wr(regs::CTRL, ctrl::START);
+    tb.wait_done(50);
+    assert_eq!(tb.state(), State::Done);
+    assert!(!tb.irq());
+    // enabling in DONE raises it (level)
+    tb.wr(regs::CTRL, ctrl::IRQ_EN);
+    assert_eq!(tb.rd(regs::CTRL), ctrl::IRQ_EN);
+    assert!(tb.irq());
+    tb.m.idle(20).expect("idle");
+    assert!(tb.irq(), "level, not a pulse");
+    // a CTRL write without lane 0 does nothing (START and IRQ_EN ignored)
+    tb.m.write32_strb(regs::CTRL, ctrl::START, 0b1110)
+        .expect("ctrl");
+    assert!(tb.irq());
+    assert_eq!(tb.state(), State::Done);
+    assert_eq!(tb.rd(regs::CTRL), ctrl::IRQ_EN);
+    // CLEAR lowers it
+    tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::CLEAR);
+    assert!(!tb.irq());
+    assert_eq!(tb.state(), State::Idle);
+    // irq rises in the very cycle DONE is entered
+    tb.set_hold(true);
+    tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+    assert!(!tb.irq());
+    tb.m.idle(10).expect("idle");
+    tb.set_hold(false);
+    let before = tb.get(tb.done_count);
+    let mut seen = false;
+    for _ in 0..40 {
+        tb.m.idle(1).expect("idle");
+        let done = tb.get(tb.done_count) != before;
+        assert_eq!(tb.irq(), done, "irq follows DONE");
+        if done {
+            seen = true;
+            break;
+        }
+    }
+    assert!(seen);
+    // an input write in DONE lowers it (SEND_DATA)
+    tb.wr(regs::y_addr(0), 5);
+    assert!(!tb.irq());
+    // so does START from DONE, and disabling
+    tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+    tb.wait_done(50);
+    assert!(tb.irq());
+    tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+    assert!(!tb.irq());
+    tb.wait_done(50);
+    assert!(tb.irq());
+    tb.wr(regs::CTRL, 0);
+    assert!(!tb.irq());
+    assert_eq!(tb.state(), State::Done);
+    assert_eq!(tb.errors(), 0);
+}
+
+#[test]
+fn busy_writes_and_start_while_busy_are_rejected() {
+    let mut tb = Tb::n6();
+    fill_inputs(&mut tb);
+    let image: Vec<(u32, u32)> = regs::all(6)
+        .into_iter()
+        .map(|r| (r.addr(), tb.rd(r.addr())))
+        .collect();
+    tb.set_delay(3);
+    tb.set_hold(true);
+    tb.wr(regs::CTRL, ctrl::START);
+    assert_eq!(tb.state(), State::Compute);
+    for (k, a) in [regs::h_addr(0, 0), regs::w_addr(2, 4), regs::y_addr(5)]
+        .into_iter()
+        .enumerate()
+    {
+        match tb.m.write32_strb(a, 0xFFFF_FFFF, [0xF, 0x1, 0x0][k]) {
+            Err(AxiError::WriteResponse {
+                resp: Resp::SlvErr, ..
+            }) => {}
+            other => panic!("busy write 0x{a:03X}: {other:?}"),
+        }
+    }
+    let st = tb.status();
+    assert_ne!(st & status::ERR_WRITE_BUSY, 0);
+    assert_eq!(st & status::ERR_START_BUSY, 0);
+    // START while busy: OKAY response, ignored, sticky error
+    tb.wr(regs::CTRL, ctrl::START);
+    let st = tb.status();
+    assert_eq!(State::from_status(st), State::Compute);
+    assert_ne!(st & status::ERR_START_BUSY, 0);
+    assert_eq!(tb.get(tb.start_count), 1, "no second start pulse");
+    // reads during COMPUTE are fine and show the unchanged inputs
+    for &(a, v) in &image {
+        if regs::decode(a, 6).is_some_and(|r| r.is_input()) {
+            assert_eq!(tb.rd(a), v, "0x{a:03X} corrupted");
+        }
+    }
+    // CLEAR in COMPUTE clears the sticky bits only; START|CLEAR sets again
+    tb.wr(regs::CTRL, ctrl::CLEAR);
+    let st = tb.status();
+    assert_eq!(st & (status::ERR_WRITE_BUSY | status::ERR_START_BUSY), 0);
+    assert_eq!(State::from_status(st), State::Compute);
+    tb.wr(regs::CTRL, ctrl::CLEAR | ctrl::START);
+    assert_ne!(tb.status() & status::ERR_START_BUSY, 0);
+    let _ = tb.m.write32(regs::y_addr(0), 1);
+    tb.set_hold(false);
+    tb.wait_done(50);
+    // errors survive DONE, and the run used the unchanged inputs
+    let st = tb.status();
+    assert_eq!(State::from_status(st), State::Done);
+    assert_ne!(st & status::ERR_WRITE_BUSY, 0);
+    assert_ne!(st & status::ERR_START_BUSY, 0);
+    assert_eq!(tb.rd(regs::x_addr(1)), h_val(0, 1) ^ y_val(1));
+    tb.wr(regs::CTRL, ctrl::CLEAR);
+    assert_eq!(
+        tb.status(),
+        0,
+        "IDLE, errors cleared (flags of y_val(0) are 0)"
+    );
+    assert_eq!(tb.errors(), 0, "inputs stable during COMPUTE");
+}
+
+#[test]
+fn aresetn_mid_run_returns_to_clean_idle() {
+    for gap in [0u32, 1, 2, 5, 9, 10, 11, 12, 20] {
+        let mut tb = Tb::n6();
+        fill_inputs(&mut tb);
+        tb.set_delay(8);
+        tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+        tb.m.idle(gap).expect("idle");
+        tb.m.reset(1 + gap % 3).expect("reset");
+        let sh = Shadow::new(6);
+        for r in regs::all(6) {
+            assert_eq!(
+                tb.m.read32_resp(r.addr()).expect("read"),
+                sh.read(r.addr()),
+                "{r:?} after ARESETN (gap {gap})"
+            );
+        }
+        assert!(!tb.irq());
+        tb.m.idle(60).expect("idle");
+        assert_eq!(tb.status(), 0, "no stale DONE (gap {gap})");
+        assert!(!tb.irq());
+        assert_eq!(tb.get(tb.done_count), 0);
+        assert_eq!(tb.get(tb.core_busy), 0);
+        // and it works again
+        tb.wr(regs::CTRL, ctrl::START);
+        tb.wait_done(50);
+        assert_eq!(tb.state(), State::Done);
+        assert_eq!(tb.errors(), 0);
+    }
+}
+
+#[test]
+fn soft_reset_mid_run_returns_to_clean_idle() {
+    let delay = 12u16;
+    for gap in 0..(u32::from(delay) + 8) {
+        let mut tb = Tb::n6();
+        fill_inputs(&mut tb);
+        tb.set_delay(delay);
+        tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+        tb.m.idle(gap).expect("idle");
+        tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::SOFT_RESET);
+        let dones = tb.get(tb.done_count);
+        let mut sh = Shadow::new(6);
+        sh.irq_en = true; // IRQ_EN survives SOFT_RESET
+        for r in regs::all(6) {
+            assert_eq!(
+                tb.m.read32_resp(r.addr()).expect("read"),
+                sh.read(r.addr()),
+                "{r:?} after SOFT_RESET (gap {gap})"
+            );
+        }
+        assert!(!tb.irq());
+        tb.m.idle(2 * u32::from(delay)).expect("idle");
+        assert_eq!(tb.status(), 0, "no stale DONE (gap {gap})");
+        assert!(!tb.irq(), "no stale irq (gap {gap})");
+        assert_eq!(tb.get(tb.done_count), dones, "datapath was reset");
+        assert_eq!(tb.get(tb.core_busy), 0);
+        tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::START);
+        tb.wait_done(50);
+        assert!(tb.irq());
+        // SOFT_RESET in DONE lowers the irq too
+        tb.wr(regs::CTRL, ctrl::IRQ_EN | ctrl::SOFT_RESET);
+        assert!(!tb.irq());
+        assert_eq!(tb.rd(regs::CTRL), ctrl::IRQ_EN);
+        assert_eq!(tb.errors(), 0);
+    }
+}
+
+#[test]
+fn bursts_sustain_one_transaction_per_cycle() {
+    let mut tb = Tb::n6();
+    let items: Vec<(u32, u32, u8)> = (0..1000u32)
+        .map(|k| {
+            let a = match k % 3 {
+                0 => regs::h_addr((k as usize / 3) % 6, k as usize % 6),
+                1 => regs::w_addr(k as usize % 6, 5),
+                _ => regs::y_addr(k as usize % 6),
+            };
+            (a, k.wrapping_mul(0x9E37_79B9), 0xF)
+        })
+        .collect();
+    let c0 = tb.m.stats().cycles;
+    let resps = tb.m.write_burst(&items).expect("write burst");
+    let wcycles = tb.m.stats().cycles - c0;
+    assert!(resps.iter().all(|&r| r == Resp::Okay));
+    assert!(wcycles <= 1002, "1000 writes took {wcycles} cycles");
+    let mut sh = Shadow::new(6);
+    for &(a, d, s) in &items {
+        sh.write(a, d, s);
+    }
+    let addrs: Vec<u32> = regs::all(6)
+        .iter()
+        .map(|r| r.addr())
+        .cycle()
+        .take(1000)
+        .collect();
+    let c0 = tb.m.stats().cycles;
+    let got = tb.m.read_burst(&addrs).expect("read burst");
+    let rcycles = tb.m.stats().cycles - c0;
+    assert!(rcycles <= 1002, "1000 reads took {rcycles} cycles");
+    for (a, g) in addrs.iter().zip(&got) {
+        assert_eq!(*g, sh.read(*a), "0x{a:03X}");
+    }
+    // under random backpressure, with errors mixed in, responses stay in order
+    tb.m.set_backpressure(Backpressure::uniform(40));
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..50 {
+        let items: Vec<(u32, u32, u8)> = (0..rng.gen_range(1..40))
+            .map(|_| {
+                (
+                    rng.gen_range(0..0x1000) & !3,
+                    rng.gen(),
+                    rng.gen_range(0..16),
+                )
+            })
+            .filter(|&(a, _, _)| a != regs::CTRL)
+            .collect();
+        let want: Vec<Resp> = items.iter().map(|&(a, d, s)| sh.write(a, d, s)).collect();
+        assert_eq!(tb.m.write_burst(&items).expect("burst"), want);
+        let addrs: Vec<u32> = (0..rng.gen_range(1..40))
+            .map(|_| rng.gen_range(0..0x1000))
+            .collect();
+        let want: Vec<(u32, Resp)> = addrs.iter().map(|&a| sh.read(a)).collect();
+        assert_eq!(tb.m.read_burst(&addrs).expect("burst"), want);
+    }
+    eprintln!("bursts: 1000 writes in {wcycles} cycles, 1000 reads in {rcycles} cycles");
+}
+
+#[test]
+fn each_write_order_works_under_backpressure() {
+    for order in [
+        WriteOrder::AwFirst,
+        WriteOrder::WFirst,
+        WriteOrder::Together,
+        WriteOrder::Random,
+    ] {
+        for bp in [Backpressure::NONE, Backpressure::uniform(50)] {
+            let cfg = AxiConfig {
+                seed: 5,
+                backpressure: bp,
+                order,
+                timeout: 1000,
+            };
+            let mut tb = Tb::open("regs_tb", 6, cfg);
+            for k in 0..200u32 {
+                let a = regs::h_addr((k as usize) % 6, (k as usize / 6) % 6);
+                tb.wr(a, k ^ 0x55AA_0000);
+                assert_eq!(tb.rd(a), k ^ 0x55AA_0000, "{order:?} {bp:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn timeout_is_an_error_and_reset_recovers() {
+    let mut tb = Tb::n6();
+    tb.m.set_backpressure(Backpressure {
+        b: 100,
+        ..Backpressure::NONE
+    });
+    tb.m.set_timeout(50);
+    match tb.m.write32(regs::y_addr(0), 1) {
+        Err(AxiError::Timeout { addr, cycles, .. }) => {
+            assert_eq!(addr, regs::y_addr(0));
+            assert_eq!(cycles, 50);
+        }
+        other => panic!("expected a timeout, got {other:?}"),
+    }
+    // reset with BVALID pending: the monitor checks it drops
+    tb.m.set_backpressure(Backpressure::NONE);
+    tb.m.reset(2).expect("reset");
+    tb.wr(regs::y_addr(0), 2);
+    assert_eq!(tb.rd(regs::y_addr(0)), 2);
+    // the same with both write holding registers full behind a stalled B
+    tb.m.set_backpressure(Backpressure {
+        b: 100,
+        ..Backpressure::NONE
+    });
+    let items = [
+        (regs::y_addr(1), 11, 0xF),
+        (regs::y_addr(2), 12, 0xF),
+        (regs::y_addr(3), 13, 0xF),
+    ];
+    assert!(matches!(
+        tb.m.write_burst(&items),
+        Err(AxiError::Timeout { op: Op::Write, .. })
+    ));
+    tb.m.set_backpressure(Backpressure::NONE);
+    tb.m.reset(1).expect("reset");
+    assert_eq!(tb.rd(regs::y_addr(0)), 0, "ARESETN cleared the inputs");
+    tb.wr(regs::y_addr(3), 3);
+    assert_eq!(tb.rd(regs::y_addr(3)), 3);
+    // and a read with RVALID pending
+    tb.m.set_backpressure(Backpressure {
+        r: 100,
+        ..Backpressure::NONE
+    });
+    assert!(matches!(
+        tb.m.read_burst(&[regs::ID, regs::ID, regs::ID]),
+        Err(AxiError::Timeout { op: Op::Read, .. })
+    ));
+    tb.m.set_backpressure(Backpressure::NONE);
+    tb.m.reset(1).expect("reset");
+    assert_eq!(tb.rd(regs::ID), regs::ID_VALUE);
+    let (aw, w, b, ar, r) = tb.m.monitor().counts();
+    assert_eq!((aw, w, b, ar, r), (0, 0, 0, 1, 1));
+}
+
+/// A driver written against the trait, run on the RTL.
+fn load_y<B: RegisterBus>(bus: &mut B, ys: &[u32]) -> Result<u32, B::Error> {
+    let mut sum = 0u32;
+    for (i, &v) in ys.iter().enumerate() {
+        bus.write32(regs::y_addr(i), v)?;
+        sum = sum.wrapping_add(bus.read32(regs::y_addr(i))?);
+    }
+    Ok(sum)
+}
+
+#[test]
+fn register_bus_trait_runs_on_the_rtl() {
+    let mut tb = Tb::n6();
+    let sum = load_y(&mut tb.m, &[1, 2, 3, 4, 5, 6]).expect("bus");
+    assert_eq!(sum, 21);
+    let err = load_y(&mut tb.m, &[0; 7]).expect_err("y[6] is a hole at N = 6");
+    assert!(err.to_string().contains("DECERR"), "{err}");
+    assert!(matches!(
+        err,
+        AxiError::WriteResponse {
+            addr: 0x818,
+            resp: Resp::DecErr
+        }
+    ));
+}
+
+#[test]
+fn monitor_errors_name_cycle_and_rule() {
+    // the monitor's own unit tests cover each rule; here: the error text
+    let e = AxiError::Protocol {
+        cycle: 42,
+        rule: Rule::BHeld,
+        detail: "x".into(),
+    };
+    let s = e.to_string();
+    assert!(s.contains("cycle 42") && s.contains("BRESP"), "{s}");
+}
+
+// ----------------------------------------------------------------------
+// randomized run against the shadow model
+// ----------------------------------------------------------------------
+
+fn random_addr(rng: &mut ChaCha8Rng, n: usize) -> u32 {
+    let a = match rng.gen_range(0..100) {
+        0..=27 => regs::h_addr(rng.gen_range(0..n), rng.gen_range(0..regs::H_COLS)),
+        28..=52 => regs::w_addr(rng.gen_range(0..n), rng.gen_range(0..n)),
+        53..=62 => regs::y_addr(rng.gen_range(0..n)),
+        63..=72 => 4 * rng.gen_range(0..8),
+        73..=80 => {
+            if rng.gen_bool(0.3) {
+                regs::x_addr(rng.gen_range(0..regs::NX))
+            } else {
+                regs::p_addr(rng.gen_range(0..regs::NP))
+            }
+        }
+        _ => rng.gen_range(0..0x1000) & !3,
+    };
+    if rng.gen_bool(0.1) {
+        a | rng.gen_range(0..4)
+    } else {
+        a
+    }
+}
+
+fn random_strb(rng: &mut ChaCha8Rng) -> u8 {
+    if rng.gen_bool(0.6) {
+        0xF
+    } else {
+        rng.gen_range(0..16)
+    }
+}
+
+fn random_backpressure(rng: &mut ChaCha8Rng) -> Backpressure {
+    if rng.gen_bool(0.15) {
+        return Backpressure::NONE;
+    }
+    let mut pick = || {
+        if rng.gen_bool(0.2) {
+            0
+        } else {
+            rng.gen_range(0..70)
+        }
+    };
+    Backpressure {
+        aw: pick(),
+        w: pick(),
+        b: pick(),
+        ar: pick(),
+        r: pick(),
+    }
+}
+
+/// Runs `count` random transactions and returns (cycles, seconds).
+fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
+    let cfg = AxiConfig {
+        seed,
+        backpressure: Backpressure::NONE,
+        order: WriteOrder::Random,
+        timeout: 2000,
+    };
+    let mut tb = Tb::open(top, n, cfg);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut sh = Shadow::new(n);
+    tb.set_hold(true);
+    let t0 = Instant::now();
+    let c0 = tb.m.stats().cycles;
+    let mut done = 0u64;
+    let mut runs = 0u64;
+    let mut next_bp = 0u64;
+    while done < count {
+        if done >= next_bp {
+            tb.m.set_backpressure(random_backpressure(&mut rng));
+            next_bp = done + rng.gen_range(200..3000);
+        }
+        let at = done;
+        let ctx = move |what: &str| format!("{top} seed {seed:#x}: transaction {at}: {what}");
+        match rng.gen_range(0..1000) {
+            0..=419 => {
+                let a = random_addr(&mut rng, n);
+                let got =
+                    tb.m.read32_resp(a)
+                        .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
+                assert_eq!(got, sh.read(a), "{}", ctx(&format!("read 0x{a:03X}")));
+                done += 1;
+            }
+            420..=809 => {
+                let a = random_addr(&mut rng, n);
+                if regs::decode(a, n) == Some(Reg::Ctrl) {
+                    continue;
+                }
+                let (d, s) = (rng.gen(), random_strb(&mut rng));
+                let got =
+                    tb.m.write32_resp(a, d, s)
+                        .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
+                assert_eq!(
+                    got,
+                    sh.write(a, d, s),
+                    "{}",
+                    ctx(&format!("write 0x{a:03X}"))
+                );
+                done += 1;
+            }
+            810..=889 => {
+                let mut d: u32 = rng.gen::<u32>() & !0xF; // reserved bits: ignored
+                if rng.gen_bool(0.6) {
+                    d |= ctrl::START;
+                }
+                if rng.gen_bool(0.3) {
+                    d |= ctrl::CLEAR;
+                }
+                if rng.gen_bool(0.5) {
+                    d |= ctrl::IRQ_EN;
+                }
+                if rng.gen_bool(0.03) {
+                    d |= ctrl::SOFT_RESET;
+                }
+                let s = if rng.gen_bool(0.85) {
+                    0xF
+                } else {
+                    random_strb(&mut rng)
+                };
+                tb.set_delay(rng.gen_range(0..16));
+                let got =
+                    tb.m.write32_resp(regs::CTRL, d, s)
+                        .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
+                assert_eq!(got, sh.write(regs::CTRL, d, s), "{}", ctx("CTRL"));
+                done += 1;
+            }
+            890..=969 => {
+                if sh.state == State::Compute {
+                    tb.set_hold(false);
+                    tb.wait_done(64);
+                    tb.set_hold(true);
+                    let lat = tb.get(tb.run_latency) as u32;
+                    sh.finish(lat + 1);
+                    runs += 1;
+                }
+            }
+            970..=997 => {
+                let k = rng.gen_range(1..24);
+                if rng.gen_bool(0.5) {
+                    let addrs: Vec<u32> = (0..k).map(|_| random_addr(&mut rng, n)).collect();
+                    let want: Vec<(u32, Resp)> = addrs.iter().map(|&a| sh.read(a)).collect();
+                    let got =
+                        tb.m.read_burst(&addrs)
+                            .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
+                    assert_eq!(got, want, "{}", ctx("read burst"));
+                } else {
+                    let items: Vec<(u32, u32, u8)> = (0..k)
+                        .map(|_| (random_addr(&mut rng, n), rng.gen(), random_strb(&mut rng)))
+                        .filter(|&(a, _, _)| regs::decode(a, n) != Some(Reg::Ctrl))
+                        .collect();
+                    let want: Vec<Resp> =
+                        items.iter().map(|&(a, d, s)| sh.write(a, d, s)).collect();
+                    let got =
+                        tb.m.write_burst(&items)
+                            .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
+                    assert_eq!(got, want, "{}", ctx("write burst"));
+                }
+                done += k as u64;
+            }
+            _ => {
+                if rng.gen_bool(0.2) {
+                    tb.m.reset(rng.gen_range(1..4)).expect("reset");
+                    sh.reset();
+                } else {
+                    tb.m.idle(rng.gen_range(0..8)).expect("idle");
+                }
+            }
+        }
+        assert_eq!(tb.irq(), sh.irq(), "{}", ctx("irq"));
+        assert_eq!(
+            tb.get(tb.start_count) as u16,
+            sh.starts,
+            "{}",
+            ctx("start pulses")
+        );
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    let cycles = tb.m.stats().cycles - c0;
+    assert_eq!(tb.errors(), 0, "tb checkers");
+    tb.m.monitor()
+        .check_balanced(tb.m.model().cycles())
+        .expect("balanced");
+    eprintln!(
+        "{top}: {done} transactions ({runs} runs) in {cycles} cycles, {secs:.2} s: \
+         {:.0} transactions/s, {:.2} M cycles/s",
+        done as f64 / secs,
+        cycles as f64 / secs / 1e6
+    );
+    (cycles, secs)
+}
+
+#[test]
+fn randomized_100k_transactions_against_shadow_n6() {
+    randomized("regs_tb", 6, 0x1F15_4A11, 100_000);
+}
+
+#[test]
+fn randomized_transactions_against_shadow_n8() {
+    randomized("regs_tb_n8", 8, 0x5EED_0008, 25_000);
+}
+
+// ----------------------------------------------------------------------
+// one source of truth: the Verilog localparams equal the Rust map
+// ----------------------------------------------------------------------
+
+fn parse_verilog_number(v: &str) -> Option<u64> {
+    let v: String = v
+        .chars()
+        .filter(|c| *c != '_' && !c.is_whitespace())
+        .collect();
+    match v.find('\'') {
+        None => v.parse().ok(),
+        Some(pos) => {
+            let rest = &v[pos + 1..];
+            let mut chars = rest.chars();
+            let base = chars.next()?.to_ascii_lowercase();
+            let digits = chars.as_str();
+            let radix = match base {
+                'h' => 16,
+                'd' => 10,
+                'b' => 2,
+                'o' => 8,
+                _ => return None,
+            };
+            u64::from_str_radix(digits, radix).ok()
+        }
+    }
+}
+
+/// `localparam` and `parameter` names with a literal value.
+fn verilog_constants(text: &str) -> BTreeMap<String, u64> {
+    let mut out = BTreeMap::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let body = code.trim_start();
+        let rest = if let Some(r) = body.strip_prefix("localparam") {
+            r
+        } else if let Some(r) = body.strip_prefix("parameter") {
+            r
+        } else {
+            continue;
+        };
+        let Some((lhs, rhs)) = rest.split_once('=') else {
+            continue;
+        };
+        let Some(name) = lhs.split_whitespace().last() else {
+            continue;
+        };
+        let rhs = rhs.trim().trim_end_matches([';', ',']).trim();
+        if let Some(v) = parse_verilog_number(rhs) {
+            out.insert(name.to_string(), v);
+        }
+    }
+    out
+}
+
+#[test]
+fn verilog_register_map_equals_rust_map() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("rtl/core/ivisnav_regs.v")).expect("read RTL");
+    let v = verilog_constants(&text);
+    let expect: &[(&str, u64)] = &[
+        ("ADDR_ID", regs::ID.into()),
+        ("ADDR_CONFIG0", regs::CONFIG0.into()),
+        ("ADDR_CONFIG1", regs::CONFIG1.into()),
+        ("ADDR_CONFIG2", regs::CONFIG2.into()),
+        ("ADDR_CTRL", regs::CTRL.into()),
+        ("ADDR_STATUS", regs::STATUS.into()),
+        ("ADDR_CYCLES", regs::CYCLES.into()),
+        ("ADDR_PASSES", regs::PASSES.into()),
+        ("ADDR_H_BASE", regs::H_BASE.into()),
+        ("ADDR_W_BASE", regs::W_BASE.into()),
+        ("ADDR_Y_BASE", regs::Y_BASE.into()),
+        ("ADDR_X_BASE", regs::X_BASE.into()),
+        ("ADDR_P_BASE", regs::P_BASE.into()),
+        ("ID_VALUE", regs::ID_VALUE.into()),
+        ("H_COLS", regs::H_COLS as u64),
+        ("NX", regs::NX as u64),
+        ("NP", regs::NP as u64),
+        ("NMAX", regs::NMAX as u64),
+        ("CTRL_START_BIT", ctrl::START_BIT.into()),
+        ("CTRL_SOFT_RESET_BIT", ctrl::SOFT_RESET_BIT.into()),
+        ("CTRL_IRQ_EN_BIT", ctrl::IRQ_EN_BIT.into()),
+        ("CTRL_CLEAR_BIT", ctrl::CLEAR_BIT.into()),
+        ("STATUS_STATE_LSB", status::STATE_LSB.into()),
+        ("STATUS_SINGULAR_BIT", status::SINGULAR_BIT.into()),
+        ("STATUS_OVERFLOW_BIT", status::OVERFLOW_BIT.into()),
+        ("STATUS_ILL_COND_BIT", status::ILL_COND_BIT.into()),
+        (
+            "STATUS_ERR_WRITE_BUSY_BIT",
+            status::ERR_WRITE_BUSY_BIT.into(),
+        ),
+        (
+            "STATUS_ERR_START_BUSY_BIT",
+            status::ERR_START_BUSY_BIT.into(),
+        ),
+        ("ST_IDLE", State::Idle.code().into()),
+        ("ST_SEND_DATA", State::SendData.code().into()),
+        ("ST_COMPUTE", State::Compute.code().into()),
+        ("ST_DONE", State::Done.code().into()),
+    ];
+    for &(name, want) in expect {
+        assert_eq!(
+            v.get(name).copied(),
+            Some(want),
+            "Verilog {name} vs ivisnav_model::regs"
+        );
+    }
+    // every map localparam of the Verilog has its Rust counterpart above
+    let covered: Vec<&str> = expect.iter().map(|e| e.0).collect();
+    for name in v.keys() {
+        let is_map = ["ADDR_", "CTRL_", "STATUS_", "ST_", "ID_"]
+            .iter()
+            .any(|p| name.starts_with(p));
+        assert!(
+            !is_map || covered.contains(&name.as_str()),
+            "Verilog localparam {name} has no counterpart in ivisnav_model::regs"
+        );
+    }
+    // the two-bit state field and the flag order of the STATUS word
+    assert_eq!(status::STATE_MASK, 0x3);
+    assert_eq!(status::FLAGS_MASK, 0x70);
+    // the documentation lists every register at its address
+    let doc = std::fs::read_to_string(root.join("docs/registers.md")).expect("read docs");
+    for (name, addr) in [
+        ("ID", regs::ID),
+        ("CONFIG0", regs::CONFIG0),
+        ("CONFIG1", regs::CONFIG1),
+        ("CONFIG2", regs::CONFIG2),
+        ("CTRL", regs::CTRL),
+        ("STATUS", regs::STATUS),
+        ("CYCLES", regs::CYCLES),
+        ("PASSES", regs::PASSES),
+        ("H", regs::H_BASE),
+        ("W", regs::W_BASE),
+        ("y", regs::Y_BASE),
+        ("x", regs::X_BASE),
+        ("P", regs::P_BASE),
+    ] {
+        let cell = format!("| 0x{addr:03X}");
+        assert!(
+            doc.lines()
+                .any(|l| l.starts_with(&cell) && l.contains(name)),
+            "docs/registers.md: no table row '{cell} ... {name}'"
+        );
+    }
+}

@@ -1,0 +1,84 @@
+//! The main regression: every sample of `vectors/benchtop.csv` through the
+//! full RTL top (`ivisnav_top`: AXI4-Lite slave, register file, datapath),
+//! driven by the ARM-side driver over the AXI4-Lite master.
+//!
+//! Checks (docs/numerics.md, "Error bounds"):
+//! - every sample's register image (x, P, flags, passes) equals the bit-true
+//!   model's: 0 mismatches;
+//! - percent error on v_z and w_z against the f64 reference, on moving
+//!   samples, <= 0.05 % (the paper: < 0.8 %);
+//! - |x_rtl - x_f64| <= 0.01 sigma_j on every channel and sample;
+//! - the RTL's errors against the truth pass the same 3-sigma coverage and
+//!   NEES checks as the reference;
+//! - START-to-DONE latency equals CONFIG2 and is <= 710 cycles (the paper's
+//!   7.1 us at 100 MHz).
+
+use ivisnav_model::bench;
+use ivisnav_model::benchtop;
+use ivisnav_model::csvio;
+use ivisnav_model::driver::Estimator;
+use ivisnav_model::evaluate::CHANNELS;
+use ivisnav_model::sensor::DEFAULT_F0_HZ;
+use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
+
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+#[test]
+fn benchtop_through_the_rtl() {
+    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
+        Ok(csvio::InputSet::Sensor(s)) => s,
+        other => panic!("vectors/benchtop.csv: {other:?}"),
+    };
+    let truth = csvio::read_truth(&root().join("vectors/benchtop_truth.csv")).expect("truth");
+    let mut m = AxiLiteMaster::open("ivisnav_top", AxiConfig::default()).expect("open top");
+    m.reset(4).expect("reset");
+    let mut est = Estimator::new(m).expect("identify the core");
+    let start = std::time::Instant::now();
+    let r = bench::run_set(&mut est, &samples, &truth, DEFAULT_F0_HZ).expect("run");
+    let secs = start.elapsed().as_secs_f64();
+    eprintln!("{}", bench::format_report(&r, 100.0));
+    eprintln!(
+        "benchtop_rtl: {} samples in {secs:.2} s ({:.0} solves/s including register traffic)",
+        samples.len(),
+        samples.len() as f64 / secs
+    );
+    assert_eq!(samples.len(), benchtop::N_SAMPLES);
+    assert_eq!(r.mismatches, 0, "{:?}", r.first_mismatch);
+    for j in [2, 5] {
+        let c = &r.metrics.channels[j];
+        assert!(c.moving > 1000, "{}: too few moving samples", CHANNELS[j]);
+        assert!(
+            c.max_pct <= 0.05,
+            "{}: max percent error {}",
+            CHANNELS[j],
+            c.max_pct
+        );
+    }
+    for (j, c) in r.metrics.channels.iter().enumerate() {
+        assert!(
+            c.max_err_sigma <= 0.01,
+            "{}: {} sigma",
+            CHANNELS[j],
+            c.max_err_sigma
+        );
+    }
+    assert!(r.metrics.coverage.pass, "{:?}", r.metrics.coverage);
+    assert!(r.metrics.nees.pass, "{:?}", r.metrics.nees);
+    assert_eq!(
+        r.cycles.0, r.cycles.1,
+        "latency must not depend on the data"
+    );
+    assert_eq!(r.cycles.1, est.nominal_cycles, "CYCLES vs CONFIG2");
+    assert!(
+        r.cycles.1 <= 710,
+        "latency {} cycles above the paper's 710",
+        r.cycles.1
+    );
+    eprintln!(
+        "benchtop_rtl: latency {} cycles = {:.2} us at 100 MHz",
+        r.cycles.1,
+        f64::from(r.cycles.1) / 100.0
+    );
+}

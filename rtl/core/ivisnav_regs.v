@@ -1,0 +1,589 @@
+// ivisnav_regs.v: AXI4-Lite register file, control FSM and interrupt of the
+// iVisNav rate-estimation core.
+//
+// Purpose: the processor side of the core. An AXI4-Lite slave (32-bit data,
+// 12-bit byte address) holds the inputs the datapath reads -- H (N x 6),
+// W (N x N, symmetric: the upper triangle is stored, the lower mirrors it)
+// and y (N) -- starts a run, and latches what the datapath reports when the
+// run ends: x (6 binary32), P (21 binary32, upper triangle), the run flags,
+// the pass count, and the run's cycle count, measured here. The register
+// map, the field semantics and every error rule are in docs/registers.md;
+// the map is mirrored in harness/model/src/regs.rs and a test checks the
+// localparams of the "Register map" section below against it.
+//
+// AXI4-Lite slave
+//   Each request channel (AW, W, AR) has a one-entry holding register; its
+//   READY is "holding register empty", so no READY depends combinationally
+//   on any input. A write is performed in the cycle in which an address and
+//   a data word are both available (held, or on the bus this cycle) and the
+//   B channel is empty or being emptied; a read likewise with R. So AW and W
+//   are fully independent (AW first, W first, or together), a response is
+//   produced only when the previous one has been taken (none is dropped,
+//   BRESP/RDATA/RRESP stay put under backpressure), and each channel
+//   sustains one transaction per cycle. AxPROT and address bits [1:0] are
+//   ignored. Responses are OKAY, SLVERR or DECERR, never EXOKAY.
+//
+// Control FSM: IDLE -> SEND_DATA -> COMPUTE -> DONE, see docs/registers.md.
+//
+// Timing (rising edges of S_AXI_ACLK):
+//   * a START write is accepted at the edge E0 at which the CTRL write is
+//     performed (the edge after which BVALID rises); o_core_start is high
+//     for the one cycle after E0;
+//   * i_core_done sampled high at edge Ed (state COMPUTE) latches i_x_flat,
+//     i_p_flat, i_flags and i_passes at Ed, and CYCLES = Ed - E0
+//     (saturating at 2^32 - 1);
+//   * SOFT_RESET performed at edge Es clears this block at Es and raises
+//     o_core_reset for the cycle after Es (the datapath resets at Es + 1);
+//     a stale i_core_done at Es + 1 is ignored, the state being IDLE.
+//
+// Parameters: N is checked (6..16) and NMAX must be 16 (the W row stride of
+// the address map); a bad value stops elaboration at a missing module whose
+// name says why.
+`default_nettype none
+
+module ivisnav_regs #(
+    parameter integer N           = 6,   // beacons: rows of H, order of W, length of y (6..16)
+    parameter integer NMAX        = 16,  // W row stride in the address map (fixed at 16)
+    parameter integer ITERS       = 3,   // solve passes of the datapath (CONFIG0 readback)
+    parameter integer IN_FRAC     = 31,  // fraction bits of the H, W, y inputs (CONFIG0 readback)
+    parameter integer X_FRAC      = 35,  // fraction bits of the internal x format (CONFIG0 readback)
+    parameter integer G_FRAC      = 44,  // fraction bits of G = W [H | y] (CONFIG1 readback)
+    parameter integer A_FRAC      = 41,  // fraction bits of A = H^T G_H (CONFIG1 readback)
+    parameter integer LAT_NOMINAL = 0    // nominal START -> DONE cycles (CONFIG2 readback only)
+) (
+    // ------------------------------------------------------------------
+    // AXI4-Lite slave
+    // ------------------------------------------------------------------
+    input  wire                S_AXI_ACLK,     // clock
+    input  wire                S_AXI_ARESETN,  // synchronous reset, active low
+    input  wire [11:0]         S_AXI_AWADDR,   // write address (byte)
+    input  wire [2:0]          S_AXI_AWPROT,   // ignored
+    input  wire                S_AXI_AWVALID,  // write address valid
+    output wire                S_AXI_AWREADY,  // write address ready
+    input  wire [31:0]         S_AXI_WDATA,    // write data
+    input  wire [3:0]          S_AXI_WSTRB,    // write byte lanes
+    input  wire                S_AXI_WVALID,   // write data valid
+    output wire                S_AXI_WREADY,   // write data ready
+    output reg  [1:0]          S_AXI_BRESP,    // write response
+    output reg                 S_AXI_BVALID,   // write response valid
+    input  wire                S_AXI_BREADY,   // write response ready
+    input  wire [11:0]         S_AXI_ARADDR,   // read address (byte)
+    input  wire [2:0]          S_AXI_ARPROT,   // ignored
+    input  wire                S_AXI_ARVALID,  // read address valid
+    output wire                S_AXI_ARREADY,  // read address ready
+    output reg  [31:0]         S_AXI_RDATA,    // read data
+    output reg  [1:0]          S_AXI_RRESP,    // read response
+    output reg                 S_AXI_RVALID,   // read data valid
+    input  wire                S_AXI_RREADY,   // read data ready
+    // ------------------------------------------------------------------
+    // To and from the datapath
+    // ------------------------------------------------------------------
+    output wire [N*6*32-1:0]   o_h_flat,       // H[i][j] at [(6*i+j)*32 +: 32]
+    output wire [N*N*32-1:0]   o_w_flat,       // W[i][j] at [(N*i+j)*32 +: 32], full symmetric
+    output wire [N*32-1:0]     o_y_flat,       // y[i] at [i*32 +: 32]
+    output reg                 o_core_start,   // one-cycle pulse: START accepted
+    output wire                o_core_reset,   // datapath reset: ARESETN low, or the cycle after SOFT_RESET
+    input  wire                i_core_done,    // one-cycle pulse: run finished, results valid
+    input  wire [6*32-1:0]     i_x_flat,       // x[j] binary32 at [j*32 +: 32]
+    input  wire [21*32-1:0]    i_p_flat,       // P upper triangle, row-major, k = 0..20
+    input  wire [2:0]          i_flags,        // {ILL_COND, OVERFLOW, SINGULAR}
+    input  wire [7:0]          i_passes,       // solve passes completed
+    output wire                o_irq           // level interrupt: DONE && IRQ_EN
+);
+
+    // ==================================================================
+    // Register map (byte addresses, fields). Mirrored by
+    // harness/model/src/regs.rs; harness/sim/tests/axil_regs.rs parses
+    // these lines and checks that both agree.
+    // ==================================================================
+    localparam integer ADDR_ID       = 'h000;        // RO identification word
+    localparam integer ADDR_CONFIG0  = 'h004;        // RO {X_FRAC, IN_FRAC, ITERS, N}
+    localparam integer ADDR_CONFIG1  = 'h008;        // RO {0, RES_FRAC, A_FRAC, G_FRAC}
+    localparam integer ADDR_CONFIG2  = 'h00C;        // RO LAT_NOMINAL
+    localparam integer ADDR_CTRL     = 'h010;        // RW control
+    localparam integer ADDR_STATUS   = 'h014;        // RO state, run flags, sticky errors
+    localparam integer ADDR_CYCLES   = 'h018;        // RO cycles of the last run
+    localparam integer ADDR_PASSES   = 'h01C;        // RO solve passes of the last run
+    localparam integer ADDR_H_BASE   = 'h100;        // RW H[i][j] at + 4*(6*i+j)
+    localparam integer ADDR_W_BASE   = 'h400;        // RW W[i][j] at + 4*(NMAX*i+j), j >= i
+    localparam integer ADDR_Y_BASE   = 'h800;        // RW y[i] at + 4*i
+    localparam integer ADDR_X_BASE   = 'hC00;        // RO x[j] at + 4*j
+    localparam integer ADDR_P_BASE   = 'hC40;        // RO P[k] at + 4*k
+    localparam [31:0]  ID_VALUE      = 32'h4956_4E01; // "IVN", version 1
+    localparam integer H_COLS        = 6;            // columns of H (rate components)
+    localparam integer NX            = 6;            // entries of x
+    localparam integer NP            = 21;           // entries of P (6x6 upper triangle)
+    localparam integer CTRL_START_BIT      = 0;      // W1: start a run (reads 0)
+    localparam integer CTRL_SOFT_RESET_BIT = 1;      // W1: soft reset (reads 0)
+    localparam integer CTRL_IRQ_EN_BIT     = 2;      // RW: interrupt enable
+    localparam integer CTRL_CLEAR_BIT      = 3;      // W1: DONE -> IDLE, clear sticky errors (reads 0)
+    localparam integer STATUS_STATE_LSB    = 0;      // [1:0] FSM state
+    localparam integer STATUS_SINGULAR_BIT = 4;      // run flag: SINGULAR
+    localparam integer STATUS_OVERFLOW_BIT = 5;      // run flag: OVERFLOW
+    localparam integer STATUS_ILL_COND_BIT = 6;      // run flag: ILL_COND
+    localparam integer STATUS_ERR_WRITE_BUSY_BIT = 8; // sticky: input write during COMPUTE
+    localparam integer STATUS_ERR_START_BUSY_BIT = 9; // sticky: START during COMPUTE
+    localparam [1:0]   ST_IDLE       = 2'd0;         // state: reset, or CLEAR from DONE
+    localparam [1:0]   ST_SEND_DATA  = 2'd1;         // state: inputs being written
+    localparam [1:0]   ST_COMPUTE    = 2'd2;         // state: datapath running
+    localparam [1:0]   ST_DONE       = 2'd3;         // state: results latched
+
+    // AXI response codes
+    localparam [1:0]   RESP_OKAY     = 2'b00;        // success
+    localparam [1:0]   RESP_SLVERR   = 2'b10;        // read-only, mirror or busy
+    localparam [1:0]   RESP_DECERR   = 2'b11;        // no register at this address
+
+    // region codes of the address decoder
+    localparam [2:0]   K_HOLE = 3'd0;                // no register: DECERR
+    localparam [2:0]   K_CSR  = 3'd1;                // 0x000..0x01C
+    localparam [2:0]   K_H    = 3'd2;                // H[i][j], i < N
+    localparam [2:0]   K_WU   = 3'd3;                // W[i][j], j >= i (stored)
+    localparam [2:0]   K_WL   = 3'd4;                // W[i][j], j < i (mirror)
+    localparam [2:0]   K_Y    = 3'd5;                // y[i], i < N
+    localparam [2:0]   K_X    = 3'd6;                // x[j], j < 6
+    localparam [2:0]   K_P    = 3'd7;                // P[k], k < 21
+
+    // ==================================================================
+    // Parameter checks (elaboration stops at a missing module)
+    // ==================================================================
+    generate
+        if (N < 6 || N > 16) begin : g_bad_n
+            ivisnav_regs_parameter_N_must_be_6_to_16 u_bad ();
+        end
+        if (NMAX != 16) begin : g_bad_nmax
+            ivisnav_regs_parameter_NMAX_must_be_16 u_bad ();
+        end
+    endgenerate
+
+    // ==================================================================
+    // Read slots: every distinct readable word has a slot number, in the
+    // order hole (slot 0, reads 0 with DECERR), CSRs, H, W upper triangle,
+    // y, x, P. A lower-triangle W address reads the slot of its mirror, so
+    // the read multiplexer has one input per distinct word.
+    // ==================================================================
+    localparam integer NCSR      = 8;                     // CSR words, 0x000..0x01C
+    localparam integer NW_UP     = N * (N + 1) / 2;       // stored W words
+    localparam integer SLOT_CSR  = 1;                     // first CSR slot
+    localparam integer SLOT_H    = SLOT_CSR + NCSR;       // first H slot
+    localparam integer SLOT_W    = SLOT_H + H_COLS * N;   // first W slot
+    localparam integer SLOT_Y    = SLOT_W + NW_UP;        // first y slot
+    localparam integer SLOT_X    = SLOT_Y + N;            // first x slot
+    localparam integer SLOT_P    = SLOT_X + NX;           // first P slot
+    localparam integer NSLOT     = SLOT_P + NP;           // slots, hole included
+    localparam integer SLOT_BITS = $clog2(NSLOT);         // width of a slot number
+    localparam integer NSLOT_PAD = 1 << SLOT_BITS;        // slots of the padded mux
+
+    // slot of W[i][j], i <= j: row-major upper triangle after SLOT_W
+    function integer w_slot;
+        input integer i, j;                // row, column, i <= j
+        integer r, base;
+        begin
+            base = 0;
+            for (r = 0; r < N; r = r + 1)
+                if (i == r)
+                    base = r * N - r * (r - 1) / 2;   // slots before row r
+            w_slot = SLOT_W + base + (j - i);
+        end
+    endfunction
+
+    // ==================================================================
+    // Address decoder: word address -> {region, slot}
+    // ==================================================================
+    function [3+SLOT_BITS-1:0] decode;
+        input [9:0] word;                 // byte address [11:2]
+        integer ba;                       // the byte address, word aligned
+        integer off;                      // word offset into the block
+        integer wi, wj;                   // W row and column
+        // only the low SLOT_BITS bits of the slot number are returned
+        /* verilator lint_off UNUSEDSIGNAL */
+        integer slot;
+        /* verilator lint_on UNUSEDSIGNAL */
+        reg [2:0] kind;
+        begin
+            ba   = {20'd0, word, 2'b00};
+            kind = K_HOLE;
+            slot = 0;
+            if (ba < ADDR_PASSES + 4) begin
+                kind = K_CSR;
+                slot = SLOT_CSR + ba / 4;
+            end else if (ba >= ADDR_H_BASE && ba < ADDR_H_BASE + 4 * H_COLS * N) begin
+                kind = K_H;
+                slot = SLOT_H + (ba - ADDR_H_BASE) / 4;
+            end else if (ba >= ADDR_W_BASE && ba < ADDR_W_BASE + 4 * NMAX * NMAX) begin
+                off = (ba - ADDR_W_BASE) / 4;
+                wi  = off / NMAX;
+                wj  = off % NMAX;
+                if (wi < N && wj < N) begin
+                    if (wj >= wi) begin
+                        kind = K_WU;
+                        slot = w_slot(wi, wj);
+                    end else begin
+                        kind = K_WL;
+                        slot = w_slot(wj, wi);
+                    end
+                end
+            end else if (ba >= ADDR_Y_BASE && ba < ADDR_Y_BASE + 4 * N) begin
+                kind = K_Y;
+                slot = SLOT_Y + (ba - ADDR_Y_BASE) / 4;
+            end else if (ba >= ADDR_X_BASE && ba < ADDR_X_BASE + 4 * NX) begin
+                kind = K_X;
+                slot = SLOT_X + (ba - ADDR_X_BASE) / 4;
+            end else if (ba >= ADDR_P_BASE && ba < ADDR_P_BASE + 4 * NP) begin
+                kind = K_P;
+                slot = SLOT_P + (ba - ADDR_P_BASE) / 4;
+            end
+            decode = {kind, slot[SLOT_BITS-1:0]};
+        end
+    endfunction
+
+    // ==================================================================
+    // Write address and write data channels: one holding register each
+    // ==================================================================
+    reg         aw_full;                  // an accepted address waits for its data
+    reg  [9:0]  aw_word_q;                // held address, [11:2]
+    reg         w_full;                   // an accepted data word waits for its address
+    reg  [31:0] w_data_q;                 // held data
+    reg  [3:0]  w_strb_q;                 // held strobes
+
+    assign S_AXI_AWREADY = !aw_full;
+    assign S_AXI_WREADY  = !w_full;
+
+    wire        aw_avail = aw_full || S_AXI_AWVALID;
+    wire        w_avail  = w_full  || S_AXI_WVALID;
+    wire [9:0]  wr_word  = aw_full ? aw_word_q : S_AXI_AWADDR[11:2];
+    wire [31:0] wr_data  = w_full  ? w_data_q  : S_AXI_WDATA;
+    wire [3:0]  wr_strb  = w_full  ? w_strb_q  : S_AXI_WSTRB;
+    // the write is performed at this edge
+    wire        wr_go    = aw_avail && w_avail && (!S_AXI_BVALID || S_AXI_BREADY);
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            aw_full <= 1'b0;
+        else
+            aw_full <= aw_avail && !wr_go;
+
+    always @(posedge S_AXI_ACLK)
+        if (!aw_full)
+            aw_word_q <= S_AXI_AWADDR[11:2];
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            w_full <= 1'b0;
+        else
+            w_full <= w_avail && !wr_go;
+
+    always @(posedge S_AXI_ACLK)
+        if (!w_full) begin
+            w_data_q <= S_AXI_WDATA;
+            w_strb_q <= S_AXI_WSTRB;
+        end
+
+    // ==================================================================
+    // Write decode and response
+    // ==================================================================
+    wire [3+SLOT_BITS-1:0] wr_dec  = decode(wr_word);
+    wire [2:0]             wr_kind = wr_dec[3+SLOT_BITS-1:SLOT_BITS];
+    wire [SLOT_BITS-1:0]   wr_slot = wr_dec[SLOT_BITS-1:0];
+    wire [11:0] wr_addr  = {wr_word, 2'b00};
+
+    reg  [1:0]  state;                    // FSM state (ST_*)
+    wire        busy     = (state == ST_COMPUTE);
+
+    // a write aimed at a stored input (H, W upper triangle, y)
+    wire        wr_input = (wr_kind == K_H) || (wr_kind == K_WU) || (wr_kind == K_Y);
+    // ... and performed: the inputs change only here
+    wire        wr_store = wr_go && wr_input && !busy;
+    // CTRL acts only on bits whose byte lane is strobed (all in lane 0)
+    wire        ctrl_wr  = wr_go && ({20'd0, wr_addr} == ADDR_CTRL) && wr_strb[0];
+    wire        soft_go  = ctrl_wr && wr_data[CTRL_SOFT_RESET_BIT];
+    wire        start_rq = ctrl_wr && wr_data[CTRL_START_BIT] && !soft_go;
+    wire        start_go = start_rq && !busy;
+    wire        clear_go = ctrl_wr && wr_data[CTRL_CLEAR_BIT] && !soft_go;
+    wire        done_go  = i_core_done && busy && !soft_go;
+    // registers that ARESETN and SOFT_RESET both clear
+    wire        clr      = !S_AXI_ARESETN || soft_go;
+
+    reg  [1:0]  wr_resp;
+    always @(*) begin
+        case (wr_kind)
+            K_HOLE:           wr_resp = RESP_DECERR;
+            K_CSR:            wr_resp = ({20'd0, wr_addr} == ADDR_CTRL) ? RESP_OKAY : RESP_SLVERR;
+            K_H, K_WU, K_Y:   wr_resp = busy ? RESP_SLVERR : RESP_OKAY;
+            default:          wr_resp = RESP_SLVERR;   // W mirror, x, P
+        endcase
+    end
+
+    // ==================================================================
+    // Write response channel
+    // ==================================================================
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            S_AXI_BVALID <= 1'b0;
+        else if (wr_go)
+            S_AXI_BVALID <= 1'b1;
+        else if (S_AXI_BREADY)
+            S_AXI_BVALID <= 1'b0;
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            S_AXI_BRESP <= RESP_OKAY;
+        else if (wr_go)
+            S_AXI_BRESP <= wr_resp;
+
+    // ==================================================================
+    // Input registers: H, W (upper triangle, mirrored), y. A stored
+    // register is written when wr_store (region H, W upper or y) and the
+    // slot is its own (the W mirror shares the slot but not the region),
+    // one byte lane per strobe bit. Each register also drives its slot of
+    // the read multiplexer.
+    // ==================================================================
+    wire [NSLOT_PAD*32-1:0] rd_words;     // slot s at [s*32 +: 32]
+    genvar gi, gj, gb;
+    generate
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_h_row
+            for (gj = 0; gj < H_COLS; gj = gj + 1) begin : g_h_col
+                localparam integer IDX  = H_COLS * gi + gj;  // H word number
+                localparam integer SLOT = SLOT_H + IDX;      // read slot
+                reg  [31:0] r;
+                wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
+                for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
+                    always @(posedge S_AXI_ACLK)
+                        if (clr)
+                            r[gb*8 +: 8] <= 8'd0;
+                        else if (we && wr_strb[gb])
+                            r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
+                end
+                assign o_h_flat[IDX*32 +: 32] = r;
+                assign rd_words[SLOT*32 +: 32] = r;
+            end
+        end
+
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_w_row
+            for (gj = gi; gj < N; gj = gj + 1) begin : g_w_col
+                localparam integer SLOT = w_slot(gi, gj);    // read slot
+                reg  [31:0] r;
+                wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
+                for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
+                    always @(posedge S_AXI_ACLK)
+                        if (clr)
+                            r[gb*8 +: 8] <= 8'd0;
+                        else if (we && wr_strb[gb])
+                            r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
+                end
+                assign o_w_flat[(N*gi+gj)*32 +: 32] = r;
+                assign rd_words[SLOT*32 +: 32] = r;
+                if (gj != gi) begin : g_mirror
+                    assign o_w_flat[(N*gj+gi)*32 +: 32] = r;
+                end
+            end
+        end
+
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_y
+            localparam integer SLOT = SLOT_Y + gi;           // read slot
+            reg  [31:0] r;
+            wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
+            for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
+                always @(posedge S_AXI_ACLK)
+                    if (clr)
+                        r[gb*8 +: 8] <= 8'd0;
+                    else if (we && wr_strb[gb])
+                        r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
+            end
+            assign o_y_flat[gi*32 +: 32] = r;
+            assign rd_words[SLOT*32 +: 32] = r;
+        end
+    endgenerate
+
+    // ==================================================================
+    // Control: FSM, start pulse, run flags, sticky errors, IRQ_EN
+    // ==================================================================
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            state <= ST_IDLE;
+        else if (busy) begin
+            if (i_core_done)
+                state <= ST_DONE;
+        end else if (start_go)
+            state <= ST_COMPUTE;
+        else if (wr_store)
+            state <= ST_SEND_DATA;
+        else if (clear_go && state == ST_DONE)
+            state <= ST_IDLE;
+
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            o_core_start <= 1'b0;
+        else
+            o_core_start <= start_go;
+
+    // o_core_reset: ARESETN directly, SOFT_RESET one cycle later
+    reg soft_q;
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            soft_q <= 1'b0;
+        else
+            soft_q <= soft_go;
+    assign o_core_reset = !S_AXI_ARESETN || soft_q;
+
+    // IRQ_EN survives SOFT_RESET (every strobed CTRL write sets it)
+    reg irq_en;
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            irq_en <= 1'b0;
+        else if (ctrl_wr)
+            irq_en <= wr_data[CTRL_IRQ_EN_BIT];
+
+    assign o_irq = (state == ST_DONE) && irq_en;
+
+    // sticky errors: set wins over a CLEAR in the same write
+    reg err_wbusy, err_sbusy;
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            err_wbusy <= 1'b0;
+        else if (wr_go && wr_input && busy)
+            err_wbusy <= 1'b1;
+        else if (clear_go)
+            err_wbusy <= 1'b0;
+
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            err_sbusy <= 1'b0;
+        else if (start_rq && busy)
+            err_sbusy <= 1'b1;
+        else if (clear_go)
+            err_sbusy <= 1'b0;
+
+    // ==================================================================
+    // Results: latched at i_core_done; CYCLES counted here
+    // ==================================================================
+    reg [2:0]        flags_q;             // {ILL_COND, OVERFLOW, SINGULAR}
+    reg [7:0]        passes_q;
+    reg [31:0]       cyc_cnt;             // edges since the START edge, +1
+    reg [31:0]       cycles_q;
+    reg [NX*32-1:0]  x_q;
+    reg [NP*32-1:0]  p_q;
+
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            flags_q <= 3'd0;
+        else if (start_go)
+            flags_q <= 3'd0;
+        else if (done_go)
+            flags_q <= i_flags;
+
+    always @(posedge S_AXI_ACLK)
+        if (clr)
+            cyc_cnt <= 32'd0;
+        else if (start_go)
+            cyc_cnt <= 32'd1;
+        else if (busy && cyc_cnt != 32'hFFFF_FFFF)
+            cyc_cnt <= cyc_cnt + 32'd1;
+
+    always @(posedge S_AXI_ACLK)
+        if (clr) begin
+            passes_q <= 8'd0;
+            cycles_q <= 32'd0;
+            x_q      <= {(NX*32){1'b0}};
+            p_q      <= {(NP*32){1'b0}};
+        end else if (done_go) begin
+            passes_q <= i_passes;
+            cycles_q <= cyc_cnt;
+            x_q      <= i_x_flat;
+            p_q      <= i_p_flat;
+        end
+
+    // ==================================================================
+    // Read address channel (one holding register) and read data channel
+    // ==================================================================
+    reg         ar_full;                  // an accepted address waits for R
+    reg  [9:0]  ar_word_q;                // held address, [11:2]
+
+    assign S_AXI_ARREADY = !ar_full;
+
+    wire        ar_avail = ar_full || S_AXI_ARVALID;
+    wire [9:0]  rd_word  = ar_full ? ar_word_q : S_AXI_ARADDR[11:2];
+    // the read is performed at this edge
+    wire        rd_go    = ar_avail && (!S_AXI_RVALID || S_AXI_RREADY);
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            ar_full <= 1'b0;
+        else
+            ar_full <= ar_avail && !rd_go;
+
+    always @(posedge S_AXI_ACLK)
+        if (!ar_full)
+            ar_word_q <= S_AXI_ARADDR[11:2];
+
+    // ------------------------------------------------------------------
+    // read multiplexer: one input per slot (the input registers drive
+    // theirs above); slot 0 and the padding read 0
+    // ------------------------------------------------------------------
+    wire [3+SLOT_BITS-1:0] rd_dec  = decode(rd_word);
+    wire [2:0]             rd_kind = rd_dec[3+SLOT_BITS-1:SLOT_BITS];
+    wire [SLOT_BITS-1:0]   rd_slot = rd_dec[SLOT_BITS-1:0];
+
+    reg  [31:0] ctrl_word, status_word;
+    always @(*) begin
+        ctrl_word                  = 32'd0;
+        ctrl_word[CTRL_IRQ_EN_BIT] = irq_en;
+
+        status_word                            = 32'd0;
+        status_word[STATUS_STATE_LSB +: 2]     = state;
+        status_word[STATUS_SINGULAR_BIT]       = flags_q[0];
+        status_word[STATUS_OVERFLOW_BIT]       = flags_q[1];
+        status_word[STATUS_ILL_COND_BIT]       = flags_q[2];
+        status_word[STATUS_ERR_WRITE_BUSY_BIT] = err_wbusy;
+        status_word[STATUS_ERR_START_BUSY_BIT] = err_sbusy;
+    end
+
+    assign rd_words[31:0] = 32'd0;
+    assign rd_words[(SLOT_CSR + ADDR_ID / 4) * 32 +: 32]      = ID_VALUE;
+    assign rd_words[(SLOT_CSR + ADDR_CONFIG0 / 4) * 32 +: 32] =
+        {X_FRAC[7:0], IN_FRAC[7:0], ITERS[7:0], N[7:0]};
+    assign rd_words[(SLOT_CSR + ADDR_CONFIG1 / 4) * 32 +: 32] =
+        {8'd0, A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
+    assign rd_words[(SLOT_CSR + ADDR_CONFIG2 / 4) * 32 +: 32] = LAT_NOMINAL[31:0];
+    assign rd_words[(SLOT_CSR + ADDR_CTRL / 4) * 32 +: 32]    = ctrl_word;
+    assign rd_words[(SLOT_CSR + ADDR_STATUS / 4) * 32 +: 32]  = status_word;
+    assign rd_words[(SLOT_CSR + ADDR_CYCLES / 4) * 32 +: 32]  = cycles_q;
+    assign rd_words[(SLOT_CSR + ADDR_PASSES / 4) * 32 +: 32]  = {24'd0, passes_q};
+    assign rd_words[SLOT_X * 32 +: NX * 32] = x_q;
+    assign rd_words[SLOT_P * 32 +: NP * 32] = p_q;
+    generate
+        if (NSLOT_PAD > NSLOT) begin : g_pad
+            assign rd_words[NSLOT_PAD*32-1 : NSLOT*32] = {((NSLOT_PAD - NSLOT)*32){1'b0}};
+        end
+    endgenerate
+
+    wire [31:0] rd_data = rd_words[{rd_slot, 5'd0} +: 32];
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN)
+            S_AXI_RVALID <= 1'b0;
+        else if (rd_go)
+            S_AXI_RVALID <= 1'b1;
+        else if (S_AXI_RREADY)
+            S_AXI_RVALID <= 1'b0;
+
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN) begin
+            S_AXI_RDATA <= 32'd0;
+            S_AXI_RRESP <= RESP_OKAY;
+        end else if (rd_go) begin
+            S_AXI_RDATA <= rd_data;
+            S_AXI_RRESP <= (rd_kind == K_HOLE) ? RESP_DECERR : RESP_OKAY;
+        end
+
+    // ==================================================================
+    // Unused inputs: the protection types and the byte offset of the
+    // addresses (the map is word aligned; [1:0] is ignored).
+    // ==================================================================
+    // Verilator lint_off UNUSEDSIGNAL
+    wire unused = &{1'b0, S_AXI_AWPROT, S_AXI_ARPROT,
+                    S_AXI_AWADDR[1:0], S_AXI_ARADDR[1:0]};
+    // Verilator lint_on UNUSEDSIGNAL
+
+endmodule
+
+`default_nettype wire

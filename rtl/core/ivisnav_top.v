@@ -1,0 +1,102 @@
+// ivisnav_top.v: the iVisNav rate-estimation core with its AXI4-Lite slave.
+//
+// Purpose: the IP a Zynq design instantiates. The ARM side (the driver,
+// harness/model/src/driver.rs) writes H, W and y through AXI4-Lite, starts a
+// run, waits for DONE (polling STATUS or the level interrupt o_irq) and reads
+// x, P, the flags and the cycle count. Register map: docs/registers.md.
+//   ivisnav_regs  AXI4-Lite slave, register file, IDLE/SEND_DATA/COMPUTE/DONE FSM
+//   ivisnav_core  the datapath (docs/architecture.md)
+`default_nettype none
+
+module ivisnav_top #(
+    parameter integer N     = 6,   // beacons (rows of H), 6..16
+    parameter integer ITERS = 3,   // solve passes (1 = plain binary32)
+    parameter integer X_INT = 12   // integer bits of the internal x format
+) (
+    input  wire        S_AXI_ACLK,     // clock
+    input  wire        S_AXI_ARESETN,  // synchronous reset, active low
+    input  wire [11:0] S_AXI_AWADDR,   // write address
+    input  wire [2:0]  S_AXI_AWPROT,   // ignored
+    input  wire        S_AXI_AWVALID,  // write address valid
+    output wire        S_AXI_AWREADY,  // write address ready
+    input  wire [31:0] S_AXI_WDATA,    // write data
+    input  wire [3:0]  S_AXI_WSTRB,    // write byte lanes
+    input  wire        S_AXI_WVALID,   // write data valid
+    output wire        S_AXI_WREADY,   // write data ready
+    output wire [1:0]  S_AXI_BRESP,    // write response
+    output wire        S_AXI_BVALID,   // write response valid
+    input  wire        S_AXI_BREADY,   // write response ready
+    input  wire [11:0] S_AXI_ARADDR,   // read address
+    input  wire [2:0]  S_AXI_ARPROT,   // ignored
+    input  wire        S_AXI_ARVALID,  // read address valid
+    output wire        S_AXI_ARREADY,  // read address ready
+    output wire [31:0] S_AXI_RDATA,    // read data
+    output wire [1:0]  S_AXI_RRESP,    // read response
+    output wire        S_AXI_RVALID,   // read data valid
+    input  wire        S_AXI_RREADY,   // read data ready
+    output wire        o_irq,          // level interrupt: DONE and IRQ_EN
+    output wire [3:0]  o_state         // datapath sequencer state (debug)
+);
+
+    // ==================================================================
+    // Formats and the nominal latency (docs/architecture.md)
+    // ==================================================================
+    localparam integer G_FRAC = 47 - $clog2(N + 1);
+    localparam integer A_FRAC = 47 - $clog2(N * N + 1);
+    localparam integer X_FRAC = 47 - X_INT;
+
+    /* verilator lint_off UNUSEDPARAM */
+`include "fpe_rom.vh"
+    /* verilator lint_on UNUSEDPARAM */
+
+    // The CYCLES count of a clean run (no refinement step refused, not
+    // singular): the datapath's START-pulse-to-DONE-pulse latency
+    // (core_model::latency) plus the cycle from the accepted START write to
+    // the START pulse.
+    localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 25 + (FPE_INV_LEN + 3)
+                           + 1 + 11 * (ITERS - 1) + ITERS * (22 + FPE_SOLVE_LEN + 3) + 22
+                           + 1;
+
+    // ==================================================================
+    // Register block and datapath
+    // ==================================================================
+    wire [N*6*32-1:0] h_flat;
+    wire [N*N*32-1:0] w_flat;
+    wire [N*32-1:0]   y_flat;
+    wire              core_start, core_reset, core_done;
+    wire [6*32-1:0]   x_flat;
+    wire [21*32-1:0]  p_flat;
+    wire [2:0]        flags;
+    wire [7:0]        passes;
+
+    ivisnav_regs #(
+        .N(N), .ITERS(ITERS), .IN_FRAC(31), .X_FRAC(X_FRAC), .G_FRAC(G_FRAC),
+        .A_FRAC(A_FRAC), .LAT_NOMINAL(LAT)
+    ) u_regs (
+        .S_AXI_ACLK(S_AXI_ACLK), .S_AXI_ARESETN(S_AXI_ARESETN),
+        .S_AXI_AWADDR(S_AXI_AWADDR), .S_AXI_AWPROT(S_AXI_AWPROT),
+        .S_AXI_AWVALID(S_AXI_AWVALID), .S_AXI_AWREADY(S_AXI_AWREADY),
+        .S_AXI_WDATA(S_AXI_WDATA), .S_AXI_WSTRB(S_AXI_WSTRB),
+        .S_AXI_WVALID(S_AXI_WVALID), .S_AXI_WREADY(S_AXI_WREADY),
+        .S_AXI_BRESP(S_AXI_BRESP), .S_AXI_BVALID(S_AXI_BVALID),
+        .S_AXI_BREADY(S_AXI_BREADY),
+        .S_AXI_ARADDR(S_AXI_ARADDR), .S_AXI_ARPROT(S_AXI_ARPROT),
+        .S_AXI_ARVALID(S_AXI_ARVALID), .S_AXI_ARREADY(S_AXI_ARREADY),
+        .S_AXI_RDATA(S_AXI_RDATA), .S_AXI_RRESP(S_AXI_RRESP),
+        .S_AXI_RVALID(S_AXI_RVALID), .S_AXI_RREADY(S_AXI_RREADY),
+        .o_h_flat(h_flat), .o_w_flat(w_flat), .o_y_flat(y_flat),
+        .o_core_start(core_start), .o_core_reset(core_reset),
+        .i_core_done(core_done), .i_x_flat(x_flat), .i_p_flat(p_flat),
+        .i_flags(flags), .i_passes(passes), .o_irq(o_irq));
+
+    /* verilator lint_off PINCONNECTEMPTY */
+    ivisnav_core #(.N(N), .ITERS(ITERS), .X_INT(X_INT)) u_core (
+        .i_clk(S_AXI_ACLK), .i_reset(core_reset), .i_start(core_start),
+        .i_h_flat(h_flat), .i_w_flat(w_flat), .i_y_flat(y_flat),
+        .o_busy(), .o_done(core_done), .o_x_flat(x_flat), .o_p_flat(p_flat),
+        .o_flags(flags), .o_passes(passes), .o_state(o_state));
+    /* verilator lint_on PINCONNECTEMPTY */
+
+endmodule
+
+`default_nettype wire
