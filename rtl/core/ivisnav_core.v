@@ -115,17 +115,6 @@ module ivisnav_core #(
             assign y_w[gi] = i_y_flat[gi*32 +: 32];
         end
     endgenerate
-    // row * 7 as shifts and adds on small words (no multiplier inference)
-    function integer row7(input [CW-1:0] i);
-        row7 = {21'd0, i, 3'd0} - {24'd0, i};
-    endfunction
-    function [31:0] h_at(input [CW-1:0] i, input [CW-1:0] j);
-        reg [CW+3:0] idx;
-        begin
-            idx  = {2'b00, i, 2'b00} + {3'b000, i, 1'b0} + {4'd0, j};   // 6i + j
-            h_at = h_w[{{(28-CW){1'b0}}, idx}];
-        end
-    endfunction
     function [31:0] w_at(input [CW-1:0] i, input [CW-1:0] j);
         reg [2*CW-1:0] idx;
         begin
@@ -188,6 +177,46 @@ module ivisnav_core #(
                 assign ab_flat[(gr*NC + gc)*48 +: 48] = q;
                 assign ab_w[gr*NC + gc] = q;
             end
+        end
+    endgenerate
+
+    // ------------------------------------------------------------------
+    // Operand selection networks. Each is a small multiplexer over one
+    // index (row ck, or column ck) per column/row, instead of a full
+    // multiplexer over a whole matrix per operand:
+    //   hsel[c] = H[ck][c]   (P1 operand b_c; P2 operand a = hsel[ci])
+    //   gsel[c] = G[ck][c]   (P2 operand b_c)
+    //   asel[j] = A[j][ck]   (residual operand b_j; CA reads asel[ci])
+    // ------------------------------------------------------------------
+    wire [31:0] hsel [0:5];
+    wire [47:0] gsel [0:NC-1];
+    wire [47:0] asel [0:5];
+    genvar sc, sr;
+    generate
+        for (sc = 0; sc < 6; sc = sc + 1) begin : g_hsel
+            wire [31:0] col [0:N-1];
+            for (sr = 0; sr < N; sr = sr + 1) begin : g_r
+                assign col[sr] = h_w[sr*6 + sc];
+            end
+            assign hsel[sc] = col[ck[$clog2(N)-1:0]];
+        end
+        for (sc = 0; sc < NC; sc = sc + 1) begin : g_gsel
+            wire [47:0] col [0:N-1];
+            for (sr = 0; sr < N; sr = sr + 1) begin : g_r
+                assign col[sr] = g_w[sr*NC + sc];
+            end
+            assign gsel[sc] = col[ck[$clog2(N)-1:0]];
+        end
+        for (sr = 0; sr < 6; sr = sr + 1) begin : g_asel
+            wire [47:0] row [0:7];
+            for (sc = 0; sc < 8; sc = sc + 1) begin : g_c
+                if (sc < NC) begin : g_v
+                    assign row[sc] = ab_w[sr*NC + sc];
+                end else begin : g_z
+                    assign row[sc] = 48'd0;
+                end
+            end
+            assign asel[sr] = row[ck[2:0]];
         end
     endgenerate
 
@@ -334,7 +363,7 @@ module ivisnav_core #(
                     m_last  <= (ck == NM1);
                     m_a     <= sx32(w_at(ci, ck));
                     for (c = 0; c < 6; c = c + 1)
-                        m_b[c*48 +: 48] <= sx32(h_at(ck, c[CW-1:0]));
+                        m_b[c*48 +: 48] <= sx32(hsel[c]);
                     m_b[6*48 +: 48] <= sx32(y_at(ck));
                     if (ck == NM1) begin
                         ck <= 0;
@@ -361,9 +390,9 @@ module ivisnav_core #(
                     m_valid <= 1'b1;
                     m_first <= (ck == 8'd0);
                     m_last  <= (ck == NM1);
-                    m_a     <= sx32(h_at(ck, ci));
+                    m_a     <= sx32(hsel[ci[2:0]]);
                     for (c = 0; c < NC; c = c + 1)
-                        m_b[c*48 +: 48] <= g_w[row7(ck) + c];
+                        m_b[c*48 +: 48] <= gsel[c];
                     if (ck == NM1) begin
                         ck <= 0;
                         ci <= ci + 1;
@@ -387,7 +416,7 @@ module ivisnav_core #(
             S_CA: begin
                 if (running) begin
                     ca_v      <= 1'b1;
-                    ca_in     <= ab_w[row7(ci) + {24'd0, ck}];
+                    ca_in     <= asel[ci[2:0]];
                     ca_tag[0] <= REG_A + tri_ij[5:0];
                     if (ck == ci) begin
                         ck <= 0;
@@ -440,7 +469,7 @@ module ivisnav_core #(
                         m_last  <= (ck == C5);
                         m_a     <= x[ck[2:0]];
                         for (c = 0; c < 6; c = c + 1)
-                            m_b[c*48 +: 48] <= ab_w[c*NC + {24'd0, ck}];
+                            m_b[c*48 +: 48] <= asel[c];
                         m_b[6*48 +: 48] <= 48'd0;
                         if (ck == C5) running <= 1'b0;
                         ck <= ck + 1;
