@@ -106,13 +106,13 @@ module fpe #(
     end
 
     // ==================================================================
-    // Register file: constants in 0..2, flip-flops above
+    // Register file: two single-write-port banks (LUT RAM), a per-address
+    // bank bit, and the constants 0..2 forced on read
     // ==================================================================
-    wire [NREG*32-1:0] rf;
-    assign rf[31:0]  = 32'h0000_0000;  // +0.0
-    assign rf[63:32] = 32'h3F80_0000;  // 1.0
-    assign rf[95:64] = 32'h3680_0000;  // 2^-18
-
+    // bank_m is written by the multiplier; bank_o by the adder, the
+    // reciprocal, the misc unit and the external load port (one per edge,
+    // guaranteed by the scheduler; see harness/model/src/fpe.rs). in_m[a]
+    // says which bank holds register a's current value.
     wire        mul_ov, add_ov, rcp_ov;
     wire [31:0] mul_res, add_res, rcp_res;
     reg  [5:0]  mul_dp [0:LMUL];
@@ -122,27 +122,55 @@ module fpe #(
     reg  [31:0] msc_res;
     reg  [5:0]  msc_dq;
 
-    genvar r;
-    generate
-        for (r = 3; r < NREG; r = r + 1) begin : g_rf
-            reg [31:0] q;
-            always @(posedge i_clk) begin
-                if (mul_ov && mul_dp[LMUL] == r)
-                    q <= mul_res;
-                else if (add_ov && add_dp[LADD] == r)
-                    q <= add_res;
-                else if (rcp_ov && rcp_dp[LRCP] == r)
-                    q <= rcp_res;
-                else if (msc_ov && msc_dq == r)
-                    q <= msc_res;
-                else if (i_wr_en && !o_busy && i_wr_addr == r)
-                    q <= i_wr_data;
-            end
-            assign rf[r*32 +: 32] = q;
-        end
-    endgenerate
+    reg  [31:0]     bank_m [0:NREG-1];
+    reg  [31:0]     bank_o [0:NREG-1];
+    reg  [NREG-1:0] in_m;
 
-    assign o_rd_data = rf[i_rd_addr*32 +: 32];
+    wire        ext_we = i_wr_en && !o_busy;
+    wire        o_we   = add_ov || rcp_ov || msc_ov || ext_we;
+    wire [5:0]  o_wa   = add_ov ? add_dp[LADD] : rcp_ov ? rcp_dp[LRCP] :
+                         msc_ov ? msc_dq : i_wr_addr;
+    wire [31:0] o_wd   = add_ov ? add_res : rcp_ov ? rcp_res :
+                         msc_ov ? msc_res : i_wr_data;
+
+    always @(posedge i_clk) begin
+        if (mul_ov)
+            bank_m[mul_dp[LMUL]] <= mul_res;
+        if (o_we)
+            bank_o[o_wa] <= o_wd;
+    end
+
+    always @(posedge i_clk) begin
+        if (i_reset)
+            in_m <= {NREG{1'b0}};
+        else begin
+            if (mul_ov)
+                in_m[mul_dp[LMUL]] <= 1'b1;
+            if (o_we)
+                in_m[o_wa] <= 1'b0;
+        end
+    end
+
+    function [31:0] rd(input [5:0] a);
+        case (a)
+            6'd0:    rd = 32'h0000_0000;  // +0.0
+            6'd1:    rd = 32'h3F80_0000;  // 1.0
+            6'd2:    rd = 32'h3680_0000;  // 2^-18
+            default: rd = in_m[a] ? bank_m[a] : bank_o[a];
+        endcase
+    endfunction
+
+    assign o_rd_data = rd(i_rd_addr);
+
+`ifndef SYNTHESIS
+    // the schedule must never book the shared write port twice
+    always @(posedge i_clk) begin
+        if (!i_reset && ({1'b0, add_ov} + {1'b0, rcp_ov} + {1'b0, msc_ov} > 2'd1)) begin
+            $display("fpe: two results for the shared write port in one cycle");
+            $stop;
+        end
+    end
+`endif
 
     // ==================================================================
     // Operand read stage (edge t+2)
@@ -165,13 +193,13 @@ module fpe #(
         end
         op_add_sub <= w_add_sub;
         op_msc_cmp <= w_msc_cmp;
-        op_mul_a   <= rf[w_mul_a*32 +: 32];
-        op_mul_b   <= rf[w_mul_b*32 +: 32];
-        op_add_a   <= rf[w_add_a*32 +: 32];
-        op_add_b   <= rf[w_add_b*32 +: 32];
-        op_rcp_b   <= rf[w_rcp_b*32 +: 32];
-        op_msc_a   <= rf[w_msc_a*32 +: 32];
-        op_msc_b   <= rf[w_msc_b*32 +: 32];
+        op_mul_a   <= rd(w_mul_a);
+        op_mul_b   <= rd(w_mul_b);
+        op_add_a   <= rd(w_add_a);
+        op_add_b   <= rd(w_add_b);
+        op_rcp_b   <= rd(w_rcp_b);
+        op_msc_a   <= rd(w_msc_a);
+        op_msc_b   <= rd(w_msc_b);
         op_msc_d   <= w_msc_d;
         mul_dp[0]  <= w_mul_d;
         add_dp[0]  <= w_add_d;

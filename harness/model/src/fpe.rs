@@ -15,7 +15,12 @@
 //! Timing contract with the RTL: an operation issued from ROM slot t reads
 //! its operands at edge t+2 and its result is written at edge t+L+3, where
 //! L is the unit latency; a consumer may therefore issue at slot >= t+L+2,
-//! and a register may be rewritten at the edge of its last read.
+//! and a register may be rewritten at the edge of its last read. The
+//! register file is two LUT-RAM banks with one write port each (the
+//! multiplier's, and one shared by the adder, reciprocal and misc units, and
+//! the external load port); a register's current bank is tracked per
+//! address, so allocation is unconstrained, but at most one shared-bank
+//! result may land on any edge.
 
 // Index loops below mirror the documented formulas (a_ij, l_ik, ...).
 #![allow(clippy::needless_range_loop)]
@@ -318,6 +323,13 @@ impl Schedule {
     }
 }
 
+/// True for operations whose result goes through the shared write port
+/// (adder, reciprocal, sign flip); the multiplier has a bank of its own and
+/// compares write nothing.
+pub fn writes_shared_bank(k: Kind) -> bool {
+    matches!(k, Kind::Add | Kind::Sub | Kind::Rcp | Kind::Neg)
+}
+
 /// List-schedules a program (critical path first) and allocates registers.
 pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let n = p.ops.len();
@@ -354,11 +366,20 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let mut done = 0;
     let mut slot = 0;
     let mut slots: Vec<Issue> = Vec::new();
+    // The register file is two single-write-port banks: the multiplier's
+    // and the shared one of the adder, reciprocal and misc units. At most
+    // one of the latter three may write on any edge.
+    let mut shared_write: std::collections::HashSet<usize> = std::collections::HashSet::new();
     while done < n {
         for unit in Unit::ALL {
             let mut best: Option<usize> = None;
             for i in 0..n {
                 if issue[i] != usize::MAX || p.ops[i].kind.unit() != unit {
+                    continue;
+                }
+                if writes_shared_bank(p.ops[i].kind)
+                    && shared_write.contains(&(slot + unit.latency() + 3))
+                {
                     continue;
                 }
                 if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
@@ -370,6 +391,9 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             if let Some(i) = best {
                 issue[i] = slot;
                 ready_at[i] = slot + unit.ready_after();
+                if writes_shared_bank(p.ops[i].kind) {
+                    shared_write.insert(slot + unit.latency() + 3);
+                }
                 done += 1;
             }
         }
@@ -652,6 +676,30 @@ mod tests {
                 s.len()
             );
             assert!(used < layout::NREG);
+        }
+    }
+
+    #[test]
+    fn shared_write_port_is_never_double_booked() {
+        for s in programs().expect("schedulable") {
+            let mut edges = std::collections::HashSet::new();
+            for (t, slot) in s.slots.iter().enumerate() {
+                for (u, unit) in Unit::ALL.iter().enumerate() {
+                    let shared = match (unit, slot.ops[u]) {
+                        (Unit::Mul, _) | (_, None) => false,
+                        (Unit::Misc, Some((_, _, _, cmp))) => !cmp,
+                        _ => true,
+                    };
+                    if shared {
+                        assert!(
+                            edges.insert(t + unit.latency() + 3),
+                            "{}: edge {}",
+                            s.name,
+                            t
+                        );
+                    }
+                }
+            }
         }
     }
 
