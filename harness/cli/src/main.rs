@@ -1,8 +1,9 @@
 //! `ivisnav`: the command-line front end of the iVisNav core harness.
 //!
 //! Subcommands: `benchtop` (the main job: the bench-top set through the RTL,
-//! checked against the bit-true model and the f64 reference) and `solve`
-//! (estimates for a recorded CSV). Exit codes: 0 success; 1 bad input or
+//! checked against the bit-true model and the f64 reference), `solve`
+//! (estimates for a recorded CSV) and `synth` (Yosys resources and logic
+//! depth against the paper's Table II). Exit codes: 0 success; 1 bad input or
 //! environment (the message names file, line and column); 2 a sample was
 //! flagged singular or overflow (all rows are still written); 3 the RTL and
 //! the bit-true model disagree.
@@ -52,6 +53,21 @@ enum Cmd {
         #[arg(long, default_value_t = DEFAULT_F0_HZ)]
         f0: f64,
     },
+    /// Synthesize with Yosys (synth_xilinx -family xc7); print resources vs the paper.
+    Synth {
+        /// Top module.
+        #[arg(long, default_value = "ivisnav_top")]
+        top: String,
+        /// Beacon count N (parameter of the top).
+        #[arg(long)]
+        n: Option<usize>,
+        /// The rtl/ directory.
+        #[arg(long, default_value = "rtl")]
+        rtl: PathBuf,
+        /// Keep the Yosys log here.
+        #[arg(long)]
+        log: Option<PathBuf>,
+    },
     /// Estimate every sample of a CSV (sensor-level or problem-level).
     Solve {
         /// Input CSV (format detected from the header).
@@ -91,6 +107,24 @@ fn main() -> ExitCode {
             f0,
             backend,
         } => solve(&input, output.as_deref(), f0, backend),
+        Cmd::Synth { top, n, rtl, log } => {
+            let opts = ivisnav::synth::SynthOptions {
+                top,
+                params: n
+                    .map(|n| vec![("N".to_string(), n.to_string())])
+                    .unwrap_or_default(),
+                rtl_root: rtl,
+                log,
+                ..ivisnav::synth::SynthOptions::default()
+            };
+            match ivisnav::synth::run_yosys(&opts) {
+                Ok(r) => {
+                    print!("{}", ivisnav::synth::format_table(&r));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
     }
 }
 

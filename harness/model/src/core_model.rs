@@ -205,7 +205,11 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 ///   `s = l_ij`; for k = j+1..i: `s = s + l_ik * m_kj`; `m_ij = -s`;
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
-///   for k = j+1..6: `s = s + m_ki * w_kj`; `P_ij = s`.
+///   for k = j+1..6: `s = s + m_ki * w_kj`; `P_ij = s`;
+/// - for j = 0..6 (variance inflation): `v = P_jj * a0_jj`; SINGULAR if
+///   `!(1 > v * 2^-18)`. A pivot test alone misses rank deficiency whose
+///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^18
+///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
 pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let add = |x: u32, y: u32| fp32::add(x, y).0;
@@ -254,6 +258,12 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
                 s = add(s, mul(m[k][i], w[k][j]));
             }
             p[tri_index(i, j)] = s;
+        }
+    }
+    for j in 0..6 {
+        let vif = mul(p[tri_index(j, j)], a_in[j][j]);
+        if !gt(ONE, mul(vif, PIVOT_REL)) {
+            singular = true;
         }
     }
     (p, singular)

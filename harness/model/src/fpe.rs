@@ -222,6 +222,19 @@ pub fn inv_program() -> Program {
             p.pin(s, P + tri_index(i, j));
         }
     }
+    // variance-inflation test: SINGULAR if P_jj a0_jj 2^-18 >= 1, i.e. the
+    // binary32 inverse amplifies coordinate j by 2^18 or more
+    for j in 0..6 {
+        let pj = Src::Val(
+            p.ops
+                .iter()
+                .position(|o| o.pin == Some(P + tri_index(j, j)))
+                .unwrap_or(0),
+        );
+        let vif = p.push(Kind::Mul, pj, a_in(j, j));
+        let scaled = p.push(Kind::Mul, vif, Src::Reg(TINY));
+        p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
+    }
     p.inputs = (0..21).map(|k| A + k).collect();
     p
 }

@@ -230,9 +230,7 @@ fn run_build(top: &str, n: usize) {
     }
     let core = std::cell::RefCell::new(Core::new(top, n, None));
     let mut runner = TestRunner::new(config());
-    // family 2 (rank deficient) is not in the random mix yet: see
-    // `rank_deficient_detection` below
-    let strategy = (any::<u64>(), prop_oneof![Just(0u8), Just(1u8), Just(3u8)]);
+    let strategy = (any::<u64>(), 0u8..4);
     let result = runner.run(&strategy, |(seed, family)| {
         check_case(&mut core.borrow_mut(), &params, seed, family)
     });
@@ -241,13 +239,11 @@ fn run_build(top: &str, n: usize) {
     }
 }
 
-/// Exactly rank-deficient geometries must raise a flag. Known gap: the
-/// binary32 LDL^T without pivoting can leave a rounding-noise pivot well
-/// above the 2^-18 threshold when the null vector has a small component on
-/// the last pivot's coordinate, so some cases return unflagged. Run with
-/// `--ignored` to see it; the fix (a variance-inflation test on P) is open.
+/// Exactly rank-deficient geometries only: each must raise a flag. (The
+/// pivot test alone missed some: a rounding-noise pivot stays well above
+/// 2^-18 a_kk when the null vector is small on the last pivot's coordinate;
+/// the variance-inflation test on P catches them.)
 #[test]
-#[ignore = "known gap in SINGULAR detection for rank-deficient geometries"]
 fn rank_deficient_detection() {
     let params = CoreParams::default();
     let core = std::cell::RefCell::new(Core::new("ivisnav_core", 6, None));
