@@ -82,3 +82,37 @@ fn benchtop_through_the_rtl() {
         f64::from(r.cycles.1) / 100.0
     );
 }
+
+/// The N = 8 build of the full top: random problems with 6 to 8 beacons
+/// (fewer rows are padded with zero weights by the driver) through AXI, each
+/// register image equal to the model's, CYCLES equal to the latency model.
+#[test]
+fn n8_top_through_the_driver() {
+    use ivisnav_model::core_model::{self, CoreParams};
+    use ivisnav_model::generators::{self, rng};
+    use ivisnav_model::quantize;
+    let mut m = AxiLiteMaster::open("ivisnav_top_n8", AxiConfig::default()).expect("open top");
+    m.reset(4).expect("reset");
+    let mut est = Estimator::new(m).expect("identify the core");
+    assert_eq!(est.params().n, 8);
+    let params = CoreParams {
+        n: 8,
+        ..CoreParams::default()
+    };
+    let progs = ivisnav_model::fpe::programs().expect("schedule");
+    let mut r = rng(88);
+    let mut done = 0;
+    while done < 40 {
+        let g = generators::well_spread(&mut r);
+        if g.problem.n() > 8 {
+            continue;
+        }
+        let s = quantize::quantize(&g.problem, 8).expect("quantize");
+        let raw = est.run_image(&s.input).expect("run");
+        let want = core_model::run(&params, &s.input);
+        assert_eq!(raw.out, want, "N = {} problem {done}", g.problem.n());
+        let lat = core_model::latency(&params, &want, progs[0].len(), progs[1].len()) as u32;
+        assert_eq!(raw.cycles, lat + core_model::START_TO_PULSE);
+        done += 1;
+    }
+}
