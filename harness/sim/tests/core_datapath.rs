@@ -3,104 +3,12 @@
 //! count, on the bench-top samples and on random problems at N = 6 and 8.
 
 use ivisnav_model::benchtop;
-use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
+use ivisnav_model::core_model::{self, CoreInput, CoreParams};
 use ivisnav_model::generators::{self, rng};
 use ivisnav_model::quantize;
-use ivisnav_sim::{Model, ModelOptions, Port};
 
-struct Core {
-    m: Model,
-    n: usize,
-    start: Port,
-    h: Port,
-    w: Port,
-    y: Port,
-    done: Port,
-    x: Port,
-    p: Port,
-    flags: Port,
-    passes: Port,
-    state: Port,
-    /// cycles spent in each sequencer state during the last run
-    phase_cycles: [u64; 16],
-}
-
-impl Core {
-    fn new(top: &str, n: usize) -> Core {
-        let opts = ModelOptions {
-            clock: "i_clk".into(),
-            ..ModelOptions::default()
-        };
-        let mut m = Model::with_options(top, &opts).expect("core model");
-        let rst = m.input("i_reset").expect("i_reset");
-        m.set(rst, 1);
-        m.ticks(2).expect("reset");
-        m.set(rst, 0);
-        let p = |n: &str| m.port(n).expect(n);
-        Core {
-            start: p("i_start"),
-            h: p("i_h_flat"),
-            w: p("i_w_flat"),
-            y: p("i_y_flat"),
-            done: p("o_done"),
-            x: p("o_x_flat"),
-            p: p("o_p_flat"),
-            flags: p("o_flags"),
-            passes: p("o_passes"),
-            state: p("o_state"),
-            phase_cycles: [0; 16],
-            m,
-            n,
-        }
-    }
-
-    /// Runs one image; returns the outputs and the start-to-done cycles.
-    fn run(&mut self, inp: &CoreInput) -> (CoreOutput, u64) {
-        let n = self.n;
-        let h: Vec<u32> = inp
-            .h
-            .iter()
-            .flat_map(|r| r.iter().map(|&v| v as u32))
-            .collect();
-        let mut w = vec![0u32; n * n];
-        for i in 0..n {
-            for j in 0..n {
-                let (a, b) = if i <= j { (i, j) } else { (j, i) };
-                w[n * i + j] = inp.w[a][b] as u32;
-            }
-        }
-        let y: Vec<u32> = inp.y.iter().map(|&v| v as u32).collect();
-        self.m.set_wide(self.h, &h).expect("h");
-        self.m.set_wide(self.w, &w).expect("w");
-        self.m.set_wide(self.y, &y).expect("y");
-        self.m.set(self.start, 1);
-        self.m.tick().expect("tick");
-        self.m.set(self.start, 0);
-        let mut cycles = 1;
-        self.phase_cycles = [0; 16];
-        self.phase_cycles[self.m.get(self.state) as usize] += 1;
-        while self.m.get(self.done) == 0 {
-            self.m.tick().expect("tick");
-            self.phase_cycles[self.m.get(self.state) as usize] += 1;
-            cycles += 1;
-            assert!(cycles < 5000, "core never finished");
-        }
-        let xw = self.m.get_wide(self.x);
-        let pw = self.m.get_wide(self.p);
-        let f = self.m.get(self.flags);
-        let out = CoreOutput {
-            x: core::array::from_fn(|j| xw[j]),
-            p: core::array::from_fn(|k| pw[k]),
-            flags: core_model::CoreFlags {
-                singular: f & 1 != 0,
-                overflow: f & 2 != 0,
-                ill_conditioned: f & 4 != 0,
-            },
-            passes: self.m.get(self.passes) as usize,
-        };
-        (out, cycles)
-    }
-}
+mod common;
+use common::Core;
 
 fn lens() -> (usize, usize) {
     let progs = ivisnav_model::fpe::programs().expect("schedule");
@@ -123,7 +31,7 @@ fn check(core: &mut Core, params: &CoreParams, inp: &CoreInput, what: &str) -> u
 #[test]
 fn benchtop_samples_match_model() {
     let params = CoreParams::default();
-    let mut core = Core::new("ivisnav_core", 6);
+    let mut core = Core::new("ivisnav_core", 6, None);
     let set = benchtop::generate(benchtop::DEFAULT_SEED);
     let samples = set.sensor_samples();
     let mut max_cycles = 0;
@@ -166,7 +74,7 @@ fn random_problems_match_model_n6_and_n8() {
             n,
             ..CoreParams::default()
         };
-        let mut core = Core::new(top, n);
+        let mut core = Core::new(top, n, None);
         let mut r = rng(11 + n as u64);
         let mut done = 0;
         let mut flagged = 0;

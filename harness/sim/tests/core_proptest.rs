@@ -10,85 +10,17 @@
 //! family (rerun with `IVISNAV_REPLAY_SEED=<seed>` to run just that case; add
 //! `IVISNAV_WAVES=/tmp/case.fst` to get its waveform).
 
-use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
+use ivisnav_model::core_model::{self, CoreInput, CoreParams};
 use ivisnav_model::generators::{self, rng, Generated};
 use ivisnav_model::quantize;
 use ivisnav_model::reference;
 use ivisnav_model::sensor::Problem;
-use ivisnav_sim::{Model, ModelOptions, Port};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
-struct Core {
-    m: Model,
-    n: usize,
-    ports: [Port; 9],
-}
-
-impl Core {
-    fn new(top: &str, n: usize, waves: Option<std::path::PathBuf>) -> Core {
-        let opts = ModelOptions {
-            clock: "i_clk".into(),
-            waves,
-            ..ModelOptions::default()
-        };
-        let mut m = Model::with_options(top, &opts).expect("core model");
-        let rst = m.input("i_reset").expect("i_reset");
-        m.set(rst, 1);
-        m.ticks(2).expect("reset");
-        m.set(rst, 0);
-        let names = [
-            "i_start", "i_h_flat", "i_w_flat", "i_y_flat", "o_done", "o_x_flat", "o_p_flat",
-            "o_flags", "o_passes",
-        ];
-        let ports = names.map(|p| m.port(p).expect(p));
-        Core { m, n, ports }
-    }
-
-    fn run(&mut self, inp: &CoreInput) -> CoreOutput {
-        let n = self.n;
-        let [start, hp, wp, yp, done, xp, pp, fp, np] = self.ports;
-        let h: Vec<u32> = inp
-            .h
-            .iter()
-            .flat_map(|r| r.iter().map(|&v| v as u32))
-            .collect();
-        let w: Vec<u32> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k / n, k % n);
-                let (a, b) = if i <= j { (i, j) } else { (j, i) };
-                inp.w[a][b] as u32
-            })
-            .collect();
-        let y: Vec<u32> = inp.y.iter().map(|&v| v as u32).collect();
-        self.m.set_wide(hp, &h).expect("h");
-        self.m.set_wide(wp, &w).expect("w");
-        self.m.set_wide(yp, &y).expect("y");
-        self.m.set(start, 1);
-        self.m.tick().expect("tick");
-        self.m.set(start, 0);
-        for _ in 0..5000 {
-            if self.m.get(done) != 0 {
-                break;
-            }
-            self.m.tick().expect("tick");
-        }
-        let xw = self.m.get_wide(xp);
-        let pw = self.m.get_wide(pp);
-        let f = self.m.get(fp);
-        CoreOutput {
-            x: core::array::from_fn(|j| xw[j]),
-            p: core::array::from_fn(|k| pw[k]),
-            flags: core_model::CoreFlags {
-                singular: f & 1 != 0,
-                overflow: f & 2 != 0,
-                ill_conditioned: f & 4 != 0,
-            },
-            passes: self.m.get(np) as usize,
-        }
-    }
-}
+mod common;
+use common::Core;
 
 /// A problem of at most `nmax` rows from one of four families.
 fn generate(seed: u64, family: u8, nmax: usize) -> Generated {
@@ -133,11 +65,11 @@ fn check_case(
     seed: u64,
     family: u8,
 ) -> Result<(), TestCaseError> {
-    let g = generate(seed, family, core.n);
-    let Ok(s) = quantize::quantize(&g.problem, core.n) else {
+    let g = generate(seed, family, core.n());
+    let Ok(s) = quantize::quantize(&g.problem, core.n()) else {
         return Ok(()); // e.g. W = 0: the driver refuses, nothing to run
     };
-    let got = core.run(&s.input);
+    let (got, _) = core.run(&s.input);
     let want = core_model::run(params, &s.input);
     prop_assert_eq!(
         &got,
