@@ -82,6 +82,23 @@ const TOPS: &[Top] = &[
         params: &[("N", "8")],
         flags: &[],
     },
+    // Randomized initial state (issue 6): every variable the RTL does not
+    // reset starts from the model's seeded random generator, and X
+    // assignments take unique values; run with RandReset::Random.
+    Top {
+        name: "ivisnav_top_xrand",
+        module: "ivisnav_top",
+        file: "rtl/core/ivisnav_top.v",
+        params: &[],
+        flags: &["--x-assign", "unique", "--x-initial", "unique"],
+    },
+    Top {
+        name: "sim_probe_xrand",
+        module: "sim_probe_tb",
+        file: "rtl/tb/sim_probe_tb.v",
+        params: &[],
+        flags: &["--x-assign", "unique", "--x-initial", "unique"],
+    },
     Top {
         name: "sim_probe_tb",
         module: "sim_probe_tb",

@@ -116,3 +116,41 @@ fn n8_top_through_the_driver() {
         done += 1;
     }
 }
+
+/// No output may depend on a register that reset does not define: the top
+/// built with `--x-assign unique --x-initial unique` and started from
+/// several random initial states (Verilator randReset(2), distinct seeds)
+/// gives the model's register images, bit for bit, on bench-top samples.
+#[test]
+fn random_initial_state_does_not_change_results() {
+    use ivisnav_model::core_model::{self, CoreParams};
+    use ivisnav_model::quantize;
+    use ivisnav_sim::{Model, ModelOptions, RandReset};
+    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
+        Ok(csvio::InputSet::Sensor(s)) => s,
+        other => panic!("vectors/benchtop.csv: {other:?}"),
+    };
+    let params = CoreParams::default();
+    for seed in [7u32, 1234, 987_654] {
+        let opts = ModelOptions {
+            clock: "S_AXI_ACLK".into(),
+            rand_reset: RandReset::Random,
+            seed,
+            ..ModelOptions::default()
+        };
+        let model = Model::with_options("ivisnav_top_xrand", &opts).expect("xrand top");
+        let mut m = AxiLiteMaster::new(model, AxiConfig::default()).expect("master");
+        m.reset(4).expect("reset");
+        let mut est = Estimator::new(m).expect("identify the core");
+        for (id, meas) in samples.iter().step_by(100) {
+            let prob = meas.to_problem(DEFAULT_F0_HZ).expect("problem");
+            let s = quantize::quantize(&prob, 6).expect("quantize");
+            let raw = est.run_image(&s.input).expect("run");
+            assert_eq!(
+                raw.out,
+                core_model::run(&params, &s.input),
+                "seed {seed} sample {id}"
+            );
+        }
+    }
+}

@@ -76,3 +76,28 @@ fn unwritable_trace_path_is_an_error() {
         Err(SimError::Trace { .. })
     ));
 }
+
+#[test]
+fn random_initial_state_follows_the_seed() {
+    use ivisnav_sim::RandReset;
+    // o_wide has no reset: its value before the first edge is the initial
+    // state, which --x-initial unique + randReset(2) draws from the seed
+    let first = |seed: u32, rr: RandReset, top: &str| {
+        let opts = ModelOptions {
+            rand_reset: rr,
+            seed,
+            ..ModelOptions::default()
+        };
+        let m = Model::with_options(top, &opts).expect("model");
+        m.get(m.port("o_wide").expect("o_wide"))
+    };
+    let a = first(1, RandReset::Random, "sim_probe_xrand");
+    let b = first(2, RandReset::Random, "sim_probe_xrand");
+    assert_ne!(a, b, "different seeds must give different initial states");
+    assert_eq!(
+        a,
+        first(1, RandReset::Random, "sim_probe_xrand"),
+        "same seed, same state"
+    );
+    assert_eq!(first(1, RandReset::Zeros, "sim_probe_xrand"), 0);
+}
