@@ -728,13 +728,16 @@ impl AxiLiteMaster {
         m.set(p.arprot, u64::from(d.arprot));
         m.set(p.rready, u64::from(d.rready));
         self.applied = d;
+        // settle now: the next step may see no change and skip its eval;
+        // an error here comes back from that step's clock edge
+        let _ = self.model.eval();
     }
 
-    /// Applies what changed since the last cycle.
-    fn apply(&mut self) {
+    /// Applies what changed since the last cycle; true if anything did.
+    fn apply(&mut self) -> bool {
         let (p, d, a) = (self.p, self.staged, self.applied);
         if d == a {
-            return;
+            return false;
         }
         let m = &mut self.model;
         if d.aresetn != a.aresetn {
@@ -774,13 +777,17 @@ impl AxiLiteMaster {
             m.set(p.rready, u64::from(d.rready));
         }
         self.applied = d;
+        true
     }
 
     /// Drives the staged inputs, settles, samples, checks, clocks. Returns
     /// the sample (what the slave saw at the edge just taken).
     fn step(&mut self) -> Result<Sample, AxiError> {
-        self.apply();
-        self.model.eval()?;
+        // With unchanged inputs the outputs are already settled by the last
+        // edge's evaluation; only new inputs need a combinational settle.
+        if self.apply() {
+            self.model.eval()?;
+        }
         let (p, d) = (self.p, self.applied);
         let m = &self.model;
         let bvalid = m.get(p.bvalid) != 0;
