@@ -14,8 +14,9 @@
 //                  [1] OF overflow (finite operands, result rounded to inf)
 //                  [0] UF underflow (nonzero result flushed to zero)
 //
-// Pipeline: LATENCY = 4. A vector presented with i_valid at clock edge k
-// appears with o_valid after edge k+4. One vector per cycle.
+// Pipeline: LATENCY = 4. A vector sampled at clock edge k (i_valid high
+// before it) can be sampled at the outputs, with o_valid, at edge k+4
+// (o_valid is high after edge k+3). One vector per cycle.
 //   S1 unpack, classify, order by magnitude, exponent difference
 //   S2 align the smaller significand (with sticky), add or subtract
 //   S3 leading-zero count and normalize
