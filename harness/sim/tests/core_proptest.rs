@@ -7,8 +7,10 @@
 //!
 //! Cases: 256 per build by default; `PROPTEST_CASES` raises the count and
 //! `PROPTEST_RNG_SEED` fixes the seed. A failure prints the case's seed and
-//! family (rerun with `IVISNAV_REPLAY_SEED=<seed>` to run just that case; add
-//! `IVISNAV_WAVES=/tmp/case.fst` to get its waveform).
+//! family, and a bit mismatch writes that case's waveform automatically to
+//! `target/ivisnav-failures/core_proptest-<seed>-<family>.fst`; rerun with
+//! `IVISNAV_REPLAY_SEED=<seed>` to run just that case (add
+//! `IVISNAV_WAVES=/tmp/case.fst` for a trace of the replay).
 
 use ivisnav_model::core_model::{self, CoreInput, CoreParams};
 use ivisnav_model::generators::{self, rng, Generated};
@@ -71,13 +73,18 @@ fn check_case(
     };
     let (got, _) = core.run(&s.input);
     let want = core_model::run(params, &s.input);
-    prop_assert_eq!(
-        &got,
-        &want,
-        "seed {} family {}: RTL and model differ",
-        seed,
-        family
-    );
+    if got != want {
+        // keep the evidence: the failing case's waveform, automatically
+        let fst = core.dump_waves(&s.input, &format!("core_proptest-{seed}-{family}"));
+        prop_assert_eq!(
+            &got,
+            &want,
+            "seed {} family {}: RTL and model differ (waves: {})",
+            seed,
+            family,
+            fst.display()
+        );
+    }
     let nan = |v: &u32| ivisnav_model::fp32::is_nan(*v);
     prop_assert!(
         !got.x.iter().any(nan) && !got.p.iter().any(nan),
@@ -196,4 +203,17 @@ fn random_problems_n6() {
 #[test]
 fn random_problems_n8_with_n_6_to_8() {
     run_build("ivisnav_core_n8", 8);
+}
+
+/// The automatic waveform of a failing case really is written (exercised
+/// here on a passing case, since no case fails).
+#[test]
+fn failure_waveforms_are_written() {
+    let core = Core::new("ivisnav_core", 6, None);
+    let g = generate(42, 0, 6);
+    let s = quantize::quantize(&g.problem, 6).expect("quantize");
+    let path = core.dump_waves(&s.input, "selftest");
+    let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    assert!(len > 1000, "{}: {len} bytes", path.display());
+    let _ = std::fs::remove_file(&path);
 }

@@ -11,6 +11,7 @@ use ivisnav_sim::{Model, ModelOptions, Port};
 /// One datapath instance.
 pub struct Core {
     m: Model,
+    top: String,
     n: usize,
     start: Port,
     h: Port,
@@ -53,8 +54,22 @@ impl Core {
             state: p("o_state"),
             phase_cycles: [0; 16],
             m,
+            top: top.to_string(),
             n,
         }
+    }
+
+    /// Replays `inp` on a fresh instance that writes an FST trace to
+    /// `target/ivisnav-failures/<name>.fst`; returns the path.
+    pub fn dump_waves(&self, inp: &CoreInput, name: &str) -> std::path::PathBuf {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/ivisnav-failures");
+        let _ = std::fs::create_dir_all(&dir);
+        let path = dir.join(format!("{name}.fst"));
+        let mut fresh = Core::new(&self.top, self.n, Some(path.clone()));
+        let _ = fresh.run(inp);
+        fresh.m.close_waves();
+        path
     }
 
     /// Beacon count of the build.
