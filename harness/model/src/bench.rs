@@ -111,7 +111,7 @@ pub fn run_set<B: RegisterBus>(
             msg: e.to_string(),
         })?;
         let s = quantize::quantize(&prob, params.n).map_err(|e| drv(e.into()))?;
-        let est_out = est.estimate_problem(&prob).map_err(drv)?;
+        let est_out = est.estimate_scaled(&s).map_err(drv)?;
         let want = core_model::run(&params, &s.input);
         let bit_exact = est_out.raw.out == want;
         if !bit_exact {

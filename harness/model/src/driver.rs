@@ -12,7 +12,7 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::bus::RegisterBus;
 use crate::core_model::{CoreFlags, CoreInput, CoreOutput, CoreParams};
-use crate::quantize::{self, QuantizeError};
+use crate::quantize::{self, QuantizeError, Scaled};
 use crate::regs::{self, ctrl, status, Config0, State};
 use crate::sensor::{Measurements, ModelError, Problem};
 
@@ -233,6 +233,11 @@ impl<B: RegisterBus> Estimator<B> {
     /// Estimates the rates of one least-squares problem.
     pub fn estimate_problem(&mut self, p: &Problem) -> Result<Estimate, DriverError<B::Error>> {
         let s = quantize::quantize(p, self.params.n)?;
+        self.estimate_scaled(&s)
+    }
+
+    /// Estimates the rates of an already scaled and quantized problem.
+    pub fn estimate_scaled(&mut self, s: &Scaled) -> Result<Estimate, DriverError<B::Error>> {
         let raw = self.run_image(&s.input)?;
         if raw.out.flags.singular {
             return Err(DriverError::Singular { cycles: raw.cycles });
@@ -240,7 +245,7 @@ impl<B: RegisterBus> Estimator<B> {
         if raw.out.flags.overflow {
             return Err(DriverError::Overflow { cycles: raw.cycles });
         }
-        let (x, pm) = quantize::unscale(&s, &raw.out);
+        let (x, pm) = quantize::unscale(s, &raw.out);
         let mut warnings = Vec::new();
         if raw.out.flags.ill_conditioned {
             warnings.push(Warning::IllConditioned);

@@ -212,6 +212,7 @@ pub fn inv_program() -> Program {
             w[k][j] = p.push(Kind::Mul, m[k][j], inv[k]);
         }
     }
+    let mut p_diag = [ZERO_SRC; 6];
     for i in 0..6 {
         for j in i..6 {
             let mut s = if i == j { inv[j] } else { w[j][i] };
@@ -220,18 +221,15 @@ pub fn inv_program() -> Program {
                 s = p.push(Kind::Add, s, prod);
             }
             p.pin(s, P + tri_index(i, j));
+            if i == j {
+                p_diag[j] = s;
+            }
         }
     }
     // variance-inflation test: SINGULAR if P_jj a0_jj 2^-18 >= 1, i.e. the
     // binary32 inverse amplifies coordinate j by 2^18 or more
     for j in 0..6 {
-        let pj = Src::Val(
-            p.ops
-                .iter()
-                .position(|o| o.pin == Some(P + tri_index(j, j)))
-                .unwrap_or(0),
-        );
-        let vif = p.push(Kind::Mul, pj, a_in(j, j));
+        let vif = p.push(Kind::Mul, p_diag[j], a_in(j, j));
         let scaled = p.push(Kind::Mul, vif, Src::Reg(TINY));
         p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
     }

@@ -326,16 +326,13 @@ impl Model {
 
     /// Settles combinational logic without a clock edge.
     pub fn eval(&mut self) -> Result<(), SimError> {
-        let cycles = self.cycles();
-        let top = self.top.clone();
-        self.inner
-            .pin_mut()
-            .eval()
-            .map_err(|e| SimError::Simulation {
-                top,
-                cycles,
-                msg: e.what().to_string(),
-            })
+        // no allocation on the success path: this runs every AXI cycle
+        let res = self.inner.pin_mut().eval();
+        res.map_err(|e| SimError::Simulation {
+            top: self.top.clone(),
+            cycles: self.cycles(),
+            msg: e.what().to_string(),
+        })
     }
 
     /// One clock cycle: rising edge, then falling edge.

@@ -1,7 +1,8 @@
 //! RTL house rules, checked on every file under `rtl/`:
 //! - one module per file, named after the file;
 //! - `default_nettype none` at the top;
-//! - `verilator --lint-only -Wall` is clean (waivers must be local);
+//! - `verilator --lint-only -Wall` is clean (waivers must be local), by the
+//!   project's lint command `bash ci/lint.sh`;
 //! - Icarus Verilog (`iverilog -g2012`) accepts it, when installed.
 
 use std::path::{Path, PathBuf};
@@ -77,21 +78,16 @@ fn one_module_per_file_with_default_nettype_none() {
 
 #[test]
 fn verilator_lint_wall_is_clean() {
-    let dirs = lib_dirs();
-    for f in rtl_files() {
-        let mut cmd = Command::new("verilator");
-        cmd.args(["--lint-only", "-Wall"]);
-        for d in &dirs {
-            cmd.arg("-y").arg(d);
-        }
-        let out = cmd.arg(&f).output().expect("run verilator");
-        assert!(
-            out.status.success(),
-            "verilator --lint-only -Wall {}:\n{}",
-            f.display(),
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
+    // the project's lint command, so this test and `bash ci/lint.sh` agree
+    let out = Command::new("bash")
+        .arg(root().join("ci/lint.sh"))
+        .output()
+        .expect("run ci/lint.sh");
+    assert!(
+        out.status.success(),
+        "bash ci/lint.sh:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
