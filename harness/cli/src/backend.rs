@@ -56,11 +56,13 @@ impl RegisterBus for AnyBus {
     }
 }
 
-/// The Verilated top for a beacon count.
+/// The Verilated top for a beacon count: the smallest build with at least
+/// `n` rows (the driver pads a smaller problem with zero-weight rows, which
+/// leaves its solution unchanged).
 pub fn rtl_top(n: usize) -> Option<&'static str> {
     match n {
         6 => Some("ivisnav_top"),
-        8 => Some("ivisnav_top_n8"),
+        7 | 8 => Some("ivisnav_top_n8"),
         _ => None,
     }
 }
@@ -75,7 +77,7 @@ pub fn open(backend: Backend, n: usize) -> Result<Estimator<AnyBus>, String> {
         Backend::Rtl => {
             let top = rtl_top(n).ok_or_else(|| {
                 format!(
-                    "no RTL build for N = {n} (built: N = 6 `ivisnav_top`, N = 8 `ivisnav_top_n8`)"
+                    "no RTL build for N = {n} beacons (built: N = 6 `ivisnav_top`, N = 8 `ivisnav_top_n8`, which takes 6 to 8)"
                 )
             })?;
             let mut m = AxiLiteMaster::open(top, AxiConfig::default())

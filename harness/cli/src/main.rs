@@ -230,11 +230,17 @@ fn solve(input: &Path, output: Option<&Path>, f0: f64, backend: Backend) -> Exit
         Ok(InputSet::Problem(p)) => p.into_iter().map(|(id, p)| (id, Ok(p))).collect(),
         Err(e) => return fail(e),
     };
-    let n = match problems.first() {
-        Some((_, Ok(p))) => p.n(),
-        Some((id, Err(e))) => return fail(format!("{}: sample {id}: {e}", input.display())),
-        None => return fail(format!("{}: no samples", input.display())),
-    };
+    // the build must take the largest sample
+    let mut n = 0;
+    for (id, p) in &problems {
+        match p {
+            Ok(p) => n = n.max(p.n()),
+            Err(e) => return fail(format!("{}: sample {id}: {e}", input.display())),
+        }
+    }
+    if problems.is_empty() {
+        return fail(format!("{}: no samples", input.display()));
+    }
     let mut est = match backend::open(backend, n) {
         Ok(e) => e,
         Err(e) => return fail(e),

@@ -171,3 +171,195 @@ fn singular_samples_exit_2_with_every_row_written() {
     assert!(rows[0].contains(",ok,"), "{}", rows[0]);
     assert!(rows[1].contains(",singular,"), "{}", rows[1]);
 }
+
+/// Runs `solve` on `text` (named bad.csv) with an output path, and returns
+/// the exit code, stderr, and whether anything besides the input was left.
+fn solve_text(text: &str, backend: &str) -> (Option<i32>, String, Vec<String>) {
+    let dir = tempfile::tempdir().expect("tmp");
+    let input = dir.path().join("bad.csv");
+    std::fs::write(&input, text).expect("write");
+    let output = dir.path().join("out.csv");
+    let out = ivisnav()
+        .args(["solve", "--backend", backend, "--input"])
+        .arg(&input)
+        .arg("--output")
+        .arg(&output)
+        .output()
+        .expect("run");
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "bad.csv")
+        .collect();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        left,
+    )
+}
+
+fn set_field(lines: &mut [String], line: usize, col: usize, value: &str) {
+    let mut f: Vec<String> = lines[line - 1].split(',').map(str::to_string).collect();
+    f[col] = value.to_string();
+    lines[line - 1] = f.join(",");
+}
+
+/// Every kind of malformed input (csvio's error kinds): exit 1, the message
+/// names the file, the line and the column, and no output file is left.
+#[test]
+fn every_malformed_kind_exits_1_naming_the_place_with_no_output() {
+    let good: Vec<String> = first_samples(2).lines().map(str::to_string).collect();
+    type Mutate = fn(&mut Vec<String>);
+    let cases: [(&str, Mutate, &str); 10] = [
+        (
+            "missing column",
+            |l| {
+                for s in l.iter_mut() {
+                    let cut = s.rfind(',').expect("comma");
+                    s.truncate(cut);
+                }
+            },
+            "bad.csv, line 1, column 10 (sigma): missing column",
+        ),
+        (
+            "missing field",
+            |l| {
+                let cut = l[2].rfind(',').expect("comma");
+                l[2].truncate(cut);
+            },
+            "bad.csv, line 3, column 10 (sigma): missing value",
+        ),
+        (
+            "not a number",
+            |l| set_field(l, 2, 8, "fast"),
+            "bad.csv, line 2, column 9 (dphi): not a number",
+        ),
+        (
+            "not finite",
+            |l| set_field(l, 4, 8, "inf"),
+            "bad.csv, line 4, column 9 (dphi): not finite",
+        ),
+        (
+            "sigma not positive",
+            |l| set_field(l, 5, 9, "0"),
+            "bad.csv, line 5, column 10 (sigma): sigma = 0",
+        ),
+        (
+            "zero direction",
+            |l| {
+                for c in 2..5 {
+                    set_field(l, 6, c, "0");
+                }
+            },
+            "bad.csv, line 6, column 3 (rhat_x)",
+        ),
+        (
+            "non-unit direction",
+            |l| set_field(l, 3, 2, "0.95"),
+            "bad.csv, line 3, column 3 (rhat_x)",
+        ),
+        (
+            "too few rows",
+            |l| {
+                l.remove(6);
+            },
+            "bad.csv, line 2, column 1 (sample): sample 0 has 5 rows",
+        ),
+        (
+            "non-contiguous sample",
+            |l| {
+                let again = l[1].clone();
+                l.push(again);
+            },
+            "bad.csv, line 14, column 1 (sample): sample 0 appears again",
+        ),
+        (
+            "unknown header",
+            |l| l[0] = "foo,bar".into(),
+            "bad.csv, line 1: unrecognised header",
+        ),
+    ];
+    for (what, mutate, want) in cases {
+        let mut lines = good.clone();
+        mutate(&mut lines);
+        let (code, err, left) = solve_text(&(lines.join("\n") + "\n"), "model");
+        assert_eq!(code, Some(1), "{what}: {err}");
+        assert!(err.contains(want), "{what}: expected `{want}` in: {err}");
+        assert!(left.is_empty(), "{what}: left {left:?}");
+    }
+}
+
+fn problem_level(rows: usize) -> String {
+    let mut t = String::from("sample,row,h1,h2,h3,h4,h5,h6,y,sigma\n");
+    for r in 0..rows {
+        let mut h = [0.1f64; 6];
+        h[r % 6] = 1.0;
+        if r >= 6 {
+            h[(r + 1) % 6] = -0.7;
+        }
+        let cols: Vec<String> = h.iter().map(|v| v.to_string()).collect();
+        t += &format!("0,{r},{},0.1,0.01\n", cols.join(","));
+    }
+    t
+}
+
+/// A sample with more beacons than any RTL build takes is refused with the
+/// builds named; one of 7 runs on the N = 8 build (padded with a zero-weight
+/// row) with that build's latency.
+#[test]
+fn wrong_n_for_the_build_exits_1_and_7_rows_use_the_n8_build() {
+    let (code, err, left) = solve_text(&problem_level(9), "rtl");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("no RTL build for N = 9 beacons") && err.contains("N = 8"),
+        "{err}"
+    );
+    assert!(left.is_empty(), "left {left:?}");
+    let (code, err, _) = solve_text(&problem_level(17), "model");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("N = 17"), "{err}");
+
+    let dir = tempfile::tempdir().expect("tmp");
+    let input = dir.path().join("p7.csv");
+    std::fs::write(&input, problem_level(7)).expect("write");
+    let out = ivisnav()
+        .args(["solve", "--backend", "rtl", "--input"])
+        .arg(&input)
+        .output()
+        .expect("run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let row: Vec<&str> = text.lines().nth(1).expect("a row").split(',').collect();
+    assert_eq!(row[7], "ok");
+    let n8 = ivisnav_model::core_model::CoreParams {
+        n: 8,
+        ..Default::default()
+    };
+    let progs = ivisnav_model::fpe::programs().expect("schedule");
+    let nominal =
+        ivisnav_model::core_model::nominal_latency(&n8, progs[0].len(), progs[1].len()) + 1;
+    assert_eq!(row[8], nominal.to_string(), "N = 8 build's CYCLES");
+}
+
+/// A missing input leaves no output file behind either.
+#[test]
+fn missing_input_leaves_no_output() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let output = dir.path().join("out.csv");
+    let out = ivisnav()
+        .args(["solve", "--backend", "model", "--input"])
+        .arg(dir.path().join("absent.csv"))
+        .arg("--output")
+        .arg(&output)
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("absent.csv"), "{err}");
+    assert!(!output.exists());
+}

@@ -35,7 +35,7 @@ pub enum DriverError<E: std::error::Error> {
     #[error("cannot quantize: {0}")]
     Quantize(#[from] QuantizeError),
     /// The normal matrix is singular to working precision.
-    #[error("the core reports SINGULAR (a pivot at or below 2^-24 of its diagonal) after {cycles} cycles")]
+    #[error("the core reports SINGULAR (a pivot at or below 2^-18 of its diagonal, or a variance inflation P_jj a_jj of 2^18 or more) after {cycles} cycles")]
     Singular {
         /// START to DONE cycles.
         cycles: u32,

@@ -54,13 +54,30 @@ pub struct Scaled {
     pub y_exp: i32,
 }
 
-/// The exponent e with m * 2^e in [0.5, 1), for finite m > 0.
+/// `v * 2^e`, exact whenever the result is a normal number (also for
+/// exponents beyond the +-1022 that `powi` alone can reach, as the extreme
+/// scalings of subnormal or huge inputs need).
+pub fn scale2(v: f64, e: i32) -> f64 {
+    let (mut v, mut e) = (v, e);
+    while e > 1000 {
+        v *= 2f64.powi(1000);
+        e -= 1000;
+    }
+    while e < -1000 {
+        v *= 2f64.powi(-1000);
+        e += 1000;
+    }
+    v * 2f64.powi(e)
+}
+
+/// The exponent e with m * 2^e in [0.5, 1), for finite m > 0 (subnormal m
+/// included: e is then above 1022).
 pub fn unit_exponent(m: f64) -> i32 {
     let mut e = -(m.log2().floor() as i32) - 1;
-    while m * 2f64.powi(e) >= 1.0 {
+    while scale2(m, e) >= 1.0 {
         e -= 1;
     }
-    while m * 2f64.powi(e) < 0.5 {
+    while scale2(m, e) < 0.5 {
         e += 1;
     }
     e
@@ -114,20 +131,31 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
         let m = (0..n).map(|i| p.h[(i, j)].abs()).fold(0.0, f64::max);
         *c = if m > 0.0 { unit_exponent(m) } else { 0 };
     }
-    // only the upper triangle is written; it is what the core reads
-    // Balance the diagonal of A = H^T W H: scale down (never up, so the
-    // Q1.31 range still holds) every column whose diagonal entry exceeds the
-    // smallest by 4x or more, by whole factors of 2 per factor of 4. With
-    // A's diagonal within a factor 4, binary32 rounding noise in a pivot is
-    // ~n 2^-24 of its diagonal, which the core's 2^-24 relative pivot test
-    // separates from genuine pivots (docs/numerics.md).
+    // Only the upper triangle of W is written; it is what the core reads.
+    let wmax = (0..n)
+        .flat_map(|i| (i..n).map(move |j| (i, j)))
+        .map(|(i, j)| p.w[(i, j)].abs())
+        .fold(0.0, f64::max);
+    if wmax == 0.0 {
+        return Err(QuantizeError::ZeroWeight);
+    }
+    let w_exp = unit_exponent(wmax);
+    // Balance the diagonal of A' = H'^T W' H' (computed from the already
+    // scaled H' and W', whose entries are below 1, so no overflow whatever
+    // the input's scale): scale down (never up, so the Q1.31 range still
+    // holds) every column whose diagonal entry exceeds the smallest by 4x or
+    // more, by whole factors of 2 per factor of 4. With A's diagonal within a
+    // factor 4, binary32 rounding noise in a pivot is ~n 2^-24 of its
+    // diagonal, which the core's 2^-18 relative pivot test separates from
+    // genuine pivots (docs/numerics.md).
     let diag: Vec<f64> = (0..6)
         .map(|j| {
-            let s = 2f64.powi(col_exp[j]);
             let mut acc = 0.0;
             for i in 0..n {
+                let hij = scale2(p.h[(i, j)], col_exp[j]);
                 for k in 0..n {
-                    acc += p.h[(i, j)] * s * p.w[(i, k)] * p.h[(k, j)] * s;
+                    let (a, b) = if i <= k { (i, k) } else { (k, i) };
+                    acc += hij * scale2(p.w[(a, b)], w_exp) * scale2(p.h[(k, j)], col_exp[j]);
                 }
             }
             acc
@@ -146,14 +174,6 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
             }
         }
     }
-    let wmax = (0..n)
-        .flat_map(|i| (i..n).map(move |j| (i, j)))
-        .map(|(i, j)| p.w[(i, j)].abs())
-        .fold(0.0, f64::max);
-    if wmax == 0.0 {
-        return Err(QuantizeError::ZeroWeight);
-    }
-    let w_exp = unit_exponent(wmax);
     let ymax = p.y.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let y_exp = if ymax > 0.0 { unit_exponent(ymax) } else { 0 };
 
@@ -161,7 +181,7 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
         .map(|i| {
             let mut row = [0i32; 6];
             for (j, r) in row.iter_mut().enumerate() {
-                *r = q31(p.h[(i, j)] * 2f64.powi(col_exp[j]));
+                *r = q31(scale2(p.h[(i, j)], col_exp[j]));
             }
             row
         })
@@ -171,12 +191,12 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
             (0..n)
                 .map(|j| {
                     let (a, b) = if i <= j { (i, j) } else { (j, i) };
-                    q31(p.w[(a, b)] * 2f64.powi(w_exp))
+                    q31(scale2(p.w[(a, b)], w_exp))
                 })
                 .collect()
         })
         .collect();
-    let y = (0..n).map(|i| q31(p.y[i] * 2f64.powi(y_exp))).collect();
+    let y = (0..n).map(|i| q31(scale2(p.y[i], y_exp))).collect();
     Ok(Scaled {
         input: CoreInput { h, w, y },
         col_exp,
@@ -185,17 +205,35 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
     })
 }
 
+/// The least-squares problem a register image stands for: every Q1.31 word
+/// as its value (W symmetric from its upper triangle). Its f64 solution is
+/// what the core's error bounds are stated against (docs/numerics.md).
+pub fn register_problem(inp: &CoreInput) -> Problem {
+    let n = inp.y.len();
+    let k = 2f64.powi(-31);
+    Problem {
+        h: nalgebra::DMatrix::from_fn(n, 6, |i, j| f64::from(inp.h[i][j]) * k),
+        w: nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            let (a, b) = if i <= j { (i, j) } else { (j, i) };
+            f64::from(inp.w[a][b]) * k
+        }),
+        y: nalgebra::DVector::from_fn(n, |i, _| f64::from(inp.y[i]) * k),
+    }
+}
+
 /// Undoes the scalings on the core's outputs (exact in f64).
 pub fn unscale(s: &Scaled, out: &CoreOutput) -> (Vector6<f64>, Matrix6<f64>) {
     let mut x = Vector6::zeros();
     let mut p = Matrix6::zeros();
     for j in 0..6 {
-        x[j] = f64::from(f32::from_bits(out.x[j])) * 2f64.powi(s.col_exp[j] - s.y_exp);
+        x[j] = scale2(f64::from(f32::from_bits(out.x[j])), s.col_exp[j] - s.y_exp);
     }
     for i in 0..6 {
         for j in 0..6 {
-            p[(i, j)] = f64::from(f32::from_bits(out.p[tri_index(i, j)]))
-                * 2f64.powi(s.w_exp + s.col_exp[i] + s.col_exp[j]);
+            p[(i, j)] = scale2(
+                f64::from(f32::from_bits(out.p[tri_index(i, j)])),
+                s.w_exp + s.col_exp[i] + s.col_exp[j],
+            );
         }
     }
     (x, p)

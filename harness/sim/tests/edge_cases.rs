@@ -1,0 +1,613 @@
+//! Numerical edge cases through the full RTL top (`ivisnav_top`, N = 6, and
+//! `ivisnav_top_n8`), driven by the ARM-side driver over AXI4-Lite.
+//!
+//! Every run is checked the two ways of the project: the register image the
+//! RTL returns equals the bit-true model's, and the outcome is the one
+//! docs/numerics.md ("Edge cases") documents:
+//! - the outputs are clean: never NaN; all zero when SINGULAR;
+//! - by the condition number kappa = cond(A') of the register image (the
+//!   matrix the core actually sees, after the driver's equilibration):
+//!   kappa <= 2^16 must be solved, unflagged, within the error bound of
+//!   docs/numerics.md; kappa >= 2^24 (binary32 cannot resolve it, kappa u >= 1)
+//!   must carry a flag; in between any flag may be raised, and an unflagged
+//!   result must still be within the bound while kappa u <= 1/4;
+//! - the driver turns the flags into typed errors or a warning.
+//!
+//! The cases are the list of issue 6: rank-deficient geometries (duplicated
+//! beacons, coplanar directions, all beams through the origin, concurrent
+//! beams), zero and near-zero weights, near-singular matrices around the
+//! SINGULAR threshold, register images at full scale and at the
+//! accumulators' worst case, estimates that overflow the x format, all-zero
+//! y, extreme (but valid) scalings, and non-finite inputs.
+
+use ivisnav_model::core_model::{self, CoreFlags, CoreInput, CoreOutput, CoreParams};
+use ivisnav_model::driver::{DriverError, Estimate, Estimator};
+use ivisnav_model::fp32::is_nan;
+use ivisnav_model::generators::{self, rng};
+use ivisnav_model::quantize::{self, QuantizeError};
+use ivisnav_model::reference;
+use ivisnav_model::sensor::{self, Problem};
+use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+use rand::Rng;
+
+type Est = Estimator<AxiLiteMaster>;
+
+fn open(top: &str) -> Est {
+    let mut m = AxiLiteMaster::open(top, AxiConfig::default()).expect("open top");
+    m.reset(4).expect("reset");
+    Estimator::new(m).expect("identify the core")
+}
+
+fn params(est: &Est) -> CoreParams {
+    est.params()
+}
+
+/// The outcome of one register image: RTL bits checked against the model,
+/// outputs checked clean.
+fn run_checked(est: &mut Est, inp: &CoreInput, what: &str) -> CoreOutput {
+    let raw = est.run_image(inp).expect("run");
+    let want = core_model::run(&params(est), inp);
+    assert_eq!(raw.out, want, "{what}: RTL and model differ");
+    let out = raw.out;
+    assert!(
+        !out.x.iter().any(|v| is_nan(*v)) && !out.p.iter().any(|v| is_nan(*v)),
+        "{what}: NaN in the outputs: {out:?}"
+    );
+    if out.flags.singular {
+        assert!(
+            out.x == [0; 6] && out.p == [0; 21],
+            "{what}: SINGULAR but outputs not zero: {out:?}"
+        );
+    }
+    out
+}
+
+/// The normwise error bound of docs/numerics.md ("Error bounds") against
+/// the f64 solution of the register image: binary32 output rounding,
+/// refinement contraction over ITERS passes, the fixed LSB of A and b.
+fn error_bound(kappa: f64, iters: usize) -> f64 {
+    let u = 2f64.powi(-24);
+    2f64.powi(-22) + 64.0 * (kappa * u).powi(iters as i32) + kappa * 2f64.powi(-32)
+}
+
+/// What a run came to, for the tallies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Outcome {
+    Solved,
+    IllConditioned,
+    Overflow,
+    Singular,
+}
+
+fn outcome(f: &CoreFlags) -> Outcome {
+    if f.singular {
+        Outcome::Singular
+    } else if f.overflow {
+        Outcome::Overflow
+    } else if f.ill_conditioned {
+        Outcome::IllConditioned
+    } else {
+        Outcome::Solved
+    }
+}
+
+/// A' = H'^T W' H' and b' = H'^T W' y' of a register image, in f64 (W'
+/// may be singular, e.g. zero rows for padding or zero weights, so the
+/// reference's whitening does not apply).
+fn normal_f64(inp: &CoreInput) -> (Matrix6<f64>, Vector6<f64>) {
+    let p = quantize::register_problem(inp);
+    let hw = p.h.transpose() * &p.w;
+    let a = &hw * &p.h;
+    let b = &hw * &p.y;
+    (
+        Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)])),
+        Vector6::from_column_slice(b.as_slice()),
+    )
+}
+
+/// kappa = cond_2(A') of the register image (infinite when A' is not
+/// positive definite in f64).
+fn kappa_of(inp: &CoreInput) -> f64 {
+    let (a, _) = normal_f64(inp);
+    let ev = a.symmetric_eigenvalues();
+    let (lo, hi) = (ev.min(), ev.max());
+    if lo > 0.0 {
+        hi / lo
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The f64 solution of the register image (Cholesky of A'; its own error,
+/// about kappa 2^-52, is far below the bounds checked).
+fn ref_x(inp: &CoreInput) -> Option<Vector6<f64>> {
+    let (a, b) = normal_f64(inp);
+    a.cholesky().map(|c| c.solve(&b))
+}
+
+/// Checks the documented outcome for kappa (module header) and returns it.
+fn check_by_kappa(est: &mut Est, inp: &CoreInput, what: &str) -> (Outcome, f64) {
+    let out = run_checked(est, inp, what);
+    let kappa = kappa_of(inp);
+    let o = outcome(&out.flags);
+    let u = 2f64.powi(-24);
+    if kappa <= 2f64.powi(16) {
+        assert_eq!(
+            o,
+            Outcome::Solved,
+            "{what}: kappa {kappa:.3e} must be solved"
+        );
+    }
+    if kappa >= 2f64.powi(24) {
+        assert_ne!(
+            o,
+            Outcome::Solved,
+            "{what}: kappa {kappa:.3e} returned without a flag"
+        );
+    }
+    if o == Outcome::Solved && kappa * u <= 0.25 {
+        let rx = ref_x(inp).expect("A' positive definite below 2^22");
+        let x = out.x.map(|b| f64::from(f32::from_bits(b)));
+        let den = rx.amax();
+        let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rx[j]).abs()));
+        let bound = error_bound(kappa, params(est).iters);
+        assert!(
+            den == 0.0 || num / den <= bound,
+            "{what}: error {:.3e} above the bound {bound:.3e} (kappa {kappa:.3e})",
+            num / den
+        );
+    }
+    (o, kappa)
+}
+
+fn problem(g: &[(Vector3<f64>, Vector3<f64>)], sigma: f64, x: &Vector6<f64>) -> Problem {
+    let h = sensor::h_matrix(g);
+    let n = g.len();
+    let y = &h * x;
+    Problem {
+        h,
+        y,
+        w: DMatrix::from_diagonal_element(n, n, 1.0 / (sigma * sigma)),
+    }
+}
+
+fn rates() -> Vector6<f64> {
+    Vector6::new(0.3, -0.2, 0.5, 0.05, -0.1, 0.2)
+}
+
+fn expect_singular(est: &mut Est, p: &Problem, what: &str) {
+    let s = quantize::quantize(p, params(est).n).expect("quantize");
+    let out = run_checked(est, &s.input, what);
+    assert!(out.flags.singular, "{what}: not flagged SINGULAR: {out:?}");
+    match est.estimate_scaled(&s) {
+        Err(DriverError::Singular { cycles }) => assert!(cycles > 0 && cycles <= 710),
+        other => panic!("{what}: driver returned {other:?}"),
+    }
+}
+
+#[test]
+fn rank_deficient_geometries_are_singular() {
+    let mut est = open("ivisnav_top");
+    let mut r = rng(601);
+    for trial in 0..8 {
+        // duplicated beacon: two identical rows leave rank 5
+        let mut g = generators::random_geometry(&mut r, 6);
+        g[5] = g[4];
+        expect_singular(&mut est, &problem(&g, 1e-3, &rates()), "duplicated beacon");
+        // coplanar directions (all horizontal): the v_z column is zero
+        let g: Vec<_> = (0..6)
+            .map(|_| {
+                let a: f64 = r.gen_range(0.0..std::f64::consts::TAU);
+                let rhat = Vector3::new(a.cos(), a.sin(), 0.0);
+                let rho = Vector3::new(r.gen_range(-1.0..1.0), r.gen_range(-1.0..1.0), -1.5);
+                (rhat, rho)
+            })
+            .collect();
+        expect_singular(&mut est, &problem(&g, 1e-3, &rates()), "coplanar");
+        // every projection displacement at the origin: the w columns are zero
+        let g: Vec<_> = generators::random_geometry(&mut r, 6)
+            .into_iter()
+            .map(|(rhat, _)| (rhat, Vector3::zeros()))
+            .collect();
+        expect_singular(&mut est, &problem(&g, 1e-3, &rates()), "all-origin");
+        // all beams through one point (rank 3 in exact arithmetic)
+        let g = loop {
+            let g = generators::rank_deficient(&mut r, generators::Deficiency::Concurrent);
+            if g.problem.n() == 6 {
+                break g;
+            }
+        };
+        expect_singular(&mut est, &g.problem, &format!("concurrent #{trial}"));
+    }
+}
+
+#[test]
+fn zero_and_near_zero_weights() {
+    let mut est = open("ivisnav_top");
+    let mut r = rng(602);
+    let base = loop {
+        let g = generators::random_geometry(&mut r, 6);
+        let p = problem(&g, 1e-3, &rates());
+        if kappa_of(&quantize::quantize(&p, 6).expect("quantize").input) < 1e3 {
+            break p;
+        }
+    };
+    // W = 0: the driver refuses before any register is written
+    let mut p = base.clone();
+    p.w.fill(0.0);
+    match est.estimate_problem(&p) {
+        Err(DriverError::Quantize(QuantizeError::ZeroWeight)) => {}
+        other => panic!("W = 0: {other:?}"),
+    }
+    // one beam of six weighted zero: rank 5
+    let mut p = base.clone();
+    p.w[(5, 5)] = 0.0;
+    expect_singular(&mut est, &p, "one zero weight of six");
+    // a weight below 2^-32 of the largest quantizes to exactly zero: the
+    // same register image as the zero weight
+    let s0 = quantize::quantize(&p, 6).expect("quantize");
+    let mut q = base.clone();
+    q.w[(5, 5)] = base.w[(0, 0)] * 2f64.powi(-40);
+    let s1 = quantize::quantize(&q, 6).expect("quantize");
+    assert_eq!(s0.input, s1.input, "a 2^-40 weight must quantize to zero");
+    // a sweep of small weights on one beam: kappa grows as the weight
+    // shrinks, and the documented outcome holds at every step
+    let mut tally = Vec::new();
+    for k in 0..=18 {
+        let mut q = base.clone();
+        q.w[(5, 5)] = base.w[(0, 0)] * 10f64.powf(-0.5 * k as f64);
+        let s = quantize::quantize(&q, 6).expect("quantize");
+        let (o, kappa) = check_by_kappa(&mut est, &s.input, &format!("weight 1e-{}", k / 2));
+        tally.push((k, kappa, o));
+    }
+    for (k, kappa, o) in &tally {
+        println!("weight 10^-{:.1}: kappa {kappa:.3e} {o:?}", 0.5 * *k as f64);
+    }
+    // N = 8 build, two of eight beams weighted zero: solved as the six others
+    let mut est8 = open("ivisnav_top_n8");
+    for trial in 0..6 {
+        let g = generators::random_geometry(&mut r, 8);
+        let mut p = problem(&g, 1e-3, &rates());
+        p.w[(2, 2)] = 0.0;
+        p.w[(6, 6)] = 0.0;
+        let keep = [0usize, 1, 3, 4, 5, 7];
+        let reduced = Problem {
+            h: DMatrix::from_fn(6, 6, |i, j| p.h[(keep[i], j)]),
+            y: DVector::from_fn(6, |i, _| p.y[keep[i]]),
+            w: DMatrix::from_diagonal_element(6, 6, 1e6),
+        };
+        let Ok(rref) = reference::solve(&reduced) else {
+            continue;
+        };
+        let s = quantize::quantize(&p, 8).expect("quantize");
+        let (o, kappa) = check_by_kappa(&mut est8, &s.input, &format!("two zero weights #{trial}"));
+        if o != Outcome::Solved {
+            continue;
+        }
+        let e = est8.estimate_scaled(&s).expect("estimate");
+        // against the reduced problem's solution: the bound above plus the
+        // Q1.31 input quantization, kappa 2^-28 (docs/numerics.md)
+        let err = (e.x - rref.x).amax() / rref.x.amax();
+        let bound = error_bound(kappa, params(&est8).iters) + kappa * 2f64.powi(-28);
+        assert!(
+            err <= bound,
+            "two zero weights #{trial}: {err:.3e} > {bound:.3e}"
+        );
+    }
+}
+
+#[test]
+fn near_singular_sweep_around_the_threshold() {
+    let mut est = open("ivisnav_top_n8");
+    let mut r = rng(603);
+    // target raw conditions from 1e3 to 1e10 in half decades; kappa is
+    // measured on the register image, which the driver has equilibrated
+    let mut bins: std::collections::BTreeMap<i32, [u32; 4]> = Default::default();
+    for step in 6..=20 {
+        let target = 10f64.powf(0.5 * step as f64);
+        let mut done = 0;
+        while done < 6 {
+            let g = generators::ill_conditioned(&mut r, target);
+            if g.problem.n() > 8 {
+                continue;
+            }
+            let s = quantize::quantize(&g.problem, 8).expect("quantize");
+            let (o, kappa) = check_by_kappa(&mut est, &s.input, &format!("target {target:.1e}"));
+            let decade = if kappa.is_finite() {
+                kappa.log10().floor() as i32
+            } else {
+                99
+            };
+            bins.entry(decade).or_default()[o as usize] += 1;
+            // the driver's mapping of the flags
+            match (o, est.estimate_scaled(&s)) {
+                (Outcome::Singular, Err(DriverError::Singular { .. })) => {}
+                (Outcome::Overflow, Err(DriverError::Overflow { .. })) => {}
+                (Outcome::IllConditioned, Ok(e)) => assert!(!e.warnings.is_empty()),
+                (Outcome::Solved, Ok(e)) => assert!(e.warnings.is_empty()),
+                (o, e) => panic!("outcome {o:?} but the driver returned {e:?}"),
+            }
+            done += 1;
+        }
+    }
+    println!("kappa decade: solved / ill-conditioned / overflow / singular");
+    for (d, c) in &bins {
+        println!("1e{d}: {c:?}");
+    }
+}
+
+fn diag_image(n: usize, h: i32, w: i32, y: i32) -> CoreInput {
+    CoreInput {
+        h: (0..n)
+            .map(|i| {
+                let mut row = [0i32; 6];
+                if i < 6 {
+                    row[i] = h;
+                }
+                row
+            })
+            .collect(),
+        w: (0..n)
+            .map(|i| (0..n).map(|j| if i == j { w } else { 0 }).collect())
+            .collect(),
+        y: (0..n).map(|i| if i < 6 { y } else { 0 }).collect(),
+    }
+}
+
+#[test]
+fn full_scale_register_images() {
+    let mut est = open("ivisnav_top");
+    let one = 1f32.to_bits();
+    // H = -I, W = (1 - 2^-31) I, y = -1, all at full scale: A and b are
+    // exactly 1 - 2^-31 on the diagonal and x' = 1 exactly; P rounds to I
+    let inp = diag_image(6, i32::MIN, i32::MAX, i32::MIN);
+    let out = run_checked(&mut est, &inp, "full-scale diagonal");
+    assert_eq!(outcome(&out.flags), Outcome::Solved);
+    assert_eq!(out.x, [one; 6], "x' must be exactly 1");
+    for i in 0..6 {
+        for j in i..6 {
+            // off the diagonal the LDL^T recurrences give 0 or -0 (m_ij = -s
+            // of a zero sum, docs/numerics.md): equal as numbers
+            let want = if i == j { 1.0 } else { 0.0 };
+            let got = f32::from_bits(out.p[core_model::tri_index(i, j)]);
+            assert_eq!(got, want, "P[{i}][{j}]");
+        }
+    }
+    // the accumulators' worst case: every word -1. G = W [H|y] reaches
+    // +N and A = H^T G reaches -N^2, the format limits' design points
+    // (docs/numerics.md: |G| <= N, |A| <= N^2); the model's exact integers
+    // show they fit, and the RTL (bit-equal) flags the negative pivot
+    let p = params(&est);
+    let all = CoreInput {
+        h: vec![[i32::MIN; 6]; 6],
+        w: vec![vec![i32::MIN; 6]; 6],
+        y: vec![i32::MIN; 6],
+    };
+    let (a, b) = core_model::normal_equations(&p, &all);
+    let n2 = 36i128 << p.a_fmt().frac;
+    assert!(a.iter().flatten().all(|v| *v == -n2), "A = -N^2 exactly");
+    assert!(b.iter().all(|v| *v == -n2), "b = -N^2 exactly");
+    let out = run_checked(&mut est, &all, "all words -1");
+    assert!(out.flags.singular);
+    // W = +max everywhere: A = +N^2 (1 - 2^-31) J, rank one, positive
+    let pos = CoreInput {
+        w: vec![vec![i32::MAX; 6]; 6],
+        ..all.clone()
+    };
+    let (a, _) = core_model::normal_equations(&p, &pos);
+    let top = a[0][0];
+    assert!(top > 0 && a.iter().flatten().all(|v| *v == top));
+    assert!(
+        run_checked(&mut est, &pos, "rank-one full scale")
+            .flags
+            .singular
+    );
+    // random images at full scale: H and y words drawn from the extremes and
+    // from anywhere, W diagonally dominant with the largest diagonal
+    let mut r = rng(604);
+    let pick = |r: &mut rand_chacha::ChaCha8Rng| match r.gen_range(0..4) {
+        0 => i32::MIN,
+        1 => i32::MAX,
+        _ => r.gen(),
+    };
+    let mut outcomes = [0u32; 4];
+    for t in 0..60 {
+        let inp = CoreInput {
+            h: (0..6)
+                .map(|_| std::array::from_fn(|_| pick(&mut r)))
+                .collect(),
+            w: (0..6)
+                .map(|i| {
+                    (0..6)
+                        .map(|j| {
+                            if i == j {
+                                i32::MAX
+                            } else {
+                                r.gen_range(-(1 << 27)..(1 << 27))
+                            }
+                        })
+                        .collect()
+                })
+                .collect(),
+            y: (0..6).map(|_| pick(&mut r)).collect(),
+        };
+        let (o, _) = check_by_kappa(&mut est, &inp, &format!("random full scale #{t}"));
+        outcomes[o as usize] += 1;
+    }
+    println!("random full-scale images: solved/ill/overflow/singular {outcomes:?}");
+}
+
+#[test]
+fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
+    let mut est = open("ivisnav_top");
+    let p = params(&est);
+    // x'_5 = y_5 / H_55 = 2^14, beyond the x format's 2^X_INT
+    let mut inp = diag_image(6, i32::MIN, i32::MAX, i32::MIN);
+    inp.h[5][5] = -(1 << 17); // -2^-14
+    let out = run_checked(&mut est, &inp, "x beyond the format");
+    assert!(out.flags.overflow && !out.flags.singular, "{:?}", out.flags);
+    let xmax = 2f64.powi(p.x_int as i32);
+    let x5 = f64::from(f32::from_bits(out.x[5]));
+    assert_eq!(x5, xmax, "x_5 clamps to the format's bound");
+    assert_eq!(&out.x[..5], &[1f32.to_bits(); 5], "the other channels");
+    let s = quantize::Scaled {
+        input: inp.clone(),
+        col_exp: [0; 6],
+        w_exp: 0,
+        y_exp: 0,
+    };
+    match est.estimate_scaled(&s) {
+        Err(DriverError::Overflow { .. }) => {}
+        other => panic!("driver: {other:?}"),
+    }
+    // the same problem handed to the driver as numbers: its column scaling
+    // brings H_55 to full scale, and x_5 = 2^14 comes back exactly
+    let prob = quantize::register_problem(&inp);
+    let e = est.estimate_problem(&prob).expect("estimate");
+    assert_eq!(e.x[5], 2f64.powi(14));
+    assert!(e.x.iter().take(5).all(|v| *v == 1.0), "{:?}", e.x);
+}
+
+#[test]
+fn all_zero_y_gives_exactly_zero() {
+    let mut est = open("ivisnav_top");
+    let mut r = rng(605);
+    for t in 0..10 {
+        let g = generators::random_geometry(&mut r, 6);
+        let p = problem(&g, 1e-3, &rates());
+        let base = est.estimate_problem(&p).expect("estimate");
+        let mut z = p.clone();
+        z.y.fill(0.0);
+        let s = quantize::quantize(&z, 6).expect("quantize");
+        let out = run_checked(&mut est, &s.input, &format!("y = 0 #{t}"));
+        assert_eq!(out.x, [0u32; 6], "x must be +0.0 exactly");
+        assert_eq!(out.p, base.raw.out.p, "P does not depend on y");
+        let e = est.estimate_scaled(&s).expect("estimate");
+        assert!(e.x.iter().all(|v| *v == 0.0) && e.warnings.is_empty());
+    }
+    // y = 0 on a singular geometry: SINGULAR, still zeros
+    let g: Vec<_> = generators::random_geometry(&mut r, 6)
+        .into_iter()
+        .map(|(rhat, _)| (rhat, Vector3::zeros()))
+        .collect();
+    let mut p = problem(&g, 1e-3, &rates());
+    p.y.fill(0.0);
+    expect_singular(&mut est, &p, "y = 0, all-origin");
+}
+
+fn estimate(est: &mut Est, p: &Problem) -> Estimate {
+    est.estimate_problem(p).expect("estimate")
+}
+
+#[test]
+fn extreme_scalings_are_handled_exactly() {
+    let mut est = open("ivisnav_top");
+    let mut r = rng(606);
+    for t in 0..12 {
+        let g = generators::random_geometry(&mut r, 6);
+        let base = problem(&g, r.gen_range(1e-4..1e-2), &rates());
+        let e0 = estimate(&mut est, &base);
+        // powers of two far outside any physical range: H's columns by
+        // 2^a_j, W by 2^b, y by 2^c. The register image is the same, and
+        // x_j scales by 2^(c - a_j), P_ij by 2^(-b - a_i - a_j), exactly.
+        let a: [i32; 6] = std::array::from_fn(|_| r.gen_range(-200..=200));
+        let b: i32 = r.gen_range(-500..=500);
+        let c: i32 = r.gen_range(-300..=300);
+        let mut p = base.clone();
+        for j in 0..6 {
+            for i in 0..6 {
+                p.h[(i, j)] = quantize::scale2(p.h[(i, j)], a[j]);
+            }
+        }
+        p.w = p.w.map(|v| quantize::scale2(v, b));
+        p.y = p.y.map(|v| quantize::scale2(v, c));
+        let s0 = quantize::quantize(&base, 6).expect("quantize");
+        let s1 = quantize::quantize(&p, 6).expect("quantize");
+        assert_eq!(
+            s0.input, s1.input,
+            "#{t}: the register image must not change"
+        );
+        let e1 = estimate(&mut est, &p);
+        for j in 0..6 {
+            assert_eq!(e1.x[j], quantize::scale2(e0.x[j], c - a[j]), "#{t} x[{j}]");
+            for i in 0..6 {
+                assert_eq!(
+                    e1.p[(i, j)],
+                    quantize::scale2(e0.p[(i, j)], -b - a[i] - a[j]),
+                    "#{t} P[{i}][{j}]"
+                );
+            }
+        }
+    }
+    // subnormal and near-overflow magnitudes (not powers of two): the driver
+    // terminates, and the estimate is the unscaled one's within rounding
+    let g = generators::random_geometry(&mut r, 6);
+    let base = problem(&g, 1e-3, &rates());
+    let e0 = estimate(&mut est, &base);
+    for (kw, ky) in [
+        (1e-300, 1e-300),
+        (1e300, 1e-10),
+        (1e-310, 1.0),
+        (1.0, 1e-315),
+    ] {
+        let mut p = base.clone();
+        p.w *= kw / base.w[(0, 0)];
+        p.y *= ky;
+        let e = estimate(&mut est, &p);
+        let err = (e.x / ky - e0.x).amax() / e0.x.amax();
+        // y and W at these scales keep at least 20 significant bits of
+        // their (already scaled) values (1e-315 is subnormal: 2^-1046, with
+        // 28 bits left), so the register image changes by at most 2^-20
+        // relative and the estimate by kappa 2^-20 (kappa < 1e3 here)
+        assert!(
+            err < 1e3 * 2f64.powi(-20),
+            "W x {kw:e}, y x {ky:e}: {err:e}"
+        );
+    }
+}
+
+#[test]
+fn non_finite_inputs_are_typed_errors() {
+    let mut est = open("ivisnav_top");
+    let mut r = rng(607);
+    let g = generators::random_geometry(&mut r, 6);
+    let base = problem(&g, 1e-3, &rates());
+    let mut p = base.clone();
+    p.h[(2, 4)] = f64::NAN;
+    match est.estimate_problem(&p) {
+        Err(DriverError::Quantize(QuantizeError::NonFinite {
+            what: "H",
+            row: 2,
+            col: 4,
+        })) => {}
+        other => panic!("NaN in H: {other:?}"),
+    }
+    let mut p = base.clone();
+    p.w[(1, 3)] = f64::INFINITY;
+    assert!(matches!(
+        est.estimate_problem(&p),
+        Err(DriverError::Quantize(QuantizeError::NonFinite {
+            what: "W",
+            ..
+        }))
+    ));
+    let mut p = base;
+    p.y[5] = f64::NEG_INFINITY;
+    assert!(matches!(
+        est.estimate_problem(&p),
+        Err(DriverError::Quantize(QuantizeError::NonFinite {
+            what: "y",
+            ..
+        }))
+    ));
+    // a wrong N for the build is refused, naming both counts
+    let g = generators::random_geometry(&mut r, 9);
+    let p = problem(&g, 1e-3, &rates());
+    match est.estimate_problem(&p) {
+        Err(DriverError::Quantize(e @ QuantizeError::WrongN { got: 9, want: 6 })) => {
+            assert!(e.to_string().contains("9 rows") && e.to_string().contains("N = 6"));
+        }
+        other => panic!("N = 9 on the N = 6 build: {other:?}"),
+    }
+}
