@@ -6,7 +6,8 @@
 //! depth against the paper's Table II). Exit codes: 0 success; 1 bad input or
 //! environment (the message names file, line and column); 2 a sample was
 //! flagged singular or overflow (all rows are still written); 3 the RTL and
-//! the bit-true model disagree.
+//! the bit-true model disagree; 4 `synth --check-only` found a latch or a
+//! combinational loop.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -67,6 +68,10 @@ enum Cmd {
         /// Keep the Yosys log here.
         #[arg(long)]
         log: Option<PathBuf>,
+        /// Only check for latches and combinational loops (stops before LUT
+        /// mapping, ~2 min for the top); exit 4 if any is found.
+        #[arg(long)]
+        check_only: bool,
     },
     /// Estimate every sample of a CSV (sensor-level or problem-level).
     Solve {
@@ -107,7 +112,13 @@ fn main() -> ExitCode {
             f0,
             backend,
         } => solve(&input, output.as_deref(), f0, backend),
-        Cmd::Synth { top, n, rtl, log } => {
+        Cmd::Synth {
+            top,
+            n,
+            rtl,
+            log,
+            check_only,
+        } => {
             let opts = ivisnav::synth::SynthOptions {
                 top,
                 params: n
@@ -115,9 +126,18 @@ fn main() -> ExitCode {
                     .unwrap_or_default(),
                 rtl_root: rtl,
                 log,
+                structure_only: check_only,
                 ..ivisnav::synth::SynthOptions::default()
             };
             match ivisnav::synth::run_yosys(&opts) {
+                Ok(r) if check_only => {
+                    print!("{}", ivisnav::synth::format_structure(&r));
+                    if r.latches.is_empty() && r.loops.is_empty() {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::from(4)
+                    }
+                }
                 Ok(r) => {
                     print!("{}", ivisnav::synth::format_table(&r));
                     ExitCode::SUCCESS

@@ -100,6 +100,16 @@ pub struct SynthOptions {
     pub yosys: PathBuf,
     /// Where to write the full Yosys log (also written when Yosys fails).
     pub log: Option<PathBuf>,
+    /// Stop `synth_xilinx` before LUT mapping (`-run begin:map_luts`): the
+    /// structural check only. Latches (from `proc_dlatch`, mapped to LDCE /
+    /// LDPE by `map_ffs`) and combinational loops (`check`, run on the coarse
+    /// and on the fine-grained netlist) are already final there, since ABC's
+    /// LUT mapping and the final clean-up create neither (a latch shows as
+    /// `Latch inferred` in the log and as a `$dlatch`-type cell). The LUT
+    /// and FF counts and the logic depth are not final (no LUTs yet, FFs
+    /// still generic cells), so only the DSP48E1 count is reported. About 2
+    /// minutes for `ivisnav_top` instead of 9.
+    pub structure_only: bool,
 }
 
 impl Default for SynthOptions {
@@ -110,6 +120,7 @@ impl Default for SynthOptions {
             rtl_root: PathBuf::from("rtl"),
             yosys: PathBuf::from("yosys"),
             log: None,
+            structure_only: false,
         }
     }
 }
@@ -580,17 +591,24 @@ pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, 
             .collect();
         let _ = writeln!(s, "chparam {} {}", sets.join(" "), opts.top);
     }
+    let run = if opts.structure_only {
+        " -run begin:map_luts"
+    } else {
+        ""
+    };
     let _ = writeln!(
         s,
-        "synth_xilinx -family xc7 -flatten -noiopad -top {}",
+        "synth_xilinx -family xc7 -flatten -noiopad -top {}{run}",
         opts.top
     );
     let _ = writeln!(s, "log {MARK_STAT}");
     let _ = writeln!(s, "stat");
     let _ = writeln!(s, "log {MARK_CHECK}");
     let _ = writeln!(s, "check");
-    let _ = writeln!(s, "log {MARK_LTP}");
-    let _ = writeln!(s, "ltp -noff {LTP_SELECTION}");
+    if !opts.structure_only {
+        let _ = writeln!(s, "log {MARK_LTP}");
+        let _ = writeln!(s, "ltp -noff {LTP_SELECTION}");
+    }
     let _ = writeln!(s, "log {MARK_END}");
     Ok(s)
 }
@@ -651,6 +669,27 @@ pub fn run_yosys(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
         });
     }
     parse_log(&opts.top, &opts.params, &log)
+}
+
+/// The structural check's summary (see [`SynthOptions::structure_only`]).
+pub fn format_structure(r: &SynthReport) -> String {
+    let mut s = String::new();
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join("; ")
+        }
+    };
+    let _ = writeln!(
+        s,
+        "Yosys synth_xilinx -family xc7 -flatten of {} up to LUT mapping (structural check)",
+        r.top
+    );
+    let _ = writeln!(s, "latches: {}", list(&r.latches));
+    let _ = writeln!(s, "combinational loops: {}", list(&r.loops));
+    let _ = writeln!(s, "DSP48E1: {}", r.dsp);
+    s
 }
 
 fn pct(used: f64, avail: f64) -> String {

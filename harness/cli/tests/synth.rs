@@ -473,3 +473,69 @@ fn end_to_end_ivisnav_core_n6() {
     assert!(r.loops.is_empty(), "{:?}", r.loops);
     assert!(r.dsp > 0);
 }
+
+/// Issue 6: the top has no latches and no combinational loops, checked by
+/// Yosys `synth_xilinx -family xc7` up to LUT mapping (where both are
+/// final; see `SynthOptions::structure_only`). About 2 minutes, so it runs
+/// in CI (the full flow, `ivisnav synth`, takes about 9).
+#[test]
+fn ivisnav_top_has_no_latches_or_loops() {
+    if !have_yosys() {
+        eprintln!("yosys not installed: skipping (ci/setup.sh installs it)");
+        return;
+    }
+    let opts = SynthOptions {
+        top: "ivisnav_top".into(),
+        rtl_root: rtl_root(),
+        structure_only: true,
+        ..SynthOptions::default()
+    };
+    let r = run_yosys(&opts).expect("synthesizes");
+    eprint!("{}", ivisnav::synth::format_structure(&r));
+    assert!(r.latches.is_empty(), "latches: {:?}", r.latches);
+    assert!(r.loops.is_empty(), "loops: {:?}", r.loops);
+    // the netlist really was read: the MAC array's and the engine's DSPs
+    // are mapped before LUT mapping (flip-flops are still generic cells)
+    assert_eq!(r.dsp, 65, "DSP48E1 count");
+}
+
+/// The structural check does find a latch and a loop (a module with both,
+/// in a scratch rtl/ tree).
+#[test]
+fn structural_check_finds_a_latch_and_a_loop() {
+    if !have_yosys() {
+        eprintln!("yosys not installed: skipping");
+        return;
+    }
+    let d = tempfile::tempdir().expect("tmp");
+    for sub in ["common", "fp", "core"] {
+        std::fs::create_dir(d.path().join(sub)).expect("mkdir");
+    }
+    std::fs::write(
+        d.path().join("core/bad.v"),
+        "module bad(input wire en, input wire d, input wire a, output reg q, output wire y);\n\
+         always @(*) if (en) q = d;\n\
+         wire t;\n\
+         assign t = a ^ y;\n\
+         assign y = ~t;\n\
+         endmodule\n",
+    )
+    .expect("write");
+    let opts = SynthOptions {
+        top: "bad".into(),
+        rtl_root: d.path().to_path_buf(),
+        structure_only: true,
+        ..SynthOptions::default()
+    };
+    let r = run_yosys(&opts).expect("synthesizes");
+    assert!(
+        !r.latches.is_empty(),
+        "{}",
+        ivisnav::synth::format_structure(&r)
+    );
+    assert!(
+        !r.loops.is_empty(),
+        "{}",
+        ivisnav::synth::format_structure(&r)
+    );
+}

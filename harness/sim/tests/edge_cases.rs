@@ -515,9 +515,9 @@ fn extreme_scalings_are_handled_exactly() {
         let b: i32 = r.gen_range(-500..=500);
         let c: i32 = r.gen_range(-300..=300);
         let mut p = base.clone();
-        for j in 0..6 {
+        for (j, aj) in a.iter().enumerate() {
             for i in 0..6 {
-                p.h[(i, j)] = quantize::scale2(p.h[(i, j)], a[j]);
+                p.h[(i, j)] = quantize::scale2(p.h[(i, j)], *aj);
             }
         }
         p.w = p.w.map(|v| quantize::scale2(v, b));
