@@ -92,6 +92,16 @@ const TOPS: &[Top] = &[
         params: &[],
         flags: &["--x-assign", "unique", "--x-initial", "unique"],
     },
+    // Coverage build (`ivisnav coverage`): line and toggle coverage points,
+    // read out with Model::write_coverage. N = 6 only: the instrumented
+    // build is the slowest of the table (about 45 s of the build).
+    Top {
+        name: "ivisnav_top_cov",
+        module: "ivisnav_top",
+        file: "rtl/core/ivisnav_top.v",
+        params: &[],
+        flags: &["--coverage-line", "--coverage-toggle"],
+    },
     Top {
         name: "sim_probe_xrand",
         module: "sim_probe_tb",
@@ -189,6 +199,7 @@ fn main() {
         .file(vinc.join("verilated.cpp"))
         .file(vinc.join("verilated_threads.cpp"))
         .file(vinc.join("verilated_fst_c.cpp"))
+        .file(vinc.join("verilated_cov.cpp"))
         .include(&vinc)
         .include(vinc.join("vltstd"))
         .define("VM_TRACE", "1")

@@ -66,8 +66,12 @@ module ivisnav_core #(
     localparam [5:0] REG_R  = 6'd30;
     localparam [5:0] REG_A  = 6'd36;
 
+    // only the FPE_* constants are used here: the ROM function's copy is
+    // dead code in this module, kept out of the coverage counts
     /* verilator lint_off UNUSEDPARAM */
+    /* verilator coverage_off */
 `include "fpe_rom.vh"
+    /* verilator coverage_on */
     /* verilator lint_on UNUSEDPARAM */
 
     localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_CA = 4'd3,

@@ -88,7 +88,8 @@ module ivisnav_regs #(
     input  wire [21*32-1:0]    i_p_flat,       // P upper triangle, row-major, k = 0..20
     input  wire [2:0]          i_flags,        // {ILL_COND, OVERFLOW, SINGULAR}
     input  wire [7:0]          i_passes,       // solve passes completed
-    output wire                o_irq           // level interrupt: DONE && IRQ_EN
+    output wire                o_irq,          // level interrupt: DONE && IRQ_EN
+    output wire [1:0]          o_state         // FSM state (debug, coverage): ST_* below
 );
 
     // ==================================================================
@@ -434,6 +435,7 @@ module ivisnav_regs #(
             irq_en <= wr_data[CTRL_IRQ_EN_BIT];
 
     assign o_irq = (state == ST_DONE) && irq_en;
+    assign o_state = state;
 
     // sticky errors: set wins over a CLEAR in the same write
     reg err_wbusy, err_sbusy;

@@ -6,6 +6,13 @@
 // x, P, the flags and the cycle count. Register map: docs/registers.md.
 //   ivisnav_regs  AXI4-Lite slave, register file, IDLE/SEND_DATA/COMPUTE/DONE FSM
 //   ivisnav_core  the datapath (docs/architecture.md)
+//
+// Debug outputs (leave unconnected in a system; used by the waveform and
+// coverage tools of the harness): o_state is the datapath sequencer state
+// (ivisnav_core S_*: 0 IDLE, 1 P1, 2 P2, 3 CA, 4 INV, 5 RES, 6 CR, 7 SOL,
+// 8 DX, 9 UPD, 10 ADD, 11 OUT); o_regs_state is the register block's FSM
+// state (ivisnav_regs ST_*: 0 IDLE, 1 SEND_DATA, 2 COMPUTE, 3 DONE, the
+// value STATUS[1:0] reads).
 `default_nettype none
 
 module ivisnav_top #(
@@ -35,7 +42,8 @@ module ivisnav_top #(
     output wire        S_AXI_RVALID,   // read data valid
     input  wire        S_AXI_RREADY,   // read data ready
     output wire        o_irq,          // level interrupt: DONE and IRQ_EN
-    output wire [3:0]  o_state         // datapath sequencer state (debug)
+    output wire [3:0]  o_state,        // datapath sequencer state (debug, coverage)
+    output wire [1:0]  o_regs_state    // register-block FSM state (debug, coverage)
 );
 
     // ==================================================================
@@ -45,8 +53,12 @@ module ivisnav_top #(
     localparam integer A_FRAC = 47 - $clog2(N * N + 1);
     localparam integer X_FRAC = 47 - X_INT;
 
+    // only the FPE_* constants are used here: the ROM function's copy is
+    // dead code in this module, kept out of the coverage counts
     /* verilator lint_off UNUSEDPARAM */
+    /* verilator coverage_off */
 `include "fpe_rom.vh"
+    /* verilator coverage_on */
     /* verilator lint_on UNUSEDPARAM */
 
     // The CYCLES count of a clean run (no refinement step refused, not
@@ -87,7 +99,8 @@ module ivisnav_top #(
         .o_h_flat(h_flat), .o_w_flat(w_flat), .o_y_flat(y_flat),
         .o_core_start(core_start), .o_core_reset(core_reset),
         .i_core_done(core_done), .i_x_flat(x_flat), .i_p_flat(p_flat),
-        .i_flags(flags), .i_passes(passes), .o_irq(o_irq));
+        .i_flags(flags), .i_passes(passes), .o_irq(o_irq),
+        .o_state(o_regs_state));
 
     /* verilator lint_off PINCONNECTEMPTY */
     ivisnav_core #(.N(N), .ITERS(ITERS), .X_INT(X_INT)) u_core (

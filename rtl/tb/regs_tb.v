@@ -61,6 +61,7 @@ module regs_tb #(
     input  wire        fake_hold,      // 1: the fake datapath does not finish yet
     output wire        irq,            // ivisnav_regs' o_irq
     output wire        core_reset,     // ivisnav_regs' o_core_reset
+    output wire [1:0]  regs_state,     // ivisnav_regs' o_state (FSM state)
     output wire        core_busy,      // the fake datapath is running
     output reg  [15:0] start_count,    // o_core_start pulses since ARESETN
     output reg  [15:0] done_count,     // i_core_done pulses since ARESETN
@@ -117,7 +118,8 @@ module regs_tb #(
         .i_p_flat     (p_flat),
         .i_flags      (flags),
         .i_passes     (passes),
-        .o_irq        (irq)
+        .o_irq        (irq),
+        .o_state      (regs_state)
     );
 
     // ==================================================================

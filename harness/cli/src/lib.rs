@@ -1,9 +1,21 @@
 //! The `ivisnav` command's library: everything the subcommands share.
 //!
 //! - [`backend`]: the RTL or bit-true model behind one register bus;
+//! - [`coverage`]: `ivisnav coverage`, the regression on the coverage build
+//!   (line, branch, toggle and FSM coverage, lcov output);
+//! - [`fsm`]: the top's two state machines, their legal transitions and a
+//!   per-cycle recorder;
+//! - [`fuzz`]: `ivisnav fuzz`, the sharded, resumable random campaign through
+//!   the RTL; [`fuzz_fp`]: `ivisnav fuzz-fp`, the binary32 unit campaign;
 //! - [`plots`]: PNG figures of a bench-top run (the paper's figures);
-//! - [`synth`]: the Yosys synthesis report (resources and logic depth).
+//! - [`synth`]: the Yosys synthesis report (resources and logic depth);
+//! - [`wave`]: `ivisnav wave`, one sample through the RTL with an FST trace.
 
 pub mod backend;
+pub mod coverage;
+pub mod fsm;
+pub mod fuzz;
+pub mod fuzz_fp;
 pub mod plots;
 pub mod synth;
+pub mod wave;

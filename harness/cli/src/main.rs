@@ -2,12 +2,16 @@
 //!
 //! Subcommands: `benchtop` (the main job: the bench-top set through the RTL,
 //! checked against the bit-true model and the f64 reference), `solve`
-//! (estimates for a recorded CSV) and `synth` (Yosys resources and logic
-//! depth against the paper's Table II). Exit codes: 0 success; 1 bad input or
-//! environment (the message names file, line and column); 2 a sample was
-//! flagged singular or overflow (all rows are still written); 3 the RTL and
-//! the bit-true model disagree; 4 `synth --check-only` found a latch or a
-//! combinational loop.
+//! (estimates for a recorded CSV), `wave` (one sample with an FST trace),
+//! `coverage` (the regression on the coverage build), `fuzz` and `fuzz-fp`
+//! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails) and `synth`
+//! (Yosys resources and logic depth against the paper's Table II).
+//!
+//! Exit codes: 0 success; 1 bad input or environment (the message names
+//! file, line and column); 2 a sample was flagged singular or overflow (all
+//! rows are still written); 3 the RTL and the bit-true model disagree
+//! (`coverage`: or a corner-case check failed); 4 `synth --check-only` found
+//! a latch or a combinational loop.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -73,6 +77,47 @@ enum Cmd {
         #[arg(long)]
         check_only: bool,
     },
+    /// Replay one sample through the RTL (full top) with an FST waveform.
+    Wave {
+        /// Input CSV, sensor-level or problem-level (detected from the header).
+        #[arg(long)]
+        input: PathBuf,
+        /// The sample to replay (its `sample` id).
+        #[arg(long)]
+        sample: u64,
+        /// The FST file to write (whole or not at all).
+        #[arg(long)]
+        out: PathBuf,
+        /// ToF modulation frequency, Hz (sensor-level input).
+        #[arg(long, default_value_t = DEFAULT_F0_HZ)]
+        f0: f64,
+    },
+    /// Run the regression on the coverage build; write lcov and a summary.
+    Coverage {
+        /// Output directory (coverage.dat, coverage.info, summary.txt).
+        #[arg(long, default_value = "out/coverage")]
+        out: PathBuf,
+        /// Random cases (cycling through six families: five generator
+        /// families and raw overflowing register images).
+        #[arg(long, default_value_t = 500)]
+        cases: usize,
+        /// Bench-top samples to run (default: all).
+        #[arg(long)]
+        benchtop: Option<usize>,
+        /// The bench-top set.
+        #[arg(long, default_value = "vectors/benchtop.csv")]
+        input: PathBuf,
+        /// Seed of the random cases.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// ToF modulation frequency, Hz.
+        #[arg(long, default_value_t = DEFAULT_F0_HZ)]
+        f0: f64,
+    },
+    /// Random campaign through the RTL (sharded, resumable, failures saved).
+    Fuzz(ivisnav::fuzz::FuzzArgs),
+    /// Binary32 unit campaign: RTL units against SoftFloat (sharded).
+    FuzzFp(ivisnav::fuzz_fp::FuzzFpArgs),
     /// Estimate every sample of a CSV (sensor-level or problem-level).
     Solve {
         /// Input CSV (format detected from the header).
@@ -98,6 +143,35 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
+        Cmd::Fuzz(args) => ivisnav::fuzz::run(&args),
+        Cmd::FuzzFp(args) => ivisnav::fuzz_fp::run(&args),
+        Cmd::Wave {
+            input,
+            sample,
+            out,
+            f0,
+        } => ivisnav::wave::command(&ivisnav::wave::WaveOptions {
+            input,
+            sample,
+            out,
+            f0,
+        }),
+        Cmd::Coverage {
+            out,
+            cases,
+            benchtop,
+            input,
+            seed,
+            f0,
+        } => ivisnav::coverage::command(&ivisnav::coverage::CoverageOptions {
+            out,
+            cases,
+            benchtop,
+            input,
+            seed,
+            f0,
+            tool: ivisnav::coverage::default_tool(),
+        }),
         Cmd::Benchtop {
             input,
             truth,

@@ -164,6 +164,16 @@ impl FpStream {
         }
     }
 
+    /// Only the `random` random vectors from `seed`, no directed ones (the
+    /// later blocks of a campaign split into blocks).
+    pub fn random_only(seed: u64, random: u64) -> FpStream {
+        let mut s = FpStream::new(seed, random);
+        // every directed pair and directed fixed operand is skipped
+        s.pos = s.directed.len().max(s.dfix.len());
+        s.random = random + s.pos as u64 - s.directed.len() as u64;
+        s
+    }
+
     /// Number of directed vectors in every stream.
     pub fn directed_len() -> usize {
         directed_pairs().len()
@@ -225,5 +235,29 @@ impl Iterator for FpStream {
         };
         self.pos += 1;
         Some(FpVector { a, b, fix })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn random_only_has_exactly_the_random_vectors() {
+        let d = FpStream::directed_len();
+        assert_eq!(FpStream::new(9, 300).count(), d + 300);
+        let tail: Vec<FpVector> = FpStream::random_only(9, 300).collect();
+        assert_eq!(tail.len(), 300);
+        // deterministic, seed-dependent, and none of it is the directed head
+        assert!(tail == FpStream::random_only(9, 300).collect::<Vec<_>>());
+        assert!(tail != FpStream::random_only(10, 300).collect::<Vec<_>>());
+        let head: Vec<(u32, u32)> = FpStream::new(9, 0).map(|v| (v.a, v.b)).take(300).collect();
+        assert!(
+            tail.iter()
+                .zip(&head)
+                .filter(|(t, h)| (t.a, t.b) == **h)
+                .count()
+                < 5
+        );
     }
 }

@@ -21,6 +21,8 @@
 //! - [`rank_deficient`]: concurrent beams (rank 3), beams that all meet one
 //!   line (rank 5: the rotation about that line is unobservable), only `k`
 //!   distinct beams (rank `k`), or exact zero singular values (any rank).
+//! - [`weight_spread`]: weights spread over 2 to 8 decades, the precise
+//!   beacons nearly blind to one state component;
 //! - [`random_rates`]: states whose components span five decades, with
 //!   exact zeros, positive and negative.
 //!
@@ -63,9 +65,18 @@ pub enum Deficiency {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Family {
     WellSpread,
-    IllConditioned { target_cond: f64 },
-    NearConcurrent { target_cond: f64, eps: f64 },
+    IllConditioned {
+        target_cond: f64,
+    },
+    NearConcurrent {
+        target_cond: f64,
+        eps: f64,
+    },
     RankDeficient(Deficiency),
+    /// [`weight_spread`]: weights spread by `10^spread`.
+    WeightSpread {
+        spread: f64,
+    },
 }
 
 /// A generated problem.
@@ -285,6 +296,40 @@ pub fn ill_conditioned(rng: &mut ChaCha8Rng, target_cond: f64) -> Generated {
         h,
         &sigma,
         x,
+        None,
+        6,
+    )
+}
+
+/// A problem with a large spread of beacon weights: [`ill_conditioned`]
+/// with cond 1 to 1e3, then 1 to N-1 of its rows get `10^k` times the
+/// weight (k uniform in [2, 8)) while their entries in one column shrink by
+/// `10^-(k/2 + u)`, u uniform in [0, 2): precise beacons nearly blind to one
+/// state component, which only the imprecise ones see. y is redrawn from the
+/// new H and weights. This is the regime where the driver's column balancing
+/// leaves H^T W H far below its fixed-point format's range (and where
+/// OVERFLOW can be reached through the driver).
+pub fn weight_spread(rng: &mut ChaCha8Rng) -> Generated {
+    let lc: f64 = rng.gen_range(0.0..3.0);
+    let base = ill_conditioned(rng, 10f64.powf(lc));
+    let n = base.problem.n();
+    let mut h = base.problem.h.clone();
+    let mut sigma: Vec<f64> = (0..n)
+        .map(|i| 1.0 / base.problem.w[(i, i)].sqrt())
+        .collect();
+    let col = rng.gen_range(0..6);
+    let k: f64 = rng.gen_range(2.0..8.0);
+    let hi = rng.gen_range(1..n);
+    for i in 0..hi {
+        sigma[i] *= 10f64.powf(-k / 2.0);
+        h[(i, col)] *= 10f64.powf(-k / 2.0 - rng.gen_range(0.0..2.0));
+    }
+    finish(
+        rng,
+        Family::WeightSpread { spread: k },
+        h,
+        &sigma,
+        base.x_true,
         None,
         6,
     )

@@ -2,6 +2,8 @@
 //!
 //! Nothing in this crate depends on Verilator. It owns:
 //! - [`bench`]: a data set through a core, checked and evaluated;
+//! - [`cases`]: random core cases (families, per-case seeds) and their checks
+//!   against the model, the reference and the error bound;
 //! - [`core_model`]: the bit-true model of the whole core (register image in,
 //!   register image out);
 //! - [`driver`]: the ARM-side driver ([`driver::Estimator`]) over any register bus;
@@ -27,6 +29,7 @@
 pub mod bench;
 pub mod benchtop;
 pub mod bus;
+pub mod cases;
 pub mod core_model;
 pub mod csvio;
 pub mod driver;

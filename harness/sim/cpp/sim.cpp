@@ -1,9 +1,11 @@
 // sim.cpp: SimModel implementation (Verilator runtime glue).
 #include "ivisnav-sim/cpp/sim.h"
 
+#include <fstream>
 #include <stdexcept>
 
 #include "verilated.h"
+#include "verilated_cov.h"
 #include "verilated_fst_c.h"
 
 namespace ivisnav {
@@ -131,6 +133,18 @@ void SimModel::close_trace() {
         tfp->close();
         tfp.reset();
     }
+}
+
+void SimModel::write_coverage(rust::Str path) {
+    const std::string p(path);
+    // VerilatedCovContext::write aborts the process when it cannot open the
+    // file: try first, so that the failure is an error instead.
+    {
+        std::ofstream probe(p);
+        if (!probe) throw std::runtime_error("cannot write coverage file " + p);
+    }
+    bind(ctx.get());
+    ctx->coveragep()->write(p.c_str());
 }
 
 std::unique_ptr<SimModel> new_model(rust::Str top, int32_t rand_reset, uint32_t seed,

@@ -50,6 +50,10 @@ class SimModel {
     uint64_t cycles() const;
     void open_trace(rust::Str path);
     void close_trace();
+    // Writes the context's coverage points (a --coverage build; empty
+    // otherwise) in Verilator's coverage.dat format; throws if the file
+    // cannot be created.
+    void write_coverage(rust::Str path);
     rust::String top_name() const;
 
     // ----- filled in by the generated factories -----

@@ -594,9 +594,17 @@ const ORDER: usize = 5;
 const JUNK_ADDR: u32 = 0xFFFF_FFFC;
 const JUNK_DATA: u32 = 0xDEAD_BEEF;
 
+/// Called after every clock edge the master runs (transactions, idle and
+/// reset cycles alike) with the model, to observe ports other than the
+/// `S_AXI_*` ones cycle by cycle (`ivisnav wave` and `ivisnav coverage`
+/// record the FSM states this way). `model.cycles() - 1` is the index of
+/// the edge just taken.
+pub type CycleHook = Box<dyn FnMut(&Model) + Send>;
+
 /// An AXI4-Lite master with a protocol monitor, owning the model.
 pub struct AxiLiteMaster {
     model: Model,
+    hook: Option<CycleHook>,
     p: Ports,
     staged: Drive,
     applied: Drive,
@@ -648,6 +656,7 @@ impl AxiLiteMaster {
         let addr_bits = p.awaddr.bits().min(p.araddr.bits()).min(32);
         let mut m = AxiLiteMaster {
             model,
+            hook: None,
             p,
             staged: Drive::default(),
             applied: Drive::default(),
@@ -691,6 +700,11 @@ impl AxiLiteMaster {
     /// Changes the timeout.
     pub fn set_timeout(&mut self, cycles: u64) {
         self.cfg.timeout = cycles;
+    }
+
+    /// Installs (or, with `None`, removes) the per-cycle observer.
+    pub fn set_cycle_hook(&mut self, hook: Option<CycleHook>) {
+        self.hook = hook;
     }
 
     /// Counters so far.
@@ -818,6 +832,9 @@ impl AxiLiteMaster {
         self.mon.sample(&s, cycle)?;
         self.model.tick()?;
         self.stats.cycles += 1;
+        if let Some(hook) = self.hook.as_mut() {
+            hook(&self.model);
+        }
         Ok(s)
     }
 

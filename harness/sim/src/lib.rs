@@ -24,6 +24,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub mod axil;
+pub mod datapath;
+pub mod fpcheck;
 
 #[cxx::bridge(namespace = "ivisnav")]
 mod ffi {
@@ -53,6 +55,7 @@ mod ffi {
         fn cycles(self: &SimModel) -> u64;
         fn open_trace(self: Pin<&mut SimModel>, path: &str) -> Result<()>;
         fn close_trace(self: Pin<&mut SimModel>);
+        fn write_coverage(self: Pin<&mut SimModel>, path: &str) -> Result<()>;
     }
 }
 
@@ -83,6 +86,9 @@ pub enum SimError {
     /// A waveform file could not be opened.
     #[error("cannot trace to {path}: {msg}")]
     Trace { path: PathBuf, msg: String },
+    /// A coverage file could not be written.
+    #[error("cannot write coverage data to {path}: {msg}")]
+    Coverage { path: PathBuf, msg: String },
 }
 
 /// Initial values of variables that the RTL does not reset
@@ -359,6 +365,20 @@ impl Model {
     /// Flushes and closes the waveform, if any.
     pub fn close_waves(&mut self) {
         self.inner.pin_mut().close_trace();
+    }
+
+    /// Writes the coverage points counted so far (Verilator's
+    /// `coverage.dat` format, for `verilator_coverage`). Only tops built
+    /// with `--coverage-*` flags (`ivisnav_top_cov`) have points; for the
+    /// others the file holds just the format line.
+    pub fn write_coverage(&mut self, path: &Path) -> Result<(), SimError> {
+        self.inner
+            .pin_mut()
+            .write_coverage(&path.to_string_lossy())
+            .map_err(|e| SimError::Coverage {
+                path: path.to_path_buf(),
+                msg: e.what().to_string(),
+            })
     }
 }
 

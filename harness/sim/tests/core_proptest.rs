@@ -3,7 +3,8 @@
 //! against the model, and the estimate against an error bound derived from
 //! cond(A') (docs/numerics.md, "Error bounds"); rank-deficient and
 //! overflowing cases check that the flags are raised and the outputs stay
-//! clean (zeros when SINGULAR, no NaN ever).
+//! clean (zeros when SINGULAR, no NaN ever). The families, the checks and
+//! the bound live in `ivisnav_model::cases`, shared with `ivisnav fuzz`.
 //!
 //! Cases: 256 per build by default; `PROPTEST_CASES` raises the count and
 //! `PROPTEST_RNG_SEED` fixes the seed. A failure prints the case's seed and
@@ -12,131 +13,47 @@
 //! `IVISNAV_REPLAY_SEED=<seed>` to run just that case (add
 //! `IVISNAV_WAVES=/tmp/case.fst` for a trace of the replay).
 
-use ivisnav_model::core_model::{self, CoreInput, CoreParams};
-use ivisnav_model::generators::{self, rng, Generated};
+use ivisnav_model::cases::{self, CaseFamily, CheckFailure};
+use ivisnav_model::core_model::{self, CoreParams};
 use ivisnav_model::quantize;
-use ivisnav_model::reference;
-use ivisnav_model::sensor::Problem;
-use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
 mod common;
 use common::Core;
 
-/// A problem of at most `nmax` rows from one of four families.
-fn generate(seed: u64, family: u8, nmax: usize) -> Generated {
-    let mut r = rng(seed);
-    loop {
-        let g = match family {
-            0 => generators::well_spread(&mut r),
-            1 => {
-                let lc: f64 = 1.0 + 7.0 * (seed % 1000) as f64 / 1000.0;
-                generators::ill_conditioned(&mut r, 10f64.powf(lc))
-            }
-            2 => generators::random_rank_deficient(&mut r),
-            _ => {
-                // full-scale and overflowing: a large rate in the weak direction
-                let mut g = generators::ill_conditioned(&mut r, 1e8);
-                g.problem.y *= 1e3;
-                g
-            }
-        };
-        if g.problem.n() <= nmax {
-            return g;
-        }
-    }
-}
-
-fn quantized_problem(inp: &CoreInput) -> Problem {
-    let n = inp.y.len();
-    let k = 2f64.powi(-31);
-    Problem {
-        h: DMatrix::from_fn(n, 6, |i, j| f64::from(inp.h[i][j]) * k),
-        w: DMatrix::from_fn(n, n, |i, j| {
-            let (a, b) = if i <= j { (i, j) } else { (j, i) };
-            f64::from(inp.w[a][b]) * k
-        }),
-        y: DVector::from_fn(n, |i, _| f64::from(inp.y[i]) * k),
-    }
-}
-
+/// One case through the datapath, checked by the shared
+/// [`ivisnav_model::cases::check`] (the same checks as `ivisnav fuzz`).
 fn check_case(
     core: &mut Core,
     params: &CoreParams,
     seed: u64,
     family: u8,
 ) -> Result<(), TestCaseError> {
-    let g = generate(seed, family, core.n());
+    let family = CaseFamily::from_index(family).expect("family index 0..5");
+    let g = cases::generate(seed, family, core.n());
     let Ok(s) = quantize::quantize(&g.problem, core.n()) else {
         return Ok(()); // e.g. W = 0: the driver refuses, nothing to run
     };
     let (got, _) = core.run(&s.input);
     let want = core_model::run(params, &s.input);
-    if got != want {
-        // keep the evidence: the failing case's waveform, automatically
-        let fst = core.dump_waves(&s.input, &format!("core_proptest-{seed}-{family}"));
-        prop_assert_eq!(
-            &got,
-            &want,
-            "seed {} family {}: RTL and model differ (waves: {})",
-            seed,
-            family,
-            fst.display()
-        );
+    match cases::check(params, family, &s.input, &got, &want) {
+        Ok(_) => Ok(()),
+        Err(e @ CheckFailure::Mismatch { .. }) => {
+            // keep the evidence: the failing case's waveform, automatically
+            let fst = core.dump_waves(
+                &s.input,
+                &format!("core_proptest-{seed}-{}", family.index()),
+            );
+            Err(TestCaseError::fail(format!(
+                "seed {seed} family {family}: {e} (waves: {})",
+                fst.display()
+            )))
+        }
+        Err(e) => Err(TestCaseError::fail(format!(
+            "seed {seed} family {family}: {e}"
+        ))),
     }
-    let nan = |v: &u32| ivisnav_model::fp32::is_nan(*v);
-    prop_assert!(
-        !got.x.iter().any(nan) && !got.p.iter().any(nan),
-        "NaN in outputs"
-    );
-    if got.flags.singular {
-        prop_assert!(
-            got.x == [0; 6] && got.p == [0; 21],
-            "SINGULAR outputs not zero"
-        );
-        return Ok(());
-    }
-    if family == 2 {
-        // rank deficient before quantization: unless the quantized register
-        // image is numerically full rank in f64 (cond < 1e14), the core must
-        // raise a flag rather than return a silent answer
-        let full_rank = reference::condition(&quantized_problem(&s.input))
-            .map(|c| c.raw < reference::MAX_COND)
-            .unwrap_or(false);
-        prop_assert!(
-            full_rank || got.flags.singular || got.flags.ill_conditioned || got.flags.overflow,
-            "rank-deficient case {} without a flag",
-            seed
-        );
-        return Ok(());
-    }
-    if got.flags.overflow || got.flags.ill_conditioned {
-        return Ok(());
-    }
-    let Ok(rq) = reference::solve(&quantized_problem(&s.input)) else {
-        return Ok(());
-    };
-    let kappa = rq.cond;
-    let u = 2f64.powi(-24);
-    if kappa * u > 0.25 {
-        return Ok(()); // beyond refinement's reach; only the flags are checked
-    }
-    let bound =
-        2f64.powi(-22) + 64.0 * (kappa * u).powi(params.iters as i32) + kappa * 2f64.powi(-32);
-    let x = got.x.map(|b| f64::from(f32::from_bits(b)));
-    let den = rq.x.iter().fold(0f64, |m, v| m.max(v.abs()));
-    let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rq.x[j]).abs()));
-    prop_assert!(
-        den == 0.0 || num / den <= bound,
-        "seed {} family {}: error {:.3e} above bound {:.3e} (kappa {:.2e})",
-        seed,
-        family,
-        num / den,
-        bound,
-        kappa
-    );
-    Ok(())
 }
 
 fn config() -> Config {
@@ -160,7 +77,7 @@ fn run_build(top: &str, n: usize) {
         let seed: u64 = seed.parse().expect("IVISNAV_REPLAY_SEED is a u64");
         let waves = std::env::var_os("IVISNAV_WAVES").map(Into::into);
         let mut core = Core::new(top, n, waves);
-        for family in 0..4 {
+        for family in 0..CaseFamily::ALL.len() as u8 {
             if let Err(e) = check_case(&mut core, &params, seed, family) {
                 panic!("{top}: replay of seed {seed} family {family}: {e}");
             }
@@ -169,7 +86,7 @@ fn run_build(top: &str, n: usize) {
     }
     let core = std::cell::RefCell::new(Core::new(top, n, None));
     let mut runner = TestRunner::new(config());
-    let strategy = (any::<u64>(), 0u8..4);
+    let strategy = (any::<u64>(), 0u8..CaseFamily::ALL.len() as u8);
     let result = runner.run(&strategy, |(seed, family)| {
         check_case(&mut core.borrow_mut(), &params, seed, family)
     });
@@ -210,7 +127,7 @@ fn random_problems_n8_with_n_6_to_8() {
 #[test]
 fn failure_waveforms_are_written() {
     let core = Core::new("ivisnav_core", 6, None);
-    let g = generate(42, 0, 6);
+    let g = cases::generate(42, CaseFamily::WellSpread, 6);
     let s = quantize::quantize(&g.problem, 6).expect("quantize");
     let path = core.dump_waves(&s.input, "selftest");
     let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);

@@ -1,0 +1,454 @@
+//! The two state machines of the full top (`ivisnav_top`), their legal
+//! transitions as the RTL defines them, and a per-cycle recorder.
+//!
+//! - [`SEQUENCER`]: the datapath sequencer of `rtl/core/ivisnav_core.v`
+//!   (`state`, the `S_*` encodings), seen on the top's debug port `o_state`;
+//! - [`REGS`]: the register block's IDLE/SEND_DATA/COMPUTE/DONE FSM of
+//!   `rtl/core/ivisnav_regs.v` (`state`, the `ST_*` encodings), seen on the
+//!   top's debug port `o_regs_state` (the value STATUS[1:0] reads).
+//!
+//! Each FSM lists its *sequencer arcs* (transitions between distinct states
+//! that its next-state logic takes in normal operation) and its *reset arcs*
+//! (a state left for IDLE only by a reset: ARESETN low, or SOFT_RESET).
+//! An arc that both can take (the sequencer's OUT -> IDLE, the register
+//! block's DONE -> IDLE, also taken by CLEAR) is listed once, as a
+//! sequencer arc. The tests of this module read both RTL files and check
+//! the encodings and the sequencer's arcs against them, so the lists cannot
+//! drift from the RTL unnoticed.
+//!
+//! [`Recorder`] is fed the state after every clock edge (through the AXI
+//! master's cycle hook) and counts cycles per state and taken arcs;
+//! [`FsmCoverage`] compares that with the legal lists.
+
+use std::collections::BTreeMap;
+
+/// One transition between distinct states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Arc {
+    /// State code before the edge.
+    pub from: u8,
+    /// State code after the edge.
+    pub to: u8,
+    /// What takes it (from the RTL).
+    pub cause: &'static str,
+}
+
+/// A state machine of the top.
+#[derive(Debug, Clone, Copy)]
+pub struct Fsm {
+    /// Short name for reports.
+    pub name: &'static str,
+    /// Where it lives.
+    pub rtl: &'static str,
+    /// The debug port of `ivisnav_top` that shows its state register.
+    pub port: &'static str,
+    /// State names by code (index = encoding).
+    pub states: &'static [&'static str],
+    /// Arcs of the next-state logic.
+    pub arcs: &'static [Arc],
+    /// Arcs taken only by a reset (ARESETN or SOFT_RESET).
+    pub reset_arcs: &'static [Arc],
+}
+
+const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
+    Arc { from, to, cause }
+}
+
+/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 11).
+pub const SEQUENCER: Fsm = Fsm {
+    name: "datapath sequencer",
+    rtl: "rtl/core/ivisnav_core.v",
+    port: "o_state",
+    states: &[
+        "IDLE", "P1", "P2", "CA", "INV", "RES", "CR", "SOL", "DX", "UPD", "ADD", "OUT",
+    ],
+    arcs: &[
+        arc(0, 1, "start pulse"),
+        arc(1, 2, "last row of G captured"),
+        arc(2, 3, "last row of [A | b] captured"),
+        arc(3, 4, "21st conversion of A written, INV started"),
+        arc(4, 11, "INV done, pivot or variance test: SINGULAR"),
+        arc(4, 5, "INV done, not singular"),
+        arc(5, 6, "residual formed"),
+        arc(6, 7, "6th residual conversion written, SOLVE started"),
+        arc(7, 8, "SOLVE done"),
+        arc(8, 9, "6th correction converted"),
+        arc(9, 11, "step refused: ILL_COND"),
+        arc(9, 10, "step accepted"),
+        arc(10, 11, "last pass applied"),
+        arc(10, 5, "next pass"),
+        arc(11, 0, "x converted and P read out: done pulse"),
+    ],
+    // i_reset (ARESETN low, or the cycle after SOFT_RESET) from any state
+    reset_arcs: &[
+        arc(1, 0, "reset"),
+        arc(2, 0, "reset"),
+        arc(3, 0, "reset"),
+        arc(4, 0, "reset"),
+        arc(5, 0, "reset"),
+        arc(6, 0, "reset"),
+        arc(7, 0, "reset"),
+        arc(8, 0, "reset"),
+        arc(9, 0, "reset"),
+        arc(10, 0, "reset"),
+    ],
+};
+
+/// The control FSM of `ivisnav_regs` (`ST_IDLE` = 0 ... `ST_DONE` = 3).
+///
+/// Its next-state logic (the `state` always block): `clr` (ARESETN low or
+/// SOFT_RESET) -> IDLE; in COMPUTE, `i_core_done` -> DONE; otherwise an
+/// accepted START -> COMPUTE, else a stored input write -> SEND_DATA, else
+/// CLEAR in DONE -> IDLE.
+pub const REGS: Fsm = Fsm {
+    name: "register block",
+    rtl: "rtl/core/ivisnav_regs.v",
+    port: "o_regs_state",
+    states: &["IDLE", "SEND_DATA", "COMPUTE", "DONE"],
+    arcs: &[
+        arc(0, 1, "input write"),
+        arc(0, 2, "START"),
+        arc(1, 2, "START"),
+        arc(2, 3, "datapath done"),
+        arc(3, 0, "CLEAR (or reset)"),
+        arc(3, 1, "input write"),
+        arc(3, 2, "START"),
+    ],
+    reset_arcs: &[arc(1, 0, "reset"), arc(2, 0, "reset")],
+};
+
+/// Both FSMs of the top.
+pub const ALL: [Fsm; 2] = [SEQUENCER, REGS];
+
+impl Fsm {
+    /// The name of a state code (`?N` for a code with no state).
+    pub fn state_name(&self, code: u8) -> String {
+        self.states
+            .get(usize::from(code))
+            .map(|s| s.to_string())
+            .unwrap_or_else(|| format!("?{code}"))
+    }
+
+    /// True if `from -> to` is a listed arc (sequencer or reset).
+    pub fn is_legal(&self, from: u8, to: u8) -> bool {
+        self.arcs
+            .iter()
+            .chain(self.reset_arcs)
+            .any(|a| a.from == from && a.to == to)
+    }
+
+    fn arc_name(&self, from: u8, to: u8) -> String {
+        format!("{} -> {}", self.state_name(from), self.state_name(to))
+    }
+}
+
+/// Cycles per state and taken arcs of one FSM, fed once per clock edge.
+#[derive(Debug, Clone, Default)]
+pub struct Recorder {
+    prev: Option<u8>,
+    /// Cycles seen in each state code (after the edge).
+    pub cycles: BTreeMap<u8, u64>,
+    /// Times each arc `(from, to)`, `from != to`, was taken.
+    pub arcs: BTreeMap<(u8, u8), u64>,
+    /// `(edge, from, to)` of every change, when logging is on.
+    pub log: Option<Vec<(u64, u8, u8)>>,
+}
+
+impl Recorder {
+    /// A recorder that only counts.
+    pub fn new() -> Recorder {
+        Recorder::default()
+    }
+
+    /// A recorder that also keeps every change with its edge index.
+    pub fn with_log() -> Recorder {
+        Recorder {
+            log: Some(Vec::new()),
+            ..Recorder::default()
+        }
+    }
+
+    /// The state after edge `edge` is `state`.
+    pub fn sample(&mut self, edge: u64, state: u8) {
+        *self.cycles.entry(state).or_insert(0) += 1;
+        if let Some(p) = self.prev {
+            if p != state {
+                *self.arcs.entry((p, state)).or_insert(0) += 1;
+                if let Some(log) = self.log.as_mut() {
+                    log.push((edge, p, state));
+                }
+            }
+        }
+        self.prev = Some(state);
+    }
+
+    /// The last state seen.
+    pub fn current(&self) -> Option<u8> {
+        self.prev
+    }
+}
+
+/// An FSM's recorder compared with its legal lists.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FsmCoverage {
+    /// FSM name.
+    pub name: &'static str,
+    /// RTL file.
+    pub rtl: &'static str,
+    /// Debug port.
+    pub port: &'static str,
+    /// States visited, of all states.
+    pub states_hit: usize,
+    /// Number of states.
+    pub states_total: usize,
+    /// States never visited.
+    pub states_missed: Vec<String>,
+    /// Sequencer arcs taken.
+    pub arcs_hit: usize,
+    /// Number of sequencer arcs.
+    pub arcs_total: usize,
+    /// Sequencer arcs never taken (`A -> B (cause)`).
+    pub arcs_missed: Vec<String>,
+    /// Reset arcs taken.
+    pub reset_hit: usize,
+    /// Number of reset arcs.
+    pub reset_total: usize,
+    /// Reset arcs never taken.
+    pub reset_missed: Vec<String>,
+    /// Arcs seen that the RTL does not have (a design or sampling error).
+    pub unexpected: Vec<String>,
+}
+
+impl FsmCoverage {
+    /// Compares what `rec` saw with `fsm`'s lists.
+    pub fn of(fsm: &Fsm, rec: &Recorder) -> FsmCoverage {
+        let states_missed: Vec<String> = (0..fsm.states.len())
+            .filter(|&c| !rec.cycles.contains_key(&(c as u8)))
+            .map(|c| fsm.states[c].to_string())
+            .collect();
+        let missed = |list: &[Arc]| -> Vec<String> {
+            list.iter()
+                .filter(|a| !rec.arcs.contains_key(&(a.from, a.to)))
+                .map(|a| format!("{} ({})", fsm.arc_name(a.from, a.to), a.cause))
+                .collect()
+        };
+        let arcs_missed = missed(fsm.arcs);
+        let reset_missed = missed(fsm.reset_arcs);
+        let mut unexpected: Vec<String> = rec
+            .arcs
+            .iter()
+            .filter(|((f, t), _)| !fsm.is_legal(*f, *t))
+            .map(|((f, t), n)| format!("{} ({n} times)", fsm.arc_name(*f, *t)))
+            .collect();
+        unexpected.extend(
+            rec.cycles
+                .keys()
+                .filter(|&&c| usize::from(c) >= fsm.states.len())
+                .map(|c| format!("state code {c} (no such state)")),
+        );
+        FsmCoverage {
+            name: fsm.name,
+            rtl: fsm.rtl,
+            port: fsm.port,
+            states_hit: fsm.states.len() - states_missed.len(),
+            states_total: fsm.states.len(),
+            states_missed,
+            arcs_hit: fsm.arcs.len() - arcs_missed.len(),
+            arcs_total: fsm.arcs.len(),
+            arcs_missed,
+            reset_hit: fsm.reset_arcs.len() - reset_missed.len(),
+            reset_total: fsm.reset_arcs.len(),
+            reset_missed,
+            unexpected,
+        }
+    }
+}
+
+/// The `(from, to)` state-name pairs of the `state <=` assignments in each
+/// `S_X:` arm of the sequencer's `case (state)` in `ivisnav_core.v` text
+/// (self-loops and the `default` arm left out). Used by the tests to check
+/// [`SEQUENCER`] against the RTL.
+pub fn parse_sequencer_arcs(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut in_case = false;
+    let mut arm: Option<String> = None;
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let t = code.trim();
+        if t.starts_with("case (state)") {
+            in_case = true;
+            continue;
+        }
+        if !in_case {
+            continue;
+        }
+        if t.starts_with("endcase") {
+            break;
+        }
+        if let Some(rest) = t.strip_prefix("S_") {
+            if let Some(colon) = rest.find(':') {
+                let name = &rest[..colon];
+                if name.chars().all(|c| c.is_ascii_alphanumeric()) {
+                    arm = Some(name.to_string());
+                }
+            }
+        }
+        if t.starts_with("default") {
+            arm = None;
+        }
+        let Some(from) = arm.as_ref() else { continue };
+        // `state <= ...;` but not `o_state`/`e_state`: a word boundary
+        let mut rest = code;
+        while let Some(pos) = rest.find("state") {
+            let before = rest[..pos].chars().last();
+            let after = &rest[pos + "state".len()..];
+            rest = after;
+            if before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_') {
+                continue;
+            }
+            let Some(rhs) = after.trim_start().strip_prefix("<=") else {
+                continue;
+            };
+            let rhs = rhs.split(';').next().unwrap_or("");
+            for tok in rhs.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')) {
+                if let Some(to) = tok.strip_prefix("S_") {
+                    if to != from.as_str() {
+                        out.push((from.clone(), to.to_string()));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The `(name, code)` pairs of `localparam` state encodings with a prefix
+/// (`S_` in `ivisnav_core.v`, `ST_` in `ivisnav_regs.v`), e.g.
+/// `S_P1 = 4'd1` or `ST_DONE = 2'd3`.
+pub fn parse_encodings(text: &str, prefix: &str) -> Vec<(String, u8)> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        if !code.contains("localparam") && !code.trim_start().starts_with(prefix) {
+            continue;
+        }
+        for part in code.split([',', ';']) {
+            let Some(eq) = part.find('=') else { continue };
+            let name = part[..eq].split_whitespace().last().unwrap_or("");
+            let Some(state) = name.strip_prefix(prefix) else {
+                continue;
+            };
+            if state.is_empty()
+                || !state
+                    .chars()
+                    .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_')
+            {
+                continue;
+            }
+            let value = part[eq + 1..].trim();
+            let digits = value.rsplit(['d', '\'']).next().unwrap_or(value);
+            if let Ok(v) = digits.trim().parse::<u8>() {
+                out.push((state.to_string(), v));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    fn rtl(path: &str) -> String {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(path);
+        std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    }
+
+    #[test]
+    fn encodings_match_the_rtl() {
+        for (fsm, prefix) in [(SEQUENCER, "S_"), (REGS, "ST_")] {
+            let enc = parse_encodings(&rtl(fsm.rtl), prefix);
+            assert_eq!(enc.len(), fsm.states.len(), "{}: {enc:?}", fsm.rtl);
+            for (name, code) in enc {
+                assert_eq!(fsm.state_name(code), name, "{}", fsm.rtl);
+            }
+        }
+    }
+
+    #[test]
+    fn sequencer_arcs_match_the_rtl() {
+        let parsed: BTreeSet<(String, String)> = parse_sequencer_arcs(&rtl(SEQUENCER.rtl))
+            .into_iter()
+            .collect();
+        let listed: BTreeSet<(String, String)> = SEQUENCER
+            .arcs
+            .iter()
+            .map(|a| (SEQUENCER.state_name(a.from), SEQUENCER.state_name(a.to)))
+            .collect();
+        assert_eq!(parsed, listed);
+        // every non-IDLE state has a reset arc except OUT, whose arc to IDLE
+        // is the normal one
+        let resets: BTreeSet<u8> = SEQUENCER.reset_arcs.iter().map(|a| a.from).collect();
+        assert_eq!(resets, (1..=10).collect());
+    }
+
+    #[test]
+    fn regs_next_state_logic_is_the_listed_one() {
+        // the register block's FSM is an if/else chain, not a case: check
+        // the order of its `state <=` targets, which the arcs are read from
+        let text = rtl(REGS.rtl);
+        let start = text
+            .find("// Control: FSM")
+            .expect("the Control section of ivisnav_regs.v");
+        let block = &text[start..];
+        let end = block.find("o_core_start <=").expect("end of the FSM block");
+        let targets: Vec<&str> = block[..end]
+            .lines()
+            .filter_map(|l| l.split("state <=").nth(1))
+            .map(|r| r.trim().trim_end_matches(';'))
+            .collect();
+        assert_eq!(
+            targets,
+            [
+                "ST_IDLE",
+                "ST_DONE",
+                "ST_COMPUTE",
+                "ST_SEND_DATA",
+                "ST_IDLE"
+            ]
+        );
+    }
+
+    #[test]
+    fn parser_reads_ternaries_and_skips_other_state_names() {
+        let text = "case (state)\nS_A: begin\n  o_state <= S_X;\n  state <= c ? S_B : S_C;\nend\nS_B: if (x) state <= S_B;\ndefault: state <= S_A;\nendcase\n";
+        assert_eq!(
+            parse_sequencer_arcs(text),
+            vec![("A".into(), "B".into()), ("A".into(), "C".into())]
+        );
+    }
+
+    #[test]
+    fn recorder_counts_and_coverage_reports_missed_and_unexpected() {
+        let mut r = Recorder::with_log();
+        for (e, s) in [0u8, 0, 1, 2, 2, 3, 0, 3].iter().enumerate() {
+            r.sample(e as u64, *s);
+        }
+        assert_eq!(r.cycles.get(&2), Some(&2));
+        assert_eq!(r.arcs.get(&(3, 0)), Some(&1));
+        assert_eq!(r.log.as_ref().map(Vec::len), Some(5));
+        let c = FsmCoverage::of(&REGS, &r);
+        assert_eq!((c.states_hit, c.states_total), (4, 4));
+        // taken: 0->1, 1->2, 2->3, 3->0, 0->3 (not legal)
+        assert_eq!((c.arcs_hit, c.arcs_total), (4, 7));
+        assert_eq!(c.unexpected, vec!["IDLE -> DONE (1 times)".to_string()]);
+        assert_eq!(c.reset_hit, 0);
+        assert!(c
+            .arcs_missed
+            .iter()
+            .any(|m| m.starts_with("IDLE -> COMPUTE")));
+    }
+}

@@ -1,0 +1,1582 @@
+//! `ivisnav fuzz`: the random campaign through the RTL, with shards, jobs,
+//! checkpoints and saved failures.
+//!
+//! This module owns the campaign: its arguments ([`FuzzArgs`]), the case
+//! runner on the Verilated tops, the per-case record file, the
+//! checkpoint, the failure files and the summary. The families, the
+//! per-case seeds and the checks themselves are `ivisnav_model::cases`
+//! (shared with `harness/sim/tests/core_proptest.rs`).
+//!
+//! # What a case is
+//! Case `i` of a campaign with seed `S` has the seed
+//! `cases::case_seed(S, i)`, from which alone come its family (well spread,
+//! ill conditioned, rank deficient, full scale, weight spread), its build (half the cases
+//! on `ivisnav_top` with 6 rows, half on `ivisnav_top_n8` with 7 or 8) and
+//! its problem. The problem is written to the problem-level CSV of
+//! `vectors/README.md` and read back, and the read-back problem is the one
+//! that runs, so the CSV saved for a failure replays the case exactly with
+//! `ivisnav solve --input FILE` (which picks the same build from the row
+//! count). The driver scales and quantizes it; with `--top full` the
+//! register image goes through the real AXI4-Lite register path of the top (reset, 63 or
+//! 92 register writes, START, STATUS polls, 27 reads, CYCLES, PASSES), and
+//! the image read back is checked by `cases::check` (bit for bit against
+//! the bit-true model, flags, clean outputs, the error bound against the
+//! f64 reference) and its CYCLES against the model's latency.
+//!
+//! Which top (`--top`): `full` (the default) runs the case as every user of
+//! the core does, through the register file, the AXI4-Lite slave under the
+//! protocol monitor, STATUS/CYCLES/PASSES and the driver, and a saved
+//! failure replays on exactly that path with `ivisnav solve`. `datapath`
+//! drives `ivisnav_core`/`ivisnav_core_n8` on their wide ports (CYCLES then
+//! counts one less): measured here, 1173 against 282 cases per second on one
+//! thread (`cargo bench -p ivisnav --bench solves`: 2274 against 303 solves
+//! per second for the RTL alone). Most of that gap is one simulation cost
+//! of the full top, the register file's 4096-bit read vector `rd_words`,
+//! which Verilator rebuilds by wide concatenations on every clock edge; the
+//! two tops agree case by case (`harness/cli/tests/fuzz.rs`).
+//!
+//! # Determinism
+//! A case's result depends only on `(S, i)`: each case starts with an
+//! AXI reset of its model, every model is created with the same fixed
+//! Verilator seed and zero reset values (Verilator 5.006 seeds its random
+//! generator per process, so model construction is serialized behind one
+//! lock, and nothing in the RTL draws random numbers at run time), and the
+//! records are written in case order whatever thread ran them. `--shard K/M`
+//! runs the cases with `i % M == K`; the shards of a campaign are disjoint
+//! and together are the whole campaign. `--jobs J` threads, each with its own
+//! Verilated models (the bridge binds each model's own VerilatedContext on
+//! every call), pull cases from one counter.
+//!
+//! # Files under `--out DIR`
+//! - `cases.csv`: one line per case in case order (index, case seed,
+//!   family, rows, top, verdict, outcome, CYCLES, a digest of the register
+//!   image read back, error, bound, kappa);
+//! - `checkpoint`: written atomically every `--checkpoint-every` cases (and
+//!   at least every 2 s, and at the end) after `cases.csv` is flushed to
+//!   disk; `--resume` truncates `cases.csv` to the length it names and
+//!   continues after its last case, refusing a different seed, shard or
+//!   case count;
+//! - `failures/case-<i>.csv` (the problem, replayable), `case-<i>.fst` (the
+//!   case replayed on a fresh model with tracing) and `case-<i>.txt`
+//!   (campaign seed, case index, case seed, family, build, what failed, the
+//!   RTL estimate as `ivisnav solve` prints it, the replay commands),
+//!   written by the worker as soon as the case fails, each atomically, the
+//!   `.txt` last. A killed campaign loses no failure found so far.
+//!
+//! # Self-test of the failure path
+//! The hidden option `--inject-failure I` flips the lowest bit of x[0] in
+//! the model's expected image for case `I` only, so that case fails as an
+//! RTL/model mismatch and goes through the whole failure path (files, exit
+//! code 3) while the RTL itself is untouched; `harness/cli/tests/fuzz.rs`
+//! uses it to prove that the saved CSV replays.
+//!
+//! Exit codes: 0 every case passed (also a campaign stopped early by
+//! `--stop-after` or `--time-limit`); 1 bad arguments, a checkpoint that
+//! does not match, files that cannot be written, the RTL that cannot be
+//! opened; 3 at least one case failed.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{mpsc, Mutex};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ivisnav_model::cases::{self, CaseFamily, CheckFailure, Outcome};
+use ivisnav_model::core_model::{self, CoreOutput, CoreParams};
+use ivisnav_model::csvio::{self, InputSet};
+use ivisnav_model::driver::Estimator;
+use ivisnav_model::fpe;
+use ivisnav_model::quantize::{self, Scaled};
+use ivisnav_model::sensor::Problem;
+use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
+use ivisnav_sim::datapath::Datapath;
+use ivisnav_sim::{Model, ModelOptions};
+
+/// Default `--out`.
+pub const DEFAULT_OUT: &str = "ivisnav-fuzz";
+
+/// Serializes the creation of Verilated models (Verilator 5.006 reseeds a
+/// process-wide random generator whenever a context is given a seed).
+pub static MODEL_LOCK: Mutex<()> = Mutex::new(());
+
+/// Arguments of `ivisnav fuzz`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FuzzArgs {
+    /// Cases in the whole campaign (all shards together).
+    #[arg(long)]
+    pub cases: u64,
+    /// Campaign seed. Default: drawn from the clock and printed (on
+    /// --resume: the checkpoint's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Run shard K of M (0 <= K < M): the cases i with i % M == K.
+    /// Default 0/1 (on --resume: the checkpoint's).
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Threads, each with its own Verilated models.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Which tops: `full` (behind AXI4-Lite, through the register map and
+    /// the driver) or `datapath` (the datapath alone on wide ports, about 7x
+    /// faster today). Default full (on --resume: the checkpoint's).
+    #[arg(long, value_enum)]
+    pub top: Option<TopKind>,
+    /// Directory for cases.csv, the checkpoint and failures/.
+    #[arg(long, default_value = DEFAULT_OUT)]
+    pub out: PathBuf,
+    /// Continue the campaign whose checkpoint is in --out.
+    #[arg(long)]
+    pub resume: bool,
+    /// Stop taking new cases after this many seconds (finish, checkpoint,
+    /// exit; --resume continues).
+    #[arg(long, value_name = "SECS")]
+    pub time_limit: Option<f64>,
+    /// Stop after this many cases in this run (checkpoint, exit; --resume
+    /// continues).
+    #[arg(long, value_name = "K")]
+    pub stop_after: Option<u64>,
+    /// Write the checkpoint every this many cases (and at least every 2 s).
+    #[arg(long, default_value_t = 64, value_name = "K")]
+    pub checkpoint_every: u64,
+    /// Run only case I of the campaign (needs --seed; no checkpoint, no
+    /// cases.csv; a failure is saved under --out/failures as usual).
+    #[arg(long, value_name = "I")]
+    pub only: Option<u64>,
+    /// Self-test: corrupt the expected bits of case I (see the module docs).
+    #[arg(long, hide = true, value_name = "I")]
+    pub inject_failure: Option<u64>,
+}
+
+/// Errors of a campaign (all exit 1).
+#[derive(Debug, thiserror::Error)]
+pub enum FuzzError {
+    /// Arguments that cannot be run.
+    #[error("{0}")]
+    Args(String),
+    /// `--resume` against a checkpoint of another campaign.
+    #[error("cannot resume: {0}")]
+    Resume(String),
+    /// A file that cannot be read or written.
+    #[error("{path}: {msg}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        msg: String,
+    },
+    /// A checkpoint file that does not parse.
+    #[error("{path}, line {line}: {msg}")]
+    Checkpoint {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (0: the file as a whole).
+        line: usize,
+        /// What is wrong.
+        msg: String,
+    },
+    /// The RTL cannot be opened, or the harness itself failed.
+    #[error("{0}")]
+    Harness(String),
+}
+
+fn io_err(path: &Path, e: impl fmt::Display) -> FuzzError {
+    FuzzError::Io {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    }
+}
+
+/// A slice `K/M` of a campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, `0..m`.
+    pub k: u64,
+    /// Number of shards, at least 1.
+    pub m: u64,
+}
+
+impl Shard {
+    /// The whole campaign.
+    pub const ALL: Shard = Shard { k: 0, m: 1 };
+
+    /// Parses `K/M` with `M > 0` and `K < M`.
+    pub fn parse(s: &str) -> Result<Shard, FuzzError> {
+        let bad = |why: &str| FuzzError::Args(format!("--shard {s}: {why}"));
+        let (k, m) = s
+            .split_once('/')
+            .ok_or_else(|| bad("expected K/M, e.g. 3/8 (shard 3 of 8, numbered from 0)"))?;
+        let k: u64 = k
+            .trim()
+            .parse()
+            .map_err(|_| bad("K is not a non-negative integer"))?;
+        let m: u64 = m
+            .trim()
+            .parse()
+            .map_err(|_| bad("M is not a non-negative integer"))?;
+        if m == 0 {
+            return Err(bad("M must be at least 1"));
+        }
+        if k >= m {
+            return Err(bad(&format!(
+                "K must be below M (shards are numbered 0 to {})",
+                m - 1
+            )));
+        }
+        Ok(Shard { k, m })
+    }
+
+    /// Cases of a campaign of `cases` that fall in this shard.
+    pub fn len(&self, cases: u64) -> u64 {
+        if self.k >= cases {
+            0
+        } else {
+            (cases - self.k).div_ceil(self.m)
+        }
+    }
+
+    /// True when the shard holds no case of a campaign of `cases`.
+    pub fn is_empty(&self, cases: u64) -> bool {
+        self.len(cases) == 0
+    }
+
+    /// The campaign index of position `pos` of this shard.
+    pub fn index(&self, pos: u64) -> u64 {
+        self.k + pos * self.m
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.k, self.m)
+    }
+}
+
+// ----------------------------------------------------------------------
+// one case
+// ----------------------------------------------------------------------
+
+/// Which Verilated tops a campaign runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TopKind {
+    /// The full core behind AXI4-Lite (`ivisnav_top`, `ivisnav_top_n8`),
+    /// driven through the register map by the driver.
+    Full,
+    /// The datapath alone on wide ports (`ivisnav_core`, `ivisnav_core_n8`).
+    Datapath,
+}
+
+impl TopKind {
+    /// As on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            TopKind::Full => "full",
+            TopKind::Datapath => "datapath",
+        }
+    }
+
+    fn from_name(s: &str) -> Option<TopKind> {
+        [TopKind::Full, TopKind::Datapath]
+            .into_iter()
+            .find(|k| k.name() == s)
+    }
+
+    /// The Verilated top of this kind for a build's N (6 or 8).
+    pub fn top(self, n: usize) -> &'static str {
+        match (self, n == 6) {
+            (TopKind::Full, true) => "ivisnav_top",
+            (TopKind::Full, false) => "ivisnav_top_n8",
+            (TopKind::Datapath, true) => "ivisnav_core",
+            (TopKind::Datapath, false) => "ivisnav_core_n8",
+        }
+    }
+}
+
+/// A case before it runs: what `(S, i)` determines.
+#[derive(Debug, Clone)]
+pub struct CaseSpec {
+    /// Campaign index.
+    pub index: u64,
+    /// `cases::case_seed(S, index)`.
+    pub seed: u64,
+    /// The family.
+    pub family: CaseFamily,
+    /// N of the build (6 or 8).
+    pub build_n: usize,
+}
+
+impl CaseSpec {
+    /// Case `index` of the campaign with seed `campaign_seed`.
+    pub fn new(campaign_seed: u64, index: u64) -> CaseSpec {
+        let seed = cases::case_seed(campaign_seed, index);
+        CaseSpec {
+            index,
+            seed,
+            family: cases::case_family(seed),
+            build_n: if cases::case_wide_build(seed) { 8 } else { 6 },
+        }
+    }
+}
+
+/// The problem of a case, as its CSV reads back, and its register image.
+struct Prepared {
+    csv: String,
+    rows: usize,
+    scaled: Option<Scaled>,
+}
+
+fn prepare(spec: &CaseSpec) -> Result<Prepared, String> {
+    let (lo, hi) = if spec.build_n == 6 { (6, 6) } else { (7, 8) };
+    let g = cases::generate_rows(spec.seed, spec.family, lo, hi);
+    let csv = csvio::problem_csv_string(&[(spec.index, g.problem)]).map_err(|e| e.to_string())?;
+    let problem: Problem = match csvio::read_input_str("<case>", &csv) {
+        Ok(InputSet::Problem(mut v)) if v.len() == 1 => v.remove(0).1,
+        Ok(_) => return Err("the case CSV does not read back as one problem".into()),
+        Err(e) => return Err(format!("the case CSV does not read back: {e}")),
+    };
+    let rows = problem.n();
+    let scaled = quantize::quantize(&problem, spec.build_n).ok();
+    Ok(Prepared { csv, rows, scaled })
+}
+
+/// Why a case failed.
+#[derive(Debug, Clone)]
+pub enum CaseFailure {
+    /// A check of `cases::check` (or CYCLES).
+    Check(CheckFailure),
+    /// The simulation or the bus failed (`$stop`, an assertion, an AXI
+    /// protocol violation, a timeout, a bus error).
+    Rtl(String),
+}
+
+impl CaseFailure {
+    /// Short kind for files and counts.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CaseFailure::Check(c) => c.kind(),
+            CaseFailure::Rtl(_) => "rtl_error",
+        }
+    }
+}
+
+impl fmt::Display for CaseFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CaseFailure::Check(c) => c.fmt(f),
+            CaseFailure::Rtl(m) => write!(f, "RTL: {m}"),
+        }
+    }
+}
+
+/// The record of one case.
+#[derive(Debug, Clone)]
+pub struct CaseRecord {
+    /// What it was.
+    pub spec: CaseSpec,
+    /// Rows of its problem.
+    pub rows: usize,
+    /// Passed (with what outcome) or failed.
+    pub verdict: Result<Outcome, CaseFailure>,
+    /// CYCLES read back.
+    pub cycles: Option<u32>,
+    /// Digest of the register image read back (x, P, flags, passes, CYCLES).
+    pub digest: Option<u64>,
+    /// The kind of top it ran on.
+    pub kind: TopKind,
+}
+
+impl CaseRecord {
+    /// The line of `cases.csv`.
+    pub fn line(&self) -> String {
+        let f = |v: Option<f64>| v.map(csvio::fmt_f64).unwrap_or_default();
+        let (verdict, outcome, e, b, k) = match &self.verdict {
+            Ok(o) => {
+                let (e, b, k) = match o {
+                    Outcome::Solved {
+                        error,
+                        bound,
+                        kappa,
+                    }
+                    | Outcome::NoBound {
+                        error,
+                        bound,
+                        kappa,
+                    } => (Some(*error), Some(*bound), Some(*kappa)),
+                    _ => (None, None, None),
+                };
+                ("ok", o.name(), e, b, k)
+            }
+            Err(fl) => {
+                let (e, b, k) = match fl {
+                    CaseFailure::Check(CheckFailure::Bound {
+                        error,
+                        bound,
+                        kappa,
+                    }) => (Some(*error), Some(*bound), Some(*kappa)),
+                    _ => (None, None, None),
+                };
+                ("fail", fl.kind(), e, b, k)
+            }
+        };
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.spec.index,
+            self.spec.seed,
+            self.spec.family,
+            self.rows,
+            self.kind.top(self.spec.build_n),
+            verdict,
+            outcome,
+            self.cycles.map(|c| c.to_string()).unwrap_or_default(),
+            self.digest.map(|d| format!("{d:016x}")).unwrap_or_default(),
+            f(e),
+            f(b),
+            f(k)
+        )
+    }
+}
+
+/// Header of `cases.csv`.
+pub const CASES_HEADER: &str =
+    "index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa";
+
+fn digest(out: &CoreOutput, cycles: u32) -> u64 {
+    // FNV-1a over the words read back
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |w: u32| {
+        for b in w.to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    out.x.iter().for_each(|&w| eat(w));
+    out.p.iter().for_each(|&w| eat(w));
+    eat(u32::from(out.flags.singular)
+        | u32::from(out.flags.overflow) << 1
+        | u32::from(out.flags.ill_conditioned) << 2);
+    eat(out.passes as u32);
+    eat(cycles);
+    h
+}
+
+/// One build's RTL: the driver over the AXI master of a full top, or the
+/// datapath alone.
+struct RtlCore {
+    dut: Dut,
+    params: CoreParams,
+}
+
+enum Dut {
+    Full(Box<Estimator<AxiLiteMaster>>),
+    Datapath(Box<Datapath>),
+}
+
+fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Result<RtlCore, String> {
+    let top = kind.top(n);
+    if kind == TopKind::Datapath {
+        let dp = {
+            let _guard = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+            Datapath::new(top, n, waves).map_err(|e| format!("cannot open RTL top {top}: {e}"))?
+        };
+        return Ok(RtlCore {
+            dut: Dut::Datapath(Box::new(dp)),
+            params: CoreParams {
+                n,
+                ..CoreParams::default()
+            },
+        });
+    }
+    let opts = ModelOptions {
+        waves,
+        clock: "S_AXI_ACLK".to_string(),
+        ..ModelOptions::default()
+    };
+    let model = {
+        let _guard = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        Model::with_options(top, &opts).map_err(|e| format!("cannot open RTL top {top}: {e}"))?
+    };
+    let mut m = AxiLiteMaster::new(model, AxiConfig::default())
+        .map_err(|e| format!("cannot open RTL top {top}: {e}"))?;
+    m.reset(4).map_err(|e| format!("reset of {top}: {e}"))?;
+    let est = Estimator::new(m).map_err(|e| format!("cannot identify the core {top}: {e}"))?;
+    let params = est.params();
+    if params.n != n {
+        return Err(format!("{top} reports N = {}, expected {n}", params.n));
+    }
+    Ok(RtlCore {
+        dut: Dut::Full(Box::new(est)),
+        params,
+    })
+}
+
+impl RtlCore {
+    fn close_waves(&mut self) {
+        match &mut self.dut {
+            Dut::Full(est) => est.bus().model_mut().close_waves(),
+            Dut::Datapath(dp) => dp.close_waves(),
+        }
+    }
+
+    /// The expected start-to-done count: the full top's CYCLES register
+    /// counts the cycle from the START write to the datapath's start pulse.
+    fn expected_cycles(&self, want: &CoreOutput, progs: Programs) -> u64 {
+        let c = cases::expected_cycles(&self.params, want, progs.inv, progs.solve);
+        match self.dut {
+            Dut::Full(_) => c,
+            Dut::Datapath(_) => c - u64::from(core_model::START_TO_PULSE),
+        }
+    }
+}
+
+/// The engine program lengths (for the expected CYCLES).
+#[derive(Debug, Clone, Copy)]
+struct Programs {
+    inv: usize,
+    solve: usize,
+}
+
+fn programs() -> Result<Programs, FuzzError> {
+    let p = fpe::programs().map_err(|e| FuzzError::Harness(format!("engine programs: {e}")))?;
+    Ok(Programs {
+        inv: p[0].len(),
+        solve: p[1].len(),
+    })
+}
+
+/// What the RTL did in one run.
+struct RtlRun {
+    out: CoreOutput,
+    cycles: u32,
+}
+
+fn run_rtl(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> {
+    match &mut core.dut {
+        Dut::Full(est) => {
+            est.bus().reset(2).map_err(|e| e.to_string())?;
+            let raw = est.run_image(&s.input).map_err(|e| e.to_string())?;
+            Ok(RtlRun {
+                out: raw.out,
+                cycles: raw.cycles,
+            })
+        }
+        Dut::Datapath(dp) => {
+            dp.reset(2).map_err(|e| e.to_string())?;
+            let (out, cycles) = dp.run(&s.input).map_err(|e| e.to_string())?;
+            Ok(RtlRun {
+                out,
+                cycles: u32::try_from(cycles).unwrap_or(u32::MAX),
+            })
+        }
+    }
+}
+
+/// The evidence of a failing case, for its files.
+struct Evidence {
+    csv: String,
+    scaled: Option<Scaled>,
+    rtl: Option<RtlRun>,
+    want: Option<CoreOutput>,
+}
+
+/// Runs one case on `core` (the build of `spec`).
+fn run_case(
+    core: &mut RtlCore,
+    spec: &CaseSpec,
+    progs: Programs,
+    inject: Option<u64>,
+) -> Result<(CaseRecord, Option<Evidence>), String> {
+    let prep = prepare(spec)?;
+    let mut record = CaseRecord {
+        spec: spec.clone(),
+        rows: prep.rows,
+        verdict: Ok(Outcome::NotRun),
+        cycles: None,
+        digest: None,
+        kind: match core.dut {
+            Dut::Full(_) => TopKind::Full,
+            Dut::Datapath(_) => TopKind::Datapath,
+        },
+    };
+    let Some(s) = prep.scaled.clone() else {
+        return Ok((record, None));
+    };
+    let params = core.params;
+    let mut want = core_model::run(&params, &s.input);
+    if inject == Some(spec.index) {
+        want.x[0] ^= 1;
+    }
+    let rtl = match run_rtl(core, &s) {
+        Ok(r) => r,
+        Err(msg) => {
+            record.verdict = Err(CaseFailure::Rtl(msg));
+            let ev = Evidence {
+                csv: prep.csv,
+                scaled: Some(s),
+                rtl: None,
+                want: Some(want),
+            };
+            return Ok((record, Some(ev)));
+        }
+    };
+    record.cycles = Some(rtl.cycles);
+    record.digest = Some(digest(&rtl.out, rtl.cycles));
+    let mut verdict =
+        cases::check(&params, spec.family, &s.input, &rtl.out, &want).map_err(CaseFailure::Check);
+    if verdict.is_ok() {
+        let model = core.expected_cycles(&want, progs);
+        if u64::from(rtl.cycles) != model {
+            verdict = Err(CaseFailure::Check(CheckFailure::Cycles {
+                rtl: u64::from(rtl.cycles),
+                model,
+            }));
+        }
+    }
+    record.verdict = verdict;
+    if record.verdict.is_ok() {
+        return Ok((record, None));
+    }
+    let ev = Evidence {
+        csv: prep.csv,
+        scaled: Some(s),
+        rtl: Some(rtl),
+        want: Some(want),
+    };
+    Ok((record, Some(ev)))
+}
+
+// ----------------------------------------------------------------------
+// failure files
+// ----------------------------------------------------------------------
+
+fn write_atomic(path: &Path, text: &str) -> Result<(), FuzzError> {
+    csvio::write_atomic(path, text).map_err(|e| io_err(path, e))
+}
+
+/// What `ivisnav solve` prints for a run: status and x.
+fn solve_view(s: &Scaled, out: &CoreOutput) -> (String, [String; 6]) {
+    let status = if out.flags.singular {
+        "singular"
+    } else if out.flags.overflow {
+        "overflow"
+    } else if out.flags.ill_conditioned {
+        "ill_conditioned"
+    } else {
+        "ok"
+    };
+    if out.flags.singular || out.flags.overflow {
+        return (
+            status.into(),
+            std::array::from_fn(|_| csvio::fmt_f64(f64::NAN)),
+        );
+    }
+    let (x, _) = quantize::unscale(s, out);
+    (status.into(), std::array::from_fn(|j| csvio::fmt_f64(x[j])))
+}
+
+/// Campaign identity, for the failure files and messages.
+#[derive(Debug, Clone, Copy)]
+struct Ident {
+    seed: u64,
+    shard: Shard,
+    cases: u64,
+    top: TopKind,
+}
+
+/// Saves a failing case under `dir/failures/`: CSV, FST, then the `.txt`.
+/// Returns the `.txt` path.
+fn save_failure(
+    dir: &Path,
+    id: Ident,
+    rec: &CaseRecord,
+    ev: &Evidence,
+    inject: Option<u64>,
+) -> Result<PathBuf, FuzzError> {
+    let fdir = dir.join("failures");
+    std::fs::create_dir_all(&fdir).map_err(|e| io_err(&fdir, e))?;
+    let stem = format!("case-{}", rec.spec.index);
+    let csv = fdir.join(format!("{stem}.csv"));
+    write_atomic(&csv, &ev.csv)?;
+    // the waveform: the same case on a fresh model with tracing
+    let fst = fdir.join(format!("{stem}.fst"));
+    let tmp = fdir.join(format!(".{stem}.fst.tmp-{}", std::process::id()));
+    let mut replay = String::from("not replayed (the driver refused the problem)");
+    if let Some(s) = &ev.scaled {
+        match open_rtl(rec.kind, rec.spec.build_n, Some(tmp.clone())) {
+            Ok(mut core) => {
+                let r = run_rtl(&mut core, s);
+                core.close_waves();
+                drop(core);
+                replay = match r {
+                    Ok(r) => {
+                        let same = Some(digest(&r.out, r.cycles)) == rec.digest;
+                        format!(
+                            "digest {:016x}: {}",
+                            digest(&r.out, r.cycles),
+                            if same {
+                                "the same image as in the campaign"
+                            } else {
+                                "DIFFERENT from the campaign's (history-dependent?)"
+                            }
+                        )
+                    }
+                    Err(e) => format!("RTL error again: {e}"),
+                };
+                std::fs::rename(&tmp, &fst).map_err(|e| io_err(&fst, e))?;
+            }
+            Err(e) => replay = format!("no waveform: {e}"),
+        }
+    }
+    let mut t = String::new();
+    let mut kv = |k: &str, v: &dyn fmt::Display| t.push_str(&format!("{k} = {v}\n"));
+    kv("campaign_seed", &id.seed);
+    kv("cases", &id.cases);
+    kv("shard", &id.shard);
+    kv("case_index", &rec.spec.index);
+    kv("case_seed", &rec.spec.seed);
+    kv("family", &rec.spec.family);
+    kv("top", &rec.kind.top(rec.spec.build_n));
+    kv("rows", &rec.rows);
+    kv(
+        "failure",
+        &rec.verdict.as_ref().err().map_or("none", |f| f.kind()),
+    );
+    kv(
+        "detail",
+        &rec.verdict
+            .as_ref()
+            .err()
+            .map(|f| f.to_string())
+            .unwrap_or_default(),
+    );
+    if inject == Some(rec.spec.index) {
+        kv(
+            "injected",
+            &"yes: --inject-failure flipped bit 0 of the model's x[0] (self-test)",
+        );
+    }
+    if let (Some(s), Some(r)) = (&ev.scaled, &ev.rtl) {
+        let (status, x) = solve_view(s, &r.out);
+        kv("rtl_status", &status);
+        kv("rtl_x", &x.join(","));
+        kv("rtl_cycles", &r.cycles);
+        kv("rtl_digest", &format!("{:016x}", digest(&r.out, r.cycles)));
+    }
+    if let (Some(s), Some(w)) = (&ev.scaled, &ev.want) {
+        let (status, x) = solve_view(s, w);
+        kv("model_status", &status);
+        kv("model_x", &x.join(","));
+    }
+    kv("replay_on_fresh_model", &replay);
+    kv("csv", &csv.display());
+    kv("fst", &fst.display());
+    kv(
+        "replay",
+        &format!("ivisnav solve --input {}", csv.display()),
+    );
+    kv(
+        "rerun",
+        &format!(
+            "ivisnav fuzz --cases {} --seed {} --top {} --only {} --out <DIR>",
+            id.cases,
+            id.seed,
+            rec.kind.name(),
+            rec.spec.index
+        ),
+    );
+    let txt = fdir.join(format!("{stem}.txt"));
+    let head = "# ivisnav fuzz: a failing case (csv: the problem, replayable; fst: its waveform)\n";
+    write_atomic(&txt, &format!("{head}{t}"))?;
+    Ok(txt)
+}
+
+// ----------------------------------------------------------------------
+// checkpoint
+// ----------------------------------------------------------------------
+
+/// The column names of the outcome counts, in report order.
+const OUTCOMES: [&str; 9] = [
+    "solved",
+    "no_bound",
+    "unbounded",
+    "singular",
+    "overflow",
+    "ill_conditioned",
+    "quantized_full_rank",
+    "not_run",
+    "failed",
+];
+
+/// The state of a campaign after a prefix of its shard.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    /// Campaign seed.
+    pub seed: u64,
+    /// The shard.
+    pub shard: Shard,
+    /// Cases of the whole campaign.
+    pub cases: u64,
+    /// The kind of top.
+    pub top: TopKind,
+    /// Positions of the shard done (cases `shard.index(0..done)`).
+    pub done: u64,
+    /// Failing cases among them.
+    pub failures: u64,
+    /// Cases that ran on the RTL.
+    pub solves: u64,
+    /// Largest error / bound among the solved cases.
+    pub worst_ratio: f64,
+    /// Largest error / (what the bound would be) among the `no_bound` cases.
+    pub worst_no_bound: f64,
+    /// Length of `cases.csv` covering exactly the `done` cases.
+    pub cases_csv_bytes: u64,
+    /// Wall seconds spent so far, over all runs.
+    pub elapsed_s: f64,
+    /// Counts per (family, outcome or "failed").
+    pub counts: BTreeMap<(String, String), u64>,
+}
+
+impl Checkpoint {
+    fn new(id: Ident) -> Checkpoint {
+        Checkpoint {
+            seed: id.seed,
+            shard: id.shard,
+            cases: id.cases,
+            top: id.top,
+            done: 0,
+            failures: 0,
+            solves: 0,
+            worst_ratio: 0.0,
+            worst_no_bound: 0.0,
+            cases_csv_bytes: 0,
+            elapsed_s: 0.0,
+            counts: BTreeMap::new(),
+        }
+    }
+
+    fn add(&mut self, r: &CaseRecord) {
+        self.done += 1;
+        if r.cycles.is_some() || matches!(r.verdict, Err(CaseFailure::Rtl(_))) {
+            self.solves += 1;
+        }
+        let outcome = match &r.verdict {
+            Ok(o) => {
+                match o {
+                    Outcome::Solved { error, bound, .. } => {
+                        self.worst_ratio = self.worst_ratio.max(error / bound);
+                    }
+                    Outcome::NoBound { error, bound, .. } => {
+                        self.worst_no_bound = self.worst_no_bound.max(error / bound);
+                    }
+                    _ => {}
+                }
+                o.name()
+            }
+            Err(_) => {
+                self.failures += 1;
+                "failed"
+            }
+        };
+        *self
+            .counts
+            .entry((r.spec.family.name().to_string(), outcome.to_string()))
+            .or_insert(0) += 1;
+    }
+
+    /// The file's text.
+    pub fn to_text(&self) -> String {
+        let mut t = String::from(
+            "# ivisnav fuzz checkpoint (written atomically; `ivisnav fuzz --resume` continues from it)\n",
+        );
+        t += "format = 1\n";
+        t += &format!("seed = {}\n", self.seed);
+        t += &format!("shard = {}\n", self.shard);
+        t += &format!("cases = {}\n", self.cases);
+        t += &format!("top = {}\n", self.top.name());
+        t += &format!("done = {}\n", self.done);
+        t += &format!("failures = {}\n", self.failures);
+        t += &format!("solves = {}\n", self.solves);
+        t += &format!("worst_ratio = {}\n", csvio::fmt_f64(self.worst_ratio));
+        t += &format!("worst_no_bound = {}\n", csvio::fmt_f64(self.worst_no_bound));
+        t += &format!("cases_csv_bytes = {}\n", self.cases_csv_bytes);
+        t += &format!("elapsed_s = {:.3}\n", self.elapsed_s);
+        for ((f, o), n) in &self.counts {
+            t += &format!("count.{f}.{o} = {n}\n");
+        }
+        t
+    }
+
+    /// Parses [`Checkpoint::to_text`]; `path` names the file in errors.
+    pub fn parse(path: &Path, text: &str) -> Result<Checkpoint, FuzzError> {
+        let err = |line: usize, msg: String| FuzzError::Checkpoint {
+            path: path.to_path_buf(),
+            line,
+            msg,
+        };
+        let mut kv: BTreeMap<String, (usize, String)> = BTreeMap::new();
+        let mut counts = BTreeMap::new();
+        for (i, raw) in text.lines().enumerate() {
+            let line = raw.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let (k, v) = line
+                .split_once('=')
+                .ok_or_else(|| err(i + 1, format!("expected `key = value`, found `{line}`")))?;
+            let (k, v) = (k.trim(), v.trim());
+            if let Some(rest) = k.strip_prefix("count.") {
+                let (f, o) = rest
+                    .split_once('.')
+                    .ok_or_else(|| err(i + 1, format!("bad count key `{k}`")))?;
+                let n: u64 = v
+                    .parse()
+                    .map_err(|_| err(i + 1, format!("`{k}`: not a count: `{v}`")))?;
+                counts.insert((f.to_string(), o.to_string()), n);
+            } else {
+                kv.insert(k.to_string(), (i + 1, v.to_string()));
+            }
+        }
+        fn get<T: std::str::FromStr>(
+            kv: &BTreeMap<String, (usize, String)>,
+            key: &str,
+            err: &dyn Fn(usize, String) -> FuzzError,
+        ) -> Result<T, FuzzError> {
+            let (line, v) = kv
+                .get(key)
+                .ok_or_else(|| err(0, format!("missing `{key}`")))?;
+            v.parse()
+                .map_err(|_| err(*line, format!("`{key}`: cannot read `{v}`")))
+        }
+        let format: u32 = get(&kv, "format", &err)?;
+        if format != 1 {
+            return Err(err(0, format!("format {format} (this ivisnav writes 1)")));
+        }
+        let shard_text: String = get(&kv, "shard", &err)?;
+        let shard = Shard::parse(&shard_text).map_err(|e| {
+            err(
+                kv.get("shard").map_or(0, |(l, _)| *l),
+                format!("bad shard: {e}"),
+            )
+        })?;
+        let top_text: String = get(&kv, "top", &err)?;
+        let top = TopKind::from_name(&top_text).ok_or_else(|| {
+            err(
+                kv.get("top").map_or(0, |(l, _)| *l),
+                format!("unknown top `{top_text}` (full or datapath)"),
+            )
+        })?;
+        let cp = Checkpoint {
+            top,
+            seed: get(&kv, "seed", &err)?,
+            shard,
+            cases: get(&kv, "cases", &err)?,
+            done: get(&kv, "done", &err)?,
+            failures: get(&kv, "failures", &err)?,
+            solves: get(&kv, "solves", &err)?,
+            worst_ratio: get(&kv, "worst_ratio", &err)?,
+            worst_no_bound: get(&kv, "worst_no_bound", &err)?,
+            cases_csv_bytes: get(&kv, "cases_csv_bytes", &err)?,
+            elapsed_s: get(&kv, "elapsed_s", &err)?,
+            counts,
+        };
+        if cp.done > cp.shard.len(cp.cases) {
+            return Err(err(
+                0,
+                format!(
+                    "done = {} but shard {} of {} cases has only {}",
+                    cp.done,
+                    cp.shard,
+                    cp.cases,
+                    cp.shard.len(cp.cases)
+                ),
+            ));
+        }
+        Ok(cp)
+    }
+}
+
+// ----------------------------------------------------------------------
+// the campaign
+// ----------------------------------------------------------------------
+
+/// Runs `ivisnav fuzz`; prints errors and the summary; returns the exit code.
+pub fn run(args: &FuzzArgs) -> ExitCode {
+    match campaign(args) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("ivisnav: error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn clock_seed() -> u64 {
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos() as u64)
+        .unwrap_or(1);
+    cases::mix64(t ^ u64::from(std::process::id()))
+}
+
+fn check_args(args: &FuzzArgs) -> Result<(), FuzzError> {
+    if args.cases == 0 {
+        return Err(FuzzError::Args("--cases must be at least 1".into()));
+    }
+    if args.jobs == 0 || args.jobs > 256 {
+        return Err(FuzzError::Args(format!(
+            "--jobs {}: must be 1 to 256",
+            args.jobs
+        )));
+    }
+    if args.checkpoint_every == 0 {
+        return Err(FuzzError::Args(
+            "--checkpoint-every must be at least 1".into(),
+        ));
+    }
+    if let Some(t) = args.time_limit {
+        if t.is_nan() || t < 0.0 || !t.is_finite() {
+            return Err(FuzzError::Args(format!(
+                "--time-limit {t}: must be a non-negative number of seconds"
+            )));
+        }
+    }
+    if let Some(i) = args.inject_failure {
+        if i >= args.cases {
+            return Err(FuzzError::Args(format!(
+                "--inject-failure {i}: the campaign has cases 0 to {}",
+                args.cases - 1
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
+    check_args(args)?;
+    let shard_arg = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let progs = programs()?;
+    if let Some(i) = args.only {
+        return only(args, i, shard_arg, progs);
+    }
+    let dir = &args.out;
+    let ck_path = dir.join("checkpoint");
+    let cases_path = dir.join("cases.csv");
+    let mut cp = if args.resume {
+        let text = std::fs::read_to_string(&ck_path).map_err(|e| {
+            FuzzError::Resume(format!(
+                "no checkpoint to resume from at {} ({e}); start without --resume",
+                ck_path.display()
+            ))
+        })?;
+        let cp = Checkpoint::parse(&ck_path, &text)?;
+        let here = ck_path.display();
+        if let Some(s) = args.seed {
+            if s != cp.seed {
+                return Err(FuzzError::Resume(format!(
+                    "--seed {s} differs from the checkpoint's seed {} ({here}); pass --seed {} or leave it out",
+                    cp.seed, cp.seed
+                )));
+            }
+        }
+        if let Some(sh) = shard_arg {
+            if sh != cp.shard {
+                return Err(FuzzError::Resume(format!(
+                    "--shard {sh} differs from the checkpoint's shard {} ({here})",
+                    cp.shard
+                )));
+            }
+        }
+        if let Some(t) = args.top {
+            if t != cp.top {
+                return Err(FuzzError::Resume(format!(
+                    "--top {} differs from the checkpoint's top {} ({here})",
+                    t.name(),
+                    cp.top.name()
+                )));
+            }
+        }
+        if args.cases != cp.cases {
+            return Err(FuzzError::Resume(format!(
+                "--cases {} differs from the checkpoint's cases {} ({here})",
+                args.cases, cp.cases
+            )));
+        }
+        // cut cases.csv back to what the checkpoint covers
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&cases_path)
+            .map_err(|e| io_err(&cases_path, e))?;
+        let len = f.metadata().map_err(|e| io_err(&cases_path, e))?.len();
+        if len < cp.cases_csv_bytes {
+            return Err(FuzzError::Resume(format!(
+                "{} has {len} bytes but the checkpoint covers {}",
+                cases_path.display(),
+                cp.cases_csv_bytes
+            )));
+        }
+        f.set_len(cp.cases_csv_bytes)
+            .map_err(|e| io_err(&cases_path, e))?;
+        cp
+    } else {
+        if let Ok(text) = std::fs::read_to_string(&ck_path) {
+            let what = match Checkpoint::parse(&ck_path, &text) {
+                Ok(c) => format!(
+                    "a campaign (seed {}, shard {}, {} of {} cases done)",
+                    c.seed,
+                    c.shard,
+                    c.done,
+                    c.shard.len(c.cases)
+                ),
+                Err(_) => "a campaign checkpoint".to_string(),
+            };
+            return Err(FuzzError::Args(format!(
+                "{} already holds {what}: continue it with --resume, or choose another --out",
+                dir.display()
+            )));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+        let id = Ident {
+            seed: args.seed.unwrap_or_else(clock_seed),
+            shard: shard_arg.unwrap_or(Shard::ALL),
+            cases: args.cases,
+            top: args.top.unwrap_or(TopKind::Full),
+        };
+        let mut cp = Checkpoint::new(id);
+        let header = format!("{CASES_HEADER}\n");
+        std::fs::write(&cases_path, &header).map_err(|e| io_err(&cases_path, e))?;
+        cp.cases_csv_bytes = header.len() as u64;
+        write_atomic(&ck_path, &cp.to_text())?;
+        cp
+    };
+    let id = Ident {
+        seed: cp.seed,
+        shard: cp.shard,
+        cases: cp.cases,
+        top: cp.top,
+    };
+    let slice = id.shard.len(id.cases);
+    let start = cp.done;
+    let end = args
+        .stop_after
+        .map_or(slice, |k| slice.min(start.saturating_add(k)));
+    eprintln!(
+        "ivisnav fuzz: seed {}, shard {}, top {}, {} cases ({} in this shard{}), {} job(s), out {}",
+        id.seed,
+        id.shard,
+        id.top.name(),
+        id.cases,
+        slice,
+        if start > 0 {
+            format!(", resuming after {start}")
+        } else {
+            String::new()
+        },
+        args.jobs,
+        dir.display()
+    );
+
+    let mut cases_file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&cases_path)
+        .map_err(|e| io_err(&cases_path, e))?;
+
+    let next = AtomicU64::new(start);
+    let stop = AtomicBool::new(false);
+    let t0 = Instant::now();
+    let elapsed_before = cp.elapsed_s;
+    let solves_before = cp.solves;
+    let bar = progress_bar(slice, start);
+    let plain = !std::io::stderr().is_terminal();
+    let mut failures_this_run: Vec<(u64, PathBuf)> = Vec::new();
+    let mut fatal: Option<FuzzError> = None;
+
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<Msg>();
+        for _ in 0..args.jobs {
+            let tx = tx.clone();
+            let (next, stop) = (&next, &stop);
+            scope.spawn(move || worker(id, dir, progs, args.inject_failure, end, next, stop, tx));
+        }
+        drop(tx);
+        let mut pending: BTreeMap<u64, CaseRecord> = BTreeMap::new();
+        let mut since_ck = 0u64;
+        let mut last_ck = Instant::now();
+        let mut last_plain = Instant::now();
+        loop {
+            match rx.recv_timeout(Duration::from_millis(200)) {
+                Ok(Msg::Done(pos, rec)) => {
+                    pending.insert(pos, rec);
+                }
+                Ok(Msg::Saved(index, path)) => {
+                    bar.suspend(|| {
+                        eprintln!("ivisnav fuzz: case {index} FAILED: {}", path.display())
+                    });
+                    failures_this_run.push((index, path));
+                }
+                Ok(Msg::Fatal(e)) => {
+                    stop.store(true, Ordering::SeqCst);
+                    if fatal.is_none() {
+                        fatal = Some(e);
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            }
+            if let Some(limit) = args.time_limit {
+                if t0.elapsed().as_secs_f64() >= limit {
+                    stop.store(true, Ordering::SeqCst);
+                }
+            }
+            // commit the contiguous prefix, in case order
+            let mut committed = false;
+            while let Some(rec) = pending.remove(&cp.done) {
+                let line = format!("{}\n", rec.line());
+                if let Err(e) = cases_file.write_all(line.as_bytes()) {
+                    stop.store(true, Ordering::SeqCst);
+                    fatal.get_or_insert(io_err(&cases_path, e));
+                    break;
+                }
+                cp.cases_csv_bytes += line.len() as u64;
+                cp.add(&rec);
+                since_ck += 1;
+                committed = true;
+            }
+            if committed {
+                bar.set_position(cp.done);
+                bar.set_message(format!("failures: {}", cp.failures));
+                if plain && last_plain.elapsed() >= Duration::from_secs(10) {
+                    eprintln!(
+                        "ivisnav fuzz: {} of {slice} cases, {} failures",
+                        cp.done, cp.failures
+                    );
+                    last_plain = Instant::now();
+                }
+            }
+            if since_ck >= args.checkpoint_every
+                || (since_ck > 0 && last_ck.elapsed() >= Duration::from_secs(2))
+            {
+                cp.elapsed_s = elapsed_before + t0.elapsed().as_secs_f64();
+                if let Err(e) = checkpoint(&mut cases_file, &cases_path, &ck_path, &cp) {
+                    stop.store(true, Ordering::SeqCst);
+                    fatal.get_or_insert(e);
+                }
+                since_ck = 0;
+                last_ck = Instant::now();
+            }
+        }
+    });
+    bar.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    cp.elapsed_s = elapsed_before + wall;
+    checkpoint(&mut cases_file, &cases_path, &ck_path, &cp)?;
+    if let Some(e) = fatal {
+        return Err(e);
+    }
+    let ran = cp.done - start;
+    print_summary(&cp, slice, ran, wall, args.jobs, cp.solves - solves_before);
+    if !failures_this_run.is_empty() || cp.failures > 0 {
+        println!(
+            "failing cases are saved under {} (csv + txt + fst each)",
+            dir.join("failures").display()
+        );
+    }
+    if cp.done < slice {
+        println!(
+            "stopped early: {} of {slice} cases done; continue with: ivisnav fuzz --cases {} --seed {} --shard {} --top {} --out {} --resume",
+            cp.done,
+            id.cases,
+            id.seed,
+            id.shard,
+            id.top.name(),
+            dir.display()
+        );
+    }
+    Ok(if cp.failures > 0 {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn checkpoint(
+    cases_file: &mut std::fs::File,
+    cases_path: &Path,
+    ck_path: &Path,
+    cp: &Checkpoint,
+) -> Result<(), FuzzError> {
+    cases_file.flush().map_err(|e| io_err(cases_path, e))?;
+    cases_file.sync_data().map_err(|e| io_err(cases_path, e))?;
+    write_atomic(ck_path, &cp.to_text())
+}
+
+fn progress_bar(len: u64, pos: u64) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    let style = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:32}] {pos}/{len} cases  {per_sec}  ETA {eta}  {msg}",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar.set_position(pos);
+    bar.set_message("failures: 0");
+    bar.reset_eta();
+    bar
+}
+
+enum Msg {
+    Done(u64, CaseRecord),
+    Saved(u64, PathBuf),
+    Fatal(FuzzError),
+}
+
+#[allow(clippy::too_many_arguments)]
+fn worker(
+    id: Ident,
+    dir: &Path,
+    progs: Programs,
+    inject: Option<u64>,
+    end: u64,
+    next: &AtomicU64,
+    stop: &AtomicBool,
+    tx: mpsc::Sender<Msg>,
+) {
+    let mut cores: [Option<RtlCore>; 2] = [None, None];
+    loop {
+        if stop.load(Ordering::SeqCst) {
+            return;
+        }
+        let pos = next.fetch_add(1, Ordering::SeqCst);
+        if pos >= end {
+            return;
+        }
+        let spec = CaseSpec::new(id.seed, id.shard.index(pos));
+        let slot = usize::from(spec.build_n == 8);
+        if cores[slot].is_none() {
+            match open_rtl(id.top, spec.build_n, None) {
+                Ok(c) => cores[slot] = Some(c),
+                Err(e) => {
+                    let _ = tx.send(Msg::Fatal(FuzzError::Harness(e)));
+                    return;
+                }
+            }
+        }
+        let Some(core) = cores[slot].as_mut() else {
+            return;
+        };
+        let (rec, ev) = match run_case(core, &spec, progs, inject) {
+            Ok(r) => r,
+            Err(e) => {
+                let _ = tx.send(Msg::Fatal(FuzzError::Harness(format!(
+                    "case {}: {e}",
+                    spec.index
+                ))));
+                return;
+            }
+        };
+        if matches!(rec.verdict, Err(CaseFailure::Rtl(_))) {
+            // the bus or the model is in an unknown state: a fresh one next
+            cores[slot] = None;
+        }
+        if let Some(ev) = ev {
+            match save_failure(dir, id, &rec, &ev, inject) {
+                Ok(p) => {
+                    let _ = tx.send(Msg::Saved(spec.index, p));
+                }
+                Err(e) => {
+                    let _ = tx.send(Msg::Fatal(e));
+                    return;
+                }
+            }
+        }
+        if tx.send(Msg::Done(pos, rec)).is_err() {
+            return;
+        }
+    }
+}
+
+/// A column title of at most 9 characters.
+fn short(outcome: &str) -> &str {
+    match outcome {
+        "ill_conditioned" => "ill_cond",
+        "quantized_full_rank" => "full_rank",
+        o => o,
+    }
+}
+
+fn print_summary(cp: &Checkpoint, slice: u64, ran: u64, wall: f64, jobs: usize, solves: u64) {
+    println!(
+        "campaign: seed {}, shard {}, {} cases in all, {slice} in this shard",
+        cp.seed, cp.shard, cp.cases
+    );
+    println!(
+        "{:<16}{}",
+        "family",
+        OUTCOMES
+            .iter()
+            .map(|o| format!("{:>10}", short(o)))
+            .collect::<String>()
+    );
+    for f in CaseFamily::ALL {
+        let row: String = OUTCOMES
+            .iter()
+            .map(|o| {
+                let n = cp
+                    .counts
+                    .get(&(f.name().to_string(), o.to_string()))
+                    .copied()
+                    .unwrap_or(0);
+                format!("{n:>10}")
+            })
+            .collect();
+        println!("{:<16}{row}", f.name());
+    }
+    println!("worst error/bound: {:.3e}", cp.worst_ratio);
+    println!(
+        "worst error/bound where the bound is not checked (weight_spread): {:.3e}",
+        cp.worst_no_bound
+    );
+    println!("seed: {}", cp.seed);
+    println!("shard: {}", cp.shard);
+    println!("top: {}", cp.top.name());
+    println!("cases: {} of {slice}", cp.done);
+    println!("failures: {}", cp.failures);
+    let rate = if wall > 0.0 {
+        solves as f64 / wall
+    } else {
+        0.0
+    };
+    println!(
+        "solves/s: {rate:.1} ({ran} cases in {wall:.2} s this run, {jobs} job(s), {:.1} per job)",
+        rate / jobs as f64
+    );
+}
+
+/// `--only I`: one case, no checkpoint.
+fn only(
+    args: &FuzzArgs,
+    index: u64,
+    shard: Option<Shard>,
+    progs: Programs,
+) -> Result<ExitCode, FuzzError> {
+    let seed = args
+        .seed
+        .ok_or_else(|| FuzzError::Args("--only needs the campaign's --seed".into()))?;
+    if index >= args.cases {
+        return Err(FuzzError::Args(format!(
+            "--only {index}: the campaign has cases 0 to {}",
+            args.cases - 1
+        )));
+    }
+    if args.resume {
+        return Err(FuzzError::Args(
+            "--only and --resume exclude each other".into(),
+        ));
+    }
+    let id = Ident {
+        seed,
+        shard: shard.unwrap_or(Shard::ALL),
+        cases: args.cases,
+        top: args.top.unwrap_or(TopKind::Full),
+    };
+    let spec = CaseSpec::new(seed, index);
+    let mut core = open_rtl(id.top, spec.build_n, None).map_err(FuzzError::Harness)?;
+    let (rec, ev) = run_case(&mut core, &spec, progs, args.inject_failure)
+        .map_err(|e| FuzzError::Harness(format!("case {index}: {e}")))?;
+    println!("{CASES_HEADER}");
+    println!("{}", rec.line());
+    match (&rec.verdict, ev) {
+        (Ok(o), _) => {
+            println!("case {index}: ok ({})", o.name());
+            Ok(ExitCode::SUCCESS)
+        }
+        (Err(f), Some(ev)) => {
+            let p = save_failure(&args.out, id, &rec, &ev, args.inject_failure)?;
+            println!("case {index}: FAILED: {f}; saved {}", p.display());
+            Ok(ExitCode::from(3))
+        }
+        (Err(f), None) => {
+            println!("case {index}: FAILED: {f}");
+            Ok(ExitCode::from(3))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_parse_and_partition() {
+        assert_eq!(Shard::parse("3/8").ok(), Some(Shard { k: 3, m: 8 }));
+        for bad in ["8/8", "1/0", "x/2", "3", "-1/4", "1/-4", ""] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+        for cases in [1u64, 7, 8, 9, 100] {
+            for m in 1..=9u64 {
+                let mut seen = vec![0u32; cases as usize];
+                for k in 0..m {
+                    let s = Shard { k, m };
+                    for pos in 0..s.len(cases) {
+                        let i = s.index(pos);
+                        assert!(i < cases);
+                        seen[i as usize] += 1;
+                    }
+                }
+                assert!(seen.iter().all(|&c| c == 1), "{cases} {m}: {seen:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn checkpoint_round_trips_and_rejects_nonsense() {
+        let mut cp = Checkpoint::new(Ident {
+            seed: 77,
+            shard: Shard { k: 2, m: 5 },
+            cases: 1000,
+            top: TopKind::Datapath,
+        });
+        cp.done = 12;
+        cp.failures = 1;
+        cp.solves = 11;
+        cp.worst_ratio = 0.125;
+        cp.cases_csv_bytes = 999;
+        cp.elapsed_s = 1.5;
+        cp.counts.insert(("well_spread".into(), "solved".into()), 7);
+        let p = Path::new("ck");
+        let back = Checkpoint::parse(p, &cp.to_text()).expect("parses");
+        assert_eq!(back, cp);
+        let broken = cp.to_text().replace("done = 12", "done = twelve");
+        let e = Checkpoint::parse(p, &broken).expect_err("bad number");
+        assert!(e.to_string().contains("done"), "{e}");
+        let too_many = cp.to_text().replace("done = 12", "done = 1000");
+        assert!(Checkpoint::parse(p, &too_many).is_err());
+        let no_seed = cp.to_text().replace("seed = 77\n", "");
+        let e = Checkpoint::parse(p, &no_seed).expect_err("missing");
+        assert!(e.to_string().contains("missing `seed`"), "{e}");
+    }
+
+    #[test]
+    fn case_specs_depend_only_on_seed_and_index() {
+        let a = CaseSpec::new(5, 17);
+        let b = CaseSpec::new(5, 17);
+        assert_eq!((a.seed, a.family, a.build_n), (b.seed, b.family, b.build_n));
+        assert_ne!(CaseSpec::new(6, 17).seed, a.seed);
+        // the CSV of a case reads back to the problem that runs, with the
+        // row count that names its build
+        for i in 0..16 {
+            let s = CaseSpec::new(5, i);
+            let p = prepare(&s).expect("prepares");
+            let want = if s.build_n == 6 { 6..=6 } else { 7..=8 };
+            assert!(
+                want.contains(&p.rows),
+                "{i}: {} rows on N = {}",
+                p.rows,
+                s.build_n
+            );
+            let again = prepare(&s).expect("prepares");
+            assert_eq!(p.csv, again.csv);
+        }
+    }
+}

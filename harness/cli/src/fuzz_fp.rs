@@ -1,0 +1,361 @@
+//! `ivisnav fuzz-fp`: the binary32 unit campaign (RTL units of
+//! `fp_units_tb` against SoftFloat, the Rust model and exact integer
+//! arithmetic), sharded and threaded.
+//!
+//! This module owns the campaign's arguments, its split into blocks and the
+//! report; the bench and the oracles are `ivisnav_sim::fpcheck` (shared with
+//! `harness/sim/tests/fp_units.rs`).
+//!
+//! A campaign of `--vectors V` random vectors with seed `S` is cut into
+//! blocks of 2^20 random vectors. Block `b` draws its vectors from the seed
+//! `cases::case_seed(S, b)` (`FpStream`); block 0 also runs the 9,065
+//! directed vectors first. Vector indices are campaign-wide (directed ones
+//! first), so a report names the same vector whatever shard or thread ran
+//! it. `--shard K/M` runs the blocks with `b % M == K`; `--jobs J` threads,
+//! each with its own `fp_units_tb` model, take blocks from one counter.
+//! Mismatches are printed (the first 40, with unit, vector index, operands,
+//! RTL, oracle and model bits and flags, block and seed) and, with `--out
+//! DIR`, written to `DIR/failures/fp-block-<b>.txt` (atomically) as soon as
+//! the block ends. Exit codes: 0 no mismatch, 1 bad arguments or a harness
+//! error, 3 a mismatch. The hidden `--inject-failure I` flips bit 0 of the
+//! adder's expected result for vector `I` (a self-test of that path).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use ivisnav_model::cases;
+use ivisnav_model::csvio;
+use ivisnav_model::fpvec::FpStream;
+use ivisnav_sim::fpcheck::{self, FpBench, FpFailure, MAX_KEPT};
+use ivisnav_sim::{Model, ModelOptions};
+
+use crate::fuzz::{FuzzError, Shard, MODEL_LOCK};
+
+/// Random vectors per block.
+pub const BLOCK: u64 = 1 << 20;
+
+/// Arguments of `ivisnav fuzz-fp`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FuzzFpArgs {
+    /// Random vectors in the whole campaign (all shards together), after
+    /// the 9,065 directed ones (which shard 0 runs).
+    #[arg(long)]
+    pub vectors: u64,
+    /// Campaign seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run shard K of M (0 <= K < M): the blocks b with b % M == K.
+    #[arg(long, value_name = "K/M")]
+    pub shard: Option<String>,
+    /// Threads, each with its own Verilated fp_units_tb.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Write each failing block's mismatches to DIR/failures/fp-block-<b>.txt.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Random vectors per block (for tests; blocks are the unit of sharding).
+    #[arg(long, hide = true, default_value_t = BLOCK)]
+    pub block_size: u64,
+    /// Self-test: flip bit 0 of the adder's expected result for vector I.
+    #[arg(long, hide = true, value_name = "I")]
+    pub inject_failure: Option<u64>,
+}
+
+/// One block of the campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Block {
+    /// Block number.
+    pub b: u64,
+    /// Its stream seed.
+    pub seed: u64,
+    /// Random vectors in it.
+    pub random: u64,
+    /// Campaign index of its first vector.
+    pub first: u64,
+    /// Whether it starts with the directed vectors (block 0).
+    pub directed: bool,
+}
+
+/// The blocks of a campaign of `vectors` random vectors in blocks of
+/// `size` (at least one block: block 0 holds the directed vectors).
+pub fn blocks(seed: u64, vectors: u64, size: u64) -> Vec<Block> {
+    let size = size.max(1);
+    let d = FpStream::directed_len() as u64;
+    let n = vectors.div_ceil(size).max(1);
+    (0..n)
+        .map(|b| Block {
+            b,
+            seed: cases::case_seed(seed, b),
+            random: size.min(vectors.saturating_sub(b * size)),
+            first: if b == 0 { 0 } else { d + b * size },
+            directed: b == 0,
+        })
+        .collect()
+}
+
+impl Block {
+    /// Vectors the block sends.
+    pub fn len(&self) -> u64 {
+        self.random
+            + if self.directed {
+                FpStream::directed_len() as u64
+            } else {
+                0
+            }
+    }
+
+    /// True for a block with nothing to send.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn stream(&self) -> FpStream {
+        if self.directed {
+            FpStream::new(self.seed, self.random)
+        } else {
+            FpStream::random_only(self.seed, self.random)
+        }
+    }
+}
+
+enum Msg {
+    Done(Block, u64, u64, Vec<FpFailure>),
+    Fatal(String),
+}
+
+/// Runs `ivisnav fuzz-fp`; returns the exit code.
+pub fn run(args: &FuzzFpArgs) -> ExitCode {
+    match campaign(args) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("ivisnav: error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
+    if args.jobs == 0 || args.jobs > 256 {
+        return Err(FuzzError::Args(format!(
+            "--jobs {}: must be 1 to 256",
+            args.jobs
+        )));
+    }
+    if args.block_size == 0 {
+        return Err(FuzzError::Args("--block-size must be at least 1".into()));
+    }
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()?
+        .unwrap_or(Shard::ALL);
+    let all = blocks(args.seed, args.vectors, args.block_size);
+    let mine: Vec<Block> = all
+        .iter()
+        .copied()
+        .filter(|b| b.b % shard.m == shard.k)
+        .collect();
+    let total: u64 = mine.iter().map(Block::len).sum();
+    eprintln!(
+        "ivisnav fuzz-fp: seed {}, shard {shard}: {} of {} blocks, {total} vectors, {} job(s)",
+        args.seed,
+        mine.len(),
+        all.len(),
+        args.jobs
+    );
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:32}] {human_pos}/{human_len} vectors  {per_sec}  ETA {eta}  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let next = AtomicU64::new(0);
+    let t0 = Instant::now();
+    let mut vectors = 0u64;
+    let mut failures = 0u64;
+    let mut kept: Vec<(u64, FpFailure)> = Vec::new();
+    let mut fatal: Option<FuzzError> = None;
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<Msg>();
+        for _ in 0..args.jobs {
+            let tx = tx.clone();
+            let (next, mine, bar) = (&next, &mine, bar.clone());
+            scope.spawn(move || {
+                let model = {
+                    let _g = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+                    Model::with_options(fpcheck::TOP, &ModelOptions::default())
+                };
+                let mut bench = match model.and_then(FpBench::new) {
+                    Ok(mut b) => {
+                        b.set_inject(args.inject_failure);
+                        b
+                    }
+                    Err(e) => {
+                        let _ = tx.send(Msg::Fatal(format!("cannot open {}: {e}", fpcheck::TOP)));
+                        return;
+                    }
+                };
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst) as usize;
+                    let Some(block) = mine.get(i).copied() else {
+                        return;
+                    };
+                    let mut sent = 0u64;
+                    let res = bench.run(block.stream(), block.first, |n| {
+                        bar.inc(n - sent);
+                        sent = n;
+                    });
+                    match res {
+                        Ok(o) => {
+                            if tx
+                                .send(Msg::Done(block, o.vectors, o.failures, o.kept))
+                                .is_err()
+                            {
+                                return;
+                            }
+                        }
+                        Err(e) => {
+                            let _ = tx.send(Msg::Fatal(format!("block {}: {e}", block.b)));
+                            return;
+                        }
+                    }
+                    if bench.reset(2).is_err() {
+                        let _ = tx.send(Msg::Fatal("reset of fp_units_tb failed".into()));
+                        return;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        for msg in rx {
+            match msg {
+                Msg::Done(block, n, f, k) => {
+                    vectors += n;
+                    failures += f;
+                    if f > 0 {
+                        bar.suspend(|| {
+                            eprintln!(
+                                "ivisnav fuzz-fp: block {} (seed {}): {f} mismatches",
+                                block.b, block.seed
+                            )
+                        });
+                        if let Some(dir) = &args.out {
+                            if let Err(e) = save_block(dir, args, shard, &block, f, &k) {
+                                fatal.get_or_insert(e);
+                            }
+                        }
+                    }
+                    kept.extend(k.into_iter().map(|x| (block.b, x)));
+                    bar.set_message(format!("failures: {failures}"));
+                }
+                Msg::Fatal(e) => {
+                    fatal.get_or_insert(FuzzError::Harness(e));
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = fatal {
+        return Err(e);
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    kept.sort_by_key(|(b, _)| *b);
+    for (b, f) in kept.iter().take(MAX_KEPT) {
+        println!("mismatch: block {b}: {f}");
+    }
+    if failures > 0 {
+        println!(
+            "replay: ivisnav fuzz-fp --vectors {} --seed {} --shard {shard}",
+            args.vectors, args.seed
+        );
+    }
+    let d = FpStream::directed_len() as u64;
+    let directed = if mine.iter().any(|b| b.directed) {
+        d
+    } else {
+        0
+    };
+    println!(
+        "fp units: seed {}, shard {shard}, {} of {} blocks, {} units per vector",
+        args.seed,
+        mine.len(),
+        all.len(),
+        fpcheck::UNITS.len()
+    );
+    println!("seed: {}", args.seed);
+    println!("shard: {shard}");
+    println!(
+        "vectors: {vectors} ({directed} directed, {} random)",
+        vectors - directed
+    );
+    println!("failures: {failures}");
+    let rate = if wall > 0.0 {
+        vectors as f64 / wall
+    } else {
+        0.0
+    };
+    println!(
+        "vectors/s: {rate:.0} ({} job(s), {:.0} per job, {wall:.2} s)",
+        args.jobs,
+        rate / args.jobs as f64
+    );
+    Ok(if failures > 0 {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn save_block(
+    dir: &std::path::Path,
+    args: &FuzzFpArgs,
+    shard: Shard,
+    block: &Block,
+    failures: u64,
+    kept: &[FpFailure],
+) -> Result<(), FuzzError> {
+    let fdir = dir.join("failures");
+    std::fs::create_dir_all(&fdir).map_err(|e| FuzzError::Io {
+        path: fdir.clone(),
+        msg: e.to_string(),
+    })?;
+    let path = fdir.join(format!("fp-block-{}.txt", block.b));
+    let mut t = format!(
+        "# ivisnav fuzz-fp: a block with mismatches\nseed = {}\nvectors = {}\nshard = {shard}\nblock = {}\nblock_seed = {}\nfirst_index = {}\nfailures = {failures}\nreplay = ivisnav fuzz-fp --vectors {} --seed {} --shard {shard}\n",
+        args.seed, args.vectors, block.b, block.seed, block.first, args.vectors, args.seed
+    );
+    for f in kept {
+        t.push_str(&format!("mismatch = {f}\n"));
+    }
+    csvio::write_atomic(&path, &t).map_err(|e| FuzzError::Io {
+        path: path.clone(),
+        msg: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_cover_the_campaign_once() {
+        let d = FpStream::directed_len() as u64;
+        let bl = blocks(3, 25, 10);
+        assert_eq!(bl.len(), 3);
+        assert_eq!(bl.iter().map(|b| b.random).collect::<Vec<_>>(), [10, 10, 5]);
+        assert_eq!(bl[0].len(), d + 10);
+        assert_eq!(bl[1].first, d + 10);
+        assert_eq!(bl[2].first, d + 20);
+        assert_ne!(bl[1].seed, bl[2].seed);
+        assert_eq!(blocks(3, 0, 10).len(), 1);
+        assert_eq!(blocks(3, 0, 10)[0].len(), d);
+        assert_eq!(bl[1].stream().count(), 10);
+    }
+}

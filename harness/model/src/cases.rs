@@ -1,0 +1,529 @@
+//! Random core cases and their checks: the one copy shared by the property
+//! test `harness/sim/tests/core_proptest.rs` and the `ivisnav fuzz` campaign.
+//!
+//! It owns:
+//! - the five case families ([`CaseFamily`]) and [`generate`], which draws a
+//!   problem of at most `nmax` rows from one of them;
+//! - the campaign seed derivation ([`case_seed`], [`case_family`],
+//!   [`case_wide_build`]): case `i` of a campaign with seed `S` depends on
+//!   `(S, i)` only;
+//! - the error bound of docs/numerics.md ("Error bounds"), [`error_bound`];
+//! - [`check`]: RTL register image against the bit-true model (bit for bit),
+//!   no NaN, clean outputs when SINGULAR, a flag on rank-deficient cases, and
+//!   the estimate against the f64 reference of the quantized register image
+//!   within the bound. It returns what happened ([`Outcome`]) or why the case
+//!   failed ([`CheckFailure`]).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::core_model::{self, CoreInput, CoreOutput, CoreParams};
+use crate::fp32;
+use crate::generators::{self, rng, Generated};
+use crate::reference;
+use crate::sensor::Problem;
+
+/// A family of random cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CaseFamily {
+    /// [`generators::well_spread`]: equilibrated cond at most 1e4.
+    WellSpread,
+    /// [`generators::ill_conditioned`] with cond from 1e1 to 1e8.
+    IllConditioned,
+    /// [`generators::random_rank_deficient`]: must raise a flag.
+    RankDeficient,
+    /// Full scale and overflowing: cond 1e8 and a large rate in the weak
+    /// direction (y times 1e3). (In practice nearly always SINGULAR: cond
+    /// 1e8 is far beyond the 2^18 threshold.)
+    FullScale,
+    /// [`generators::weight_spread`]: weights spread over 2 to 8 decades.
+    /// Reaches OVERFLOW through the driver. The error bound is not checked
+    /// (it assumes the driver's scaling leaves max |A'| near 1, which this
+    /// family breaks); the error is measured and reported
+    /// ([`Outcome::NoBound`]).
+    WeightSpread,
+}
+
+impl CaseFamily {
+    /// All families, in index order.
+    pub const ALL: [CaseFamily; 5] = [
+        CaseFamily::WellSpread,
+        CaseFamily::IllConditioned,
+        CaseFamily::RankDeficient,
+        CaseFamily::FullScale,
+        CaseFamily::WeightSpread,
+    ];
+
+    /// The family of an index 0..5 (the proptest's `family` draw).
+    pub fn from_index(i: u8) -> Option<CaseFamily> {
+        CaseFamily::ALL.get(usize::from(i)).copied()
+    }
+
+    /// Index 0..5.
+    pub fn index(self) -> u8 {
+        self as u8
+    }
+
+    /// Lower-case name, as in file names and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            CaseFamily::WellSpread => "well_spread",
+            CaseFamily::IllConditioned => "ill_conditioned",
+            CaseFamily::RankDeficient => "rank_deficient",
+            CaseFamily::FullScale => "full_scale",
+            CaseFamily::WeightSpread => "weight_spread",
+        }
+    }
+
+    /// The family of a name from [`CaseFamily::name`].
+    pub fn from_name(s: &str) -> Option<CaseFamily> {
+        CaseFamily::ALL.into_iter().find(|f| f.name() == s)
+    }
+}
+
+impl std::fmt::Display for CaseFamily {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A problem of at most `nmax` rows (and at least 6) from `family`, drawn
+/// from `seed` (draws with more rows are discarded and redrawn).
+pub fn generate(seed: u64, family: CaseFamily, nmax: usize) -> Generated {
+    generate_rows(seed, family, 6, nmax)
+}
+
+/// A problem with `min_rows..=max_rows` rows (clamped to the generators'
+/// 6..=12) from `family`, drawn from `seed`; draws outside the range are
+/// discarded and redrawn.
+pub fn generate_rows(seed: u64, family: CaseFamily, min_rows: usize, max_rows: usize) -> Generated {
+    let hi = max_rows.clamp(6, 12);
+    let lo = min_rows.clamp(6, hi);
+    let mut r = rng(seed);
+    loop {
+        let g = match family {
+            CaseFamily::WellSpread => generators::well_spread(&mut r),
+            CaseFamily::IllConditioned => {
+                let lc: f64 = 1.0 + 7.0 * (seed % 1000) as f64 / 1000.0;
+                generators::ill_conditioned(&mut r, 10f64.powf(lc))
+            }
+            CaseFamily::RankDeficient => generators::random_rank_deficient(&mut r),
+            CaseFamily::FullScale => {
+                let mut g = generators::ill_conditioned(&mut r, 1e8);
+                g.problem.y *= 1e3;
+                g
+            }
+            CaseFamily::WeightSpread => generators::weight_spread(&mut r),
+        };
+        if (lo..=hi).contains(&g.problem.n()) {
+            return g;
+        }
+    }
+}
+
+/// splitmix64's output function: a bijective 64-bit mix.
+pub fn mix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of case `index` of a campaign with seed `campaign_seed`.
+pub fn case_seed(campaign_seed: u64, index: u64) -> u64 {
+    mix64(mix64(campaign_seed) ^ index)
+}
+
+/// The family of a case, from its seed (uniform over the five).
+pub fn case_family(case_seed: u64) -> CaseFamily {
+    let k = CaseFamily::ALL.len() as u64;
+    CaseFamily::ALL[(mix64(case_seed ^ 0xFA17) % k) as usize]
+}
+
+/// Whether a case runs on the N = 8 build (`ivisnav_top_n8`, with 7 or 8
+/// rows) rather than the N = 6 build (`ivisnav_top`, 6 rows): half of the
+/// cases, from the case seed. The row count alone then names the build,
+/// as `ivisnav solve` picks it.
+pub fn case_wide_build(case_seed: u64) -> bool {
+    mix64(case_seed ^ 0xB17D) & 1 == 1
+}
+
+/// The problem that a register image encodes exactly (Q1.31 values, W
+/// symmetric from its upper triangle), without the rows whose weights are
+/// all zero (the driver's padding of a problem with fewer rows than the
+/// build's N): such a row changes neither H^T W H nor H^T W y, and the f64
+/// reference needs a positive definite W.
+pub fn quantized_problem(inp: &CoreInput) -> Problem {
+    let n = inp.y.len();
+    let k = 2f64.powi(-31);
+    let w_at = |i: usize, j: usize| {
+        let (a, b) = if i <= j { (i, j) } else { (j, i) };
+        inp.w[a][b]
+    };
+    let rows: Vec<usize> = (0..n)
+        .filter(|&i| (0..n).any(|j| w_at(i, j) != 0))
+        .collect();
+    let m = rows.len();
+    Problem {
+        h: DMatrix::from_fn(m, 6, |i, j| f64::from(inp.h[rows[i]][j]) * k),
+        w: DMatrix::from_fn(m, m, |i, j| f64::from(w_at(rows[i], rows[j])) * k),
+        y: DVector::from_fn(m, |i, _| f64::from(inp.y[rows[i]]) * k),
+    }
+}
+
+/// binary32's unit roundoff 2^-24.
+pub const U32: f64 = 1.0 / 16_777_216.0;
+
+/// The normwise relative error bound of docs/numerics.md against the f64
+/// solution of the quantized register image, in the scaled coordinates:
+/// `2^-22 + 64 (kappa 2^-24)^iters + kappa 2^-32`. `None` when
+/// `kappa 2^-24 > 1/4`, beyond the reach of refinement (only the flags are
+/// checked there).
+pub fn error_bound(kappa: f64, iters: usize) -> Option<f64> {
+    let ku = kappa * U32;
+    if ku.is_nan() || ku > 0.25 {
+        return None;
+    }
+    Some(2f64.powi(-22) + 64.0 * ku.powi(iters as i32) + kappa * 2f64.powi(-32))
+}
+
+/// What a passing case did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    /// The driver refuses the problem (e.g. W = 0): nothing ran.
+    NotRun,
+    /// Solved with no flag, within the bound.
+    Solved {
+        /// Normwise relative error against the reference.
+        error: f64,
+        /// The bound it is within.
+        bound: f64,
+        /// cond(A') of the quantized image.
+        kappa: f64,
+    },
+    /// Solved with no flag; kappa beyond refinement's reach or no f64
+    /// reference, so only the bits and flags were checked.
+    Unbounded,
+    /// SINGULAR, outputs zero.
+    Singular,
+    /// OVERFLOW raised.
+    Overflow,
+    /// ILL_CONDITIONED raised (a refinement step refused).
+    IllConditioned,
+    /// A rank-deficient case whose quantized image is numerically full rank
+    /// in f64 (cond < 1e14), solved without a flag.
+    QuantizedFullRank,
+    /// Solved with no flag in a family outside the bound's precondition
+    /// ([`CaseFamily::WeightSpread`]): the error is measured, not checked.
+    NoBound {
+        /// Normwise relative error against the reference.
+        error: f64,
+        /// What the bound would be.
+        bound: f64,
+        /// cond(A') of the quantized image.
+        kappa: f64,
+    },
+}
+
+impl Outcome {
+    /// Lower-case name for reports and files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::NotRun => "not_run",
+            Outcome::Solved { .. } => "solved",
+            Outcome::Unbounded => "unbounded",
+            Outcome::Singular => "singular",
+            Outcome::Overflow => "overflow",
+            Outcome::IllConditioned => "ill_conditioned",
+            Outcome::QuantizedFullRank => "quantized_full_rank",
+            Outcome::NoBound { .. } => "no_bound",
+        }
+    }
+}
+
+/// Why a case failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CheckFailure {
+    /// The RTL's register image differs from the bit-true model's.
+    #[error("RTL and model differ in {count} register(s); first: {first}")]
+    Mismatch {
+        /// Number of differing registers (x, P words, flags, passes).
+        count: usize,
+        /// The first difference, e.g. `x[0]: rtl 0x3f800000, model 0x3f800001`.
+        first: String,
+    },
+    /// The CYCLES register differs from the model's latency.
+    #[error("CYCLES: rtl {rtl}, model {model}")]
+    Cycles {
+        /// What the RTL counted.
+        rtl: u64,
+        /// `core_model::latency + START_TO_PULSE`.
+        model: u64,
+    },
+    /// A NaN in x or P.
+    #[error("NaN in the outputs")]
+    NaN,
+    /// SINGULAR with nonzero x or P.
+    #[error("SINGULAR but x or P not zero")]
+    SingularNotZero,
+    /// A rank-deficient case solved without a flag.
+    #[error("rank-deficient case solved without a flag (cond of the quantized image {cond:.3e})")]
+    Unflagged {
+        /// cond(A') of the quantized image (or NaN).
+        cond: f64,
+    },
+    /// The estimate is outside the bound.
+    #[error("error {error:.3e} above bound {bound:.3e} (kappa {kappa:.2e})")]
+    Bound {
+        /// Normwise relative error.
+        error: f64,
+        /// The bound.
+        bound: f64,
+        /// cond(A').
+        kappa: f64,
+    },
+}
+
+impl CheckFailure {
+    /// Short lower-case kind, for reports and file names.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CheckFailure::Mismatch { .. } => "mismatch",
+            CheckFailure::Cycles { .. } => "cycles",
+            CheckFailure::NaN => "nan",
+            CheckFailure::SingularNotZero => "singular_not_zero",
+            CheckFailure::Unflagged { .. } => "unflagged",
+            CheckFailure::Bound { .. } => "bound",
+        }
+    }
+}
+
+/// Compares two register images; the differing registers' descriptions.
+pub fn differences(got: &CoreOutput, want: &CoreOutput) -> Vec<String> {
+    let mut d = Vec::new();
+    for j in 0..6 {
+        if got.x[j] != want.x[j] {
+            d.push(format!(
+                "x[{j}]: rtl {:#010x}, model {:#010x}",
+                got.x[j], want.x[j]
+            ));
+        }
+    }
+    for k in 0..21 {
+        if got.p[k] != want.p[k] {
+            d.push(format!(
+                "p[{k}]: rtl {:#010x}, model {:#010x}",
+                got.p[k], want.p[k]
+            ));
+        }
+    }
+    if got.flags != want.flags {
+        d.push(format!(
+            "flags: rtl {:?}, model {:?}",
+            got.flags, want.flags
+        ));
+    }
+    if got.passes != want.passes {
+        d.push(format!("passes: rtl {}, model {}", got.passes, want.passes));
+    }
+    d
+}
+
+/// The expected CYCLES register value for a model output.
+pub fn expected_cycles(
+    params: &CoreParams,
+    want: &CoreOutput,
+    inv_len: usize,
+    solve_len: usize,
+) -> u64 {
+    core_model::latency(params, want, inv_len, solve_len) + u64::from(core_model::START_TO_PULSE)
+}
+
+/// Checks one case: `got` is what the RTL produced for the register image
+/// `input`, `want` what the bit-true model produces for it
+/// (`core_model::run(params, input)`).
+pub fn check(
+    params: &CoreParams,
+    family: CaseFamily,
+    input: &CoreInput,
+    got: &CoreOutput,
+    want: &CoreOutput,
+) -> Result<Outcome, CheckFailure> {
+    let diffs = differences(got, want);
+    if let Some(first) = diffs.first() {
+        return Err(CheckFailure::Mismatch {
+            count: diffs.len(),
+            first: first.clone(),
+        });
+    }
+    let nan = |v: &u32| fp32::is_nan(*v);
+    if got.x.iter().any(nan) || got.p.iter().any(nan) {
+        return Err(CheckFailure::NaN);
+    }
+    if got.flags.singular {
+        if got.x != [0; 6] || got.p != [0; 21] {
+            return Err(CheckFailure::SingularNotZero);
+        }
+        return Ok(Outcome::Singular);
+    }
+    if family == CaseFamily::RankDeficient {
+        // rank deficient before quantization: unless the quantized register
+        // image is numerically full rank in f64 (cond < 1e14), the core must
+        // raise a flag rather than return a silent answer
+        let cond = reference::condition(&quantized_problem(input))
+            .map(|c| c.raw)
+            .unwrap_or(f64::NAN);
+        if got.flags.overflow {
+            return Ok(Outcome::Overflow);
+        }
+        if got.flags.ill_conditioned {
+            return Ok(Outcome::IllConditioned);
+        }
+        if cond < reference::MAX_COND {
+            return Ok(Outcome::QuantizedFullRank);
+        }
+        return Err(CheckFailure::Unflagged { cond });
+    }
+    if got.flags.overflow {
+        return Ok(Outcome::Overflow);
+    }
+    if got.flags.ill_conditioned {
+        return Ok(Outcome::IllConditioned);
+    }
+    let Ok(rq) = reference::solve(&quantized_problem(input)) else {
+        return Ok(Outcome::Unbounded);
+    };
+    let kappa = rq.cond;
+    let Some(bound) = error_bound(kappa, params.iters) else {
+        return Ok(Outcome::Unbounded);
+    };
+    let x = got.x.map(|b| f64::from(f32::from_bits(b)));
+    let den = rq.x.iter().fold(0f64, |m, v| m.max(v.abs()));
+    let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rq.x[j]).abs()));
+    let error = if den == 0.0 { 0.0 } else { num / den };
+    if family == CaseFamily::WeightSpread {
+        return Ok(Outcome::NoBound {
+            error,
+            bound,
+            kappa,
+        });
+    }
+    if den != 0.0 && (error.is_nan() || error > bound) {
+        return Err(CheckFailure::Bound {
+            error,
+            bound,
+            kappa,
+        });
+    }
+    Ok(Outcome::Solved {
+        error,
+        bound,
+        kappa,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quantize;
+
+    #[test]
+    fn seeds_are_spread_and_deterministic() {
+        let a: Vec<u64> = (0..1000).map(|i| case_seed(7, i)).collect();
+        let mut s = a.clone();
+        s.sort_unstable();
+        s.dedup();
+        assert_eq!(s.len(), 1000);
+        assert_eq!(case_seed(7, 3), a[3]);
+        assert_ne!(case_seed(8, 3), a[3]);
+        let mut fam = [0usize; 5];
+        let mut wide = 0;
+        for &c in &a {
+            fam[case_family(c).index() as usize] += 1;
+            wide += usize::from(case_wide_build(c));
+        }
+        // 1000 draws: 200 expected per family (std 12.6), 500 wide (std 15.8)
+        assert!(fam.iter().all(|&f| (140..260).contains(&f)), "{fam:?}");
+        assert!((420..580).contains(&wide), "{wide}");
+    }
+
+    #[test]
+    fn family_names_round_trip() {
+        for f in CaseFamily::ALL {
+            assert_eq!(CaseFamily::from_name(f.name()), Some(f));
+            assert_eq!(CaseFamily::from_index(f.index()), Some(f));
+        }
+        assert_eq!(CaseFamily::from_index(5), None);
+    }
+
+    #[test]
+    fn bound_matches_the_documented_formula() {
+        let b = error_bound(1e3, 3).expect("in reach");
+        let want = 2f64.powi(-22) + 64.0 * (1e3 * U32).powi(3) + 1e3 * 2f64.powi(-32);
+        assert_eq!(b, want);
+        assert!(error_bound(0.26 / U32, 3).is_none());
+        assert!(error_bound(f64::NAN, 3).is_none());
+    }
+
+    #[test]
+    fn model_against_itself_passes_and_a_flipped_bit_fails() {
+        let params = CoreParams::default();
+        for family in CaseFamily::ALL {
+            for seed in 0..8 {
+                let g = generate(seed, family, 6);
+                assert_eq!(g.problem.n(), 6);
+                let Ok(s) = quantize::quantize(&g.problem, 6) else {
+                    continue;
+                };
+                let want = core_model::run(&params, &s.input);
+                let out = check(&params, family, &s.input, &want, &want);
+                assert!(out.is_ok(), "{family} seed {seed}: {out:?}");
+                let mut bad = want.clone();
+                bad.p[20] ^= 1;
+                let e = check(&params, family, &s.input, &bad, &want);
+                assert!(
+                    matches!(e, Err(CheckFailure::Mismatch { count: 1, .. })),
+                    "{e:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn padded_images_keep_their_bound() {
+        // a 6-row problem on the N = 8 build: two zero-weight padding rows
+        let params = CoreParams {
+            n: 8,
+            ..CoreParams::default()
+        };
+        let g = generate(3, CaseFamily::WellSpread, 6);
+        let s = quantize::quantize(&g.problem, 8).expect("quantize");
+        assert_eq!(s.input.y.len(), 8);
+        let q = quantized_problem(&s.input);
+        assert_eq!(q.n(), 6);
+        assert!(reference::solve(&q).is_ok());
+        let want = core_model::run(&params, &s.input);
+        let out = check(&params, CaseFamily::WellSpread, &s.input, &want, &want);
+        assert!(matches!(out, Ok(Outcome::Solved { .. })), "{out:?}");
+    }
+
+    #[test]
+    fn a_wrong_estimate_breaks_the_bound() {
+        let params = CoreParams::default();
+        let g = generate(3, CaseFamily::WellSpread, 6);
+        let s = quantize::quantize(&g.problem, 6).expect("quantize");
+        let want = core_model::run(&params, &s.input);
+        assert!(!want.flags.singular);
+        let mut off = want.clone();
+        // x[j] off by 1e-3 relative on the largest component
+        let j = (0..6)
+            .max_by(|&a, &b| {
+                f32::from_bits(want.x[a])
+                    .abs()
+                    .total_cmp(&f32::from_bits(want.x[b]).abs())
+            })
+            .unwrap_or(0);
+        off.x[j] = (f32::from_bits(want.x[j]) * 1.001).to_bits();
+        let e = check(&params, CaseFamily::WellSpread, &s.input, &off, &off);
+        assert!(matches!(e, Err(CheckFailure::Bound { .. })), "{e:?}");
+    }
+}
