@@ -5,6 +5,7 @@
 // the arithmetic of docs/numerics.md ("The core"), bit for bit equal to
 // harness/model/src/core_model.rs:
 //   P1   G = W [H | y]              mac_array, exact, rounded half up to 48 b
+//                                   (diagonal W: one term per row)
 //   P2   [A | b] = H^T G            mac_array ("transpose" by addressing),
 //                                   exact, rounded half up to 48 b
 //   CA   A -> binary32              fix2fp, loaded into the engine
@@ -57,7 +58,6 @@ module ivisnav_core #(
     localparam [CW-1:0] NM1   = NM1_I[CW-1:0];          // last row / term index
     localparam [CW-1:0] C5    = 8'd5;
     localparam [CW-1:0] C6    = 8'd6;
-    localparam [CW-1:0] C20   = 8'd20;
     localparam [CW-1:0] C21   = 8'd21;
 
     // engine register layout (harness/model/src/fpe.rs, `layout`)
@@ -122,6 +122,22 @@ module ivisnav_core #(
             w_at = w_w[{{(32-2*CW){1'b0}}, idx}];
         end
     endfunction
+    // W is diagonal when every word above the diagonal (the triangle the
+    // core reads) is zero: P1 then issues only the diagonal term of each
+    // row, which gives the same exact sums in N instead of N^2 cycles
+    wire [N*N-1:0] w_upper_nz;
+    generate
+        for (gi = 0; gi < N * N; gi = gi + 1) begin : g_wnz
+            if ((gi % N) > (gi / N)) begin : g_up
+                assign w_upper_nz[gi] = |w_w[gi];
+            end else begin : g_lo
+                assign w_upper_nz[gi] = 1'b0;
+            end
+        end
+    endgenerate
+    wire w_is_diag = ~|w_upper_nz;
+    reg  w_diag;                   // latched at START
+
     function [31:0] y_at(input [CW-1:0] i);
         y_at = y_w[{24'd0, i} + 32'd0];
     endfunction
@@ -295,10 +311,18 @@ module ivisnav_core #(
                           ({this_max, 1'b0} > {1'b0, prev_max}) &&
                           ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
 
-    // lower-triangle walk for CA: (ci = i, ck = j), j <= i
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [CW-1:0] tri_ij = ck * 8'd6 - ((ck * (ck - 8'd1)) >> 1) + (ci - ck);  // < 21
-    /* verilator lint_on UNUSEDSIGNAL */
+    // CA, overlapped with P2: A[i][j], j <= i, is converted row by row as
+    // soon as P2 has captured row i (its i + 1 conversions fit in the N
+    // cycles P2 spends on the next row); (qa_i, qa_j) walks the lower
+    // triangle, qa_cnt counts the words written into the engine
+    reg  [2:0] qa_i, qa_j;
+    reg        qa_run;
+    reg  [4:0] qa_cnt;
+    wire [5:0] qa_i6  = {3'd0, qa_i};
+    wire [5:0] qa_j6  = {3'd0, qa_j};
+    wire [5:0] qa_idx = qa_i6 * 6'd7 + qa_j6;                                   // word of ab_w
+    wire [5:0] qa_tri = qa_j6 * 6'd6 - ((qa_j6 * (qa_j6 - 6'd1)) >> 1) + (qa_i6 - qa_j6); // < 21
+    wire       qa_go  = qa_run && ((state == S_CA) || (state == S_P2 && {5'd0, qa_i} < cr));
 
     // saturating x + dx
     reg  [48:0] xs [0:5];
@@ -329,6 +353,7 @@ module ivisnav_core #(
             o_p_flat <= {21*32{1'b0}};
             o_flags  <= 3'd0;
             o_passes <= 8'd0;
+            qa_run   <= 1'b0;
         end else begin
             o_done  <= 1'b0;
             m_valid <= 1'b0;
@@ -339,6 +364,31 @@ module ivisnav_core #(
             e_start <= 1'b0;
             e_wr    <= 1'b0;
 
+            // CA conversions (P2 and CA states), then the start of INV
+            if (qa_go) begin
+                ca_v      <= 1'b1;
+                ca_in     <= ab_w[qa_idx];
+                ca_tag[0] <= REG_A + qa_tri;
+                if (qa_j == qa_i) begin
+                    qa_j <= 3'd0;
+                    qa_i <= qa_i + 3'd1;
+                    if (qa_i == 3'd5) qa_run <= 1'b0;
+                end else begin
+                    qa_j <= qa_j + 3'd1;
+                end
+            end
+            if (ca_ov) begin
+                e_wr   <= 1'b1;
+                e_wa   <= ca_tag[3];
+                e_wd   <= ca_out;
+                qa_cnt <= qa_cnt + 5'd1;
+                if (qa_cnt == 5'd20) begin
+                    state   <= S_INV;
+                    e_start <= 1'b1;
+                    e_prog  <= FPE_INV_START[8:0];
+                end
+            end
+
             case (state)
             // ----------------------------------------------------------
             S_IDLE: if (i_start) begin
@@ -346,6 +396,11 @@ module ivisnav_core #(
                 state     <= S_P1;
                 running   <= 1'b1;
                 ci <= 0; ck <= 0; cr <= 0;
+                w_diag    <= w_is_diag;
+                qa_i      <= 3'd0;
+                qa_j      <= 3'd0;
+                qa_cnt    <= 5'd0;
+                qa_run    <= 1'b1;
                 pass      <= 8'd0;
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
@@ -356,17 +411,18 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
+            // (diagonal W: the single term k = i per row)
             S_P1: begin
                 if (running) begin
                     m_valid <= 1'b1;
-                    m_first <= (ck == 8'd0);
-                    m_last  <= (ck == NM1);
+                    m_first <= w_diag || (ck == 8'd0);
+                    m_last  <= w_diag || (ck == NM1);
                     m_a     <= sx32(w_at(ci, ck));
                     for (c = 0; c < 6; c = c + 1)
                         m_b[c*48 +: 48] <= sx32(hsel[c]);
                     m_b[6*48 +: 48] <= sx32(y_at(ck));
-                    if (ck == NM1) begin
-                        ck <= 0;
+                    if (w_diag || ck == NM1) begin
+                        ck <= w_diag ? ci + 1 : 8'd0;
                         ci <= ci + 1;
                         if (ci == NM1) running <= 1'b0;
                     end else begin
@@ -402,44 +458,14 @@ module ivisnav_core #(
                     end
                 end
                 if (m_ovalid) begin
-                    if (cr == C5) begin
-                        cr <= 0; ci <= 0; ck <= 0;
-                        running <= 1'b1;
+                    cr <= cr + 1;          // rows captured (CA reads them)
+                    if (cr == C5)
                         state <= S_CA;
-                    end else begin
-                        cr <= cr + 1;
-                    end
                 end
             end
             // ----------------------------------------------------------
-            // CA: A[i][j], j <= i, to binary32 into engine register A + tri(j, i)
-            S_CA: begin
-                if (running) begin
-                    ca_v      <= 1'b1;
-                    ca_in     <= asel[ci[2:0]];
-                    ca_tag[0] <= REG_A + tri_ij[5:0];
-                    if (ck == ci) begin
-                        ck <= 0;
-                        ci <= ci + 1;
-                        if (ci == C5) running <= 1'b0;
-                    end else begin
-                        ck <= ck + 1;
-                    end
-                end
-                if (ca_ov) begin
-                    e_wr <= 1'b1;
-                    e_wa <= ca_tag[3];
-                    e_wd <= ca_out;
-                    if (cr == C20) begin
-                        cr <= 0;
-                        state <= S_INV;
-                        e_start <= 1'b1;
-                        e_prog  <= FPE_INV_START[8:0];
-                    end else begin
-                        cr <= cr + 1;
-                    end
-                end
-            end
+            // CA: the conversions left after P2 (the last rows); see qa_go
+            S_CA: ;
             // ----------------------------------------------------------
             S_INV: if (e_done) begin
                 if (e_sing) begin
@@ -499,6 +525,7 @@ module ivisnav_core #(
                     e_wd <= cr_out;
                     if (cr == C5) begin
                         cr <= 0;
+                        ci <= 0;
                         state   <= S_SOL;
                         e_start <= 1'b1;
                         e_prog  <= FPE_SOLVE_START[8:0];
@@ -508,12 +535,21 @@ module ivisnav_core #(
                 end
             end
             // ----------------------------------------------------------
-            S_SOL: if (e_done) begin
+            // While the first SOLVE runs, P (final since INV, read-only
+            // in SOLVE) is copied out through the external read port, one
+            // word per cycle (SOLVE lasts longer than 21 cycles).
+            S_SOL: begin
+                if (pass == 8'd0 && ci < C21) begin
+                    o_p_flat[ci*32 +: 32] <= e_rd;
+                    ci <= ci + 1;
+                end
+                if (e_done) begin
                 state    <= S_DX;
                 running  <= 1'b1;
                 ci <= 0; cr <= 0;
                 this_max <= 48'd0;
                 x_max    <= 48'd0;
+                end
             end
             // ----------------------------------------------------------
             // DX: dx_j to fixed; running maxima of |dx| and |x|
@@ -569,24 +605,22 @@ module ivisnav_core #(
                 state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
             end
             // ----------------------------------------------------------
-            // OUT: x to binary32 (6) and P read out (21); zeros if singular
+            // OUT: x to binary32 (6 conversions, also when SINGULAR, so that
+            // every outcome takes the same time); P was copied out during
+            // the first SOL; zeros if SINGULAR
             S_OUT: begin
                 if (running) begin
-                    if (ci < C6) begin
-                        cx_v      <= !flag_sing;
-                        cx_in     <= x[ci[2:0]];
-                        cx_tag[0] <= ci[2:0];
-                    end
-                    if (ci < C21)
-                        o_p_flat[ci*32 +: 32] <= flag_sing ? 32'd0 : e_rd;
-                    if (ci == C20) running <= 1'b0;
+                    cx_v      <= 1'b1;
+                    cx_in     <= x[ci[2:0]];
+                    cx_tag[0] <= ci[2:0];
+                    if (ci == C5) running <= 1'b0;
                     ci <= ci + 1;
                 end
-                if (flag_sing && ci < C6)
-                    o_x_flat[ci*32 +: 32] <= 32'd0;
+                if (flag_sing)
+                    o_p_flat <= {21*32{1'b0}};
                 if (cx_ov)
-                    o_x_flat[cx_tag[3]*32 +: 32] <= cx_out;
-                if (!running && !cx_ov && ci >= C21) begin
+                    o_x_flat[cx_tag[3]*32 +: 32] <= flag_sing ? 32'd0 : cx_out;
+                if (!running && !cx_ov && ci >= C6) begin
                     o_flags  <= {flag_ill, flag_ovf, flag_sing};
                     o_passes <= pass;
                     o_done   <= 1'b1;
@@ -601,9 +635,9 @@ module ivisnav_core #(
 
     assign o_state = state;
 
-    // engine read address: dx during DX, P during OUT
+    // engine read address: P during SOL (pass 0), dx during DX
     always @(*) begin
-        if (state == S_OUT)
+        if (state == S_SOL)
             e_ra = REG_P + ci[5:0];
         else
             e_ra = REG_DX + ci[5:0];

@@ -50,11 +50,11 @@ module ivisnav_top #(
     /* verilator lint_on UNUSEDPARAM */
 
     // The CYCLES count of a clean run (no refinement step refused, not
-    // singular): the datapath's START-pulse-to-DONE-pulse latency
-    // (core_model::latency) plus the cycle from the accepted START write to
-    // the START pulse.
-    localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 25 + (FPE_INV_LEN + 3)
-                           + 1 + 11 * (ITERS - 1) + ITERS * (22 + FPE_SOLVE_LEN + 3) + 22
+    // singular) with a full W: the datapath's START-pulse-to-DONE-pulse
+    // latency (core_model::latency) plus the cycle from the accepted START
+    // write to the START pulse. A diagonal W takes N^2 - N cycles less.
+    localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 10 + (FPE_INV_LEN + 3)
+                           + 1 + 11 * (ITERS - 1) + ITERS * (22 + FPE_SOLVE_LEN + 3) + 11
                            + 1;
 
     // ==================================================================

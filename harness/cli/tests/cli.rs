@@ -14,6 +14,14 @@ fn ivisnav() -> Command {
     c
 }
 
+fn inv() -> usize {
+    ivisnav_model::fpe::programs().expect("schedule")[0].len()
+}
+
+fn sol() -> usize {
+    ivisnav_model::fpe::programs().expect("schedule")[1].len()
+}
+
 fn first_samples(k: usize) -> String {
     let text = std::fs::read_to_string(root().join("vectors/benchtop.csv")).expect("vectors");
     text.lines().take(1 + 6 * k).collect::<Vec<_>>().join("\n") + "\n"
@@ -35,7 +43,11 @@ fn benchtop_on_the_model_backend_prints_the_report() {
         s.contains("core vs bit-true model: 0 mismatches of 2000 samples"),
         "{s}"
     );
-    assert!(s.contains("latency: 599..599 cycles"), "{s}");
+    // CYCLES: the latency model for the bench-top's diagonal W, plus the
+    // START write's cycle
+    let lat =
+        ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1;
+    assert!(s.contains(&format!("latency: {lat}..{lat} cycles")), "{s}");
 }
 
 #[test]
@@ -62,7 +74,9 @@ fn solve_writes_the_documented_csv_atomically() {
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f[7], "ok");
-        assert_eq!(f[8], "599");
+        let lat =
+            ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1;
+        assert_eq!(f[8], lat.to_string());
     }
     // nothing but the output was left in the directory
     let names: Vec<_> = std::fs::read_dir(dir.path())
@@ -341,8 +355,10 @@ fn wrong_n_for_the_build_exits_1_and_7_rows_use_the_n8_build() {
         ..Default::default()
     };
     let progs = ivisnav_model::fpe::programs().expect("schedule");
+    // a diagonal W (the sigma column): the N = 8 build's full-W latency
+    // less the N^2 - N = 56 terms P1 skips, plus the START write's cycle
     let nominal =
-        ivisnav_model::core_model::nominal_latency(&n8, progs[0].len(), progs[1].len()) + 1;
+        ivisnav_model::core_model::nominal_latency(&n8, progs[0].len(), progs[1].len()) - 56 + 1;
     assert_eq!(row[8], nominal.to_string(), "N = 8 build's CYCLES");
 }
 

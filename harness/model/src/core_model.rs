@@ -390,17 +390,37 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
 /// the CYCLES register counts `latency + START_TO_PULSE` (docs/registers.md).
 pub const START_TO_PULSE: u32 = 1;
 
-/// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for a
-/// run that ended as `out` did (docs/architecture.md, "Latency"):
-/// `1 + (N^2 + 5) + (6N + 5) + 25 + (INV + 3)`, then, unless SINGULAR,
+/// True when W is diagonal as the core sees it: every word above the
+/// diagonal (the upper triangle the core reads) is zero. P1 then issues one
+/// term per row instead of N (the sums are the same, exactly).
+pub fn w_is_diagonal(inp: &CoreInput) -> bool {
+    let n = inp.y.len();
+    (0..n).all(|i| (i + 1..n).all(|j| inp.w[i][j] == 0))
+}
+
+/// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for the
+/// input `inp` and a run that ended as `out` did (docs/architecture.md,
+/// "Latency"): `1 + (P1 + 5) + (6N + 5) + 10 + (INV + 3)` with P1 = N^2
+/// terms (N for a diagonal W, [`w_is_diagonal`]) and CA overlapped with P2
+/// (10 = the last row's 6 conversions, 3 cycles of conversion latency and
+/// the engine write), then, unless SINGULAR,
 /// pass 0 `1 + 10 + (SOLVE + 3) + 10 + 2`, each later applied pass
 /// `11 + 10 + (SOLVE + 3) + 10 + 2`, a refused pass `11 + 10 + (SOLVE + 3) +
-/// 10 + 1`, and finally 22 for the output stage. INV and SOLVE are the engine
-/// program lengths of [`crate::fpe::programs`].
-pub fn latency(p: &CoreParams, out: &CoreOutput, inv_len: usize, solve_len: usize) -> u64 {
+/// 10 + 1`, and finally 11 for the output stage (6 x conversions; P is
+/// copied out during the first SOLVE, which needs SOLVE + 3 >= 21). INV and
+/// SOLVE are the engine program lengths of [`crate::fpe::programs`].
+pub fn latency(
+    p: &CoreParams,
+    inp: &CoreInput,
+    out: &CoreOutput,
+    inv_len: usize,
+    solve_len: usize,
+) -> u64 {
+    debug_assert!(solve_len + 3 >= 21, "P copy-out must fit in SOLVE");
     let n = p.n as u64;
     let (inv, sol) = (inv_len as u64, solve_len as u64);
-    let mut c = 1 + (n * n + 5) + (6 * n + 5) + 25 + (inv + 3);
+    let p1 = if w_is_diagonal(inp) { n } else { n * n };
+    let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3);
     if !out.flags.singular {
         let passes = out.passes as u64;
         c += 1 + 10 + (sol + 3) + 10 + 2; // pass 0 is always applied
@@ -409,10 +429,11 @@ pub fn latency(p: &CoreParams, out: &CoreOutput, inv_len: usize, solve_len: usiz
             c += 11 + 10 + (sol + 3) + 10 + 1;
         }
     }
-    c + 22
+    c + 11
 }
 
-/// The latency of a clean run (no flag): the CONFIG2 value.
+/// The latency of a clean run (no flag) with a full (non-diagonal) W: the
+/// CONFIG2 value. A diagonal W takes N^2 - N cycles less.
 pub fn nominal_latency(p: &CoreParams, inv_len: usize, solve_len: usize) -> u64 {
     let clean = CoreOutput {
         x: [0; 6],
@@ -420,7 +441,12 @@ pub fn nominal_latency(p: &CoreParams, inv_len: usize, solve_len: usize) -> u64 
         flags: CoreFlags::default(),
         passes: p.iters,
     };
-    latency(p, &clean, inv_len, solve_len)
+    let full = CoreInput {
+        h: vec![[0; 6]; p.n],
+        w: vec![vec![1; p.n]; p.n],
+        y: vec![0; p.n],
+    };
+    latency(p, &full, &clean, inv_len, solve_len)
 }
 
 #[cfg(test)]

@@ -473,6 +473,26 @@ pub fn random_rank_deficient(rng: &mut ChaCha8Rng) -> Generated {
     rank_deficient(rng, kind)
 }
 
+/// The same problem with correlated measurement noise: `W = Sigma^-1` for
+/// `Sigma_ij = sigma_i sigma_j rho^|i - j|` (AR(1) correlation between
+/// neighbouring beams, `sigma_i = W_ii^-1/2` of the original), a full
+/// (tridiagonal) weight matrix. Only W changes: it exercises the general-W
+/// path of the core.
+pub fn with_correlated_weights(g: &Generated, rho: f64) -> Generated {
+    let n = g.problem.n();
+    let sd: Vec<f64> = (0..n).map(|i| g.problem.w[(i, i)].sqrt().recip()).collect();
+    let sigma = DMatrix::from_fn(n, n, |i, j| {
+        sd[i] * sd[j] * rho.powi((i as i32 - j as i32).abs())
+    });
+    let w = sigma
+        .try_inverse()
+        .map(|m| DMatrix::from_fn(n, n, |i, j| 0.5 * (m[(i, j)] + m[(j, i)])))
+        .unwrap_or_else(|| g.problem.w.clone());
+    let mut out = g.clone();
+    out.problem.w = w;
+    out
+}
+
 /// Proptest strategies over the generators.
 pub mod strategies {
     use super::*;

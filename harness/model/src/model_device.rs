@@ -146,10 +146,14 @@ impl RegisterBus for ModelDevice {
                 }
                 if value & ctrl::START != 0 {
                     self.out = core_model::run(&self.params, &self.input);
-                    self.cycles =
-                        core_model::latency(&self.params, &self.out, self.inv_len, self.solve_len)
-                            as u32
-                            + core_model::START_TO_PULSE;
+                    self.cycles = core_model::latency(
+                        &self.params,
+                        &self.input,
+                        &self.out,
+                        self.inv_len,
+                        self.solve_len,
+                    ) as u32
+                        + core_model::START_TO_PULSE;
                     self.state = State::Done;
                 } else if value & ctrl::CLEAR != 0 && self.state == State::Done {
                     self.state = State::Idle;

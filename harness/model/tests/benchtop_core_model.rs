@@ -86,7 +86,9 @@ fn benchtop_through_driver_and_model_device() {
     let r = bench::run_set(&mut est, &samples, &truth, DEFAULT_F0_HZ).expect("run");
     eprintln!("{}", bench::format_report(&r, 100.0));
     assert_eq!(r.mismatches, 0);
-    assert_eq!(r.cycles, (est.nominal_cycles, est.nominal_cycles));
+    // diagonal W: CONFIG2 (full W) less the N^2 - N terms P1 skips
+    let diag = est.nominal_cycles - 30;
+    assert_eq!(r.cycles, (diag, diag));
     for j in [2, 5] {
         assert!(r.metrics.channels[j].max_pct <= 0.05);
     }

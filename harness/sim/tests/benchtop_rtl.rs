@@ -10,7 +10,8 @@
 //! - |x_rtl - x_f64| <= 0.01 sigma_j on every channel and sample;
 //! - the RTL's errors against the truth pass the same 3-sigma coverage and
 //!   NEES checks as the reference;
-//! - START-to-DONE latency equals CONFIG2 and is <= 710 cycles (the paper's
+//! - START-to-DONE latency equals CONFIG2 less the N^2 - N terms a diagonal
+//!   W skips, and is <= 710 cycles (the paper's
 //!   7.1 us at 100 MHz).
 
 use ivisnav_model::bench;
@@ -70,7 +71,13 @@ fn benchtop_through_the_rtl() {
         r.cycles.0, r.cycles.1,
         "latency must not depend on the data"
     );
-    assert_eq!(r.cycles.1, est.nominal_cycles, "CYCLES vs CONFIG2");
+    // the bench-top W is diagonal (independent beams): CONFIG2 (full W)
+    // minus the N^2 - N terms P1 skips
+    assert_eq!(
+        r.cycles.1,
+        est.nominal_cycles - 30,
+        "CYCLES vs CONFIG2 - (N^2 - N)"
+    );
     assert!(
         r.cycles.1 <= 710,
         "latency {} cycles above the paper's 710",
@@ -111,7 +118,8 @@ fn n8_top_through_the_driver() {
         let raw = est.run_image(&s.input).expect("run");
         let want = core_model::run(&params, &s.input);
         assert_eq!(raw.out, want, "N = {} problem {done}", g.problem.n());
-        let lat = core_model::latency(&params, &want, progs[0].len(), progs[1].len()) as u32;
+        let lat =
+            core_model::latency(&params, &s.input, &want, progs[0].len(), progs[1].len()) as u32;
         assert_eq!(raw.cycles, lat + core_model::START_TO_PULSE);
         done += 1;
     }

@@ -22,7 +22,7 @@ fn check(core: &mut Core, params: &CoreParams, inp: &CoreInput, what: &str) -> u
     let (inv, sol) = lens();
     assert_eq!(
         cycles,
-        core_model::latency(params, &want, inv, sol),
+        core_model::latency(params, inp, &want, inv, sol),
         "{what}: latency model"
     );
     cycles
@@ -78,6 +78,7 @@ fn random_problems_match_model_n6_and_n8() {
         let mut r = rng(11 + n as u64);
         let mut done = 0;
         let mut flagged = 0;
+        let (mut diag, mut full) = (0, 0);
         for case in 0..400 {
             let g = match case % 4 {
                 0 | 1 => generators::well_spread(&mut r),
@@ -87,20 +88,44 @@ fn random_problems_match_model_n6_and_n8() {
             if g.problem.n() != n {
                 continue;
             }
+            // every other case with correlated noise: a full W, the
+            // general P1 path (the generators' W is diagonal)
+            let g = if case % 8 >= 4 {
+                generators::with_correlated_weights(&g, 0.4)
+            } else {
+                g
+            };
             let Ok(s) = quantize::quantize(&g.problem, n) else {
                 continue;
             };
-            let (got, _) = core.run(&s.input);
+            let (got, cycles) = core.run(&s.input);
             let want = core_model::run(&params, &s.input);
             assert_eq!(
                 got, want,
                 "{top} case {case} ({:?}): RTL and model differ",
                 g.family
             );
+            let (inv, sol) = lens();
+            assert_eq!(
+                cycles,
+                core_model::latency(&params, &s.input, &want, inv, sol),
+                "{top} case {case}: latency model"
+            );
+            if core_model::w_is_diagonal(&s.input) {
+                diag += 1;
+            } else {
+                full += 1;
+            }
             done += 1;
             flagged += usize::from(got.flags.singular || got.flags.ill_conditioned);
         }
-        eprintln!("core datapath {top}: {done} random problems bit-exact ({flagged} flagged)");
+        eprintln!(
+            "core datapath {top}: {done} random problems bit-exact ({flagged} flagged; W diagonal {diag}, full {full})"
+        );
         assert!(done >= 20, "{top}: too few cases of N = {n}");
+        assert!(
+            diag >= 8 && full >= 8,
+            "{top}: both P1 paths: {diag} / {full}"
+        );
     }
 }
