@@ -17,28 +17,45 @@ module lzc #(
 );
 
     // ------------------------------------------------------------------
-    // Priority scan from the MSB. The loop unrolls into a priority
-    // encoder; synthesis builds a log-depth tree from it.
+    // A binary tree over the input padded to P = 2^LOGP > WIDTH bits with
+    // ones below the LSB (so the root always finds a one, and an all-zero
+    // input counts WIDTH). Heap numbering: node 1 is the root, nodes 2i and
+    // 2i+1 are the MSB-side and LSB-side halves of node i, and leaf P + k
+    // is padded bit P-1-k. A node at level lv (2^lv bits) holds "has a one"
+    // and the leading-zero count of its bits: the MSB half's count if that
+    // half has a one, else 2^(lv-1) plus the LSB half's. Depth: LOGP 2:1
+    // muxes. The node values are word arrays, so that a simulator updates
+    // each alone instead of reassembling one long vector.
     // ------------------------------------------------------------------
-    integer   k;
-    reg       found;
-    // cnt is a 32-bit scratch so the loop arithmetic stays integer-wide;
-    // only its low CW bits are meaningful.
-    /* verilator lint_off UNUSEDSIGNAL */
-    reg [31:0] cnt;
-    /* verilator lint_on UNUSEDSIGNAL */
+    localparam integer LOGP = $clog2(WIDTH + 1);  // tree levels
+    localparam integer P    = 1 << LOGP;          // padded width
 
-    always @(*) begin
-        found = 1'b0;
-        cnt   = WIDTH;
-        for (k = WIDTH - 1; k >= 0; k = k - 1) begin
-            if (!found && i_data[k]) begin
-                found = 1'b1;
-                cnt   = WIDTH - 1 - k;
+    wire [P-1:0]    pad = {i_data, {(P - WIDTH){1'b1}}};
+    wire            v [1:2*P-1] /* verilator split_var */;  // node has a one
+    wire [LOGP-1:0] c [1:2*P-1] /* verilator split_var */;  // node's leading zeros
+
+    genvar lv, k;
+    generate
+        for (k = 0; k < P; k = k + 1) begin : g_leaf
+            assign v[P + k] = pad[P - 1 - k];
+            assign c[P + k] = {LOGP{1'b0}};
+        end
+        for (lv = 1; lv <= LOGP; lv = lv + 1) begin : g_level
+            localparam [LOGP-1:0] HALF = 1 << (lv - 1);  // bits per child
+            for (k = 0; k < (P >> lv); k = k + 1) begin : g_node
+                localparam integer I = (P >> lv) + k;    // this node
+                assign v[I] = v[2*I] | v[2*I + 1];
+                assign c[I] = v[2*I] ? c[2*I] : (c[2*I + 1] | HALF);
             end
         end
-        o_count = cnt[CW-1:0];
-    end
+    endgenerate
+
+    // The count is at most WIDTH < 2^CW; the root's upper bits are zero.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire            root_v = v[1];                // always 1 (the padding)
+    wire [LOGP-1:0] root_c = c[1];
+    /* verilator lint_on UNUSEDSIGNAL */
+    always @(*) o_count = root_c[CW-1:0];
 
 endmodule
 

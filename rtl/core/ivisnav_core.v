@@ -83,10 +83,9 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     // Stored intermediate words
     // ------------------------------------------------------------------
-    // G[i][c] at word i*7+c of g_w; [A | b][j][l] at word j*7+l of ab_w and
-    // ab_flat (l = 6 is b). Each word has one source (its column of the
+    // G[i][c] at word i*7+c of g_w; [A | b][j][l] at word j*7+l of ab_w
+    // (l = 6 is b). Each word has one source (its column of the
     // array) and a row enable, so the captures below are plain registers.
-    wire [6*NC*48-1:0] ab_flat;
     // word views for variable-index reads (word multiplexers, not shifters)
     wire [47:0] g_w  [0:N*NC-1];
     wire [47:0] ab_w [0:6*NC-1];
@@ -190,7 +189,6 @@ module ivisnav_core #(
                 reg [47:0] q;
                 always @(posedge i_clk)
                     if (ab_we && cr == gr) q <= ab_val;
-                assign ab_flat[(gr*NC + gc)*48 +: 48] = q;
                 assign ab_w[gr*NC + gc] = q;
             end
         end
@@ -240,7 +238,7 @@ module ivisnav_core #(
     function [RW-1:0] bvx(input integer j);
         reg [47:0] v;
         begin
-            v   = ab_flat[(j*NC + 6)*48 +: 48];
+            v   = ab_w[j*NC + 6];
             bvx = {{(RW-48){v[47]}}, v};
         end
     endfunction

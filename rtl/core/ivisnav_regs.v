@@ -337,7 +337,10 @@ module ivisnav_regs #(
     // one byte lane per strobe bit. Each register also drives its slot of
     // the read multiplexer.
     // ==================================================================
-    wire [NSLOT_PAD*32-1:0] rd_words;     // slot s at [s*32 +: 32]
+    // slot s reads rd_words[s]: a word array, not one flat vector (a flat
+    // vector assembled from 100+ slices costs a simulator a 4 kbit
+    // concatenation on every evaluation; the hardware is the same mux)
+    wire [31:0] rd_words [0:NSLOT_PAD-1];
     genvar gi, gj, gb;
     generate
         for (gi = 0; gi < N; gi = gi + 1) begin : g_h_row
@@ -354,7 +357,7 @@ module ivisnav_regs #(
                             r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
                 end
                 assign o_h_flat[IDX*32 +: 32] = r;
-                assign rd_words[SLOT*32 +: 32] = r;
+                assign rd_words[SLOT] = r;
             end
         end
 
@@ -371,7 +374,7 @@ module ivisnav_regs #(
                             r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
                 end
                 assign o_w_flat[(N*gi+gj)*32 +: 32] = r;
-                assign rd_words[SLOT*32 +: 32] = r;
+                assign rd_words[SLOT] = r;
                 if (gj != gi) begin : g_mirror
                     assign o_w_flat[(N*gj+gi)*32 +: 32] = r;
                 end
@@ -390,7 +393,7 @@ module ivisnav_regs #(
                         r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
             end
             assign o_y_flat[gi*32 +: 32] = r;
-            assign rd_words[SLOT*32 +: 32] = r;
+            assign rd_words[SLOT] = r;
         end
     endgenerate
 
@@ -537,26 +540,30 @@ module ivisnav_regs #(
         status_word[STATUS_ERR_START_BUSY_BIT] = err_sbusy;
     end
 
-    assign rd_words[31:0] = 32'd0;
-    assign rd_words[(SLOT_CSR + ADDR_ID / 4) * 32 +: 32]      = ID_VALUE;
-    assign rd_words[(SLOT_CSR + ADDR_CONFIG0 / 4) * 32 +: 32] =
+    assign rd_words[0] = 32'd0;
+    assign rd_words[SLOT_CSR + ADDR_ID / 4]      = ID_VALUE;
+    assign rd_words[SLOT_CSR + ADDR_CONFIG0 / 4] =
         {X_FRAC[7:0], IN_FRAC[7:0], ITERS[7:0], N[7:0]};
-    assign rd_words[(SLOT_CSR + ADDR_CONFIG1 / 4) * 32 +: 32] =
+    assign rd_words[SLOT_CSR + ADDR_CONFIG1 / 4] =
         {8'd0, A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
-    assign rd_words[(SLOT_CSR + ADDR_CONFIG2 / 4) * 32 +: 32] = LAT_NOMINAL[31:0];
-    assign rd_words[(SLOT_CSR + ADDR_CTRL / 4) * 32 +: 32]    = ctrl_word;
-    assign rd_words[(SLOT_CSR + ADDR_STATUS / 4) * 32 +: 32]  = status_word;
-    assign rd_words[(SLOT_CSR + ADDR_CYCLES / 4) * 32 +: 32]  = cycles_q;
-    assign rd_words[(SLOT_CSR + ADDR_PASSES / 4) * 32 +: 32]  = {24'd0, passes_q};
-    assign rd_words[SLOT_X * 32 +: NX * 32] = x_q;
-    assign rd_words[SLOT_P * 32 +: NP * 32] = p_q;
+    assign rd_words[SLOT_CSR + ADDR_CONFIG2 / 4] = LAT_NOMINAL[31:0];
+    assign rd_words[SLOT_CSR + ADDR_CTRL / 4]    = ctrl_word;
+    assign rd_words[SLOT_CSR + ADDR_STATUS / 4]  = status_word;
+    assign rd_words[SLOT_CSR + ADDR_CYCLES / 4]  = cycles_q;
+    assign rd_words[SLOT_CSR + ADDR_PASSES / 4]  = {24'd0, passes_q};
     generate
-        if (NSLOT_PAD > NSLOT) begin : g_pad
-            assign rd_words[NSLOT_PAD*32-1 : NSLOT*32] = {((NSLOT_PAD - NSLOT)*32){1'b0}};
+        for (gi = 0; gi < NX; gi = gi + 1) begin : g_rd_x
+            assign rd_words[SLOT_X + gi] = x_q[gi*32 +: 32];
+        end
+        for (gi = 0; gi < NP; gi = gi + 1) begin : g_rd_p
+            assign rd_words[SLOT_P + gi] = p_q[gi*32 +: 32];
+        end
+        for (gi = NSLOT; gi < NSLOT_PAD; gi = gi + 1) begin : g_pad
+            assign rd_words[gi] = 32'd0;
         end
     endgenerate
 
-    wire [31:0] rd_data = rd_words[{rd_slot, 5'd0} +: 32];
+    wire [31:0] rd_data = rd_words[rd_slot];
 
     always @(posedge S_AXI_ACLK)
         if (!S_AXI_ARESETN)

@@ -49,11 +49,16 @@ module mac_pe #(
     reg                        s1_v, s1_first, s1_last, s2_v, s2_first, s2_last;
     reg signed [AW+BW-1:0]     s1_p, s2_p;
 
+    // The product registers load only behind a valid term (the DSP48E1's
+    // CEM/CEP clock enables): no result changes, and an idle array costs a
+    // simulator nothing.
     always @(posedge i_clk) begin
-        s1_p     <= s0_a * s0_b;
+        if (s0_v)
+            s1_p <= s0_a * s0_b;
         s1_first <= s0_first;
         s1_last  <= s0_last;
-        s2_p     <= s1_p;
+        if (s1_v)
+            s2_p <= s1_p;
         s2_first <= s1_first;
         s2_last  <= s1_last;
     end

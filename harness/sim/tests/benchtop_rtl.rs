@@ -40,10 +40,16 @@ fn benchtop_through_the_rtl() {
     let r = bench::run_set(&mut est, &samples, &truth, DEFAULT_F0_HZ).expect("run");
     let secs = start.elapsed().as_secs_f64();
     eprintln!("{}", bench::format_report(&r, 100.0));
+    let st = est.bus().stats();
     eprintln!(
-        "benchtop_rtl: {} samples in {secs:.2} s ({:.0} solves/s including register traffic)",
+        "benchtop_rtl: {} samples in {secs:.2} s ({:.0} solves/s including register traffic; \
+         {} cycles and {} + {} AXI writes + reads per solve, {:.2} M simulated cycles/s)",
         samples.len(),
-        samples.len() as f64 / secs
+        samples.len() as f64 / secs,
+        st.cycles / samples.len() as u64,
+        st.writes / samples.len() as u64,
+        st.reads / samples.len() as u64,
+        st.cycles as f64 / secs / 1e6
     );
     assert_eq!(samples.len(), benchtop::N_SAMPLES);
     assert_eq!(r.mismatches, 0, "{:?}", r.first_mismatch);
