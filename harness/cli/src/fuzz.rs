@@ -86,7 +86,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ivisnav_model::cases::{self, CaseFamily, CheckFailure, Outcome};
-use ivisnav_model::core_model::{self, CoreOutput, CoreParams};
+use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use ivisnav_model::csvio::{self, InputSet};
 use ivisnav_model::driver::Estimator;
 use ivisnav_model::fpe;
@@ -522,8 +522,8 @@ impl RtlCore {
 
     /// The expected start-to-done count: the full top's CYCLES register
     /// counts the cycle from the START write to the datapath's start pulse.
-    fn expected_cycles(&self, want: &CoreOutput, progs: Programs) -> u64 {
-        let c = cases::expected_cycles(&self.params, want, progs.inv, progs.solve);
+    fn expected_cycles(&self, inp: &CoreInput, want: &CoreOutput, progs: Programs) -> u64 {
+        let c = cases::expected_cycles(&self.params, inp, want, progs.inv, progs.solve);
         match self.dut {
             Dut::Full(_) => c,
             Dut::Datapath(_) => c - u64::from(core_model::START_TO_PULSE),
@@ -626,7 +626,7 @@ fn run_case(
     let mut verdict =
         cases::check(&params, spec.family, &s.input, &rtl.out, &want).map_err(CaseFailure::Check);
     if verdict.is_ok() {
-        let model = core.expected_cycles(&want, progs);
+        let model = core.expected_cycles(&s.input, &want, progs);
         if u64::from(rtl.cycles) != model {
             verdict = Err(CaseFailure::Check(CheckFailure::Cycles {
                 rtl: u64::from(rtl.cycles),

@@ -116,7 +116,17 @@ fn small_campaign_passes_and_records_every_case() {
         .any(|f| f[4] == "ivisnav_top_n8" && (f[3] == "7" || f[3] == "8")));
     let families: std::collections::BTreeSet<&str> = fields.iter().map(|f| f[2]).collect();
     assert!(families.len() >= 4, "{families:?}");
-    assert!(fields.iter().any(|f| f[6] == "solved" && f[7] == "599"));
+    // a clean run on the N = 6 build: CONFIG2's full-W latency less the
+    // N^2 - N terms P1 skips for the generators' diagonal W
+    let progs = ivisnav_model::fpe::programs().expect("schedule");
+    let clean6 = ivisnav_model::core_model::nominal_latency(
+        &Default::default(),
+        progs[0].len(),
+        progs[1].len(),
+    ) - 30
+        + 1;
+    let clean6 = clean6.to_string();
+    assert!(fields.iter().any(|f| f[6] == "solved" && f[7] == clean6));
     for f in fields.iter().filter(|f| f[6] == "solved") {
         let (e, b): (f64, f64) = (f[9].parse().expect("error"), f[10].parse().expect("bound"));
         assert!(e <= b, "{f:?}");

@@ -86,14 +86,22 @@ fn a_benchtop_sample_is_traced_whole() {
     assert!(stdout.contains("sample 17 (row 18 of 2000), N = 6, through ivisnav_top\n"));
     assert!(stdout.contains("status: ok (3 solve passes)"), "{stdout}");
     // the START -> DONE span seen on the register block's FSM is the
-    // CYCLES register, the nominal 599
+    // CYCLES register: the full-W nominal (CONFIG2) less the N^2 - N terms
+    // P1 skips for the bench-top's diagonal W
+    let progs = ivisnav_model::fpe::programs().expect("schedule");
+    let lat = ivisnav_model::core_model::nominal_latency(
+        &Default::default(),
+        progs[0].len(),
+        progs[1].len(),
+    ) - 30
+        + 1;
     assert!(
-        stdout.contains(": 599 cycles (CYCLES register: 599)"),
+        stdout.contains(&format!(": {lat} cycles (CYCLES register: {lat})")),
         "{stdout}"
     );
     let start = number_after(&stdout, "START accepted at edge ");
     let done = number_after(&stdout, "DONE at edge ");
-    assert_eq!(done - start, 599);
+    assert_eq!(done - start, lat);
     assert_eq!(number_after(&stdout, "(t = "), 10 * start + 5);
     // the trace covers the whole session and was closed properly
     let end = fst_end_time(&out);

@@ -328,14 +328,17 @@ pub fn differences(got: &CoreOutput, want: &CoreOutput) -> Vec<String> {
     d
 }
 
-/// The expected CYCLES register value for a model output.
+/// The expected CYCLES register value for an input image and the model's
+/// output for it.
 pub fn expected_cycles(
     params: &CoreParams,
+    inp: &CoreInput,
     want: &CoreOutput,
     inv_len: usize,
     solve_len: usize,
 ) -> u64 {
-    core_model::latency(params, want, inv_len, solve_len) + u64::from(core_model::START_TO_PULSE)
+    core_model::latency(params, inp, want, inv_len, solve_len)
+        + u64::from(core_model::START_TO_PULSE)
 }
 
 /// Checks one case: `got` is what the RTL produced for the register image

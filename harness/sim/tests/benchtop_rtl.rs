@@ -10,7 +10,8 @@
 //! - |x_rtl - x_f64| <= 0.01 sigma_j on every channel and sample;
 //! - the RTL's errors against the truth pass the same 3-sigma coverage and
 //!   NEES checks as the reference;
-//! - START-to-DONE latency equals CONFIG2 and is <= 710 cycles (the paper's
+//! - START-to-DONE latency equals CONFIG2 less the N^2 - N terms a diagonal
+//!   W skips, and is <= 710 cycles (the paper's
 //!   7.1 us at 100 MHz).
 
 use ivisnav_model::bench;
@@ -39,10 +40,16 @@ fn benchtop_through_the_rtl() {
     let r = bench::run_set(&mut est, &samples, &truth, DEFAULT_F0_HZ).expect("run");
     let secs = start.elapsed().as_secs_f64();
     eprintln!("{}", bench::format_report(&r, 100.0));
+    let st = est.bus().stats();
     eprintln!(
-        "benchtop_rtl: {} samples in {secs:.2} s ({:.0} solves/s including register traffic)",
+        "benchtop_rtl: {} samples in {secs:.2} s ({:.0} solves/s including register traffic; \
+         {} cycles and {} + {} AXI writes + reads per solve, {:.2} M simulated cycles/s)",
         samples.len(),
-        samples.len() as f64 / secs
+        samples.len() as f64 / secs,
+        st.cycles / samples.len() as u64,
+        st.writes / samples.len() as u64,
+        st.reads / samples.len() as u64,
+        st.cycles as f64 / secs / 1e6
     );
     assert_eq!(samples.len(), benchtop::N_SAMPLES);
     assert_eq!(r.mismatches, 0, "{:?}", r.first_mismatch);
@@ -70,7 +77,13 @@ fn benchtop_through_the_rtl() {
         r.cycles.0, r.cycles.1,
         "latency must not depend on the data"
     );
-    assert_eq!(r.cycles.1, est.nominal_cycles, "CYCLES vs CONFIG2");
+    // the bench-top W is diagonal (independent beams): CONFIG2 (full W)
+    // minus the N^2 - N terms P1 skips
+    assert_eq!(
+        r.cycles.1,
+        est.nominal_cycles - 30,
+        "CYCLES vs CONFIG2 - (N^2 - N)"
+    );
     assert!(
         r.cycles.1 <= 710,
         "latency {} cycles above the paper's 710",
@@ -111,7 +124,8 @@ fn n8_top_through_the_driver() {
         let raw = est.run_image(&s.input).expect("run");
         let want = core_model::run(&params, &s.input);
         assert_eq!(raw.out, want, "N = {} problem {done}", g.problem.n());
-        let lat = core_model::latency(&params, &want, progs[0].len(), progs[1].len()) as u32;
+        let lat =
+            core_model::latency(&params, &s.input, &want, progs[0].len(), progs[1].len()) as u32;
         assert_eq!(raw.cycles, lat + core_model::START_TO_PULSE);
         done += 1;
     }

@@ -171,7 +171,8 @@ impl Bench {
     /// The model's output for an image and the CYCLES value it implies.
     fn expected(&self, inp: &CoreInput) -> (CoreOutput, u32) {
         let want = core_model::run(&self.params, inp);
-        let lat = core_model::latency(&self.params, &want, self.inv_len, self.solve_len) as u32
+        let lat = core_model::latency(&self.params, inp, &want, self.inv_len, self.solve_len)
+            as u32
             + core_model::START_TO_PULSE;
         (want, lat)
     }
