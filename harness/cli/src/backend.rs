@@ -67,11 +67,22 @@ pub fn rtl_top(n: usize) -> Option<&'static str> {
     }
 }
 
-/// Opens a backend for `n` beacons and identifies the core.
+/// The build N that runs `n` beacons: the RTL builds' (6, or 8 for 7 and
+/// 8), else `n` itself (the model takes any N).
+pub fn build_n(n: usize) -> usize {
+    match n {
+        7 | 8 => 8,
+        n => n,
+    }
+}
+
+/// Opens a backend for `n` beacons and identifies the core. The model
+/// backend takes the same build N as the RTL would ([`build_n`]), so the
+/// two give the same bits.
 pub fn open(backend: Backend, n: usize) -> Result<Estimator<AnyBus>, String> {
     let bus = match backend {
         Backend::Model => AnyBus::Model(Box::new(ModelDevice::new(CoreParams {
-            n,
+            n: build_n(n),
             ..CoreParams::default()
         }))),
         Backend::Rtl => {

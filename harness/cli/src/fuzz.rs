@@ -399,11 +399,6 @@ impl CaseRecord {
                         error,
                         bound,
                         kappa,
-                    }
-                    | Outcome::NoBound {
-                        error,
-                        bound,
-                        kappa,
                     } => (Some(*error), Some(*bound), Some(*kappa)),
                     _ => (None, None, None),
                 };
@@ -797,9 +792,8 @@ fn save_failure(
 // ----------------------------------------------------------------------
 
 /// The column names of the outcome counts, in report order.
-const OUTCOMES: [&str; 9] = [
+const OUTCOMES: [&str; 8] = [
     "solved",
-    "no_bound",
     "unbounded",
     "singular",
     "overflow",
@@ -828,8 +822,6 @@ pub struct Checkpoint {
     pub solves: u64,
     /// Largest error / bound among the solved cases.
     pub worst_ratio: f64,
-    /// Largest error / (what the bound would be) among the `no_bound` cases.
-    pub worst_no_bound: f64,
     /// Length of `cases.csv` covering exactly the `done` cases.
     pub cases_csv_bytes: u64,
     /// Wall seconds spent so far, over all runs.
@@ -849,7 +841,6 @@ impl Checkpoint {
             failures: 0,
             solves: 0,
             worst_ratio: 0.0,
-            worst_no_bound: 0.0,
             cases_csv_bytes: 0,
             elapsed_s: 0.0,
             counts: BTreeMap::new(),
@@ -863,14 +854,8 @@ impl Checkpoint {
         }
         let outcome = match &r.verdict {
             Ok(o) => {
-                match o {
-                    Outcome::Solved { error, bound, .. } => {
-                        self.worst_ratio = self.worst_ratio.max(error / bound);
-                    }
-                    Outcome::NoBound { error, bound, .. } => {
-                        self.worst_no_bound = self.worst_no_bound.max(error / bound);
-                    }
-                    _ => {}
+                if let Outcome::Solved { error, bound, .. } = o {
+                    self.worst_ratio = self.worst_ratio.max(error / bound);
                 }
                 o.name()
             }
@@ -899,7 +884,6 @@ impl Checkpoint {
         t += &format!("failures = {}\n", self.failures);
         t += &format!("solves = {}\n", self.solves);
         t += &format!("worst_ratio = {}\n", csvio::fmt_f64(self.worst_ratio));
-        t += &format!("worst_no_bound = {}\n", csvio::fmt_f64(self.worst_no_bound));
         t += &format!("cases_csv_bytes = {}\n", self.cases_csv_bytes);
         t += &format!("elapsed_s = {:.3}\n", self.elapsed_s);
         for ((f, o), n) in &self.counts {
@@ -976,7 +960,6 @@ impl Checkpoint {
             failures: get(&kv, "failures", &err)?,
             solves: get(&kv, "solves", &err)?,
             worst_ratio: get(&kv, "worst_ratio", &err)?,
-            worst_no_bound: get(&kv, "worst_no_bound", &err)?,
             cases_csv_bytes: get(&kv, "cases_csv_bytes", &err)?,
             elapsed_s: get(&kv, "elapsed_s", &err)?,
             counts,
@@ -1433,10 +1416,6 @@ fn print_summary(cp: &Checkpoint, slice: u64, ran: u64, wall: f64, jobs: usize, 
         println!("{:<16}{row}", f.name());
     }
     println!("worst error/bound: {:.3e}", cp.worst_ratio);
-    println!(
-        "worst error/bound where the bound is not checked (weight_spread): {:.3e}",
-        cp.worst_no_bound
-    );
     println!("seed: {}", cp.seed);
     println!("shard: {}", cp.shard);
     println!("top: {}", cp.top.name());

@@ -350,6 +350,13 @@ fn wrong_n_for_the_build_exits_1_and_7_rows_use_the_n8_build() {
     let text = String::from_utf8_lossy(&out.stdout);
     let row: Vec<&str> = text.lines().nth(1).expect("a row").split(',').collect();
     assert_eq!(row[7], "ok");
+    // the model backend runs 7 rows on the same N = 8 build: same output
+    let model = ivisnav()
+        .args(["solve", "--backend", "model", "--input"])
+        .arg(&input)
+        .output()
+        .expect("run");
+    assert_eq!(String::from_utf8_lossy(&model.stdout), text, "model vs RTL");
     let n8 = ivisnav_model::core_model::CoreParams {
         n: 8,
         ..Default::default()

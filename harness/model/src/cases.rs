@@ -35,11 +35,12 @@ pub enum CaseFamily {
     /// direction (y times 1e3). (In practice nearly always SINGULAR: cond
     /// 1e8 is far beyond the 2^18 threshold.)
     FullScale,
-    /// [`generators::weight_spread`]: weights spread over 2 to 8 decades.
-    /// Reaches OVERFLOW through the driver. The error bound is not checked
-    /// (it assumes the driver's scaling leaves max |A'| near 1, which this
-    /// family breaks); the error is measured and reported
-    /// ([`Outcome::NoBound`]).
+    /// [`generators::weight_spread`]: weights spread over 2 to 8 decades,
+    /// the precise beacons nearly blind to one state component. Held to the
+    /// bound like the others: the driver's power-of-two row scaling keeps
+    /// H^T W H in the fixed-point range (without it, 1593 of 2647 solved
+    /// cases of a 20,000-case campaign were above the bound, the worst by
+    /// 7e5).
     WeightSpread,
 }
 
@@ -212,16 +213,6 @@ pub enum Outcome {
     /// A rank-deficient case whose quantized image is numerically full rank
     /// in f64 (cond < 1e14), solved without a flag.
     QuantizedFullRank,
-    /// Solved with no flag in a family outside the bound's precondition
-    /// ([`CaseFamily::WeightSpread`]): the error is measured, not checked.
-    NoBound {
-        /// Normwise relative error against the reference.
-        error: f64,
-        /// What the bound would be.
-        bound: f64,
-        /// cond(A') of the quantized image.
-        kappa: f64,
-    },
 }
 
 impl Outcome {
@@ -235,7 +226,6 @@ impl Outcome {
             Outcome::Overflow => "overflow",
             Outcome::IllConditioned => "ill_conditioned",
             Outcome::QuantizedFullRank => "quantized_full_rank",
-            Outcome::NoBound { .. } => "no_bound",
         }
     }
 }
@@ -403,13 +393,6 @@ pub fn check(
     let den = rq.x.iter().fold(0f64, |m, v| m.max(v.abs()));
     let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rq.x[j]).abs()));
     let error = if den == 0.0 { 0.0 } else { num / den };
-    if family == CaseFamily::WeightSpread {
-        return Ok(Outcome::NoBound {
-            error,
-            bound,
-            kappa,
-        });
-    }
     if den != 0.0 && (error.is_nan() || error > bound) {
         return Err(CheckFailure::Bound {
             error,

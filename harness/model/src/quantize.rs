@@ -3,6 +3,13 @@
 //! The core's inputs are Q1.31 words, so every value must lie in [-1, 1).
 //! Before quantizing, the driver scales by powers of two, which are exact
 //! and are undone exactly on the outputs:
+//! - each row i of H and y by 2^r_i and W by 2^-(r_i + r_k), which leaves
+//!   the solution and P unchanged: `r_i = -floor((e_max - e_i) / 2)` with
+//!   `e_i = floor(log2 W_ii)`, so that every diagonal weight lands within a
+//!   factor 4 of the largest (power-of-two whitening: the rows then carry
+//!   their weight in H, and H^T W H uses the fixed-point range even when the
+//!   weights spread over many decades); a beacon of weight zero (its whole
+//!   row of W zero) gets a zero row of H and y, which changes nothing;
 //! - each column j of H by 2^c_j, so that max_i |H_ij| 2^c_j is in [0.5, 1)
 //!   (this is the paper's own proposed fix for its near-zero-channel errors),
 //!   then further down by 2^-k_j so that the diagonal of A = H^T W H is
@@ -97,6 +104,50 @@ fn check_finite(what: &'static str, v: f64, row: usize, col: usize) -> Result<()
     }
 }
 
+/// The row scaling of the module header: `(R H, R^-1 W R^-1, R y)` with
+/// `R = diag(2^r_i)`, the same least-squares problem (same x, same P).
+/// Reads W's upper triangle (what the core reads) and returns W symmetric.
+fn equilibrate_rows(p: &Problem) -> Problem {
+    let n = p.h.nrows();
+    let wu = |i: usize, k: usize| if i <= k { p.w[(i, k)] } else { p.w[(k, i)] };
+    // floor(log2 W_ii) for the positive diagonal weights
+    let e: Vec<Option<i32>> = (0..n)
+        .map(|i| {
+            let d = p.w[(i, i)];
+            (d > 0.0).then(|| -unit_exponent(d) - 1)
+        })
+        .collect();
+    let Some(emax) = e.iter().flatten().copied().max() else {
+        return p.clone();
+    };
+    let unweighted = |i: usize| (0..n).all(|k| wu(i, k) == 0.0);
+    let r: Vec<i32> = e
+        .iter()
+        .map(|ei| ei.map_or(0, |ei| -((emax - ei) / 2)))
+        .collect();
+    let h = nalgebra::DMatrix::from_fn(n, 6, |i, j| {
+        if unweighted(i) {
+            0.0
+        } else {
+            scale2(p.h[(i, j)], r[i])
+        }
+    });
+    let y = nalgebra::DVector::from_fn(n, |i, _| {
+        if unweighted(i) {
+            0.0
+        } else {
+            scale2(p.y[i], r[i])
+        }
+    });
+    let w = nalgebra::DMatrix::from_fn(n, n, |i, k| scale2(wu(i, k), -(r[i] + r[k])));
+    // only an indefinite W (|W_ik| far above sqrt(W_ii W_kk)) could overflow;
+    // the core then reports it, so leave such a W unscaled
+    if w.iter().any(|v| !v.is_finite()) {
+        return p.clone();
+    }
+    Problem { h, y, w }
+}
+
 /// Scales and quantizes a problem for a core built with `n` rows.
 ///
 /// A problem with fewer rows (but at least 6) is padded with zero rows of H
@@ -126,6 +177,8 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
             check_finite("W", p.w[(i, j)], i, j)?;
         }
     }
+    let rowed = equilibrate_rows(p);
+    let p = &rowed;
     let mut col_exp = [0i32; 6];
     for (j, c) in col_exp.iter_mut().enumerate() {
         let m = (0..n).map(|i| p.h[(i, j)].abs()).fold(0.0, f64::max);

@@ -64,11 +64,11 @@ fn run_checked(est: &mut Est, inp: &CoreInput, what: &str) -> CoreOutput {
 }
 
 /// The normwise error bound of docs/numerics.md ("Error bounds") against
-/// the f64 solution of the register image: binary32 output rounding,
-/// refinement contraction over ITERS passes, the fixed LSB of A and b.
-fn error_bound(kappa: f64, iters: usize) -> f64 {
-    let u = 2f64.powi(-24);
-    2f64.powi(-22) + 64.0 * (kappa * u).powi(iters as i32) + kappa * 2f64.powi(-32)
+/// the f64 solution of the register image (binary32 output rounding,
+/// refinement contraction over ITERS passes, the fixed LSB of A and b);
+/// None where kappa u > 1/4, beyond refinement's reach.
+fn error_bound(kappa: f64, iters: usize) -> Option<f64> {
+    ivisnav_model::cases::error_bound(kappa, iters)
 }
 
 /// What a run came to, for the tallies.
@@ -131,7 +131,6 @@ fn check_by_kappa(est: &mut Est, inp: &CoreInput, what: &str) -> (Outcome, f64) 
     let out = run_checked(est, inp, what);
     let kappa = kappa_of(inp);
     let o = outcome(&out.flags);
-    let u = 2f64.powi(-24);
     if kappa <= 2f64.powi(16) {
         assert_eq!(
             o,
@@ -146,12 +145,11 @@ fn check_by_kappa(est: &mut Est, inp: &CoreInput, what: &str) -> (Outcome, f64) 
             "{what}: kappa {kappa:.3e} returned without a flag"
         );
     }
-    if o == Outcome::Solved && kappa * u <= 0.25 {
+    if let (Outcome::Solved, Some(bound)) = (o, error_bound(kappa, params(est).iters)) {
         let rx = ref_x(inp).expect("A' positive definite below 2^22");
         let x = out.x.map(|b| f64::from(f32::from_bits(b)));
         let den = rx.amax();
         let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rx[j]).abs()));
-        let bound = error_bound(kappa, params(est).iters);
         assert!(
             den == 0.0 || num / den <= bound,
             "{what}: error {:.3e} above the bound {bound:.3e} (kappa {kappa:.3e})",
@@ -244,13 +242,17 @@ fn zero_and_near_zero_weights() {
     let mut p = base.clone();
     p.w[(5, 5)] = 0.0;
     expect_singular(&mut est, &p, "one zero weight of six");
-    // a weight below 2^-32 of the largest quantizes to exactly zero: the
-    // same register image as the zero weight
     let s0 = quantize::quantize(&p, 6).expect("quantize");
+    // a weight 2^-80 of the largest: the driver's row scaling moves it into
+    // H (the row by 2^-40, below the Q1.31 LSB, so H's row and y_5 quantize
+    // to zero): the core computes exactly what it does for a zero weight
     let mut q = base.clone();
-    q.w[(5, 5)] = base.w[(0, 0)] * 2f64.powi(-40);
+    q.w[(5, 5)] = base.w[(0, 0)] * 2f64.powi(-80);
     let s1 = quantize::quantize(&q, 6).expect("quantize");
-    assert_eq!(s0.input, s1.input, "a 2^-40 weight must quantize to zero");
+    assert_eq!(s1.input.h[5], [0; 6], "the row of a 2^-80 weight");
+    let a = run_checked(&mut est, &s0.input, "zero weight");
+    let b = run_checked(&mut est, &s1.input, "2^-80 weight");
+    assert_eq!(a, b, "a 2^-80 weight must act as a zero weight");
     // a sweep of small weights on one beam: kappa grows as the weight
     // shrinks, and the documented outcome holds at every step
     let mut tally = Vec::new();
@@ -289,7 +291,8 @@ fn zero_and_near_zero_weights() {
         // against the reduced problem's solution: the bound above plus the
         // Q1.31 input quantization, kappa 2^-28 (docs/numerics.md)
         let err = (e.x - rref.x).amax() / rref.x.amax();
-        let bound = error_bound(kappa, params(&est8).iters) + kappa * 2f64.powi(-28);
+        let bound = error_bound(kappa, params(&est8).iters).expect("kappa in reach")
+            + kappa * 2f64.powi(-28);
         assert!(
             err <= bound,
             "two zero weights #{trial}: {err:.3e} > {bound:.3e}"
