@@ -50,11 +50,12 @@ module lzc #(
         end
     endgenerate
 
-    // The count is at most WIDTH < 2^CW; the root's upper bits are zero.
+    // The count is at most WIDTH < 2^CW (CW = LOGP). The root's "has a
+    // one" is always 1 (the padding), so nothing reads it.
     /* verilator lint_off UNUSEDSIGNAL */
-    wire            root_v = v[1];                // always 1 (the padding)
-    wire [LOGP-1:0] root_c = c[1];
+    wire            root_v = v[1];
     /* verilator lint_on UNUSEDSIGNAL */
+    wire [LOGP-1:0] root_c = c[1];
     always @(*) o_count = root_c[CW-1:0];
 
 endmodule

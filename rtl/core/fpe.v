@@ -14,9 +14,11 @@
 //
 // Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and 2^-18 (the
 // relative pivot threshold of docs/numerics.md).
-// i_wr_* loads registers and o_rd_data reads them (combinationally) while
-// the engine is idle; o_singular is the sticky result of the compares of
-// the last run (a pivot d with !(d > t)).
+// i_wr_* loads registers while the engine is idle; o_rd_data reads them
+// combinationally at any time, and is stable while a program runs for the
+// registers it does not write (the core reads P during SOLVE, which keeps P
+// reserved: harness/model/src/fpe.rs). o_singular is the sticky result of
+// the compares of the last run (a pivot d with !(d > t)).
 `default_nettype none
 
 module fpe #(

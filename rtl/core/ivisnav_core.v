@@ -204,7 +204,7 @@ module ivisnav_core #(
     // multiplexer over a whole matrix per operand:
     //   hsel[c] = H[ck][c]   (P1 operand b_c; P2 operand a = hsel[ci])
     //   gsel[c] = G[ck][c]   (P2 operand b_c)
-    //   asel[j] = A[j][ck]   (residual operand b_j; CA reads asel[ci])
+    //   asel[j] = A[j][ck]   (residual operand b_j; CA reads ab_w)
     // ------------------------------------------------------------------
     wire [31:0] hsel [0:5];
     wire [47:0] gsel [0:NC-1];
@@ -609,7 +609,7 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // OUT: x to binary32 (6 conversions, also when SINGULAR, so that
-            // every outcome takes the same time); P was copied out during
+            // OUT takes 11 cycles for every outcome); P was copied out during
             // the first SOL; zeros if SINGULAR
             S_OUT: begin
                 if (running) begin

@@ -460,6 +460,10 @@ pub fn run(opts: &CoverageOptions) -> Result<CoverageReport, CoverageError> {
     let dat = opts.out.join("coverage.dat");
     let info = opts.out.join("coverage.info");
     let summary = opts.out.join("summary.txt");
+    // coverage.dat and coverage.info are written under temporary names and
+    // renamed once both are complete: whole or not at all
+    let dat_part = opts.out.join(".coverage.dat.partial");
+    let info_part = opts.out.join(".coverage.info.partial");
     // fail early, before the simulation, if the directory is not writable
     tempfile::NamedTempFile::new_in(&opts.out).map_err(out_err(&opts.out))?;
 
@@ -468,7 +472,7 @@ pub fn run(opts: &CoverageOptions) -> Result<CoverageReport, CoverageError> {
     let mut master = sim_run.master;
     master
         .model_mut()
-        .write_coverage(&dat)
+        .write_coverage(&dat_part)
         .map_err(|e| CoverageError::Out {
             path: dat.clone(),
             msg: e.to_string(),
@@ -476,7 +480,7 @@ pub fn run(opts: &CoverageOptions) -> Result<CoverageReport, CoverageError> {
     drop(master);
     let stats = sim_run.stats;
 
-    write_info(&opts.tool, &dat, &info)?;
+    write_info(&opts.tool, &dat_part, &info_part)?;
     let parse_err = |path: &Path| {
         let path = path.to_path_buf();
         move |(line, msg): (usize, String)| CoverageError::Parse {
@@ -485,10 +489,12 @@ pub fn run(opts: &CoverageOptions) -> Result<CoverageReport, CoverageError> {
             msg,
         }
     };
-    let dat_text = std::fs::read_to_string(&dat).map_err(out_err(&dat))?;
+    let dat_text = std::fs::read_to_string(&dat_part).map_err(out_err(&dat))?;
     let points = parse_coverage_dat(&dat_text).map_err(parse_err(&dat))?;
-    let info_text = std::fs::read_to_string(&info).map_err(out_err(&info))?;
+    let info_text = std::fs::read_to_string(&info_part).map_err(out_err(&info))?;
     let lcov = parse_lcov(&info_text).map_err(parse_err(&info))?;
+    std::fs::rename(&dat_part, &dat).map_err(out_err(&dat))?;
+    std::fs::rename(&info_part, &info).map_err(out_err(&info))?;
     let files = summarize(&points, &lcov);
     let total = total_of(&files);
     let mut uncovered: Vec<String> = points

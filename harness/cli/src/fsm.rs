@@ -77,7 +77,7 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(9, 10, "step accepted"),
         arc(10, 11, "last pass applied"),
         arc(10, 5, "next pass"),
-        arc(11, 0, "x converted and P read out: done pulse"),
+        arc(11, 0, "x converted: done pulse"),
     ],
     // i_reset (ARESETN low, or the cycle after SOFT_RESET) from any state
     reset_arcs: &[

@@ -282,15 +282,7 @@ pub fn run(opts: &WaveOptions) -> Result<WaveReport, WaveError> {
     };
 
     let f = raw.out.flags;
-    let status = if f.singular {
-        "singular"
-    } else if f.overflow {
-        "overflow"
-    } else if f.ill_conditioned {
-        "ill_conditioned"
-    } else {
-        "ok"
-    };
+    let status = f.status();
     let (x, sigma) = if f.singular || f.overflow {
         (None, None)
     } else {

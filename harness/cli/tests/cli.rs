@@ -22,6 +22,13 @@ fn sol() -> usize {
     ivisnav_model::fpe::programs().expect("schedule")[1].len()
 }
 
+/// CYCLES of a clean N = 6 run with a diagonal W (the bench-top's):
+/// CONFIG2's full-W figure less the N^2 - N = 30 terms P1 skips, plus the
+/// START write's cycle.
+fn clean_diag_cycles() -> u64 {
+    ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1
+}
+
 fn first_samples(k: usize) -> String {
     let text = std::fs::read_to_string(root().join("vectors/benchtop.csv")).expect("vectors");
     text.lines().take(1 + 6 * k).collect::<Vec<_>>().join("\n") + "\n"
@@ -43,10 +50,7 @@ fn benchtop_on_the_model_backend_prints_the_report() {
         s.contains("core vs bit-true model: 0 mismatches of 2000 samples"),
         "{s}"
     );
-    // CYCLES: the latency model for the bench-top's diagonal W, plus the
-    // START write's cycle
-    let lat =
-        ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1;
+    let lat = clean_diag_cycles();
     assert!(s.contains(&format!("latency: {lat}..{lat} cycles")), "{s}");
 }
 
@@ -74,8 +78,7 @@ fn solve_writes_the_documented_csv_atomically() {
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f[7], "ok");
-        let lat =
-            ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1;
+        let lat = clean_diag_cycles();
         assert_eq!(f[8], lat.to_string());
     }
     // nothing but the output was left in the directory
@@ -385,4 +388,78 @@ fn missing_input_leaves_no_output() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("absent.csv"), "{err}");
     assert!(!output.exists());
+}
+
+/// `benchtop`'s bad inputs: a missing file and a problem-level file.
+#[test]
+fn benchtop_bad_inputs_exit_1() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = ivisnav()
+        .args(["benchtop", "--backend", "model", "--input"])
+        .arg(dir.path().join("absent.csv"))
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("absent.csv"));
+    let p = dir.path().join("p.csv");
+    std::fs::write(&p, problem_level(6)).expect("write");
+    let out = ivisnav()
+        .args(["benchtop", "--backend", "model", "--input"])
+        .arg(&p)
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("benchtop needs sensor-level rows"), "{err}");
+}
+
+fn have_yosys() -> bool {
+    std::process::Command::new("yosys")
+        .arg("-V")
+        .output()
+        .is_ok()
+}
+
+/// `synth` end to end on a small unit: the Table II report, the structural
+/// check, and an unknown top (exit 1, Yosys's error shown).
+#[test]
+fn synth_command_reports_checks_and_refuses_an_unknown_top() {
+    if !have_yosys() {
+        eprintln!("yosys not installed: skipping (ci/setup.sh installs it)");
+        return;
+    }
+    let out = ivisnav()
+        .args(["synth", "--top", "fp32_mul"])
+        .output()
+        .expect("run");
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{s}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        s.contains("DSP ") && s.contains("35488") && s.contains("latches: none"),
+        "{s}"
+    );
+    let out = ivisnav()
+        .args(["synth", "--top", "fp32_mul", "--check-only"])
+        .output()
+        .expect("run");
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{s}");
+    assert!(
+        s.contains("latches: none") && s.contains("combinational loops: none"),
+        "{s}"
+    );
+    let out = ivisnav()
+        .args(["synth", "--top", "no_such_module"])
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no_such_module"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

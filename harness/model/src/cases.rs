@@ -14,8 +14,6 @@
 //!   within the bound. It returns what happened ([`Outcome`]) or why the case
 //!   failed ([`CheckFailure`]).
 
-use nalgebra::{DMatrix, DVector};
-
 use crate::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use crate::fp32;
 use crate::generators::{self, rng, Generated};
@@ -148,27 +146,10 @@ pub fn case_wide_build(case_seed: u64) -> bool {
     mix64(case_seed ^ 0xB17D) & 1 == 1
 }
 
-/// The problem that a register image encodes exactly (Q1.31 values, W
-/// symmetric from its upper triangle), without the rows whose weights are
-/// all zero (the driver's padding of a problem with fewer rows than the
-/// build's N): such a row changes neither H^T W H nor H^T W y, and the f64
-/// reference needs a positive definite W.
+/// The problem that a register image encodes exactly, without its
+/// zero-weight rows ([`crate::quantize::weighted_register_problem`]).
 pub fn quantized_problem(inp: &CoreInput) -> Problem {
-    let n = inp.y.len();
-    let k = 2f64.powi(-31);
-    let w_at = |i: usize, j: usize| {
-        let (a, b) = if i <= j { (i, j) } else { (j, i) };
-        inp.w[a][b]
-    };
-    let rows: Vec<usize> = (0..n)
-        .filter(|&i| (0..n).any(|j| w_at(i, j) != 0))
-        .collect();
-    let m = rows.len();
-    Problem {
-        h: DMatrix::from_fn(m, 6, |i, j| f64::from(inp.h[rows[i]][j]) * k),
-        w: DMatrix::from_fn(m, m, |i, j| f64::from(w_at(rows[i], rows[j])) * k),
-        y: DVector::from_fn(m, |i, _| f64::from(inp.y[rows[i]]) * k),
-    }
+    crate::quantize::weighted_register_problem(inp)
 }
 
 /// binary32's unit roundoff 2^-24.
@@ -392,8 +373,13 @@ pub fn check(
     let x = got.x.map(|b| f64::from(f32::from_bits(b)));
     let den = rq.x.iter().fold(0f64, |m, v| m.max(v.abs()));
     let num = (0..6).fold(0f64, |m, j| m.max((x[j] - rq.x[j]).abs()));
-    let error = if den == 0.0 { 0.0 } else { num / den };
-    if den != 0.0 && (error.is_nan() || error > bound) {
+    // x = 0 exactly (y = 0) must come out exactly 0 (docs/numerics.md)
+    let error = match (den == 0.0, num == 0.0) {
+        (true, true) => 0.0,
+        (true, false) => f64::INFINITY,
+        (false, _) => num / den,
+    };
+    if error.is_nan() || error > bound {
         return Err(CheckFailure::Bound {
             error,
             bound,

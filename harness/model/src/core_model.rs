@@ -104,6 +104,22 @@ pub struct CoreFlags {
     pub ill_conditioned: bool,
 }
 
+impl CoreFlags {
+    /// The run's outcome as the lower-case status name of `ivisnav solve`
+    /// (`ok`, `ill_conditioned`, `overflow`, `singular`; SINGULAR first).
+    pub fn status(&self) -> &'static str {
+        if self.singular {
+            "singular"
+        } else if self.overflow {
+            "overflow"
+        } else if self.ill_conditioned {
+            "ill_conditioned"
+        } else {
+            "ok"
+        }
+    }
+}
+
 /// Register contents written by the driver.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CoreInput {

@@ -714,6 +714,15 @@ mod tests {
         }
     }
 
+    /// The core copies P out of the engine while the first SOLVE runs, one
+    /// word per cycle (rtl/core/ivisnav_core.v, S_SOL): the 21 words need
+    /// SOLVE + 3 >= 21 cycles.
+    #[test]
+    fn solve_is_long_enough_for_the_p_copy_out() {
+        let progs = programs().expect("schedulable");
+        assert!(progs[1].len() + 3 >= 21, "SOLVE {} slots", progs[1].len());
+    }
+
     #[test]
     fn singular_pivot_is_flagged() {
         let mut a = spd_input(1);

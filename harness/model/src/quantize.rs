@@ -274,6 +274,23 @@ pub fn register_problem(inp: &CoreInput) -> Problem {
     }
 }
 
+/// [`register_problem`] without the rows whose weights are all zero (the
+/// driver's padding, zero-weight beacons): such a row changes neither
+/// H^T W H nor H^T W y, and the f64 reference needs a positive definite W.
+pub fn weighted_register_problem(inp: &CoreInput) -> Problem {
+    let p = register_problem(inp);
+    let n = p.y.len();
+    let rows: Vec<usize> = (0..n)
+        .filter(|&i| (0..n).any(|j| p.w[(i, j)] != 0.0))
+        .collect();
+    let m = rows.len();
+    Problem {
+        h: nalgebra::DMatrix::from_fn(m, 6, |i, j| p.h[(rows[i], j)]),
+        w: nalgebra::DMatrix::from_fn(m, m, |i, j| p.w[(rows[i], rows[j])]),
+        y: nalgebra::DVector::from_fn(m, |i, _| p.y[rows[i]]),
+    }
+}
+
 /// Undoes the scalings on the core's outputs (exact in f64).
 pub fn unscale(s: &Scaled, out: &CoreOutput) -> (Vector6<f64>, Matrix6<f64>) {
     let mut x = Vector6::zeros();

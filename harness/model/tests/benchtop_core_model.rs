@@ -87,7 +87,8 @@ fn benchtop_through_driver_and_model_device() {
     eprintln!("{}", bench::format_report(&r, 100.0));
     assert_eq!(r.mismatches, 0);
     // diagonal W: CONFIG2 (full W) less the N^2 - N terms P1 skips
-    let diag = est.nominal_cycles - 30;
+    let n = est.params().n as u32;
+    let diag = est.nominal_cycles - (n * n - n);
     assert_eq!(r.cycles, (diag, diag));
     for j in [2, 5] {
         assert!(r.metrics.channels[j].max_pct <= 0.05);

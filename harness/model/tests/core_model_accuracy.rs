@@ -25,18 +25,10 @@ use ivisnav_model::generators::{self, rng, Generated};
 use ivisnav_model::quantize::{self, Scaled};
 use ivisnav_model::reference;
 use ivisnav_model::sensor::Problem;
-use nalgebra::{DMatrix, DVector};
 
 /// The f64 problem that the register image represents exactly.
-fn quantized_problem(s: &Scaled, n: usize) -> Problem {
-    let k = 2f64.powi(-31);
-    let h = DMatrix::from_fn(n, 6, |i, j| f64::from(s.input.h[i][j]) * k);
-    let w = DMatrix::from_fn(n, n, |i, j| {
-        let (a, b) = if i <= j { (i, j) } else { (j, i) };
-        f64::from(s.input.w[a][b]) * k
-    });
-    let y = DVector::from_fn(n, |i, _| f64::from(s.input.y[i]) * k);
-    Problem { h, y, w }
+fn quantized_problem(s: &Scaled, _n: usize) -> Problem {
+    quantize::register_problem(&s.input)
 }
 
 struct Case {

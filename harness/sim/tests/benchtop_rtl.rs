@@ -73,15 +73,17 @@ fn benchtop_through_the_rtl() {
     }
     assert!(r.metrics.coverage.pass, "{:?}", r.metrics.coverage);
     assert!(r.metrics.nees.pass, "{:?}", r.metrics.nees);
+    // every bench-top sample is a clean run with a diagonal W (independent
+    // beams): one latency, CONFIG2 (the full-W figure) less the N^2 - N
+    // terms P1 skips
     assert_eq!(
         r.cycles.0, r.cycles.1,
-        "latency must not depend on the data"
+        "clean diagonal-W runs all take the same time"
     );
-    // the bench-top W is diagonal (independent beams): CONFIG2 (full W)
-    // minus the N^2 - N terms P1 skips
+    let n = est.params().n as u32;
     assert_eq!(
         r.cycles.1,
-        est.nominal_cycles - 30,
+        est.nominal_cycles - (n * n - n),
         "CYCLES vs CONFIG2 - (N^2 - N)"
     );
     assert!(

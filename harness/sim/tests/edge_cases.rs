@@ -28,7 +28,7 @@ use ivisnav_model::quantize::{self, QuantizeError};
 use ivisnav_model::reference;
 use ivisnav_model::sensor::{self, Problem};
 use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use rand::Rng;
 
 type Est = Estimator<AxiLiteMaster>;
@@ -92,38 +92,19 @@ fn outcome(f: &CoreFlags) -> Outcome {
     }
 }
 
-/// A' = H'^T W' H' and b' = H'^T W' y' of a register image, in f64 (W'
-/// may be singular, e.g. zero rows for padding or zero weights, so the
-/// reference's whitening does not apply).
-fn normal_f64(inp: &CoreInput) -> (Matrix6<f64>, Vector6<f64>) {
-    let p = quantize::register_problem(inp);
-    let hw = p.h.transpose() * &p.w;
-    let a = &hw * &p.h;
-    let b = &hw * &p.y;
-    (
-        Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)])),
-        Vector6::from_column_slice(b.as_slice()),
-    )
-}
-
-/// kappa = cond_2(A') of the register image (infinite when A' is not
-/// positive definite in f64).
+/// kappa = cond_2(A') of the register image, from the f64 reference on
+/// its weighted rows (infinite when the reference finds it singular).
 fn kappa_of(inp: &CoreInput) -> f64 {
-    let (a, _) = normal_f64(inp);
-    let ev = a.symmetric_eigenvalues();
-    let (lo, hi) = (ev.min(), ev.max());
-    if lo > 0.0 {
-        hi / lo
-    } else {
-        f64::INFINITY
-    }
+    reference::condition(&quantize::weighted_register_problem(inp))
+        .map(|c| if c.raw.is_nan() { f64::INFINITY } else { c.raw })
+        .unwrap_or(f64::INFINITY)
 }
 
-/// The f64 solution of the register image (Cholesky of A'; its own error,
-/// about kappa 2^-52, is far below the bounds checked).
+/// The f64 reference solution of the register image.
 fn ref_x(inp: &CoreInput) -> Option<Vector6<f64>> {
-    let (a, b) = normal_f64(inp);
-    a.cholesky().map(|c| c.solve(&b))
+    reference::solve(&quantize::weighted_register_problem(inp))
+        .ok()
+        .map(|r| r.x)
 }
 
 /// Checks the documented outcome for kappa (module header) and returns it.
@@ -268,6 +249,7 @@ fn zero_and_near_zero_weights() {
     }
     // N = 8 build, two of eight beams weighted zero: solved as the six others
     let mut est8 = open("ivisnav_top_n8");
+    let mut checked = 0;
     for trial in 0..6 {
         let g = generators::random_geometry(&mut r, 8);
         let mut p = problem(&g, 1e-3, &rates());
@@ -297,7 +279,12 @@ fn zero_and_near_zero_weights() {
             err <= bound,
             "two zero weights #{trial}: {err:.3e} > {bound:.3e}"
         );
+        checked += 1;
     }
+    assert!(
+        checked >= 3,
+        "only {checked} of 6 two-zero-weight trials were solved"
+    );
 }
 
 #[test]

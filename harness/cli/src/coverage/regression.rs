@@ -5,6 +5,7 @@
 
 use std::sync::{Arc, Mutex};
 
+use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use ivisnav_model::driver::{DriverError, Estimator, RawRun};
 use ivisnav_model::generators::{self, rng, Generated};
@@ -46,19 +47,6 @@ fn drv(e: DriverError<AxiError>) -> String {
     e.to_string()
 }
 
-fn status_name(out: &CoreOutput) -> &'static str {
-    let f = out.flags;
-    if f.singular {
-        "singular"
-    } else if f.overflow {
-        "overflow"
-    } else if f.ill_conditioned {
-        "ill_conditioned"
-    } else {
-        "ok"
-    }
-}
-
 /// splitmix64 of (seed, i): the seed of random case `i`.
 fn case_seed(seed: u64, i: u64) -> u64 {
     let mut z = seed
@@ -77,13 +65,14 @@ fn case_seed(seed: u64, i: u64) -> u64 {
 /// full scale,
 /// so that x outgrows the 12 integer bits of the x format for most k
 /// (OVERFLOW, and refused refinement steps: ILL_COND).
-pub const FAMILIES: [&str; 6] = [
+pub const FAMILIES: [&str; 7] = [
     "well_spread",
     "ill_conditioned",
     "near_concurrent",
     "rank_deficient",
     "full_scale",
     "raw_overflow",
+    "weight_spread",
 ];
 
 /// The register image of random case `seed` of family `family` (index into
@@ -113,32 +102,27 @@ fn case_image(seed: u64, family: usize) -> Option<CoreInput> {
 }
 
 /// Random problem of family `family` (index into [`FAMILIES`]) with at most
-/// `nmax` rows.
+/// `nmax` rows: the fuzz campaign's families ([`cases::generate`]) and
+/// near-concurrent beams.
 fn generate(seed: u64, family: usize, nmax: usize) -> Generated {
-    let mut r = rng(seed);
-    loop {
-        let g = match family {
-            0 => generators::well_spread(&mut r),
-            1 => {
-                let lc = 1.0 + 7.0 * (seed % 1000) as f64 / 1000.0;
-                generators::ill_conditioned(&mut r, 10f64.powf(lc))
-            }
-            2 => {
+    let f = match family {
+        0 => CaseFamily::WellSpread,
+        1 => CaseFamily::IllConditioned,
+        3 => CaseFamily::RankDeficient,
+        4 => CaseFamily::FullScale,
+        6 => CaseFamily::WeightSpread,
+        _ => {
+            let mut r = rng(seed);
+            loop {
                 let lc = 2.0 + 5.0 * (seed % 1000) as f64 / 1000.0;
-                generators::near_concurrent(&mut r, 10f64.powf(lc))
+                let g = generators::near_concurrent(&mut r, 10f64.powf(lc));
+                if g.problem.n() <= nmax {
+                    return g;
+                }
             }
-            3 => generators::random_rank_deficient(&mut r),
-            _ => {
-                // full scale and overflowing: a large rate in the weak direction
-                let mut g = generators::ill_conditioned(&mut r, 1e8);
-                g.problem.y *= 1e3;
-                g
-            }
-        };
-        if g.problem.n() <= nmax {
-            return g;
         }
-    }
+    };
+    cases::generate(seed, f, nmax)
 }
 
 /// A register image with every word distinct and nonzero (H, W upper, y).
@@ -184,7 +168,7 @@ impl Bench {
         *self
             .stats
             .outcomes
-            .entry(status_name(&raw.out))
+            .entry(raw.out.flags.status())
             .or_insert(0) += 1;
         if raw.out != want {
             return Err(format!(
