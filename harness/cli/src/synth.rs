@@ -107,8 +107,8 @@ pub struct SynthOptions {
     /// LUT mapping and the final clean-up create neither (a latch shows as
     /// `Latch inferred` in the log and as a `$dlatch`-type cell). The LUT
     /// and FF counts and the logic depth are not final (no LUTs yet, FFs
-    /// still generic cells), so only the DSP48E1 count is reported. About 2
-    /// minutes for `ivisnav_top` instead of 9.
+    /// still generic cells), so only the DSP48E1 count is reported. About
+    /// 1.5 minutes for `ivisnav_top` (the full flow about 2).
     pub structure_only: bool,
 }
 

@@ -476,8 +476,8 @@ fn end_to_end_ivisnav_core_n6() {
 
 /// Issue 6: the top has no latches and no combinational loops, checked by
 /// Yosys `synth_xilinx -family xc7` up to LUT mapping (where both are
-/// final; see `SynthOptions::structure_only`). About 2 minutes, so it runs
-/// in CI (the full flow, `ivisnav synth`, takes about 9).
+/// final; see `SynthOptions::structure_only`). About 1.5 minutes in CI (the
+/// full flow, `ivisnav synth`, takes about 2 with the resource report).
 #[test]
 fn ivisnav_top_has_no_latches_or_loops() {
     if !have_yosys() {
