@@ -342,48 +342,15 @@ module ivisnav_regs #(
     // vector assembled from 100+ slices costs a simulator a 4 kbit
     // concatenation on every evaluation; the hardware is the same mux)
     wire [31:0] rd_words [0:NSLOT_PAD-1];
+    // The input words (H, then W's upper triangle, then y) occupy the
+    // contiguous slots SLOT_H .. SLOT_H + NIN - 1: one byte-strobed 32-bit
+    // register per slot, then wired to the datapath's flat buses.
+    localparam integer NIN = SLOT_X - SLOT_H;             // input words
+    wire [31:0] in_w [0:NIN-1];
     genvar gi, gj, gb;
     generate
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_h_row
-            for (gj = 0; gj < H_COLS; gj = gj + 1) begin : g_h_col
-                localparam integer IDX  = H_COLS * gi + gj;  // H word number
-                localparam integer SLOT = SLOT_H + IDX;      // read slot
-                reg  [31:0] r;
-                wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
-                for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
-                    always @(posedge S_AXI_ACLK)
-                        if (clr)
-                            r[gb*8 +: 8] <= 8'd0;
-                        else if (we && wr_strb[gb])
-                            r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
-                end
-                assign o_h_flat[IDX*32 +: 32] = r;
-                assign rd_words[SLOT] = r;
-            end
-        end
-
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_w_row
-            for (gj = gi; gj < N; gj = gj + 1) begin : g_w_col
-                localparam integer SLOT = w_slot(gi, gj);    // read slot
-                reg  [31:0] r;
-                wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
-                for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
-                    always @(posedge S_AXI_ACLK)
-                        if (clr)
-                            r[gb*8 +: 8] <= 8'd0;
-                        else if (we && wr_strb[gb])
-                            r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
-                end
-                assign o_w_flat[(N*gi+gj)*32 +: 32] = r;
-                assign rd_words[SLOT] = r;
-                if (gj != gi) begin : g_mirror
-                    assign o_w_flat[(N*gj+gi)*32 +: 32] = r;
-                end
-            end
-        end
-
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_y
-            localparam integer SLOT = SLOT_Y + gi;           // read slot
+        for (gi = 0; gi < NIN; gi = gi + 1) begin : g_in
+            localparam integer SLOT = SLOT_H + gi;           // read slot
             reg  [31:0] r;
             wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
             for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
@@ -393,8 +360,24 @@ module ivisnav_regs #(
                     else if (we && wr_strb[gb])
                         r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
             end
-            assign o_y_flat[gi*32 +: 32] = r;
+            assign in_w[gi]       = r;
             assign rd_words[SLOT] = r;
+        end
+
+        for (gi = 0; gi < N * H_COLS; gi = gi + 1) begin : g_h
+            assign o_h_flat[gi*32 +: 32] = in_w[gi];             // H[i][j], 6i + j
+        end
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_w_row
+            for (gj = gi; gj < N; gj = gj + 1) begin : g_w_col
+                localparam integer K = w_slot(gi, gj) - SLOT_H;  // input word
+                assign o_w_flat[(N*gi+gj)*32 +: 32] = in_w[K];
+                if (gj != gi) begin : g_mirror
+                    assign o_w_flat[(N*gj+gi)*32 +: 32] = in_w[K];
+                end
+            end
+        end
+        for (gi = 0; gi < N; gi = gi + 1) begin : g_y
+            assign o_y_flat[gi*32 +: 32] = in_w[SLOT_Y - SLOT_H + gi];
         end
     endgenerate
 
