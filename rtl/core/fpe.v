@@ -8,9 +8,13 @@
 //
 // Timing contract (matches the scheduler): an operation in ROM slot t is
 // fetched at edge t+1, reads its operands at edge t+2, enters its unit at
-// edge t+3 and writes its result at edge t+3+L (L: unit latency). The
-// program's last slot carries the END bit; o_done pulses one cycle after it
-// is fetched.
+// edge t+3 and writes its result at edge t+3+L (L: unit latency). An
+// operand whose bypass field names a unit is taken from that unit's output
+// instead of the register file: the ROM sets it when the operand is read on
+// the very edge its producer writes it (a consumer in slot t+L+1), so a
+// dependent operation follows its producer L+1 slots later instead of L+2.
+// The program's last slot carries the END bit; o_done pulses one cycle
+// after it is fetched.
 //
 // Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and 2^-18 (the
 // relative pivot threshold of docs/numerics.md).
@@ -47,32 +51,42 @@ module fpe #(
 `include "fpe_rom.vh"
     /* verilator lint_on UNUSEDPARAM */
 
-    localparam integer LMUL = 3;   // fp32_mul latency
-    localparam integer LADD = 4;   // fp32_add latency
-    localparam integer LRCP = 15;  // fp32_div latency (BITS_PER_STAGE = 2)
+    localparam integer RCP_BPS = 3;                       // reciprocal quotient bits per stage
+    localparam integer LMUL    = 3;                       // fp32_mul latency
+    localparam integer LADD    = 4;                       // fp32_add latency
+    localparam integer LRCP    = 2 + (26 + RCP_BPS - 1) / RCP_BPS;  // fp32_div latency: 11
+    localparam integer WW      = 94;                      // ROM word width
 
-    reg  [8:0]  pc;
-    reg         fetching;
-    reg  [72:0] word_q;
+    reg  [8:0]    pc;
+    reg           fetching;
+    reg  [WW-1:0] word_q;
 
-    // decoded fields of the fetched word
-    wire        w_end     = word_q[72];
-    wire        w_mul_en  = word_q[71];
-    wire [5:0]  w_mul_a   = word_q[70:65];
-    wire [5:0]  w_mul_b   = word_q[64:59];
-    wire [5:0]  w_mul_d   = word_q[58:53];
-    wire        w_add_en  = word_q[52];
-    wire        w_add_sub = word_q[51];
-    wire [5:0]  w_add_a   = word_q[50:45];
-    wire [5:0]  w_add_b   = word_q[44:39];
-    wire [5:0]  w_add_d   = word_q[38:33];
-    wire        w_rcp_en  = word_q[32];
-    wire [5:0]  w_rcp_b   = word_q[31:26];
-    wire [5:0]  w_rcp_d   = word_q[25:20];
-    wire        w_msc_en  = word_q[19];
-    wire        w_msc_cmp = word_q[18];
-    wire [5:0]  w_msc_a   = word_q[17:12];
-    wire [5:0]  w_msc_b   = word_q[11:6];
+    // decoded fields of the fetched word (layout: fpe_rom.vh header);
+    // *_fa / *_fb are the bypass selects of operands a and b
+    wire        w_end     = word_q[93];
+    wire        w_mul_en  = word_q[92];
+    wire [5:0]  w_mul_a   = word_q[91:86];
+    wire [2:0]  w_mul_fa  = word_q[85:83];
+    wire [5:0]  w_mul_b   = word_q[82:77];
+    wire [2:0]  w_mul_fb  = word_q[76:74];
+    wire [5:0]  w_mul_d   = word_q[73:68];
+    wire        w_add_en  = word_q[67];
+    wire        w_add_sub = word_q[66];
+    wire [5:0]  w_add_a   = word_q[65:60];
+    wire [2:0]  w_add_fa  = word_q[59:57];
+    wire [5:0]  w_add_b   = word_q[56:51];
+    wire [2:0]  w_add_fb  = word_q[50:48];
+    wire [5:0]  w_add_d   = word_q[47:42];
+    wire        w_rcp_en  = word_q[41];
+    wire [5:0]  w_rcp_b   = word_q[40:35];
+    wire [2:0]  w_rcp_fb  = word_q[34:32];
+    wire [5:0]  w_rcp_d   = word_q[31:26];
+    wire        w_msc_en  = word_q[25];
+    wire        w_msc_cmp = word_q[24];
+    wire [5:0]  w_msc_a   = word_q[23:18];
+    wire [2:0]  w_msc_fa  = word_q[17:15];
+    wire [5:0]  w_msc_b   = word_q[14:9];
+    wire [2:0]  w_msc_fb  = word_q[8:6];
     wire [5:0]  w_msc_d   = word_q[5:0];
 
     // ==================================================================
@@ -82,7 +96,7 @@ module fpe #(
         if (i_reset) begin
             pc       <= 9'd0;
             fetching <= 1'b0;
-            word_q   <= 73'd0;
+            word_q   <= {WW{1'b0}};
             o_busy   <= 1'b0;
             o_done   <= 1'b0;
         end else begin
@@ -91,14 +105,14 @@ module fpe #(
                 pc       <= i_prog;
                 fetching <= 1'b1;
                 o_busy   <= 1'b1;
-                word_q   <= 73'd0;
+                word_q   <= {WW{1'b0}};
             end else if (fetching) begin
                 word_q <= fpe_rom(pc);
                 pc     <= pc + 9'd1;
-                if (fpe_rom(pc) >> 72 != 73'd0)
+                if (fpe_rom(pc) >> (WW - 1) != {WW{1'b0}})
                     fetching <= 1'b0;
             end else begin
-                word_q <= 73'd0;
+                word_q <= {WW{1'b0}};
                 if (o_busy && w_end) begin
                     o_busy <= 1'b0;
                     o_done <= 1'b1;
@@ -164,11 +178,45 @@ module fpe #(
 
     assign o_rd_data = rd(i_rd_addr);
 
+    // operand: the register file, or (bypass) a unit's result on the edge
+    // it is written
+    function [31:0] opnd(input [2:0] f, input [5:0] a);
+        case (f)
+            3'd1:    opnd = mul_res;
+            3'd2:    opnd = add_res;
+            3'd3:    opnd = rcp_res;
+            3'd4:    opnd = msc_res;
+            default: opnd = rd(a);
+        endcase
+    endfunction
+
 `ifndef SYNTHESIS
     // the schedule must never book the shared write port twice
     always @(posedge i_clk) begin
         if (!i_reset && ({1'b0, add_ov} + {1'b0, rcp_ov} + {1'b0, msc_ov} > 2'd1)) begin
             $display("fpe: two results for the shared write port in one cycle");
+            $stop;
+        end
+    end
+
+    // a bypassed operand must be a result being written to its register
+    // on this very edge
+    function byp_ok(input [2:0] f, input [5:0] a);
+        case (f)
+            3'd0:    byp_ok = 1'b1;
+            3'd1:    byp_ok = mul_ov && (mul_dp[LMUL] == a);
+            3'd2:    byp_ok = add_ov && (add_dp[LADD] == a);
+            3'd3:    byp_ok = rcp_ov && (rcp_dp[LRCP] == a);
+            3'd4:    byp_ok = msc_ov && (msc_dq == a);
+            default: byp_ok = 1'b0;
+        endcase
+    endfunction
+    always @(posedge i_clk) begin
+        if (!i_reset && ((w_mul_en && !(byp_ok(w_mul_fa, w_mul_a) && byp_ok(w_mul_fb, w_mul_b)))
+                      || (w_add_en && !(byp_ok(w_add_fa, w_add_a) && byp_ok(w_add_fb, w_add_b)))
+                      || (w_rcp_en && !byp_ok(w_rcp_fb, w_rcp_b))
+                      || (w_msc_en && !(byp_ok(w_msc_fa, w_msc_a) && byp_ok(w_msc_fb, w_msc_b))))) begin
+            $display("fpe: bypass from a unit with no matching result");
             $stop;
         end
     end
@@ -195,13 +243,13 @@ module fpe #(
         end
         op_add_sub <= w_add_sub;
         op_msc_cmp <= w_msc_cmp;
-        op_mul_a   <= rd(w_mul_a);
-        op_mul_b   <= rd(w_mul_b);
-        op_add_a   <= rd(w_add_a);
-        op_add_b   <= rd(w_add_b);
-        op_rcp_b   <= rd(w_rcp_b);
-        op_msc_a   <= rd(w_msc_a);
-        op_msc_b   <= rd(w_msc_b);
+        op_mul_a   <= opnd(w_mul_fa, w_mul_a);
+        op_mul_b   <= opnd(w_mul_fb, w_mul_b);
+        op_add_a   <= opnd(w_add_fa, w_add_a);
+        op_add_b   <= opnd(w_add_fb, w_add_b);
+        op_rcp_b   <= opnd(w_rcp_fb, w_rcp_b);
+        op_msc_a   <= opnd(w_msc_fa, w_msc_a);
+        op_msc_b   <= opnd(w_msc_fb, w_msc_b);
         op_msc_d   <= w_msc_d;
         mul_dp[0]  <= w_mul_d;
         add_dp[0]  <= w_add_d;
@@ -226,7 +274,7 @@ module fpe #(
     fp32_add u_add (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_add_en),
                     .i_a(op_add_a), .i_b(op_add_b), .i_sub(op_add_sub),
                     .o_valid(add_ov), .o_result(add_res), .o_flags());
-    fp32_div u_rcp (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_rcp_en),
+    fp32_div #(.BITS_PER_STAGE(RCP_BPS)) u_rcp (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_rcp_en),
                     .i_a(32'h3F80_0000), .i_b(op_rcp_b),
                     .o_valid(rcp_ov), .o_result(rcp_res), .o_flags());
     /* verilator lint_on PINCONNECTEMPTY */

@@ -6,12 +6,13 @@
 // harness/model/src/core_model.rs:
 //   P1   G = W [H | y]              mac_array, exact, rounded half up to 48 b
 //                                   (diagonal W: one term per row)
-//   P2   [A | b] = H^T G            mac_array ("transpose" by addressing),
-//                                   exact, rounded half up to 48 b
+//   P2   [A | b] = H^T G            transpose (H^T by addressing) into
+//                                   mac_array, exact, rounded half up to 48 b
 //   CA   A -> binary32              fix2fp, loaded into the engine
 //   INV  P = A^-1 (LDL^T)           fpe, program INV; pivot test -> SINGULAR
 //   then ITERS passes of
-//   RES  r = (b << XF) - A x        mac_array, exact (x = 0 on pass 0)
+//   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
+//                                   (x = 0 on pass 0: r = b << XF)
 //   CR   r -> binary32              fix2fp
 //   SOL  dx = P r                   fpe, program SOLVE
 //   DX   dx -> fixed (48 b)         fp2fix, saturation -> OVERFLOW
@@ -95,7 +96,7 @@ module ivisnav_core #(
     wire [47:0] ab_w [0:6*NC-1];
     reg  [47:0] x   [0:5];
     reg  [47:0] dx  [0:5];
-    reg  [RW-1:0] r [0:5];
+    wire [RW-1:0] r [0:5];         // the residual, held by matvec_mac
 
     // ------------------------------------------------------------------
     // Input accessors
@@ -169,9 +170,20 @@ module ivisnav_core #(
     wire           m_ovalid;
     wire [NC*RW-1:0] m_acc;
 
+    // the array's users: the sequencer (P1, P2: m_*) and the residual
+    // stage (RES: mv_*), never at once
+    wire             mv_av, mv_af, mv_al;
+    wire [47:0]      mv_a;
+    wire [NC*48-1:0] mv_b;
+    wire             arr_valid = m_valid || mv_av;
+    wire             arr_first = mv_av ? mv_af : m_first;
+    wire             arr_last  = mv_av ? mv_al : m_last;
+    wire [47:0]      arr_a     = mv_av ? mv_a  : m_a;
+    wire [NC*48-1:0] arr_b     = mv_av ? mv_b  : m_b;
+
     mac_array #(.COLS(NC), .AW(48), .BW(48), .ACCW(RW)) u_array (
-        .i_clk(i_clk), .i_reset(i_reset), .i_valid(m_valid), .i_first(m_first),
-        .i_last(m_last), .i_a(m_a), .i_b(m_b), .o_valid(m_ovalid), .o_acc(m_acc));
+        .i_clk(i_clk), .i_reset(i_reset), .i_valid(arr_valid), .i_first(arr_first),
+        .i_last(arr_last), .i_a(arr_a), .i_b(arr_b), .o_valid(m_ovalid), .o_acc(m_acc));
 
     // ------------------------------------------------------------------
     // Row captures of P1 (G) and P2 ([A | b]), rounded half up
@@ -202,13 +214,16 @@ module ivisnav_core #(
     // Operand selection networks. Each is a small multiplexer over one
     // index (row ck, or column ck) per column/row, instead of a full
     // multiplexer over a whole matrix per operand:
-    //   hsel[c] = H[ck][c]   (P1 operand b_c; P2 operand a = hsel[ci])
+    //   hsel[c] = H[ck][c]   (P1 operand b_c)
     //   gsel[c] = G[ck][c]   (P2 operand b_c)
-    //   asel[j] = A[j][ck]   (residual operand b_j; CA reads ab_w)
+    // and the transpose stage for P2's broadcast operand a = H^T[ci][ck]
     // ------------------------------------------------------------------
     wire [31:0] hsel [0:5];
     wire [47:0] gsel [0:NC-1];
-    wire [47:0] asel [0:5];
+    wire [31:0] h_t;
+
+    transpose #(.ROWS(N), .COLS(6), .W(32), .IW(CW)) u_transpose (
+        .i_m_flat(i_h_flat), .i_row(ci), .i_col(ck), .o_word(h_t));
     genvar sc, sr;
     generate
         for (sc = 0; sc < 6; sc = sc + 1) begin : g_hsel
@@ -225,27 +240,36 @@ module ivisnav_core #(
             end
             assign gsel[sc] = col[ck[$clog2(N)-1:0]];
         end
-        for (sr = 0; sr < 6; sr = sr + 1) begin : g_asel
-            wire [47:0] row [0:7];
-            for (sc = 0; sc < 8; sc = sc + 1) begin : g_c
-                if (sc < NC) begin : g_v
-                    assign row[sc] = ab_w[sr*NC + sc];
-                end else begin : g_z
-                    assign row[sc] = 48'd0;
-                end
+    endgenerate
+
+    // ==================================================================
+    // Residual stage: r = (b << X_FRAC) - A x on the array
+    // ==================================================================
+    wire [6*6*48-1:0] mv_m;        // A[j][l], l < 6 (b is column 6 of ab_w)
+    wire [6*48-1:0]   mv_v;        // x
+    wire [6*RW-1:0]   mv_base;     // b_j << X_FRAC, sign-extended
+    wire [6*RW-1:0]   mv_r;
+    wire              mv_start, mv_load, mv_done;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire              mv_busy;     // the sequencer waits for mv_done instead
+    /* verilator lint_on UNUSEDSIGNAL */
+    generate
+        for (sr = 0; sr < 6; sr = sr + 1) begin : g_mv
+            for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
+                assign mv_m[(6*sr+sc)*48 +: 48] = ab_w[sr*NC + sc];
             end
-            assign asel[sr] = row[ck[2:0]];
+            assign mv_v[sr*48 +: 48]    = x[sr];
+            assign mv_base[sr*RW +: RW] = {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
+            assign r[sr] = mv_r[sr*RW +: RW];
         end
     endgenerate
 
-    // b_j sign-extended to the residual width
-    function [RW-1:0] bvx(input integer j);
-        reg [47:0] v;
-        begin
-            v   = ab_w[j*NC + 6];
-            bvx = {{(RW-48){v[47]}}, v};
-        end
-    endfunction
+    matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(mv_start), .i_load(mv_load),
+        .i_m_flat(mv_m), .i_v_flat(mv_v), .i_base_flat(mv_base),
+        .o_arr_valid(mv_av), .o_arr_first(mv_af), .o_arr_last(mv_al),
+        .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid), .i_arr_acc(m_acc),
+        .o_busy(mv_busy), .o_done(mv_done), .o_r_flat(mv_r));
 
     // ==================================================================
     // Conversions
@@ -443,7 +467,7 @@ module ivisnav_core #(
                     m_valid <= 1'b1;
                     m_first <= (ck == 8'd0);
                     m_last  <= (ck == NM1);
-                    m_a     <= sx32(hsel[ci[2:0]]);
+                    m_a     <= sx32(h_t);
                     for (c = 0; c < NC; c = c + 1)
                         m_b[c*48 +: 48] <= gsel[c];
                     if (ck == NM1) begin
@@ -485,31 +509,13 @@ module ivisnav_core #(
             // ----------------------------------------------------------
             // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
             S_RES: begin
-                if (pass == 8'd0) begin
-                    for (c = 0; c < 6; c = c + 1)
-                        r[c] <= bvx(c) << X_FRAC;
+                // pass 0: mv_load (r = b << XF) this cycle; later passes:
+                // mv_start in the first cycle (running), then wait
+                running <= 1'b0;
+                if (mv_done) begin
                     state   <= S_CR;
                     running <= 1'b1;
                     ci <= 0; cr <= 0;
-                end else begin
-                    if (running) begin
-                        m_valid <= 1'b1;
-                        m_first <= (ck == 8'd0);
-                        m_last  <= (ck == C5);
-                        m_a     <= x[ck[2:0]];
-                        for (c = 0; c < 6; c = c + 1)
-                            m_b[c*48 +: 48] <= asel[c];
-                        m_b[6*48 +: 48] <= 48'd0;
-                        if (ck == C5) running <= 1'b0;
-                        ck <= ck + 1;
-                    end
-                    if (m_ovalid) begin
-                        for (c = 0; c < 6; c = c + 1)
-                            r[c] <= (bvx(c) << X_FRAC) - m_acc[c*RW +: RW];
-                        state   <= S_CR;
-                        running <= 1'b1;
-                        ci <= 0; cr <= 0;
-                    end
                 end
             end
             // ----------------------------------------------------------
@@ -637,6 +643,10 @@ module ivisnav_core #(
     end
 
     assign o_state = state;
+
+    // residual stage control (S_RES): load on pass 0, start on later passes
+    assign mv_load  = (state == S_RES) && (pass == 8'd0);
+    assign mv_start = (state == S_RES) && (pass != 8'd0) && running;
 
     // engine read address: P during SOL (pass 0), dx during DX
     always @(*) begin

@@ -222,8 +222,10 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
 ///   for k = j+1..6: `s = s + m_ki * w_kj`; `P_ij = s`;
-/// - for j = 0..6 (variance inflation): `v = P_jj * a0_jj`; SINGULAR if
-///   `!(1 > v * 2^-18)`. A pivot test alone misses rank deficiency whose
+/// - for j = 0..6 (variance inflation): `v = P_jj * t_j` (the pivot test's
+///   `t_j = a0_jj 2^-18`); SINGULAR if `!(1 > v)`. The scaling by 2^-18 is
+///   exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^18` with one
+///   rounding. A pivot test alone misses rank deficiency whose
 ///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^18
 ///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
 pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
@@ -234,10 +236,11 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
     let mut a = *a_in;
     let mut l = [[0u32; 6]; 6];
     let mut inv = [0u32; 6];
+    let mut t = [0u32; 6];
     let mut singular = false;
     for k in 0..6 {
-        let t = mul(a_in[k][k], PIVOT_REL);
-        if !gt(a[k][k], t) {
+        t[k] = mul(a_in[k][k], PIVOT_REL);
+        if !gt(a[k][k], t[k]) {
             singular = true;
         }
         inv[k] = fp32::div(ONE, a[k][k]).0;
@@ -277,8 +280,7 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
         }
     }
     for j in 0..6 {
-        let vif = mul(p[tri_index(j, j)], a_in[j][j]);
-        if !gt(ONE, mul(vif, PIVOT_REL)) {
+        if !gt(ONE, mul(p[tri_index(j, j)], t[j])) {
             singular = true;
         }
     }

@@ -14,8 +14,11 @@
 //!
 //! Timing contract with the RTL: an operation issued from ROM slot t reads
 //! its operands at edge t+2 and its result is written at edge t+L+3, where
-//! L is the unit latency; a consumer may therefore issue at slot >= t+L+2,
-//! and a register may be rewritten at the edge of its last read. The
+//! L is the unit latency. A consumer may issue at slot t+L+1: its operand
+//! is then taken from the producing unit's output on the edge the result is
+//! written (a bypass, selected per operand by the ROM word), and from the
+//! register file at any later slot. A register may be rewritten at the edge
+//! of its last read. The
 //! register file is two LUT-RAM banks with one write port each (the
 //! multiplier's, and one shared by the adder, reciprocal and misc units, and
 //! the external load port); a register's current bank is tracked per
@@ -38,7 +41,7 @@ pub enum Unit {
     Mul,
     /// fp32_add, latency 4 (add or subtract).
     Add,
-    /// fp32_div with dividend 1.0, latency 15.
+    /// fp32_div with dividend 1.0 (BITS_PER_STAGE = 3), latency 11.
     Rcp,
     /// sign flip or compare, latency 1.
     Misc,
@@ -50,13 +53,24 @@ impl Unit {
         match self {
             Unit::Mul => 3,
             Unit::Add => 4,
-            Unit::Rcp => 15,
+            Unit::Rcp => 11,
             Unit::Misc => 1,
         }
     }
-    /// Slots from issue to the first slot that may read the result.
+    /// Slots from issue to the first slot that may read the result (through
+    /// the bypass; from the register file one slot later).
     pub fn ready_after(self) -> usize {
-        self.latency() + 2
+        self.latency() + 1
+    }
+    /// The 3-bit bypass code of an operand taken from this unit's output
+    /// (0 is the register file).
+    pub fn bypass_code(self) -> u128 {
+        match self {
+            Unit::Mul => 1,
+            Unit::Add => 2,
+            Unit::Rcp => 3,
+            Unit::Misc => 4,
+        }
     }
     const ALL: [Unit; 4] = [Unit::Mul, Unit::Add, Unit::Rcp, Unit::Misc];
 }
@@ -181,9 +195,10 @@ pub fn inv_program() -> Program {
         .collect();
     let mut l = [[ZERO_SRC; 6]; 6];
     let mut inv = [ZERO_SRC; 6];
+    let mut t = [ZERO_SRC; 6];
     for k in 0..6 {
-        let t = p.push(Kind::Mul, a_in(k, k), Src::Reg(TINY));
-        p.push(Kind::CmpGt, a[k][k], t);
+        t[k] = p.push(Kind::Mul, a_in(k, k), Src::Reg(TINY));
+        p.push(Kind::CmpGt, a[k][k], t[k]);
         inv[k] = p.push(Kind::Rcp, ZERO_SRC, a[k][k]);
         for i in k + 1..6 {
             l[i][k] = p.push(Kind::Mul, a[i][k], inv[k]);
@@ -226,11 +241,11 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // variance-inflation test: SINGULAR if P_jj a0_jj 2^-18 >= 1, i.e. the
-    // binary32 inverse amplifies coordinate j by 2^18 or more
+    // variance-inflation test: SINGULAR if P_jj (a0_jj 2^-18) >= 1, i.e. the
+    // binary32 inverse amplifies coordinate j by 2^18 or more (t_j is the
+    // pivot test's threshold, so one multiply per coordinate)
     for j in 0..6 {
-        let vif = p.push(Kind::Mul, p_diag[j], a_in(j, j));
-        let scaled = p.push(Kind::Mul, vif, Src::Reg(TINY));
+        let scaled = p.push(Kind::Mul, p_diag[j], t[j]);
         p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
     }
     p.inputs = (0..21).map(|k| A + k).collect();
@@ -303,11 +318,28 @@ pub enum SchedError {
     PinBusy(&'static str, usize, usize),
 }
 
+/// One unit's operation in a ROM slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SlotOp {
+    /// Register of operand a (0 when the unit has no a).
+    pub a: usize,
+    /// Register of operand b (0 when the unit has no b).
+    pub b: usize,
+    /// Destination register (0 for compares).
+    pub dst: usize,
+    /// Subtract (adder) or compare (misc unit).
+    pub flag: bool,
+    /// Operand a comes from this unit's output (bypass), not the file.
+    pub fwd_a: Option<Unit>,
+    /// Operand b likewise.
+    pub fwd_b: Option<Unit>,
+}
+
 /// One ROM slot: what each unit issues.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Issue {
-    /// (a, b, dst) register numbers.
-    pub ops: [Option<(usize, usize, usize, bool)>; 4],
+    /// Per unit, in [`Unit`] order.
+    pub ops: [Option<SlotOp>; 4],
 }
 
 /// A scheduled program.
@@ -341,6 +373,48 @@ pub fn writes_shared_bank(k: Kind) -> bool {
     matches!(k, Kind::Add | Kind::Sub | Kind::Rcp | Kind::Neg)
 }
 
+/// The operands of `op` that are values (results of other ops).
+fn value_srcs(op: &Op) -> Vec<usize> {
+    let mut v = Vec::new();
+    if !matches!(op.kind, Kind::Rcp) {
+        if let Src::Val(i) = op.a {
+            v.push(i);
+        }
+    }
+    if !matches!(op.kind, Kind::Neg) {
+        if let Src::Val(i) = op.b {
+            v.push(i);
+        }
+    }
+    v
+}
+
+/// Per op, the longest latency-weighted path (in slots, each op counting
+/// its [`Unit::ready_after`]) from its issue to the end of any chain it
+/// starts: the list scheduler's priority.
+pub fn priorities(p: &Program) -> Vec<usize> {
+    let n = p.ops.len();
+    let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, op) in p.ops.iter().enumerate() {
+        for s in value_srcs(op) {
+            users[s].push(i);
+        }
+    }
+    let mut prio = vec![0usize; n];
+    for i in (0..n).rev() {
+        let own = p.ops[i].kind.unit().ready_after();
+        prio[i] = own + users[i].iter().map(|&u| prio[u]).max().unwrap_or(0);
+    }
+    prio
+}
+
+/// The program's critical path in slots: no schedule on these units can
+/// issue its last operation's result earlier (a lower bound on its length,
+/// less the final write's 2 slots).
+pub fn critical_path(p: &Program) -> usize {
+    priorities(p).into_iter().max().unwrap_or(0)
+}
+
 /// List-schedules a program (critical path first) and allocates registers.
 pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let n = p.ops.len();
@@ -360,18 +434,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         }
         v
     };
-    // priority: longest latency-weighted path to any sink
-    let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for (i, op) in p.ops.iter().enumerate() {
-        for s in srcs(op) {
-            users[s].push(i);
-        }
-    }
-    let mut prio = vec![0usize; n];
-    for i in (0..n).rev() {
-        let own = p.ops[i].kind.unit().ready_after();
-        prio[i] = own + users[i].iter().map(|&u| prio[u]).max().unwrap_or(0);
-    }
+    let prio = priorities(p);
     let mut issue = vec![usize::MAX; n];
     let mut ready_at = vec![usize::MAX; n];
     let mut done = 0;
@@ -463,10 +526,12 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         };
         // a value nobody reads (only possible for pinned outputs) holds its
         // register to the end
+        // (at least w + 1: a value read only through the bypass still
+        // occupies its register on its write edge)
         free_at[r] = if p.ops[i].pin.is_some() {
             usize::MAX
         } else {
-            last_read[i].max(w)
+            last_read[i].max(w + 1)
         };
         reg[i] = Some(r);
     }
@@ -476,11 +541,34 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             Src::Reg(r) => r,
             Src::Val(v) => reg[v].unwrap_or(0),
         };
+        // the bypass is taken exactly when the operand is read on the edge
+        // its producer writes it
+        let fwd = |s: Src| match s {
+            Src::Val(v) if issue[i] == issue[v] + p.ops[v].kind.unit().ready_after() => {
+                Some(p.ops[v].kind.unit())
+            }
+            _ => None,
+        };
         let u = op.kind.unit() as usize;
         let flag = matches!(op.kind, Kind::Sub | Kind::CmpGt);
-        let a = if op.kind == Kind::Rcp { 0 } else { rd(op.a) };
-        let b = if op.kind == Kind::Neg { 0 } else { rd(op.b) };
-        slots[issue[i]].ops[u] = Some((a, b, reg[i].unwrap_or(0), flag));
+        let (a, fwd_a) = if op.kind == Kind::Rcp {
+            (0, None)
+        } else {
+            (rd(op.a), fwd(op.a))
+        };
+        let (b, fwd_b) = if op.kind == Kind::Neg {
+            (0, None)
+        } else {
+            (rd(op.b), fwd(op.b))
+        };
+        slots[issue[i]].ops[u] = Some(SlotOp {
+            a,
+            b,
+            dst: reg[i].unwrap_or(0),
+            flag,
+            fwd_a,
+            fwd_b,
+        });
     }
     Ok(Schedule {
         name: p.name,
@@ -491,23 +579,50 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
 }
 
 /// Runs a schedule cycle by cycle with the RTL's timing contract (reads at
-/// edge t+2, writes at edge t+L+3) on a register file. Returns the singular
-/// flag. This checks the allocation independently of [`execute`].
+/// edge t+2, writes at edge t+L+3, a bypassed operand is the value its unit
+/// writes on the read edge) on a register file. Returns the singular flag.
+/// This checks the allocation independently of [`execute`].
+///
+/// # Panics
+/// If a bypassed operand names a unit that writes nothing to that register
+/// on the read edge (a scheduler bug).
 pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
     regs[layout::ZERO] = 0;
     regs[layout::ONE] = ONE;
     regs[layout::TINY] = PIVOT_REL;
-    // pending writes: edge -> list of (reg, value)
-    let mut pending: BTreeMap<usize, Vec<(usize, u32)>> = BTreeMap::new();
+    // pending writes: edge -> list of (unit, reg, value)
+    let mut pending: BTreeMap<usize, Vec<(Unit, usize, u32)>> = BTreeMap::new();
     let mut singular = false;
     let horizon = s.slots.len() + 32;
     for edge in 0..horizon {
-        // reads of slot edge-2 see the file before this edge's writes
+        // reads of slot edge-2 see the file before this edge's writes, or
+        // (bypass) the value a unit writes on this edge
         if edge >= 2 && edge - 2 < s.slots.len() {
             let slot = &s.slots[edge - 2];
+            let operand = |r: usize, f: Option<Unit>| match f {
+                None => regs[r],
+                Some(src) => pending
+                    .get(&edge)
+                    .and_then(|ws| ws.iter().find(|w| w.0 == src && w.1 == r))
+                    .map(|w| w.2)
+                    .unwrap_or_else(|| {
+                        panic!("{}: no {src:?} result for r{r} at edge {edge}", s.name)
+                    }),
+            };
+            let mut issued = Vec::new();
             for (u, unit) in Unit::ALL.iter().enumerate() {
-                if let Some((a, b, dst, flag)) = slot.ops[u] {
-                    let (va, vb) = (regs[a], regs[b]);
+                if let Some(op) = slot.ops[u] {
+                    let (a, b, dst, flag) = (op.a, op.b, op.dst, op.flag);
+                    let va = if *unit == Unit::Rcp {
+                        0
+                    } else {
+                        operand(a, op.fwd_a)
+                    };
+                    let vb = if *unit == Unit::Misc && !flag {
+                        0
+                    } else {
+                        operand(b, op.fwd_b)
+                    };
                     let res = match (unit, flag) {
                         (Unit::Mul, _) => fp32::mul(va, vb).0,
                         (Unit::Add, false) => fp32::add(va, vb).0,
@@ -521,13 +636,15 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                             continue;
                         }
                     };
-                    let at = edge - 2 + unit.latency() + 3;
-                    pending.entry(at).or_default().push((dst, res));
+                    issued.push((edge - 2 + unit.latency() + 3, *unit, dst, res));
                 }
+            }
+            for (at, unit, dst, res) in issued {
+                pending.entry(at).or_default().push((unit, dst, res));
             }
         }
         if let Some(ws) = pending.remove(&edge) {
-            for (r, v) in ws {
+            for (_, r, v) in ws {
                 if r >= layout::P {
                     regs[r] = v;
                 }
@@ -544,8 +661,9 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
     let _ = writeln!(
         out,
         "// fpe_rom.vh: generated by `cargo run -p ivisnav-model --bin gen-fpe-rom`; do not edit.\n\
-         // Word layout (MSB first): end | mul{{en,a,b,dst}} | add{{en,sub,a,b,dst}} |\n\
-         // rcp{{en,b,dst}} | misc{{en,cmp,a,b,dst}}; register fields 6 bits."
+         // Word layout (MSB first): end | mul{{en,a,fa,b,fb,dst}} | add{{en,sub,a,fa,b,fb,dst}} |\n\
+         // rcp{{en,b,fb,dst}} | misc{{en,cmp,a,fa,b,fb,dst}}; register fields 6 bits, bypass\n\
+         // fields (fa, fb) 3 bits: 0 register file, 1 mul, 2 add, 3 rcp, 4 misc output."
     );
     let mut base = 0;
     for s in scheds {
@@ -560,7 +678,7 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
     }
     let _ = writeln!(out, "localparam integer FPE_ROM_DEPTH = {total};");
     out.push_str(
-        "function [72:0] fpe_rom;\n    input [8:0] addr;\n    begin\n        case (addr)\n",
+        "function [93:0] fpe_rom;\n    input [8:0] addr;\n    begin\n        case (addr)\n",
     );
     let mut addr = 0;
     for s in scheds {
@@ -568,38 +686,72 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
             let end = k + 1 == s.len();
             let w = encode(slot, end);
             if w != 0 {
-                let _ = writeln!(out, "            9'd{addr}: fpe_rom = 73'h{w:019x};");
+                let _ = writeln!(out, "            9'd{addr}: fpe_rom = 94'h{w:024x};");
             }
             addr += 1;
         }
     }
-    out.push_str("            default: fpe_rom = 73'h0;\n        endcase\n    end\nendfunction\n");
+    out.push_str("            default: fpe_rom = 94'h0;\n        endcase\n    end\nendfunction\n");
     out
 }
 
-/// Packs one slot into the 73-bit ROM word.
+/// Packs one slot into the 94-bit ROM word (layout in [`emit_rom`]'s header;
+/// `rtl/core/fpe.v` decodes it).
 pub fn encode(slot: &Issue, end: bool) -> u128 {
     let f = |v: usize| (v as u128) & 0x3F;
-    let mut w: u128 = u128::from(end);
-    // mul: en a b dst (19)
-    w <<= 19;
-    if let Some((a, b, d, _)) = slot.ops[Unit::Mul as usize] {
-        w |= (1 << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    let fw = |u: Option<Unit>| u.map_or(0, Unit::bypass_code);
+    let mut w: u128 = 0;
+    let mut put = |v: u128, bits: u32| {
+        w = (w << bits) | (v & ((1u128 << bits) - 1));
+    };
+    put(u128::from(end), 1);
+    // mul: en a fa b fb dst (25)
+    match slot.ops[Unit::Mul as usize] {
+        Some(o) => {
+            put(1, 1);
+            put(f(o.a), 6);
+            put(fw(o.fwd_a), 3);
+            put(f(o.b), 6);
+            put(fw(o.fwd_b), 3);
+            put(f(o.dst), 6);
+        }
+        None => put(0, 25),
     }
-    // add: en sub a b dst (20)
-    w <<= 20;
-    if let Some((a, b, d, s)) = slot.ops[Unit::Add as usize] {
-        w |= (1 << 19) | (u128::from(s) << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    // add: en sub a fa b fb dst (26)
+    match slot.ops[Unit::Add as usize] {
+        Some(o) => {
+            put(1, 1);
+            put(u128::from(o.flag), 1);
+            put(f(o.a), 6);
+            put(fw(o.fwd_a), 3);
+            put(f(o.b), 6);
+            put(fw(o.fwd_b), 3);
+            put(f(o.dst), 6);
+        }
+        None => put(0, 26),
     }
-    // rcp: en b dst (13)
-    w <<= 13;
-    if let Some((_, b, d, _)) = slot.ops[Unit::Rcp as usize] {
-        w |= (1 << 12) | (f(b) << 6) | f(d);
+    // rcp: en b fb dst (16)
+    match slot.ops[Unit::Rcp as usize] {
+        Some(o) => {
+            put(1, 1);
+            put(f(o.b), 6);
+            put(fw(o.fwd_b), 3);
+            put(f(o.dst), 6);
+        }
+        None => put(0, 16),
     }
-    // misc: en cmp a b dst (20)
-    w <<= 20;
-    if let Some((a, b, d, c)) = slot.ops[Unit::Misc as usize] {
-        w |= (1 << 19) | (u128::from(c) << 18) | (f(a) << 12) | (f(b) << 6) | f(d);
+    // misc: en cmp a fa b fb dst (26)
+    match slot.ops[Unit::Misc as usize] {
+        Some(o) => {
+            put(1, 1);
+            put(u128::from(o.flag), 1);
+            put(f(o.a), 6);
+            put(fw(o.fwd_a), 3);
+            put(f(o.b), 6);
+            put(fw(o.fwd_b), 3);
+            put(f(o.dst), 6);
+        }
+        None => put(0, 26),
     }
     w
 }
@@ -679,13 +831,16 @@ mod tests {
     #[test]
     fn schedule_lengths_and_registers() {
         let progs = programs().expect("schedulable");
-        for s in &progs {
+        for (s, prog) in progs.iter().zip([inv_program(), solve_program()]) {
             let used = s.reg.iter().flatten().max().copied().unwrap_or(0);
+            let muls = prog.ops.iter().filter(|o| o.kind == Kind::Mul).count();
             eprintln!(
-                "fpe program {}: {} cycles, highest register {used}",
+                "fpe program {}: {} cycles, critical path {} slots, {muls} multiplies, highest register {used}",
                 s.name,
-                s.len()
+                s.len(),
+                critical_path(&prog)
             );
+            assert!(critical_path(&prog) <= s.len());
             assert!(used < layout::NREG);
         }
     }
@@ -698,7 +853,7 @@ mod tests {
                 for (u, unit) in Unit::ALL.iter().enumerate() {
                     let shared = match (unit, slot.ops[u]) {
                         (Unit::Mul, _) | (_, None) => false,
-                        (Unit::Misc, Some((_, _, _, cmp))) => !cmp,
+                        (Unit::Misc, Some(op)) => !op.flag,
                         _ => true,
                     };
                     if shared {

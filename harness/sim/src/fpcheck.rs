@@ -45,10 +45,12 @@ pub enum Kind {
 }
 
 /// The unit instances of `fp_units_tb`: port prefix and kind.
-pub const UNITS: [(&str, Kind); 11] = [
+pub const UNITS: [(&str, Kind); 12] = [
     ("add", Kind::Add),
     ("mul", Kind::Mul),
     ("div", Kind::Div),
+    // the same divider at BITS_PER_STAGE = 3, the engine's reciprocal
+    ("div3", Kind::Div),
     ("x0", Kind::ToFloat(FixFormat::new(32, 16))),
     ("x1", Kind::ToFloat(FixFormat::new(64, 40))),
     ("x2", Kind::ToFloat(FixFormat::new(20, 0))),

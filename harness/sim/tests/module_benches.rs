@@ -1,0 +1,125 @@
+//! Module test benches under Icarus Verilog (`iverilog -g2012`), each run
+//! across parameter sets: the self-checking benches in `harness/sim/icarus/`
+//! for the datapath stages that are not covered on their own by a Verilated
+//! top (`transpose`, `matvec_mac` on `mac_array`). Each bench prints
+//! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
+//! test with the bench's log. Skipped (with a message) when iverilog is not
+//! installed; CI installs it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn have_iverilog() -> bool {
+    if Command::new("iverilog").arg("-V").output().is_err() {
+        eprintln!("iverilog not installed: skipping (CI installs it)");
+        return false;
+    }
+    true
+}
+
+/// Compiles `harness/sim/icarus/<tb>.v` with the parameter overrides and
+/// runs it; returns the bench's output.
+fn run_bench(tb: &str, params: &[(&str, i64)]) -> String {
+    let dir = std::env::temp_dir().join(format!(
+        "ivisnav-{tb}-{}-{}",
+        std::process::id(),
+        params
+            .iter()
+            .map(|(k, v)| format!("{k}{v}"))
+            .collect::<String>()
+    ));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let mut cmd = Command::new("iverilog");
+    cmd.args(["-g2012", "-o"]).arg(dir.join("tb.vvp"));
+    for (k, v) in params {
+        cmd.arg(format!("-P{tb}.{k}={v}"));
+    }
+    for d in ["rtl/common", "rtl/fp", "rtl/core"] {
+        cmd.arg("-y")
+            .arg(root().join(d))
+            .arg(format!("-I{}", root().join(d).display()));
+    }
+    cmd.arg(root().join(format!("harness/sim/icarus/{tb}.v")));
+    let out = cmd.output().expect("run iverilog");
+    assert!(
+        out.status.success(),
+        "iverilog {tb} {params:?}:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new("vvp")
+        .current_dir(&dir)
+        .arg("tb.vvp")
+        .output()
+        .expect("run vvp");
+    let _ = std::fs::remove_dir_all(&dir);
+    String::from_utf8_lossy(&run.stdout).into_owned()
+}
+
+#[test]
+fn transpose_across_parameter_sets() {
+    if !have_iverilog() {
+        return;
+    }
+    // the core's H (N = 6, 8), a non-square odd shape, a single row, and
+    // shapes whose index ranges are not powers of two
+    for (rows, cols, w, seed) in [
+        (6, 6, 32, 1),
+        (8, 6, 32, 2),
+        (16, 6, 32, 3),
+        (3, 5, 7, 4),
+        (1, 4, 16, 5),
+        (5, 1, 9, 6),
+    ] {
+        let log = run_bench(
+            "transpose_tb",
+            &[("ROWS", rows), ("COLS", cols), ("W", w), ("SEED", seed)],
+        );
+        eprintln!("transpose ROWS={rows} COLS={cols} W={w}: {}", log.trim());
+        assert!(
+            log.contains("PASS "),
+            "transpose_tb {rows}x{cols}x{w}:\n{log}"
+        );
+    }
+}
+
+#[test]
+fn matvec_mac_across_parameter_sets() {
+    if !have_iverilog() {
+        return;
+    }
+    // (ROWS, TERMS, LANES, MW, VW, ACCW): the core's residual (6 x 6 on the
+    // 7-lane array, 48-bit words, 100-bit sums), a square 8 x 8 on 8 lanes
+    // with narrow words, and small odd shapes; ACCW holds TERMS products
+    // plus the base (MW + VW + ceil(log2 TERMS) + 2 bits at least)
+    for (rows, terms, lanes, mw, vw, accw, seed) in [
+        (6, 6, 7, 48, 48, 100, 1),
+        (8, 8, 8, 32, 24, 70, 2),
+        (3, 5, 4, 17, 13, 40, 3),
+        (2, 2, 2, 16, 16, 40, 4),
+    ] {
+        let log = run_bench(
+            "matvec_mac_tb",
+            &[
+                ("ROWS", rows),
+                ("TERMS", terms),
+                ("LANES", lanes),
+                ("MW", mw),
+                ("VW", vw),
+                ("ACCW", accw),
+                ("SEED", seed),
+            ],
+        );
+        eprintln!(
+            "matvec_mac ROWS={rows} TERMS={terms} LANES={lanes} MW={mw} VW={vw} ACCW={accw}: {}",
+            log.trim()
+        );
+        assert!(
+            log.contains("PASS "),
+            "matvec_mac_tb {rows}x{terms}:\n{log}"
+        );
+    }
+}

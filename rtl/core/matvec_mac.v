@@ -1,0 +1,170 @@
+// matvec_mac.v: the matrix-vector MAC stage, r = base - M v, exact.
+//
+// Purpose: the refinement residual of docs/numerics.md ("Operation order",
+// step 5), r_j = (b_j << X_FRAC) - sum_l A_jl x_l, on the shared systolic
+// array (mac_array): one pass of TERMS terms, term l broadcasting v_l and
+// giving lane j the word M[j][l]. The sums are exact (ACCW is sized by the
+// caller's bound); r is registered here and held until the next pass.
+// i_load instead sets r = base in one cycle (v = 0: the first pass of the
+// refinement, x = 0).
+//
+// Array port: o_arr_* drive the array's inputs while this stage owns it
+// (the caller multiplexes them with its other users; o_arr_valid is high
+// only for this stage's terms). i_arr_valid / i_arr_acc are the array's
+// outputs.
+//
+// Timing: i_start in cycle 0 issues term 0 at the edge ending cycle 0 and
+// term TERMS-1 at the edge ending cycle TERMS-1; the array's sums arrive
+// LAT = 4 edges after the last term's (mac_pe). o_done is high in the cycle
+// whose closing edge loads r (combinational, so the caller can move on at
+// that edge); with i_load, o_done is high in the i_load cycle itself.
+`default_nettype none
+
+module matvec_mac #(
+    parameter integer ROWS  = 6,    // rows of M, results r_j
+    parameter integer TERMS = 6,    // columns of M, length of v (>= 2)
+    parameter integer LANES = 7,    // array elements (>= ROWS); lanes ROWS.. get zero
+    parameter integer MW    = 48,   // matrix word width (signed)
+    parameter integer VW    = 48,   // vector word width (signed)
+    parameter integer ACCW  = 100   // array accumulator and result width (signed)
+) (
+    input  wire                  i_clk,        // clock
+    input  wire                  i_reset,      // synchronous, active high
+    input  wire                  i_start,      // one-cycle pulse: r = base - M v
+    input  wire                  i_load,       // one-cycle pulse: r = base
+    input  wire [ROWS*TERMS*MW-1:0] i_m_flat,  // M[j][l] at [(TERMS*j+l)*MW +: MW]
+    input  wire [TERMS*VW-1:0]   i_v_flat,     // v[l] at [l*VW +: VW]
+    input  wire [ROWS*ACCW-1:0]  i_base_flat,  // base[j] at [j*ACCW +: ACCW]
+    output reg                   o_arr_valid,  // array: a term is presented
+    output reg                   o_arr_first,  // array: first term
+    output reg                   o_arr_last,   // array: last term
+    output reg  [VW-1:0]         o_arr_a,      // array: broadcast operand v_l
+    output reg  [LANES*MW-1:0]   o_arr_b,      // array: lane j gets M[j][l]
+    input  wire                  i_arr_valid,  // array: the sums are ready
+    input  wire [LANES*ACCW-1:0] i_arr_acc,    // array: sums
+    output wire                  o_busy,       // a pass is in progress
+    output wire                  o_done,       // r is loaded at this cycle's edge
+    output reg  [ROWS*ACCW-1:0]  o_r_flat      // r[j] at [j*ACCW +: ACCW]
+);
+
+    // ==================================================================
+    // Declarations
+    // ==================================================================
+    localparam integer KB = $clog2(TERMS);     // term counter bits
+
+    reg  [KB-1:0] k;          // next term
+    reg           issuing;    // terms 1..TERMS-1 still to issue
+    reg           waiting;    // sums not yet back
+
+    // word views (multiplexers over one index, not shifters)
+    wire [MW-1:0] m_w [0:ROWS*TERMS-1];
+    wire [VW-1:0] v_w [0:TERMS-1];
+    genvar gi;
+    generate
+        for (gi = 0; gi < ROWS * TERMS; gi = gi + 1) begin : g_mw
+            assign m_w[gi] = i_m_flat[gi*MW +: MW];
+        end
+        for (gi = 0; gi < TERMS; gi = gi + 1) begin : g_vw
+            assign v_w[gi] = i_v_flat[gi*VW +: VW];
+        end
+    endgenerate
+
+    // the term issued this cycle: 0 on i_start, else k
+    wire [KB-1:0] kt = i_start ? {KB{1'b0}} : k;
+
+    // lane j's operand: M[j][kt] (a TERMS-to-1 word multiplexer per lane)
+    wire [MW-1:0] lane_b [0:LANES-1];
+    generate
+        for (gi = 0; gi < LANES; gi = gi + 1) begin : g_lane
+            if (gi < ROWS) begin : g_v
+                wire [MW-1:0] row [0:(1<<KB)-1];
+                genvar gl;
+                for (gl = 0; gl < (1 << KB); gl = gl + 1) begin : g_l
+                    if (gl < TERMS) begin : g_t
+                        assign row[gl] = m_w[gi*TERMS + gl];
+                    end else begin : g_z
+                        assign row[gl] = {MW{1'b0}};
+                    end
+                end
+                assign lane_b[gi] = row[kt];
+            end else begin : g_z
+                assign lane_b[gi] = {MW{1'b0}};
+            end
+        end
+    endgenerate
+
+    wire last_term = (kt == TERMS[KB-1:0] - 1'b1);
+    wire issue     = i_start || issuing;
+
+    // ==================================================================
+    // Term issue
+    // ==================================================================
+    integer j;
+    always @(posedge i_clk) begin
+        if (i_reset) begin
+            o_arr_valid <= 1'b0;
+            issuing     <= 1'b0;
+            k           <= {KB{1'b0}};
+        end else begin
+            o_arr_valid <= issue;
+            if (issue) begin
+                k       <= kt + 1'b1;
+                issuing <= !last_term;
+            end
+        end
+        o_arr_first <= (kt == {KB{1'b0}});
+        o_arr_last  <= last_term;
+        o_arr_a     <= v_w[kt];
+        for (j = 0; j < LANES; j = j + 1)
+            o_arr_b[j*MW +: MW] <= lane_b[j];
+    end
+
+    // ==================================================================
+    // Result: r = base - sums (or base on i_load)
+    // ==================================================================
+    assign o_done = (waiting && i_arr_valid) || i_load;
+    assign o_busy = issuing || waiting || i_start;
+
+    always @(posedge i_clk) begin
+        if (i_reset)
+            waiting <= 1'b0;
+        else if (i_start)
+            waiting <= 1'b1;
+        else if (i_arr_valid)
+            waiting <= 1'b0;
+    end
+
+    always @(posedge i_clk) begin
+        for (j = 0; j < ROWS; j = j + 1) begin
+            if (i_load)
+                o_r_flat[j*ACCW +: ACCW] <= i_base_flat[j*ACCW +: ACCW];
+            else if (waiting && i_arr_valid)
+                o_r_flat[j*ACCW +: ACCW] <= i_base_flat[j*ACCW +: ACCW]
+                                          - i_arr_acc[j*ACCW +: ACCW];
+        end
+    end
+
+    // lanes ROWS.. of the sums belong to no result
+    generate
+        if (LANES > ROWS) begin : g_unused
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire unused_acc = ^i_arr_acc[LANES*ACCW-1:ROWS*ACCW];
+            /* verilator lint_on UNUSEDSIGNAL */
+        end
+    endgenerate
+
+`ifndef SYNTHESIS
+    // ==================================================================
+    // Contract checks (simulation): one pass at a time
+    // ==================================================================
+    always @(posedge i_clk) begin
+        if (!i_reset && ((i_start && (issuing || waiting)) || (i_start && i_load))) begin
+            $display("matvec_mac: i_start during a pass, or with i_load");
+            $stop;
+        end
+    end
+`endif
+
+endmodule
+
+`default_nettype wire
