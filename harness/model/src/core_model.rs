@@ -229,6 +229,14 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 ///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^18
 ///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
 pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
+    ldl_inverse_with(a_in, PIVOT_REL)
+}
+
+/// [`ldl_inverse`] with the relative threshold `tiny` (binary32) in place of
+/// [`PIVOT_REL`]: what a core built with another threshold computes. For
+/// studying the threshold (`examples/threshold_sweep.rs`); the RTL's is
+/// fixed.
+pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let add = |x: u32, y: u32| fp32::add(x, y).0;
     let sub = |x: u32, y: u32| fp32::sub(x, y).0;
@@ -239,7 +247,7 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
     let mut t = [0u32; 6];
     let mut singular = false;
     for k in 0..6 {
-        t[k] = mul(a_in[k][k], PIVOT_REL);
+        t[k] = mul(a_in[k][k], tiny);
         if !gt(a[k][k], t[k]) {
             singular = true;
         }
@@ -327,6 +335,12 @@ pub fn step_refused(prev_max: u128, this_max: u128, x_max: u128) -> bool {
 
 /// Runs the whole core on one register image.
 pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
+    run_with(p, inp, PIVOT_REL)
+}
+
+/// [`run`] with the relative pivot threshold `tiny` in place of
+/// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
+pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let (a, b) = normal_equations(p, inp);
     let afmt = p.a_fmt();
     let xfmt = p.x_fmt();
@@ -337,7 +351,7 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
             af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
         }
     }
-    let (pm, singular) = ldl_inverse(&af);
+    let (pm, singular) = ldl_inverse_with(&af, tiny);
     let mut flags = CoreFlags {
         singular,
         ..CoreFlags::default()

@@ -1,0 +1,91 @@
+//! The shipped relative pivot threshold, 2^-18 (docs/numerics.md,
+//! "Singular detection"), held to what its analysis and the sweep
+//! (`cargo run --release -p ivisnav-model --example threshold_sweep`)
+//! promise, on the bit-true model:
+//! - every rank-deficient problem raises a flag;
+//! - every ill-conditioned problem with kappa = cond(A') < 1e6 (the
+//!   register image's) is solved, with no flag, within the error bound;
+//! - every one with kappa >= 1e7 raises a flag.
+//!
+//! `PROPTEST_CASES` is not used; `IVISNAV_THRESHOLD_CASES` raises the count
+//! (default 3000 per family).
+
+use ivisnav_model::cases::{self, CaseFamily, Outcome};
+use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::{quantize, reference};
+
+fn count() -> u64 {
+    std::env::var("IVISNAV_THRESHOLD_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3000)
+}
+
+fn params_for(rows: usize) -> CoreParams {
+    CoreParams {
+        n: if rows > 6 { 8 } else { 6 },
+        ..CoreParams::default()
+    }
+}
+
+#[test]
+fn rank_deficient_problems_are_all_flagged() {
+    let mut flagged = 0;
+    for k in 0..count() {
+        let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, 8);
+        let params = params_for(g.problem.h.nrows());
+        let Ok(s) = quantize::quantize(&g.problem, params.n) else {
+            continue;
+        };
+        let out = core_model::run(&params, &s.input);
+        match cases::check(&params, CaseFamily::RankDeficient, &s.input, &out, &out) {
+            Ok(Outcome::QuantizedFullRank) => {}
+            Ok(_) => flagged += 1,
+            Err(e) => panic!("rank-deficient case {k}: {e}"),
+        }
+    }
+    eprintln!("singular_threshold: {flagged} rank-deficient problems, all flagged");
+    assert!(flagged > 0);
+}
+
+#[test]
+fn kappa_below_1e6_is_solved_and_above_1e7_is_flagged() {
+    let (mut solved, mut flagged, mut between) = (0, 0, 0);
+    for k in 0..count() {
+        let g = cases::generate(cases::case_seed(22, k), CaseFamily::IllConditioned, 8);
+        let params = params_for(g.problem.h.nrows());
+        let Ok(s) = quantize::quantize(&g.problem, params.n) else {
+            continue;
+        };
+        let Ok(c) = reference::condition(&cases::quantized_problem(&s.input)) else {
+            continue;
+        };
+        let out = core_model::run(&params, &s.input);
+        let res = cases::check(&params, CaseFamily::IllConditioned, &s.input, &out, &out);
+        let res = res.unwrap_or_else(|e| panic!("case {k} (kappa {:.3e}): {e}", c.raw));
+        if c.raw < 1e6 {
+            assert!(
+                matches!(res, Outcome::Solved { .. }),
+                "case {k}: kappa {:.3e} < 1e6 gave {res:?}",
+                c.raw
+            );
+            solved += 1;
+        } else if c.raw >= 1e7 {
+            assert!(
+                matches!(
+                    res,
+                    Outcome::Singular | Outcome::IllConditioned | Outcome::Overflow
+                ),
+                "case {k}: kappa {:.3e} >= 1e7 gave {res:?}",
+                c.raw
+            );
+            flagged += 1;
+        } else {
+            between += 1;
+        }
+    }
+    eprintln!(
+        "singular_threshold: kappa < 1e6: {solved} solved; 1e6..1e7: {between} (either); >= 1e7: {flagged} flagged"
+    );
+    assert!(solved > 0 && flagged > 0);
+}
