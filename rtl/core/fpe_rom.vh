@@ -4,9 +4,7 @@
 // fields (fa, fb) 3 bits: 0 register file, 1 mul, 2 add, 3 rcp, 4 misc output.
 localparam integer FPE_INV_START = 0;
 localparam integer FPE_INV_LEN = 171;
-localparam integer FPE_SOLVE_START = 171;
-localparam integer FPE_SOLVE_LEN = 47;
-localparam integer FPE_ROM_DEPTH = 218;
+localparam integer FPE_ROM_DEPTH = 171;
 function [93:0] fpe_rom;
     input [8:0] addr;
     begin
@@ -167,47 +165,6 @@ function [93:0] fpe_rom;
             9'd165: fpe_rom = 94'h000000000000000003043040;
             9'd166: fpe_rom = 94'h000000000000000003043040;
             9'd170: fpe_rom = 94'h200000000000000000000000;
-            9'd171: fpe_rom = 94'h10c3c2400000000000000000;
-            9'd172: fpe_rom = 94'h1103e2400000000000000000;
-            9'd173: fpe_rom = 94'h1103c2400000000000000000;
-            9'd174: fpe_rom = 94'h1243e2400000000000000000;
-            9'd175: fpe_rom = 94'h1143c2400000000000000000;
-            9'd176: fpe_rom = 94'h1283e24a4121780000000000;
-            9'd177: fpe_rom = 94'h1183c2400000000000000000;
-            9'd178: fpe_rom = 94'h12c3e1fa41217c0000000000;
-            9'd179: fpe_rom = 94'h11c3c2400000000000000000;
-            9'd180: fpe_rom = 94'h1303e24a4121900000000000;
-            9'd181: fpe_rom = 94'h1203c2500000000000000000;
-            9'd182: fpe_rom = 94'h1343e25a40f9940000000000;
-            9'd183: fpe_rom = 94'h114401e00000000000000000;
-            9'd184: fpe_rom = 94'h128401ea41217c0000000000;
-            9'd185: fpe_rom = 94'h138401e00000000000000000;
-            9'd186: fpe_rom = 94'h13c401ea51297c0000000000;
-            9'd187: fpe_rom = 94'h140401e9e0f1780000000000;
-            9'd188: fpe_rom = 94'h144401f9f0f17c0000000000;
-            9'd189: fpe_rom = 94'h118421ea40f17c0000000000;
-            9'd190: fpe_rom = 94'h12c421ea50f17c0000000000;
-            9'd191: fpe_rom = 94'h13c421e9f0f17c0000000000;
-            9'd192: fpe_rom = 94'h148421e9f0f97c0000000000;
-            9'd193: fpe_rom = 94'h14c421e9e0f1780000000000;
-            9'd194: fpe_rom = 94'h150421f9f0f17c0000000000;
-            9'd195: fpe_rom = 94'h11c441e9f0f17c0000000000;
-            9'd196: fpe_rom = 94'h130441e9f0f17c0000000000;
-            9'd197: fpe_rom = 94'h140441e9f0f17c0000000000;
-            9'd198: fpe_rom = 94'h14c441e9f0f97c0000000000;
-            9'd199: fpe_rom = 94'h154441e9e0f1780000000000;
-            9'd200: fpe_rom = 94'h158441f9f0f17c0000000000;
-            9'd201: fpe_rom = 94'h120461e9f0f17c0000000000;
-            9'd202: fpe_rom = 94'h134461e9f0f17c0000000000;
-            9'd203: fpe_rom = 94'h144461e9f0f17c0000000000;
-            9'd204: fpe_rom = 94'h150461e9f0f97c0000000000;
-            9'd205: fpe_rom = 94'h158461e9e0f1600000000000;
-            9'd206: fpe_rom = 94'h15c461e9f0f1640000000000;
-            9'd207: fpe_rom = 94'h00000009f0f1680000000000;
-            9'd208: fpe_rom = 94'h00000009f0f16c0000000000;
-            9'd209: fpe_rom = 94'h00000009f0f1700000000000;
-            9'd210: fpe_rom = 94'h00000009f0f1740000000000;
-            9'd217: fpe_rom = 94'h200000000000000000000000;
             default: fpe_rom = 94'h0;
         endcase
     end

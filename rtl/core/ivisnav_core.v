@@ -9,15 +9,18 @@
 //   P2   [A | b] = H^T G            transpose (H^T by addressing) into
 //                                   mac_array, exact, rounded half up to 48 b
 //   CA   A -> binary32              fix2fp, loaded into the engine
-//   INV  P = A^-1 (LDL^T)           fpe, program INV; pivot test -> SINGULAR
+//   INV  P = A^-1 (LDL^T)           fpe, program INV; pivot test -> SINGULAR;
+//                                   P collected as the engine writes it
+//   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
+//                                   behind pass 0's RES and BLK)
 //   then ITERS passes of
 //   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
 //                                   (x = 0 on pass 0: r = b << XF)
-//   CR   r -> binary32              fix2fp
-//   SOL  dx = P r                   fpe, program SOLVE
-//   DX   dx -> fixed (48 b)         fp2fix, saturation -> OVERFLOW
+//   BLK  r -> block fixed point     scale q_r, rounded half up to 48 b
+//   MV   acc = P r                  matvec_mac on mac_array, exact
+//   DXS  dx = acc 2^-sh             rounded half up; saturation -> OVERFLOW
 //   UPD  guard, x += dx             refused step -> ILL_CONDITIONED
-//   OUT  x -> binary32, P read out  fix2fp; zeros if SINGULAR
+//   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR
 // o_done pulses with the results; they stay valid until the next start.
 `default_nettype none
 
@@ -49,7 +52,6 @@ module ivisnav_core #(
     localparam integer G_FRAC = 47 - G_INT;
     localparam integer A_FRAC = 47 - A_INT;
     localparam integer X_FRAC = 47 - X_INT;
-    localparam integer R_FRAC = A_FRAC + X_FRAC;
     localparam integer RW     = 100;                    // residual / accumulator width
     localparam integer G_SH   = 62 - G_FRAC;            // W*M products carry 62 fraction bits
     localparam integer A_SH   = 31 + G_FRAC - A_FRAC;   // H*G products carry 31+G_FRAC
@@ -59,12 +61,9 @@ module ivisnav_core #(
     localparam [CW-1:0] NM1   = NM1_I[CW-1:0];          // last row / term index
     localparam [CW-1:0] C5    = 8'd5;
     localparam [CW-1:0] C6    = 8'd6;
-    localparam [CW-1:0] C21   = 8'd21;
 
     // engine register layout (harness/model/src/fpe.rs, `layout`)
     localparam [5:0] REG_P  = 6'd3;
-    localparam [5:0] REG_DX = 6'd24;
-    localparam [5:0] REG_R  = 6'd30;
     localparam [5:0] REG_A  = 6'd36;
 
     // only the FPE_* constants are used here: the ROM function's copy is
@@ -76,8 +75,8 @@ module ivisnav_core #(
     /* verilator lint_on UNUSEDPARAM */
 
     localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_CA = 4'd3,
-                     S_INV = 4'd4, S_RES = 4'd5, S_CR = 4'd6, S_SOL = 4'd7,
-                     S_DX = 4'd8, S_UPD = 4'd9, S_ADD = 4'd10, S_OUT = 4'd11;
+                     S_INV = 4'd4, S_RES = 4'd5, S_BLK = 4'd6, S_MV = 4'd7,
+                     S_DXS = 4'd8, S_UPD = 4'd9, S_ADD = 4'd10, S_OUT = 4'd11;
 
     reg  [3:0]    state;
     reg  [CW-1:0] ci, ck;          // issue counters (row, term)
@@ -253,19 +252,27 @@ module ivisnav_core #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire              mv_busy;     // the sequencer waits for mv_done instead
     /* verilator lint_on UNUSEDSIGNAL */
+    // the correction pass (MV) uses the same stage on P_fx, r_blk and base
+    // 0, with the sign flipped: acc = P_fx r_blk
+    wire mv_corr = (state == S_MV);
+    reg  [47:0] pfx  [0:20];       // P as block fixed point (PC)
+    reg  [47:0] rblk [0:5];        // r as block fixed point (BLK)
     generate
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_mv
             for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
-                assign mv_m[(6*sr+sc)*48 +: 48] = ab_w[sr*NC + sc];
+                localparam integer TI = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
+                                                   : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
+                assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? pfx[TI] : ab_w[sr*NC + sc];
             end
-            assign mv_v[sr*48 +: 48]    = x[sr];
-            assign mv_base[sr*RW +: RW] = {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
+            assign mv_v[sr*48 +: 48]    = mv_corr ? rblk[sr] : x[sr];
+            assign mv_base[sr*RW +: RW] = mv_corr ? {RW{1'b0}}
+                : {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
             assign r[sr] = mv_r[sr*RW +: RW];
         end
     endgenerate
 
     matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
-        .i_clk(i_clk), .i_reset(i_reset), .i_start(mv_start), .i_load(mv_load),
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(mv_start), .i_load(mv_load), .i_neg(mv_corr),
         .i_m_flat(mv_m), .i_v_flat(mv_v), .i_base_flat(mv_base),
         .o_arr_valid(mv_av), .o_arr_first(mv_af), .o_arr_last(mv_al),
         .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid), .i_arr_acc(m_acc),
@@ -275,22 +282,19 @@ module ivisnav_core #(
     // Conversions
     // ==================================================================
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
-    reg          cr_v;  reg [RW-1:0] cr_in;  reg [5:0] cr_tag [0:3];
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
-    reg          cd_v;  reg [31:0]   cd_in;  reg [2:0] cd_tag [0:3];
-    wire         ca_ov, cr_ov, cx_ov, cd_ov;
-    wire [31:0]  ca_out, cr_out, cx_out;
+    reg          cd_v;  reg [31:0]   cd_in;  reg [4:0] cd_tag [0:3];
+    wire         ca_ov, cx_ov, cd_ov;
+    wire [31:0]  ca_out, cx_out;
     wire [47:0]  cd_out;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [3:0]   cd_flags;   // only OF and NV matter here
+    wire [3:0]   cd_flags;   // never raised: P_fx < 2^46 by the choice of q_P
     wire         e_busy;     // the sequencer waits for e_done instead
     /* verilator lint_on UNUSEDSIGNAL */
 
     /* verilator lint_off PINCONNECTEMPTY */
     fix2fp #(.WIDTH(48), .FRAC(A_FRAC)) u_ca (.i_clk(i_clk), .i_reset(i_reset),
         .i_valid(ca_v), .i_fix(ca_in), .o_valid(ca_ov), .o_result(ca_out), .o_flags());
-    fix2fp #(.WIDTH(RW), .FRAC(R_FRAC)) u_cr (.i_clk(i_clk), .i_reset(i_reset),
-        .i_valid(cr_v), .i_fix(cr_in), .o_valid(cr_ov), .o_result(cr_out), .o_flags());
     fix2fp #(.WIDTH(48), .FRAC(X_FRAC)) u_cx (.i_clk(i_clk), .i_reset(i_reset),
         .i_valid(cx_v), .i_fix(cx_in), .o_valid(cx_ov), .o_result(cx_out), .o_flags());
     /* verilator lint_on PINCONNECTEMPTY */
@@ -302,7 +306,6 @@ module ivisnav_core #(
     always @(posedge i_clk) begin
         for (t = 3; t > 0; t = t - 1) begin
             ca_tag[t] <= ca_tag[t-1];
-            cr_tag[t] <= cr_tag[t-1];
             cx_tag[t] <= cx_tag[t-1];
             cd_tag[t] <= cd_tag[t-1];
         end
@@ -317,20 +320,118 @@ module ivisnav_core #(
     reg          e_wr;
     reg  [5:0]   e_wa;
     reg  [31:0]  e_wd;
-    reg  [5:0]   e_ra;
-    wire [31:0]  e_rd;
+    wire         e_wm_en, e_wo_en;
+    wire [5:0]   e_wm_addr, e_wo_addr;
+    wire [31:0]  e_wm_data, e_wo_data;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [31:0]  e_rd;       // P is collected from the write ports instead
+    /* verilator lint_on UNUSEDSIGNAL */
 
     fpe u_fpe (.i_clk(i_clk), .i_reset(i_reset), .i_start(e_start), .i_prog(e_prog),
         .o_busy(e_busy), .o_done(e_done), .o_singular(e_sing),
         .i_wr_en(e_wr), .i_wr_addr(e_wa), .i_wr_data(e_wd),
-        .i_rd_addr(e_ra), .o_rd_data(e_rd));
+        .i_rd_addr(6'd0), .o_rd_data(e_rd),
+        .o_wm_en(e_wm_en), .o_wm_addr(e_wm_addr), .o_wm_data(e_wm_data),
+        .o_wo_en(e_wo_en), .o_wo_addr(e_wo_addr), .o_wo_data(e_wo_data));
+
+    // ==================================================================
+    // P: collected during INV, then block fixed point (PC)
+    // ==================================================================
+    // P's 21 entries are the INV program's pinned outputs: each is written
+    // exactly once, into REG_P + k, and nothing else writes there during
+    // INV (harness/model/src/fpe.rs). So P is taken from the engine's
+    // write ports as it is produced, with its largest exponent.
+    wire [5:0] wm_k6 = e_wm_addr - REG_P;
+    wire [5:0] wo_k6 = e_wo_addr - REG_P;
+    wire       wm_p  = (state == S_INV) && e_wm_en && (e_wm_addr >= REG_P) && (wm_k6 < 6'd21);
+    wire       wo_p  = (state == S_INV) && e_wo_en && (e_wo_addr >= REG_P) && (wo_k6 < 6'd21);
+    wire [7:0] wm_e  = wm_p ? e_wm_data[30:23] : 8'd0;
+    wire [7:0] wo_e  = wo_p ? e_wo_data[30:23] : 8'd0;
+    reg  [7:0] p_emax;             // largest biased exponent of P
+    // q_P = floor((172 - E_max) / 8): P_fx = P 2^(8 q_P), 2^38 <= max < 2^46
+    wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
+    reg  signed [9:0] q_p;
+    reg        pc_run;             // PC conversions being issued
+    reg  [4:0] pc_k;               // next entry
+    reg  [4:0] pc_cnt;             // entries written back
+    wire       pc_done = (pc_cnt == 5'd21);
+    // entry k of P at scale 2^(8 q_P - X_FRAC), so that fp2fix at the x
+    // format gives round(P 2^(8 q_P)); an adjusted exponent <= 0 is a zero
+    // (its product with 2^X_FRAC is below 2^-91, which rounds to 0)
+    wire [31:0] pc_word = o_p_flat[pc_k*32 +: 32];
+    wire signed [12:0] pc_eadj = $signed({5'd0, pc_word[30:23]}) + $signed({q_p, 3'b000})
+                               - $signed(X_FRAC[12:0]);
+    wire [31:0] pc_in = ((pc_word[30:23] == 8'd0) || (pc_eadj <= 13'sd0))
+                      ? {pc_word[31], 31'd0} : {pc_word[31], pc_eadj[7:0], pc_word[22:0]};
+
+    // ==================================================================
+    // BLK: the residual as block fixed point
+    // ==================================================================
+    // L = bit length of the largest r_j (of ~r_j when negative), q_r =
+    // max(0, ceil((L - 46) / 8)), r_blk = round_half_up(r, 8 q_r)
+    reg  [1:0]    bk;              // BLK step
+    reg  [RW-1:0] blk_or;          // OR of the sign-normalized residuals
+    reg  [2:0]    q_r;
+    wire [6:0]    blk_lz;
+    lzc #(.WIDTH(RW)) u_blk_lzc (.i_data(blk_or), .o_count(blk_lz));
+    wire [6:0]    blk_len  = RW[6:0] - blk_lz;
+    wire [5:0]    blk_over = blk_len[5:0] - 6'd46;        // L - 46 (< 64) when L > 46
+    wire [2:0]    q_r_next = (blk_len <= 7'd46) ? 3'd0 : blk_over[5:3] + {2'b00, |blk_over[2:0]};
+    reg  [RW-1:0] blk_orv;
+    integer bj;
+    always @(*) begin
+        blk_orv = {RW{1'b0}};
+        for (bj = 0; bj < 6; bj = bj + 1)
+            blk_orv = blk_orv | (r[bj] ^ {RW{r[bj][RW-1]}});
+    end
+    // round_half_up(v, 8 q): (v >>> (8 q - 1) + 1) >>> 1 for q >= 1
+    // (only bits 48..1 of the rounded sum are kept: |r_blk| <= 2^46)
+    // (the arithmetic shift is a statement of its own: inside a sum with
+    // an unsigned operand, >>> would shift in zeros)
+    function [47:0] blk_round(input [RW-1:0] v, input [2:0] q);
+        /* verilator lint_off UNUSEDSIGNAL */
+        reg signed [RW:0] sv;
+        reg        [RW:0] bt;
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            if (q == 3'd0) begin
+                blk_round = v[47:0];
+            end else begin
+                sv = $signed({v[RW-1], v}) >>> (8 * q - 1);
+                bt = sv + {{RW{1'b0}}, 1'b1};
+                blk_round = bt[48:1];
+            end
+        end
+    endfunction
+
+    // ==================================================================
+    // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + 8 (q_P - q_r)
+    // ==================================================================
+    // A window of 150 bits: T = acc << 49, t = T >>> (sh + 48) keeps one
+    // fraction bit (floor(acc 2^(1 - sh))), then dx = (t + 1) >>> 1. sh + 48
+    // is clamped to 149 (the result is 0 there: |acc| < 2^95); below 0 the
+    // result is saturated unless acc = 0 (|acc 2^-sh| >= 2^49).
+    localparam integer DW = 150;
+    reg  signed [11:0] dxs_u;      // sh + 48
+    reg  [DW-1:0]      dxs_t;
+    reg                dxs_big, dxs_neg, dxs_v1;
+    reg  [2:0]         dxs_tag;
+    wire [RW-1:0]      dxs_acc = r[ci[2:0]];      // acc_j, held by matvec_mac
+    wire [DW-1:0]      dxs_T   = {{(DW-RW-49){dxs_acc[RW-1]}}, dxs_acc, 49'd0};
+    wire [7:0]         dxs_uc  = (dxs_u > 12'sd149) ? 8'd149 : dxs_u[7:0];
+    wire signed [DW-1:0] dxs_shr = $signed(dxs_T) >>> dxs_uc;   // own signed context
+    wire [DW-1:0]      dxs_w   = dxs_t + {{(DW-1){1'b0}}, 1'b1};
+    wire [DW-1:0]      dxs_p   = {dxs_w[DW-1], dxs_w[DW-1:1]};
+    wire               dxs_fit = (&dxs_p[DW-1:47]) || !(|dxs_p[DW-1:47]);
+    wire [47:0]        dxs_sat = dxs_neg ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
+    wire [47:0]        dxs_res = (dxs_big || !dxs_fit) ? dxs_sat : dxs_p[47:0];
+    wire [47:0]        dxs_abs = dxs_res[47] ? (~dxs_res + 48'd1) : dxs_res;
 
     // ==================================================================
     // Refinement bookkeeping
     // ==================================================================
     reg  [47:0] this_max, prev_max, x_max;
     reg         flag_sing, flag_ovf, flag_ill;
-    wire [47:0] cd_abs = cd_out[47] ? (~cd_out + 48'd1) : cd_out;
     // a refused step: did not halve the largest correction, and is still
     // above the noise floor (x_max >> 22) + 2 (core_model::step_refused)
     wire        refused = (pass != 8'd0) &&
@@ -370,11 +471,12 @@ module ivisnav_core #(
             running <= 1'b0;
             m_valid <= 1'b0;
             ca_v    <= 1'b0;
-            cr_v    <= 1'b0;
             cx_v    <= 1'b0;
             cd_v    <= 1'b0;
             e_start <= 1'b0;
             e_wr    <= 1'b0;
+            pc_run  <= 1'b0;
+            dxs_v1  <= 1'b0;
             o_x_flat <= {6*32{1'b0}};
             o_p_flat <= {21*32{1'b0}};
             o_flags  <= 3'd0;
@@ -384,11 +486,36 @@ module ivisnav_core #(
             o_done  <= 1'b0;
             m_valid <= 1'b0;
             ca_v    <= 1'b0;
-            cr_v    <= 1'b0;
             cx_v    <= 1'b0;
             cd_v    <= 1'b0;
             e_start <= 1'b0;
             e_wr    <= 1'b0;
+            dxs_v1  <= 1'b0;
+
+            // P collected as the engine writes it (INV)
+            if (wm_p) o_p_flat[wm_k6[4:0]*32 +: 32] <= e_wm_data;
+            if (wo_p) o_p_flat[wo_k6[4:0]*32 +: 32] <= e_wo_data;
+            if (state == S_INV) begin
+                if (wm_e >= wo_e) begin
+                    if (wm_e > p_emax) p_emax <= wm_e;
+                end else begin
+                    if (wo_e > p_emax) p_emax <= wo_e;
+                end
+            end
+
+            // PC: P to block fixed point, one entry per cycle (behind pass
+            // 0's RES and BLK; MV waits for pc_done)
+            if (pc_run) begin
+                cd_v      <= 1'b1;
+                cd_in     <= pc_in;
+                cd_tag[0] <= pc_k;
+                pc_k      <= pc_k + 5'd1;
+                if (pc_k == 5'd20) pc_run <= 1'b0;
+            end
+            if (cd_ov) begin
+                pfx[cd_tag[3]] <= cd_out;
+                pc_cnt <= pc_cnt + 5'd1;
+            end
 
             // CA conversions and their engine writes (P2 and CA states)
             if (qa_go) begin
@@ -422,6 +549,8 @@ module ivisnav_core #(
                 qa_j      <= 3'd0;
                 qa_cnt    <= 5'd0;
                 qa_run    <= 1'b1;
+                p_emax    <= 8'd0;
+                pc_cnt    <= 5'd0;
                 pass      <= 8'd0;
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
@@ -495,7 +624,8 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             S_INV: if (e_done) begin
-                if (e_sing) begin
+                // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
+                if (e_sing || p_emax == 8'hFF) begin
                     flag_sing <= 1'b1;
                     state     <= S_OUT;
                     running   <= 1'b1;
@@ -504,6 +634,9 @@ module ivisnav_core #(
                     state   <= S_RES;
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
+                    q_p     <= q_p_next;
+                    pc_run  <= 1'b1;
+                    pc_k    <= 5'd0;
                 end
             end
             // ----------------------------------------------------------
@@ -513,70 +646,63 @@ module ivisnav_core #(
                 // mv_start in the first cycle (running), then wait
                 running <= 1'b0;
                 if (mv_done) begin
-                    state   <= S_CR;
+                    state <= S_BLK;
+                    bk    <= 2'd0;
+                end
+            end
+            // ----------------------------------------------------------
+            // BLK: 0: OR of the residuals; 1: q_r; 2: r_blk and sh
+            // (if/else rather than a nested case: harness/cli/src/fsm.rs
+            // reads the arcs of this case statement up to its endcase)
+            S_BLK: begin
+                bk <= bk + 2'd1;
+                if (bk == 2'd0) begin
+                    blk_or <= blk_orv;
+                end else if (bk == 2'd1) begin
+                    q_r <= q_r_next;
+                end else begin
+                    for (c = 0; c < 6; c = c + 1)
+                        rblk[c] <= blk_round(r[c], q_r);
+                    // sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
+                    dxs_u   <= $signed(A_FRAC[11:0] + 12'd48)
+                             + $signed({{2{q_p[9]}}, q_p} <<< 3)
+                             - $signed({6'd0, q_r, 3'b000});
+                    state   <= S_MV;
                     running <= 1'b1;
+                end
+            end
+            // ----------------------------------------------------------
+            // MV: acc = P_fx r_blk on the array (mv_start once PC is done)
+            S_MV: begin
+                if (pc_done) running <= 1'b0;
+                if (mv_done) begin
+                    state    <= S_DXS;
+                    running  <= 1'b1;
                     ci <= 0; cr <= 0;
+                    this_max <= 48'd0;
+                    x_max    <= 48'd0;
                 end
             end
             // ----------------------------------------------------------
-            // CR: r to binary32 into engine registers R..R+5
-            S_CR: begin
+            // DXS: dx_j, one per cycle through a two-stage shifter;
+            // running maxima of |dx| and |x|
+            S_DXS: begin
                 if (running) begin
-                    cr_v      <= 1'b1;
-                    cr_in     <= r[ci[2:0]];
-                    cr_tag[0] <= REG_R + ci[5:0];
+                    dxs_v1  <= 1'b1;
+                    dxs_tag <= ci[2:0];
+                    dxs_neg <= dxs_acc[RW-1];
+                    dxs_big <= (dxs_u < 12'sd0) && (|dxs_acc);
+                    dxs_t   <= (dxs_u < 12'sd0) ? {DW{1'b0}} : dxs_shr;
                     ci <= ci + 1;
                     if (ci == C5) running <= 1'b0;
                 end
-                if (cr_ov) begin
-                    e_wr <= 1'b1;
-                    e_wa <= cr_tag[3];
-                    e_wd <= cr_out;
-                    if (cr == C5) begin
-                        cr <= 0;
-                        ci <= 0;
-                        state   <= S_SOL;
-                        e_start <= 1'b1;
-                        e_prog  <= FPE_SOLVE_START[8:0];
-                    end else begin
-                        cr <= cr + 1;
-                    end
-                end
-            end
-            // ----------------------------------------------------------
-            // While the first SOLVE runs, P (final since INV, read-only
-            // in SOLVE) is copied out through the external read port, one
-            // word per cycle (SOLVE lasts longer than 21 cycles).
-            S_SOL: begin
-                if (pass == 8'd0 && ci < C21) begin
-                    o_p_flat[ci*32 +: 32] <= e_rd;
-                    ci <= ci + 1;
-                end
-                if (e_done) begin
-                state    <= S_DX;
-                running  <= 1'b1;
-                ci <= 0; cr <= 0;
-                this_max <= 48'd0;
-                x_max    <= 48'd0;
-                end
-            end
-            // ----------------------------------------------------------
-            // DX: dx_j to fixed; running maxima of |dx| and |x|
-            S_DX: begin
-                if (running) begin
-                    cd_v      <= 1'b1;
-                    cd_in     <= e_rd;
-                    cd_tag[0] <= ci[2:0];
-                    ci <= ci + 1;
-                    if (ci == C5) running <= 1'b0;
-                end
-                if (cd_ov) begin
-                    dx[cd_tag[3]] <= cd_out;
-                    if (cd_flags[1] || cd_flags[3]) flag_ovf <= 1'b1;
-                    if (cd_abs > this_max) this_max <= cd_abs;
+                if (dxs_v1) begin
+                    dx[dxs_tag] <= dxs_res;
+                    if (dxs_big || !dxs_fit) flag_ovf <= 1'b1;
+                    if (dxs_abs > this_max) this_max <= dxs_abs;
                     begin : xabs
                         reg [47:0] xa;
-                        xa = x[cd_tag[3]][47] ? (~x[cd_tag[3]] + 48'd1) : x[cd_tag[3]];
+                        xa = x[dxs_tag][47] ? (~x[dxs_tag] + 48'd1) : x[dxs_tag];
                         if (xa > x_max) x_max <= xa;
                     end
                     if (cr == C5) begin
@@ -615,8 +741,8 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // OUT: x to binary32 (6 conversions, also when SINGULAR, so that
-            // OUT takes 11 cycles for every outcome); P was copied out during
-            // the first SOL; zeros if SINGULAR
+            // OUT takes 11 cycles for every outcome); P was collected during
+            // INV; zeros if SINGULAR
             S_OUT: begin
                 if (running) begin
                     cx_v      <= 1'b1;
@@ -644,17 +770,11 @@ module ivisnav_core #(
 
     assign o_state = state;
 
-    // residual stage control (S_RES): load on pass 0, start on later passes
+    // matrix-vector stage control: RES loads (pass 0) or starts the
+    // residual; MV starts the correction once P_fx is complete
     assign mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign mv_start = (state == S_RES) && (pass != 8'd0) && running;
-
-    // engine read address: P during SOL (pass 0), dx during DX
-    always @(*) begin
-        if (state == S_SOL)
-            e_ra = REG_P + ci[5:0];
-        else
-            e_ra = REG_DX + ci[5:0];
-    end
+    assign mv_start = ((state == S_RES) && (pass != 8'd0) && running)
+                   || ((state == S_MV) && running && pc_done);
 
 endmodule
 

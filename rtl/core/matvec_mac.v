@@ -1,17 +1,22 @@
 // matvec_mac.v: the matrix-vector MAC stage, r = base - M v, exact.
 //
-// Purpose: the refinement residual of docs/numerics.md ("Operation order",
-// step 5), r_j = (b_j << X_FRAC) - sum_l A_jl x_l, on the shared systolic
-// array (mac_array): one pass of TERMS terms, term l broadcasting v_l and
-// giving lane j the word M[j][l]. The sums are exact (ACCW is sized by the
-// caller's bound); r is registered here and held until the next pass.
-// i_load instead sets r = base in one cycle (v = 0: the first pass of the
-// refinement, x = 0).
+// Purpose: the matrix-vector products of the refinement (docs/numerics.md,
+// "Operation order", step 5) on the shared systolic array (mac_array): one
+// pass of TERMS terms, term l broadcasting v_l and giving lane j the word
+// M[j][l]. The core runs it twice per refinement pass: the residual
+// r_j = (b_j << X_FRAC) - sum_l A_jl x_l, and the correction
+// sum_l P_jl r_l (i_neg, base 0). The sums are exact (ACCW is sized by the
+// caller's bound); the result is registered here and held until the next
+// pass. i_load instead sets r = base in one cycle (v = 0: the first pass of
+// the refinement, x = 0).
 //
 // Array port: o_arr_* drive the array's inputs while this stage owns it
 // (the caller multiplexes them with its other users; o_arr_valid is high
 // only for this stage's terms). i_arr_valid / i_arr_acc are the array's
 // outputs.
+//
+// Result: o_r = base - M v, or M v - base when i_neg is high in the cycle
+// the sums arrive (the caller holds it for the pass).
 //
 // Timing: i_start in cycle 0 issues term 0 at the edge ending cycle 0 and
 // term TERMS-1 at the edge ending cycle TERMS-1; the array's sums arrive
@@ -32,6 +37,7 @@ module matvec_mac #(
     input  wire                  i_reset,      // synchronous, active high
     input  wire                  i_start,      // one-cycle pulse: r = base - M v
     input  wire                  i_load,       // one-cycle pulse: r = base
+    input  wire                  i_neg,        // at the result: r = M v - base instead
     input  wire [ROWS*TERMS*MW-1:0] i_m_flat,  // M[j][l] at [(TERMS*j+l)*MW +: MW]
     input  wire [TERMS*VW-1:0]   i_v_flat,     // v[l] at [l*VW +: VW]
     input  wire [ROWS*ACCW-1:0]  i_base_flat,  // base[j] at [j*ACCW +: ACCW]
@@ -139,8 +145,9 @@ module matvec_mac #(
             if (i_load)
                 o_r_flat[j*ACCW +: ACCW] <= i_base_flat[j*ACCW +: ACCW];
             else if (waiting && i_arr_valid)
-                o_r_flat[j*ACCW +: ACCW] <= i_base_flat[j*ACCW +: ACCW]
-                                          - i_arr_acc[j*ACCW +: ACCW];
+                o_r_flat[j*ACCW +: ACCW] <= i_neg
+                    ? i_arr_acc[j*ACCW +: ACCW] - i_base_flat[j*ACCW +: ACCW]
+                    : i_base_flat[j*ACCW +: ACCW] - i_arr_acc[j*ACCW +: ACCW];
         end
     end
 

@@ -60,7 +60,7 @@ pub const SEQUENCER: Fsm = Fsm {
     rtl: "rtl/core/ivisnav_core.v",
     port: "o_state",
     states: &[
-        "IDLE", "P1", "P2", "CA", "INV", "RES", "CR", "SOL", "DX", "UPD", "ADD", "OUT",
+        "IDLE", "P1", "P2", "CA", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
     ],
     arcs: &[
         arc(0, 1, "start pulse"),
@@ -70,9 +70,9 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(4, 11, "INV done, pivot or variance test: SINGULAR"),
         arc(4, 5, "INV done, not singular"),
         arc(5, 6, "residual formed"),
-        arc(6, 7, "6th residual conversion written, SOLVE started"),
-        arc(7, 8, "SOLVE done"),
-        arc(8, 9, "6th correction converted"),
+        arc(6, 7, "residual in block fixed point"),
+        arc(7, 8, "correction P r summed on the array"),
+        arc(8, 9, "6th correction shifted into the x format"),
         arc(9, 11, "step refused: ILL_COND"),
         arc(9, 10, "step accepted"),
         arc(10, 11, "last pass applied"),

@@ -518,7 +518,7 @@ impl RtlCore {
     /// The expected start-to-done count: the full top's CYCLES register
     /// counts the cycle from the START write to the datapath's start pulse.
     fn expected_cycles(&self, inp: &CoreInput, want: &CoreOutput, progs: Programs) -> u64 {
-        let c = cases::expected_cycles(&self.params, inp, want, progs.inv, progs.solve);
+        let c = cases::expected_cycles(&self.params, inp, want, progs.inv);
         match self.dut {
             Dut::Full(_) => c,
             Dut::Datapath(_) => c - u64::from(core_model::START_TO_PULSE),
@@ -526,19 +526,15 @@ impl RtlCore {
     }
 }
 
-/// The engine program lengths (for the expected CYCLES).
+/// The engine program length (for the expected CYCLES).
 #[derive(Debug, Clone, Copy)]
 struct Programs {
     inv: usize,
-    solve: usize,
 }
 
 fn programs() -> Result<Programs, FuzzError> {
     let p = fpe::programs().map_err(|e| FuzzError::Harness(format!("engine programs: {e}")))?;
-    Ok(Programs {
-        inv: p[0].len(),
-        solve: p[1].len(),
-    })
+    Ok(Programs { inv: p[0].len() })
 }
 
 /// What the RTL did in one run.

@@ -18,15 +18,11 @@ fn inv() -> usize {
     ivisnav_model::fpe::programs().expect("schedule")[0].len()
 }
 
-fn sol() -> usize {
-    ivisnav_model::fpe::programs().expect("schedule")[1].len()
-}
-
 /// CYCLES of a clean N = 6 run with a diagonal W (the bench-top's):
 /// CONFIG2's full-W figure less the N^2 - N = 30 terms P1 skips, plus the
 /// START write's cycle.
 fn clean_diag_cycles() -> u64 {
-    ivisnav_model::core_model::nominal_latency(&Default::default(), inv(), sol()) - 30 + 1
+    ivisnav_model::core_model::nominal_latency(&Default::default(), inv()) - 30 + 1
 }
 
 fn first_samples(k: usize) -> String {
@@ -367,8 +363,7 @@ fn wrong_n_for_the_build_exits_1_and_7_rows_use_the_n8_build() {
     let progs = ivisnav_model::fpe::programs().expect("schedule");
     // a diagonal W (the sigma column): the N = 8 build's full-W latency
     // less the N^2 - N = 56 terms P1 skips, plus the START write's cycle
-    let nominal =
-        ivisnav_model::core_model::nominal_latency(&n8, progs[0].len(), progs[1].len()) - 56 + 1;
+    let nominal = ivisnav_model::core_model::nominal_latency(&n8, progs[0].len()) - 56 + 1;
     assert_eq!(row[8], nominal.to_string(), "N = 8 build's CYCLES");
 }
 

@@ -119,12 +119,8 @@ fn small_campaign_passes_and_records_every_case() {
     // a clean run on the N = 6 build: CONFIG2's full-W latency less the
     // N^2 - N terms P1 skips for the generators' diagonal W
     let progs = ivisnav_model::fpe::programs().expect("schedule");
-    let clean6 = ivisnav_model::core_model::nominal_latency(
-        &Default::default(),
-        progs[0].len(),
-        progs[1].len(),
-    ) - 30
-        + 1;
+    let clean6 =
+        ivisnav_model::core_model::nominal_latency(&Default::default(), progs[0].len()) - 30 + 1;
     let clean6 = clean6.to_string();
     assert!(fields.iter().any(|f| f[6] == "solved" && f[7] == clean6));
     for f in fields.iter().filter(|f| f[6] == "solved") {

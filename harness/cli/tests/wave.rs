@@ -89,12 +89,8 @@ fn a_benchtop_sample_is_traced_whole() {
     // CYCLES register: the full-W nominal (CONFIG2) less the N^2 - N terms
     // P1 skips for the bench-top's diagonal W
     let progs = ivisnav_model::fpe::programs().expect("schedule");
-    let lat = ivisnav_model::core_model::nominal_latency(
-        &Default::default(),
-        progs[0].len(),
-        progs[1].len(),
-    ) - 30
-        + 1;
+    let lat =
+        ivisnav_model::core_model::nominal_latency(&Default::default(), progs[0].len()) - 30 + 1;
     assert!(
         stdout.contains(&format!(": {lat} cycles (CYCLES register: {lat})")),
         "{stdout}"

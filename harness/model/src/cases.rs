@@ -306,10 +306,8 @@ pub fn expected_cycles(
     inp: &CoreInput,
     want: &CoreOutput,
     inv_len: usize,
-    solve_len: usize,
 ) -> u64 {
-    core_model::latency(params, inp, want, inv_len, solve_len)
-        + u64::from(core_model::START_TO_PULSE)
+    core_model::latency(params, inp, want, inv_len) + u64::from(core_model::START_TO_PULSE)
 }
 
 /// Checks one case: `got` is what the RTL produced for the register image

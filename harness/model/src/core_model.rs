@@ -25,7 +25,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::fixed::{self, FixFormat};
-use crate::fp32::{self, Flags};
+use crate::fp32;
 
 /// Width of the input registers (H, W, y): Q1.31.
 pub const IN_FRAC: i32 = 31;
@@ -312,18 +312,103 @@ pub fn fp32_gt(x: u32, y: u32) -> bool {
     key(x) > key(y)
 }
 
-/// `dx = P r` in binary32: for each j, `s = P_j0 * r_0`, then
-/// `s = s + P_jl * r_l` for l = 1..6.
-pub fn solve_p(p: &[u32; 21], r: &[u32; 6]) -> [u32; 6] {
-    let mut dx = [0u32; 6];
-    for (j, d) in dx.iter_mut().enumerate() {
-        let mut s = fp32::mul(p[tri_index(j, 0)], r[0]).0;
-        for l in 1..6 {
-            s = fp32::add(s, fp32::mul(p[tri_index(j, l)], r[l]).0).0;
-        }
-        *d = s;
+/// Step 5a: P as block fixed point for the correction pass on the array.
+/// The scale is byte-granular: `q_P = floor((172 - E_max) / 8)` with
+/// `E_max` the largest biased exponent of the 21 entries, so that
+/// `P_fx = round(P 2^(8 q_P))` (to nearest even, by `fp2fix` at the x
+/// format on `P 2^(8 q_P - X_FRAC)`, an exact exponent change; entries
+/// whose adjusted exponent would be <= 0 are 0, which is what rounding
+/// gives) has `2^38 <= max |P_fx| < 2^46`. `None` when an entry is not
+/// finite (`E_max = 255`): the core then reports SINGULAR.
+pub fn p_fixed(p: &[u32; 21], xfmt: FixFormat) -> Option<(i32, [i128; 21])> {
+    let e_max = p
+        .iter()
+        .map(|&v| ((v >> 23) & 0xFF) as i32)
+        .max()
+        .unwrap_or(0);
+    if e_max == 0xFF {
+        return None;
     }
-    dx
+    let q_p = (172 - e_max).div_euclid(8);
+    let mut out = [0i128; 21];
+    for (o, &v) in out.iter_mut().zip(p) {
+        let e = ((v >> 23) & 0xFF) as i32;
+        let e_adj = e + 8 * q_p - xfmt.frac;
+        if e == 0 || e_adj <= 0 {
+            continue;
+        }
+        let bits = (v & 0x807F_FFFF) | ((e_adj as u32) << 23);
+        *o = fixed::f32_to_fix(bits, xfmt).0;
+    }
+    Some((q_p, out))
+}
+
+/// Step 5b: the residual as block fixed point. `L` is the largest bit
+/// length of `r_j` (of `!r_j` when negative); `q_r = max(0, ceil((L - 46)
+/// / 8))` and `r_blk_j = round_half_up(r_j, 8 q_r)`, so `|r_blk| <= 2^46`.
+pub fn residual_block(r: &[i128; 6]) -> (i32, [i128; 6]) {
+    let len = r
+        .iter()
+        .map(|&v| 128 - (v ^ (v >> 127)).leading_zeros() as i32)
+        .max()
+        .unwrap_or(0);
+    let q_r = if len <= 46 { 0 } else { (len - 46 + 7) / 8 };
+    (q_r, r.map(|v| round_half_up(v, 8 * q_r as u32)))
+}
+
+/// Step 5c: the correction `dx = P r` on the array, in the x format:
+/// `acc_j = sum_l P_fx[j][l] r_blk_l` (exact), then
+/// `dx_j = sat(round_half_up(acc_j 2^-sh))` with
+/// `sh = A_FRAC + 8 (q_P - q_r)` (a left shift, exact, when `sh <= 0`).
+/// Returns dx and whether any channel saturated.
+pub fn correction(
+    pfx: &[i128; 21],
+    q_p: i32,
+    rblk: &[i128; 6],
+    q_r: i32,
+    afmt: FixFormat,
+    xfmt: FixFormat,
+) -> ([i128; 6], bool) {
+    let sh = afmt.frac + 8 * (q_p - q_r);
+    let mut ovf = false;
+    let mut dx = [0i128; 6];
+    for (j, d) in dx.iter_mut().enumerate() {
+        let acc: i128 = (0..6)
+            .map(|l| pfx[tri_index(j.min(l), j.max(l))] * rblk[l])
+            .sum();
+        // |acc| < 2^95: a right shift of 97 or more rounds to 0
+        let v = if sh >= 1 {
+            if sh >= 100 {
+                0
+            } else {
+                round_half_up(acc, sh as u32)
+            }
+        } else if acc == 0 {
+            0
+        } else {
+            let bits = 128 - acc.unsigned_abs().leading_zeros() as i32;
+            if bits - sh > 100 {
+                // far beyond the 48-bit x format
+                if acc > 0 {
+                    i128::MAX
+                } else {
+                    i128::MIN
+                }
+            } else {
+                acc << (-sh)
+            }
+        };
+        *d = if v > xfmt.max_raw() {
+            ovf = true;
+            xfmt.max_raw()
+        } else if v < xfmt.min_raw() {
+            ovf = true;
+            xfmt.min_raw()
+        } else {
+            v
+        };
+    }
+    (dx, ovf)
 }
 
 /// The refinement guard: a step is refused when it did not halve the
@@ -344,7 +429,6 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let (a, b) = normal_equations(p, inp);
     let afmt = p.a_fmt();
     let xfmt = p.x_fmt();
-    let rfmt = p.r_fmt();
     let mut af = [[0u32; 6]; 6];
     for i in 0..6 {
         for j in 0..=i {
@@ -364,26 +448,31 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
             passes: 0,
         };
     }
+    let Some((q_p, pfx)) = p_fixed(&pm, xfmt) else {
+        flags.singular = true;
+        return CoreOutput {
+            x: [0; 6],
+            p: [0; 21],
+            flags,
+            passes: 0,
+        };
+    };
     let mut x = [0i128; 6];
     let mut prev_max: u128 = 0;
     let mut passes = 0;
     for pass in 0..p.iters {
-        let mut r = [0u32; 6];
+        let mut r = [0i128; 6];
         for j in 0..6 {
             let mut acc = b[j] << xfmt.frac;
             for l in 0..6 {
                 acc -= a[j][l] * x[l];
             }
-            r[j] = fixed::fix_to_f32(acc, rfmt).0;
+            r[j] = acc;
         }
-        let dxf = solve_p(&pm, &r);
-        let mut dx = [0i128; 6];
-        for j in 0..6 {
-            let (v, f) = fixed::f32_to_fix(dxf[j], xfmt);
-            if f.contains(Flags::OF) || f.contains(Flags::NV) {
-                flags.overflow = true;
-            }
-            dx[j] = v;
+        let (q_r, rblk) = residual_block(&r);
+        let (dx, ovf) = correction(&pfx, q_p, &rblk, q_r, afmt, xfmt);
+        if ovf {
+            flags.overflow = true;
         }
         let this_max = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
         let x_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
@@ -435,30 +524,26 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// "Latency"): `1 + (P1 + 5) + (6N + 5) + 10 + (INV + 3)` with P1 = N^2
 /// terms (N for a diagonal W, [`w_is_diagonal`]) and CA overlapped with P2
 /// (10 = the last row's 6 conversions, 3 cycles of conversion latency and
-/// the engine write), then, unless SINGULAR,
-/// pass 0 `1 + 10 + (SOLVE + 3) + 10 + 2`, each later applied pass
-/// `11 + 10 + (SOLVE + 3) + 10 + 2`, a refused pass `11 + 10 + (SOLVE + 3) +
-/// 10 + 1`, and finally 11 for the output stage (6 x conversions; P is
-/// copied out during the first SOLVE, which needs SOLVE + 3 >= 21). INV and
-/// SOLVE are the engine program lengths of [`crate::fpe::programs`].
-pub fn latency(
-    p: &CoreParams,
-    inp: &CoreInput,
-    out: &CoreOutput,
-    inv_len: usize,
-    solve_len: usize,
-) -> u64 {
-    debug_assert!(solve_len + 3 >= 21, "P copy-out must fit in SOLVE");
+/// the engine write), then, unless SINGULAR:
+/// - pass 0: `25 + 11 + 7 + 2`: PC converts P's 21 entries (21 + 3 + 1,
+///   with pass 0's one-cycle RES and three-cycle BLK behind it), MV (6 terms
+///   + 4 + 1), DXS (6 + 1), UPD and ADD;
+/// - each later applied pass `11 + 3 + 11 + 7 + 2` (RES, BLK, MV, DXS, UPD
+///   and ADD), a refused one `11 + 3 + 11 + 7 + 1`;
+///
+/// and finally 11 for the output stage (6 x conversions). INV is the engine
+/// program length of [`crate::fpe::programs`].
+pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
-    let (inv, sol) = (inv_len as u64, solve_len as u64);
+    let inv = inv_len as u64;
     let p1 = if w_is_diagonal(inp) { n } else { n * n };
     let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3);
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 1 + 10 + (sol + 3) + 10 + 2; // pass 0 is always applied
-        c += passes.saturating_sub(1) * (11 + 10 + (sol + 3) + 10 + 2);
+        c += 25 + 11 + 7 + 2; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (11 + 3 + 11 + 7 + 2);
         if out.flags.ill_conditioned {
-            c += 11 + 10 + (sol + 3) + 10 + 1;
+            c += 11 + 3 + 11 + 7 + 1;
         }
     }
     c + 11
@@ -466,7 +551,7 @@ pub fn latency(
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the
 /// CONFIG2 value. A diagonal W takes N^2 - N cycles less.
-pub fn nominal_latency(p: &CoreParams, inv_len: usize, solve_len: usize) -> u64 {
+pub fn nominal_latency(p: &CoreParams, inv_len: usize) -> u64 {
     let clean = CoreOutput {
         x: [0; 6],
         p: [0; 21],
@@ -478,7 +563,7 @@ pub fn nominal_latency(p: &CoreParams, inv_len: usize, solve_len: usize) -> u64 
         w: vec![vec![1; p.n]; p.n],
         y: vec![0; p.n],
     };
-    latency(p, &full, &clean, inv_len, solve_len)
+    latency(p, &full, &clean, inv_len)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! The binary32 engine's programs, their static schedule and ROM.
 //!
-//! The LDL^T inverse and the `dx = P r` solve run on `rtl/core/fpe.v`, a
+//! The LDL^T inverse runs on `rtl/core/fpe.v`, a
 //! small statically scheduled engine: a 64-entry register file, one
 //! multiplier, one adder/subtractor, one reciprocal unit (`1 / b` through
 //! `fp32_div`) and a misc unit (sign flip, pivot compare). This module owns:
@@ -115,10 +115,6 @@ pub mod layout {
     pub const TINY: usize = 2;
     /// P (21 entries, upper triangle row-major), written by INV.
     pub const P: usize = 3;
-    /// dx (6), written by SOLVE.
-    pub const DX: usize = 24;
-    /// r (6), loaded before SOLVE.
-    pub const R: usize = 30;
     /// A lower triangle (21, index tri_index(j, i) for i >= j), loaded before INV.
     pub const A: usize = 36;
     /// First register never pinned.
@@ -157,7 +153,7 @@ pub struct Program {
     /// Registers the program reads as inputs (pinned inputs).
     pub inputs: Vec<usize>,
     /// Registers that are live and read-only during the program and must
-    /// not be used for temporaries (e.g. P during SOLVE).
+    /// not be used for temporaries.
     pub reserved: Vec<usize>,
 }
 
@@ -249,26 +245,6 @@ pub fn inv_program() -> Program {
         p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
     }
     p.inputs = (0..21).map(|k| A + k).collect();
-    p
-}
-
-/// The `dx = P r` program.
-pub fn solve_program() -> Program {
-    use layout::*;
-    let mut p = Program {
-        name: "solve",
-        ..Program::default()
-    };
-    for j in 0..6 {
-        let mut s = p.push(Kind::Mul, Src::Reg(P + tri_index(j, 0)), Src::Reg(R));
-        for l in 1..6 {
-            let prod = p.push(Kind::Mul, Src::Reg(P + tri_index(j, l)), Src::Reg(R + l));
-            s = p.push(Kind::Add, s, prod);
-        }
-        p.pin(s, DX + j);
-    }
-    p.inputs = (0..6).map(|k| R + k).collect();
-    p.reserved = (0..21).map(|k| P + k).collect();
     p
 }
 
@@ -756,9 +732,10 @@ pub fn encode(slot: &Issue, end: bool) -> u128 {
     w
 }
 
-/// Both programs scheduled, in ROM order (INV first).
+/// The engine's programs scheduled, in ROM order (the LDL^T inverse, INV;
+/// the correction `dx = P r` runs on the MAC array).
 pub fn programs() -> Result<Vec<Schedule>, SchedError> {
-    Ok(vec![schedule(&inv_program())?, schedule(&solve_program())?])
+    Ok(vec![schedule(&inv_program())?])
 }
 
 #[cfg(test)]
@@ -818,20 +795,13 @@ mod tests {
             for k in 0..21 {
                 assert_eq!(regs[layout::P + k], p_model[k], "P[{k}] seed {seed}");
             }
-            let r: [u32; 6] = core::array::from_fn(|j| (0.5 - j as f32 * 0.1).to_bits());
-            regs[layout::R..layout::R + 6].copy_from_slice(&r);
-            run_schedule(&progs[1], &mut regs);
-            let dx = core_model::solve_p(&p_model, &r);
-            for j in 0..6 {
-                assert_eq!(regs[layout::DX + j], dx[j], "dx[{j}]");
-            }
         }
     }
 
     #[test]
     fn schedule_lengths_and_registers() {
         let progs = programs().expect("schedulable");
-        for (s, prog) in progs.iter().zip([inv_program(), solve_program()]) {
+        for (s, prog) in progs.iter().zip([inv_program()]) {
             let used = s.reg.iter().flatten().max().copied().unwrap_or(0);
             let muls = prog.ops.iter().filter(|o| o.kind == Kind::Mul).count();
             eprintln!(
@@ -843,6 +813,29 @@ mod tests {
             assert!(critical_path(&prog) <= s.len());
             assert!(used < layout::NREG);
         }
+    }
+
+    /// The core collects P from the engine's write ports during INV
+    /// (rtl/core/ivisnav_core.v, "P: collected during INV"): that is only
+    /// right if each P register is written exactly once in the program, by
+    /// the operation pinned to it.
+    #[test]
+    fn p_registers_are_written_once() {
+        let progs = programs().expect("schedulable");
+        let inv = &progs[0];
+        let mut writes = [0usize; 21];
+        for slot in &inv.slots {
+            for (u, unit) in Unit::ALL.iter().enumerate() {
+                let Some(op) = slot.ops[u] else { continue };
+                if *unit == Unit::Misc && op.flag {
+                    continue; // compares write nothing
+                }
+                if (layout::P..layout::P + 21).contains(&op.dst) {
+                    writes[op.dst - layout::P] += 1;
+                }
+            }
+        }
+        assert_eq!(writes, [1; 21], "writes per P register");
     }
 
     #[test]
@@ -867,15 +860,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    /// The core copies P out of the engine while the first SOLVE runs, one
-    /// word per cycle (rtl/core/ivisnav_core.v, S_SOL): the 21 words need
-    /// SOLVE + 3 >= 21 cycles.
-    #[test]
-    fn solve_is_long_enough_for_the_p_copy_out() {
-        let progs = programs().expect("schedulable");
-        assert!(progs[1].len() + 3 >= 21, "SOLVE {} slots", progs[1].len());
     }
 
     #[test]

@@ -35,15 +35,12 @@ pub struct ModelDevice {
     cycles: u32,
     irq_en: bool,
     inv_len: usize,
-    solve_len: usize,
 }
 
 impl ModelDevice {
     /// A device built like `ivisnav_top` with these parameters.
     pub fn new(params: CoreParams) -> ModelDevice {
-        let (inv_len, solve_len) = fpe::programs()
-            .map(|p| (p[0].len(), p[1].len()))
-            .unwrap_or((0, 0));
+        let inv_len = fpe::programs().map(|p| p[0].len()).unwrap_or(0);
         let n = params.n;
         ModelDevice {
             params,
@@ -62,7 +59,6 @@ impl ModelDevice {
             cycles: 0,
             irq_en: false,
             inv_len,
-            solve_len,
         }
     }
 
@@ -106,8 +102,7 @@ impl RegisterBus for ModelDevice {
             }
             .to_word(),
             Reg::Config2 => {
-                core_model::nominal_latency(p, self.inv_len, self.solve_len) as u32
-                    + core_model::START_TO_PULSE
+                core_model::nominal_latency(p, self.inv_len) as u32 + core_model::START_TO_PULSE
             }
             Reg::Ctrl => {
                 if self.irq_en {
@@ -146,14 +141,10 @@ impl RegisterBus for ModelDevice {
                 }
                 if value & ctrl::START != 0 {
                     self.out = core_model::run(&self.params, &self.input);
-                    self.cycles = core_model::latency(
-                        &self.params,
-                        &self.input,
-                        &self.out,
-                        self.inv_len,
-                        self.solve_len,
-                    ) as u32
-                        + core_model::START_TO_PULSE;
+                    self.cycles =
+                        core_model::latency(&self.params, &self.input, &self.out, self.inv_len)
+                            as u32
+                            + core_model::START_TO_PULSE;
                     self.state = State::Done;
                 } else if value & ctrl::CLEAR != 0 && self.state == State::Done {
                     self.state = State::Idle;

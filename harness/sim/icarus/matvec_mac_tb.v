@@ -1,7 +1,8 @@
 // matvec_mac_tb.v: self-checking Icarus Verilog testbench of matvec_mac.v
 // on mac_array.
 //
-// Purpose: runs PASSES residual passes r = base - M v with seeded random
+// Purpose: runs PASSES passes r = base - M v (every third with i_neg:
+// r = M v - base) with seeded random
 // full-range operands (and some at the extremes: all words the most
 // negative value), back to back and with idle gaps, plus i_load passes
 // (r = base), and checks every r_j against wide signed arithmetic in the
@@ -24,7 +25,7 @@ module matvec_mac_tb;
 
     reg                      clk = 1'b0;
     reg                      rst = 1'b1;
-    reg                      start = 1'b0, load = 1'b0;
+    reg                      start = 1'b0, load = 1'b0, neg = 1'b0;
     reg  [ROWS*TERMS*MW-1:0] m;
     reg  [TERMS*VW-1:0]      v;
     reg  [ROWS*ACCW-1:0]     base;
@@ -36,7 +37,7 @@ module matvec_mac_tb;
 
     matvec_mac #(.ROWS(ROWS), .TERMS(TERMS), .LANES(LANES), .MW(MW), .VW(VW),
                  .ACCW(ACCW)) dut (
-        .i_clk(clk), .i_reset(rst), .i_start(start), .i_load(load),
+        .i_clk(clk), .i_reset(rst), .i_start(start), .i_load(load), .i_neg(neg),
         .i_m_flat(m), .i_v_flat(v), .i_base_flat(base),
         .o_arr_valid(av), .o_arr_first(af), .o_arr_last(al), .o_arr_a(aa), .o_arr_b(ab),
         .i_arr_valid(ov), .i_arr_acc(acc), .o_busy(busy), .o_done(done), .o_r_flat(r));
@@ -77,6 +78,7 @@ module matvec_mac_tb;
                 btmp = {$random(seed), $random(seed), $random(seed), $random(seed)};
                 base[j*ACCW +: ACCW] = btmp >>> 2;
             end
+            neg = (p % 3 == 1);
             if (p % 5 == 4) begin
                 // r = base in the load cycle
                 load <= 1'b1;
@@ -119,6 +121,7 @@ module matvec_mac_tb;
                              * $signed({{(ACCW-VW){v[l*VW+VW-1]}}, v[l*VW +: VW]});
                         want = want - prod;
                     end
+                    if (neg) want = -want;
                     if ($signed(r[j*ACCW +: ACCW]) !== want) begin
                         errors = errors + 1;
                         if (errors < 8)

@@ -126,8 +126,7 @@ fn n8_top_through_the_driver() {
         let raw = est.run_image(&s.input).expect("run");
         let want = core_model::run(&params, &s.input);
         assert_eq!(raw.out, want, "N = {} problem {done}", g.problem.n());
-        let lat =
-            core_model::latency(&params, &s.input, &want, progs[0].len(), progs[1].len()) as u32;
+        let lat = core_model::latency(&params, &s.input, &want, progs[0].len()) as u32;
         assert_eq!(raw.cycles, lat + core_model::START_TO_PULSE);
         done += 1;
     }

@@ -10,19 +10,17 @@ use ivisnav_model::quantize;
 mod common;
 use common::Core;
 
-fn lens() -> (usize, usize) {
-    let progs = ivisnav_model::fpe::programs().expect("schedule");
-    (progs[0].len(), progs[1].len())
+fn inv_len() -> usize {
+    ivisnav_model::fpe::programs().expect("schedule")[0].len()
 }
 
 fn check(core: &mut Core, params: &CoreParams, inp: &CoreInput, what: &str) -> u64 {
     let (got, cycles) = core.run(inp);
     let want = core_model::run(params, inp);
     assert_eq!(got, want, "{what}: RTL and model differ");
-    let (inv, sol) = lens();
     assert_eq!(
         cycles,
-        core_model::latency(params, inp, &want, inv, sol),
+        core_model::latency(params, inp, &want, inv_len()),
         "{what}: latency model"
     );
     cycles
@@ -49,7 +47,7 @@ fn benchtop_samples_match_model() {
         max_cycles = max_cycles.max(c);
     }
     const NAMES: [&str; 12] = [
-        "IDLE", "P1", "P2", "CA", "INV", "RES", "CR", "SOL", "DX", "UPD", "ADD", "OUT",
+        "IDLE", "P1", "P2", "CA", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
     ];
     let breakdown: Vec<String> = NAMES
         .iter()
@@ -105,10 +103,9 @@ fn random_problems_match_model_n6_and_n8() {
                 "{top} case {case} ({:?}): RTL and model differ",
                 g.family
             );
-            let (inv, sol) = lens();
             assert_eq!(
                 cycles,
-                core_model::latency(&params, &s.input, &want, inv, sol),
+                core_model::latency(&params, &s.input, &want, inv_len()),
                 "{top} case {case}: latency model"
             );
             if core_model::w_is_diagonal(&s.input) {

@@ -1,5 +1,5 @@
 //! The binary32 engine (`rtl/core/fpe.v` running `fpe_rom.vh`) against the
-//! bit-true model: the LDL^T inverse and the `P r` solve of
+//! bit-true model: the LDL^T inverse of
 //! `ivisnav_model::core_model`, bit for bit, on random symmetric matrices
 //! (well conditioned, ill conditioned up to cond ~1e9, indefinite, singular),
 //! plus the run length in cycles.
@@ -127,7 +127,7 @@ fn random_symmetric(rng: &mut ChaCha8Rng, kind: usize) -> [[u32; 6]; 6] {
 #[test]
 fn engine_matches_model() {
     let progs = fpe::programs().expect("schedule");
-    let (inv_len, solve_len) = (progs[0].len() as u64, progs[1].len() as u64);
+    let inv_len = progs[0].len() as u64;
     let mut f = Fpe::new();
     let mut rng = ChaCha8Rng::seed_from_u64(0x0F9E);
     let cases = 300;
@@ -155,25 +155,10 @@ fn engine_matches_model() {
                 "case {case}: P[{k}] rtl {got:08x} model {want:08x}"
             );
         }
-        let r: [u32; 6] = core::array::from_fn(|_| (rng.gen_range(-1.0f32..1.0)).to_bits());
-        for (j, v) in r.iter().enumerate() {
-            f.write(layout::R + j, *v);
-        }
-        let (cycles, _) = f.run(progs[0].len());
-        assert_eq!(cycles, solve_len + 2, "SOLVE run length");
-        let dx = core_model::solve_p(&pm, &r);
-        for (j, want) in dx.iter().enumerate() {
-            let got = f.read(layout::DX + j);
-            assert_eq!(
-                got, *want,
-                "case {case}: dx[{j}] rtl {got:08x} model {want:08x}"
-            );
-        }
     }
     eprintln!(
-        "fpe: {cases} matrices ({singulars} flagged singular), INV {} cycles, SOLVE {} cycles",
-        inv_len + 2,
-        solve_len + 2
+        "fpe: {cases} matrices ({singulars} flagged singular), INV {} cycles",
+        inv_len + 2
     );
     assert!(singulars > 0 && singulars < cases, "flag coverage");
 }

@@ -31,7 +31,6 @@ struct Bench {
     est: Estimator<AxiLiteMaster>,
     params: CoreParams,
     inv_len: usize,
-    solve_len: usize,
     state: Port,
     irq: Port,
     stats: RunStats,
@@ -155,8 +154,7 @@ impl Bench {
     /// The model's output for an image and the CYCLES value it implies.
     fn expected(&self, inp: &CoreInput) -> (CoreOutput, u32) {
         let want = core_model::run(&self.params, inp);
-        let lat = core_model::latency(&self.params, inp, &want, self.inv_len, self.solve_len)
-            as u32
+        let lat = core_model::latency(&self.params, inp, &want, self.inv_len) as u32
             + core_model::START_TO_PULSE;
         (want, lat)
     }
@@ -742,7 +740,6 @@ pub(super) fn run_regression(
         est,
         params,
         inv_len: progs[0].len(),
-        solve_len: progs[1].len(),
         state,
         irq,
         stats: RunStats::default(),
