@@ -283,12 +283,18 @@ module ivisnav_core #(
     // ==================================================================
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
-    reg          cd_v;  reg [31:0]   cd_in;  reg [4:0] cd_tag [0:3];
-    wire         ca_ov, cx_ov, cd_ov;
-    wire [31:0]  ca_out, cx_out;
-    wire [47:0]  cd_out;
+    // PC converts three entries of P per cycle (PC_LANES fp2fix units)
+    localparam integer PC_LANES = 3;
+    reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries 3m .. 3m+2
+    reg  [31:0]  cd_in  [0:PC_LANES-1];
+    wire         ca_ov, cx_ov;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [3:0]   cd_flags;   // never raised: P_fx < 2^46 by the choice of q_P
+    wire [PC_LANES-1:0] cd_ov;      // the lanes run in step: lane 0's valid stands for all
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [31:0]  ca_out, cx_out;
+    wire [47:0]  cd_out [0:PC_LANES-1];
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [3:0]   cd_flags [0:PC_LANES-1];   // never raised: P_fx < 2^46 by the choice of q_P
     wire         e_busy;     // the sequencer waits for e_done instead
     /* verilator lint_on UNUSEDSIGNAL */
 
@@ -298,8 +304,13 @@ module ivisnav_core #(
     fix2fp #(.WIDTH(48), .FRAC(X_FRAC)) u_cx (.i_clk(i_clk), .i_reset(i_reset),
         .i_valid(cx_v), .i_fix(cx_in), .o_valid(cx_ov), .o_result(cx_out), .o_flags());
     /* verilator lint_on PINCONNECTEMPTY */
-    fp2fix #(.WIDTH(48), .FRAC(X_FRAC)) u_cd (.i_clk(i_clk), .i_reset(i_reset),
-        .i_valid(cd_v), .i_a(cd_in), .o_valid(cd_ov), .o_fix(cd_out), .o_flags(cd_flags));
+    generate
+        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_cd
+            fp2fix #(.WIDTH(48), .FRAC(X_FRAC)) u_cd (.i_clk(i_clk), .i_reset(i_reset),
+                .i_valid(cd_v), .i_a(cd_in[gi]), .o_valid(cd_ov[gi]), .o_fix(cd_out[gi]),
+                .o_flags(cd_flags[gi]));
+        end
+    endgenerate
 
     // tags travel with the 3-cycle conversions
     integer t;
@@ -352,17 +363,38 @@ module ivisnav_core #(
     wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
     reg  signed [9:0] q_p;
     reg        pc_run;             // PC conversions being issued
-    reg  [4:0] pc_k;               // next entry
-    reg  [4:0] pc_cnt;             // entries written back
-    wire       pc_done = (pc_cnt == 5'd21);
+    reg  [2:0] pc_m;               // next step: entries 3 pc_m .. 3 pc_m + 2
+    reg  [2:0] pc_cnt;             // steps written back
+    wire       pc_done = (pc_cnt == 3'd7);
     // entry k of P at scale 2^(8 q_P - X_FRAC), so that fp2fix at the x
     // format gives round(P 2^(8 q_P)); an adjusted exponent <= 0 is a zero
     // (its product with 2^X_FRAC is below 2^-91, which rounds to 0)
-    wire [31:0] pc_word = o_p_flat[pc_k*32 +: 32];
-    wire signed [12:0] pc_eadj = $signed({5'd0, pc_word[30:23]}) + $signed({q_p, 3'b000})
-                               - $signed(X_FRAC[12:0]);
-    wire [31:0] pc_in = ((pc_word[30:23] == 8'd0) || (pc_eadj <= 13'sd0))
-                      ? {pc_word[31], 31'd0} : {pc_word[31], pc_eadj[7:0], pc_word[22:0]};
+    // (o_p_flat as words: a word multiplexer, not a shifter over the bus)
+    wire [31:0] p_w [0:20];
+    generate
+        for (gi = 0; gi < 21; gi = gi + 1) begin : g_pw
+            assign p_w[gi] = o_p_flat[gi*32 +: 32];
+        end
+    endgenerate
+    wire [31:0] pc_in [0:PC_LANES-1];
+    generate
+        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_pcin
+            wire [31:0] words [0:7];   // entries gi, gi + 3, ..., gi + 18
+            genvar gm;
+            for (gm = 0; gm < 8; gm = gm + 1) begin : g_m
+                if (gm < 7) begin : g_v
+                    assign words[gm] = p_w[3*gm + gi];
+                end else begin : g_z
+                    assign words[gm] = 32'd0;
+                end
+            end
+            wire [31:0] pw = words[pc_m];
+            wire signed [12:0] eadj = $signed({5'd0, pw[30:23]}) + $signed({q_p, 3'b000})
+                                    - $signed(X_FRAC[12:0]);
+            assign pc_in[gi] = ((pw[30:23] == 8'd0) || (eadj <= 13'sd0))
+                             ? {pw[31], 31'd0} : {pw[31], eadj[7:0], pw[22:0]};
+        end
+    endgenerate
 
     // ==================================================================
     // BLK: the residual as block fixed point
@@ -493,8 +525,10 @@ module ivisnav_core #(
             dxs_v1  <= 1'b0;
 
             // P collected as the engine writes it (INV)
-            if (wm_p) o_p_flat[wm_k6[4:0]*32 +: 32] <= e_wm_data;
-            if (wo_p) o_p_flat[wo_k6[4:0]*32 +: 32] <= e_wo_data;
+            for (c = 0; c < 21; c = c + 1) begin
+                if (wm_p && wm_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wm_data;
+                if (wo_p && wo_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wo_data;
+            end
             if (state == S_INV) begin
                 if (wm_e >= wo_e) begin
                     if (wm_e > p_emax) p_emax <= wm_e;
@@ -507,14 +541,16 @@ module ivisnav_core #(
             // 0's RES and BLK; MV waits for pc_done)
             if (pc_run) begin
                 cd_v      <= 1'b1;
-                cd_in     <= pc_in;
-                cd_tag[0] <= pc_k;
-                pc_k      <= pc_k + 5'd1;
-                if (pc_k == 5'd20) pc_run <= 1'b0;
+                for (c = 0; c < PC_LANES; c = c + 1)
+                    cd_in[c] <= pc_in[c];
+                cd_tag[0] <= pc_m;
+                pc_m      <= pc_m + 3'd1;
+                if (pc_m == 3'd6) pc_run <= 1'b0;
             end
-            if (cd_ov) begin
-                pfx[cd_tag[3]] <= cd_out;
-                pc_cnt <= pc_cnt + 5'd1;
+            if (cd_ov[0]) begin
+                for (c = 0; c < PC_LANES; c = c + 1)
+                    pfx[3 * cd_tag[3] + c] <= cd_out[c];
+                pc_cnt <= pc_cnt + 3'd1;
             end
 
             // CA conversions and their engine writes (P2 and CA states)
@@ -550,7 +586,7 @@ module ivisnav_core #(
                 qa_cnt    <= 5'd0;
                 qa_run    <= 1'b1;
                 p_emax    <= 8'd0;
-                pc_cnt    <= 5'd0;
+                pc_cnt    <= 3'd0;
                 pass      <= 8'd0;
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
@@ -636,7 +672,7 @@ module ivisnav_core #(
                     ci <= 0; ck <= 0; cr <= 0;
                     q_p     <= q_p_next;
                     pc_run  <= 1'b1;
-                    pc_k    <= 5'd0;
+                    pc_m    <= 3'd0;
                 end
             end
             // ----------------------------------------------------------

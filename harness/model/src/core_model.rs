@@ -525,9 +525,9 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// terms (N for a diagonal W, [`w_is_diagonal`]) and CA overlapped with P2
 /// (10 = the last row's 6 conversions, 3 cycles of conversion latency and
 /// the engine write), then, unless SINGULAR:
-/// - pass 0: `25 + 11 + 7 + 2`: PC converts P's 21 entries (21 + 3 + 1,
-///   with pass 0's one-cycle RES and three-cycle BLK behind it), MV (6 terms
-///   + 4 + 1), DXS (6 + 1), UPD and ADD;
+/// - pass 0: `11 + 11 + 7 + 2`: PC converts P's 21 entries, three per
+///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and three-cycle BLK
+///   behind it), MV (6 terms + 4 + 1), DXS (6 + 1), UPD and ADD;
 /// - each later applied pass `11 + 3 + 11 + 7 + 2` (RES, BLK, MV, DXS, UPD
 ///   and ADD), a refused one `11 + 3 + 11 + 7 + 1`;
 ///
@@ -540,7 +540,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3);
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 25 + 11 + 7 + 2; // pass 0 is always applied
+        c += 11 + 11 + 7 + 2; // pass 0 is always applied
         c += passes.saturating_sub(1) * (11 + 3 + 11 + 7 + 2);
         if out.flags.ill_conditioned {
             c += 11 + 3 + 11 + 7 + 1;
@@ -569,6 +569,90 @@ pub fn nominal_latency(p: &CoreParams, inv_len: usize) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// P_fx's documented range and rounding: for P entries over many
+    /// binades, `2^38 <= max |P_fx| < 2^46` and every entry is within half
+    /// an LSB of `P 2^(8 q_P)`.
+    #[test]
+    fn p_fixed_range_and_rounding() {
+        let xfmt = CoreParams::default().x_fmt();
+        let mut seed = 0x1234_5678_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for _ in 0..2000 {
+            let top = (next() % 120) as i32 - 60; // largest entry ~2^top
+            let p: [u32; 21] = core::array::from_fn(|_| {
+                let e = top - (next() % 40) as i32;
+                let m = 1.0 + (next() % 1000) as f64 / 1000.0;
+                let v = m * 2f64.powi(e) * if next() % 2 == 0 { 1.0 } else { -1.0 };
+                (v as f32).to_bits()
+            });
+            let (q_p, pfx) = p_fixed(&p, xfmt).expect("finite");
+            let max = pfx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+            assert!((1 << 38..1 << 46).contains(&max), "max {max:#x} q_p {q_p}");
+            for (k, &v) in p.iter().enumerate() {
+                let exact = f64::from(f32::from_bits(v)) * 2f64.powi(8 * q_p);
+                assert!(
+                    (pfx[k] as f64 - exact).abs() <= 0.5,
+                    "entry {k}: {} vs {exact}",
+                    pfx[k]
+                );
+            }
+        }
+        // a non-finite entry has no scale
+        let mut p = [ONE; 21];
+        p[7] = 0x7F80_0000;
+        assert!(p_fixed(&p, xfmt).is_none());
+    }
+
+    /// r_blk's documented range: `|r_blk| <= 2^46`, the scale is the
+    /// smallest byte step that guarantees it from the bit length, and
+    /// rounding is half up.
+    #[test]
+    fn residual_block_range() {
+        for len in 0..99 {
+            for v in [(1i128 << len) - 1, -(1i128 << len), 1i128 << len.min(97)] {
+                let r = [v, 0, -3, 7, 0, 1];
+                let (q, b) = residual_block(&r);
+                assert!(b.iter().all(|x| x.unsigned_abs() <= 1 << 46), "len {len}");
+                assert!((0..=7).contains(&q));
+                if q > 0 {
+                    // the rule goes by bit length: one byte step less would
+                    // leave the largest at 2^46 or more
+                    let big = r.iter().map(|x| x.unsigned_abs()).max().unwrap_or(0);
+                    assert!(big >> (8 * (q - 1)) >= 1 << 46, "len {len} q {q}");
+                }
+                assert_eq!(b[0], round_half_up(v, 8 * q as u32));
+            }
+        }
+    }
+
+    /// The correction's shift in both directions, and its saturation.
+    #[test]
+    fn correction_shifts_and_saturates() {
+        let p = CoreParams::default();
+        let (afmt, xfmt) = (p.a_fmt(), p.x_fmt());
+        let mut pfx = [0i128; 21];
+        pfx[tri_index(0, 0)] = 1 << 40;
+        pfx[tri_index(1, 1)] = 3;
+        let rblk = [5, -(1 << 20), 0, 0, 0, 0];
+        // q_p = q_r: sh = A_FRAC = 41; acc_0 = 5 2^40 rounds to 3 (2.5 up)
+        let (dx, ovf) = correction(&pfx, 0, &rblk, 0, afmt, xfmt);
+        assert_eq!((dx[0], dx[1], ovf), (3, 0, false));
+        // sh = 41 - 48 = -7: left shift, exact: 5 2^40 2^7 saturates,
+        // -3 2^20 2^7 does not
+        let (dx, ovf) = correction(&pfx, 0, &rblk, 6, afmt, xfmt);
+        assert_eq!(dx[0], xfmt.max_raw());
+        assert_eq!(dx[1], -3 * (1 << 27));
+        assert!(ovf);
+        // sh far above the sum's width: zero
+        let (dx, ovf) = correction(&pfx, 20, &rblk, 0, afmt, xfmt);
+        assert_eq!((dx[0], dx[1], ovf), (0, 0, false));
+    }
 
     #[test]
     fn tri_index_is_row_major_upper() {
