@@ -187,18 +187,32 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     // Row captures of P1 (G) and P2 ([A | b]), rounded half up
     // ------------------------------------------------------------------
+    // G is dead after P2, so its first 21 words also hold P_fx, P in block
+    // fixed point (PC writes them after INV, three per cycle: step m gives
+    // words 3m .. 3m+2): pfx[k] is g_w[k].
     wire g_we  = (state == S_P1) && m_ovalid;
     wire ab_we = (state == S_P2) && m_ovalid;
+    wire        pc_wb;                  // PC results this cycle (step pc_wb_step)
+    wire [2:0]  pc_wb_step;
+    wire [47:0] pc_wb_val [0:2];
     genvar gr, gc;
     generate
         for (gc = 0; gc < NC; gc = gc + 1) begin : g_cap_col
             wire [47:0] g_val  = rhu(m_acc[gc*RW +: RW], G_SH);
             wire [47:0] ab_val = rhu(m_acc[gc*RW +: RW], A_SH);
             for (gr = 0; gr < N; gr = gr + 1) begin : g_cap_g
+                localparam integer GW = gr * NC + gc;   // word index
+                localparam integer GS = GW / 3;         // its PC step (GW < 21)
                 reg [47:0] q;
-                always @(posedge i_clk)
-                    if (g_we && cr == gr) q <= g_val;
-                assign g_w[gr*NC + gc] = q;
+                if (GW < 21) begin : g_pfx
+                    always @(posedge i_clk)
+                        if (g_we && cr == gr) q <= g_val;
+                        else if (pc_wb && pc_wb_step == GS[2:0]) q <= pc_wb_val[GW % 3];
+                end else begin : g_only
+                    always @(posedge i_clk)
+                        if (g_we && cr == gr) q <= g_val;
+                end
+                assign g_w[GW] = q;
             end
             for (gr = 0; gr < 6; gr = gr + 1) begin : g_cap_ab
                 reg [47:0] q;
@@ -253,18 +267,18 @@ module ivisnav_core #(
     wire              mv_busy;     // the sequencer waits for mv_done instead
     /* verilator lint_on UNUSEDSIGNAL */
     // the correction pass (MV) uses the same stage on P_fx, r_blk and base
-    // 0, with the sign flipped: acc = P_fx r_blk
+    // 0, with the sign flipped: acc = P_fx r_blk. P_fx lives in G's words
+    // (above); r_blk in dx's registers (written in BLK, read in MV; dx is
+    // written after MV, in DXS)
     wire mv_corr = (state == S_MV);
-    reg  [47:0] pfx  [0:20];       // P as block fixed point (PC)
-    reg  [47:0] rblk [0:5];        // r as block fixed point (BLK)
     generate
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_mv
             for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
                 localparam integer TI = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
                                                    : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
-                assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? pfx[TI] : ab_w[sr*NC + sc];
+                assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? g_w[TI] : ab_w[sr*NC + sc];
             end
-            assign mv_v[sr*48 +: 48]    = mv_corr ? rblk[sr] : x[sr];
+            assign mv_v[sr*48 +: 48]    = mv_corr ? dx[sr] : x[sr];
             assign mv_base[sr*RW +: RW] = mv_corr ? {RW{1'b0}}
                 : {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
             assign r[sr] = mv_r[sr*RW +: RW];
@@ -366,6 +380,11 @@ module ivisnav_core #(
     reg  [2:0] pc_m;               // next step: entries 3 pc_m .. 3 pc_m + 2
     reg  [2:0] pc_cnt;             // steps written back
     wire       pc_done = (pc_cnt == 3'd7);
+    assign pc_wb        = cd_ov[0];
+    assign pc_wb_step   = cd_tag[3];
+    assign pc_wb_val[0] = cd_out[0];
+    assign pc_wb_val[1] = cd_out[1];
+    assign pc_wb_val[2] = cd_out[2];
     // entry k of P at scale 2^(8 q_P - X_FRAC), so that fp2fix at the x
     // format gives round(P 2^(8 q_P)); an adjusted exponent <= 0 is a zero
     // (its product with 2^X_FRAC is below 2^-91, which rounds to 0)
@@ -401,15 +420,14 @@ module ivisnav_core #(
     // ==================================================================
     // L = bit length of the largest r_j (of ~r_j when negative), q_r =
     // max(0, ceil((L - 46) / 8)), r_blk = round_half_up(r, 8 q_r)
-    reg  [1:0]    bk;              // BLK step
-    reg  [RW-1:0] blk_or;          // OR of the sign-normalized residuals
+    reg           bk;              // BLK step
     reg  [2:0]    q_r;
     wire [6:0]    blk_lz;
-    lzc #(.WIDTH(RW)) u_blk_lzc (.i_data(blk_or), .o_count(blk_lz));
+    reg  [RW-1:0] blk_orv;         // OR of the sign-normalized residuals
+    lzc #(.WIDTH(RW)) u_blk_lzc (.i_data(blk_orv), .o_count(blk_lz));
     wire [6:0]    blk_len  = RW[6:0] - blk_lz;
     wire [5:0]    blk_over = blk_len[5:0] - 6'd46;        // L - 46 (< 64) when L > 46
     wire [2:0]    q_r_next = (blk_len <= 7'd46) ? 3'd0 : blk_over[5:3] + {2'b00, |blk_over[2:0]};
-    reg  [RW-1:0] blk_orv;
     integer bj;
     always @(*) begin
         blk_orv = {RW{1'b0}};
@@ -439,25 +457,32 @@ module ivisnav_core #(
     // ==================================================================
     // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + 8 (q_P - q_r)
     // ==================================================================
-    // A window of 150 bits: T = acc << 49, t = T >>> (sh + 48) keeps one
-    // fraction bit (floor(acc 2^(1 - sh))), then dx = (t + 1) >>> 1. sh + 48
-    // is clamped to 149 (the result is 0 there: |acc| < 2^95); below 0 the
-    // result is saturated unless acc = 0 (|acc 2^-sh| >= 2^49).
+    // Three stages per channel. A: a window of 150 bits, T = acc << 49,
+    // t = T >>> (sh + 48) keeps one fraction bit (floor(acc 2^(1 - sh)));
+    // only t's low 50 bits are kept, with a flag that the rest is its sign
+    // (t in [-2^49, 2^49)). sh + 48 is clamped to 149 (the result is 0
+    // there: |acc| < 2^95); below 0 the result is saturated unless acc = 0
+    // (|acc 2^-sh| >= 2^49). B: dx = (t + 1) >>> 1, saturated to 48 bits.
+    // C: dx written, the maxima of |dx| and |x| updated.
     localparam integer DW = 150;
     reg  signed [11:0] dxs_u;      // sh + 48
-    reg  [DW-1:0]      dxs_t;
-    reg                dxs_big, dxs_neg, dxs_v1;
-    reg  [2:0]         dxs_tag;
+    reg  [49:0]        dxs_t;
+    reg                dxs_hi, dxs_big, dxs_neg, dxs_v1, dxs_v2, dxs_ovf;
+    reg  [2:0]         dxs_tag, dxs_tag2;
+    reg  [47:0]        dxs_r;
     wire [RW-1:0]      dxs_acc = r[ci[2:0]];      // acc_j, held by matvec_mac
     wire [DW-1:0]      dxs_T   = {{(DW-RW-49){dxs_acc[RW-1]}}, dxs_acc, 49'd0};
     wire [7:0]         dxs_uc  = (dxs_u > 12'sd149) ? 8'd149 : dxs_u[7:0];
     wire signed [DW-1:0] dxs_shr = $signed(dxs_T) >>> dxs_uc;   // own signed context
-    wire [DW-1:0]      dxs_w   = dxs_t + {{(DW-1){1'b0}}, 1'b1};
-    wire [DW-1:0]      dxs_p   = {dxs_w[DW-1], dxs_w[DW-1:1]};
-    wire               dxs_fit = (&dxs_p[DW-1:47]) || !(|dxs_p[DW-1:47]);
+    wire               dxs_hi_a = (&dxs_shr[DW-1:49]) || !(|dxs_shr[DW-1:49]);
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [50:0]        dxs_w   = {dxs_t[49], dxs_t} + 51'd1;   // bit 0 is shifted out
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [49:0]        dxs_p   = dxs_w[50:1];
+    wire               dxs_fit = dxs_hi && ((&dxs_p[49:47]) || !(|dxs_p[49:47]));
     wire [47:0]        dxs_sat = dxs_neg ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
     wire [47:0]        dxs_res = (dxs_big || !dxs_fit) ? dxs_sat : dxs_p[47:0];
-    wire [47:0]        dxs_abs = dxs_res[47] ? (~dxs_res + 48'd1) : dxs_res;
+    wire [47:0]        dxs_abs = dxs_r[47] ? (~dxs_r + 48'd1) : dxs_r;
 
     // ==================================================================
     // Refinement bookkeeping
@@ -509,6 +534,7 @@ module ivisnav_core #(
             e_wr    <= 1'b0;
             pc_run  <= 1'b0;
             dxs_v1  <= 1'b0;
+            dxs_v2  <= 1'b0;
             o_x_flat <= {6*32{1'b0}};
             o_p_flat <= {21*32{1'b0}};
             o_flags  <= 3'd0;
@@ -523,6 +549,7 @@ module ivisnav_core #(
             e_start <= 1'b0;
             e_wr    <= 1'b0;
             dxs_v1  <= 1'b0;
+            dxs_v2  <= 1'b0;
 
             // P collected as the engine writes it (INV)
             for (c = 0; c < 21; c = c + 1) begin
@@ -547,11 +574,8 @@ module ivisnav_core #(
                 pc_m      <= pc_m + 3'd1;
                 if (pc_m == 3'd6) pc_run <= 1'b0;
             end
-            if (cd_ov[0]) begin
-                for (c = 0; c < PC_LANES; c = c + 1)
-                    pfx[3 * cd_tag[3] + c] <= cd_out[c];
+            if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
                 pc_cnt <= pc_cnt + 3'd1;
-            end
 
             // CA conversions and their engine writes (P2 and CA states)
             if (qa_go) begin
@@ -683,22 +707,21 @@ module ivisnav_core #(
                 running <= 1'b0;
                 if (mv_done) begin
                     state <= S_BLK;
-                    bk    <= 2'd0;
+                    bk    <= 1'b0;
                 end
             end
             // ----------------------------------------------------------
-            // BLK: 0: OR of the residuals; 1: q_r; 2: r_blk and sh
+            // BLK: 0: q_r (OR of the residuals, leading zeros); 1: r_blk
+            // (into dx's registers) and sh
             // (if/else rather than a nested case: harness/cli/src/fsm.rs
             // reads the arcs of this case statement up to its endcase)
             S_BLK: begin
-                bk <= bk + 2'd1;
-                if (bk == 2'd0) begin
-                    blk_or <= blk_orv;
-                end else if (bk == 2'd1) begin
+                bk <= 1'b1;
+                if (!bk) begin
                     q_r <= q_r_next;
                 end else begin
                     for (c = 0; c < 6; c = c + 1)
-                        rblk[c] <= blk_round(r[c], q_r);
+                        dx[c] <= blk_round(r[c], q_r);
                     // sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
                     dxs_u   <= $signed(A_FRAC[11:0] + 12'd48)
                              + $signed({{2{q_p[9]}}, q_p} <<< 3)
@@ -728,17 +751,24 @@ module ivisnav_core #(
                     dxs_tag <= ci[2:0];
                     dxs_neg <= dxs_acc[RW-1];
                     dxs_big <= (dxs_u < 12'sd0) && (|dxs_acc);
-                    dxs_t   <= (dxs_u < 12'sd0) ? {DW{1'b0}} : dxs_shr;
+                    dxs_t   <= (dxs_u < 12'sd0) ? 50'd0 : dxs_shr[49:0];
+                    dxs_hi  <= (dxs_u < 12'sd0) || dxs_hi_a;
                     ci <= ci + 1;
                     if (ci == C5) running <= 1'b0;
                 end
                 if (dxs_v1) begin
-                    dx[dxs_tag] <= dxs_res;
-                    if (dxs_big || !dxs_fit) flag_ovf <= 1'b1;
+                    dxs_v2   <= 1'b1;
+                    dxs_tag2 <= dxs_tag;
+                    dxs_r    <= dxs_res;
+                    dxs_ovf  <= dxs_big || !dxs_fit;
+                end
+                if (dxs_v2) begin
+                    dx[dxs_tag2] <= dxs_r;
+                    if (dxs_ovf) flag_ovf <= 1'b1;
                     if (dxs_abs > this_max) this_max <= dxs_abs;
                     begin : xabs
                         reg [47:0] xa;
-                        xa = x[dxs_tag][47] ? (~x[dxs_tag] + 48'd1) : x[dxs_tag];
+                        xa = x[dxs_tag2][47] ? (~x[dxs_tag2] + 48'd1) : x[dxs_tag2];
                         if (xa > x_max) x_max <= xa;
                     end
                     if (cr == C5) begin

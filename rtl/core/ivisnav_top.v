@@ -66,7 +66,7 @@ module ivisnav_top #(
     // latency (core_model::latency) plus the cycle from the accepted START
     // write to the START pulse. A diagonal W takes N^2 - N cycles less.
     localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 10 + (FPE_INV_LEN + 3)
-                           + (11 + 11 + 7 + 2) + (ITERS - 1) * (11 + 3 + 11 + 7 + 2) + 11
+                           + (11 + 11 + 8 + 2) + (ITERS - 1) * (11 + 2 + 11 + 8 + 2) + 11
                            + 1;
 
     // ==================================================================

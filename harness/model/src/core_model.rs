@@ -525,11 +525,12 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// terms (N for a diagonal W, [`w_is_diagonal`]) and CA overlapped with P2
 /// (10 = the last row's 6 conversions, 3 cycles of conversion latency and
 /// the engine write), then, unless SINGULAR:
-/// - pass 0: `11 + 11 + 7 + 2`: PC converts P's 21 entries, three per
-///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and three-cycle BLK
-///   behind it), MV (6 terms + 4 + 1), DXS (6 + 1), UPD and ADD;
-/// - each later applied pass `11 + 3 + 11 + 7 + 2` (RES, BLK, MV, DXS, UPD
-///   and ADD), a refused one `11 + 3 + 11 + 7 + 1`;
+/// - pass 0: `11 + 11 + 8 + 2`: PC converts P's 21 entries, three per
+///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and two-cycle BLK
+///   behind it), MV (6 terms + 4 + 1), DXS (6 + 2, a three-stage shifter),
+///   UPD and ADD;
+/// - each later applied pass `11 + 2 + 11 + 8 + 2` (RES, BLK, MV, DXS, UPD
+///   and ADD), a refused one `11 + 2 + 11 + 8 + 1`;
 ///
 /// and finally 11 for the output stage (6 x conversions). INV is the engine
 /// program length of [`crate::fpe::programs`].
@@ -540,10 +541,10 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3);
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 11 + 11 + 7 + 2; // pass 0 is always applied
-        c += passes.saturating_sub(1) * (11 + 3 + 11 + 7 + 2);
+        c += 11 + 11 + 8 + 2; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (11 + 2 + 11 + 8 + 2);
         if out.flags.ill_conditioned {
-            c += 11 + 3 + 11 + 7 + 1;
+            c += 11 + 2 + 11 + 8 + 1;
         }
     }
     c + 11
