@@ -5,8 +5,9 @@
 // pass of K terms computes a row vector times a K x COLS matrix:
 //   acc_c = sum_k a_k * B[k][c].
 // The core uses it for G = W [H | y] (a = W_ik, B = [H | y]), for
-// [A | b] = H^T G (a = H_ij, B = G) and for the residual A x (a = x_l,
-// B = A). All sums are exact.
+// [A | b] = H^T G (a = H_ij, B = G), and through matvec_mac for the
+// residual A x (a = x_l, B = A^T) and the correction P r (a = r_l,
+// B = P). All sums are exact.
 //
 // Latency: 4 (mac_pe). o_valid pulses once per finished row.
 `default_nettype none

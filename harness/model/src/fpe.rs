@@ -674,60 +674,37 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
 /// Packs one slot into the 94-bit ROM word (layout in [`emit_rom`]'s header;
 /// `rtl/core/fpe.v` decodes it).
 pub fn encode(slot: &Issue, end: bool) -> u128 {
+    // per unit, MSB first: en, [flag], [a, fa], b, fb, dst; the fields a
+    // unit lacks are absent (not zero-filled)
+    const FIELDS: [(Unit, bool, bool); 4] = [
+        (Unit::Mul, false, true),  // en a fa b fb dst (25)
+        (Unit::Add, true, true),   // en sub a fa b fb dst (26)
+        (Unit::Rcp, false, false), // en b fb dst (16)
+        (Unit::Misc, true, true),  // en cmp a fa b fb dst (26)
+    ];
     let f = |v: usize| (v as u128) & 0x3F;
     let fw = |u: Option<Unit>| u.map_or(0, Unit::bypass_code);
-    let mut w: u128 = 0;
+    let mut w: u128 = u128::from(end);
     let mut put = |v: u128, bits: u32| {
         w = (w << bits) | (v & ((1u128 << bits) - 1));
     };
-    put(u128::from(end), 1);
-    // mul: en a fa b fb dst (25)
-    match slot.ops[Unit::Mul as usize] {
-        Some(o) => {
-            put(1, 1);
-            put(f(o.a), 6);
-            put(fw(o.fwd_a), 3);
-            put(f(o.b), 6);
-            put(fw(o.fwd_b), 3);
-            put(f(o.dst), 6);
-        }
-        None => put(0, 25),
-    }
-    // add: en sub a fa b fb dst (26)
-    match slot.ops[Unit::Add as usize] {
-        Some(o) => {
-            put(1, 1);
+    for (unit, has_flag, has_a) in FIELDS {
+        let width = 1 + u32::from(has_flag) + if has_a { 9 } else { 0 } + 15;
+        let Some(o) = slot.ops[unit as usize] else {
+            put(0, width);
+            continue;
+        };
+        put(1, 1);
+        if has_flag {
             put(u128::from(o.flag), 1);
+        }
+        if has_a {
             put(f(o.a), 6);
             put(fw(o.fwd_a), 3);
-            put(f(o.b), 6);
-            put(fw(o.fwd_b), 3);
-            put(f(o.dst), 6);
         }
-        None => put(0, 26),
-    }
-    // rcp: en b fb dst (16)
-    match slot.ops[Unit::Rcp as usize] {
-        Some(o) => {
-            put(1, 1);
-            put(f(o.b), 6);
-            put(fw(o.fwd_b), 3);
-            put(f(o.dst), 6);
-        }
-        None => put(0, 16),
-    }
-    // misc: en cmp a fa b fb dst (26)
-    match slot.ops[Unit::Misc as usize] {
-        Some(o) => {
-            put(1, 1);
-            put(u128::from(o.flag), 1);
-            put(f(o.a), 6);
-            put(fw(o.fwd_a), 3);
-            put(f(o.b), 6);
-            put(fw(o.fwd_b), 3);
-            put(f(o.dst), 6);
-        }
-        None => put(0, 26),
+        put(f(o.b), 6);
+        put(fw(o.fwd_b), 3);
+        put(f(o.dst), 6);
     }
     w
 }

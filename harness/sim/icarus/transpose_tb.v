@@ -23,6 +23,21 @@ module transpose_tb;
 
     integer seed, k, r, c, t, errors, checks;
     reg [W-1:0] want;
+
+    // o_word for M^T[rr][cc] against the bench's own read of M
+    task check(input integer rr, input integer cc);
+        begin
+            row = rr; col = cc; #1;
+            want = m[(COLS*cc + rr)*W +: W];
+            checks = checks + 1;
+            if (word !== want) begin
+                errors = errors + 1;
+                if (errors < 8)
+                    $display("FAIL M^T[%0d][%0d] = %h, want %h", rr, cc, word, want);
+            end
+        end
+    endtask
+
     initial begin
         seed   = SEED;
         errors = 0;
@@ -31,31 +46,12 @@ module transpose_tb;
             for (k = 0; k < ROWS * COLS; k = k + 1)
                 m[k*W +: W] = {$random(seed), $random(seed), $random(seed)};
             // every pair, row-major over M^T
-            for (r = 0; r < COLS; r = r + 1) begin
-                for (c = 0; c < ROWS; c = c + 1) begin
-                    row = r; col = c; #1;
-                    want = m[(COLS*c + r)*W +: W];
-                    checks = checks + 1;
-                    if (word !== want) begin
-                        errors = errors + 1;
-                        if (errors < 8)
-                            $display("FAIL M^T[%0d][%0d] = %h, want %h", r, c, word, want);
-                    end
-                end
-            end
+            for (r = 0; r < COLS; r = r + 1)
+                for (c = 0; c < ROWS; c = c + 1)
+                    check(r, c);
             // random order
-            for (k = 0; k < 4 * ROWS * COLS; k = k + 1) begin
-                r = {$random(seed)} % COLS;
-                c = {$random(seed)} % ROWS;
-                row = r; col = c; #1;
-                want = m[(COLS*c + r)*W +: W];
-                checks = checks + 1;
-                if (word !== want) begin
-                    errors = errors + 1;
-                    if (errors < 8)
-                        $display("FAIL M^T[%0d][%0d] = %h, want %h", r, c, word, want);
-                end
-            end
+            for (k = 0; k < 4 * ROWS * COLS; k = k + 1)
+                check({$random(seed)} % COLS, {$random(seed)} % ROWS);
         end
         if (errors == 0)
             $display("PASS %0d", checks);
