@@ -2,9 +2,9 @@
 # ci/lint.sh: the project's RTL lint, the same one harness/sim/tests/rtl_conventions.rs runs.
 #
 # Every file under rtl/ is linted as its own top with `verilator --lint-only -Wall`,
-# with the RTL folders as module libraries and include paths (rtl/core holds the
-# generated fpe_rom.vh). Linting all files at once with no top would report several
-# tops at once, and the include file would not be found.
+# with the RTL folders as module libraries. No file includes another (the engine's
+# generated ROM is the module rtl/core/fpe_rom.v), so linting all files at once
+# differs only in finding several tops (MULTITOP), which is why each is named here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dirs=(rtl/common rtl/fp rtl/core rtl/tb)

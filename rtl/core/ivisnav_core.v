@@ -66,13 +66,9 @@ module ivisnav_core #(
     localparam [5:0] REG_P  = 6'd3;
     localparam [5:0] REG_A  = 6'd36;
 
-    // only the FPE_* constants are used here: the ROM function's copy is
-    // dead code in this module, kept out of the coverage counts
-    /* verilator lint_off UNUSEDPARAM */
-    /* verilator coverage_off */
-`include "fpe_rom.vh"
-    /* verilator coverage_on */
-    /* verilator lint_on UNUSEDPARAM */
+    // start address of the INV program in fpe_rom.v (its header; checked
+    // by harness/model/tests/fpe_rom_regeneration.rs)
+    localparam [8:0] FPE_INV_START = 9'd0;
 
     localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_CA = 4'd3,
                      S_INV = 4'd4, S_RES = 4'd5, S_BLK = 4'd6, S_MV = 4'd7,
@@ -680,7 +676,7 @@ module ivisnav_core #(
             S_CA: if (ca_ov && qa_cnt == 5'd20) begin
                 state   <= S_INV;
                 e_start <= 1'b1;
-                e_prog  <= FPE_INV_START[8:0];
+                e_prog  <= FPE_INV_START;
             end
             // ----------------------------------------------------------
             S_INV: if (e_done) begin

@@ -53,13 +53,9 @@ module ivisnav_top #(
     localparam integer A_FRAC = 47 - $clog2(N * N + 1);
     localparam integer X_FRAC = 47 - X_INT;
 
-    // only the FPE_* constants are used here: the ROM function's copy is
-    // dead code in this module, kept out of the coverage counts
-    /* verilator lint_off UNUSEDPARAM */
-    /* verilator coverage_off */
-`include "fpe_rom.vh"
-    /* verilator coverage_on */
-    /* verilator lint_on UNUSEDPARAM */
+    // length of the INV program in fpe_rom.v (its header; checked by
+    // harness/model/tests/fpe_rom_regeneration.rs)
+    localparam integer FPE_INV_LEN = 171;
 
     // The CYCLES count of a clean run (no refinement step refused, not
     // singular) with a full W: the datapath's START-pulse-to-DONE-pulse

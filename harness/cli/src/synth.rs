@@ -2,7 +2,7 @@
 //! combinational loops and a logic-depth timing proxy.
 //!
 //! [`run_yosys`] reads every `.v` file under `rtl/common`, `rtl/fp` and
-//! `rtl/core` (include directory `rtl/core`, for `fpe_rom.vh`), applies the
+//! `rtl/core` (including the generated ROM module `fpe_rom.v`), applies the
 //! requested parameters to the top with `chparam -set`, runs
 //! `synth_xilinx -family xc7 -flatten -noiopad`, then `stat`, `check` and the
 //! logic-depth pass ([`LogicDepth`]), and parses the log

@@ -1,14 +1,50 @@
-//! The committed `rtl/core/fpe_rom.vh` is exactly what the scheduler
-//! produces now (regenerate with `cargo run -p ivisnav-model --bin gen-fpe-rom`).
+//! The committed `rtl/core/fpe_rom.v` is exactly what the scheduler
+//! produces now (regenerate with `cargo run -p ivisnav-model --bin gen-fpe-rom`),
+//! and the two copies of its program constants in hand-written RTL agree
+//! with it: `FPE_INV_START` in `ivisnav_core.v` and `FPE_INV_LEN` in
+//! `ivisnav_top.v` (the nominal latency, CONFIG2).
+
+fn rtl(name: &str) -> String {
+    let path = format!("{}/../../rtl/core/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The integer after `name = ` (an optional `9'd`-style size prefix
+/// skipped) on the line declaring it.
+fn constant(text: &str, name: &str) -> usize {
+    let line = text
+        .lines()
+        .find(|l| l.contains("localparam") && l.contains(&format!("{name} =")))
+        .unwrap_or_else(|| panic!("no localparam {name}"));
+    let value = line
+        .split('=')
+        .nth(1)
+        .unwrap_or("")
+        .trim()
+        .trim_end_matches(';');
+    let digits = value.rsplit(['d', '\'']).next().unwrap_or(value).trim();
+    digits
+        .parse()
+        .unwrap_or_else(|_| panic!("{name}: cannot read `{value}`"))
+}
 
 #[test]
 fn committed_rom_matches_the_scheduler() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../rtl/core/fpe_rom.vh");
-    let committed = std::fs::read_to_string(path).expect("rtl/core/fpe_rom.vh exists");
     let progs = ivisnav_model::fpe::programs().expect("programs schedule");
     let fresh = ivisnav_model::fpe::emit_rom(&progs);
     assert!(
-        committed == fresh,
-        "rtl/core/fpe_rom.vh is stale: run `cargo run -p ivisnav-model --bin gen-fpe-rom`"
+        rtl("fpe_rom.v") == fresh,
+        "rtl/core/fpe_rom.v is stale: run `cargo run -p ivisnav-model --bin gen-fpe-rom`"
+    );
+    assert_eq!(progs[0].name, "inv");
+    assert_eq!(
+        constant(&rtl("ivisnav_core.v"), "FPE_INV_START"),
+        0,
+        "ivisnav_core.v: FPE_INV_START is INV's start address in fpe_rom.v"
+    );
+    assert_eq!(
+        constant(&rtl("ivisnav_top.v"), "FPE_INV_LEN"),
+        progs[0].len(),
+        "ivisnav_top.v: FPE_INV_LEN must be INV's length in fpe_rom.v"
     );
 }

@@ -1,4 +1,4 @@
-//! The binary32 engine (`rtl/core/fpe.v` running `fpe_rom.vh`) against the
+//! The binary32 engine (`rtl/core/fpe.v` running `fpe_rom.v`) against the
 //! bit-true model: the LDL^T inverse of
 //! `ivisnav_model::core_model`, bit for bit, on random symmetric matrices
 //! (well conditioned, ill conditioned up to cond ~1e9, indefinite, singular),

@@ -1,4 +1,4 @@
-//! Writes `rtl/core/fpe_rom.vh`, the binary32 engine's program ROM, from the
+//! Writes `rtl/core/fpe_rom.v`, the binary32 engine's program ROM, from the
 //! programs and scheduler in `ivisnav_model::fpe`.
 //!
 //! Usage: `cargo run -p ivisnav-model --bin gen-fpe-rom [-- --check] [--out FILE]`
@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut check = false;
-    let mut out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../rtl/core/fpe_rom.vh");
+    let mut out = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../rtl/core/fpe_rom.v");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -44,7 +44,7 @@ fn main() -> ExitCode {
         println!("gen-fpe-rom: {} is up to date", out.display());
         return ExitCode::SUCCESS;
     }
-    let tmp = out.with_extension("vh.tmp");
+    let tmp = out.with_extension("v.tmp");
     if let Err(e) = std::fs::write(&tmp, &text).and_then(|_| std::fs::rename(&tmp, &out)) {
         eprintln!("gen-fpe-rom: cannot write {}: {e}", out.display());
         return ExitCode::FAILURE;
