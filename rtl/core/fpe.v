@@ -18,7 +18,10 @@
 //
 // Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and 2^-18 (the
 // relative pivot threshold of docs/numerics.md).
-// i_wr_* loads registers while the engine is idle; o_rd_data reads them
+// i_wr_* loads registers at any time: while a program runs, only on the
+// edges its schedule leaves the shared write port free for its loads
+// (harness/model/src/fpe.rs, `Program::loads`; a simulation check below
+// stops on a collision). o_rd_data reads them
 // combinationally at any time, and is stable while a program runs for the
 // registers it does not write. o_wm_* / o_wo_* show each register-file
 // write on the edge it happens (both banks), so that a caller can collect a
@@ -36,7 +39,7 @@ module fpe #(
     output reg         o_busy,        // a program is running
     output reg         o_done,        // one-cycle pulse: program finished
     output reg         o_singular,    // sticky over the run: a pivot test failed
-    input  wire        i_wr_en,       // external register write (idle only)
+    input  wire        i_wr_en,       // external register write (shared bank)
     input  wire [5:0]  i_wr_addr,     // external write address
     input  wire [31:0] i_wr_data,     // external write data
     input  wire [5:0]  i_rd_addr,     // external read address
@@ -146,7 +149,7 @@ module fpe #(
     reg  [31:0]     bank_o [0:NREG-1];
     reg  [NREG-1:0] in_m;
 
-    wire        ext_we = i_wr_en && !o_busy;
+    wire        ext_we = i_wr_en;
     wire        o_we   = add_ov || rcp_ov || msc_ov || ext_we;
     wire [5:0]  o_wa   = add_ov ? add_dp[LADD] : rcp_ov ? rcp_dp[LRCP] :
                          msc_ov ? msc_dq : i_wr_addr;
@@ -208,6 +211,10 @@ module fpe #(
     always @(posedge i_clk) begin
         if (!i_reset && ({1'b0, add_ov} + {1'b0, rcp_ov} + {1'b0, msc_ov} > 2'd1)) begin
             $display("fpe: two results for the shared write port in one cycle");
+            $stop;
+        end
+        if (!i_reset && i_wr_en && (add_ov || rcp_ov || msc_ov)) begin
+            $display("fpe: an external load collides with a result on the shared write port");
             $stop;
         end
     end

@@ -8,9 +8,11 @@
 //                                   (diagonal W: one term per row)
 //   P2   [A | b] = H^T G            transpose (H^T by addressing) into
 //                                   mac_array, exact, rounded half up to 48 b
-//   CA   A -> binary32              fix2fp, loaded into the engine
-//   INV  P = A^-1 (LDL^T)           fpe, program INV; pivot test -> SINGULAR;
-//                                   P collected as the engine writes it
+//        A -> binary32              fix2fp, loaded into the engine row by
+//                                   row at a fixed cadence, while INV runs
+//   INV  P = A^-1 (LDL^T)           fpe, program INV (started with the first
+//                                   load, during P2); pivot test ->
+//                                   SINGULAR; P collected as it is written
 //   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
 //                                   behind pass 0's RES and BLK)
 //   then ITERS passes of
@@ -70,9 +72,9 @@ module ivisnav_core #(
     // by harness/model/tests/fpe_rom_regeneration.rs)
     localparam [8:0] FPE_INV_START = 9'd0;
 
-    localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_CA = 4'd3,
-                     S_INV = 4'd4, S_RES = 4'd5, S_BLK = 4'd6, S_MV = 4'd7,
-                     S_DXS = 4'd8, S_UPD = 4'd9, S_ADD = 4'd10, S_OUT = 4'd11;
+    localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_INV = 4'd3,
+                     S_RES = 4'd4, S_BLK = 4'd5, S_MV = 4'd6, S_DXS = 4'd7,
+                     S_UPD = 4'd8, S_ADD = 4'd9, S_OUT = 4'd10;
 
     reg  [3:0]    state;
     reg  [CW-1:0] ci, ck;          // issue counters (row, term)
@@ -292,6 +294,7 @@ module ivisnav_core #(
     // Conversions
     // ==================================================================
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
+    reg  [5:0]   ca_due [0:3];      // the load's edge in INV (simulation check)
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
     // PC converts three entries of P per cycle (PC_LANES fp2fix units)
     localparam integer PC_LANES = 3;
@@ -305,8 +308,8 @@ module ivisnav_core #(
     wire [47:0]  cd_out [0:PC_LANES-1];
     /* verilator lint_off UNUSEDSIGNAL */
     wire [3:0]   cd_flags [0:PC_LANES-1];   // never raised: P_fx < 2^46 by the choice of q_P
-    wire         e_busy;     // the sequencer waits for e_done instead
     /* verilator lint_on UNUSEDSIGNAL */
+    wire         e_busy;     // INV is running (P is collected meanwhile)
 
     /* verilator lint_off PINCONNECTEMPTY */
     fix2fp #(.WIDTH(48), .FRAC(A_FRAC)) u_ca (.i_clk(i_clk), .i_reset(i_reset),
@@ -327,6 +330,7 @@ module ivisnav_core #(
     always @(posedge i_clk) begin
         for (t = 3; t > 0; t = t - 1) begin
             ca_tag[t] <= ca_tag[t-1];
+            ca_due[t] <= ca_due[t-1];
             cx_tag[t] <= cx_tag[t-1];
             cd_tag[t] <= cd_tag[t-1];
         end
@@ -364,8 +368,8 @@ module ivisnav_core #(
     // write ports as it is produced, with its largest exponent.
     wire [5:0] wm_k6 = e_wm_addr - REG_P;
     wire [5:0] wo_k6 = e_wo_addr - REG_P;
-    wire       wm_p  = (state == S_INV) && e_wm_en && (e_wm_addr >= REG_P) && (wm_k6 < 6'd21);
-    wire       wo_p  = (state == S_INV) && e_wo_en && (e_wo_addr >= REG_P) && (wo_k6 < 6'd21);
+    wire       wm_p  = e_busy && e_wm_en && (e_wm_addr >= REG_P) && (wm_k6 < 6'd21);
+    wire       wo_p  = e_busy && e_wo_en && (e_wo_addr >= REG_P) && (wo_k6 < 6'd21);
     wire [7:0] wm_e  = wm_p ? e_wm_data[30:23] : 8'd0;
     wire [7:0] wo_e  = wo_p ? e_wo_data[30:23] : 8'd0;
     reg  [7:0] p_emax;             // largest biased exponent of P
@@ -491,18 +495,28 @@ module ivisnav_core #(
                           ({this_max, 1'b0} > {1'b0, prev_max}) &&
                           ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
 
-    // CA, overlapped with P2: A[i][j], j <= i, is converted row by row as
-    // soon as P2 has captured row i (its i + 1 conversions fit in the N
-    // cycles P2 spends on the next row); (qa_i, qa_j) walks the lower
-    // triangle, qa_cnt counts the words written into the engine
+    // A's conversions and loads, overlapped with P2 and INV. A[i][j],
+    // j <= i, is converted QA_OFF + 6 i + j cycles after P2 captured row 0,
+    // and so written into the engine on edge 6 i + j of INV, which starts
+    // with the first load: the cadence the INV program was scheduled for
+    // (harness/model/src/fpe.rs, `load_edge`). P2 captures a row every N
+    // cycles; QA_OFF = 5 (N - 6) makes every row's first conversion come
+    // after its capture (5 (N - 6) >= (N - 6) i for i <= 5). (qa_i, qa_j)
+    // walks the lower triangle, qa_t counts the cycles since row 0's
+    // capture, qa_cnt the words written into the engine.
+    localparam integer QA_OFF_I   = 5 * (N - 6);
+    localparam [7:0]   QA_OFF     = QA_OFF_I[7:0];
+    localparam [7:0]   QA_PERIOD = 8'd6;           // fpe.rs LOAD_ROW_PERIOD
     reg  [2:0] qa_i, qa_j;
-    reg        qa_run;
+    reg        qa_run, qa_arm;
+    reg  [7:0] qa_t;
     reg  [4:0] qa_cnt;
     wire [5:0] qa_i6  = {3'd0, qa_i};
     wire [5:0] qa_j6  = {3'd0, qa_j};
     wire [5:0] qa_idx = qa_i6 * 6'd7 + qa_j6;                                   // word of ab_w
     wire [5:0] qa_tri = qa_j6 * 6'd6 - ((qa_j6 * (qa_j6 - 6'd1)) >> 1) + (qa_i6 - qa_j6); // < 21
-    wire       qa_go  = qa_run && ((state == S_CA) || (state == S_P2 && {5'd0, qa_i} < cr));
+    wire [7:0] qa_rel = QA_PERIOD * {5'd0, qa_i} + {5'd0, qa_j};                // 6 i + j
+    wire       qa_go  = qa_run && qa_arm && (qa_t == QA_OFF + qa_rel);
 
     // saturating x + dx
     reg  [48:0] xs [0:5];
@@ -536,6 +550,7 @@ module ivisnav_core #(
             o_flags  <= 3'd0;
             o_passes <= 8'd0;
             qa_run   <= 1'b0;
+            qa_arm   <= 1'b0;
         end else begin
             o_done  <= 1'b0;
             m_valid <= 1'b0;
@@ -552,7 +567,7 @@ module ivisnav_core #(
                 if (wm_p && wm_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wm_data;
                 if (wo_p && wo_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wo_data;
             end
-            if (state == S_INV) begin
+            if (e_busy) begin
                 if (wm_e >= wo_e) begin
                     if (wm_e > p_emax) p_emax <= wm_e;
                 end else begin
@@ -573,15 +588,26 @@ module ivisnav_core #(
             if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
                 pc_cnt <= pc_cnt + 3'd1;
 
-            // CA conversions and their engine writes (P2 and CA states)
+            // A's conversions and their engine writes (P2 and INV); the
+            // engine starts with the first write
+            if (ab_we && cr == 8'd0) begin
+                qa_arm <= 1'b1;
+                qa_t   <= 8'd0;
+            end else if (qa_arm) begin
+                qa_t   <= qa_t + 8'd1;
+            end
             if (qa_go) begin
                 ca_v      <= 1'b1;
                 ca_in     <= ab_w[qa_idx];
                 ca_tag[0] <= REG_A + qa_tri;
+                ca_due[0] <= qa_rel[5:0];
                 if (qa_j == qa_i) begin
                     qa_j <= 3'd0;
                     qa_i <= qa_i + 3'd1;
-                    if (qa_i == 3'd5) qa_run <= 1'b0;
+                    if (qa_i == 3'd5) begin
+                        qa_run <= 1'b0;
+                        qa_arm <= 1'b0;
+                    end
                 end else begin
                     qa_j <= qa_j + 3'd1;
                 end
@@ -591,6 +617,10 @@ module ivisnav_core #(
                 e_wa   <= ca_tag[3];
                 e_wd   <= ca_out;
                 qa_cnt <= qa_cnt + 5'd1;
+                if (qa_cnt == 5'd0) begin
+                    e_start <= 1'b1;
+                    e_prog  <= FPE_INV_START;
+                end
             end
 
             case (state)
@@ -605,6 +635,7 @@ module ivisnav_core #(
                 qa_j      <= 3'd0;
                 qa_cnt    <= 5'd0;
                 qa_run    <= 1'b1;
+                qa_arm    <= 1'b0;
                 p_emax    <= 8'd0;
                 pc_cnt    <= 3'd0;
                 pass      <= 8'd0;
@@ -664,21 +695,14 @@ module ivisnav_core #(
                     end
                 end
                 if (m_ovalid) begin
-                    cr <= cr + 1;          // rows captured (CA reads them)
+                    cr <= cr + 1;          // rows captured (the loads read them)
                     if (cr == C5)
-                        state <= S_CA;
+                        state <= S_INV;
                 end
             end
             // ----------------------------------------------------------
-            // CA: the conversions left after P2 (the last rows; see qa_go);
-            // INV starts with the 21st write (it can only come in CA: the
-            // last row is converted after P2 captured it)
-            S_CA: if (ca_ov && qa_cnt == 5'd20) begin
-                state   <= S_INV;
-                e_start <= 1'b1;
-                e_prog  <= FPE_INV_START;
-            end
-            // ----------------------------------------------------------
+            // INV: the engine has run since the first load (during P2);
+            // the loads of the last rows go on meanwhile (qa_go)
             S_INV: if (e_done) begin
                 // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
                 if (e_sing || p_emax == 8'hFF) begin
@@ -831,6 +855,28 @@ module ivisnav_core #(
     end
 
     assign o_state = state;
+
+`ifndef SYNTHESIS
+    // ==================================================================
+    // Simulation checks of the load cadence (harness/model/src/fpe.rs,
+    // `load_edge`): a row is converted only after P2 captured it, and
+    // A[i][j] reaches the engine on edge 6 i + j of INV
+    // ==================================================================
+    reg [7:0] ld_t;                // cycles since the first load was issued
+    always @(posedge i_clk) begin
+        if (ca_ov && qa_cnt == 5'd0) ld_t <= 8'd1;
+        else                         ld_t <= ld_t + 8'd1;
+        if (!i_reset && qa_go && state == S_P2 && {5'd0, qa_i} >= cr) begin
+            $display("ivisnav_core: row %0d of A converted before P2 captured it", qa_i);
+            $stop;
+        end
+        if (!i_reset && ca_ov && ((qa_cnt == 5'd0) ? (ca_due[3] != 6'd0)
+                                                   : ({2'b00, ca_due[3]} != ld_t))) begin
+            $display("ivisnav_core: load %0d of A off its edge %0d in INV", qa_cnt, ca_due[3]);
+            $stop;
+        end
+    end
+`endif
 
     // matrix-vector stage control: RES loads (pass 0) or starts the
     // residual; MV starts the correction once P_fx is complete

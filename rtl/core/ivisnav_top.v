@@ -55,13 +55,15 @@ module ivisnav_top #(
 
     // length of the INV program in fpe_rom.v (its header; checked by
     // harness/model/tests/fpe_rom_regeneration.rs)
-    localparam integer FPE_INV_LEN = 171;
+    localparam integer FPE_INV_LEN = 173;
 
     // The CYCLES count of a clean run (no refinement step refused, not
     // singular) with a full W: the datapath's START-pulse-to-DONE-pulse
     // latency (core_model::latency) plus the cycle from the accepted START
     // write to the START pulse. A diagonal W takes N^2 - N cycles less.
-    localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 10 + (FPE_INV_LEN + 3)
+    // (the engine starts with A's first load, 35 cycles before its last,
+    // which comes 10 cycles after P2: fpe.rs load_edge)
+    localparam integer LAT = 1 + (N * N + 5) + (6 * N + 5) + 10 - 35 + (FPE_INV_LEN + 3)
                            + (11 + 11 + 8 + 2) + (ITERS - 1) * (11 + 2 + 11 + 8 + 2) + 11
                            + 1;
 

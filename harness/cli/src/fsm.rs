@@ -54,30 +54,33 @@ const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
     Arc { from, to, cause }
 }
 
-/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 11).
+/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 10).
 pub const SEQUENCER: Fsm = Fsm {
     name: "datapath sequencer",
     rtl: "rtl/core/ivisnav_core.v",
     port: "o_state",
     states: &[
-        "IDLE", "P1", "P2", "CA", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
+        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
     ],
     arcs: &[
         arc(0, 1, "start pulse"),
         arc(1, 2, "last row of G captured"),
-        arc(2, 3, "last row of [A | b] captured"),
-        arc(3, 4, "21st conversion of A written, INV started"),
-        arc(4, 11, "INV done, pivot or variance test: SINGULAR"),
-        arc(4, 5, "INV done, not singular"),
-        arc(5, 6, "residual formed"),
-        arc(6, 7, "residual in block fixed point"),
-        arc(7, 8, "correction P r summed on the array"),
-        arc(8, 9, "6th correction shifted into the x format"),
-        arc(9, 11, "step refused: ILL_COND"),
-        arc(9, 10, "step accepted"),
-        arc(10, 11, "last pass applied"),
-        arc(10, 5, "next pass"),
-        arc(11, 0, "x converted: done pulse"),
+        arc(
+            2,
+            3,
+            "last row of [A | b] captured (INV running since A's first load)",
+        ),
+        arc(3, 10, "INV done, pivot or variance test: SINGULAR"),
+        arc(3, 4, "INV done, not singular"),
+        arc(4, 5, "residual formed"),
+        arc(5, 6, "residual in block fixed point"),
+        arc(6, 7, "correction P r summed on the array"),
+        arc(7, 8, "6th correction shifted into the x format"),
+        arc(8, 10, "step refused: ILL_COND"),
+        arc(8, 9, "step accepted"),
+        arc(9, 10, "last pass applied"),
+        arc(9, 4, "next pass"),
+        arc(10, 0, "x converted: done pulse"),
     ],
     // i_reset (ARESETN low, or the cycle after SOFT_RESET) from any state
     reset_arcs: &[
@@ -90,7 +93,6 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(7, 0, "reset"),
         arc(8, 0, "reset"),
         arc(9, 0, "reset"),
-        arc(10, 0, "reset"),
     ],
 };
 
@@ -392,7 +394,8 @@ mod tests {
         // every non-IDLE state has a reset arc except OUT, whose arc to IDLE
         // is the normal one
         let resets: BTreeSet<u8> = SEQUENCER.reset_arcs.iter().map(|a| a.from).collect();
-        assert_eq!(resets, (1..=10).collect());
+        let out = (SEQUENCER.states.len() - 1) as u8;
+        assert_eq!(resets, (1..out).collect());
     }
 
     #[test]

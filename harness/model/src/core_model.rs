@@ -521,10 +521,13 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 
 /// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for the
 /// input `inp` and a run that ended as `out` did (docs/architecture.md,
-/// "Latency"): `1 + (P1 + 5) + (6N + 5) + 10 + (INV + 3)` with P1 = N^2
-/// terms (N for a diagonal W, [`w_is_diagonal`]) and CA overlapped with P2
-/// (10 = the last row's 6 conversions, 3 cycles of conversion latency and
-/// the engine write), then, unless SINGULAR:
+/// "Latency"): `1 + (P1 + 5) + (6N + 5) + (10 - 35) + (INV + 3)` with
+/// P1 = N^2 terms (N for a diagonal W, [`w_is_diagonal`]). A's conversions
+/// overlap P2: the last load comes 10 cycles after P2 (the last row's 6
+/// conversions, 3 cycles of conversion latency and the engine write), and
+/// the engine starts with the first load, 35 cycles before the last
+/// ([`crate::fpe::load_edge`]`(5, 5)`); INV's program takes INV + 3 cycles
+/// from there. Then, unless SINGULAR:
 /// - pass 0: `11 + 11 + 8 + 2`: PC converts P's 21 entries, three per
 ///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and two-cycle BLK
 ///   behind it), MV (6 terms + 4 + 1), DXS (6 + 2, a three-stage shifter),
@@ -538,7 +541,8 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let n = p.n as u64;
     let inv = inv_len as u64;
     let p1 = if w_is_diagonal(inp) { n } else { n * n };
-    let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3);
+    let last_load = crate::fpe::load_edge(5, 5) as u64;
+    let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3) - last_load;
     if !out.flags.singular {
         let passes = out.passes as u64;
         c += 11 + 11 + 8 + 2; // pass 0 is always applied

@@ -155,6 +155,11 @@ pub struct Program {
     /// Registers that are live and read-only during the program and must
     /// not be used for temporaries.
     pub reserved: Vec<usize>,
+    /// Inputs written by the external load port while the program runs:
+    /// (register, write edge in slot coordinates). An operation reads such
+    /// a register from slot `edge - 1` on (read edge `edge + 1`), and no
+    /// result of the shared bank may land on that edge.
+    pub loads: Vec<(usize, usize)>,
 }
 
 impl Program {
@@ -177,6 +182,21 @@ impl Program {
 }
 
 const ZERO_SRC: Src = Src::Reg(layout::ZERO);
+
+/// Cycles between the loads of consecutive rows of A: `ivisnav_core` issues
+/// the conversion of A[i][j] (j <= i) at a fixed cadence, so that it is
+/// written into the engine on edge [`load_edge`]`(i, j)` of INV.
+pub const LOAD_ROW_PERIOD: usize = 6;
+
+/// The edge (in INV's slot coordinates: the engine starts on the edge of
+/// the first load) on which A[i][j], j <= i, is written into the engine.
+/// P2 captures row i of A every N cycles and each row's i + 1 conversions
+/// follow it; for N > 6 the core delays the whole cadence by 5 (N - 6)
+/// cycles, so that row 5 is still captured before it is converted
+/// (docs/architecture.md, "INV overlapped with P2").
+pub fn load_edge(i: usize, j: usize) -> usize {
+    LOAD_ROW_PERIOD * i + j
+}
 
 /// The LDL^T inverse program (order of `docs/numerics.md`).
 pub fn inv_program() -> Program {
@@ -245,6 +265,9 @@ pub fn inv_program() -> Program {
         p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
     }
     p.inputs = (0..21).map(|k| A + k).collect();
+    p.loads = (0..6)
+        .flat_map(|i| (0..=i).map(move |j| (A + tri_index(j, i), load_edge(i, j))))
+        .collect();
     p
 }
 
@@ -329,6 +352,8 @@ pub struct Schedule {
     pub issue: Vec<usize>,
     /// Register of each op's result (None for compares).
     pub reg: Vec<Option<usize>>,
+    /// The program's loads (register, write edge), as in [`Program::loads`].
+    pub loads: Vec<(usize, usize)>,
 }
 
 impl Schedule {
@@ -419,7 +444,20 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     // The register file is two single-write-port banks: the multiplier's
     // and the shared one of the adder, reciprocal and misc units. At most
     // one of the latter three may write on any edge.
-    let mut shared_write: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    let mut shared_write: std::collections::HashSet<usize> =
+        p.loads.iter().map(|&(_, e)| e).collect();
+    // the first slot that may read each loaded register from the file
+    let mut load_ready = [0usize; layout::NREG];
+    for &(r, e) in &p.loads {
+        load_ready[r] = e.saturating_sub(1);
+    }
+    let regs_ready = |op: &Op, slot: usize| {
+        let a =
+            !matches!(op.kind, Kind::Rcp) && matches!(op.a, Src::Reg(r) if load_ready[r] > slot);
+        let b =
+            !matches!(op.kind, Kind::Neg) && matches!(op.b, Src::Reg(r) if load_ready[r] > slot);
+        !a && !b
+    };
     while done < n {
         for unit in Unit::ALL {
             let mut best: Option<usize> = None;
@@ -433,6 +471,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
                     continue;
                 }
                 if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
+                    && regs_ready(&p.ops[i], slot)
                     && best.is_none_or(|b| prio[i] > prio[b])
                 {
                     best = Some(i);
@@ -457,7 +496,11 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             last_read[s] = last_read[s].max(issue[i] + 2);
         }
     }
-    let end = (0..n).map(|i| write_edge(i) + 1).max().unwrap_or(0);
+    let end = (0..n)
+        .map(|i| write_edge(i) + 1)
+        .chain(p.loads.iter().map(|&(_, e)| e + 1))
+        .max()
+        .unwrap_or(0);
     let mut free_at = vec![0usize; layout::NREG];
     // pinned inputs are live until their last read
     for (i, op) in p.ops.iter().enumerate() {
@@ -551,6 +594,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         slots,
         issue,
         reg,
+        loads: p.loads.clone(),
     })
 }
 
@@ -566,6 +610,12 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
     regs[layout::ZERO] = 0;
     regs[layout::ONE] = ONE;
     regs[layout::TINY] = PIVOT_REL;
+    // loaded inputs hold a poison value (a NaN) until their load edge
+    let mut load_at: BTreeMap<usize, (usize, u32)> = BTreeMap::new();
+    for &(r, e) in &s.loads {
+        load_at.insert(e, (r, regs[r]));
+        regs[r] = 0x7FC0_DEAD;
+    }
     // pending writes: edge -> list of (unit, reg, value)
     let mut pending: BTreeMap<usize, Vec<(Unit, usize, u32)>> = BTreeMap::new();
     let mut singular = false;
@@ -619,12 +669,21 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                 pending.entry(at).or_default().push((unit, dst, res));
             }
         }
+        let loading = load_at.contains_key(&edge);
         if let Some(ws) = pending.remove(&edge) {
-            for (_, r, v) in ws {
+            for (unit, r, v) in ws {
+                assert!(
+                    !(loading && unit != Unit::Mul),
+                    "{}: a {unit:?} result and a load share the write port at edge {edge}",
+                    s.name
+                );
                 if r >= layout::P {
                     regs[r] = v;
                 }
             }
+        }
+        if let Some((r, v)) = load_at.remove(&edge) {
+            regs[r] = v;
         }
     }
     singular
@@ -650,6 +709,16 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
     let mut base = 0;
     for s in scheds {
         let _ = writeln!(out, "//   {}: {base}, {}", s.name.to_uppercase(), s.len());
+        if let (Some(first), Some(last)) = (
+            s.loads.iter().map(|l| l.1).min(),
+            s.loads.iter().map(|l| l.1).max(),
+        ) {
+            let _ = writeln!(
+                out,
+                "//     ({} registers loaded while it runs, on edges {first}..{last}: fpe.rs load_edge)",
+                s.loads.len()
+            );
+        }
         base += s.len();
     }
     out.push_str(
@@ -833,6 +902,9 @@ mod tests {
     fn shared_write_port_is_never_double_booked() {
         for s in programs().expect("schedulable") {
             let mut edges = std::collections::HashSet::new();
+            for &(_, e) in &s.loads {
+                assert!(edges.insert(e), "{}: two loads at edge {e}", s.name);
+            }
             for (t, slot) in s.slots.iter().enumerate() {
                 for (u, unit) in Unit::ALL.iter().enumerate() {
                     let shared = match (unit, slot.ops[u]) {

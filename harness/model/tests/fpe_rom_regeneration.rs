@@ -1,8 +1,9 @@
 //! The committed `rtl/core/fpe_rom.v` is exactly what the scheduler
 //! produces now (regenerate with `cargo run -p ivisnav-model --bin gen-fpe-rom`),
 //! and the two copies of its program constants in hand-written RTL agree
-//! with it: `FPE_INV_START` in `ivisnav_core.v` and `FPE_INV_LEN` in
-//! `ivisnav_top.v` (the nominal latency, CONFIG2).
+//! with it: `FPE_INV_START` and the load cadence `QA_PERIOD` in
+//! `ivisnav_core.v`, and `FPE_INV_LEN` in `ivisnav_top.v` (the nominal
+//! latency, CONFIG2).
 
 fn rtl(name: &str) -> String {
     let path = format!("{}/../../rtl/core/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -17,6 +18,9 @@ fn constant(text: &str, name: &str) -> usize {
         .find(|l| l.contains("localparam") && l.contains(&format!("{name} =")))
         .unwrap_or_else(|| panic!("no localparam {name}"));
     let value = line
+        .split("//")
+        .next()
+        .unwrap_or("")
         .split('=')
         .nth(1)
         .unwrap_or("")
@@ -41,6 +45,11 @@ fn committed_rom_matches_the_scheduler() {
         constant(&rtl("ivisnav_core.v"), "FPE_INV_START"),
         0,
         "ivisnav_core.v: FPE_INV_START is INV's start address in fpe_rom.v"
+    );
+    assert_eq!(
+        constant(&rtl("ivisnav_core.v"), "QA_PERIOD"),
+        ivisnav_model::fpe::LOAD_ROW_PERIOD,
+        "ivisnav_core.v: QA_PERIOD is the load cadence INV was scheduled for"
     );
     assert_eq!(
         constant(&rtl("ivisnav_top.v"), "FPE_INV_LEN"),
