@@ -257,7 +257,14 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         }
         for j in k + 1..6 {
             for i in j..6 {
-                a[i][j] = sub(a[i][j], mul(l[i][k], a[j][k]));
+                // the next pivot's update: (a_ik a_ik) inv_k, so that the
+                // square is formed before inv_k is ready (the column chain)
+                let prod = if i == k + 1 && j == k + 1 {
+                    mul(mul(a[i][k], a[i][k]), inv[k])
+                } else {
+                    mul(l[i][k], a[j][k])
+                };
+                a[i][j] = sub(a[i][j], prod);
             }
         }
     }

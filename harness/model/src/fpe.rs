@@ -221,7 +221,13 @@ pub fn inv_program() -> Program {
         }
         for j in k + 1..6 {
             for i in j..6 {
-                let prod = p.push(Kind::Mul, l[i][k], a[j][k]);
+                // the next pivot: (a_ik a_ik) inv_k, the square off the chain
+                let prod = if i == k + 1 && j == k + 1 {
+                    let sq = p.push(Kind::Mul, a[i][k], a[i][k]);
+                    p.push(Kind::Mul, sq, inv[k])
+                } else {
+                    p.push(Kind::Mul, l[i][k], a[j][k])
+                };
                 a[i][j] = p.push(Kind::Sub, a[i][j], prod);
             }
         }
