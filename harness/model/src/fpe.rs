@@ -1,8 +1,8 @@
 //! The binary32 engine's programs, their static schedule and ROM.
 //!
 //! The LDL^T inverse runs on `rtl/core/fpe.v`, a
-//! small statically scheduled engine: a 64-entry register file, one
-//! multiplier, one adder/subtractor, one reciprocal unit (`1 / b` through
+//! small statically scheduled engine: a 64-entry register file, two
+//! multipliers, one adder/subtractor, one reciprocal unit (`1 / b` through
 //! `fp32_div`) and a misc unit (sign flip, pivot compare). This module owns:
 //! - the programs, as operation lists in the order documented in
 //!   `docs/numerics.md` (built from their own loops, independently of
@@ -19,11 +19,12 @@
 //! written (a bypass, selected per operand by the ROM word), and from the
 //! register file at any later slot. A register may be rewritten at the edge
 //! of its last read. The
-//! register file is two LUT-RAM banks with one write port each (the
-//! multiplier's, and one shared by the adder, reciprocal and misc units, and
-//! the external load port); a register's current bank is tracked per
-//! address, so allocation is unconstrained, but at most one shared-bank
-//! result may land on any edge.
+//! register file is three LUT-RAM banks with one write port each: the first
+//! multiplier's; the second multiplier's, which also takes the external
+//! loads; and one shared by the adder, reciprocal and misc units. A
+//! register's current bank is tracked per address, so allocation is
+//! unconstrained, but at most one shared-bank result, and one second-
+//! multiplier result or load, may land on any edge.
 
 // Index loops below mirror the documented formulas (a_ij, l_ik, ...).
 #![allow(clippy::needless_range_loop)]
@@ -37,8 +38,11 @@ use crate::fp32;
 /// Functional units of the engine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Unit {
-    /// fp32_mul, latency 3.
+    /// fp32_mul, latency 3 (its own register bank).
     Mul,
+    /// a second fp32_mul, latency 3 (its own register bank; never writes a
+    /// pinned output, so that the core collects P from two write ports).
+    Mul2,
     /// fp32_add, latency 4 (add or subtract).
     Add,
     /// fp32_div with dividend 1.0 (BITS_PER_STAGE = 3), latency 11.
@@ -51,7 +55,7 @@ impl Unit {
     /// Pipeline latency of the unit itself.
     pub fn latency(self) -> usize {
         match self {
-            Unit::Mul => 3,
+            Unit::Mul | Unit::Mul2 => 3,
             Unit::Add => 4,
             Unit::Rcp => 11,
             Unit::Misc => 1,
@@ -70,9 +74,11 @@ impl Unit {
             Unit::Add => 2,
             Unit::Rcp => 3,
             Unit::Misc => 4,
+            Unit::Mul2 => 5,
         }
     }
-    const ALL: [Unit; 4] = [Unit::Mul, Unit::Add, Unit::Rcp, Unit::Misc];
+    /// The units in ROM-field order.
+    pub const ALL: [Unit; 5] = [Unit::Mul, Unit::Mul2, Unit::Add, Unit::Rcp, Unit::Misc];
 }
 
 /// Operation kinds.
@@ -93,6 +99,7 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// The unit class (a multiply may also issue on [`Unit::Mul2`]).
     fn unit(self) -> Unit {
         match self {
             Kind::Mul => Unit::Mul,
@@ -100,6 +107,10 @@ impl Kind {
             Kind::Rcp => Unit::Rcp,
             Kind::Neg | Kind::CmpGt => Unit::Misc,
         }
+    }
+    /// True if this kind can issue on `u`.
+    fn runs_on(self, u: Unit) -> bool {
+        self.unit() == u || (self == Kind::Mul && u == Unit::Mul2)
     }
 }
 
@@ -158,7 +169,8 @@ pub struct Program {
     /// Inputs written by the external load port while the program runs:
     /// (register, write edge in slot coordinates). An operation reads such
     /// a register from slot `edge - 1` on (read edge `edge + 1`), and no
-    /// result of the shared bank may land on that edge.
+    /// second-multiplier result may land on that edge (the loads use its
+    /// bank's write port).
     pub loads: Vec<(usize, usize)>,
 }
 
@@ -232,31 +244,58 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    let mut m = [[ZERO_SRC; 6]; 6];
+    // Signs. M = L^-1 and w = m inv are held negated, mn = -m and wn = -w,
+    // and every sign flip of the documented order is folded into an
+    // add/subtract choice, so that the program needs one Neg instead of
+    // 15 and its results are bit for bit those of `core_model::ldl_inverse`,
+    // signed zeros included. Only identities that hold for every binary32
+    // value are used: x - y = x + (-y), x + y = y + x, (-a) b = -(a b) and
+    // -(-a) = a. (Not -(x - y) = (-x) - (-y): it fails for x = y, where
+    // both sides are +0.)
+    // mn_ij = s, with s + l_ik m_kj = s - l_ik mn_kj
+    let mut mn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
         for i in j + 1..6 {
             let mut s = l[i][j];
             for k in j + 1..i {
-                let prod = p.push(Kind::Mul, l[i][k], m[k][j]);
-                s = p.push(Kind::Add, s, prod);
+                let prod = p.push(Kind::Mul, l[i][k], mn[k][j]);
+                s = p.push(Kind::Sub, s, prod);
             }
-            m[i][j] = p.push(Kind::Neg, s, ZERO_SRC);
+            mn[i][j] = s;
         }
     }
-    let mut w = [[ZERO_SRC; 6]; 6];
+    let mut wn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
         for k in j + 1..6 {
-            w[k][j] = p.push(Kind::Mul, m[k][j], inv[k]);
+            wn[k][j] = p.push(Kind::Mul, mn[k][j], inv[k]);
         }
     }
+    // P's last column, P_i5 = w_5i = mn_5i (-inv_5): 5 multiplies more
+    // instead of 5 Neg at the very end (the shared write port is the tail's
+    // bottleneck)
+    let neg_inv5 = p.push(Kind::Neg, inv[5], ZERO_SRC);
+    let w5: Vec<Src> = (0..5)
+        .map(|i| p.push(Kind::Mul, mn[5][i], neg_inv5))
+        .collect();
     let mut p_diag = [ZERO_SRC; 6];
     for i in 0..6 {
         for j in i..6 {
-            let mut s = if i == j { inv[j] } else { w[j][i] };
-            for k in j + 1..6 {
-                let prod = p.push(Kind::Mul, m[k][i], w[k][j]);
-                s = p.push(Kind::Add, s, prod);
-            }
+            // every term m_ki w_kj = mn_ki wn_kj
+            let s = if j == 5 && i < 5 {
+                w5[i]
+            } else {
+                let mut s = if i == j { inv[j] } else { ZERO_SRC };
+                for k in j + 1..6 {
+                    let prod = p.push(Kind::Mul, mn[k][i], wn[k][j]);
+                    s = if i < j && k == j + 1 {
+                        // w_ji + t = t - wn_ji
+                        p.push(Kind::Sub, prod, wn[j][i])
+                    } else {
+                        p.push(Kind::Add, s, prod)
+                    };
+                }
+                s
+            };
             p.pin(s, P + tri_index(i, j));
             if i == j {
                 p_diag[j] = s;
@@ -343,8 +382,8 @@ pub struct SlotOp {
 /// One ROM slot: what each unit issues.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Issue {
-    /// Per unit, in [`Unit`] order.
-    pub ops: [Option<SlotOp>; 4],
+    /// Per unit, in [`Unit::ALL`] order.
+    pub ops: [Option<SlotOp>; 5],
 }
 
 /// A scheduled program.
@@ -443,15 +482,18 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     };
     let prio = priorities(p);
     let mut issue = vec![usize::MAX; n];
+    let mut unit_of: Vec<Unit> = p.ops.iter().map(|o| o.kind.unit()).collect();
     let mut ready_at = vec![usize::MAX; n];
     let mut done = 0;
     let mut slot = 0;
     let mut slots: Vec<Issue> = Vec::new();
-    // The register file is two single-write-port banks: the multiplier's
-    // and the shared one of the adder, reciprocal and misc units. At most
-    // one of the latter three may write on any edge.
-    let mut shared_write: std::collections::HashSet<usize> =
-        p.loads.iter().map(|&(_, e)| e).collect();
+    // The register file is three single-write-port banks: the first
+    // multiplier's, the second's (also the loads'), and the shared one of
+    // the adder, reciprocal and misc units. At most one of the latter three
+    // may write on any edge, and the second multiplier not on a load's.
+    let mut shared_write: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    // the loads use the second multiplier's write port
+    let load_edges: std::collections::HashSet<usize> = p.loads.iter().map(|&(_, e)| e).collect();
     // the first slot that may read each loaded register from the file
     let mut load_ready = [0usize; layout::NREG];
     for &(r, e) in &p.loads {
@@ -468,12 +510,18 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         for unit in Unit::ALL {
             let mut best: Option<usize> = None;
             for i in 0..n {
-                if issue[i] != usize::MAX || p.ops[i].kind.unit() != unit {
+                if issue[i] != usize::MAX
+                    || !p.ops[i].kind.runs_on(unit)
+                    || (unit == Unit::Mul2 && p.ops[i].pin.is_some())
+                {
                     continue;
                 }
                 if writes_shared_bank(p.ops[i].kind)
                     && shared_write.contains(&(slot + unit.latency() + 3))
                 {
+                    continue;
+                }
+                if unit == Unit::Mul2 && load_edges.contains(&(slot + unit.latency() + 3)) {
                     continue;
                 }
                 if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
@@ -485,6 +533,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             }
             if let Some(i) = best {
                 issue[i] = slot;
+                unit_of[i] = unit;
                 ready_at[i] = slot + unit.ready_after();
                 if writes_shared_bank(p.ops[i].kind) {
                     shared_write.insert(slot + unit.latency() + 3);
@@ -495,7 +544,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         slot += 1;
     }
     // register allocation over [write edge, last read edge]
-    let write_edge = |i: usize| issue[i] + p.ops[i].kind.unit().latency() + 3;
+    let write_edge = |i: usize| issue[i] + unit_of[i].latency() + 3;
     let mut last_read = vec![0usize; n];
     for (i, op) in p.ops.iter().enumerate() {
         for s in srcs(op) {
@@ -569,12 +618,10 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         // the bypass is taken exactly when the operand is read on the edge
         // its producer writes it
         let fwd = |s: Src| match s {
-            Src::Val(v) if issue[i] == issue[v] + p.ops[v].kind.unit().ready_after() => {
-                Some(p.ops[v].kind.unit())
-            }
+            Src::Val(v) if issue[i] == issue[v] + unit_of[v].ready_after() => Some(unit_of[v]),
             _ => None,
         };
-        let u = op.kind.unit() as usize;
+        let u = unit_of[i] as usize;
         let flag = matches!(op.kind, Kind::Sub | Kind::CmpGt);
         let (a, fwd_a) = if op.kind == Kind::Rcp {
             (0, None)
@@ -656,7 +703,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                         operand(b, op.fwd_b)
                     };
                     let res = match (unit, flag) {
-                        (Unit::Mul, _) => fp32::mul(va, vb).0,
+                        (Unit::Mul | Unit::Mul2, _) => fp32::mul(va, vb).0,
                         (Unit::Add, false) => fp32::add(va, vb).0,
                         (Unit::Add, true) => fp32::sub(va, vb).0,
                         (Unit::Rcp, _) => fp32::div(ONE, vb).0,
@@ -679,7 +726,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
         if let Some(ws) = pending.remove(&edge) {
             for (unit, r, v) in ws {
                 assert!(
-                    !(loading && unit != Unit::Mul),
+                    !(loading && unit == Unit::Mul2),
                     "{}: a {unit:?} result and a load share the write port at edge {edge}",
                     s.name
                 );
@@ -706,10 +753,11 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
         out,
         "// fpe_rom.v: generated by `cargo run -p ivisnav-model --bin gen-fpe-rom`; do not edit.\n\
          //\n\
-         // Purpose: the program ROM of fpe.v, one 94-bit word per slot.\n\
-         // Word layout (MSB first): end | mul{{en,a,fa,b,fb,dst}} | add{{en,sub,a,fa,b,fb,dst}} |\n\
-         // rcp{{en,b,fb,dst}} | misc{{en,cmp,a,fa,b,fb,dst}}; register fields 6 bits, bypass\n\
-         // fields (fa, fb) 3 bits: 0 register file, 1 mul, 2 add, 3 rcp, 4 misc output.\n\
+         // Purpose: the program ROM of fpe.v, one 119-bit word per slot.\n\
+         // Word layout (MSB first): end | mul{{en,a,fa,b,fb,dst}} | mul2{{en,a,fa,b,fb,dst}} |\n\
+         // add{{en,sub,a,fa,b,fb,dst}} | rcp{{en,b,fb,dst}} | misc{{en,cmp,a,fa,b,fb,dst}};\n\
+         // register fields 6 bits, bypass fields (fa, fb) 3 bits: 0 register file,\n\
+         // 1 mul, 2 add, 3 rcp, 4 misc, 5 mul2 output.\n\
          // Programs (start address, length in slots):"
     );
     let mut base = 0;
@@ -731,7 +779,7 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
         "`default_nettype none\n\n\
          module fpe_rom (\n    \
          input  wire [8:0]  i_addr,  // slot address\n    \
-         output reg  [93:0] o_word   // its word (zero beyond the programs)\n\
+         output reg  [118:0] o_word  // its word (zero beyond the programs)\n\
          );\n\n    \
          // the contents are data, not logic worth covering\n    \
          /* verilator coverage_off */\n    \
@@ -744,13 +792,13 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
             let end = k + 1 == s.len();
             let w = encode(slot, end);
             if w != 0 {
-                let _ = writeln!(out, "            9'd{addr}: o_word = 94'h{w:024x};");
+                let _ = writeln!(out, "            9'd{addr}: o_word = 119'h{w:030x};");
             }
             addr += 1;
         }
     }
     out.push_str(
-        "            default: o_word = 94'h0;\n        \
+        "            default: o_word = 119'h0;\n        \
          endcase\n    \
          end\n    \
          /* verilator coverage_on */\n\n\
@@ -760,13 +808,14 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
     out
 }
 
-/// Packs one slot into the 94-bit ROM word (layout in [`emit_rom`]'s header;
+/// Packs one slot into the 119-bit ROM word (layout in [`emit_rom`]'s header;
 /// `rtl/core/fpe.v` decodes it).
 pub fn encode(slot: &Issue, end: bool) -> u128 {
     // per unit, MSB first: en, [flag], [a, fa], b, fb, dst; the fields a
     // unit lacks are absent (not zero-filled)
-    const FIELDS: [(Unit, bool, bool); 4] = [
+    const FIELDS: [(Unit, bool, bool); 5] = [
         (Unit::Mul, false, true),  // en a fa b fb dst (25)
+        (Unit::Mul2, false, true), // en a fa b fb dst (25)
         (Unit::Add, true, true),   // en sub a fa b fb dst (26)
         (Unit::Rcp, false, false), // en b fb dst (16)
         (Unit::Misc, true, true),  // en cmp a fa b fb dst (26)
@@ -850,6 +899,58 @@ mod tests {
         }
     }
 
+    /// Sparse matrices of small integers, whose eliminations cancel
+    /// exactly and produce zeros of both signs: the program's sign folding
+    /// must reproduce the model's signed zeros (and flags) bit for bit,
+    /// both as a program and as a schedule.
+    #[test]
+    fn signed_zeros_match_the_model() {
+        let mut seed = 0x9E37_79B9_u32;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        let progs = programs().expect("schedulable");
+        let mut neg_zeros = 0;
+        for case in 0..3000 {
+            let mut a = [[0u32; 6]; 6];
+            for i in 0..6 {
+                for j in 0..=i {
+                    let v = if i == j {
+                        4.0 + (next() % 3) as f32
+                    } else if next() % 3 == 0 {
+                        (next() % 5) as f32 - 2.0
+                    } else {
+                        0.0
+                    };
+                    a[i][j] = v.to_bits();
+                    a[j][i] = v.to_bits();
+                }
+            }
+            let (p_model, sing) = core_model::ldl_inverse(&a);
+            neg_zeros += p_model.iter().filter(|&&v| v == 0x8000_0000).count();
+            let mut regs = load(&a);
+            assert_eq!(execute(&inv_program(), &mut regs), sing, "case {case}");
+            let mut sched = load(&a);
+            assert_eq!(run_schedule(&progs[0], &mut sched), sing, "case {case}");
+            for k in 0..21 {
+                assert_eq!(
+                    regs[layout::P + k],
+                    p_model[k],
+                    "program P[{k}] case {case}"
+                );
+                assert_eq!(
+                    sched[layout::P + k],
+                    p_model[k],
+                    "schedule P[{k}] case {case}"
+                );
+            }
+        }
+        assert!(neg_zeros > 100, "the set must exercise -0 ({neg_zeros})");
+    }
+
     #[test]
     fn schedules_are_correct_cycle_by_cycle() {
         let progs = programs().expect("schedulable");
@@ -898,34 +999,37 @@ mod tests {
                 }
                 if (layout::P..layout::P + 21).contains(&op.dst) {
                     writes[op.dst - layout::P] += 1;
+                    // the core snoops the first multiplier's and the shared
+                    // bank's write ports only
+                    assert_ne!(*unit, Unit::Mul2, "P register {} from mul2", op.dst);
                 }
             }
         }
         assert_eq!(writes, [1; 21], "writes per P register");
     }
 
+    /// One write per bank and edge: the shared bank takes at most one
+    /// adder, reciprocal or sign-flip result, and the second multiplier's
+    /// bank either its result or a load.
     #[test]
-    fn shared_write_port_is_never_double_booked() {
+    fn write_ports_are_never_double_booked() {
         for s in programs().expect("schedulable") {
-            let mut edges = std::collections::HashSet::new();
+            let mut shared = std::collections::HashSet::new();
+            let mut mul2 = std::collections::HashSet::new();
             for &(_, e) in &s.loads {
-                assert!(edges.insert(e), "{}: two loads at edge {e}", s.name);
+                assert!(mul2.insert(e), "{}: two loads at edge {e}", s.name);
             }
             for (t, slot) in s.slots.iter().enumerate() {
                 for (u, unit) in Unit::ALL.iter().enumerate() {
-                    let shared = match (unit, slot.ops[u]) {
-                        (Unit::Mul, _) | (_, None) => false,
-                        (Unit::Misc, Some(op)) => !op.flag,
-                        _ => true,
+                    let Some(op) = slot.ops[u] else { continue };
+                    let edge = t + unit.latency() + 3;
+                    let port = match unit {
+                        Unit::Mul => continue,
+                        Unit::Mul2 => &mut mul2,
+                        Unit::Misc if op.flag => continue, // compares write nothing
+                        _ => &mut shared,
                     };
-                    if shared {
-                        assert!(
-                            edges.insert(t + unit.latency() + 3),
-                            "{}: edge {}",
-                            s.name,
-                            t
-                        );
-                    }
+                    assert!(port.insert(edge), "{}: {unit:?} at slot {t}", s.name);
                 }
             }
         }
