@@ -21,7 +21,8 @@
 //   BLK  r -> block fixed point     scale q_r, rounded half up to 48 b
 //   MV   acc = P r                  matvec_mac on mac_array, exact
 //   DXS  dx = acc 2^-sh             rounded half up; saturation -> OVERFLOW
-//   UPD  guard, x += dx             refused step -> ILL_CONDITIONED
+//   UPD  guard, x += dx             refused step -> ILL_CONDITIONED (the
+//                                   next pass's RES starts during DXS)
 //   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR
 // o_done pulses with the results; they stay valid until the next start.
 `default_nettype none
@@ -74,7 +75,7 @@ module ivisnav_core #(
 
     localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_INV = 4'd3,
                      S_RES = 4'd4, S_BLK = 4'd5, S_MV = 4'd6, S_DXS = 4'd7,
-                     S_UPD = 4'd8, S_ADD = 4'd9, S_OUT = 4'd10;
+                     S_UPD = 4'd8, S_OUT = 4'd9;
 
     reg  [3:0]    state;
     reg  [CW-1:0] ci, ck;          // issue counters (row, term)
@@ -253,6 +254,22 @@ module ivisnav_core #(
         end
     endgenerate
 
+    // ------------------------------------------------------------------
+    // x + dx, saturating: UPD's update, and the x that the next pass's
+    // residual reads while DXS still runs (its term l is issued after dx_l
+    // is written; see mv_start)
+    // ------------------------------------------------------------------
+    wire [47:0] x_new [0:5];
+    wire [5:0]  x_new_sat;
+    generate
+        for (gi = 0; gi < 6; gi = gi + 1) begin : g_xnew
+            wire [48:0] sum = {x[gi][47], x[gi]} + {dx[gi][47], dx[gi]};
+            assign x_new_sat[gi] = (sum[48] != sum[47]);
+            assign x_new[gi]     = !x_new_sat[gi] ? sum[47:0]
+                                 : sum[48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
+        end
+    endgenerate
+
     // ==================================================================
     // Residual stage: r = (b << X_FRAC) - A x on the array
     // ==================================================================
@@ -262,7 +279,7 @@ module ivisnav_core #(
     wire [6*RW-1:0]   mv_r;
     wire              mv_start, mv_load, mv_done;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire              mv_busy;     // the sequencer waits for mv_done instead
+    wire              mv_busy;     // only the simulation checks read it
     /* verilator lint_on UNUSEDSIGNAL */
     // the correction pass (MV) uses the same stage on P_fx, r_blk and base
     // 0, with the sign flipped: acc = P_fx r_blk. P_fx lives in G's words
@@ -276,7 +293,7 @@ module ivisnav_core #(
                                                    : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
                 assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? g_w[TI] : ab_w[sr*NC + sc];
             end
-            assign mv_v[sr*48 +: 48]    = mv_corr ? dx[sr] : x[sr];
+            assign mv_v[sr*48 +: 48]    = mv_corr ? dx[sr] : x_new[sr];
             assign mv_base[sr*RW +: RW] = mv_corr ? {RW{1'b0}}
                 : {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
             assign r[sr] = mv_r[sr*RW +: RW];
@@ -518,14 +535,6 @@ module ivisnav_core #(
     wire [7:0] qa_rel = QA_PERIOD * {5'd0, qa_i} + {5'd0, qa_j};                // 6 i + j
     wire       qa_go  = qa_run && qa_arm && (qa_t == QA_OFF + qa_rel);
 
-    // saturating x + dx
-    reg  [48:0] xs [0:5];
-    integer j;
-    always @(*) begin
-        for (j = 0; j < 6; j = j + 1)
-            xs[j] = {x[j][47], x[j]} + {dx[j][47], dx[j]};
-    end
-
     // ==================================================================
     // Sequencer
     // ==================================================================
@@ -723,7 +732,7 @@ module ivisnav_core #(
             // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
             S_RES: begin
                 // pass 0: mv_load (r = b << XF) this cycle; later passes:
-                // mv_start in the first cycle (running), then wait
+                // the residual started in DXS; wait for its sums
                 running <= 1'b0;
                 if (mv_done) begin
                     state <= S_BLK;
@@ -800,30 +809,24 @@ module ivisnav_core #(
                 end
             end
             // ----------------------------------------------------------
+            // UPD: the guard, then x = x + dx (saturating). The next pass's
+            // residual is already on the array (started in DXS with x_new);
+            // a refused step abandons it (its sums land in OUT, unread)
             S_UPD: begin
+                running <= 1'b1;
+                ci <= 0; ck <= 0; cr <= 0;
                 if (refused) begin
                     flag_ill <= 1'b1;
                     state    <= S_OUT;
-                    running  <= 1'b1;
-                    ci <= 0; cr <= 0;
                 end else begin
-                    state <= S_ADD;
-                end
-            end
-            S_ADD: begin
-                for (c = 0; c < 6; c = c + 1) begin
-                    if (xs[c][48] != xs[c][47]) begin
-                        flag_ovf <= 1'b1;
-                        x[c] <= xs[c][48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
-                    end else begin
-                        x[c] <= xs[c][47:0];
+                    for (c = 0; c < 6; c = c + 1) begin
+                        x[c] <= x_new[c];
+                        if (x_new_sat[c]) flag_ovf <= 1'b1;
                     end
+                    prev_max <= this_max;
+                    pass     <= pass + 8'd1;
+                    state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
                 end
-                prev_max <= this_max;
-                pass     <= pass + 8'd1;
-                running  <= 1'b1;
-                ci <= 0; ck <= 0; cr <= 0;
-                state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
             end
             // ----------------------------------------------------------
             // OUT: x to binary32 (6 conversions, also when SINGULAR, so that
@@ -875,13 +878,22 @@ module ivisnav_core #(
             $display("ivisnav_core: load %0d of A off its edge %0d in INV", qa_cnt, ca_due[3]);
             $stop;
         end
+        // an abandoned speculative residual (a refused step) has left the
+        // array before the next run needs it
+        if (!i_reset && state == S_IDLE && i_start && mv_busy) begin
+            $display("ivisnav_core: start while the residual stage is busy");
+            $stop;
+        end
     end
 `endif
 
-    // matrix-vector stage control: RES loads (pass 0) or starts the
-    // residual; MV starts the correction once P_fx is complete
+    // matrix-vector stage control: RES loads r = b (pass 0); DXS starts
+    // the next pass's residual in its 4th cycle (term l reads x_new[l] in
+    // DXS cycle 3 + l, after dx_l was written at the end of cycle 2 + l),
+    // unless this is the last pass; MV starts the correction once P_fx is
+    // complete
     assign mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign mv_start = ((state == S_RES) && (pass != 8'd0) && running)
+    assign mv_start = ((state == S_DXS) && running && (ci == 8'd3) && (pass + 8'd1 != ITERS[7:0]))
                    || ((state == S_MV) && running && pc_done);
 
 endmodule

@@ -19,7 +19,7 @@
 //!    errors, inputs unchanged, CLEAR), START from IDLE and from DONE
 //!    without new data, the interrupt, CLEAR from DONE, random backpressure
 //!    and AW/W order, bursts, SOFT_RESET at several points of a run, and
-//!    ARESETN in each datapath state (P1 to ADD), each followed by a check
+//!    ARESETN in each datapath state (P1 to UPD), each followed by a check
 //!    that the core is clean and runs bit-exact again.
 //!
 //! Every run's register image is compared bit for bit with the bit-true

@@ -54,13 +54,13 @@ const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
     Arc { from, to, cause }
 }
 
-/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 10).
+/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 9).
 pub const SEQUENCER: Fsm = Fsm {
     name: "datapath sequencer",
     rtl: "rtl/core/ivisnav_core.v",
     port: "o_state",
     states: &[
-        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
+        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
     ],
     arcs: &[
         arc(0, 1, "start pulse"),
@@ -70,17 +70,19 @@ pub const SEQUENCER: Fsm = Fsm {
             3,
             "last row of [A | b] captured (INV running since A's first load)",
         ),
-        arc(3, 10, "INV done, pivot or variance test: SINGULAR"),
+        arc(3, 9, "INV done, pivot or variance test: SINGULAR"),
         arc(3, 4, "INV done, not singular"),
         arc(4, 5, "residual formed"),
         arc(5, 6, "residual in block fixed point"),
         arc(6, 7, "correction P r summed on the array"),
         arc(7, 8, "6th correction shifted into the x format"),
-        arc(8, 10, "step refused: ILL_COND"),
-        arc(8, 9, "step accepted"),
-        arc(9, 10, "last pass applied"),
-        arc(9, 4, "next pass"),
-        arc(10, 0, "x converted: done pulse"),
+        arc(8, 9, "step refused (ILL_COND), or the last pass applied"),
+        arc(
+            8,
+            4,
+            "step applied, next pass (its residual already started)",
+        ),
+        arc(9, 0, "x converted: done pulse"),
     ],
     // i_reset (ARESETN low, or the cycle after SOFT_RESET) from any state
     reset_arcs: &[
@@ -92,7 +94,6 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(6, 0, "reset"),
         arc(7, 0, "reset"),
         arc(8, 0, "reset"),
-        arc(9, 0, "reset"),
     ],
 };
 

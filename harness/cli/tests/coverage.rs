@@ -113,7 +113,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
     // FSMs: every state, transition and reset transition, none unexpected
     assert!(
         stdout.contains(
-            "FSM datapath sequencer (rtl/core/ivisnav_core.v, port o_state): states 11/11, transitions 14/14, reset transitions 9/9"
+            "FSM datapath sequencer (rtl/core/ivisnav_core.v, port o_state): states 10/10, transitions 12/12, reset transitions 8/8"
         ),
         "{stdout}"
     );

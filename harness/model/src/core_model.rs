@@ -535,12 +535,13 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// the engine starts with the first load, 35 cycles before the last
 /// ([`crate::fpe::load_edge`]`(5, 5)`); INV's program takes INV + 3 cycles
 /// from there. Then, unless SINGULAR:
-/// - pass 0: `11 + 11 + 8 + 2`: PC converts P's 21 entries, three per
+/// - pass 0: `11 + 11 + 8 + 1`: PC converts P's 21 entries, three per
 ///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and two-cycle BLK
-///   behind it), MV (6 terms + 4 + 1), DXS (6 + 2, a three-stage shifter),
-///   UPD and ADD;
-/// - each later applied pass `11 + 2 + 11 + 8 + 2` (RES, BLK, MV, DXS, UPD
-///   and ADD), a refused one `11 + 2 + 11 + 8 + 1`;
+///   behind it), MV (6 terms + 4 + 1), DXS (6 + 2, a three-stage shifter)
+///   and UPD (guard and update);
+/// - each later pass `5 + 2 + 11 + 8 + 1` (RES, BLK, MV, DXS, UPD), applied
+///   or refused: its residual (6 terms + 4 + 1) starts in the previous
+///   pass's DXS, 3 cycles in, so that RES waits 11 - (8 - 3) - 1 = 5;
 ///
 /// and finally 11 for the output stage (6 x conversions). INV is the engine
 /// program length of [`crate::fpe::programs`].
@@ -552,10 +553,10 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let mut c = 1 + (p1 + 5) + (6 * n + 5) + 10 + (inv + 3) - last_load;
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 11 + 11 + 8 + 2; // pass 0 is always applied
-        c += passes.saturating_sub(1) * (11 + 2 + 11 + 8 + 2);
+        c += 11 + 11 + 8 + 1; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (5 + 2 + 11 + 8 + 1);
         if out.flags.ill_conditioned {
-            c += 11 + 2 + 11 + 8 + 1;
+            c += 5 + 2 + 11 + 8 + 1;
         }
     }
     c + 11

@@ -46,8 +46,8 @@ fn benchtop_samples_match_model() {
         );
         max_cycles = max_cycles.max(c);
     }
-    const NAMES: [&str; 11] = [
-        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "ADD", "OUT",
+    const NAMES: [&str; 10] = [
+        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
     ];
     let breakdown: Vec<String> = NAMES
         .iter()

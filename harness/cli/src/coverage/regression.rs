@@ -667,7 +667,9 @@ fn soft_resets(b: &mut Bench, inp: &CoreInput) -> Check {
 }
 
 fn aresetn_in_each_state(b: &mut Bench, inp: &CoreInput) -> Check {
-    for target in 1u8..=10 {
+    // every state from P1 up to (not including) OUT, the last one
+    let out = (SEQUENCER.states.len() - 1) as u8;
+    for target in 1u8..out {
         let name = SEQUENCER.state_name(target);
         if !b.start_until(inp, target)? {
             return Err(format!("the run never reached {name}"));
