@@ -313,6 +313,16 @@ module ivisnav_core #(
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
     reg  [5:0]   ca_due [0:3];      // the load's edge in INV (simulation check)
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
+    // The last pass converts x_new[l] (x + dx) in DXS cycle 3 + l, once
+    // dx_l is written, before UPD's verdict: an applied step's OUT then
+    // only waits for these results. A refused step takes OUT's full path,
+    // whose results come later and overwrite them (SINGULAR never gets
+    // here); the core's outputs are only sampled with o_done.
+    reg          sx_run;            // speculative conversions being issued
+    reg  [2:0]   sx_l;              // the next one
+    wire         sx_start = (state == S_DXS) && running && (ci == 8'd3)
+                         && (pass + 8'd1 == ITERS[7:0]);
+    wire [2:0]   sx_idx   = sx_start ? 3'd0 : sx_l;
     // PC converts three entries of P per cycle (PC_LANES fp2fix units)
     localparam integer PC_LANES = 3;
     reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries 3m .. 3m+2
@@ -552,6 +562,7 @@ module ivisnav_core #(
             e_start <= 1'b0;
             e_wr    <= 1'b0;
             pc_run  <= 1'b0;
+            sx_run  <= 1'b0;
             dxs_v1  <= 1'b0;
             dxs_v2  <= 1'b0;
             o_x_flat <= {6*32{1'b0}};
@@ -596,6 +607,18 @@ module ivisnav_core #(
             end
             if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
                 pc_cnt <= pc_cnt + 3'd1;
+
+            // the last pass's speculative x conversions, and every x
+            // conversion's result (zero if SINGULAR)
+            if (sx_start || sx_run) begin
+                cx_v      <= 1'b1;
+                cx_in     <= x_new[sx_idx];
+                cx_tag[0] <= sx_idx;
+                sx_l      <= sx_idx + 3'd1;
+                sx_run    <= (sx_idx != 3'd5);
+            end
+            if (cx_ov)
+                o_x_flat[cx_tag[3]*32 +: 32] <= flag_sing ? 32'd0 : cx_out;
 
             // A's conversions and their engine writes (P2 and INV); the
             // engine starts with the first write
@@ -826,12 +849,18 @@ module ivisnav_core #(
                     prev_max <= this_max;
                     pass     <= pass + 8'd1;
                     state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
+                    if (pass + 8'd1 == ITERS[7:0]) begin
+                        running <= 1'b0;       // x is being converted (sx_run)
+                        ci      <= C6;
+                    end
                 end
             end
             // ----------------------------------------------------------
-            // OUT: x to binary32 (6 conversions, also when SINGULAR, so that
-            // OUT takes 11 cycles for every outcome); P was collected during
-            // INV; zeros if SINGULAR
+            // OUT: x to binary32. After an applied last pass the conversions
+            // are already in flight (sx_run): wait for them (5 cycles).
+            // Otherwise (SINGULAR, a refused step) 6 conversions of x, also
+            // when SINGULAR (11 cycles). P was collected during INV; zeros
+            // if SINGULAR
             S_OUT: begin
                 if (running) begin
                     cx_v      <= 1'b1;
@@ -842,8 +871,6 @@ module ivisnav_core #(
                 end
                 if (flag_sing)
                     o_p_flat <= {21*32{1'b0}};
-                if (cx_ov)
-                    o_x_flat[cx_tag[3]*32 +: 32] <= flag_sing ? 32'd0 : cx_out;
                 if (!running && !cx_ov && ci >= C6) begin
                     o_flags  <= {flag_ill, flag_ovf, flag_sing};
                     o_passes <= pass;

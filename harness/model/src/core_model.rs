@@ -543,8 +543,10 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 ///   or refused: its residual (6 terms + 4 + 1) starts in the previous
 ///   pass's DXS, 3 cycles in, so that RES waits 11 - (8 - 3) - 1 = 5;
 ///
-/// and finally 11 for the output stage (6 x conversions). INV is the engine
-/// program length of [`crate::fpe::programs`].
+/// and finally the output stage: 5 cycles after an applied last pass (its
+/// 6 x conversions started in DXS, 3 cycles in, before UPD's verdict), 11
+/// after SINGULAR or a refused step (6 conversions + 3 + 2). INV is the
+/// engine program length of [`crate::fpe::programs`].
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
     let inv = inv_len as u64;
@@ -559,7 +561,8 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
             c += 5 + 2 + 11 + 8 + 1;
         }
     }
-    c + 11
+    let clean = !out.flags.singular && !out.flags.ill_conditioned;
+    c + if clean { 5 } else { 11 }
 }
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the
