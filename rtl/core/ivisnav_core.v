@@ -187,13 +187,23 @@ module ivisnav_core #(
     // Row captures of P1 (G) and P2 ([A | b]), rounded half up
     // ------------------------------------------------------------------
     // G is dead after P2, so its first 21 words also hold P_fx, P in block
-    // fixed point (PC writes them after INV, three per cycle: step m gives
-    // words 3m .. 3m+2): pfx[k] is g_w[k].
-    wire g_we  = (state == S_P1) && m_ovalid;
-    wire ab_we = (state == S_P2) && m_ovalid;
+    // fixed point (PC writes them after INV, PC_LANES per cycle: step m
+    // gives words PC_LANES m .. PC_LANES m + PC_LANES - 1): pfx[k] is g_w[k].
+    // PC converts PC_LANES entries of P per cycle on as many fp2fix units
+    // (core_model::latency: PC_STEPS + 4 cycles). Each lane costs about 175
+    // FF; seven lanes (4 cycles less) measured 15329 FF, above the paper's
+    // 14968, so three it is
+    localparam integer PC_LANES = 3;
+    localparam integer PC_STEPS = (21 + PC_LANES - 1) / PC_LANES;   // 7
+    // P2 issues right after P1's last term, so G's last rows come out of
+    // the array while P2 runs: the first N sums of a run are G's rows
+    // (g_phase), the next 6 [A | b]'s
+    reg  g_phase;
+    wire g_we  = g_phase && m_ovalid;
+    wire ab_we = (state == S_P2) && m_ovalid && !g_phase;
     wire        pc_wb;                  // PC results this cycle (step pc_wb_step)
     wire [2:0]  pc_wb_step;
-    wire [47:0] pc_wb_val [0:2];
+    wire [47:0] pc_wb_val [0:PC_LANES-1];
     genvar gr, gc;
     generate
         for (gc = 0; gc < NC; gc = gc + 1) begin : g_cap_col
@@ -201,12 +211,12 @@ module ivisnav_core #(
             wire [47:0] ab_val = rhu(m_acc[gc*RW +: RW], A_SH);
             for (gr = 0; gr < N; gr = gr + 1) begin : g_cap_g
                 localparam integer GW = gr * NC + gc;   // word index
-                localparam integer GS = GW / 3;         // its PC step (GW < 21)
+                localparam integer GS = GW / PC_LANES;  // its PC step (GW < 21)
                 reg [47:0] q;
                 if (GW < 21) begin : g_pfx
                     always @(posedge i_clk)
                         if (g_we && cr == gr) q <= g_val;
-                        else if (pc_wb && pc_wb_step == GS[2:0]) q <= pc_wb_val[GW % 3];
+                        else if (pc_wb && pc_wb_step == GS[2:0]) q <= pc_wb_val[GW % PC_LANES];
                 end else begin : g_only
                     always @(posedge i_clk)
                         if (g_we && cr == gr) q <= g_val;
@@ -323,9 +333,7 @@ module ivisnav_core #(
     wire         sx_start = (state == S_DXS) && running && (ci == 8'd3)
                          && (pass + 8'd1 == ITERS[7:0]);
     wire [2:0]   sx_idx   = sx_start ? 3'd0 : sx_l;
-    // PC converts three entries of P per cycle (PC_LANES fp2fix units)
-    localparam integer PC_LANES = 3;
-    reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries 3m .. 3m+2
+    reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries PC_LANES m ...
     reg  [31:0]  cd_in  [0:PC_LANES-1];
     wire         ca_ov, cx_ov;
     /* verilator lint_off UNUSEDSIGNAL */
@@ -404,14 +412,16 @@ module ivisnav_core #(
     wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
     reg  signed [9:0] q_p;
     reg        pc_run;             // PC conversions being issued
-    reg  [2:0] pc_m;               // next step: entries 3 pc_m .. 3 pc_m + 2
+    reg  [2:0] pc_m;               // next step: entries PC_LANES pc_m ...
     reg  [2:0] pc_cnt;             // steps written back
-    wire       pc_done = (pc_cnt == 3'd7);
+    wire       pc_done = (pc_cnt == PC_STEPS[2:0]);
     assign pc_wb        = cd_ov[0];
     assign pc_wb_step   = cd_tag[3];
-    assign pc_wb_val[0] = cd_out[0];
-    assign pc_wb_val[1] = cd_out[1];
-    assign pc_wb_val[2] = cd_out[2];
+    generate
+        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_pcwb
+            assign pc_wb_val[gi] = cd_out[gi];
+        end
+    endgenerate
     // entry k of P at scale 2^(8 q_P - X_FRAC), so that fp2fix at the x
     // format gives round(P 2^(8 q_P)); an adjusted exponent <= 0 is a zero
     // (its product with 2^X_FRAC is below 2^-91, which rounds to 0)
@@ -425,11 +435,11 @@ module ivisnav_core #(
     wire [31:0] pc_in [0:PC_LANES-1];
     generate
         for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_pcin
-            wire [31:0] words [0:7];   // entries gi, gi + 3, ..., gi + 18
+            wire [31:0] words [0:7];   // entries gi, gi + PC_LANES, ... (< 21)
             genvar gm;
             for (gm = 0; gm < 8; gm = gm + 1) begin : g_m
-                if (gm < 7) begin : g_v
-                    assign words[gm] = p_w[3*gm + gi];
+                if (PC_LANES * gm + gi < 21) begin : g_v
+                    assign words[gm] = p_w[PC_LANES*gm + gi];
                 end else begin : g_z
                     assign words[gm] = 32'd0;
                 end
@@ -571,6 +581,7 @@ module ivisnav_core #(
             o_passes <= 8'd0;
             qa_run   <= 1'b0;
             qa_arm   <= 1'b0;
+            g_phase  <= 1'b0;
         end else begin
             o_done  <= 1'b0;
             m_valid <= 1'b0;
@@ -603,10 +614,20 @@ module ivisnav_core #(
                     cd_in[c] <= pc_in[c];
                 cd_tag[0] <= pc_m;
                 pc_m      <= pc_m + 3'd1;
-                if (pc_m == 3'd6) pc_run <= 1'b0;
+                if (pc_m == PC_STEPS[2:0] - 3'd1) pc_run <= 1'b0;
             end
             if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
                 pc_cnt <= pc_cnt + 3'd1;
+
+            // G's rows, captured in P1 and (the last 5) in P2
+            if (g_we) begin
+                if (cr == NM1) begin
+                    cr      <= 0;
+                    g_phase <= 1'b0;
+                end else begin
+                    cr <= cr + 1;
+                end
+            end
 
             // the last pass's speculative x conversions, and every x
             // conversion's result (zero if SINGULAR)
@@ -663,6 +684,7 @@ module ivisnav_core #(
                 running   <= 1'b1;
                 ci <= 0; ck <= 0; cr <= 0;
                 w_diag    <= w_is_diag;
+                g_phase   <= 1'b1;
                 qa_i      <= 3'd0;
                 qa_j      <= 3'd0;
                 qa_cnt    <= 5'd0;
@@ -693,18 +715,15 @@ module ivisnav_core #(
                     if (w_diag || ck == NM1) begin
                         ck <= w_diag ? ci + 1 : 8'd0;
                         ci <= ci + 1;
-                        if (ci == NM1) running <= 1'b0;
+                        // the last term: P2 issues from the next cycle (its
+                        // term i reads G's row i, captured 5 cycles after
+                        // its last term: N >= 6 makes that in time)
+                        if (ci == NM1) begin
+                            ci <= 0; ck <= 0;
+                            state <= S_P2;
+                        end
                     end else begin
                         ck <= ck + 1;
-                    end
-                end
-                if (m_ovalid) begin
-                    if (cr == NM1) begin
-                        cr <= 0; ci <= 0; ck <= 0;
-                        running <= 1'b1;
-                        state <= S_P2;
-                    end else begin
-                        cr <= cr + 1;
                     end
                 end
             end
@@ -726,7 +745,7 @@ module ivisnav_core #(
                         ck <= ck + 1;
                     end
                 end
-                if (m_ovalid) begin
+                if (ab_we) begin
                     cr <= cr + 1;          // rows captured (the loads read them)
                     if (cr == C5)
                         state <= S_INV;
@@ -903,6 +922,11 @@ module ivisnav_core #(
         if (!i_reset && ca_ov && ((qa_cnt == 5'd0) ? (ca_due[3] != 6'd0)
                                                    : ({2'b00, ca_due[3]} != ld_t))) begin
             $display("ivisnav_core: load %0d of A off its edge %0d in INV", qa_cnt, ca_due[3]);
+            $stop;
+        end
+        // P2's term i reads G's row i: it must have been captured
+        if (!i_reset && state == S_P2 && running && g_phase && ck >= cr) begin
+            $display("ivisnav_core: P2 reads row %0d of G before its capture", ck);
             $stop;
         end
         // an abandoned speculative residual (a refused step) has left the
