@@ -703,28 +703,28 @@ module ivisnav_core #(
             // ----------------------------------------------------------
             // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
             // (diagonal W: the single term k = i per row)
+            // (running is set by START and P1 issues every cycle until it
+            // hands over to P2)
             S_P1: begin
-                if (running) begin
-                    m_valid <= 1'b1;
-                    m_first <= w_diag || (ck == 8'd0);
-                    m_last  <= w_diag || (ck == NM1);
-                    m_a     <= sx32(w_at(ci, ck));
-                    for (c = 0; c < 6; c = c + 1)
-                        m_b[c*48 +: 48] <= sx32(hsel[c]);
-                    m_b[6*48 +: 48] <= sx32(y_at(ck));
-                    if (w_diag || ck == NM1) begin
-                        ck <= w_diag ? ci + 1 : 8'd0;
-                        ci <= ci + 1;
-                        // the last term: P2 issues from the next cycle (its
-                        // term i reads G's row i, captured 5 cycles after
-                        // its last term: N >= 6 makes that in time)
-                        if (ci == NM1) begin
-                            ci <= 0; ck <= 0;
-                            state <= S_P2;
-                        end
-                    end else begin
-                        ck <= ck + 1;
+                m_valid <= 1'b1;
+                m_first <= w_diag || (ck == 8'd0);
+                m_last  <= w_diag || (ck == NM1);
+                m_a     <= sx32(w_at(ci, ck));
+                for (c = 0; c < 6; c = c + 1)
+                    m_b[c*48 +: 48] <= sx32(hsel[c]);
+                m_b[6*48 +: 48] <= sx32(y_at(ck));
+                if (w_diag || ck == NM1) begin
+                    ck <= w_diag ? ci + 1 : 8'd0;
+                    ci <= ci + 1;
+                    // the last term: P2 issues from the next cycle (its
+                    // term i reads G's row i, captured 5 cycles after
+                    // its last term: N >= 6 makes that in time)
+                    if (ci == NM1) begin
+                        ci <= 0; ck <= 0;
+                        state <= S_P2;
                     end
+                end else begin
+                    ck <= ck + 1;
                 end
             end
             // ----------------------------------------------------------
