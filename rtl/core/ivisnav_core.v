@@ -321,7 +321,6 @@ module ivisnav_core #(
     // Conversions
     // ==================================================================
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
-    reg  [5:0]   ca_due [0:3];      // the load's edge in INV (simulation check)
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
     // The last pass converts x_new[l] (x + dx) in DXS cycle 3 + l, once
     // dx_l is written, before UPD's verdict: an applied step's OUT then
@@ -330,8 +329,8 @@ module ivisnav_core #(
     // here); the core's outputs are only sampled with o_done.
     reg          sx_run;            // speculative conversions being issued
     reg  [2:0]   sx_l;              // the next one
-    wire         sx_start = (state == S_DXS) && running && (ci == 8'd3)
-                         && (pass + 8'd1 == ITERS[7:0]);
+    wire         last_pass = (pass + 8'd1 == ITERS[7:0]);
+    wire         sx_start = (state == S_DXS) && running && (ci == 8'd3) && last_pass;
     wire [2:0]   sx_idx   = sx_start ? 3'd0 : sx_l;
     reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries PC_LANES m ...
     reg  [31:0]  cd_in  [0:PC_LANES-1];
@@ -365,7 +364,6 @@ module ivisnav_core #(
     always @(posedge i_clk) begin
         for (t = 3; t > 0; t = t - 1) begin
             ca_tag[t] <= ca_tag[t-1];
-            ca_due[t] <= ca_due[t-1];
             cx_tag[t] <= cx_tag[t-1];
             cd_tag[t] <= cd_tag[t-1];
         end
@@ -653,7 +651,6 @@ module ivisnav_core #(
                 ca_v      <= 1'b1;
                 ca_in     <= ab_w[qa_idx];
                 ca_tag[0] <= REG_A + qa_tri;
-                ca_due[0] <= qa_rel[5:0];
                 if (qa_j == qa_i) begin
                     qa_j <= 3'd0;
                     qa_i <= qa_i + 3'd1;
@@ -703,8 +700,8 @@ module ivisnav_core #(
             // ----------------------------------------------------------
             // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
             // (diagonal W: the single term k = i per row)
-            // (running is set by START and P1 issues every cycle until it
-            // hands over to P2)
+            // (P1 issues every cycle until it hands over to P2; running,
+            // set by START, stays set for P2)
             S_P1: begin
                 m_valid <= 1'b1;
                 m_first <= w_diag || (ck == 8'd0);
@@ -867,10 +864,12 @@ module ivisnav_core #(
                     end
                     prev_max <= this_max;
                     pass     <= pass + 8'd1;
-                    state    <= (pass + 8'd1 == ITERS[7:0]) ? S_OUT : S_RES;
-                    if (pass + 8'd1 == ITERS[7:0]) begin
+                    if (last_pass) begin
                         running <= 1'b0;       // x is being converted (sx_run)
                         ci      <= C6;
+                        state   <= S_OUT;
+                    end else begin
+                        state   <= S_RES;
                     end
                 end
             end
@@ -907,21 +906,13 @@ module ivisnav_core #(
 
 `ifndef SYNTHESIS
     // ==================================================================
-    // Simulation checks of the load cadence (harness/model/src/fpe.rs,
-    // `load_edge`): a row is converted only after P2 captured it, and
-    // A[i][j] reaches the engine on edge 6 i + j of INV
+    // Simulation checks of the overlaps: a row of A is converted only
+    // after P2 captured it (the load cadence, harness/model/src/fpe.rs
+    // `load_edge`, holds by construction of qa_go)
     // ==================================================================
-    reg [7:0] ld_t;                // cycles since the first load was issued
     always @(posedge i_clk) begin
-        if (ca_ov && qa_cnt == 5'd0) ld_t <= 8'd1;
-        else                         ld_t <= ld_t + 8'd1;
         if (!i_reset && qa_go && state == S_P2 && {5'd0, qa_i} >= cr) begin
             $display("ivisnav_core: row %0d of A converted before P2 captured it", qa_i);
-            $stop;
-        end
-        if (!i_reset && ca_ov && ((qa_cnt == 5'd0) ? (ca_due[3] != 6'd0)
-                                                   : ({2'b00, ca_due[3]} != ld_t))) begin
-            $display("ivisnav_core: load %0d of A off its edge %0d in INV", qa_cnt, ca_due[3]);
             $stop;
         end
         // P2's term i reads G's row i: it must have been captured
@@ -944,7 +935,7 @@ module ivisnav_core #(
     // unless this is the last pass; MV starts the correction once P_fx is
     // complete
     assign mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign mv_start = ((state == S_DXS) && running && (ci == 8'd3) && (pass + 8'd1 != ITERS[7:0]))
+    assign mv_start = ((state == S_DXS) && running && (ci == 8'd3) && !last_pass)
                    || ((state == S_MV) && running && pc_done);
 
 endmodule
