@@ -18,7 +18,8 @@
 //   then ITERS passes of
 //   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
 //                                   (x = 0 on pass 0: r = b << XF)
-//   BLK  r -> block fixed point     scale q_r, rounded half up to 48 b
+//   BLK  r -> block fixed point     scale q_r; r rounded half up to 48 b
+//                                   as MV reads it
 //   MV   acc = P r                  matvec_mac on mac_array, exact
 //   DXS  dx = acc 2^-sh             rounded half up; saturation -> OVERFLOW
 //   UPD  guard, x += dx             refused step -> ILL_CONDITIONED (the
@@ -94,6 +95,7 @@ module ivisnav_core #(
     wire [47:0] ab_w [0:6*NC-1];
     reg  [47:0] x   [0:5];
     reg  [47:0] dx  [0:5];
+    wire [47:0] r_blk [0:5];       // the residual in block fixed point (BLK)
     wire [RW-1:0] r [0:5];         // the residual, held by matvec_mac
 
     // ------------------------------------------------------------------
@@ -195,6 +197,26 @@ module ivisnav_core #(
     // 14968, so three it is
     localparam integer PC_LANES = 3;
     localparam integer PC_STEPS = (21 + PC_LANES - 1) / PC_LANES;   // 7
+    // Pass 0's MV starts before PC has written all of P_fx: its term l
+    // reads column l of P, which is row l of the upper triangle and the
+    // rows above it (words up to pc_need(l) - 1), in the l-th cycle after
+    // its start. PC writes one step (PC_LANES words) per cycle, so MV may
+    // start once PC_K steps are written, PC_K = max_l (step of word
+    // pc_need(l) - 1) - l + 1 (3 for three lanes; a simulation check below)
+    function integer pc_need(input integer l);   // 6 + 5 + ... + (6 - l)
+        pc_need = (l + 1) * 6 - (l * (l + 1)) / 2;
+    endfunction
+    function integer pc_k_of(input integer lanes);
+        integer l, v;
+        begin
+            pc_k_of = 1;
+            for (l = 0; l < 6; l = l + 1) begin
+                v = (pc_need(l) - 1) / lanes - l + 1;
+                if (v > pc_k_of) pc_k_of = v;
+            end
+        end
+    endfunction
+    localparam integer PC_K = pc_k_of(PC_LANES);
     // P2 issues right after P1's last term, so G's last rows come out of
     // the array while P2 runs: the first N sums of a run are G's rows
     // (g_phase), the next 6 [A | b]'s
@@ -266,14 +288,19 @@ module ivisnav_core #(
 
     // ------------------------------------------------------------------
     // x + dx, saturating: UPD's update, and the x that the next pass's
-    // residual reads while DXS still runs (its term l is issued after dx_l
-    // is written; see mv_start)
+    // residual reads while DXS still runs (its term l is issued in the
+    // cycle dx_l is written, with dx_l taken from DXS's last stage: see
+    // mv_start)
     // ------------------------------------------------------------------
     wire [47:0] x_new [0:5];
     wire [5:0]  x_new_sat;
+    wire        dxs_wr;            // DXS writes dx[dxs_wr_j] = dxs_wr_v this cycle
+    wire [2:0]  dxs_wr_j;
+    wire [47:0] dxs_wr_v;
     generate
         for (gi = 0; gi < 6; gi = gi + 1) begin : g_xnew
-            wire [48:0] sum = {x[gi][47], x[gi]} + {dx[gi][47], dx[gi]};
+            wire [47:0] dxv = (dxs_wr && dxs_wr_j == gi) ? dxs_wr_v : dx[gi];
+            wire [48:0] sum = {x[gi][47], x[gi]} + {dxv[47], dxv};
             assign x_new_sat[gi] = (sum[48] != sum[47]);
             assign x_new[gi]     = !x_new_sat[gi] ? sum[47:0]
                                  : sum[48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
@@ -293,8 +320,8 @@ module ivisnav_core #(
     /* verilator lint_on UNUSEDSIGNAL */
     // the correction pass (MV) uses the same stage on P_fx, r_blk and base
     // 0, with the sign flipped: acc = P_fx r_blk. P_fx lives in G's words
-    // (above); r_blk in dx's registers (written in BLK, read in MV; dx is
-    // written after MV, in DXS)
+    // (above); r_blk is rounded from r on the way to the array, as MV
+    // reads it (r holds the residual until MV's sums replace it)
     wire mv_corr = (state == S_MV);
     generate
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_mv
@@ -303,7 +330,7 @@ module ivisnav_core #(
                                                    : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
                 assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? g_w[TI] : ab_w[sr*NC + sc];
             end
-            assign mv_v[sr*48 +: 48]    = mv_corr ? dx[sr] : x_new[sr];
+            assign mv_v[sr*48 +: 48]    = mv_corr ? r_blk[sr] : x_new[sr];
             assign mv_base[sr*RW +: RW] = mv_corr ? {RW{1'b0}}
                 : {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
             assign r[sr] = mv_r[sr*RW +: RW];
@@ -322,15 +349,15 @@ module ivisnav_core #(
     // ==================================================================
     reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
     reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
-    // The last pass converts x_new[l] (x + dx) in DXS cycle 3 + l, once
-    // dx_l is written, before UPD's verdict: an applied step's OUT then
+    // The last pass converts x_new[l] (x + dx) in DXS cycle 2 + l, as dx_l
+    // is written, before UPD's verdict: an applied step's OUT then
     // only waits for these results. A refused step takes OUT's full path,
     // whose results come later and overwrite them (SINGULAR never gets
     // here); the core's outputs are only sampled with o_done.
     reg          sx_run;            // speculative conversions being issued
     reg  [2:0]   sx_l;              // the next one
     wire         last_pass = (pass + 8'd1 == ITERS[7:0]);
-    wire         sx_start = (state == S_DXS) && running && (ci == 8'd3) && last_pass;
+    wire         sx_start = (state == S_DXS) && running && (ci == 8'd2) && last_pass;
     wire [2:0]   sx_idx   = sx_start ? 3'd0 : sx_l;
     reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries PC_LANES m ...
     reg  [31:0]  cd_in  [0:PC_LANES-1];
@@ -409,10 +436,16 @@ module ivisnav_core #(
     // q_P = floor((172 - E_max) / 8): P_fx = P 2^(8 q_P), 2^38 <= max < 2^46
     wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
     reg  signed [9:0] q_p;
-    reg        pc_run;             // PC conversions being issued
+    reg        pc_run;             // PC conversions being issued (steps 1..)
     reg  [2:0] pc_m;               // next step: entries PC_LANES pc_m ...
+    // PC issues its step 0 in INV's last cycle (e_done: P and p_emax are
+    // complete), with q_P straight from p_emax; later steps use q_p
+    wire       pc_go0  = (state == S_INV) && e_done && !e_sing && (p_emax != 8'hFF);
+    wire       pc_issue = pc_go0 || pc_run;
+    wire [2:0] pc_mi   = pc_go0 ? 3'd0 : pc_m;
+    wire signed [9:0] q_p_use = pc_go0 ? q_p_next : q_p;
     reg  [2:0] pc_cnt;             // steps written back
-    wire       pc_done = (pc_cnt == PC_STEPS[2:0]);
+    wire       pc_ready = (pc_cnt >= PC_K[2:0]);  // MV may start (pass 0: PC_K steps in)
     assign pc_wb        = cd_ov[0];
     assign pc_wb_step   = cd_tag[3];
     generate
@@ -442,8 +475,8 @@ module ivisnav_core #(
                     assign words[gm] = 32'd0;
                 end
             end
-            wire [31:0] pw = words[pc_m];
-            wire signed [12:0] eadj = $signed({5'd0, pw[30:23]}) + $signed({q_p, 3'b000})
+            wire [31:0] pw = words[pc_mi];
+            wire signed [12:0] eadj = $signed({5'd0, pw[30:23]}) + $signed({q_p_use, 3'b000})
                                     - $signed(X_FRAC[12:0]);
             assign pc_in[gi] = ((pw[30:23] == 8'd0) || (eadj <= 13'sd0))
                              ? {pw[31], 31'd0} : {pw[31], eadj[7:0], pw[22:0]};
@@ -455,7 +488,6 @@ module ivisnav_core #(
     // ==================================================================
     // L = bit length of the largest r_j (of ~r_j when negative), q_r =
     // max(0, ceil((L - 46) / 8)), r_blk = round_half_up(r, 8 q_r)
-    reg           bk;              // BLK step
     reg  [2:0]    q_r;
     wire [6:0]    blk_lz;
     reg  [RW-1:0] blk_orv;         // OR of the sign-normalized residuals
@@ -488,6 +520,11 @@ module ivisnav_core #(
             end
         end
     endfunction
+    generate
+        for (gi = 0; gi < 6; gi = gi + 1) begin : g_rblk
+            assign r_blk[gi] = blk_round(r[gi], q_r);
+        end
+    endgenerate
 
     // ==================================================================
     // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + 8 (q_P - q_r)
@@ -518,6 +555,10 @@ module ivisnav_core #(
     wire [47:0]        dxs_sat = dxs_neg ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
     wire [47:0]        dxs_res = (dxs_big || !dxs_fit) ? dxs_sat : dxs_p[47:0];
     wire [47:0]        dxs_abs = dxs_r[47] ? (~dxs_r + 48'd1) : dxs_r;
+    // stage C writes dx[dxs_tag2]; x_new reads that value in the same cycle
+    assign dxs_wr   = dxs_v2;
+    assign dxs_wr_j = dxs_tag2;
+    assign dxs_wr_v = dxs_r;
 
     // ==================================================================
     // Refinement bookkeeping
@@ -604,15 +645,15 @@ module ivisnav_core #(
                 end
             end
 
-            // PC: P to block fixed point, one entry per cycle (behind pass
-            // 0's RES and BLK; MV waits for pc_done)
-            if (pc_run) begin
+            // PC: P to block fixed point, PC_LANES entries per cycle
+            // (behind pass 0's RES and BLK; MV waits for pc_ready)
+            if (pc_issue) begin
                 cd_v      <= 1'b1;
                 for (c = 0; c < PC_LANES; c = c + 1)
                     cd_in[c] <= pc_in[c];
-                cd_tag[0] <= pc_m;
-                pc_m      <= pc_m + 3'd1;
-                if (pc_m == PC_STEPS[2:0] - 3'd1) pc_run <= 1'b0;
+                cd_tag[0] <= pc_mi;
+                pc_m      <= pc_mi + 3'd1;
+                pc_run    <= (pc_mi != PC_STEPS[2:0] - 3'd1);
             end
             if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
                 pc_cnt <= pc_cnt + 3'd1;
@@ -762,9 +803,7 @@ module ivisnav_core #(
                     state   <= S_RES;
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
-                    q_p     <= q_p_next;
-                    pc_run  <= 1'b1;
-                    pc_m    <= 3'd0;
+                    q_p     <= q_p_next;  // PC's step 0 is issued now (pc_go0)
                 end
             end
             // ----------------------------------------------------------
@@ -773,35 +812,26 @@ module ivisnav_core #(
                 // pass 0: mv_load (r = b << XF) this cycle; later passes:
                 // the residual started in DXS; wait for its sums
                 running <= 1'b0;
-                if (mv_done) begin
+                if (mv_done)
                     state <= S_BLK;
-                    bk    <= 1'b0;
-                end
             end
             // ----------------------------------------------------------
-            // BLK: 0: q_r (OR of the residuals, leading zeros); 1: r_blk
-            // (into dx's registers) and sh
-            // (if/else rather than a nested case: harness/cli/src/fsm.rs
-            // reads the arcs of this case statement up to its endcase)
+            // BLK: q_r (OR of the residuals, leading zeros); MV rounds r
+            // to r_blk at q_r as it reads it
             S_BLK: begin
-                bk <= 1'b1;
-                if (!bk) begin
-                    q_r <= q_r_next;
-                end else begin
-                    for (c = 0; c < 6; c = c + 1)
-                        dx[c] <= blk_round(r[c], q_r);
-                    // sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
-                    dxs_u   <= $signed(A_FRAC[11:0] + 12'd48)
-                             + $signed({{2{q_p[9]}}, q_p} <<< 3)
-                             - $signed({6'd0, q_r, 3'b000});
-                    state   <= S_MV;
-                    running <= 1'b1;
-                end
+                q_r     <= q_r_next;
+                state   <= S_MV;
+                running <= 1'b1;
             end
             // ----------------------------------------------------------
-            // MV: acc = P_fx r_blk on the array (mv_start once PC is done)
+            // MV: acc = P_fx r_blk on the array (mv_start once PC is PC_K
+            // steps in: the rest of P_fx is written while MV reads it)
             S_MV: begin
-                if (pc_done) running <= 1'b0;
+                if (pc_ready) running <= 1'b0;
+                // DXS's shift: sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
+                dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
+                       + $signed({{2{q_p[9]}}, q_p} <<< 3)
+                       - $signed({6'd0, q_r, 3'b000});
                 if (mv_done) begin
                     state    <= S_DXS;
                     running  <= 1'b1;
@@ -905,6 +935,16 @@ module ivisnav_core #(
     assign o_state = state;
 
 `ifndef SYNTHESIS
+    // MV's term index, for the check below
+    reg  [2:0] mv_term_q;
+    wire [2:0] mv_term = mv_start ? 3'd0 : mv_term_q;
+    always @(posedge i_clk)
+        if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
+    // the PC step that writes the last word term l reads
+    function integer pc_step_of_need(input [2:0] l);
+        pc_step_of_need = (pc_need({29'd0, l}) - 1) / PC_LANES;
+    endfunction
+
     // ==================================================================
     // Simulation checks of the overlaps: a row of A is converted only
     // after P2 captured it (the load cadence, harness/model/src/fpe.rs
@@ -920,6 +960,12 @@ module ivisnav_core #(
             $display("ivisnav_core: P2 reads row %0d of G before its capture", ck);
             $stop;
         end
+        // MV's term l reads column l of P_fx: PC has written it
+        if (!i_reset && state == S_MV && mv_av && mv_term < 3'd6
+            && pc_step_of_need(mv_term) >= {29'd0, pc_cnt}) begin
+            $display("ivisnav_core: MV term %0d reads P_fx before PC wrote it", mv_term);
+            $stop;
+        end
         // an abandoned speculative residual (a refused step) has left the
         // array before the next run needs it
         if (!i_reset && state == S_IDLE && i_start && mv_busy) begin
@@ -930,13 +976,14 @@ module ivisnav_core #(
 `endif
 
     // matrix-vector stage control: RES loads r = b (pass 0); DXS starts
-    // the next pass's residual in its 4th cycle (term l reads x_new[l] in
-    // DXS cycle 3 + l, after dx_l was written at the end of cycle 2 + l),
-    // unless this is the last pass; MV starts the correction once P_fx is
-    // complete
+    // the next pass's residual in its 3rd cycle (term l reads x_new[l] in
+    // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
+    // takes it from DXS's last stage),
+    // unless this is the last pass; MV starts the correction once PC has
+    // written the columns of P_fx it reads first (pc_ready)
     assign mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign mv_start = ((state == S_DXS) && running && (ci == 8'd3) && !last_pass)
-                   || ((state == S_MV) && running && pc_done);
+    assign mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !last_pass)
+                   || ((state == S_MV) && running && pc_ready);
 
 endmodule
 

@@ -18,11 +18,15 @@
 // Result: o_r = base - M v, or M v - base when i_neg is high in the cycle
 // the sums arrive (the caller holds it for the pass).
 //
-// Timing: i_start in cycle 0 issues term 0 at the edge ending cycle 0 and
-// term TERMS-1 at the edge ending cycle TERMS-1; the array's sums arrive
-// LAT = 4 edges after the last term's (mac_pe). o_done is high in the cycle
-// whose closing edge loads r (combinational, so the caller can move on at
-// that edge); with i_load, o_done is high in the i_load cycle itself.
+// Timing: i_start in cycle 0 presents term 0 on the array port in cycle 0
+// (the array's operand registers take it at the edge ending cycle 0) and
+// term TERMS-1 in cycle TERMS-1; the words are read in those cycles. The
+// array's sums arrive LAT = 4 edges after the last term's (mac_pe), so
+// o_done is high TERMS + 3 cycles after i_start. With OPT_ARR_REG the port
+// is registered here as well (one cycle more: TERMS + 4). o_done is high in
+// the cycle whose closing edge loads r (combinational, so the caller can
+// move on at that edge); with i_load, o_done is high in the i_load cycle
+// itself.
 `default_nettype none
 
 module matvec_mac #(
@@ -31,7 +35,8 @@ module matvec_mac #(
     parameter integer LANES = 7,    // array elements (>= ROWS); lanes ROWS.. get zero
     parameter integer MW    = 48,   // matrix word width (signed)
     parameter integer VW    = 48,   // vector word width (signed)
-    parameter integer ACCW  = 100   // array accumulator and result width (signed)
+    parameter integer ACCW  = 100,  // array accumulator and result width (signed)
+    parameter integer OPT_ARR_REG = 0   // 1: register the array port (one cycle more)
 ) (
     input  wire                  i_clk,        // clock
     input  wire                  i_reset,      // synchronous, active high
@@ -41,11 +46,11 @@ module matvec_mac #(
     input  wire [ROWS*TERMS*MW-1:0] i_m_flat,  // M[j][l] at [(TERMS*j+l)*MW +: MW]
     input  wire [TERMS*VW-1:0]   i_v_flat,     // v[l] at [l*VW +: VW]
     input  wire [ROWS*ACCW-1:0]  i_base_flat,  // base[j] at [j*ACCW +: ACCW]
-    output reg                   o_arr_valid,  // array: a term is presented
-    output reg                   o_arr_first,  // array: first term
-    output reg                   o_arr_last,   // array: last term
-    output reg  [VW-1:0]         o_arr_a,      // array: broadcast operand v_l
-    output reg  [LANES*MW-1:0]   o_arr_b,      // array: lane j gets M[j][l]
+    output wire                  o_arr_valid,  // array: a term is presented
+    output wire                  o_arr_first,  // array: first term
+    output wire                  o_arr_last,   // array: last term
+    output wire [VW-1:0]         o_arr_a,      // array: broadcast operand v_l
+    output wire [LANES*MW-1:0]   o_arr_b,      // array: lane j gets M[j][l]
     input  wire                  i_arr_valid,  // array: the sums are ready
     input  wire [LANES*ACCW-1:0] i_arr_acc,    // array: sums
     output wire                  o_busy,       // a pass is in progress
@@ -108,22 +113,49 @@ module matvec_mac #(
     integer j;
     always @(posedge i_clk) begin
         if (i_reset) begin
-            o_arr_valid <= 1'b0;
-            issuing     <= 1'b0;
-            k           <= {KB{1'b0}};
-        end else begin
-            o_arr_valid <= issue;
-            if (issue) begin
-                k       <= kt + 1'b1;
-                issuing <= !last_term;
-            end
+            issuing <= 1'b0;
+            k       <= {KB{1'b0}};
+        end else if (issue) begin
+            k       <= kt + 1'b1;
+            issuing <= !last_term;
         end
-        o_arr_first <= (kt == {KB{1'b0}});
-        o_arr_last  <= last_term;
-        o_arr_a     <= v_w[kt];
-        for (j = 0; j < LANES; j = j + 1)
-            o_arr_b[j*MW +: MW] <= lane_b[j];
     end
+
+    // ==================================================================
+    // Array port: the term of this cycle, registered with OPT_ARR_REG
+    // ==================================================================
+    wire [LANES*MW-1:0] term_b;
+    generate
+        for (gi = 0; gi < LANES; gi = gi + 1) begin : g_tb
+            assign term_b[gi*MW +: MW] = lane_b[gi];
+        end
+        if (OPT_ARR_REG != 0) begin : g_reg
+            reg              q_valid, q_first, q_last;
+            reg [VW-1:0]     q_a;
+            reg [LANES*MW-1:0] q_b;
+            always @(posedge i_clk) begin
+                if (i_reset)
+                    q_valid <= 1'b0;
+                else
+                    q_valid <= issue;
+                q_first <= (kt == {KB{1'b0}});
+                q_last  <= last_term;
+                q_a     <= v_w[kt];
+                q_b     <= term_b;
+            end
+            assign o_arr_valid = q_valid;
+            assign o_arr_first = q_first;
+            assign o_arr_last  = q_last;
+            assign o_arr_a     = q_a;
+            assign o_arr_b     = q_b;
+        end else begin : g_comb
+            assign o_arr_valid = issue;
+            assign o_arr_first = (kt == {KB{1'b0}});
+            assign o_arr_last  = last_term;
+            assign o_arr_a     = v_w[kt];
+            assign o_arr_b     = term_b;
+        end
+    endgenerate
 
     // ==================================================================
     // Result: r = base - sums (or base on i_load)

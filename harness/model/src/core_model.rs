@@ -536,16 +536,21 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// the engine starts with the first load, 35 cycles before the last
 /// ([`crate::fpe::load_edge`]`(5, 5)`); INV's program takes INV + 3 cycles
 /// from there. Then, unless SINGULAR:
-/// - pass 0: `11 + 11 + 8 + 1`: PC converts P's 21 entries, three per
-///   cycle (7 + 3 + 1, with pass 0's one-cycle RES and two-cycle BLK
-///   behind it), MV (6 terms + 4 + 1), DXS (6 + 2, a three-stage shifter)
-///   and UPD (guard and update);
-/// - each later pass `5 + 2 + 11 + 8 + 1` (RES, BLK, MV, DXS, UPD), applied
-///   or refused: its residual (6 terms + 4 + 1) starts in the previous
-///   pass's DXS, 3 cycles in, so that RES waits 11 - (8 - 3) - 1 = 5;
+/// - pass 0: `6 + 10 + 8 + 1`: PC converts P's 21 entries, three per
+///   cycle from INV's last cycle on, and MV starts once its first three
+///   steps are written (3 + 3; the rest is written while MV reads the
+///   columns before them; pass 0's one-cycle RES and one-cycle BLK run
+///   behind PC's first steps), then MV (6 terms + 3 + 1: `matvec_mac`
+///   presents each term to the array's operand registers in the cycle it
+///   is read), DXS (6 + 2, a three-stage shifter) and UPD (guard and
+///   update);
+/// - each later pass `3 + 1 + 10 + 8 + 1` (RES, BLK, MV, DXS, UPD), applied
+///   or refused: its residual (6 terms + 3 + 1) starts in the previous
+///   pass's DXS, 2 cycles in (term l reads x + dx_l in the cycle DXS's last
+///   stage writes dx_l), so that RES waits 10 - (8 - 2) - 1 = 3;
 ///
-/// and finally the output stage: 5 cycles after an applied last pass (its
-/// 6 x conversions started in DXS, 3 cycles in, before UPD's verdict), 11
+/// and finally the output stage: 4 cycles after an applied last pass (its
+/// 6 x conversions started in DXS, 2 cycles in, before UPD's verdict), 11
 /// after SINGULAR or a refused step (6 conversions + 3 + 2). INV is the
 /// engine program length of [`crate::fpe::programs`].
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
@@ -556,14 +561,14 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let mut c = 1 + p1 + (6 * n + 5) + 10 + (inv + 3) - last_load;
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 11 + 11 + 8 + 1; // pass 0 is always applied
-        c += passes.saturating_sub(1) * (5 + 2 + 11 + 8 + 1);
+        c += 6 + 10 + 8 + 1; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (3 + 1 + 10 + 8 + 1);
         if out.flags.ill_conditioned {
-            c += 5 + 2 + 11 + 8 + 1;
+            c += 3 + 1 + 10 + 8 + 1;
         }
     }
     let clean = !out.flags.singular && !out.flags.ill_conditioned;
-    c + if clean { 5 } else { 11 }
+    c + if clean { 4 } else { 11 }
 }
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the

@@ -6,8 +6,8 @@
 // full-range operands (and some at the extremes: all words the most
 // negative value), back to back and with idle gaps, plus i_load passes
 // (r = base), and checks every r_j against wide signed arithmetic in the
-// bench, and o_done's cycle: TERMS + 4 cycles after i_start (i_load: the
-// same cycle). Run across parameter sets by
+// bench, and o_done's cycle: TERMS + 3 cycles after i_start, TERMS + 4
+// with OPT_ARR_REG (i_load: the same cycle). Run across parameter sets by
 // harness/sim/tests/module_benches.rs. Prints "PASS <passes>" or
 // "FAIL ..." and finishes.
 `timescale 1ns / 1ps
@@ -22,6 +22,8 @@ module matvec_mac_tb;
     parameter integer ACCW   = 100;   // accumulator width
     parameter integer PASSES = 200;   // residual passes
     parameter integer SEED   = 1;     // $random seed
+    parameter integer OPT_ARR_REG = 0; // matvec_mac registers its array port
+    localparam integer DONE_AT = TERMS + 3 + OPT_ARR_REG;  // i_start to o_done
 
     reg                      clk = 1'b0;
     reg                      rst = 1'b1;
@@ -36,7 +38,7 @@ module matvec_mac_tb;
     wire [ROWS*ACCW-1:0]     r;
 
     matvec_mac #(.ROWS(ROWS), .TERMS(TERMS), .LANES(LANES), .MW(MW), .VW(VW),
-                 .ACCW(ACCW)) dut (
+                 .ACCW(ACCW), .OPT_ARR_REG(OPT_ARR_REG)) dut (
         .i_clk(clk), .i_reset(rst), .i_start(start), .i_load(load), .i_neg(neg),
         .i_m_flat(m), .i_v_flat(v), .i_base_flat(base),
         .o_arr_valid(av), .o_arr_first(af), .o_arr_last(al), .o_arr_a(aa), .o_arr_b(ab),
@@ -107,10 +109,10 @@ module matvec_mac_tb;
                     #1;
                     cyc = cyc + 1;
                 end
-                if (cyc + 1 != TERMS + 4) begin
+                if (cyc + 1 != DONE_AT) begin
                     errors = errors + 1;
                     $display("FAIL pass %0d: o_done %0d cycles after i_start, want %0d",
-                             p, cyc + 1, TERMS + 4);
+                             p, cyc + 1, DONE_AT);
                 end
                 @(posedge clk);
                 #1;

@@ -94,12 +94,14 @@ fn matvec_mac_across_parameter_sets() {
     // (ROWS, TERMS, LANES, MW, VW, ACCW): the core's residual (6 x 6 on the
     // 7-lane array, 48-bit words, 100-bit sums), a square 8 x 8 on 8 lanes
     // with narrow words, and small odd shapes; ACCW holds TERMS products
-    // plus the base (MW + VW + ceil(log2 TERMS) + 2 bits at least)
-    for (rows, terms, lanes, mw, vw, accw, seed) in [
-        (6, 6, 7, 48, 48, 100, 1),
-        (8, 8, 8, 32, 24, 70, 2),
-        (3, 5, 4, 17, 13, 40, 3),
-        (2, 2, 2, 16, 16, 40, 4),
+    // plus the base (MW + VW + ceil(log2 TERMS) + 2 bits at least); the
+    // core's combinational array port, and the registered one (OPT_ARR_REG)
+    for (rows, terms, lanes, mw, vw, accw, seed, opt_reg) in [
+        (6, 6, 7, 48, 48, 100, 1, 0),
+        (6, 6, 7, 48, 48, 100, 5, 1),
+        (8, 8, 8, 32, 24, 70, 2, 0),
+        (3, 5, 4, 17, 13, 40, 3, 1),
+        (2, 2, 2, 16, 16, 40, 4, 0),
     ] {
         let log = run_bench(
             "matvec_mac_tb",
@@ -111,10 +113,11 @@ fn matvec_mac_across_parameter_sets() {
                 ("VW", vw),
                 ("ACCW", accw),
                 ("SEED", seed),
+                ("OPT_ARR_REG", opt_reg),
             ],
         );
         eprintln!(
-            "matvec_mac ROWS={rows} TERMS={terms} LANES={lanes} MW={mw} VW={vw} ACCW={accw}: {}",
+            "matvec_mac ROWS={rows} TERMS={terms} LANES={lanes} MW={mw} VW={vw} ACCW={accw} OPT_ARR_REG={opt_reg}: {}",
             log.trim()
         );
         assert!(
