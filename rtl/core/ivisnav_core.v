@@ -119,13 +119,12 @@ module ivisnav_core #(
             assign y_w[gi] = i_y_flat[gi*32 +: 32];
         end
     endgenerate
-    function [31:0] w_at(input [CW-1:0] i, input [CW-1:0] j);
-        reg [2*CW-1:0] idx;
-        begin
-            idx  = i * N[CW-1:0] + {{CW{1'b0}}, j};
-            w_at = w_w[{{(32-2*CW){1'b0}}, idx}];
-        end
-    endfunction
+    // W[ci][ck] and y[ck], P1's operands (word multiplexers; wires, not
+    // functions: a function reading w_w in a continuous assignment would
+    // not be re-evaluated when W changes under Icarus)
+    wire [2*CW-1:0] w_idx = ci * N[CW-1:0] + {{CW{1'b0}}, ck};
+    wire [31:0]     w_sel = w_w[{{(32-2*CW){1'b0}}, w_idx}];
+    wire [31:0]     y_sel = y_w[{24'd0, ck}];
     // W is diagonal when every word above the diagonal (the triangle the
     // core reads) is zero: P1 then issues only the diagonal term of each
     // row, which gives the same exact sums in N instead of N^2 cycles
@@ -142,9 +141,6 @@ module ivisnav_core #(
     wire w_is_diag = ~|w_upper_nz;
     reg  w_diag;                   // latched at START
 
-    function [31:0] y_at(input [CW-1:0] i);
-        y_at = y_w[{24'd0, i} + 32'd0];
-    endfunction
     function [47:0] sx32(input [31:0] v);
         sx32 = {{16{v[31]}}, v};
     endfunction
@@ -164,9 +160,12 @@ module ivisnav_core #(
     // ==================================================================
     // MAC array
     // ==================================================================
-    reg            m_valid, m_first, m_last;
-    reg  [47:0]    m_a;
-    reg  [NC*48-1:0] m_b;
+    // the sequencer's terms (P1, P2), presented to the array's operand
+    // registers in the cycle they are read (below, after the selection
+    // networks)
+    wire           m_valid, m_first, m_last;
+    wire [47:0]    m_a;
+    wire [NC*48-1:0] m_b;
     wire           m_ovalid;
     wire [NC*RW-1:0] m_acc;
 
@@ -285,6 +284,21 @@ module ivisnav_core #(
             assign gsel[sc] = col[ck[$clog2(N)-1:0]];
         end
     endgenerate
+
+    // the sequencer's term of this cycle: P1 row ci, term ck (a = W[ci][ck],
+    // b = [H | y][ck]); P2 row ci, term ck (a = H[ck][ci], b = G[ck])
+    wire iss_p1 = (state == S_P1);
+    wire iss_p2 = (state == S_P2) && running;
+    assign m_valid = iss_p1 || iss_p2;
+    assign m_first = (iss_p1 && w_diag) || (ck == 8'd0);
+    assign m_last  = (iss_p1 && w_diag) || (ck == NM1);
+    assign m_a     = iss_p1 ? sx32(w_sel) : sx32(h_t);
+    generate
+        for (sc = 0; sc < 6; sc = sc + 1) begin : g_mb
+            assign m_b[sc*48 +: 48] = iss_p1 ? sx32(hsel[sc]) : gsel[sc];
+        end
+    endgenerate
+    assign m_b[6*48 +: 48] = iss_p1 ? sx32(y_sel) : gsel[6];
 
     // ------------------------------------------------------------------
     // x + dx, saturating: UPD's update, and the x that the next pass's
@@ -604,7 +618,6 @@ module ivisnav_core #(
             o_busy  <= 1'b0;
             o_done  <= 1'b0;
             running <= 1'b0;
-            m_valid <= 1'b0;
             ca_v    <= 1'b0;
             cx_v    <= 1'b0;
             cd_v    <= 1'b0;
@@ -623,7 +636,6 @@ module ivisnav_core #(
             g_phase  <= 1'b0;
         end else begin
             o_done  <= 1'b0;
-            m_valid <= 1'b0;
             ca_v    <= 1'b0;
             cx_v    <= 1'b0;
             cd_v    <= 1'b0;
@@ -744,18 +756,12 @@ module ivisnav_core #(
             // (P1 issues every cycle until it hands over to P2; running,
             // set by START, stays set for P2)
             S_P1: begin
-                m_valid <= 1'b1;
-                m_first <= w_diag || (ck == 8'd0);
-                m_last  <= w_diag || (ck == NM1);
-                m_a     <= sx32(w_at(ci, ck));
-                for (c = 0; c < 6; c = c + 1)
-                    m_b[c*48 +: 48] <= sx32(hsel[c]);
-                m_b[6*48 +: 48] <= sx32(y_at(ck));
+                // (the term itself: m_* below)
                 if (w_diag || ck == NM1) begin
                     ck <= w_diag ? ci + 1 : 8'd0;
                     ci <= ci + 1;
                     // the last term: P2 issues from the next cycle (its
-                    // term i reads G's row i, captured 5 cycles after
+                    // term i reads G's row i, captured 4 cycles after
                     // its last term: N >= 6 makes that in time)
                     if (ci == NM1) begin
                         ci <= 0; ck <= 0;
@@ -769,12 +775,7 @@ module ivisnav_core #(
             // P2: row j of [A | b], term i: a = H[i][j], b_c = G[i][c]
             S_P2: begin
                 if (running) begin
-                    m_valid <= 1'b1;
-                    m_first <= (ck == 8'd0);
-                    m_last  <= (ck == NM1);
-                    m_a     <= sx32(h_t);
-                    for (c = 0; c < NC; c = c + 1)
-                        m_b[c*48 +: 48] <= gsel[c];
+                    // (the term itself: m_* below)
                     if (ck == NM1) begin
                         ck <= 0;
                         ci <= ci + 1;

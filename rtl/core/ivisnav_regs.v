@@ -237,6 +237,29 @@ module ivisnav_regs #(
         end
     endfunction
 
+    // The decoder as a table over the 1024 word addresses, evaluated at
+    // elaboration: the hardware is a 10-input lookup per output bit (a few
+    // LUT levels) instead of decode's compares, subtracts and W's triangle
+    // arithmetic on the address (32 levels in front of the read
+    // multiplexer, the design's longest path).
+    localparam integer DEC_W = 3 + SLOT_BITS;            // {kind, slot}
+    function [1024*DEC_W-1:0] decode_table(input integer unused);
+        integer a;
+        begin
+            // every entry is written (a constant function needs an input)
+            for (a = 0; a < 1024 + unused; a = a + 1)
+                decode_table[a*DEC_W +: DEC_W] = decode(a[9:0]);
+        end
+    endfunction
+    localparam [1024*DEC_W-1:0] DEC_TABLE = decode_table(0);
+    wire [DEC_W-1:0] dec_w [0:1023];                     // DEC_TABLE as words
+    genvar gd;
+    generate
+        for (gd = 0; gd < 1024; gd = gd + 1) begin : g_dec
+            assign dec_w[gd] = DEC_TABLE[gd*DEC_W +: DEC_W];
+        end
+    endgenerate
+
     // ==================================================================
     // Write address and write data channels: one holding register each
     // ==================================================================
@@ -282,7 +305,7 @@ module ivisnav_regs #(
     // ==================================================================
     // Write decode and response
     // ==================================================================
-    wire [3+SLOT_BITS-1:0] wr_dec  = decode(wr_word);
+    wire [3+SLOT_BITS-1:0] wr_dec  = dec_w[wr_word];
     wire [2:0]             wr_kind = wr_dec[3+SLOT_BITS-1:SLOT_BITS];
     wire [SLOT_BITS-1:0]   wr_slot = wr_dec[SLOT_BITS-1:0];
     wire [11:0] wr_addr  = {wr_word, 2'b00};
@@ -507,7 +530,7 @@ module ivisnav_regs #(
     // read multiplexer: one input per slot (the input registers drive
     // theirs above); slot 0 and the padding read 0
     // ------------------------------------------------------------------
-    wire [3+SLOT_BITS-1:0] rd_dec  = decode(rd_word);
+    wire [3+SLOT_BITS-1:0] rd_dec  = dec_w[rd_word];
     wire [2:0]             rd_kind = rd_dec[3+SLOT_BITS-1:SLOT_BITS];
     wire [SLOT_BITS-1:0]   rd_slot = rd_dec[SLOT_BITS-1:0];
 

@@ -528,9 +528,11 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 
 /// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for the
 /// input `inp` and a run that ended as `out` did (docs/architecture.md,
-/// "Latency"): `1 + P1 + (6N + 5) + (10 - 35) + (INV + 3)` with P1 = N^2
+/// "Latency"): `1 + P1 + (6N + 4) + (10 - 35) + (INV + 3)` with P1 = N^2
 /// terms (N for a diagonal W, [`w_is_diagonal`]): P2 issues right after
-/// P1's last term, while G's last rows are still in the array. A's conversions
+/// P1's last term, while G's last rows are still in the array (the array
+/// takes each term into its operand registers in the cycle the sequencer
+/// reads it, and its sums come 4 cycles after the last). A's conversions
 /// overlap P2: the last load comes 10 cycles after P2 (the last row's 6
 /// conversions, 3 cycles of conversion latency and the engine write), and
 /// the engine starts with the first load, 35 cycles before the last
@@ -558,7 +560,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let inv = inv_len as u64;
     let p1 = if w_is_diagonal(inp) { n } else { n * n };
     let last_load = crate::fpe::load_edge(5, 5) as u64;
-    let mut c = 1 + p1 + (6 * n + 5) + 10 + (inv + 3) - last_load;
+    let mut c = 1 + p1 + (6 * n + 4) + 10 + (inv + 3) - last_load;
     if !out.flags.singular {
         let passes = out.passes as u64;
         c += 6 + 10 + 8 + 1; // pass 0 is always applied
