@@ -920,7 +920,9 @@ module ivisnav_core #(
                 end
                 if (flag_sing)
                     o_p_flat <= {21*32{1'b0}};
-                if (!running && !cx_ov && ci >= C6) begin
+                // DONE with the edge that writes the last x (every path
+                // into OUT has its six conversions in flight or to issue)
+                if (!running && ci >= C6 && cx_ov && cx_tag[3] == 3'd5) begin
                     o_flags  <= {flag_ill, flag_ovf, flag_sing};
                     o_passes <= pass;
                     o_done   <= 1'b1;

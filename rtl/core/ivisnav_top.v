@@ -64,7 +64,7 @@ module ivisnav_top #(
     // (the engine starts with A's first load, 35 cycles before its last,
     // which comes 10 cycles after P2: fpe.rs load_edge)
     localparam integer LAT = 1 + (N * N) + (6 * N + 4) + 10 - 35 + (FPE_INV_LEN + 3)
-                           + (6 + 10 + 8 + 1) + (ITERS - 1) * (3 + 1 + 10 + 8 + 1) + 4
+                           + (6 + 10 + 8 + 1) + (ITERS - 1) * (3 + 1 + 10 + 8 + 1) + 3
                            + 1;
 
     // ==================================================================

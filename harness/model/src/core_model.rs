@@ -551,9 +551,10 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 ///   pass's DXS, 2 cycles in (term l reads x + dx_l in the cycle DXS's last
 ///   stage writes dx_l), so that RES waits 10 - (8 - 2) - 1 = 3;
 ///
-/// and finally the output stage: 4 cycles after an applied last pass (its
-/// 6 x conversions started in DXS, 2 cycles in, before UPD's verdict), 11
-/// after SINGULAR or a refused step (6 conversions + 3 + 2). INV is the
+/// and finally the output stage: 3 cycles after an applied last pass (its
+/// 6 x conversions started in DXS, 2 cycles in, before UPD's verdict), 10
+/// after SINGULAR or a refused step (6 conversions + 3 + 1); DONE comes
+/// with the edge that writes the last x. INV is the
 /// engine program length of [`crate::fpe::programs`].
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
@@ -570,7 +571,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
         }
     }
     let clean = !out.flags.singular && !out.flags.ill_conditioned;
-    c + if clean { 4 } else { 11 }
+    c + if clean { 3 } else { 10 }
 }
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the
