@@ -205,6 +205,8 @@ module ivisnav_core #(
     function integer pc_need(input integer l);   // 6 + 5 + ... + (6 - l)
         pc_need = (l + 1) * 6 - (l * (l + 1)) / 2;
     endfunction
+    // (elaboration only: left out of line and branch coverage)
+    /* verilator coverage_off */
     function integer pc_k_of(input integer lanes);
         integer l, v;
         begin
@@ -215,6 +217,7 @@ module ivisnav_core #(
             end
         end
     endfunction
+    /* verilator coverage_on */
     localparam integer PC_K = pc_k_of(PC_LANES);
     // P2 issues right after P1's last term, so G's last rows come out of
     // the array while P2 runs: the first N sums of a run are G's rows

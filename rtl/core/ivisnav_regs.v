@@ -174,6 +174,9 @@ module ivisnav_regs #(
     localparam integer SLOT_BITS = $clog2(NSLOT);         // width of a slot number
     localparam integer NSLOT_PAD = 1 << SLOT_BITS;        // slots of the padded mux
 
+    // w_slot, decode and decode_table run only at elaboration (constants
+    // and DEC_TABLE), so they are left out of line and branch coverage
+    /* verilator coverage_off */
     // slot of W[i][j], i <= j: row-major upper triangle after SLOT_W
     function integer w_slot;
         input integer i, j;                // row, column, i <= j
@@ -251,6 +254,7 @@ module ivisnav_regs #(
                 decode_table[a*DEC_W +: DEC_W] = decode(a[9:0]);
         end
     endfunction
+    /* verilator coverage_on */
     localparam [1024*DEC_W-1:0] DEC_TABLE = decode_table(0);
     wire [DEC_W-1:0] dec_w [0:1023];                     // DEC_TABLE as words
     genvar gd;
