@@ -759,7 +759,7 @@ module ivisnav_core #(
             // (P1 issues every cycle until it hands over to P2; running,
             // set by START, stays set for P2)
             S_P1: begin
-                // (the term itself: m_* below)
+                // (the term itself: the m_* wires, above)
                 if (w_diag || ck == NM1) begin
                     ck <= w_diag ? ci + 1 : 8'd0;
                     ci <= ci + 1;
@@ -778,7 +778,7 @@ module ivisnav_core #(
             // P2: row j of [A | b], term i: a = H[i][j], b_c = G[i][c]
             S_P2: begin
                 if (running) begin
-                    // (the term itself: m_* below)
+                    // (the term itself: the m_* wires, above)
                     if (ck == NM1) begin
                         ck <= 0;
                         ci <= ci + 1;
