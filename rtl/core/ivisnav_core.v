@@ -205,6 +205,9 @@ module ivisnav_core #(
     function integer pc_need(input integer l);   // 6 + 5 + ... + (6 - l)
         pc_need = (l + 1) * 6 - (l * (l + 1)) / 2;
     endfunction
+    function integer pc_last_step(input integer l, input integer lanes);
+        pc_last_step = (pc_need(l) - 1) / lanes;   // the step writing word pc_need(l) - 1
+    endfunction
     // (elaboration only: left out of line and branch coverage)
     /* verilator coverage_off */
     function integer pc_k_of(input integer lanes);
@@ -212,7 +215,7 @@ module ivisnav_core #(
         begin
             pc_k_of = 1;
             for (l = 0; l < 6; l = l + 1) begin
-                v = (pc_need(l) - 1) / lanes - l + 1;
+                v = pc_last_step(l, lanes) - l + 1;
                 if (v > pc_k_of) pc_k_of = v;
             end
         end
@@ -311,12 +314,14 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     wire [47:0] x_new [0:5];
     wire [5:0]  x_new_sat;
-    wire        dxs_wr;            // DXS writes dx[dxs_wr_j] = dxs_wr_v this cycle
-    wire [2:0]  dxs_wr_j;
-    wire [47:0] dxs_wr_v;
+    // DXS's last stage (declared here for x_new): with dxs_v2 it writes
+    // dx[dxs_tag2] = dxs_r at this cycle's edge
+    reg         dxs_v2;
+    reg  [2:0]  dxs_tag2;
+    reg  [47:0] dxs_r;
     generate
         for (gi = 0; gi < 6; gi = gi + 1) begin : g_xnew
-            wire [47:0] dxv = (dxs_wr && dxs_wr_j == gi) ? dxs_wr_v : dx[gi];
+            wire [47:0] dxv = (dxs_v2 && dxs_tag2 == gi) ? dxs_r : dx[gi];
             wire [48:0] sum = {x[gi][47], x[gi]} + {dxv[47], dxv};
             assign x_new_sat[gi] = (sum[48] != sum[47]);
             assign x_new[gi]     = !x_new_sat[gi] ? sum[47:0]
@@ -556,9 +561,8 @@ module ivisnav_core #(
     localparam integer DW = 150;
     reg  signed [11:0] dxs_u;      // sh + 48
     reg  [49:0]        dxs_t;
-    reg                dxs_hi, dxs_big, dxs_neg, dxs_v1, dxs_v2, dxs_ovf;
-    reg  [2:0]         dxs_tag, dxs_tag2;
-    reg  [47:0]        dxs_r;
+    reg                dxs_hi, dxs_big, dxs_neg, dxs_v1, dxs_ovf;
+    reg  [2:0]         dxs_tag;
     wire [RW-1:0]      dxs_acc = r[ci[2:0]];      // acc_j, held by matvec_mac
     wire [DW-1:0]      dxs_T   = {{(DW-RW-49){dxs_acc[RW-1]}}, dxs_acc, 49'd0};
     wire [7:0]         dxs_uc  = (dxs_u > 12'sd149) ? 8'd149 : dxs_u[7:0];
@@ -572,10 +576,6 @@ module ivisnav_core #(
     wire [47:0]        dxs_sat = dxs_neg ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
     wire [47:0]        dxs_res = (dxs_big || !dxs_fit) ? dxs_sat : dxs_p[47:0];
     wire [47:0]        dxs_abs = dxs_r[47] ? (~dxs_r + 48'd1) : dxs_r;
-    // stage C writes dx[dxs_tag2]; x_new reads that value in the same cycle
-    assign dxs_wr   = dxs_v2;
-    assign dxs_wr_j = dxs_tag2;
-    assign dxs_wr_v = dxs_r;
 
     // ==================================================================
     // Refinement bookkeeping
@@ -909,9 +909,9 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // OUT: x to binary32. After an applied last pass the conversions
-            // are already in flight (sx_run): wait for them (5 cycles).
+            // are already in flight (sx_run): wait for them (3 cycles).
             // Otherwise (SINGULAR, a refused step) 6 conversions of x, also
-            // when SINGULAR (11 cycles). P was collected during INV; zeros
+            // when SINGULAR (10 cycles). P was collected during INV; zeros
             // if SINGULAR
             S_OUT: begin
                 if (running) begin
@@ -946,10 +946,6 @@ module ivisnav_core #(
     wire [2:0] mv_term = mv_start ? 3'd0 : mv_term_q;
     always @(posedge i_clk)
         if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
-    // the PC step that writes the last word term l reads
-    function integer pc_step_of_need(input [2:0] l);
-        pc_step_of_need = (pc_need({29'd0, l}) - 1) / PC_LANES;
-    endfunction
 
     // ==================================================================
     // Simulation checks of the overlaps: a row of A is converted only
@@ -968,7 +964,7 @@ module ivisnav_core #(
         end
         // MV's term l reads column l of P_fx: PC has written it
         if (!i_reset && state == S_MV && mv_av && mv_term < 3'd6
-            && pc_step_of_need(mv_term) >= {29'd0, pc_cnt}) begin
+            && pc_last_step({29'd0, mv_term}, PC_LANES) >= {29'd0, pc_cnt}) begin
             $display("ivisnav_core: MV term %0d reads P_fx before PC wrote it", mv_term);
             $stop;
         end

@@ -247,11 +247,11 @@ module ivisnav_regs #(
     // multiplexer, the design's longest path).
     localparam integer DEC_W = 3 + SLOT_BITS;            // {kind, slot}
     function [1024*DEC_W-1:0] decode_table(input integer unused);
-        integer a;
+        integer wa;                       // word address
         begin
             // every entry is written (a constant function needs an input)
-            for (a = 0; a < 1024 + unused; a = a + 1)
-                decode_table[a*DEC_W +: DEC_W] = decode(a[9:0]);
+            for (wa = 0; wa < 1024 + unused; wa = wa + 1)
+                decode_table[wa*DEC_W +: DEC_W] = decode(wa[9:0]);
         end
     endfunction
     /* verilator coverage_on */
