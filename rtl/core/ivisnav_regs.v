@@ -36,6 +36,10 @@
 //     o_core_reset for the cycle after Es (the datapath resets at Es + 1);
 //     a stale i_core_done at Es + 1 is ignored, the state being IDLE.
 //
+// Formal properties: the section under `ifdef FORMAL at the end (the AXI
+// handshake rules, the request/response bookkeeping, the FSM, and the
+// stability of the inputs and results), proved by `ivisnav formal`.
+//
 // Parameters: N is checked (6..16) and NMAX must be 16 (the W row stride of
 // the address map); a bad value stops elaboration at a missing module whose
 // name says why.
@@ -603,6 +607,195 @@ module ivisnav_regs #(
                     S_AXI_AWADDR[1:0], S_AXI_ARADDR[1:0]};
     // Verilator lint_on UNUSEDSIGNAL
 
+`ifdef FORMAL
+    // ==================================================================
+    // Formal properties
+    // ==================================================================
+    // Proved for every reachable state (ABC's pdr on the AIGER model that
+    // Yosys writes: `ivisnav formal`, harness/cli/src/formal.rs); the test
+    // harness/cli/tests/formal.rs also reaches the cover points and shows
+    // that broken copies (a lost write response, an input written while
+    // busy) are caught. Listed in docs/registers.md. The
+    // environment is any AXI4-Lite master that obeys the handshake rules
+    // (AMBA AXI and ACE spec, IHI 0022, A3.1.2 reset and A3.2.1 handshake)
+    // and any datapath (i_core_done, i_x_flat, ... are unconstrained).
+    reg f_past_valid;                     // not the first cycle
+    initial f_past_valid = 1'b0;
+    always @(posedge S_AXI_ACLK)
+        f_past_valid <= 1'b1;
+
+    // ------------------------------------------------------------------
+    // Environment: reset first; the master's rules
+    // ------------------------------------------------------------------
+    always @(*)
+        if (!f_past_valid)
+            assume(!S_AXI_ARESETN);
+
+    // A3.1.2: VALID is low while ARESETN is, and in the cycle after it
+    always @(posedge S_AXI_ACLK)
+        if (!f_past_valid || !$past(S_AXI_ARESETN)) begin
+            assume(!S_AXI_AWVALID);
+            assume(!S_AXI_WVALID);
+            assume(!S_AXI_ARVALID);
+        end
+
+    // A3.2.1: once VALID is high, it and its payload stay until READY
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN) begin
+            if ($past(S_AXI_AWVALID && !S_AXI_AWREADY)) begin
+                assume(S_AXI_AWVALID);
+                assume(S_AXI_AWADDR == $past(S_AXI_AWADDR));
+                assume(S_AXI_AWPROT == $past(S_AXI_AWPROT));
+            end
+            if ($past(S_AXI_WVALID && !S_AXI_WREADY)) begin
+                assume(S_AXI_WVALID);
+                assume(S_AXI_WDATA == $past(S_AXI_WDATA));
+                assume(S_AXI_WSTRB == $past(S_AXI_WSTRB));
+            end
+            if ($past(S_AXI_ARVALID && !S_AXI_ARREADY)) begin
+                assume(S_AXI_ARVALID);
+                assume(S_AXI_ARADDR == $past(S_AXI_ARADDR));
+                assume(S_AXI_ARPROT == $past(S_AXI_ARPROT));
+            end
+        end
+
+    // ------------------------------------------------------------------
+    // Slave: responses
+    // ------------------------------------------------------------------
+    // A3.1.2: no response in the cycle after reset
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && !$past(S_AXI_ARESETN)) begin
+            assert(!S_AXI_BVALID);
+            assert(!S_AXI_RVALID);
+        end
+
+    // A3.2.1: a response stays, unchanged, until it is taken
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN) begin
+            if ($past(S_AXI_BVALID && !S_AXI_BREADY)) begin
+                assert(S_AXI_BVALID);
+                assert(S_AXI_BRESP == $past(S_AXI_BRESP));
+            end
+            if ($past(S_AXI_RVALID && !S_AXI_RREADY)) begin
+                assert(S_AXI_RVALID);
+                assert(S_AXI_RDATA == $past(S_AXI_RDATA));
+                assert(S_AXI_RRESP == $past(S_AXI_RRESP));
+            end
+        end
+
+    // AXI4-Lite has no exclusive access: never EXOKAY
+    always @(*)
+        if (f_past_valid) begin
+            if (S_AXI_BVALID)
+                assert(S_AXI_BRESP != 2'b01);
+            if (S_AXI_RVALID)
+                assert(S_AXI_RRESP != 2'b01);
+        end
+
+    // ------------------------------------------------------------------
+    // Slave: one response per request, none lost, none invented
+    // ------------------------------------------------------------------
+    // Requests accepted whose response has not been taken yet, per channel.
+    // Each is the holding register plus the response register, so no
+    // response comes without its request (B needs both AW and W), none is
+    // dropped, and at most two of each are outstanding.
+    reg [1:0] f_aw_out, f_w_out, f_ar_out;
+    always @(posedge S_AXI_ACLK)
+        if (!S_AXI_ARESETN) begin
+            f_aw_out <= 2'd0;
+            f_w_out  <= 2'd0;
+            f_ar_out <= 2'd0;
+        end else begin
+            f_aw_out <= f_aw_out + {1'b0, S_AXI_AWVALID && S_AXI_AWREADY}
+                                 - {1'b0, S_AXI_BVALID && S_AXI_BREADY};
+            f_w_out  <= f_w_out  + {1'b0, S_AXI_WVALID && S_AXI_WREADY}
+                                 - {1'b0, S_AXI_BVALID && S_AXI_BREADY};
+            f_ar_out <= f_ar_out + {1'b0, S_AXI_ARVALID && S_AXI_ARREADY}
+                                 - {1'b0, S_AXI_RVALID && S_AXI_RREADY};
+        end
+
+    always @(*)
+        if (f_past_valid && S_AXI_ARESETN) begin
+            assert(f_aw_out == {1'b0, aw_full} + {1'b0, S_AXI_BVALID});
+            assert(f_w_out  == {1'b0, w_full}  + {1'b0, S_AXI_BVALID});
+            assert(f_ar_out == {1'b0, ar_full} + {1'b0, S_AXI_RVALID});
+        end
+
+    // No stall: an address and a data word present (held or on the bus)
+    // with the B channel free give a response on the next edge; likewise R.
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN) begin
+            if ($past((S_AXI_AWVALID || !S_AXI_AWREADY)
+                      && (S_AXI_WVALID || !S_AXI_WREADY)
+                      && (!S_AXI_BVALID || S_AXI_BREADY)))
+                assert(S_AXI_BVALID);
+            if ($past((S_AXI_ARVALID || !S_AXI_ARREADY)
+                      && (!S_AXI_RVALID || S_AXI_RREADY)))
+                assert(S_AXI_RVALID);
+        end
+
+    // The CSRs read back what they hold: ID, and the configuration
+    reg       f_rd_id;                    // the read in R was of ID
+    always @(posedge S_AXI_ACLK)
+        if (rd_go)
+            f_rd_id <= ({20'd0, rd_word, 2'b00} == ADDR_ID);
+    always @(*)
+        if (f_past_valid && S_AXI_ARESETN && S_AXI_RVALID && f_rd_id) begin
+            assert(S_AXI_RDATA == ID_VALUE);
+            assert(S_AXI_RRESP == RESP_OKAY);
+        end
+
+    // ------------------------------------------------------------------
+    // Control: the FSM and what it protects
+    // ------------------------------------------------------------------
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN) begin
+            // COMPUTE only through an accepted START, DONE only from COMPUTE
+            if (state == ST_COMPUTE && $past(state) != ST_COMPUTE)
+                assert($past(start_go));
+            if (state == ST_DONE && $past(state) != ST_DONE)
+                assert($past(state) == ST_COMPUTE && $past(i_core_done));
+            // the datapath's inputs hold still while it runs
+            if ($past(busy) && busy) begin
+                assert(o_h_flat == $past(o_h_flat));
+                assert(o_w_flat == $past(o_w_flat));
+                assert(o_y_flat == $past(o_y_flat));
+            end
+            // the results change only when a run ends (or on a reset)
+            if (!$past(done_go) && !$past(soft_go)) begin
+                assert(x_q == $past(x_q));
+                assert(p_q == $past(p_q));
+                assert(cycles_q == $past(cycles_q));
+            end
+        end
+
+    always @(*)
+        if (f_past_valid && S_AXI_ARESETN) begin
+            // the start pulse comes with COMPUTE
+            if (o_core_start)
+                assert(state == ST_COMPUTE);
+            // the interrupt is DONE, masked
+            assert(o_irq == (state == ST_DONE && irq_en));
+            // W is symmetric as the datapath sees it
+            assert(o_w_flat[(N*0+1)*32 +: 32] == o_w_flat[(N*1+0)*32 +: 32]);
+            assert(o_w_flat[(N*2+(N-1))*32 +: 32] == o_w_flat[(N*(N-1)+2)*32 +: 32]);
+        end
+
+    // ------------------------------------------------------------------
+    // Cover: the interesting states are reachable
+    // ------------------------------------------------------------------
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN) begin
+            // back-to-back writes: one response taken per cycle
+            cover($past(S_AXI_BVALID && S_AXI_BREADY) && S_AXI_BVALID && S_AXI_BREADY);
+            // back-to-back reads
+            cover($past(S_AXI_RVALID && S_AXI_RREADY) && S_AXI_RVALID && S_AXI_RREADY);
+            // both holding registers full under write backpressure
+            cover(aw_full && w_full && S_AXI_BVALID && !S_AXI_BREADY);
+            // a run ends with the interrupt raised
+            cover(o_irq);
+        end
+`endif
 endmodule
 
 `default_nettype wire

@@ -3,6 +3,8 @@
 //! - [`backend`]: the RTL or bit-true model behind one register bus;
 //! - [`coverage`]: `ivisnav coverage`, the regression on the coverage build
 //!   (line, branch, toggle and FSM coverage, lcov output);
+//! - [`formal`]: `ivisnav formal`, the proof of the AXI4-Lite register file's
+//!   properties (Yosys and ABC's `pdr`) and its cover points;
 //! - [`fsm`]: the top's two state machines, their legal transitions and a
 //!   per-cycle recorder;
 //! - [`fuzz`]: `ivisnav fuzz`, the sharded, resumable random campaign through
@@ -13,6 +15,7 @@
 
 pub mod backend;
 pub mod coverage;
+pub mod formal;
 pub mod fsm;
 pub mod fuzz;
 pub mod fuzz_fp;

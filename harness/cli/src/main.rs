@@ -4,14 +4,16 @@
 //! checked against the bit-true model and the f64 reference), `solve`
 //! (estimates for a recorded CSV), `wave` (one sample with an FST trace),
 //! `coverage` (the regression on the coverage build), `fuzz` and `fuzz-fp`
-//! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails) and `synth`
-//! (Yosys resources and logic depth against the paper's Table II).
+//! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails), `synth`
+//! (Yosys resources and logic depth against the paper's Table II) and
+//! `formal` (the register file's AXI4-Lite properties, proved).
 //!
 //! Exit codes: 0 success; 1 bad input or environment (the message names
 //! file, line and column); 2 a sample was flagged singular or overflow (all
 //! rows are still written); 3 the RTL and the bit-true model disagree
 //! (`coverage`: or a corner-case check failed); 4 `synth --check-only` found
-//! a latch or a combinational loop.
+//! a latch or a combinational loop; 5 `formal` found a failing property or
+//! an unreached cover point.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -76,6 +78,22 @@ enum Cmd {
         /// mapping, ~2 min for the top); exit 4 if any is found.
         #[arg(long)]
         check_only: bool,
+    },
+    /// Prove the AXI4-Lite register file's properties (Yosys + ABC pdr) and
+    /// reach its cover points.
+    Formal {
+        /// Beacon count N (parameter of ivisnav_regs).
+        #[arg(long)]
+        n: Option<usize>,
+        /// The source with the `ifdef FORMAL` section.
+        #[arg(long, default_value = "rtl/core/ivisnav_regs.v")]
+        source: PathBuf,
+        /// Scripts, models, logs and counterexamples go here.
+        #[arg(long, default_value = "out/formal")]
+        out: PathBuf,
+        /// Cycles within which every cover point must be reached.
+        #[arg(long, default_value_t = 16)]
+        cover_depth: usize,
     },
     /// Replay one sample through the RTL (full top) with an FST waveform.
     Wave {
@@ -186,6 +204,12 @@ fn main() -> ExitCode {
             f0,
             backend,
         } => solve(&input, output.as_deref(), f0, backend),
+        Cmd::Formal {
+            n,
+            source,
+            out,
+            cover_depth,
+        } => formal(n, source, out, cover_depth),
         Cmd::Synth {
             top,
             n,
@@ -219,6 +243,57 @@ fn main() -> ExitCode {
                 Err(e) => fail(e),
             }
         }
+    }
+}
+
+fn formal(n: Option<usize>, source: PathBuf, out: PathBuf, cover_depth: usize) -> ExitCode {
+    use ivisnav::formal::{self, FormalOptions, Verdict};
+    let opts = FormalOptions {
+        source,
+        params: n
+            .map(|n| vec![("N".to_string(), n.to_string())])
+            .unwrap_or_default(),
+        work: out,
+        cover_depth,
+        ..FormalOptions::default()
+    };
+    let mut ok = true;
+    match formal::prove(&opts) {
+        Ok(Verdict::Proved) => println!("prove: every assertion holds (pdr, unbounded)"),
+        Ok(Verdict::Failed {
+            output,
+            frame,
+            witness,
+        }) => {
+            println!(
+                "prove: assertion output {output} fails in cycle {frame}; counterexample {}",
+                witness.display()
+            );
+            ok = false;
+        }
+        Err(e) => return fail(e),
+    }
+    match formal::cover(&opts) {
+        Ok(r) => {
+            let missed = r.missed();
+            println!(
+                "cover: {} of {} points reached within {cover_depth} cycles{}",
+                r.reached.len(),
+                r.total,
+                if missed.is_empty() {
+                    String::new()
+                } else {
+                    format!("; not reached: {missed:?}")
+                }
+            );
+            ok &= missed.is_empty();
+        }
+        Err(e) => return fail(e),
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(5)
     }
 }
 

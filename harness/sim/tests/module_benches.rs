@@ -1,7 +1,8 @@
 //! Module test benches under Icarus Verilog (`iverilog -g2012`), each run
 //! across parameter sets: the self-checking benches in `harness/sim/icarus/`
 //! for the datapath stages that are not covered on their own by a Verilated
-//! top (`transpose`, `matvec_mac` on `mac_array`). Each bench prints
+//! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
+//! `mac_pe`) and the leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
 //! test with the bench's log. Skipped (with a message) when iverilog is not
 //! installed; CI installs it.
@@ -123,6 +124,69 @@ fn matvec_mac_across_parameter_sets() {
         assert!(
             log.contains("PASS "),
             "matvec_mac_tb {rows}x{terms}:\n{log}"
+        );
+    }
+}
+
+#[test]
+fn lzc_across_widths() {
+    if !have_iverilog() {
+        return;
+    }
+    // the adder's normalizer (27), the converters' widths (fix2fp of A and
+    // x: 48), the block scale of the residual (BLK: 100), the smallest
+    // widths, and widths one past and one short of a power of two (where
+    // the tree's padding changes)
+    for (width, seed) in [
+        (1, 1),
+        (2, 2),
+        (5, 3),
+        (15, 4),
+        (16, 5),
+        (17, 6),
+        (27, 7),
+        (48, 8),
+        (100, 9),
+    ] {
+        let log = run_bench("lzc_tb", &[("WIDTH", width), ("SEED", seed)]);
+        eprintln!("lzc WIDTH={width}: {}", log.trim());
+        assert!(log.contains("PASS "), "lzc_tb WIDTH={width}:\n{log}");
+    }
+}
+
+#[test]
+fn mac_pe_across_parameter_sets() {
+    if !have_iverilog() {
+        return;
+    }
+    // (AW, BW, ACCW, MAXT): the core's element (48 x 48 into 100 bits), an
+    // asymmetric one, the DSP48E1's native 25 x 18, and a single-term sum
+    // whose accumulator is exactly the product's width (the most negative
+    // squared is the largest product, 2^(AW+BW-2)); ACCW holds MAXT such
+    // products: AW + BW + ceil(log2 MAXT) bits
+    for (aw, bw, accw, maxt, seed) in [
+        (48, 48, 100, 8, 1),
+        (32, 48, 83, 8, 2),
+        (25, 18, 46, 8, 3),
+        (8, 5, 13, 1, 4),
+    ] {
+        let log = run_bench(
+            "mac_pe_tb",
+            &[
+                ("AW", aw),
+                ("BW", bw),
+                ("ACCW", accw),
+                ("MAXT", maxt),
+                ("SEED", seed),
+            ],
+        );
+        eprintln!(
+            "mac_pe AW={aw} BW={bw} ACCW={accw} MAXT={maxt}: {}",
+            log.trim()
+        );
+        assert!(
+            log.contains("PASS "),
+            "mac_pe_tb AW={aw} BW={bw} ACCW={accw}:\n{log}"
         );
     }
 }
