@@ -1,5 +1,7 @@
 # ci/github-nightly-fuzz.yml: an example GitHub Actions workflow for the
-# nightly `ivisnav fuzz` campaign, spread over 8 machines.
+# nightly `ivisnav fuzz` campaign, spread over 8 machines, the binary32
+# unit campaign, and the register file's formal proofs at every tested N
+# (the N = 8 proof is too slow for every `cargo test`).
 #
 # Copy it to .github/workflows/nightly-fuzz.yml to use it. Every night one
 # job picks the campaign seed (the date, so a night's campaign can be rerun
@@ -128,3 +130,17 @@ jobs:
           name: fuzz-fp-${{ env.SEED }}-shard-${{ matrix.shard }}
           path: fp-out/failures/
           if-no-files-found: ignore
+
+  formal:
+    runs-on: ubuntu-latest
+    container: debian:bookworm
+    timeout-minutes: 60
+    steps:
+      - name: Tools for the checkout and the toolchain
+        run: apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates curl git build-essential
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+      - name: Packages (Yosys ships yosys-abc)
+        run: bash ci/setup.sh
+      - name: Register file proofs, N = 8 included
+        run: cargo test --release -p ivisnav --test formal -- --include-ignored

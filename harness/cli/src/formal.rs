@@ -116,7 +116,9 @@ pub enum Verdict {
         /// The failing bad-state output of the model (assertions in
         /// Yosys's cell order).
         output: usize,
-        /// The cycle of the failure, counted from the first (reset) cycle.
+        /// ABC's time frame of the failure: frame 0 is the first (reset)
+        /// cycle, and a clocked assertion fails one frame after the cycle
+        /// whose edge it checks.
         frame: usize,
         /// The counterexample.
         witness: PathBuf,
@@ -243,18 +245,11 @@ fn run(tool: &'static str, bin: &Path, args: &[&str], log: &Path) -> Result<Stri
     text.push_str(&String::from_utf8_lossy(&out.stderr));
     write(log, &text)?;
     if !out.status.success() {
-        let errors: Vec<&str> = text.lines().filter(|l| l.contains("ERROR")).collect();
-        let tail = if errors.is_empty() {
-            let lines: Vec<&str> = text.lines().collect();
-            lines[lines.len().saturating_sub(20)..].join("\n")
-        } else {
-            errors.join("\n")
-        };
         return Err(FormalError::ToolFailed {
             tool,
             status: out.status.to_string(),
             log: log.to_path_buf(),
-            tail,
+            tail: crate::synth::failure_tail(&text),
         });
     }
     Ok(text)
@@ -288,6 +283,25 @@ pub fn prove(opts: &FormalOptions) -> Result<Verdict, FormalError> {
     );
     let log = opts.work.join("prove.abc.log");
     let text = run("yosys-abc", &opts.abc, &["-c", &cmd], &log)?;
+    parse_pdr(&text, &witness).ok_or(FormalError::NoVerdict { log })
+}
+
+/// Looks for an assertion failure within `depth` cycles (ABC's `bmc3`):
+/// faster than [`prove`] at finding a shallow counterexample, but a
+/// [`Verdict::Proved`] here means only "none within `depth`".
+pub fn bounded(opts: &FormalOptions, depth: usize) -> Result<Verdict, FormalError> {
+    let aig = model(opts, Mode::Prove)?;
+    let witness = opts.work.join("prove.aiw");
+    let cmd = format!(
+        "read_aiger {}; fold; strash; bmc3 -F {depth}; write_cex -a {}",
+        aig.display(),
+        witness.display()
+    );
+    let log = opts.work.join("bounded.abc.log");
+    let text = run("yosys-abc", &opts.abc, &["-c", &cmd], &log)?;
+    if text.contains("No output asserted in") {
+        return Ok(Verdict::Proved);
+    }
     parse_pdr(&text, &witness).ok_or(FormalError::NoVerdict { log })
 }
 

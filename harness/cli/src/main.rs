@@ -266,7 +266,7 @@ fn formal(n: Option<usize>, source: PathBuf, out: PathBuf, cover_depth: usize) -
             witness,
         }) => {
             println!(
-                "prove: assertion output {output} fails in cycle {frame}; counterexample {}",
+                "prove: assertion output {output} fails in frame {frame}; counterexample {}",
                 witness.display()
             );
             ok = false;

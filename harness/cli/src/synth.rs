@@ -656,19 +656,24 @@ pub fn run_yosys(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
         })?;
     }
     if !out.status.success() {
-        let errors: Vec<&str> = log.lines().filter(|l| l.contains("ERROR")).collect();
-        let tail = if errors.is_empty() {
-            let lines: Vec<&str> = log.lines().collect();
-            lines[lines.len().saturating_sub(20)..].join("\n")
-        } else {
-            errors.join("\n")
-        };
         return Err(SynthError::YosysFailed {
             status: out.status.to_string(),
-            tail,
+            tail: failure_tail(&log),
         });
     }
     parse_log(&opts.top, &opts.params, &log)
+}
+
+/// What to show of a failed tool's log: its ERROR lines, or else its last
+/// 20 lines.
+pub fn failure_tail(log: &str) -> String {
+    let errors: Vec<&str> = log.lines().filter(|l| l.contains("ERROR")).collect();
+    if errors.is_empty() {
+        let lines: Vec<&str> = log.lines().collect();
+        lines[lines.len().saturating_sub(20)..].join("\n")
+    } else {
+        errors.join("\n")
+    }
 }
 
 /// The structural check's summary (see [`SynthOptions::structure_only`]).

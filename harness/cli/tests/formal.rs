@@ -1,5 +1,5 @@
 //! The AXI4-Lite register file's formal properties (`ivisnav::formal`):
-//! proved at N = 6 and N = 8, every cover point reached, and two broken
+//! proved at N = 6 (and N = 8, nightly), every cover point reached, and two broken
 //! copies of the RTL caught, so that the proof is not vacuous and the
 //! properties can fail. Needs Yosys (and the `yosys-abc` it ships), which
 //! `ci/setup.sh` installs; without it the tests say so and pass, except
@@ -58,7 +58,11 @@ fn regs_properties_hold_at_n6() {
     prove_at(6);
 }
 
+/// About 100 s (the N = 6 proof about 45 s), so it runs in the nightly
+/// workflow (`ci/github-nightly-fuzz.yml`, `-- --include-ignored`) and not
+/// in every `cargo test`; the simulation tests cover N = 8 there.
 #[test]
+#[ignore = "nightly: cargo test --release -p ivisnav --test formal -- --include-ignored"]
 fn regs_properties_hold_at_n8() {
     prove_at(8);
 }
@@ -99,7 +103,9 @@ fn assert_caught(old: &str, new: &str) {
     }
     let work = tempfile::tempdir().expect("temp dir");
     let src = mutant(work.path(), old, new);
-    match formal::prove(&options(src, 6, work.path())).expect("formal run") {
+    // both failures need at most a reset, one request and a cycle or two
+    // of backpressure or COMPUTE (frame 4 and 5 found); 12 frames are ample
+    match formal::bounded(&options(src, 6, work.path()), 12).expect("formal run") {
         Verdict::Failed { witness, .. } => {
             assert!(witness.exists(), "counterexample {}", witness.display())
         }
@@ -148,6 +154,18 @@ fn abc_outputs_are_parsed() {
         })
     );
     assert_eq!(formal::parse_pdr("Reached timeout\n", w), None);
+    // bmc3's failure line has the same shape
+    assert_eq!(
+        formal::parse_pdr(
+            "Output 9 of miter \"m\" was asserted in frame 4. Time =     0.19 sec\n",
+            w
+        ),
+        Some(Verdict::Failed {
+            output: 9,
+            frame: 4,
+            witness: w.to_path_buf()
+        })
+    );
     let bmc = "\u{1b}[1;37m/tmp/f/cover :\u{1b}[0m i/o = 1048/    3  lat =  103  and = 775\n\
                Output 0 was asserted in frame  5 (solved 1 out of 3 outputs).\n\
                Output 2 was asserted in frame 11 (solved 2 out of 3 outputs).\n";
