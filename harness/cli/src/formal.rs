@@ -274,31 +274,28 @@ fn model(opts: &FormalOptions, mode: Mode) -> Result<PathBuf, FormalError> {
 
 /// Proves the assertions of `opts.source` for every reachable state.
 pub fn prove(opts: &FormalOptions) -> Result<Verdict, FormalError> {
-    let aig = model(opts, Mode::Prove)?;
-    let witness = opts.work.join("prove.aiw");
-    let cmd = format!(
-        "read_aiger {}; fold; strash; pdr; write_cex -a {}",
-        aig.display(),
-        witness.display()
-    );
-    let log = opts.work.join("prove.abc.log");
-    let text = run("yosys-abc", &opts.abc, &["-c", &cmd], &log)?;
-    parse_pdr(&text, &witness).ok_or(FormalError::NoVerdict { log })
+    check(opts, "pdr", "prove")
 }
 
 /// Looks for an assertion failure within `depth` cycles (ABC's `bmc3`):
 /// faster than [`prove`] at finding a shallow counterexample, but a
 /// [`Verdict::Proved`] here means only "none within `depth`".
 pub fn bounded(opts: &FormalOptions, depth: usize) -> Result<Verdict, FormalError> {
+    check(opts, &format!("bmc3 -F {depth}"), "bounded")
+}
+
+/// Runs ABC's `engine` on the assertion model; its log is `<name>.abc.log`.
+fn check(opts: &FormalOptions, engine: &str, name: &str) -> Result<Verdict, FormalError> {
     let aig = model(opts, Mode::Prove)?;
     let witness = opts.work.join("prove.aiw");
     let cmd = format!(
-        "read_aiger {}; fold; strash; bmc3 -F {depth}; write_cex -a {}",
+        "read_aiger {}; fold; strash; {engine}; write_cex -a {}",
         aig.display(),
         witness.display()
     );
-    let log = opts.work.join("bounded.abc.log");
+    let log = opts.work.join(format!("{name}.abc.log"));
     let text = run("yosys-abc", &opts.abc, &["-c", &cmd], &log)?;
+    // bmc3 when it finds nothing within its bound
     if text.contains("No output asserted in") {
         return Ok(Verdict::Proved);
     }
