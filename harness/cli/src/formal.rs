@@ -315,25 +315,28 @@ pub fn cover(opts: &FormalOptions) -> Result<CoverReport, FormalError> {
     parse_bmc_all(&text).ok_or(FormalError::NoVerdict { log })
 }
 
-/// The verdict in the output of ABC's `pdr`.
+/// `(output, frame)` of a line in which ABC reports an output asserted:
+/// `Output 7 of miter "x" was asserted in frame 3.  Time = ...` (`pdr`,
+/// `bmc3`) or `Output 3 was asserted in frame  5 (solved 4 out of 4
+/// outputs).` (`bmc3 -a`).
+fn asserted(line: &str) -> Option<(usize, usize)> {
+    let (output, rest) = line.strip_prefix("Output ")?.split_once(' ')?;
+    let frame = rest.split("asserted in frame").nth(1)?.trim_start();
+    let frame = frame.split(|c: char| !c.is_ascii_digit()).next()?;
+    Some((output.parse().ok()?, frame.parse().ok()?))
+}
+
+/// The verdict in the output of ABC's `pdr` (or `bmc3` that found a
+/// failure).
 pub fn parse_pdr(text: &str, witness: &Path) -> Option<Verdict> {
     if text.lines().any(|l| l.starts_with("Property proved")) {
         return Some(Verdict::Proved);
     }
-    // "Output 7 of miter "x" was asserted in frame 3.  Time = ..."
-    text.lines().find_map(|l| {
-        let rest = l.strip_prefix("Output ")?;
-        let (output, rest) = rest.split_once(' ')?;
-        let frame = rest.split("asserted in frame").nth(1)?;
-        let frame = frame
-            .trim_start()
-            .split(|c: char| !c.is_ascii_digit())
-            .next()?;
-        Some(Verdict::Failed {
-            output: output.parse().ok()?,
-            frame: frame.parse().ok()?,
-            witness: witness.to_path_buf(),
-        })
+    let (output, frame) = text.lines().find_map(asserted)?;
+    Some(Verdict::Failed {
+        output,
+        frame,
+        witness: witness.to_path_buf(),
     })
 }
 
@@ -347,23 +350,6 @@ pub fn parse_bmc_all(text: &str) -> Option<CoverReport> {
         let outs = rest.split('/').nth(1)?;
         outs.split_whitespace().next()?.parse::<usize>().ok()
     })?;
-    let mut reached = Vec::new();
-    for l in text.lines() {
-        // "Output 3 was asserted in frame  5 (solved 4 out of 4 outputs)."
-        let Some(rest) = l.strip_prefix("Output ") else {
-            continue;
-        };
-        let Some((output, rest)) = rest.split_once(' ') else {
-            continue;
-        };
-        let Some(frame) = rest.split("asserted in frame").nth(1) else {
-            continue;
-        };
-        let frame = frame.trim_start();
-        let frame = frame.split(|c: char| !c.is_ascii_digit()).next();
-        if let (Ok(o), Some(Ok(f))) = (output.parse(), frame.map(str::parse)) {
-            reached.push((o, f));
-        }
-    }
+    let reached = text.lines().filter_map(asserted).collect();
     Some(CoverReport { total, reached })
 }

@@ -104,7 +104,8 @@ fn assert_caught(old: &str, new: &str) {
     let work = tempfile::tempdir().expect("temp dir");
     let src = mutant(work.path(), old, new);
     // both failures need at most a reset, one request and a cycle or two
-    // of backpressure or COMPUTE (frame 4 and 5 found); 12 frames are ample
+    // of backpressure or COMPUTE (`ivisnav formal --source` on each copy,
+    // pdr: frames 4 and 5); 12 frames are ample
     match formal::bounded(&options(src, 6, work.path()), 12).expect("formal run") {
         Verdict::Failed { witness, .. } => {
             assert!(witness.exists(), "counterexample {}", witness.display())
