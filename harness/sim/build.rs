@@ -7,6 +7,14 @@
 //! found through `-y` library directories, so every module must live in a
 //! file named after it. Cargo reruns this script when anything under
 //! `rtl/` changes.
+//!
+//! Under `cargo clippy` the script builds nothing: a lint (check) build
+//! links nothing, and the Rust side of the cxx bridge needs no generated
+//! file, so verilating and compiling the 12 models (minutes) would be
+//! thrown away. Clippy is recognised by its driver, which Cargo names to
+//! build scripts in `RUSTC_WORKSPACE_WRAPPER`; a change of that variable
+//! reruns the script, so a later real build of the same profile builds the
+//! models.
 
 use std::env;
 use std::fmt::Write as _;
@@ -143,6 +151,10 @@ fn main() {
     println!("cargo:rerun-if-changed=cpp");
     println!("cargo:rerun-if-changed=src/lib.rs");
     println!("cargo:rerun-if-env-changed=VERILATOR");
+    println!("cargo:rerun-if-env-changed=RUSTC_WORKSPACE_WRAPPER");
+    if under_clippy() {
+        return;
+    }
 
     let vroot = verilator_root(&verilator);
     let vinc = vroot.join("include");
@@ -219,6 +231,16 @@ fn main() {
     }
     println!("cargo:rustc-link-lib=z");
     println!("cargo:rustc-link-lib=pthread");
+}
+
+/// True when the crate is being linted by `cargo clippy` (a check build:
+/// nothing is linked, so no model is needed).
+fn under_clippy() -> bool {
+    env::var_os("RUSTC_WORKSPACE_WRAPPER").is_some_and(|w| {
+        Path::new(&w)
+            .file_stem()
+            .is_some_and(|s| s.to_string_lossy().starts_with("clippy-driver"))
+    })
 }
 
 fn verilator_root(verilator: &str) -> PathBuf {
