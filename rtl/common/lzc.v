@@ -58,6 +58,34 @@ module lzc #(
     wire [LOGP-1:0] root_c = c[1];
     always @(*) o_count = root_c[CW-1:0];
 
+`ifdef FORMAL
+    // ==================================================================
+    // Formal properties
+    // ==================================================================
+    // Proved for every input (`ivisnav formal --source rtl/common/lzc.v
+    // --param WIDTH=...`; harness/cli/tests/formal.rs proves the widths
+    // the units use, 27, 48 and 100, and a few more): the tree's count
+    // equals a plain scan from the MSB, the definition above.
+    integer f_i;            // bit scanned
+    integer f_n;            // leading zeros found so far
+    reg     f_one;          // a one has been seen
+    always @(*) begin
+        f_n   = 0;
+        f_one = 1'b0;
+        for (f_i = WIDTH - 1; f_i >= 0; f_i = f_i - 1) begin
+            f_one = f_one | i_data[f_i];
+            if (!f_one)
+                f_n = f_n + 1;
+        end
+    end
+
+    // No assumption restricts the input, so the proof cannot be vacuous
+    // and there is no cover point (ABC's bmc3 takes none of a network
+    // without state either).
+    always @(*)
+        assert(o_count == f_n[CW-1:0]);
+`endif
+
 endmodule
 
 `default_nettype wire

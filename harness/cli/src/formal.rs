@@ -302,8 +302,20 @@ fn check(opts: &FormalOptions, engine: &str, name: &str) -> Result<Verdict, Form
     parse_pdr(&text, &witness).ok_or(FormalError::NoVerdict { log })
 }
 
-/// Looks for a trace to every cover point of `opts.source`.
+/// Looks for a trace to every cover point of `opts.source`. A source
+/// without one (a module whose inputs no assumption restricts, such as the
+/// combinational `lzc`) gives an empty report.
 pub fn cover(opts: &FormalOptions) -> Result<CoverReport, FormalError> {
+    let text = std::fs::read_to_string(&opts.source).map_err(|source| FormalError::Io {
+        path: opts.source.clone(),
+        source,
+    })?;
+    if !text.contains("cover(") {
+        return Ok(CoverReport {
+            total: 0,
+            reached: Vec::new(),
+        });
+    }
     let aig = model(opts, Mode::Cover)?;
     let cmd = format!(
         "read_aiger {}; fold; strash; print_stats; bmc3 -a -F {}",

@@ -6,7 +6,8 @@
 //! `coverage` (the regression on the coverage build), `fuzz` and `fuzz-fp`
 //! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails), `synth`
 //! (Yosys resources and logic depth against the paper's Table II) and
-//! `formal` (the register file's AXI4-Lite properties, proved).
+//! `formal` (the properties of an RTL file's FORMAL section, proved: the
+//! register file's AXI4-Lite rules by default).
 //!
 //! Exit codes: 0 success; 1 bad input or environment (the message names
 //! file, line and column); 2 a sample was flagged singular or overflow (all
@@ -82,12 +83,16 @@ enum Cmd {
     /// Prove the AXI4-Lite register file's properties (Yosys + ABC pdr) and
     /// reach its cover points.
     Formal {
-        /// Beacon count N (parameter of ivisnav_regs).
+        /// Beacon count N (parameter of ivisnav_regs; short for --param N=..).
         #[arg(long)]
         n: Option<usize>,
-        /// The source with the `ifdef FORMAL` section.
+        /// The source with the `ifdef FORMAL` section; its top is the module
+        /// named after the file (rtl/common/lzc.v: lzc).
         #[arg(long, default_value = "rtl/core/ivisnav_regs.v")]
         source: PathBuf,
+        /// A parameter of the top, NAME=VALUE (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
+        params: Vec<(String, String)>,
         /// Scripts, models, logs and counterexamples go here.
         #[arg(long, default_value = "out/formal")]
         out: PathBuf,
@@ -207,9 +212,10 @@ fn main() -> ExitCode {
         Cmd::Formal {
             n,
             source,
+            params,
             out,
             cover_depth,
-        } => formal(n, source, out, cover_depth),
+        } => formal(n, source, params, out, cover_depth),
         Cmd::Synth {
             top,
             n,
@@ -246,13 +252,33 @@ fn main() -> ExitCode {
     }
 }
 
-fn formal(n: Option<usize>, source: PathBuf, out: PathBuf, cover_depth: usize) -> ExitCode {
+/// `NAME=VALUE` of `formal --param`.
+fn parse_param(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.is_empty() && !v.is_empty() => Ok((k.to_string(), v.to_string())),
+        _ => Err(format!("`{s}`: expected NAME=VALUE")),
+    }
+}
+
+fn formal(
+    n: Option<usize>,
+    source: PathBuf,
+    mut params: Vec<(String, String)>,
+    out: PathBuf,
+    cover_depth: usize,
+) -> ExitCode {
     use ivisnav::formal::{self, FormalOptions, Verdict};
+    // one module per file, named after it
+    let Some(top) = source.file_stem().map(|t| t.to_string_lossy().into_owned()) else {
+        return fail(format!("{}: not a Verilog file name", source.display()));
+    };
+    if let Some(n) = n {
+        params.push(("N".to_string(), n.to_string()));
+    }
     let opts = FormalOptions {
         source,
-        params: n
-            .map(|n| vec![("N".to_string(), n.to_string())])
-            .unwrap_or_default(),
+        top,
+        params,
         work: out,
         cover_depth,
         ..FormalOptions::default()
@@ -274,6 +300,7 @@ fn formal(n: Option<usize>, source: PathBuf, out: PathBuf, cover_depth: usize) -
         Err(e) => return fail(e),
     }
     match formal::cover(&opts) {
+        Ok(r) if r.total == 0 => println!("cover: no cover points in the source"),
         Ok(r) => {
             let missed = r.missed();
             println!(

@@ -1,7 +1,14 @@
-//! The AXI4-Lite register file's formal properties (`ivisnav::formal`):
-//! proved at N = 6 (and N = 8, nightly), every cover point reached, and two broken
-//! copies of the RTL caught, so that the proof is not vacuous and the
-//! properties can fail. Needs Yosys (and the `yosys-abc` it ships), which
+//! The RTL's formal properties (`ivisnav::formal`), each proved, its cover
+//! points reached (so the proof is not vacuous) and broken copies caught
+//! (so the properties can fail):
+//! - the AXI4-Lite register file, at N = 6 (and N = 8, nightly);
+//! - the datapath's leading-zero counter `lzc`, at every width the units
+//!   use and a few more;
+//! - the multiply-accumulate element `mac_pe`, at three small operand and
+//!   accumulator widths (its logic is the same at every width; the
+//!   simulation benches run the 48 x 48 one).
+//!
+//! Needs Yosys (and the `yosys-abc` it ships), which
 //! `ci/setup.sh` installs; without it the tests say so and pass, except
 //! under CI (`CI` set), where a missing tool fails them.
 
@@ -87,14 +94,19 @@ fn regs_cover_points_are_reached() {
     assert!(r.missed().is_empty(), "not reached: {:?}", r.missed());
 }
 
-/// A copy of the register file with `old` replaced by `new` (each must
-/// occur exactly once, so that a change of the RTL shows here).
-fn mutant(dir: &Path, old: &str, new: &str) -> PathBuf {
-    let src = std::fs::read_to_string(regs_source()).expect("read source");
+/// A copy of `source` with `old` replaced by `new` (each must occur exactly
+/// once, so that a change of the RTL shows here), under its own name in
+/// `dir`.
+fn mutant_of(source: &Path, dir: &Path, old: &str, new: &str) -> PathBuf {
+    let src = std::fs::read_to_string(source).expect("read source");
     assert_eq!(src.matches(old).count(), 1, "mutation site `{old}`");
-    let p = dir.join("ivisnav_regs.v");
+    let p = dir.join(source.file_name().expect("file name"));
     std::fs::write(&p, src.replacen(old, new, 1)).expect("write mutant");
     p
+}
+
+fn mutant(dir: &Path, old: &str, new: &str) -> PathBuf {
+    mutant_of(&regs_source(), dir, old, new)
 }
 
 fn assert_caught(old: &str, new: &str) {
@@ -193,4 +205,141 @@ fn a_path_with_a_blank_is_refused() {
     };
     let e = formal::prove(&opts).expect_err("refused");
     assert!(e.to_string().contains("my rtl/ivisnav_regs.v"), "{e}");
+}
+
+// ----------------------------------------------------------------------
+// Datapath modules
+// ----------------------------------------------------------------------
+
+fn unit(source: &str, params: &[(&str, usize)], work: &Path) -> FormalOptions {
+    let source = root().join(source);
+    let top = source
+        .file_stem()
+        .expect("file stem")
+        .to_string_lossy()
+        .into_owned();
+    FormalOptions {
+        source,
+        top,
+        params: params
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+        work: work.to_path_buf(),
+        ..FormalOptions::default()
+    }
+}
+
+const LZC: &str = "rtl/common/lzc.v";
+const MAC_PE: &str = "rtl/core/mac_pe.v";
+
+/// `mac_pe`'s parameter sets: (AW, BW, ACCW). Square, and lopsided both
+/// ways; each ACCW holds at least 2^(ACCW - AW - BW) + 1 extreme products,
+/// and the modular property holds beyond that too.
+const MAC_SETS: [(usize, usize, usize); 3] = [(4, 4, 11), (3, 6, 10), (6, 2, 9)];
+
+fn mac_params(set: (usize, usize, usize)) -> [(&'static str, usize); 3] {
+    [("AW", set.0), ("BW", set.1), ("ACCW", set.2)]
+}
+
+/// The tree's count equals a scan from the MSB for every input: at the
+/// widths the units instantiate (27 in `fp32_add`, 48 in `fix2fp`, 100 in
+/// the core's block scale) and at the edges of the padding (1, 2, 5, 32,
+/// 64: a power of two pads a whole level).
+#[test]
+fn lzc_counts_as_a_scan_at_every_width() {
+    if !have_tools() {
+        return;
+    }
+    for w in [1, 2, 5, 27, 32, 48, 64, 100] {
+        let work = tempfile::tempdir().expect("temp dir");
+        let v = formal::prove(&unit(LZC, &[("WIDTH", w)], work.path())).expect("formal run");
+        assert_eq!(v, Verdict::Proved, "WIDTH = {w}");
+    }
+}
+
+/// A tree node that forgets its MSB half's width when that half is all
+/// zeros.
+#[test]
+fn a_broken_lzc_node_is_caught() {
+    if !have_tools() {
+        return;
+    }
+    let work = tempfile::tempdir().expect("temp dir");
+    let src = mutant_of(
+        &root().join(LZC),
+        work.path(),
+        "(c[2*I + 1] | HALF)",
+        "c[2*I + 1]",
+    );
+    let mut opts = unit(LZC, &[("WIDTH", 27)], work.path());
+    opts.source = src;
+    assert!(
+        matches!(
+            formal::prove(&opts).expect("formal run"),
+            Verdict::Failed { .. }
+        ),
+        "not caught"
+    );
+}
+
+/// Every sum of every term stream is exact (modulo 2^ACCW) and comes out
+/// exactly 4 edges after its last term, through gaps and resets.
+#[test]
+fn mac_pe_sums_are_exact() {
+    if !have_tools() {
+        return;
+    }
+    for set in MAC_SETS {
+        let work = tempfile::tempdir().expect("temp dir");
+        let v = formal::prove(&unit(MAC_PE, &mac_params(set), work.path())).expect("formal run");
+        assert_eq!(v, Verdict::Proved, "(AW, BW, ACCW) = {set:?}");
+    }
+}
+
+/// A sum of three terms or more, and a sum after a reset that cut one
+/// short, are reachable: reset, three terms, the 4-edge pipeline, and the
+/// frames ABC counts for the registered check, well inside 16.
+#[test]
+fn mac_pe_cover_points_are_reached() {
+    if !have_tools() {
+        return;
+    }
+    let work = tempfile::tempdir().expect("temp dir");
+    let r =
+        formal::cover(&unit(MAC_PE, &mac_params(MAC_SETS[0]), work.path())).expect("formal run");
+    assert_eq!(r.total, 2, "{r:?}");
+    assert!(r.missed().is_empty(), "not reached: {:?}", r.missed());
+}
+
+fn assert_mac_caught(old: &str, new: &str) {
+    if !have_tools() {
+        return;
+    }
+    let work = tempfile::tempdir().expect("temp dir");
+    let src = mutant_of(&root().join(MAC_PE), work.path(), old, new);
+    let mut opts = unit(MAC_PE, &mac_params(MAC_SETS[0]), work.path());
+    opts.source = src;
+    match formal::prove(&opts).expect("formal run") {
+        Verdict::Failed { witness, .. } => {
+            assert!(witness.exists(), "counterexample {}", witness.display())
+        }
+        Verdict::Proved => panic!("mutant `{new}` was not caught"),
+    }
+}
+
+/// Three broken copies: the product zero-extended instead of
+/// sign-extended, the valid one stage early, and a sum that ignores
+/// i_first (it adds to the previous sum).
+#[test]
+fn broken_mac_pes_are_caught() {
+    assert_mac_caught(
+        "{{(ACCW-AW-BW){s2_p[AW+BW-1]}}, s2_p}",
+        "{{(ACCW-AW-BW){1'b0}}, s2_p}",
+    );
+    assert_mac_caught("o_valid <= s2_v && s2_last;", "o_valid <= s1_v && s1_last;");
+    assert_mac_caught(
+        "o_acc <= s2_first ? p_ext : (o_acc + p_ext);",
+        "o_acc <= o_acc + p_ext;",
+    );
 }
