@@ -75,8 +75,8 @@ enum Cmd {
         /// Keep the Yosys log here.
         #[arg(long)]
         log: Option<PathBuf>,
-        /// Only check for latches and combinational loops (stops before
-        /// memory mapping, ~70 s for the top); exit 4 if any is found.
+        /// Only check for latches and combinational loops (stops before the
+        /// coarse stage, ~35 s for the top); exit 4 if any is found.
         #[arg(long)]
         check_only: bool,
     },

@@ -100,23 +100,23 @@ pub struct SynthOptions {
     pub yosys: PathBuf,
     /// Where to write the full Yosys log (also written when Yosys fails).
     pub log: Option<PathBuf>,
-    /// Stop `synth_xilinx` after its coarse stage (`-run begin:map_memory`,
-    /// before memory mapping): the structural check only. Both of its
-    /// findings are final there:
+    /// Stop `synth_xilinx` before its coarse stage (`-run begin:coarse`:
+    /// `begin`, `prepare` and `map_dsp` run): the structural check only.
+    /// Both of its findings are final there:
     /// - latches come from `proc_dlatch` (in `prepare`): a latch shows as
     ///   `Latch inferred` in the log and as a `$dlatch`-type cell. Later
     ///   passes map such cells (LDCE / LDPE) but never create one;
-    /// - combinational loops: `check` runs on the coarse netlist, where each
-    ///   word-level cell counts as depending on all of its input bits. That
+    /// - combinational loops: `check` runs on the word-level netlist, where
+    ///   each cell counts as depending on all of its input bits. That
     ///   over-approximates the bit-level dependencies, so a design with no
-    ///   loop here has none after memory, fine-grained and LUT mapping,
-    ///   which only refine cells into acyclic pieces.
+    ///   loop here has none after the coarse, memory, fine-grained and LUT
+    ///   mapping passes, which only refine cells into acyclic pieces.
     ///
-    /// The DSP48E1s are mapped by then (`map_dsp` comes before `coarse`), so
-    /// their count is reported; LUT and FF counts and the logic depth are
-    /// not final, and are not reported. About 70 s for `ivisnav_top` (the
-    /// full flow, `ivisnav synth`, about 8 minutes of CPU: memory mapping alone
-    /// takes 90 s, `yosys -d`).
+    /// The DSP48E1s are mapped by then (`map_dsp`), so their count is
+    /// reported; LUT and FF counts and the logic depth are not final, and
+    /// are not reported. About 35 s for `ivisnav_top` (the full flow,
+    /// `ivisnav synth`, about 8 minutes of CPU: memory mapping alone takes
+    /// 90 s, `yosys -d`).
     pub structure_only: bool,
 }
 
@@ -600,7 +600,7 @@ pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, 
         let _ = writeln!(s, "chparam {} {}", sets.join(" "), opts.top);
     }
     let run = if opts.structure_only {
-        " -run begin:map_memory"
+        " -run begin:coarse"
     } else {
         ""
     };
@@ -696,7 +696,7 @@ pub fn format_structure(r: &SynthReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Yosys synth_xilinx -family xc7 -flatten of {} through its coarse stage (structural check)",
+        "Yosys synth_xilinx -family xc7 -flatten of {} up to its coarse stage (structural check)",
         r.top
     );
     let _ = writeln!(s, "latches: {}", list(&r.latches));

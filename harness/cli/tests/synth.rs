@@ -475,9 +475,9 @@ fn end_to_end_ivisnav_core_n6() {
 }
 
 /// Issue 6: the top has no latches and no combinational loops, checked by
-/// Yosys `synth_xilinx -family xc7` through its coarse stage (where both
-/// are final; see `SynthOptions::structure_only`). About 70 s (the full
-/// flow, `ivisnav synth`, takes about 8 with the resource report).
+/// Yosys `synth_xilinx -family xc7` up to its coarse stage (where both
+/// are final; see `SynthOptions::structure_only`). About 35 s (the full
+/// flow, `ivisnav synth`, takes about 8 minutes with the resource report).
 #[test]
 fn ivisnav_top_has_no_latches_or_loops() {
     if !have_yosys() {
@@ -495,7 +495,7 @@ fn ivisnav_top_has_no_latches_or_loops() {
     assert!(r.latches.is_empty(), "latches: {:?}", r.latches);
     assert!(r.loops.is_empty(), "loops: {:?}", r.loops);
     // the netlist really was read: the MAC array's and the engine's DSPs
-    // are mapped in the coarse stage (flip-flops are still generic cells):
+    // are mapped before the coarse stage (flip-flops are still generic cells):
     // 7 lanes x 9 for the 48 x 48 products, 2 x 2 for the engine's two
     // binary32 multipliers (24 x 24 significands)
     assert_eq!(r.dsp, 7 * 9 + 2 * 2, "DSP48E1 count");
