@@ -118,11 +118,17 @@ fn assert_caught(old: &str, new: &str) {
     // both failures need at most a reset, one request and a cycle or two
     // of backpressure or COMPUTE (`ivisnav formal --source` on each copy,
     // pdr: frames 4 and 5); 12 frames are ample
-    match formal::bounded(&options(src, 6, work.path()), 12).expect("formal run") {
+    let v = formal::bounded(&options(src, 6, work.path()), 12).expect("formal run");
+    assert_failed(v, new);
+}
+
+/// The verdict on a broken copy: a failure, with its counterexample written.
+fn assert_failed(v: Verdict, mutation: &str) {
+    match v {
         Verdict::Failed { witness, .. } => {
             assert!(witness.exists(), "counterexample {}", witness.display())
         }
-        Verdict::Proved => panic!("mutant `{new}` was not caught"),
+        Verdict::Proved => panic!("mutant `{mutation}` was not caught"),
     }
 }
 
@@ -230,6 +236,12 @@ fn unit(source: &str, params: &[(&str, usize)], work: &Path) -> FormalOptions {
     }
 }
 
+/// The proof of `source` at `params`, in a scratch directory.
+fn prove_unit(source: &str, params: &[(&str, usize)]) -> Verdict {
+    let work = tempfile::tempdir().expect("temp dir");
+    formal::prove(&unit(source, params, work.path())).expect("formal run")
+}
+
 const LZC: &str = "rtl/common/lzc.v";
 const MAC_PE: &str = "rtl/core/mac_pe.v";
 
@@ -252,9 +264,11 @@ fn lzc_counts_as_a_scan_at_every_width() {
         return;
     }
     for w in [1, 2, 5, 27, 32, 48, 64, 100] {
-        let work = tempfile::tempdir().expect("temp dir");
-        let v = formal::prove(&unit(LZC, &[("WIDTH", w)], work.path())).expect("formal run");
-        assert_eq!(v, Verdict::Proved, "WIDTH = {w}");
+        assert_eq!(
+            prove_unit(LZC, &[("WIDTH", w)]),
+            Verdict::Proved,
+            "WIDTH = {w}"
+        );
     }
 }
 
@@ -274,13 +288,7 @@ fn a_broken_lzc_node_is_caught() {
     );
     let mut opts = unit(LZC, &[("WIDTH", 27)], work.path());
     opts.source = src;
-    assert!(
-        matches!(
-            formal::prove(&opts).expect("formal run"),
-            Verdict::Failed { .. }
-        ),
-        "not caught"
-    );
+    assert_failed(formal::prove(&opts).expect("formal run"), "c[2*I + 1]");
 }
 
 /// Every sum of every term stream is exact (modulo 2^ACCW) and comes out
@@ -291,8 +299,7 @@ fn mac_pe_sums_are_exact() {
         return;
     }
     for set in MAC_SETS {
-        let work = tempfile::tempdir().expect("temp dir");
-        let v = formal::prove(&unit(MAC_PE, &mac_params(set), work.path())).expect("formal run");
+        let v = prove_unit(MAC_PE, &mac_params(set));
         assert_eq!(v, Verdict::Proved, "(AW, BW, ACCW) = {set:?}");
     }
 }
@@ -320,12 +327,7 @@ fn assert_mac_caught(old: &str, new: &str) {
     let src = mutant_of(&root().join(MAC_PE), work.path(), old, new);
     let mut opts = unit(MAC_PE, &mac_params(MAC_SETS[0]), work.path());
     opts.source = src;
-    match formal::prove(&opts).expect("formal run") {
-        Verdict::Failed { witness, .. } => {
-            assert!(witness.exists(), "counterexample {}", witness.display())
-        }
-        Verdict::Proved => panic!("mutant `{new}` was not caught"),
-    }
+    assert_failed(formal::prove(&opts).expect("formal run"), new);
 }
 
 /// Three broken copies: the product zero-extended instead of
