@@ -1,7 +1,8 @@
 # ci/github-nightly-fuzz.yml: an example GitHub Actions workflow for the
 # nightly `ivisnav fuzz` campaign, spread over 8 machines, the binary32
 # unit campaign, and the register file's formal proofs at every tested N
-# (the N = 8 proof is too slow for every `cargo test`).
+# (the N = 8 and N = 16 proofs, about 2 and 11 minutes, are too slow for
+# every `cargo test`).
 #
 # Copy it to .github/workflows/nightly-fuzz.yml to use it. Every night one
 # job picks the campaign seed (the date, so a night's campaign can be rerun
@@ -142,5 +143,5 @@ jobs:
       - uses: dtolnay/rust-toolchain@stable
       - name: Packages (Yosys ships yosys-abc)
         run: bash ci/setup.sh
-      - name: Register file proofs, N = 8 included
+      - name: Register file proofs, N = 8 and 16 included
         run: cargo test --release -p ivisnav --test formal -- --include-ignored

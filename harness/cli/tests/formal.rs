@@ -1,7 +1,7 @@
 //! The RTL's formal properties (`ivisnav::formal`), each proved, its cover
 //! points reached (so the proof is not vacuous) and broken copies caught
 //! (so the properties can fail):
-//! - the AXI4-Lite register file, at N = 6 (and N = 8, nightly);
+//! - the AXI4-Lite register file, at N = 6 (and N = 8 and 16, nightly);
 //! - the datapath's leading-zero counter `lzc`, at every width the units
 //!   use and a few more;
 //! - the multiply-accumulate element `mac_pe`, at three small operand and
@@ -72,6 +72,15 @@ fn regs_properties_hold_at_n6() {
 #[ignore = "nightly: cargo test --release -p ivisnav --test formal -- --include-ignored"]
 fn regs_properties_hold_at_n8() {
     prove_at(8);
+}
+
+/// The largest N the register map is laid out for; about 11 minutes
+/// (`ivisnav formal --n 16`: 663 s with another job on the machine), so
+/// nightly only, like N = 8.
+#[test]
+#[ignore = "nightly: cargo test --release -p ivisnav --test formal -- --include-ignored"]
+fn regs_properties_hold_at_n16() {
+    prove_at(16);
 }
 
 /// Every cover point has a trace: the assumptions leave back-to-back
