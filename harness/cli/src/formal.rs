@@ -61,6 +61,12 @@ impl Default for FormalOptions {
     }
 }
 
+/// The module a source file holds: the project keeps one module per file,
+/// named after it (`rtl/common/lzc.v`: `lzc`).
+pub fn module_of(source: &Path) -> Option<String> {
+    source.file_stem().map(|t| t.to_string_lossy().into_owned())
+}
+
 /// Why a formal run could not give a verdict.
 #[derive(Debug, thiserror::Error)]
 pub enum FormalError {

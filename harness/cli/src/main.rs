@@ -80,8 +80,9 @@ enum Cmd {
         #[arg(long)]
         check_only: bool,
     },
-    /// Prove the AXI4-Lite register file's properties (Yosys + ABC pdr) and
-    /// reach its cover points.
+    /// Prove the properties of an RTL file's FORMAL section (Yosys + ABC
+    /// pdr) and reach its cover points; by default the AXI4-Lite register
+    /// file's.
     Formal {
         /// Beacon count N (parameter of ivisnav_regs; short for --param N=..).
         #[arg(long)]
@@ -268,8 +269,7 @@ fn formal(
     cover_depth: usize,
 ) -> ExitCode {
     use ivisnav::formal::{self, FormalOptions, Verdict};
-    // one module per file, named after it
-    let Some(top) = source.file_stem().map(|t| t.to_string_lossy().into_owned()) else {
+    let Some(top) = formal::module_of(&source) else {
         return fail(format!("{}: not a Verilog file name", source.display()));
     };
     if let Some(n) = n {

@@ -228,11 +228,7 @@ fn a_path_with_a_blank_is_refused() {
 
 fn unit(source: &str, params: &[(&str, usize)], work: &Path) -> FormalOptions {
     let source = root().join(source);
-    let top = source
-        .file_stem()
-        .expect("file stem")
-        .to_string_lossy()
-        .into_owned();
+    let top = formal::module_of(&source).expect("file stem");
     FormalOptions {
         source,
         top,
@@ -255,8 +251,9 @@ const LZC: &str = "rtl/common/lzc.v";
 const MAC_PE: &str = "rtl/core/mac_pe.v";
 
 /// `mac_pe`'s parameter sets: (AW, BW, ACCW). Square, and lopsided both
-/// ways; each ACCW holds at least 2^(ACCW - AW - BW) + 1 extreme products,
-/// and the modular property holds beyond that too.
+/// ways. A product is at most 2^(AW + BW - 2) in magnitude, so each ACCW
+/// holds 2^(ACCW - AW - BW + 1) extreme products exactly; the proved
+/// property (the sum modulo 2^ACCW) holds for longer sums too.
 const MAC_SETS: [(usize, usize, usize); 3] = [(4, 4, 11), (3, 6, 10), (6, 2, 9)];
 
 fn mac_params(set: (usize, usize, usize)) -> [(&'static str, usize); 3] {
@@ -288,16 +285,7 @@ fn a_broken_lzc_node_is_caught() {
     if !have_tools() {
         return;
     }
-    let work = tempfile::tempdir().expect("temp dir");
-    let src = mutant_of(
-        &root().join(LZC),
-        work.path(),
-        "(c[2*I + 1] | HALF)",
-        "c[2*I + 1]",
-    );
-    let mut opts = unit(LZC, &[("WIDTH", 27)], work.path());
-    opts.source = src;
-    assert_failed(formal::prove(&opts).expect("formal run"), "c[2*I + 1]");
+    assert_unit_caught(LZC, &[("WIDTH", 27)], "(c[2*I + 1] | HALF)", "c[2*I + 1]");
 }
 
 /// Every sum of every term stream is exact (modulo 2^ACCW) and comes out
@@ -328,15 +316,19 @@ fn mac_pe_cover_points_are_reached() {
     assert!(r.missed().is_empty(), "not reached: {:?}", r.missed());
 }
 
+/// `source` at `params` with `old` replaced by `new` fails its proof.
+fn assert_unit_caught(source: &str, params: &[(&str, usize)], old: &str, new: &str) {
+    let work = tempfile::tempdir().expect("temp dir");
+    let mut opts = unit(source, params, work.path());
+    opts.source = mutant_of(&opts.source, work.path(), old, new);
+    assert_failed(formal::prove(&opts).expect("formal run"), new);
+}
+
 fn assert_mac_caught(old: &str, new: &str) {
     if !have_tools() {
         return;
     }
-    let work = tempfile::tempdir().expect("temp dir");
-    let src = mutant_of(&root().join(MAC_PE), work.path(), old, new);
-    let mut opts = unit(MAC_PE, &mac_params(MAC_SETS[0]), work.path());
-    opts.source = src;
-    assert_failed(formal::prove(&opts).expect("formal run"), new);
+    assert_unit_caught(MAC_PE, &mac_params(MAC_SETS[0]), old, new);
 }
 
 /// Three broken copies: the product zero-extended instead of
