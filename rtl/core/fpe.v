@@ -57,10 +57,10 @@ module fpe #(
     // ==================================================================
     // Declarations
     // ==================================================================
-    localparam integer RCP_BPS = 3;                       // reciprocal quotient bits per stage
+    localparam integer RCP_BPS = 4;                       // reciprocal quotient bits per stage (radix 4)
     localparam integer LMUL    = 3;                       // fp32_mul latency
     localparam integer LADD    = 4;                       // fp32_add latency
-    localparam integer LRCP    = 2 + (26 + RCP_BPS - 1) / RCP_BPS;  // fp32_div latency: 11
+    localparam integer LRCP    = 2 + (26 + RCP_BPS - 1) / RCP_BPS;  // fp32_div latency: 9
     localparam integer WW      = 119;                     // ROM word width
 
     reg  [8:0]    pc;
@@ -330,7 +330,7 @@ module fpe #(
     fp32_add u_add (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_add_en),
                     .i_a(op_add_a), .i_b(op_add_b), .i_sub(op_add_sub),
                     .o_valid(add_ov), .o_result(add_res), .o_flags());
-    fp32_div #(.BITS_PER_STAGE(RCP_BPS)) u_rcp (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_rcp_en),
+    fp32_div #(.BITS_PER_STAGE(RCP_BPS), .OPT_RADIX4(1)) u_rcp (.i_clk(i_clk), .i_reset(i_reset), .i_valid(op_rcp_en),
                     .i_a(32'h3F80_0000), .i_b(op_rcp_b),
                     .o_valid(rcp_ov), .o_result(rcp_res), .o_flags());
     /* verilator lint_on PINCONNECTEMPTY */

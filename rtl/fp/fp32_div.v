@@ -13,15 +13,25 @@
 //                  [0] UF (nonzero result flushed to zero)
 //
 // Pipeline: LATENCY = 2 + ceil(26 / BITS_PER_STAGE), one vector per cycle.
-//   S0      unpack, classify, exponent difference
-//   S1..SN  BITS_PER_STAGE restoring-division steps each (a compare-subtract
-//           of 25 bits per step, chained within the stage)
+//   S0      unpack, classify, exponent difference (and 3 x divisor, radix 4)
+//   S1..SN  BITS_PER_STAGE quotient bits each, chained within the stage:
+//           radix 2 (OPT_RADIX4 = 0): one compare-subtract of 25 bits per bit;
+//           radix 4 (OPT_RADIX4 = 1): per 2 bits, three 26-bit compares of
+//           2R against d, 2d and 3d side by side and a 4-way select, so a
+//           digit is one carry chain deep, as a radix-2 bit is. Radix 4
+//           gives the same quotient bits and remainders as radix 2 (digit
+//           D = floor(2R / d) is the pair of bits two radix-2 steps
+//           produce); the FORMAL section proves it for every input.
 //   SR      normalize, round to nearest even, range checks, pack
-// With the default BITS_PER_STAGE = 2 the latency is 15 cycles.
+// With the default BITS_PER_STAGE = 2 the latency is 15 cycles; the engine's
+// reciprocal (fpe.v) runs radix 4 at 4 bits per stage, latency 9 (Yosys's
+// logic-depth proxy: 20 levels, against 22 for radix 2 at 3 bits and 31 for
+// radix 4 at 6; docs/architecture.md, "Binary32 units").
 `default_nettype none
 
 module fp32_div #(
-    parameter integer BITS_PER_STAGE = 2  // quotient bits per pipeline stage (1..4)
+    parameter integer BITS_PER_STAGE = 2, // quotient bits per pipeline stage (even with OPT_RADIX4)
+    parameter integer OPT_RADIX4     = 0  // 1: two quotient bits per step (radix-4 digits)
 ) (
     input  wire        i_clk,     // clock
     input  wire        i_reset,   // synchronous, active-high; clears the valids
@@ -67,6 +77,7 @@ module fp32_div #(
     reg  [SBW-1:0] s0_side;
     reg  [RW-1:0]  s0_rem;
     reg  [23:0]    s0_div;
+    wire [25:0]    s0_tri;   // 3 x divisor (radix 4 only; a constant 0 otherwise)
 
     always @(posedge i_clk) begin
         s0_side <= {i_a[31] ^ i_b[31], nan, a_snan || b_snan || inv, dz, inf, zero,
@@ -75,22 +86,85 @@ module fp32_div #(
         s0_div  <= {1'b1, i_b[22:0]};
     end
 
+    generate
+        if (OPT_RADIX4 != 0) begin : g_tri
+            reg [25:0] tri_q;
+            always @(posedge i_clk)
+                tri_q <= {1'b0, 1'b1, i_b[22:0], 1'b0} + {2'b00, 1'b1, i_b[22:0]};
+            assign s0_tri = tri_q;
+        end else begin : g_no_tri
+            assign s0_tri = 26'd0;
+        end
+    endgenerate
+
+
     // ==================================================================
-    // S1..SN: restoring recurrence, BITS_PER_STAGE steps per stage.
-    // Invariant: rem < 2 * div, so a step's difference fits in RW bits.
+    // S1..SN: restoring recurrence, BITS_PER_STAGE bits per stage.
+    // Invariant before each step: rem < 2 * div, div in [2^23, 2^24). S0
+    // establishes it and each step keeps it (the FORMAL section proves
+    // both), so a radix-2 difference fits in RW bits, and for radix 4
+    // T = 2 rem < 4 div fits in 26 bits and its digit floor(T / div) is 0..3.
     // ==================================================================
+
+    // One radix-2 step: {rem', quotient bit}.
+    function [RW:0] r2_step;
+        input [RW-1:0] rem;  // partial remainder, < 2 dv
+        input [23:0]   dv;   // divisor significand
+        begin
+            if (rem >= {1'b0, dv})
+                r2_step = {rem - {1'b0, dv}, 1'b1};
+            else
+                r2_step = {rem, 1'b0};
+            r2_step[RW:1] = {r2_step[RW-1:1], 1'b0};
+        end
+    endfunction
+
+    // One radix-4 digit, the same as two radix-2 steps: T - k dv is formed
+    // for k = 1, 2, 3 side by side, D is the largest k that leaves no
+    // borrow, and rem' = 2 (T - D dv). {rem', D}.
+    function [RW+1:0] r4_step;
+        input [RW-1:0] rem;  // partial remainder, < 2 dv
+        input [23:0]   dv;   // divisor significand
+        input [25:0]   dv3;  // 3 dv
+        reg   [25:0]   t;
+        // bit 26 is the borrow; a kept difference is below dv < 2^24, so
+        // its bits 25:24 are zero and go unread
+        /* verilator lint_off UNUSEDSIGNAL */
+        reg   [26:0]   d1, d2, d3;
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            t  = {rem, 1'b0};
+            d1 = {1'b0, t} - {3'b000, dv};
+            d2 = {1'b0, t} - {2'b00, dv, 1'b0};
+            d3 = {1'b0, t} - {1'b0, dv3};
+            if (!d3[26])      r4_step = {d3[23:0], 1'b0, 2'd3};
+            else if (!d2[26]) r4_step = {d2[23:0], 1'b0, 2'd2};
+            else if (!d1[26]) r4_step = {d1[23:0], 1'b0, 2'd1};
+            else              r4_step = {t[23:0], 1'b0, 2'd0};
+        end
+    endfunction
+
     wire [RW*(NS+1)-1:0]  rem_w;
     wire [QB*(NS+1)-1:0]  quo_w;
     wire [24*(NS+1)-1:0]  div_w;
+    // 3 x divisor per stage: read only by radix-4 stages (all zero at radix 2)
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [26*(NS+1)-1:0]  tri_w;
+    /* verilator lint_on UNUSEDSIGNAL */
     wire [SBW*(NS+1)-1:0] side_w;
 
     assign rem_w[RW-1:0]   = s0_rem;
     assign quo_w[QB-1:0]   = {QB{1'b0}};
     assign div_w[23:0]     = s0_div;
+    assign tri_w[25:0]     = s0_tri;
     assign side_w[SBW-1:0] = s0_side;
 
     genvar s;
     generate
+        if (OPT_RADIX4 != 0 && BITS_PER_STAGE % 2 != 0) begin : g_bad_param
+            // a radix-4 stage consumes whole 2-bit digits: stop elaboration
+            BITS_PER_STAGE_must_be_even_with_OPT_RADIX4 u_stop ();
+        end
         for (s = 0; s < NS; s = s + 1) begin : g_stage
             localparam integer ITER = (QB - s * BITS_PER_STAGE < BITS_PER_STAGE)
                                       ? (QB - s * BITS_PER_STAGE) : BITS_PER_STAGE;
@@ -100,19 +174,37 @@ module fp32_div #(
 
             reg  [RW-1:0] rem_c;
             reg  [QB-1:0] quo_c;
-            integer k;
-            always @(*) begin
-                rem_c = rem_in;
-                quo_c = quo_in;
-                for (k = 0; k < ITER; k = k + 1) begin
-                    if (rem_c >= {1'b0, div_in}) begin
-                        rem_c = rem_c - {1'b0, div_in};
-                        quo_c = {quo_c[QB-2:0], 1'b1};
-                    end else begin
-                        quo_c = {quo_c[QB-2:0], 1'b0};
+
+            if (OPT_RADIX4 != 0) begin : g_r4
+                wire    [25:0]   tri_in = tri_w[s*26 +: 26];
+                reg     [RW+1:0] st;
+                integer          k;
+                always @(*) begin
+                    rem_c = rem_in;
+                    quo_c = quo_in;
+                    for (k = 0; k < ITER / 2; k = k + 1) begin
+                        st    = r4_step(rem_c, div_in, tri_in);
+                        rem_c = st[RW+1:2];
+                        quo_c = {quo_c[QB-3:0], st[1:0]};
                     end
-                    rem_c = {rem_c[RW-2:0], 1'b0};
                 end
+
+                reg [25:0] tri_q;
+                always @(posedge i_clk) tri_q <= tri_in;
+                assign tri_w[(s+1)*26 +: 26] = tri_q;
+            end else begin : g_r2
+                reg     [RW:0] st;
+                integer        k;
+                always @(*) begin
+                    rem_c = rem_in;
+                    quo_c = quo_in;
+                    for (k = 0; k < ITER; k = k + 1) begin
+                        st    = r2_step(rem_c, div_in);
+                        rem_c = st[RW:1];
+                        quo_c = {quo_c[QB-2:0], st[0]};
+                    end
+                end
+                assign tri_w[(s+1)*26 +: 26] = 26'd0;  // no 3 x divisor at radix 2
             end
 
             reg [RW-1:0]  rem_q;
@@ -187,6 +279,45 @@ module fp32_div #(
             sr_flags  <= 4'b0000;
         end
     end
+
+`ifdef FORMAL
+    // ==================================================================
+    // Formal properties: radix 4 is radix 2, two steps at a time
+    // ==================================================================
+    // The recurrence applies one step function per bit (radix 2) or per
+    // digit (radix 4) to the registered stage inputs, and the registers
+    // between stages only copy. So it suffices to prove, for every
+    // remainder and divisor (the operand ports serve as free values; this
+    // section reads them only as such):
+    //  (1) S0 establishes the invariant rem < 2 div, div[23] = 1, and its
+    //      3 div fits in 26 bits;
+    //  (2) a radix-2 step keeps the invariant;
+    //  (3) under the invariant, one radix-4 digit equals two radix-2
+    //      steps: the same remainder and the same two quotient bits.
+    // By induction over the bits, every configuration then carries the
+    // radix-2 quotient bits and remainder into SR, which is the same code
+    // for all of them.
+    wire [RW-1:0] fv_rem = i_a[RW-1:0];             // any remainder
+    wire [23:0]   fv_dv  = {1'b1, i_b[22:0]};       // any divisor significand
+    wire [25:0]   fv_dv3 = {1'b0, fv_dv, 1'b0} + {2'b00, fv_dv};
+    wire          fv_ok  = ({1'b0, fv_rem} < {1'b0, fv_dv, 1'b0});
+    wire [RW:0]   fv_s1  = r2_step(fv_rem, fv_dv);
+    wire [RW:0]   fv_s2  = r2_step(fv_s1[RW:1], fv_dv);
+    wire [RW+1:0] fv_r4  = r4_step(fv_rem, fv_dv, fv_dv3);
+
+    always @(*) begin
+        // (1)
+        assert ({1'b0, 1'b1, i_a[22:0]} < {1'b1, i_b[22:0], 1'b0});
+        assert ({1'b0, fv_dv, 1'b0} + {2'b00, fv_dv} < 27'd1 << 26);
+        if (fv_ok) begin
+            // (2)
+            assert ({1'b0, fv_s1[RW:1]} < {1'b0, fv_dv, 1'b0});
+            // (3)
+            assert (fv_r4[RW+1:2] == fv_s2[RW:1]);
+            assert (fv_r4[1:0] == {fv_s1[0], fv_s2[0]});
+        end
+    end
+`endif
 
     // ==================================================================
     // Valid pipeline (the only reset state)

@@ -4,8 +4,9 @@
 // so the harness can check a vector per cycle per unit against SoftFloat and
 // exact integer arithmetic. The conversions are instantiated at several
 // parameter sets (fix2fp: X0..X3, fp2fix: F0..F3); their fixed-point operand
-// is the low bits of i_fix. The divider is instantiated twice: at its
-// default BITS_PER_STAGE = 2 (div) and at 3 (div3, the engine's reciprocal).
+// is the low bits of i_fix. The divider is instantiated four times: radix 2
+// at its default BITS_PER_STAGE = 2 (div) and at 3 (div3), and radix 4
+// (OPT_RADIX4) at 4 (div4, the engine's reciprocal) and at 6 (div6).
 //   X0 fix2fp  W=32 F=16    F0 fp2fix W=32 F=16
 //   X1 fix2fp  W=64 F=40    F1 fp2fix W=64 F=40
 //   X2 fix2fp  W=20 F=0     F2 fp2fix W=16 F=0
@@ -32,6 +33,12 @@ module fp_units_tb (
     output wire        div3_valid,
     output wire [31:0] div3_result,
     output wire [3:0]  div3_flags,
+    output wire        div4_valid,
+    output wire [31:0] div4_result,
+    output wire [3:0]  div4_flags,
+    output wire        div6_valid,
+    output wire [31:0] div6_result,
+    output wire [3:0]  div6_flags,
     output wire        x0_valid,
     output wire [31:0] x0_result,
     output wire [3:0]  x0_flags,
@@ -70,6 +77,12 @@ module fp_units_tb (
     fp32_div #(.BITS_PER_STAGE(3)) u_div3 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
                     .i_a(a), .i_b(b), .o_valid(div3_valid), .o_result(div3_result),
                     .o_flags(div3_flags));
+    fp32_div #(.BITS_PER_STAGE(4), .OPT_RADIX4(1)) u_div4 (.i_clk(clk), .i_reset(rst),
+                    .i_valid(in_valid), .i_a(a), .i_b(b), .o_valid(div4_valid),
+                    .o_result(div4_result), .o_flags(div4_flags));
+    fp32_div #(.BITS_PER_STAGE(6), .OPT_RADIX4(1)) u_div6 (.i_clk(clk), .i_reset(rst),
+                    .i_valid(in_valid), .i_a(a), .i_b(b), .o_valid(div6_valid),
+                    .o_result(div6_result), .o_flags(div6_flags));
 
     // ------------------------------------------------------------------
     // Fixed -> float at four parameter sets

@@ -346,3 +346,54 @@ fn broken_mac_pes_are_caught() {
         "o_acc <= o_acc + p_ext;",
     );
 }
+
+const FP32_DIV: &str = "rtl/fp/fp32_div.v";
+
+/// One radix-4 digit is two radix-2 steps, for every remainder and
+/// divisor under the recurrence's invariant, which S0 establishes and a
+/// step keeps (the FORMAL section of `fp32_div.v` spells out why that
+/// makes every configuration's quotient the radix-2 one). Checked at the
+/// engine's configuration (radix 4, 4 bits per stage), at 6 and at radix 2.
+#[test]
+fn fp32_div_radix4_digits_are_two_radix2_steps() {
+    if !have_tools() {
+        return;
+    }
+    for (bps, r4) in [(4, 1), (6, 1), (3, 0)] {
+        let v = prove_unit(FP32_DIV, &[("BITS_PER_STAGE", bps), ("OPT_RADIX4", r4)]);
+        assert_eq!(
+            v,
+            Verdict::Proved,
+            "BITS_PER_STAGE = {bps}, OPT_RADIX4 = {r4}"
+        );
+    }
+}
+
+/// Broken digit selections: 3 d taken for 2 d (a digit of 3 where 2 is
+/// right), the remainder not doubled after a digit of 1, and the compare
+/// against 3 d dropped (never a digit of 3).
+#[test]
+fn broken_radix4_digits_are_caught() {
+    if !have_tools() {
+        return;
+    }
+    let p = [("BITS_PER_STAGE", 4), ("OPT_RADIX4", 1)];
+    assert_unit_caught(
+        FP32_DIV,
+        &p,
+        "d3 = {1'b0, t} - {1'b0, dv3};",
+        "d3 = {1'b0, t} - {2'b00, dv, 1'b0};",
+    );
+    assert_unit_caught(
+        FP32_DIV,
+        &p,
+        "r4_step = {d1[23:0], 1'b0, 2'd1};",
+        "r4_step = {1'b0, d1[23:0], 2'd1};",
+    );
+    assert_unit_caught(
+        FP32_DIV,
+        &p,
+        "if (!d3[26])      r4_step",
+        "if (1'b0)         r4_step",
+    );
+}

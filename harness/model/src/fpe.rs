@@ -45,7 +45,7 @@ pub enum Unit {
     Mul2,
     /// fp32_add, latency 4 (add or subtract).
     Add,
-    /// fp32_div with dividend 1.0 (BITS_PER_STAGE = 3), latency 11.
+    /// fp32_div with dividend 1.0 (radix 4, BITS_PER_STAGE = 4), latency 9.
     Rcp,
     /// sign flip or compare, latency 1.
     Misc,
@@ -57,7 +57,7 @@ impl Unit {
         match self {
             Unit::Mul | Unit::Mul2 => 3,
             Unit::Add => 4,
-            Unit::Rcp => 11,
+            Unit::Rcp => 9,
             Unit::Misc => 1,
         }
     }

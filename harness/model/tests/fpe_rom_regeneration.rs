@@ -3,7 +3,8 @@
 //! and the two copies of its program constants in hand-written RTL agree
 //! with it: `FPE_INV_START` and the load cadence `QA_PERIOD` in
 //! `ivisnav_core.v`, and `FPE_INV_LEN` in `ivisnav_top.v` (the nominal
-//! latency, CONFIG2).
+//! latency, CONFIG2). The reciprocal's configuration in `fpe.v` gives
+//! the latency the scheduler was told.
 
 fn rtl(name: &str) -> String {
     let path = format!("{}/../../rtl/core/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -55,5 +56,23 @@ fn committed_rom_matches_the_scheduler() {
         constant(&rtl("ivisnav_top.v"), "FPE_INV_LEN"),
         progs[0].len(),
         "ivisnav_top.v: FPE_INV_LEN must be INV's length in fpe_rom.v"
+    );
+}
+
+/// `fpe.v` instantiates `fp32_div` at `RCP_BPS` quotient bits per stage, so
+/// its latency is 2 + ceil(26 / RCP_BPS) (fp32_div.v's header); the
+/// schedule in the ROM assumes `Unit::Rcp.latency()`.
+#[test]
+fn reciprocal_latency_matches_the_scheduler() {
+    let fpe = rtl("fpe.v");
+    let bps = constant(&fpe, "RCP_BPS");
+    assert!(
+        fpe.contains(".BITS_PER_STAGE(RCP_BPS), .OPT_RADIX4(1)"),
+        "fpe.v: the reciprocal is fp32_div at RCP_BPS, radix 4"
+    );
+    assert_eq!(
+        2 + 26_usize.div_ceil(bps),
+        ivisnav_model::fpe::Unit::Rcp.latency(),
+        "fpe.v's reciprocal latency differs from the scheduler's"
     );
 }

@@ -45,12 +45,15 @@ pub enum Kind {
 }
 
 /// The unit instances of `fp_units_tb`: port prefix and kind.
-pub const UNITS: [(&str, Kind); 12] = [
+pub const UNITS: [(&str, Kind); 14] = [
     ("add", Kind::Add),
     ("mul", Kind::Mul),
     ("div", Kind::Div),
-    // the same divider at BITS_PER_STAGE = 3, the engine's reciprocal
+    // the same divider at BITS_PER_STAGE = 3 (radix 2), and radix 4 at 4
+    // (div4: the engine's reciprocal) and at 6 bits per stage
     ("div3", Kind::Div),
+    ("div4", Kind::Div),
+    ("div6", Kind::Div),
     ("x0", Kind::ToFloat(FixFormat::new(32, 16))),
     ("x1", Kind::ToFloat(FixFormat::new(64, 40))),
     ("x2", Kind::ToFloat(FixFormat::new(20, 0))),
