@@ -106,7 +106,10 @@ module fp32_div #(
     // T = 2 rem < 4 div fits in 26 bits and its digit floor(T / div) is 0..3.
     // ==================================================================
 
-    // One radix-2 step: {rem', quotient bit}.
+    // One radix-2 step: {rem', quotient bit}. The radix-2 stages and the
+    // FORMAL section use it; a radix-4 unit (the engine's reciprocal, where
+    // `ivisnav coverage` measures) does not, so it is out of that count.
+    /* verilator coverage_off */
     function [RW:0] r2_step;
         input [RW-1:0] rem;  // partial remainder, < 2 dv
         input [23:0]   dv;   // divisor significand
@@ -118,6 +121,7 @@ module fp32_div #(
             r2_step[RW:1] = {r2_step[RW-1:1], 1'b0};
         end
     endfunction
+    /* verilator coverage_on */
 
     // One radix-4 digit, the same as two radix-2 steps: T - k dv is formed
     // for k = 1, 2, 3 side by side, D is the largest k that leaves no

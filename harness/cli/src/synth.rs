@@ -115,7 +115,7 @@ pub struct SynthOptions {
     /// The DSP48E1s are mapped by then (`map_dsp`), so their count is
     /// reported; LUT and FF counts and the logic depth are not final, and
     /// are not reported. About 35 s for `ivisnav_top` (the full flow,
-    /// `ivisnav synth`, about 8 minutes of CPU; memory mapping alone took
+    /// `ivisnav synth`, 3 to 8 minutes; memory mapping alone took
     /// 89 s in a `yosys -d` run through LUT mapping).
     pub structure_only: bool,
 }

@@ -68,3 +68,36 @@ fn oracles_give_known_values() {
     assert_eq!(mul.0, 0x4000_0000); // 1 * 2 = 2
     assert_ne!(add, mul);
 }
+
+/// Every significand through every divider as the engine uses it, the
+/// reciprocal 1 / b: b = 1.m for all 2^23 fractions m, against SoftFloat
+/// (the quotient's bits depend on the significands only; exponents and
+/// special values are in the directed and random sets above). The stream
+/// drives the other units too, with the same oracles.
+#[test]
+fn every_reciprocal_significand_matches_softfloat() {
+    use ivisnav_model::fpvec::FpVector;
+    let mut bench = FpBench::new(Model::new(fpcheck::TOP).expect("fp_units_tb model"))
+        .expect("fp_units_tb ports");
+    let start = Instant::now();
+    let sweep = (0..1u32 << 23).map(|m| FpVector {
+        a: 0x3F80_0000,
+        b: 0x3F80_0000 | m,
+        fix: u64::from(m),
+    });
+    let out = bench.run(sweep, 0, |_| {}).expect("simulation");
+    eprintln!(
+        "fp units: reciprocal sweep, {} significands in {:.1} s",
+        out.vectors,
+        start.elapsed().as_secs_f64()
+    );
+    let lines: Vec<String> = out.kept.iter().map(|f| f.to_string()).collect();
+    assert!(
+        out.failures == 0,
+        "{} mismatches (first {}):\n{}",
+        out.failures,
+        lines.len(),
+        lines.join("\n")
+    );
+    assert_eq!(out.vectors, 1 << 23);
+}
