@@ -12,7 +12,7 @@
 use std::time::Instant;
 
 use ivisnav_model::fpvec::FpStream;
-use ivisnav_sim::fpcheck::{self, FpBench};
+use ivisnav_sim::fpcheck::{self, FpBench, FpOutcome};
 use ivisnav_sim::Model;
 
 fn env_u64(name: &str, default: u64) -> u64 {
@@ -20,6 +20,19 @@ fn env_u64(name: &str, default: u64) -> u64 {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
+}
+
+/// Fails with the kept failures (each followed by `suffix`) unless the run
+/// had none.
+fn assert_clean(out: &FpOutcome, suffix: &str) {
+    let lines: Vec<String> = out.kept.iter().map(|f| format!("{f}{suffix}")).collect();
+    assert!(
+        out.failures == 0,
+        "{} mismatches (first {}):\n{}",
+        out.failures,
+        lines.len(),
+        lines.join("\n")
+    );
 }
 
 #[test]
@@ -38,18 +51,7 @@ fn fp_units_match_oracles() {
         "fp units: {n} vectors per unit ({} directed), seed {seed}, {rate:.0} vectors/s",
         FpStream::directed_len()
     );
-    let lines: Vec<String> = out
-        .kept
-        .iter()
-        .map(|f| format!("{f} (replay: IVISNAV_FP_SEED={seed})"))
-        .collect();
-    assert!(
-        out.failures == 0,
-        "{} mismatches (first {}):\n{}",
-        out.failures,
-        lines.len(),
-        lines.join("\n")
-    );
+    assert_clean(&out, &format!(" (replay: IVISNAV_FP_SEED={seed})"));
     assert!(n >= 20_000, "campaign too small: {n} vectors");
 }
 
@@ -91,13 +93,6 @@ fn every_reciprocal_significand_matches_softfloat() {
         out.vectors,
         start.elapsed().as_secs_f64()
     );
-    let lines: Vec<String> = out.kept.iter().map(|f| f.to_string()).collect();
-    assert!(
-        out.failures == 0,
-        "{} mismatches (first {}):\n{}",
-        out.failures,
-        lines.len(),
-        lines.join("\n")
-    );
+    assert_clean(&out, "");
     assert_eq!(out.vectors, 1 << 23);
 }
