@@ -62,6 +62,15 @@ const TOPS: &[Top] = &[
         params: &[("N", "8")],
         flags: &[],
     },
+    // ITERS = 2 (one refinement step): the pass count is a parameter of
+    // the core, so a second value is built and tested (tests/core_iters.rs)
+    Top {
+        name: "ivisnav_core_i2",
+        module: "ivisnav_core",
+        file: "rtl/core/ivisnav_core.v",
+        params: &[("ITERS", "2")],
+        flags: &[],
+    },
     Top {
         name: "regs_tb",
         module: "regs_tb",

@@ -16,10 +16,36 @@ use ivisnav_model::quantize;
 use ivisnav_model::reference;
 use ivisnav_model::sensor::DEFAULT_F0_HZ;
 
+/// At the default three passes, and at two (the ITERS = 2 build, one
+/// refinement step, 23 cycles less: `harness/sim/tests/core_iters.rs`).
 #[test]
 fn benchtop_through_the_model_meets_the_targets() {
+    for iters in [3, 2] {
+        benchtop_meets_the_targets(iters);
+    }
+    // how often the third pass changes nothing (its correction rounds to 0)
     let set = benchtop::generate(benchtop::DEFAULT_SEED);
-    let params = CoreParams::default();
+    let two = CoreParams {
+        iters: 2,
+        ..CoreParams::default()
+    };
+    let (mut same, mut total) = (0, 0);
+    for (_, meas) in set.sensor_samples() {
+        let prob = meas.to_problem(DEFAULT_F0_HZ).expect("problem");
+        let s = quantize::quantize(&prob, 6).expect("quantize");
+        let x3 = core_model::run(&CoreParams::default(), &s.input).x;
+        same += usize::from(core_model::run(&two, &s.input).x == x3);
+        total += 1;
+    }
+    eprintln!("x after two passes equals x after three in {same} of {total} samples");
+}
+
+fn benchtop_meets_the_targets(iters: usize) {
+    let set = benchtop::generate(benchtop::DEFAULT_SEED);
+    let params = CoreParams {
+        iters,
+        ..CoreParams::default()
+    };
     let truth = set.truth_rows();
     let mut rows = Vec::new();
     for ((id, meas), t) in set.sensor_samples().iter().zip(&truth) {
@@ -41,7 +67,7 @@ fn benchtop_through_the_model_meets_the_targets() {
     let m = evaluate::evaluate(&rows);
     for (j, c) in m.channels.iter().enumerate() {
         eprintln!(
-            "{:>2}: moving {:>4} max% {:.2e} mean% {:.2e} max|err|/sigma {:.2e} in3sigma {:.4}",
+            "iters {iters} {:>2}: moving {:>4} max% {:.3e} mean% {:.3e} max|err|/sigma {:.3e} in3sigma {:.4}",
             CHANNELS[j], c.moving, c.max_pct, c.mean_pct, c.max_err_sigma, c.within_3sigma
         );
     }
