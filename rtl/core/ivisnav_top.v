@@ -9,8 +9,8 @@
 //
 // Debug outputs (leave unconnected in a system; used by the waveform and
 // coverage tools of the harness): o_state is the datapath sequencer state
-// (ivisnav_core S_*: 0 IDLE, 1 P1, 2 P2, 3 CA, 4 INV, 5 RES, 6 BLK, 7 MV,
-// 8 DXS, 9 UPD, 10 ADD, 11 OUT); o_regs_state is the register block's FSM
+// (ivisnav_core S_*: 0 IDLE, 1 P1, 2 P2, 3 INV, 4 RES, 5 BLK, 6 MV, 7 DXS,
+// 8 UPD, 9 OUT); o_regs_state is the register block's FSM
 // state (ivisnav_regs ST_*: 0 IDLE, 1 SEND_DATA, 2 COMPUTE, 3 DONE, the
 // value STATUS[1:0] reads).
 `default_nettype none

@@ -97,7 +97,6 @@ module fp32_div #(
         end
     endgenerate
 
-
     // ==================================================================
     // S1..SN: restoring recurrence, BITS_PER_STAGE bits per stage.
     // Invariant before each step: rem < 2 * div, div in [2^23, 2^24). S0
