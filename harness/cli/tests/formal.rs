@@ -6,7 +6,9 @@
 //!   use and a few more;
 //! - the multiply-accumulate element `mac_pe`, at three small operand and
 //!   accumulator widths (its logic is the same at every width; the
-//!   simulation benches run the 48 x 48 one).
+//!   simulation benches run the 48 x 48 one);
+//! - the divider `fp32_div`: a radix-4 quotient digit equals two radix-2
+//!   steps.
 //!
 //! Needs Yosys (and the `yosys-abc` it ships), which
 //! `ci/setup.sh` installs; without it the tests say so and pass, except

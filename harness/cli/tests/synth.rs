@@ -477,7 +477,7 @@ fn end_to_end_ivisnav_core_n6() {
 /// Issue 6: the top has no latches and no combinational loops, checked by
 /// Yosys `synth_xilinx -family xc7` up to its coarse stage (where both
 /// are final; see `SynthOptions::structure_only`). About 35 s (the full
-/// flow, `ivisnav synth`, takes about 8 minutes with the resource report).
+/// flow, `ivisnav synth`, takes 3 to 8 minutes with the resource report).
 #[test]
 fn ivisnav_top_has_no_latches_or_loops() {
     if !have_yosys() {

@@ -20,27 +20,19 @@ use ivisnav_model::sensor::DEFAULT_F0_HZ;
 /// refinement step, 23 cycles less: `harness/sim/tests/core_iters.rs`).
 #[test]
 fn benchtop_through_the_model_meets_the_targets() {
-    for iters in [3, 2] {
-        benchtop_meets_the_targets(iters);
-    }
+    let x3 = benchtop_meets_the_targets(3);
+    let x2 = benchtop_meets_the_targets(2);
     // how often the third pass changes nothing (its correction rounds to 0)
-    let set = benchtop::generate(benchtop::DEFAULT_SEED);
-    let two = CoreParams {
-        iters: 2,
-        ..CoreParams::default()
-    };
-    let (mut same, mut total) = (0, 0);
-    for (_, meas) in set.sensor_samples() {
-        let prob = meas.to_problem(DEFAULT_F0_HZ).expect("problem");
-        let s = quantize::quantize(&prob, 6).expect("quantize");
-        let x3 = core_model::run(&CoreParams::default(), &s.input).x;
-        same += usize::from(core_model::run(&two, &s.input).x == x3);
-        total += 1;
-    }
-    eprintln!("x after two passes equals x after three in {same} of {total} samples");
+    let same = x3.iter().zip(&x2).filter(|(a, b)| a == b).count();
+    eprintln!(
+        "x after two passes equals x after three in {same} of {} samples",
+        x3.len()
+    );
 }
 
-fn benchtop_meets_the_targets(iters: usize) {
+/// Checks the targets at `iters` passes; returns each sample's x register
+/// image.
+fn benchtop_meets_the_targets(iters: usize) -> Vec<[u32; 6]> {
     let set = benchtop::generate(benchtop::DEFAULT_SEED);
     let params = CoreParams {
         iters,
@@ -48,12 +40,14 @@ fn benchtop_meets_the_targets(iters: usize) {
     };
     let truth = set.truth_rows();
     let mut rows = Vec::new();
+    let mut images = Vec::new();
     for ((id, meas), t) in set.sensor_samples().iter().zip(&truth) {
         let prob = meas.to_problem(DEFAULT_F0_HZ).expect("problem");
         let rs = reference::solve(&prob).expect("reference");
         let s = quantize::quantize(&prob, 6).expect("quantize");
         let out = core_model::run(&params, &s.input);
         assert_eq!(out.flags, core_model::CoreFlags::default(), "sample {id}");
+        images.push(out.x);
         let (x, p) = quantize::unscale(&s, &out);
         rows.push(SampleResult {
             sample: *id,
@@ -98,6 +92,7 @@ fn benchtop_meets_the_targets(iters: usize) {
     }
     assert!(m.coverage.pass, "3-sigma coverage {:?}", m.coverage);
     assert!(m.nees.pass, "NEES {:?}", m.nees);
+    images
 }
 
 #[test]

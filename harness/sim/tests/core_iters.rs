@@ -6,7 +6,7 @@
 //! `core_datapath.rs` and `core_proptest.rs`.
 
 use ivisnav_model::benchtop;
-use ivisnav_model::cases::{self, CaseFamily, Outcome};
+use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreParams};
 use ivisnav_model::quantize;
 use ivisnav_model::sensor::DEFAULT_F0_HZ;
@@ -77,12 +77,12 @@ fn two_pass_build_matches_the_model() {
             core_model::latency(&two, &s.input, &want, inv_len()),
             "{what}: latency model"
         );
+        // `check` fails a case above its bound (CheckFailure::Bound)
         *counts.entry(outcome.name()).or_insert(0) += 1;
-        if let Outcome::Solved { error, bound, .. } = outcome {
-            assert!(error <= bound, "{what}: {error:.3e} > {bound:.3e}");
-        }
     }
     eprintln!("core ITERS = 2: outcomes {counts:?}");
+    // not vacuous: the bound was applied to a good share of the 300 cases
+    // (139 measured), and the singular path ran
     assert!(
         counts.get("solved").copied().unwrap_or(0) >= 100,
         "too few bounded cases: {counts:?}"
