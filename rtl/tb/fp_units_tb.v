@@ -6,7 +6,9 @@
 // parameter sets (fix2fp: X0..X3, fp2fix: F0..F3); their fixed-point operand
 // is the low bits of i_fix. The divider is instantiated four times: radix 2
 // at its default BITS_PER_STAGE = 2 (div) and at 3 (div3), and radix 4
-// (OPT_RADIX4) at 4 (div4, the engine's reciprocal) and at 6 (div6).
+// (OPT_RADIX4) at 4 (div4, the engine's reciprocal) and at 6 (div6). The
+// fused multiply-add takes the addend c, negates it with sub and its
+// product with negp, at latency 5 (fma) and 6 (fma6, OPT_NORM_REG).
 //   X0 fix2fp  W=32 F=16    F0 fp2fix W=32 F=16
 //   X1 fix2fp  W=64 F=40    F1 fp2fix W=64 F=40
 //   X2 fix2fp  W=20 F=0     F2 fp2fix W=16 F=0
@@ -19,7 +21,9 @@ module fp_units_tb (
     input  wire        in_valid,     // operands valid
     input  wire [31:0] a,            // binary32 operand a
     input  wire [31:0] b,            // binary32 operand b
-    input  wire        sub,          // adder: 1 = a - b
+    input  wire        sub,          // adder: 1 = a - b; fused multiply-add: negate c
+    input  wire [31:0] c,            // fused multiply-add: addend
+    input  wire        negp,         // fused multiply-add: negate a * b
     input  wire [63:0] fix,          // fixed-point operand (low bits used)
     output wire        add_valid,
     output wire [31:0] add_result,
@@ -39,6 +43,12 @@ module fp_units_tb (
     output wire        div6_valid,
     output wire [31:0] div6_result,
     output wire [3:0]  div6_flags,
+    output wire        fma_valid,
+    output wire [31:0] fma_result,
+    output wire [3:0]  fma_flags,
+    output wire        fma6_valid,
+    output wire [31:0] fma6_result,
+    output wire [3:0]  fma6_flags,
     output wire        x0_valid,
     output wire [31:0] x0_result,
     output wire [3:0]  x0_flags,
@@ -83,6 +93,12 @@ module fp_units_tb (
     fp32_div #(.BITS_PER_STAGE(6), .OPT_RADIX4(1)) u_div6 (.i_clk(clk), .i_reset(rst),
                     .i_valid(in_valid), .i_a(a), .i_b(b), .o_valid(div6_valid),
                     .o_result(div6_result), .o_flags(div6_flags));
+    fp32_fma u_fma (.i_clk(clk), .i_reset(rst), .i_valid(in_valid), .i_a(a), .i_b(b),
+                    .i_c(c), .i_neg_p(negp), .i_neg_c(sub), .o_valid(fma_valid),
+                    .o_result(fma_result), .o_flags(fma_flags));
+    fp32_fma #(.OPT_NORM_REG(1)) u_fma6 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
+                    .i_a(a), .i_b(b), .i_c(c), .i_neg_p(negp), .i_neg_c(sub),
+                    .o_valid(fma6_valid), .o_result(fma6_result), .o_flags(fma6_flags));
 
     // ------------------------------------------------------------------
     // Fixed -> float at four parameter sets

@@ -232,6 +232,106 @@ pub fn div(a: u32, b: u32) -> (u32, Flags) {
     narrow(value(a) / value(b), true)
 }
 
+/// `a * b + c`, fused: the exact value of the product plus the addend,
+/// rounded once (the flush-to-zero, NaN and flag rules above). Special
+/// operands: a NaN operand or `0 * inf` gives [`QNAN`] (NV on a signalling
+/// NaN or on `0 * inf`); an infinite product plus an infinite addend of the
+/// other sign gives [`QNAN`] with NV; otherwise an infinite product or
+/// addend is the result. A zero product (after input flush) gives `c`
+/// itself, or for a zero `c` the sum of two zeros: -0 if both are negative,
+/// else +0. An exact cancellation gives +0.
+///
+/// The finite case is carried out on integers, independently of binary64:
+/// the product is exact in 48 bits, and a term whose magnitude is below
+/// 2^-3 of the other's last bit (so below a quarter of the result's
+/// rounding step) is replaced by a one at 2^-4 of that bit, which rounds
+/// the same way; what is left spans at most 48 + 24 + 4 bits and is summed
+/// exactly in an i128, then rounded to 24 bits with an unbounded exponent.
+pub fn fma(a: u32, b: u32, c: u32) -> (u32, Flags) {
+    const SIGN: u32 = 0x8000_0000;
+    let (az, bz, cz) = (is_zero_ftz(a), is_zero_ftz(b), is_zero_ftz(c));
+    let sp = (a ^ b) & SIGN;
+    let sc = c & SIGN;
+    let inv_mul = (is_inf(a) && bz) || (is_inf(b) && az);
+    if is_nan(a) || is_nan(b) || is_nan(c) || inv_mul {
+        let nv = is_snan(a) || is_snan(b) || is_snan(c) || inv_mul;
+        return (QNAN, if nv { Flags::NV } else { Flags::NONE });
+    }
+    let p_inf = is_inf(a) || is_inf(b);
+    if p_inf {
+        if is_inf(c) && sc != sp {
+            return (QNAN, Flags::NV);
+        }
+        return (sp | 0x7F80_0000, Flags::NONE);
+    }
+    if is_inf(c) {
+        return (c, Flags::NONE);
+    }
+    if az || bz {
+        if cz {
+            return (sp & sc, Flags::NONE);
+        }
+        return (c, Flags::NONE);
+    }
+    // finite nonzero product; c finite (possibly zero)
+    let sig = |x: u32| u128::from((x & 0x007F_FFFF) | 0x0080_0000);
+    let bexp = |x: u32| i32::try_from((x >> 23) & 0xFF).unwrap_or(0);
+    // each term is (sign, integer magnitude, exponent of its last bit)
+    let mut p = (sp != 0, sig(a) * sig(b), bexp(a) + bexp(b) - 300);
+    let mut q = if cz {
+        (false, 0u128, p.2)
+    } else {
+        (sc != 0, sig(c), bexp(c) - 150)
+    };
+    let top = |t: (bool, u128, i32)| t.2 + 127 - t.1.leading_zeros() as i32; // msb exponent
+    if q.1 != 0 {
+        if top(q) < p.2 - 3 {
+            q = (q.0, 1, p.2 - 4);
+        } else if top(p) < q.2 - 3 {
+            p = (p.0, 1, q.2 - 4);
+        }
+    }
+    let lo = p.2.min(q.2);
+    let term = |t: (bool, u128, i32)| {
+        let m = (t.1 << (t.2 - lo)) as i128;
+        if t.0 {
+            -m
+        } else {
+            m
+        }
+    };
+    let s = term(p) + term(q);
+    if s == 0 {
+        return (0, Flags::NONE);
+    }
+    let sign = if s < 0 { SIGN } else { 0 };
+    let m = s.unsigned_abs();
+    let msb = 127 - m.leading_zeros() as i32;
+    // 24-bit significand, rounded to nearest even; value = sig * 2^(e - 150)
+    let (mut sig24, mut e) = if msb > 23 {
+        let sh = (msb - 23) as u32;
+        let q24 = m >> sh;
+        let rem = m & ((1u128 << sh) - 1);
+        let half = 1u128 << (sh - 1);
+        let up = rem > half || (rem == half && q24 & 1 == 1);
+        (q24 + u128::from(up), lo + sh as i32 + 150)
+    } else {
+        (m << (23 - msb) as u32, lo - (23 - msb) + 150)
+    };
+    if sig24 == 1 << 24 {
+        sig24 >>= 1;
+        e += 1;
+    }
+    if e <= 0 {
+        return (sign, Flags::UF);
+    }
+    if e >= 255 {
+        return (sign | 0x7F80_0000, Flags::OF);
+    }
+    let frac = u32::try_from(sig24 & 0x007F_FFFF).unwrap_or(0);
+    (sign | ((e as u32) << 23) | frac, Flags::NONE)
+}
+
 /// Convenience: the f32 value of a result encoding.
 pub fn to_f32(x: u32) -> f32 {
     f32::from_bits(x)

@@ -238,6 +238,50 @@ impl Iterator for FpStream {
     }
 }
 
+/// SplitMix64's output function: a fixed mixing of 64 bits.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The addend `c` of the fused multiply-add for a vector: a deterministic
+/// function of the whole vector (so the streams themselves stay as they
+/// are), drawn from seven families of eight:
+/// - uniform bits (2 in 8);
+/// - the negated, rounded product a*b nudged by -4..=4 ulps: massive
+///   cancellation, exact zeros and every rounding position (2 in 8);
+/// - an exponent within 30 binades of the product's, random significand
+///   and sign: alignment with overlap;
+/// - an exponent 24 to 60 binades above or below the product's: the
+///   product or the addend reduced to a sticky bit;
+/// - a directed special (zeros, subnormals, infinities, NaNs, extremes).
+pub fn fma_addend(v: &FpVector) -> u32 {
+    let h = mix(u64::from(v.a) ^ (u64::from(v.b) << 32) ^ mix(v.fix));
+    let bits = (h >> 8) as u32;
+    let ep = ((v.a >> 23) & 0xFF) as i32 + ((v.b >> 23) & 0xFF) as i32 - 127;
+    let with_exp = |e: i32| (bits & 0x807F_FFFF) | ((e.clamp(0, 255) as u32) << 23);
+    match h & 7 {
+        0 | 1 => bits,
+        2 | 3 => {
+            let p = crate::fp32::mul(v.a, v.b).0 ^ 0x8000_0000;
+            let nudge = (h >> 40) as i32 % 5; // -4..=4
+            p.wrapping_add_signed(nudge)
+        }
+        4 => with_exp(ep + ((h >> 40) % 61) as i32 - 30),
+        5 => {
+            let far = 24 + ((h >> 40) % 37) as i32;
+            with_exp(if h & (1 << 48) != 0 {
+                ep + far
+            } else {
+                ep - far
+            })
+        }
+        _ => SPECIALS[(bits as usize) % SPECIALS.len()],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

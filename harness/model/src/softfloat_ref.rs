@@ -33,6 +33,29 @@ fn run(
         );
         (r.v, sf::softfloat_exceptionFlags_read_helper())
     };
+    project(r, raw)
+}
+
+/// SoftFloat `a * b + c` (`f32_mulAdd`, one rounding) under the project's
+/// FTZ rules.
+pub fn fma(a: u32, b: u32, c: u32) -> (u32, Flags) {
+    // SAFETY: as in `run`.
+    let (r, raw) = unsafe {
+        sf::softfloat_roundingMode_write_helper(sf::softfloat_round_near_even);
+        sf::softfloat_detectTininess_write_helper(sf::softfloat_tininess_afterRounding);
+        sf::softfloat_exceptionFlags_write_helper(0);
+        let r = sf::f32_mulAdd(
+            sf::float32_t { v: fp32::ftz(a) },
+            sf::float32_t { v: fp32::ftz(b) },
+            sf::float32_t { v: fp32::ftz(c) },
+        );
+        (r.v, sf::softfloat_exceptionFlags_read_helper())
+    };
+    project(r, raw)
+}
+
+/// A SoftFloat result and its raw flags under the project's output rules.
+fn project(r: u32, raw: u8) -> (u32, Flags) {
     let mut flags = Flags::NONE;
     if raw & (sf::softfloat_flag_invalid) != 0 {
         flags |= Flags::NV;

@@ -5,20 +5,23 @@
 //! One stream of operands drives every unit of the top at once (one vector
 //! per cycle); each unit keeps a queue of the vectors in flight and checks
 //! each result as its `*_valid` rises. Oracles:
-//! - add/sub, mul, div: Berkeley SoftFloat with the project's FTZ rules
-//!   (`ivisnav_model::softfloat_ref`), and the pure-Rust model
-//!   (`ivisnav_model::fp32`) as a second opinion;
+//! - add/sub, mul, div and the fused multiply-add: Berkeley SoftFloat with
+//!   the project's FTZ rules (`ivisnav_model::softfloat_ref`), and the
+//!   pure-Rust model (`ivisnav_model::fp32`) as a second opinion;
 //! - fix2fp and fp2fix, at four parameter sets each: exact integer
 //!   arithmetic (`ivisnav_model::fixed`).
 //!
-//! Odd-indexed vectors drive the adder as a subtraction.
+//! Odd-indexed vectors drive the adder as a subtraction. The fused
+//! multiply-add takes its addend from `fpvec::fma_addend` (port `c`); bit 0
+//! of the index negates the addend and bit 1 the product, so the four sign
+//! forms take turns.
 
 use std::collections::VecDeque;
 use std::fmt;
 
 use ivisnav_model::fixed::{self, FixFormat};
 use ivisnav_model::fp32::{self, Flags};
-use ivisnav_model::fpvec::FpVector;
+use ivisnav_model::fpvec::{self, FpVector};
 use ivisnav_model::softfloat_ref as sf;
 
 use crate::{Model, Port, SimError};
@@ -38,6 +41,8 @@ pub enum Kind {
     Mul,
     /// `fp32_div`.
     Div,
+    /// `fp32_fma` (addend and signs from the vector and its index).
+    Fma,
     /// `fix2fp` at a format.
     ToFloat(FixFormat),
     /// `fp2fix` at a format.
@@ -45,7 +50,7 @@ pub enum Kind {
 }
 
 /// The unit instances of `fp_units_tb`: port prefix and kind.
-pub const UNITS: [(&str, Kind); 14] = [
+pub const UNITS: [(&str, Kind); 16] = [
     ("add", Kind::Add),
     ("mul", Kind::Mul),
     ("div", Kind::Div),
@@ -54,6 +59,9 @@ pub const UNITS: [(&str, Kind); 14] = [
     ("div3", Kind::Div),
     ("div4", Kind::Div),
     ("div6", Kind::Div),
+    // the fused multiply-add, latency 5 and (OPT_NORM_REG = 1) 6
+    ("fma", Kind::Fma),
+    ("fma6", Kind::Fma),
     ("x0", Kind::ToFloat(FixFormat::new(32, 16))),
     ("x1", Kind::ToFloat(FixFormat::new(64, 40))),
     ("x2", Kind::ToFloat(FixFormat::new(20, 0))),
@@ -64,15 +72,28 @@ pub const UNITS: [(&str, Kind); 14] = [
     ("f3", Kind::ToFix(FixFormat::new(32, 40))),
 ];
 
+/// The fused multiply-add's operands for the vector of index `idx`, signs
+/// applied: `(a, b, c, negate product, negate addend)`.
+pub fn fma_operands(v: &FpVector, idx: u64) -> (u32, u32, u32, bool, bool) {
+    (v.a, v.b, fpvec::fma_addend(v), idx & 2 != 0, idx & 1 != 0)
+}
+
 /// Expected `(bits, flags)` from the primary oracle, plus the model's answer
-/// where a second implementation exists.
-pub fn expect(kind: Kind, v: &FpVector, sub: bool) -> ((u64, u8), Option<(u64, u8)>) {
+/// where a second implementation exists, for the vector of index `idx` (odd:
+/// the adder subtracts).
+pub fn expect(kind: Kind, v: &FpVector, idx: u64) -> ((u64, u8), Option<(u64, u8)>) {
     let pack = |(r, f): (u32, Flags)| (u64::from(r), f.bits());
+    let sub = idx & 1 == 1;
     match kind {
         Kind::Add if sub => (pack(sf::sub(v.a, v.b)), Some(pack(fp32::sub(v.a, v.b)))),
         Kind::Add => (pack(sf::add(v.a, v.b)), Some(pack(fp32::add(v.a, v.b)))),
         Kind::Mul => (pack(sf::mul(v.a, v.b)), Some(pack(fp32::mul(v.a, v.b)))),
         Kind::Div => (pack(sf::div(v.a, v.b)), Some(pack(fp32::div(v.a, v.b)))),
+        Kind::Fma => {
+            let (a, b, c, np, nc) = fma_operands(v, idx);
+            let (a, c) = (a ^ (u32::from(np) << 31), c ^ (u32::from(nc) << 31));
+            (pack(sf::fma(a, b, c)), Some(pack(fp32::fma(a, b, c))))
+        }
         Kind::ToFloat(fmt) => {
             let raw = fmt.sign_extend(u128::from(v.fix));
             (pack(fixed::fix_to_f32(raw, fmt)), None)
@@ -85,7 +106,8 @@ pub fn expect(kind: Kind, v: &FpVector, sub: bool) -> ((u64, u8), Option<(u64, u
 }
 
 /// The operands of a vector as the unit sees them.
-pub fn describe(kind: Kind, v: &FpVector, sub: bool) -> String {
+pub fn describe(kind: Kind, v: &FpVector, idx: u64) -> String {
+    let sub = idx & 1 == 1;
     match kind {
         Kind::Add => format!(
             "a={:08x} {} b={:08x}",
@@ -94,6 +116,14 @@ pub fn describe(kind: Kind, v: &FpVector, sub: bool) -> String {
             v.b
         ),
         Kind::Mul | Kind::Div => format!("a={:08x} b={:08x}", v.a, v.b),
+        Kind::Fma => {
+            let (a, b, c, np, nc) = fma_operands(v, idx);
+            format!(
+                "{}a={a:08x} * b={b:08x} {} c={c:08x}",
+                if np { "-" } else { "" },
+                if nc { "-" } else { "+" }
+            )
+        }
         Kind::ToFloat(f) => format!("fix={:016x} (W={} F={})", v.fix, f.width, f.frac),
         Kind::ToFix(f) => format!("a={:08x} (W={} F={})", v.a, f.width, f.frac),
     }
@@ -184,7 +214,7 @@ struct Unit {
     valid: Port,
     result: Port,
     flags: Port,
-    pending: VecDeque<(u64, FpVector, bool)>,
+    pending: VecDeque<(u64, FpVector)>,
     checked: u64,
 }
 
@@ -197,6 +227,8 @@ pub struct FpBench {
     b: Port,
     sub: Port,
     fix: Port,
+    c: Port,
+    negp: Port,
     units: Vec<Unit>,
     inject: Option<u64>,
 }
@@ -210,6 +242,8 @@ impl FpBench {
         let b = m.input("b")?;
         let sub = m.input("sub")?;
         let fix = m.input("fix")?;
+        let c = m.input("c")?;
+        let negp = m.input("negp")?;
         let mut units = Vec::with_capacity(UNITS.len());
         for &(name, kind) in &UNITS {
             units.push(Unit {
@@ -233,6 +267,8 @@ impl FpBench {
             b,
             sub,
             fix,
+            c,
+            negp,
             units,
             inject: None,
         })
@@ -256,7 +292,7 @@ impl FpBench {
             if m.get(u.valid) == 0 {
                 continue;
             }
-            let Some((index, v, s)) = u.pending.pop_front() else {
+            let Some((index, v)) = u.pending.pop_front() else {
                 out.failures += 1;
                 if out.kept.len() < MAX_KEPT {
                     out.kept.push(FpFailure::Spurious { unit: u.name });
@@ -265,7 +301,7 @@ impl FpBench {
             };
             u.checked += 1;
             let got = (m.get(u.result), m.get(u.flags) as u8);
-            let (mut want, model) = expect(u.kind, &v, s);
+            let (mut want, model) = expect(u.kind, &v, index);
             if inject == Some(index) && u.kind == Kind::Add {
                 want.0 ^= 1;
             }
@@ -275,7 +311,7 @@ impl FpBench {
                     out.kept.push(FpFailure::Mismatch {
                         unit: u.name,
                         index,
-                        operands: describe(u.kind, &v, s),
+                        operands: describe(u.kind, &v, index),
                         rtl: got,
                         oracle: want,
                         model,
@@ -308,8 +344,11 @@ impl FpBench {
             self.m.set(self.b, u64::from(v.b));
             self.m.set(self.sub, u64::from(s));
             self.m.set(self.fix, v.fix);
+            let (_, _, c, np, _) = fma_operands(&v, idx);
+            self.m.set(self.c, u64::from(c));
+            self.m.set(self.negp, u64::from(np));
             for u in self.units.iter_mut() {
-                u.pending.push_back((idx, v, s));
+                u.pending.push_back((idx, v));
             }
             self.m.tick()?;
             self.check(&mut out);

@@ -64,8 +64,8 @@ fn oracles_give_known_values() {
         b: 0x4000_0000,
         fix: 0,
     };
-    let (add, _) = fpcheck::expect(fpcheck::Kind::Add, &v, false);
-    let (mul, _) = fpcheck::expect(fpcheck::Kind::Mul, &v, false);
+    let (add, _) = fpcheck::expect(fpcheck::Kind::Add, &v, 0);
+    let (mul, _) = fpcheck::expect(fpcheck::Kind::Mul, &v, 0);
     assert_eq!(add.0, 0x4040_0000); // 1 + 2 = 3
     assert_eq!(mul.0, 0x4000_0000); // 1 * 2 = 2
     assert_ne!(add, mul);
