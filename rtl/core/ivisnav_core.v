@@ -427,9 +427,9 @@ module ivisnav_core #(
     reg          e_wr;
     reg  [5:0]   e_wa;
     reg  [31:0]  e_wd;
-    wire         e_wm_en, e_wo_en;
-    wire [5:0]   e_wm_addr, e_wo_addr;
-    wire [31:0]  e_wm_data, e_wo_data;
+    wire         e_wm_en, e_wn_en, e_wo_en;
+    wire [5:0]   e_wm_addr, e_wn_addr, e_wo_addr;
+    wire [31:0]  e_wm_data, e_wn_data, e_wo_data;
     /* verilator lint_off UNUSEDSIGNAL */
     wire [31:0]  e_rd;       // P is collected from the write ports instead
     /* verilator lint_on UNUSEDSIGNAL */
@@ -439,6 +439,7 @@ module ivisnav_core #(
         .i_wr_en(e_wr), .i_wr_addr(e_wa), .i_wr_data(e_wd),
         .i_rd_addr(6'd0), .o_rd_data(e_rd),
         .o_wm_en(e_wm_en), .o_wm_addr(e_wm_addr), .o_wm_data(e_wm_data),
+        .o_wn_en(e_wn_en), .o_wn_addr(e_wn_addr), .o_wn_data(e_wn_data),
         .o_wo_en(e_wo_en), .o_wo_addr(e_wo_addr), .o_wo_data(e_wo_data));
 
     // ==================================================================
@@ -447,13 +448,20 @@ module ivisnav_core #(
     // P's 21 entries are the INV program's pinned outputs: each is written
     // exactly once, into REG_P + k, and nothing else writes there during
     // INV (harness/model/src/fpe.rs). So P is taken from the engine's
-    // write ports as it is produced, with its largest exponent.
+    // three write ports as it is produced, with its largest exponent (the
+    // loads through the second bank's port go to A's registers, never P's).
     wire [5:0] wm_k6 = e_wm_addr - REG_P;
+    wire [5:0] wn_k6 = e_wn_addr - REG_P;
     wire [5:0] wo_k6 = e_wo_addr - REG_P;
     wire       wm_p  = e_busy && e_wm_en && (e_wm_addr >= REG_P) && (wm_k6 < 6'd21);
+    wire       wn_p  = e_busy && e_wn_en && (e_wn_addr >= REG_P) && (wn_k6 < 6'd21);
     wire       wo_p  = e_busy && e_wo_en && (e_wo_addr >= REG_P) && (wo_k6 < 6'd21);
     wire [7:0] wm_e  = wm_p ? e_wm_data[30:23] : 8'd0;
+    wire [7:0] wn_e  = wn_p ? e_wn_data[30:23] : 8'd0;
     wire [7:0] wo_e  = wo_p ? e_wo_data[30:23] : 8'd0;
+    // the largest of this edge's three exponents
+    wire [7:0] wmn_e = (wm_e >= wn_e) ? wm_e : wn_e;
+    wire [7:0] w_e   = (wmn_e >= wo_e) ? wmn_e : wo_e;
     reg  [7:0] p_emax;             // largest biased exponent of P
     // q_P = floor((172 - E_max) / 8): P_fx = P 2^(8 q_P), 2^38 <= max < 2^46
     wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
@@ -650,15 +658,11 @@ module ivisnav_core #(
             // P collected as the engine writes it (INV)
             for (c = 0; c < 21; c = c + 1) begin
                 if (wm_p && wm_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wm_data;
+                if (wn_p && wn_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wn_data;
                 if (wo_p && wo_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wo_data;
             end
-            if (e_busy) begin
-                if (wm_e >= wo_e) begin
-                    if (wm_e > p_emax) p_emax <= wm_e;
-                end else begin
-                    if (wo_e > p_emax) p_emax <= wo_e;
-                end
-            end
+            if (e_busy && w_e > p_emax)
+                p_emax <= w_e;
 
             // PC: P to block fixed point, PC_LANES entries per cycle
             // (behind pass 0's RES and BLK; MV waits for pc_ready)

@@ -79,7 +79,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
         "rtl/core/ivisnav_core.v",
         "rtl/core/mac_pe.v",
         "rtl/core/fpe.v",
-        "rtl/fp/fp32_add.v",
+        "rtl/fp/fp32_fma.v",
         "rtl/fp/fp32_div.v",
         "rtl/fp/fix2fp.v",
         "rtl/common/lzc.v",

@@ -211,17 +211,20 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 /// The binary32 LDL^T inverse of a symmetric 6x6 (lower triangle of `a`
 /// read). Returns P's upper triangle and whether a pivot failed.
 ///
-/// Operation order (each line is one rounded binary32 operation):
+/// Operation order (each line is one rounded binary32 operation; `fma(x,
+/// y, z)` is `x y + z` rounded once, `fp32::fma`):
 /// - for k = 0..6 (factorization, right-looking):
 ///   `t_k = a0_kk * 2^-18`; pivot test `d_k > t_k` where `d_k = a_kk`;
 ///   `inv_k = 1 / d_k`; for i = k+1..6: `l_ik = a_ik * inv_k`;
-///   for j = k+1..6, i = j..6: `a_ij = a_ij - l_ik * a_jk`
-///   (`a_jk` the value before this step's scaling, i.e. unchanged);
+///   for j = k+1..6, i = j..6: `a_ij = fma(-l_ik, a_jk, a_ij)`
+///   (`a_jk` the value before this step's scaling, i.e. unchanged), except
+///   the next pivot: `sq = a_k+1,k * a_k+1,k`,
+///   `a_k+1,k+1 = fma(-sq, inv_k, a_k+1,k+1)`;
 /// - for j = 0..6, i = j+1..6 (M = L^-1, unit lower):
-///   `s = l_ij`; for k = j+1..i: `s = s + l_ik * m_kj`; `m_ij = -s`;
+///   `s = l_ij`; for k = j+1..i: `s = fma(l_ik, m_kj, s)`; `m_ij = -s`;
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
-///   for k = j+1..6: `s = s + m_ki * w_kj`; `P_ij = s`;
+///   for k = j+1..6: `s = fma(m_ki, w_kj, s)`; `P_ij = s`;
 /// - for j = 0..6 (variance inflation): `v = P_jj * t_j` (the pivot test's
 ///   `t_j = a0_jj 2^-18`); SINGULAR if `!(1 > v)`. The scaling by 2^-18 is
 ///   exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^18` with one
@@ -238,8 +241,9 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
 /// fixed.
 pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
-    let add = |x: u32, y: u32| fp32::add(x, y).0;
-    let sub = |x: u32, y: u32| fp32::sub(x, y).0;
+    // one rounding: x * y + z, and z - x * y
+    let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
+    let fms = |x: u32, y: u32, z: u32| fp32::fma(x ^ 0x8000_0000, y, z).0;
     let gt = |x: u32, y: u32| fp32_gt(x, y);
     let mut a = *a_in;
     let mut l = [[0u32; 6]; 6];
@@ -257,14 +261,14 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         }
         for j in k + 1..6 {
             for i in j..6 {
-                // the next pivot's update: (a_ik a_ik) inv_k, so that the
-                // square is formed before inv_k is ready (the column chain)
-                let prod = if i == k + 1 && j == k + 1 {
-                    mul(mul(a[i][k], a[i][k]), inv[k])
+                // the next pivot's update: a - (a_ik a_ik) inv_k, so that
+                // the square is formed before inv_k is ready (the column
+                // chain)
+                a[i][j] = if i == k + 1 && j == k + 1 {
+                    fms(mul(a[i][k], a[i][k]), inv[k], a[i][j])
                 } else {
-                    mul(l[i][k], a[j][k])
+                    fms(l[i][k], a[j][k], a[i][j])
                 };
-                a[i][j] = sub(a[i][j], prod);
             }
         }
     }
@@ -273,7 +277,7 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         for i in j + 1..6 {
             let mut s = l[i][j];
             for k in j + 1..i {
-                s = add(s, mul(l[i][k], m[k][j]));
+                s = fma(l[i][k], m[k][j], s);
             }
             m[i][j] = s ^ 0x8000_0000;
         }
@@ -289,7 +293,7 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         for j in i..6 {
             let mut s = if i == j { inv[j] } else { w[j][i] };
             for k in j + 1..6 {
-                s = add(s, mul(m[k][i], w[k][j]));
+                s = fma(m[k][i], w[k][j], s);
             }
             p[tri_index(i, j)] = s;
         }

@@ -1,9 +1,11 @@
 //! The binary32 engine's programs, their static schedule and ROM.
 //!
 //! The LDL^T inverse runs on `rtl/core/fpe.v`, a
-//! small statically scheduled engine: a 64-entry register file, two
-//! multipliers, one adder/subtractor, one reciprocal unit (`1 / b` through
-//! `fp32_div`) and a misc unit (sign flip, pivot compare). This module owns:
+//! small statically scheduled engine: a 64-entry register file, a
+//! multiplier, two fused multiply-add units (`+-a*b +- c`, rounded once,
+//! through `fp32_fma`; the second also runs multiplies), one reciprocal
+//! unit (`1 / b` through `fp32_div`) and a misc unit (sign flip, pivot
+//! compare). This module owns:
 //! - the programs, as operation lists in the order documented in
 //!   `docs/numerics.md` (built from their own loops, independently of
 //!   `core_model`, and checked against it by [`execute`]);
@@ -19,12 +21,13 @@
 //! written (a bypass, selected per operand by the ROM word), and from the
 //! register file at any later slot. A register may be rewritten at the edge
 //! of its last read. The
-//! register file is three LUT-RAM banks with one write port each: the first
-//! multiplier's; the second multiplier's, which also takes the external
-//! loads; and one shared by the adder, reciprocal and misc units. A
-//! register's current bank is tracked per address, so allocation is
-//! unconstrained, but at most one shared-bank result, and one second-
-//! multiplier result or load, may land on any edge.
+//! register file is three LUT-RAM banks with one write port each: the
+//! multiplier's; the second fused multiply-add's, which also takes the
+//! external loads; and one shared by the first fused multiply-add, the
+//! reciprocal and the misc unit. A register's current bank is tracked per
+//! address, so allocation is unconstrained, but at most one shared-bank
+//! result, and one second-fused-multiply-add result or load, may land on
+//! any edge.
 
 // Index loops below mirror the documented formulas (a_ij, l_ik, ...).
 #![allow(clippy::needless_range_loop)]
@@ -40,11 +43,14 @@ use crate::fp32;
 pub enum Unit {
     /// fp32_mul, latency 3 (its own register bank).
     Mul,
-    /// a second fp32_mul, latency 3 (its own register bank; never writes a
-    /// pinned output, so that the core collects P from two write ports).
-    Mul2,
-    /// fp32_add, latency 4 (add or subtract).
-    Add,
+    /// a second fused multiply-add, fp32_fma, latency 5, with its own
+    /// register bank (which also takes the external loads). It also runs
+    /// multiplies, as `a * b + (-0)`, which is `a * b` bit for bit (the
+    /// exact sum is the product, and a zero product keeps its sign:
+    /// +0 + -0 = +0, -0 + -0 = -0).
+    Fma2,
+    /// fp32_fma, latency 5 (`+-a*b +- c`, one rounding).
+    Fma,
     /// fp32_div with dividend 1.0 (radix 4, BITS_PER_STAGE = 4), latency 9.
     Rcp,
     /// sign flip or compare, latency 1.
@@ -55,8 +61,9 @@ impl Unit {
     /// Pipeline latency of the unit itself.
     pub fn latency(self) -> usize {
         match self {
-            Unit::Mul | Unit::Mul2 => 3,
-            Unit::Add => 4,
+            Unit::Mul => 3,
+            Unit::Fma2 => 5,
+            Unit::Fma => 5,
             Unit::Rcp => 9,
             Unit::Misc => 1,
         }
@@ -68,17 +75,17 @@ impl Unit {
     }
     /// The 3-bit bypass code of an operand taken from this unit's output
     /// (0 is the register file).
-    pub fn bypass_code(self) -> u128 {
+    pub fn bypass_code(self) -> u8 {
         match self {
             Unit::Mul => 1,
-            Unit::Add => 2,
+            Unit::Fma => 2,
             Unit::Rcp => 3,
             Unit::Misc => 4,
-            Unit::Mul2 => 5,
+            Unit::Fma2 => 5,
         }
     }
     /// The units in ROM-field order.
-    pub const ALL: [Unit; 5] = [Unit::Mul, Unit::Mul2, Unit::Add, Unit::Rcp, Unit::Misc];
+    pub const ALL: [Unit; 5] = [Unit::Mul, Unit::Fma2, Unit::Fma, Unit::Rcp, Unit::Misc];
 }
 
 /// Operation kinds.
@@ -86,10 +93,13 @@ impl Unit {
 pub enum Kind {
     /// a * b
     Mul,
-    /// a + b
-    Add,
-    /// a - b
-    Sub,
+    /// `(neg_p ? -a*b : a*b) + (neg_c ? -c : c)`, rounded once
+    Fma {
+        /// negate the product
+        neg_p: bool,
+        /// negate the addend
+        neg_c: bool,
+    },
     /// 1 / b
     Rcp,
     /// -a (exact sign flip)
@@ -99,18 +109,19 @@ pub enum Kind {
 }
 
 impl Kind {
-    /// The unit class (a multiply may also issue on [`Unit::Mul2`]).
+    /// The unit class (a multiply or a fused multiply-add may also issue on
+    /// [`Unit::Fma2`]).
     fn unit(self) -> Unit {
         match self {
             Kind::Mul => Unit::Mul,
-            Kind::Add | Kind::Sub => Unit::Add,
+            Kind::Fma { .. } => Unit::Fma,
             Kind::Rcp => Unit::Rcp,
             Kind::Neg | Kind::CmpGt => Unit::Misc,
         }
     }
     /// True if this kind can issue on `u`.
     fn runs_on(self, u: Unit) -> bool {
-        self.unit() == u || (self == Kind::Mul && u == Unit::Mul2)
+        self.unit() == u || (matches!(self, Kind::Mul | Kind::Fma { .. }) && u == Unit::Fma2)
     }
 }
 
@@ -150,6 +161,8 @@ pub struct Op {
     pub a: Src,
     /// Second operand (unused by Neg).
     pub b: Src,
+    /// The addend (Fma only).
+    pub c: Src,
     /// The result must land in this register (a program output).
     pub pin: Option<usize>,
 }
@@ -180,6 +193,18 @@ impl Program {
             kind,
             a,
             b,
+            c: ZERO_SRC,
+            pin: None,
+        });
+        Src::Val(self.ops.len() - 1)
+    }
+    /// `(neg_p ? -a*b : a*b) + (neg_c ? -c : c)`, one rounding.
+    fn fma(&mut self, a: Src, b: Src, c: Src, neg_p: bool, neg_c: bool) -> Src {
+        self.ops.push(Op {
+            kind: Kind::Fma { neg_p, neg_c },
+            a,
+            b,
+            c,
             pin: None,
         });
         Src::Val(self.ops.len() - 1)
@@ -234,32 +259,31 @@ pub fn inv_program() -> Program {
         for j in k + 1..6 {
             for i in j..6 {
                 // the next pivot: (a_ik a_ik) inv_k, the square off the chain
-                let prod = if i == k + 1 && j == k + 1 {
+                a[i][j] = if i == k + 1 && j == k + 1 {
                     let sq = p.push(Kind::Mul, a[i][k], a[i][k]);
-                    p.push(Kind::Mul, sq, inv[k])
+                    p.fma(sq, inv[k], a[i][j], true, false)
                 } else {
-                    p.push(Kind::Mul, l[i][k], a[j][k])
+                    p.fma(l[i][k], a[j][k], a[i][j], true, false)
                 };
-                a[i][j] = p.push(Kind::Sub, a[i][j], prod);
             }
         }
     }
     // Signs. M = L^-1 and w = m inv are held negated, mn = -m and wn = -w,
-    // and every sign flip of the documented order is folded into an
-    // add/subtract choice, so that the program needs one Neg instead of
-    // 15 and its results are bit for bit those of `core_model::ldl_inverse`,
-    // signed zeros included. Only identities that hold for every binary32
-    // value are used: x - y = x + (-y), x + y = y + x, (-a) b = -(a b) and
-    // -(-a) = a. (Not -(x - y) = (-x) - (-y): it fails for x = y, where
-    // both sides are +0.)
-    // mn_ij = s, with s + l_ik m_kj = s - l_ik mn_kj
+    // and every sign flip of the documented order is folded into the fused
+    // multiply-add's sign inputs, so that the program needs one Neg
+    // instead of 15 and its results are bit for bit those of
+    // `core_model::ldl_inverse`, signed zeros included. Only identities that
+    // hold for every binary32 value are used: negating an operand of the
+    // fused multiply-add is exact (its exact sum is negated term by term),
+    // (-a) b = -(a b) and -(-a) = a. (Not -(x - y) = (-x) - (-y): it fails
+    // for x = y, where both sides are +0.)
+    // mn_ij = s, with fma(l_ik, m_kj, s) = fma(-l_ik, mn_kj, s)
     let mut mn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
         for i in j + 1..6 {
             let mut s = l[i][j];
             for k in j + 1..i {
-                let prod = p.push(Kind::Mul, l[i][k], mn[k][j]);
-                s = p.push(Kind::Sub, s, prod);
+                s = p.fma(l[i][k], mn[k][j], s, true, false);
             }
             mn[i][j] = s;
         }
@@ -273,9 +297,8 @@ pub fn inv_program() -> Program {
     // P's last column, P_i5 = w_5i = mn_5i (-inv_5): 5 multiplies more
     // instead of 5 Neg at the very end (the shared write port is the tail's
     // bottleneck)
-    let neg_inv5 = p.push(Kind::Neg, inv[5], ZERO_SRC);
     let w5: Vec<Src> = (0..5)
-        .map(|i| p.push(Kind::Mul, mn[5][i], neg_inv5))
+        .map(|i| p.fma(mn[5][i], inv[5], ZERO_SRC, true, true))
         .collect();
     let mut p_diag = [ZERO_SRC; 6];
     for i in 0..6 {
@@ -286,12 +309,11 @@ pub fn inv_program() -> Program {
             } else {
                 let mut s = if i == j { inv[j] } else { ZERO_SRC };
                 for k in j + 1..6 {
-                    let prod = p.push(Kind::Mul, mn[k][i], wn[k][j]);
                     s = if i < j && k == j + 1 {
-                        // w_ji + t = t - wn_ji
-                        p.push(Kind::Sub, prod, wn[j][i])
+                        // fma(m, w, w_ji) = fma(mn, wn, -wn_ji)
+                        p.fma(mn[k][i], wn[k][j], wn[j][i], false, true)
                     } else {
-                        p.push(Kind::Add, s, prod)
+                        p.fma(mn[k][i], wn[k][j], s, false, false)
                     };
                 }
                 s
@@ -333,8 +355,7 @@ pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
         let (a, b) = (get(op.a), get(op.b));
         vals[i] = match op.kind {
             Kind::Mul => fp32::mul(a, b).0,
-            Kind::Add => fp32::add(a, b).0,
-            Kind::Sub => fp32::sub(a, b).0,
+            Kind::Fma { neg_p, neg_c } => fma_signed(a, b, get(op.c), neg_p, neg_c),
             Kind::Rcp => fp32::div(ONE, b).0,
             Kind::Neg => a ^ 0x8000_0000,
             Kind::CmpGt => {
@@ -349,6 +370,13 @@ pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
         }
     }
     singular
+}
+
+/// The fused multiply-add unit's operation: the signs applied to `a` and
+/// `c`, then `fp32::fma`.
+fn fma_signed(a: u32, b: u32, c: u32, neg_p: bool, neg_c: bool) -> u32 {
+    let sign = |neg: bool| if neg { 0x8000_0000 } else { 0 };
+    fp32::fma(a ^ sign(neg_p), b, c ^ sign(neg_c)).0
 }
 
 /// Why a program could not be scheduled.
@@ -369,14 +397,22 @@ pub struct SlotOp {
     pub a: usize,
     /// Register of operand b (0 when the unit has no b).
     pub b: usize,
+    /// Register of the addend c (fused multiply-add only; else 0).
+    pub c: usize,
     /// Destination register (0 for compares).
     pub dst: usize,
-    /// Subtract (adder) or compare (misc unit).
+    /// Compare (misc unit).
     pub flag: bool,
+    /// Negate the product (fused multiply-add).
+    pub neg_p: bool,
+    /// Negate the addend (fused multiply-add).
+    pub neg_c: bool,
     /// Operand a comes from this unit's output (bypass), not the file.
     pub fwd_a: Option<Unit>,
     /// Operand b likewise.
     pub fwd_b: Option<Unit>,
+    /// Operand c likewise.
+    pub fwd_c: Option<Unit>,
 }
 
 /// One ROM slot: what each unit issues.
@@ -412,11 +448,12 @@ impl Schedule {
     }
 }
 
-/// True for operations whose result goes through the shared write port
-/// (adder, reciprocal, sign flip); the multiplier has a bank of its own and
-/// compares write nothing.
-pub fn writes_shared_bank(k: Kind) -> bool {
-    matches!(k, Kind::Add | Kind::Sub | Kind::Rcp | Kind::Neg)
+/// True for an operation of kind `k` on unit `u` whose result goes through
+/// the shared write port (the first fused multiply-add, the reciprocal, a
+/// sign flip); the multiplier and the second fused multiply-add have banks
+/// of their own, and compares write nothing.
+pub fn writes_shared_bank(k: Kind, u: Unit) -> bool {
+    matches!(u, Unit::Fma | Unit::Rcp) || k == Kind::Neg
 }
 
 /// The operands of `op` that are values (results of other ops).
@@ -429,6 +466,11 @@ fn value_srcs(op: &Op) -> Vec<usize> {
     }
     if !matches!(op.kind, Kind::Neg) {
         if let Src::Val(i) = op.b {
+            v.push(i);
+        }
+    }
+    if matches!(op.kind, Kind::Fma { .. }) {
+        if let Src::Val(i) = op.c {
             v.push(i);
         }
     }
@@ -464,22 +506,7 @@ pub fn critical_path(p: &Program) -> usize {
 /// List-schedules a program (critical path first) and allocates registers.
 pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let n = p.ops.len();
-    let srcs = |op: &Op| -> Vec<usize> {
-        let mut v = Vec::new();
-        let uses_a = !matches!(op.kind, Kind::Rcp);
-        let uses_b = !matches!(op.kind, Kind::Neg);
-        if uses_a {
-            if let Src::Val(i) = op.a {
-                v.push(i);
-            }
-        }
-        if uses_b {
-            if let Src::Val(i) = op.b {
-                v.push(i);
-            }
-        }
-        v
-    };
+    let srcs = value_srcs;
     let prio = priorities(p);
     let mut issue = vec![usize::MAX; n];
     let mut unit_of: Vec<Unit> = p.ops.iter().map(|o| o.kind.unit()).collect();
@@ -487,12 +514,13 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let mut done = 0;
     let mut slot = 0;
     let mut slots: Vec<Issue> = Vec::new();
-    // The register file is three single-write-port banks: the first
-    // multiplier's, the second's (also the loads'), and the shared one of
-    // the adder, reciprocal and misc units. At most one of the latter three
-    // may write on any edge, and the second multiplier not on a load's.
+    // The register file is three single-write-port banks: the multiplier's,
+    // the second fused multiply-add's (also the loads'), and the shared one
+    // of the first fused multiply-add, the reciprocal and the misc unit. At
+    // most one of the latter three may write on any edge, and the second
+    // fused multiply-add not on a load's.
     let mut shared_write: std::collections::HashSet<usize> = std::collections::HashSet::new();
-    // the loads use the second multiplier's write port
+    // the loads use the second fused multiply-add's write port
     let load_edges: std::collections::HashSet<usize> = p.loads.iter().map(|&(_, e)| e).collect();
     // the first slot that may read each loaded register from the file
     let mut load_ready = [0usize; layout::NREG];
@@ -504,24 +532,23 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             !matches!(op.kind, Kind::Rcp) && matches!(op.a, Src::Reg(r) if load_ready[r] > slot);
         let b =
             !matches!(op.kind, Kind::Neg) && matches!(op.b, Src::Reg(r) if load_ready[r] > slot);
-        !a && !b
+        let c = matches!(op.kind, Kind::Fma { .. })
+            && matches!(op.c, Src::Reg(r) if load_ready[r] > slot);
+        !a && !b && !c
     };
     while done < n {
         for unit in Unit::ALL {
             let mut best: Option<usize> = None;
             for i in 0..n {
-                if issue[i] != usize::MAX
-                    || !p.ops[i].kind.runs_on(unit)
-                    || (unit == Unit::Mul2 && p.ops[i].pin.is_some())
-                {
+                if issue[i] != usize::MAX || !p.ops[i].kind.runs_on(unit) {
                     continue;
                 }
-                if writes_shared_bank(p.ops[i].kind)
+                if writes_shared_bank(p.ops[i].kind, unit)
                     && shared_write.contains(&(slot + unit.latency() + 3))
                 {
                     continue;
                 }
-                if unit == Unit::Mul2 && load_edges.contains(&(slot + unit.latency() + 3)) {
+                if unit == Unit::Fma2 && load_edges.contains(&(slot + unit.latency() + 3)) {
                     continue;
                 }
                 if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
@@ -535,7 +562,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
                 issue[i] = slot;
                 unit_of[i] = unit;
                 ready_at[i] = slot + unit.ready_after();
-                if writes_shared_bank(p.ops[i].kind) {
+                if writes_shared_bank(p.ops[i].kind, unit) {
                     shared_write.insert(slot + unit.latency() + 3);
                 }
                 done += 1;
@@ -562,6 +589,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         for (s, used) in [
             (op.a, !matches!(op.kind, Kind::Rcp)),
             (op.b, !matches!(op.kind, Kind::Neg)),
+            (op.c, matches!(op.kind, Kind::Fma { .. })),
         ] {
             if let (Src::Reg(r), true) = (s, used) {
                 if !(layout::P..layout::FREE).contains(&r) {
@@ -622,7 +650,18 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
             _ => None,
         };
         let u = unit_of[i] as usize;
-        let flag = matches!(op.kind, Kind::Sub | Kind::CmpGt);
+        let flag = matches!(op.kind, Kind::CmpGt);
+        let (neg_p, neg_c) = match op.kind {
+            Kind::Fma { neg_p, neg_c } => (neg_p, neg_c),
+            // a multiply on the second fused multiply-add: a * b + (-0)
+            Kind::Mul if unit_of[i] == Unit::Fma2 => (false, true),
+            _ => (false, false),
+        };
+        let (c, fwd_c) = if matches!(op.kind, Kind::Fma { .. }) {
+            (rd(op.c), fwd(op.c))
+        } else {
+            (0, None)
+        };
         let (a, fwd_a) = if op.kind == Kind::Rcp {
             (0, None)
         } else {
@@ -636,10 +675,14 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         slots[issue[i]].ops[u] = Some(SlotOp {
             a,
             b,
+            c,
             dst: reg[i].unwrap_or(0),
             flag,
+            neg_p,
+            neg_c,
             fwd_a,
             fwd_b,
+            fwd_c,
         });
     }
     Ok(Schedule {
@@ -703,9 +746,10 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                         operand(b, op.fwd_b)
                     };
                     let res = match (unit, flag) {
-                        (Unit::Mul | Unit::Mul2, _) => fp32::mul(va, vb).0,
-                        (Unit::Add, false) => fp32::add(va, vb).0,
-                        (Unit::Add, true) => fp32::sub(va, vb).0,
+                        (Unit::Mul, _) => fp32::mul(va, vb).0,
+                        (Unit::Fma | Unit::Fma2, _) => {
+                            fma_signed(va, vb, operand(op.c, op.fwd_c), op.neg_p, op.neg_c)
+                        }
                         (Unit::Rcp, _) => fp32::div(ONE, vb).0,
                         (Unit::Misc, false) => va ^ 0x8000_0000,
                         (Unit::Misc, true) => {
@@ -726,7 +770,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
         if let Some(ws) = pending.remove(&edge) {
             for (unit, r, v) in ws {
                 assert!(
-                    !(loading && unit == Unit::Mul2),
+                    !(loading && unit == Unit::Fma2),
                     "{}: a {unit:?} result and a load share the write port at edge {edge}",
                     s.name
                 );
@@ -753,11 +797,12 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
         out,
         "// fpe_rom.v: generated by `cargo run -p ivisnav-model --bin gen-fpe-rom`; do not edit.\n\
          //\n\
-         // Purpose: the program ROM of fpe.v, one 119-bit word per slot.\n\
-         // Word layout (MSB first): end | mul{{en,a,fa,b,fb,dst}} | mul2{{en,a,fa,b,fb,dst}} |\n\
-         // add{{en,sub,a,fa,b,fb,dst}} | rcp{{en,b,fb,dst}} | misc{{en,cmp,a,fa,b,fb,dst}};\n\
-         // register fields 6 bits, bypass fields (fa, fb) 3 bits: 0 register file,\n\
-         // 1 mul, 2 add, 3 rcp, 4 misc, 5 mul2 output.\n\
+         // Purpose: the program ROM of fpe.v, one {ROM_WIDTH}-bit word per slot.\n\
+         // Word layout (MSB first): end | mul{{en,a,fa,b,fb,dst}} |\n\
+         // fma2{{en,negp,negc,a,fa,b,fb,c,fc,dst}} | fma{{en,negp,negc,a,fa,b,fb,c,fc,dst}} |\n\
+         // rcp{{en,b,fb,dst}} | misc{{en,cmp,a,fa,b,fb,dst}};\n\
+         // register fields 6 bits, bypass fields (fa, fb, fc) 3 bits: 0 register file,\n\
+         // 1 mul, 2 fma, 3 rcp, 4 misc, 5 fma2 output.\n\
          // Programs (start address, length in slots):"
     );
     let mut base = 0;
@@ -775,30 +820,37 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
         }
         base += s.len();
     }
-    out.push_str(
+    let _ = write!(
+        out,
         "`default_nettype none\n\n\
          module fpe_rom (\n    \
          input  wire [8:0]  i_addr,  // slot address\n    \
-         output reg  [118:0] o_word  // its word (zero beyond the programs)\n\
+         output reg  [{}:0] o_word  // its word (zero beyond the programs)\n\
          );\n\n    \
          // the contents are data, not logic worth covering\n    \
          /* verilator coverage_off */\n    \
          always @(*) begin\n        \
          case (i_addr)\n",
+        ROM_WIDTH - 1
     );
     let mut addr = 0;
     for s in scheds {
         for (k, slot) in s.slots.iter().enumerate() {
             let end = k + 1 == s.len();
             let w = encode(slot, end);
-            if w != 0 {
-                let _ = writeln!(out, "            9'd{addr}: o_word = 119'h{w:030x};");
+            if w.iter().any(|&b| b) {
+                let _ = writeln!(
+                    out,
+                    "            9'd{addr}: o_word = {ROM_WIDTH}'h{};",
+                    hex(&w)
+                );
             }
             addr += 1;
         }
     }
+    let _ = writeln!(out, "            default: o_word = {ROM_WIDTH}'h0;");
     out.push_str(
-        "            default: o_word = 119'h0;\n        \
+        "        \
          endcase\n    \
          end\n    \
          /* verilator coverage_on */\n\n\
@@ -808,42 +860,70 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
     out
 }
 
-/// Packs one slot into the 119-bit ROM word (layout in [`emit_rom`]'s header;
-/// `rtl/core/fpe.v` decodes it).
-pub fn encode(slot: &Issue, end: bool) -> u128 {
-    // per unit, MSB first: en, [flag], [a, fa], b, fb, dst; the fields a
-    // unit lacks are absent (not zero-filled)
-    const FIELDS: [(Unit, bool, bool); 5] = [
-        (Unit::Mul, false, true),  // en a fa b fb dst (25)
-        (Unit::Mul2, false, true), // en a fa b fb dst (25)
-        (Unit::Add, true, true),   // en sub a fa b fb dst (26)
-        (Unit::Rcp, false, false), // en b fb dst (16)
-        (Unit::Misc, true, true),  // en cmp a fa b fb dst (26)
-    ];
-    let f = |v: usize| (v as u128) & 0x3F;
-    let fw = |u: Option<Unit>| u.map_or(0, Unit::bypass_code);
-    let mut w: u128 = u128::from(end);
-    let mut put = |v: u128, bits: u32| {
-        w = (w << bits) | (v & ((1u128 << bits) - 1));
+/// Width of a ROM word in bits.
+pub const ROM_WIDTH: usize = 140;
+
+/// A word's bits as hex digits, MSB first (the leading digit holds the
+/// `ROM_WIDTH % 4` top bits).
+fn hex(bits: &[bool]) -> String {
+    let pad = (4 - bits.len() % 4) % 4;
+    let mut padded = vec![false; pad];
+    padded.extend_from_slice(bits);
+    padded
+        .chunks(4)
+        .map(|c| {
+            let v = c.iter().fold(0u32, |acc, &b| (acc << 1) | u32::from(b));
+            char::from_digit(v, 16).unwrap_or('0')
+        })
+        .collect()
+}
+
+/// Packs one slot into the [`ROM_WIDTH`]-bit ROM word, MSB first (layout in
+/// [`emit_rom`]'s header; `rtl/core/fpe.v` decodes it).
+pub fn encode(slot: &Issue, end: bool) -> Vec<bool> {
+    let mut w: Vec<bool> = vec![end];
+    let mut put = |v: usize, bits: usize| {
+        for k in (0..bits).rev() {
+            w.push((v >> k) & 1 == 1);
+        }
     };
-    for (unit, has_flag, has_a) in FIELDS {
-        let width = 1 + u32::from(has_flag) + if has_a { 9 } else { 0 } + 15;
+    let fw = |u: Option<Unit>| u.map_or(0, Unit::bypass_code) as usize;
+    // per unit, MSB first: en, [flags], [a, fa], b, fb, [c, fc], dst; the
+    // fields a unit lacks are absent (not zero-filled)
+    for unit in Unit::ALL {
+        let (flags, has_a, has_c) = match unit {
+            Unit::Mul => (0, true, false),             // en a fa b fb dst (25)
+            Unit::Fma | Unit::Fma2 => (2, true, true), // en negp negc a fa b fb c fc dst (36)
+            Unit::Rcp => (0, false, false),            // en b fb dst (16)
+            Unit::Misc => (1, true, false),            // en cmp a fa b fb dst (26)
+        };
+        let width = 1 + flags + if has_a { 9 } else { 0 } + 9 + if has_c { 9 } else { 0 } + 6;
         let Some(o) = slot.ops[unit as usize] else {
             put(0, width);
             continue;
         };
         put(1, 1);
-        if has_flag {
-            put(u128::from(o.flag), 1);
+        match unit {
+            Unit::Fma | Unit::Fma2 => {
+                put(usize::from(o.neg_p), 1);
+                put(usize::from(o.neg_c), 1);
+            }
+            Unit::Misc => put(usize::from(o.flag), 1),
+            _ => {}
         }
         if has_a {
-            put(f(o.a), 6);
+            put(o.a & 0x3F, 6);
             put(fw(o.fwd_a), 3);
         }
-        put(f(o.b), 6);
+        put(o.b & 0x3F, 6);
         put(fw(o.fwd_b), 3);
-        put(f(o.dst), 6);
+        if has_c {
+            put(o.c & 0x3F, 6);
+            put(fw(o.fwd_c), 3);
+        }
+        put(o.dst & 0x3F, 6);
     }
+    debug_assert_eq!(w.len(), ROM_WIDTH);
     w
 }
 
@@ -982,7 +1062,7 @@ mod tests {
         }
     }
 
-    /// The core collects P from the engine's write ports during INV
+    /// The core collects P from the engine's three write ports during INV
     /// (rtl/core/ivisnav_core.v, "P: collected during INV"): that is only
     /// right if each P register is written exactly once in the program, by
     /// the operation pinned to it.
@@ -999,9 +1079,6 @@ mod tests {
                 }
                 if (layout::P..layout::P + 21).contains(&op.dst) {
                     writes[op.dst - layout::P] += 1;
-                    // the core snoops the first multiplier's and the shared
-                    // bank's write ports only
-                    assert_ne!(*unit, Unit::Mul2, "P register {} from mul2", op.dst);
                 }
             }
         }
@@ -1009,15 +1086,15 @@ mod tests {
     }
 
     /// One write per bank and edge: the shared bank takes at most one
-    /// adder, reciprocal or sign-flip result, and the second multiplier's
-    /// bank either its result or a load.
+    /// fused multiply-add, reciprocal or sign-flip result, and the second
+    /// fused multiply-add's bank either its result or a load.
     #[test]
     fn write_ports_are_never_double_booked() {
         for s in programs().expect("schedulable") {
             let mut shared = std::collections::HashSet::new();
-            let mut mul2 = std::collections::HashSet::new();
+            let mut fma2 = std::collections::HashSet::new();
             for &(_, e) in &s.loads {
-                assert!(mul2.insert(e), "{}: two loads at edge {e}", s.name);
+                assert!(fma2.insert(e), "{}: two loads at edge {e}", s.name);
             }
             for (t, slot) in s.slots.iter().enumerate() {
                 for (u, unit) in Unit::ALL.iter().enumerate() {
@@ -1025,7 +1102,7 @@ mod tests {
                     let edge = t + unit.latency() + 3;
                     let port = match unit {
                         Unit::Mul => continue,
-                        Unit::Mul2 => &mut mul2,
+                        Unit::Fma2 => &mut fma2,
                         Unit::Misc if op.flag => continue, // compares write nothing
                         _ => &mut shared,
                     };

@@ -3,8 +3,8 @@
 //! and the two copies of its program constants in hand-written RTL agree
 //! with it: `FPE_INV_START` and the load cadence `QA_PERIOD` in
 //! `ivisnav_core.v`, and `FPE_INV_LEN` in `ivisnav_top.v` (the nominal
-//! latency, CONFIG2). The reciprocal's configuration in `fpe.v` gives
-//! the latency the scheduler was told.
+//! latency, CONFIG2). The reciprocal's and the fused multiply-adds'
+//! configurations in `fpe.v` give the latencies the scheduler was told.
 
 fn rtl(name: &str) -> String {
     let path = format!("{}/../../rtl/core/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -16,7 +16,13 @@ fn rtl(name: &str) -> String {
 fn constant(text: &str, name: &str) -> usize {
     let line = text
         .lines()
-        .find(|l| l.contains("localparam") && l.contains(&format!("{name} =")))
+        .find(|l| {
+            l.contains("localparam")
+                && l.split('=')
+                    .next()
+                    .and_then(|h| h.split_whitespace().last())
+                    == Some(name)
+        })
         .unwrap_or_else(|| panic!("no localparam {name}"));
     let value = line
         .split("//")
@@ -75,4 +81,32 @@ fn reciprocal_latency_matches_the_scheduler() {
         ivisnav_model::fpe::Unit::Rcp.latency(),
         "fpe.v's reciprocal latency differs from the scheduler's"
     );
+}
+
+/// `fpe.v` instantiates both fused multiply-adds at their default pipeline
+/// (no `OPT_NORM_REG`), latency 5 (fp32_fma.v's header), and its `LFMA`
+/// says so; the schedule in the ROM assumes `Unit::Fma.latency()` and
+/// `Unit::Fma2.latency()`.
+#[test]
+fn fused_multiply_add_latency_matches_the_scheduler() {
+    use ivisnav_model::fpe::Unit;
+    let fpe = rtl("fpe.v");
+    assert_eq!(
+        fpe.matches("fp32_fma u_").count(),
+        2,
+        "fpe.v: two fp32_fma at the default pipeline"
+    );
+    assert!(
+        !fpe.contains("OPT_NORM_REG("),
+        "fpe.v: fp32_fma without OPT_NORM_REG"
+    );
+    let fma = std::fs::read_to_string(format!(
+        "{}/../../rtl/fp/fp32_fma.v",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("rtl/fp/fp32_fma.v");
+    assert!(fma.contains("localparam integer LATENCY = 5 + OPT_NORM_REG;"));
+    assert_eq!(constant(&fpe, "LFMA"), 5);
+    assert_eq!(Unit::Fma.latency(), 5);
+    assert_eq!(Unit::Fma2.latency(), 5);
 }
