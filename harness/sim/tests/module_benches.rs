@@ -134,7 +134,8 @@ fn lzc_across_widths() {
         return;
     }
     // the adder's normalizer (27), the converters' widths (fix2fp of A and
-    // x: 48), the block scale of the residual (BLK: 100), the smallest
+    // x: 48), the fused multiply-add's normalizer (76), the block scale of
+    // the residual (BLK: 100), the smallest
     // widths, and widths one past and one short of a power of two (where
     // the tree's padding changes)
     for (width, seed) in [
@@ -146,6 +147,7 @@ fn lzc_across_widths() {
         (17, 6),
         (27, 7),
         (48, 8),
+        (76, 10),
         (100, 9),
     ] {
         let log = run_bench("lzc_tb", &[("WIDTH", width), ("SEED", seed)]);
