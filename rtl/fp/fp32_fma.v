@@ -137,11 +137,13 @@ module fp32_fma #(
     // ==================================================================
     // S2: significand product (DSP48E1); addend into the window
     // ==================================================================
-    // {C, 76 zeros} shifted right by r: the top 76 bits are the aligned
-    // addend, the rest are the bits that fell below bit 0
-    wire [151:0] c_wide  = {1'b0, s1_c_sig, 127'd0} >> s1_r_amt;
-    wire [75:0]  c_al    = c_wide[151:76];
-    wire         c_stk   = |c_wide[75:0];
+    // C at [74:51] shifted right by r; the r - 51 low bits of C (r > 51,
+    // at most 25: all of them) fall below bit 0 and make the sticky bit
+    wire [75:0]  c_al    = {1'b0, s1_c_sig, 51'd0} >> s1_r_amt;
+    // r - 51 is in 1..25 there, so it is exact modulo 32: r[4:0] - 19
+    wire [4:0]   c_lost  = (s1_r_amt > 7'd51) ? (s1_r_amt[4:0] - 5'd19) : 5'd0;
+    wire [24:0]  c_lmask = ~(25'h1FF_FFFF << c_lost);
+    wire         c_stk   = |({1'b0, s1_c_sig} & c_lmask);
 
     reg         s2_special, s2_sp, s2_sc, s2_c_dom, s2_c_stk;
     reg  [31:0] s2_spec_res;

@@ -224,7 +224,9 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 ///   `s = l_ij`; for k = j+1..i: `s = fma(l_ik, m_kj, s)`; `m_ij = -s`;
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
-///   for k = j+1..6: `s = fma(m_ki, w_kj, s)`; `P_ij = s`;
+///   for k = j+1..6: `s = fma(m_ki, w_kj, s)`, except the last term,
+///   k = 5: `s = fma(m_5i * m_5j, inv_5, s)` (the product formed before
+///   `inv_5` is ready); `P_ij = s`;
 /// - for j = 0..6 (variance inflation): `v = P_jj * t_j` (the pivot test's
 ///   `t_j = a0_jj 2^-18`); SINGULAR if `!(1 > v)`. The scaling by 2^-18 is
 ///   exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^18` with one
@@ -293,7 +295,13 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         for j in i..6 {
             let mut s = if i == j { inv[j] } else { w[j][i] };
             for k in j + 1..6 {
-                s = fma(m[k][i], w[k][j], s);
+                // the last term as (m_5i m_5j) inv_5, so that only the
+                // fused multiply-add follows the last reciprocal
+                s = if k == 5 {
+                    fma(mul(m[5][i], m[5][j]), inv[5], s)
+                } else {
+                    fma(m[k][i], w[k][j], s)
+                };
             }
             p[tri_index(i, j)] = s;
         }

@@ -290,7 +290,7 @@ pub fn inv_program() -> Program {
     }
     let mut wn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
-        for k in j + 1..6 {
+        for k in j + 1..5 {
             wn[k][j] = p.push(Kind::Mul, mn[k][j], inv[k]);
         }
     }
@@ -309,11 +309,18 @@ pub fn inv_program() -> Program {
             } else {
                 let mut s = if i == j { inv[j] } else { ZERO_SRC };
                 for k in j + 1..6 {
+                    // the k = 5 term as (m_5i m_5j) inv_5 = (mn_5i mn_5j)
+                    // inv_5: the product is formed before inv_5 is ready
+                    let (x, y) = if k == 5 {
+                        (p.push(Kind::Mul, mn[5][i], mn[5][j]), inv[5])
+                    } else {
+                        (mn[k][i], wn[k][j])
+                    };
                     s = if i < j && k == j + 1 {
                         // fma(m, w, w_ji) = fma(mn, wn, -wn_ji)
-                        p.fma(mn[k][i], wn[k][j], wn[j][i], false, true)
+                        p.fma(x, y, wn[j][i], false, true)
                     } else {
-                        p.fma(mn[k][i], wn[k][j], s, false, false)
+                        p.fma(x, y, s, false, false)
                     };
                 }
                 s
