@@ -13,6 +13,7 @@
 //                  [0] UF (nonzero result flushed to zero)
 //
 // Pipeline: LATENCY = 2 + ceil(26 / BITS_PER_STAGE), one vector per cycle.
+// Each stage's registers load only behind a valid vector (clock enables).
 //   S0      unpack, classify, exponent difference (and 3 x divisor, radix 4)
 //   S1..SN  BITS_PER_STAGE quotient bits each, chained within the stage:
 //           radix 2 (OPT_RADIX4 = 0): one compare-subtract of 25 bits per bit;
@@ -52,6 +53,7 @@ module fp32_div #(
     localparam integer RW      = 25;                               // remainder width
     localparam integer SBW     = 16;                               // side-band bits per stage
     localparam [31:0]  QNAN    = 32'h7FC0_0000;                    // canonical quiet NaN
+    reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k (S0 = 0) holds a valid vector
 
     // ==================================================================
     // S0: unpack and classify
@@ -79,7 +81,7 @@ module fp32_div #(
     reg  [23:0]    s0_div;
     wire [25:0]    s0_tri;   // 3 x divisor (radix 4 only; a constant 0 otherwise)
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (i_valid) begin
         s0_side <= {i_a[31] ^ i_b[31], nan, a_snan || b_snan || inv, dz, inf, zero,
                     {2'b00, a_exp} - {2'b00, b_exp} + 10'd127};
         s0_rem  <= {1'b0, 1'b1, i_a[22:0]};
@@ -90,7 +92,8 @@ module fp32_div #(
         if (OPT_RADIX4 != 0) begin : g_tri
             reg [25:0] tri_q;
             always @(posedge i_clk)
-                tri_q <= {1'b0, 1'b1, i_b[22:0], 1'b0} + {2'b00, 1'b1, i_b[22:0]};
+                if (i_valid)
+                    tri_q <= {1'b0, 1'b1, i_b[22:0], 1'b0} + {2'b00, 1'b1, i_b[22:0]};
             assign s0_tri = tri_q;
         end else begin : g_no_tri
             assign s0_tri = 26'd0;
@@ -193,7 +196,7 @@ module fp32_div #(
                 end
 
                 reg [25:0] tri_q;
-                always @(posedge i_clk) tri_q <= tri_in;
+                always @(posedge i_clk) if (vpipe[s]) tri_q <= tri_in;
                 assign tri_w[(s+1)*26 +: 26] = tri_q;
             end else begin : g_r2
                 reg     [RW:0] st;
@@ -214,7 +217,7 @@ module fp32_div #(
             reg [QB-1:0]  quo_q;
             reg [23:0]    div_q;
             reg [SBW-1:0] side_q;
-            always @(posedge i_clk) begin
+            always @(posedge i_clk) if (vpipe[s]) begin
                 rem_q  <= rem_c;
                 quo_q  <= quo_c;
                 div_q  <= div_in;
@@ -261,7 +264,7 @@ module fp32_div #(
     reg  [31:0] sr_result;
     reg  [3:0]  sr_flags;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[NS]) begin
         if (f_nan) begin
             sr_result <= QNAN;
             sr_flags  <= {f_nv, 3'b000};
@@ -325,7 +328,6 @@ module fp32_div #(
     // ==================================================================
     // Valid pipeline (the only reset state)
     // ==================================================================
-    reg [LATENCY-1:0] vpipe;
     always @(posedge i_clk) begin
         if (i_reset)
             vpipe <= {LATENCY{1'b0}};

@@ -14,7 +14,9 @@
 //                  [2] DZ (0), [1] OF (finite operands, result rounded to
 //                  inf), [0] UF (nonzero result flushed to zero)
 //
-// Pipeline: LATENCY = 5 + OPT_NORM_REG, one vector per cycle.
+// Pipeline: LATENCY = 5 + OPT_NORM_REG, one vector per cycle. Each stage's
+// registers load only behind a valid vector (clock enables; an idle unit
+// holds its state, and o_result is meaningful only with o_valid).
 //   S1 unpack, classify, special results, product exponent, addend
 //      alignment distance; registers the multiplier inputs (DSP A/B regs)
 //   S2 24x24 significand product (DSP P regs); in parallel the addend is
@@ -55,6 +57,8 @@ module fp32_fma #(
 
     localparam integer LATENCY = 5 + OPT_NORM_REG;  // cycles from i_valid to o_valid
     localparam [31:0]  QNAN    = 32'h7FC0_0000;      // canonical quiet NaN
+
+    reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k + 1 holds a valid vector
 
     // ==================================================================
     // S1: unpack, classify, special results, exponents
@@ -120,7 +124,7 @@ module fp32_fma #(
     reg  [6:0]  s1_r_amt;
     reg  [23:0] s1_a_sig, s1_b_sig, s1_c_sig;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (i_valid) begin
         s1_special    <= special;
         s1_spec_res   <= spec_res;
         s1_spec_flags <= spec_flags;
@@ -152,7 +156,7 @@ module fp32_fma #(
     reg  [47:0] s2_prod;
     reg  [75:0] s2_c_al;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[0]) begin
         s2_prod       <= s1_a_sig * s1_b_sig;
         s2_c_al       <= c_al;
         s2_c_stk      <= c_stk;
@@ -187,7 +191,7 @@ module fp32_fma #(
     reg  [10:0] s3_e_win;
     reg  [75:0] s3_mag;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[1]) begin
         s3_mag        <= !eff_sub ? sum : cp_neg ? d_pc : d_cp[75:0];
         s3_sign       <= !eff_sub ? s2_sp : cp_neg ? s2_sp : s2_sc;
         s3_stk        <= s2_c_stk || p_stk;
@@ -220,7 +224,7 @@ module fp32_fma #(
             reg  [10:0] r_e_win;
             reg  [75:0] r_mag;
             reg  [6:0]  r_lz;
-            always @(posedge i_clk) begin
+            always @(posedge i_clk) if (vpipe[2]) begin
                 r_lz         <= lz_raw;
                 r_mag        <= s3_mag;
                 r_special    <= s3_special;
@@ -262,7 +266,7 @@ module fp32_fma #(
     reg         s4_guard, s4_stk;
     reg  [10:0] s4_exp;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[2 + OPT_NORM_REG]) begin
         s4_sig        <= norm[75:52];
         s4_guard      <= norm[51];
         s4_stk        <= (|norm[50:0]) || n_stk;
@@ -288,7 +292,7 @@ module fp32_fma #(
     reg  [31:0] s5_result;
     reg  [3:0]  s5_flags;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[3 + OPT_NORM_REG]) begin
         if (s4_special) begin
             s5_result <= s4_spec_res;
             s5_flags  <= s4_spec_flags;
@@ -310,7 +314,6 @@ module fp32_fma #(
     // ==================================================================
     // Valid pipeline (the only reset state)
     // ==================================================================
-    reg [LATENCY-1:0] vpipe;
     always @(posedge i_clk) begin
         if (i_reset)
             vpipe <= {LATENCY{1'b0}};

@@ -10,7 +10,8 @@
 //                  [1] OF (finite operands, result rounded to inf),
 //                  [0] UF (nonzero result flushed to zero)
 //
-// Pipeline: LATENCY = 3, one vector per cycle.
+// Pipeline: LATENCY = 3, one vector per cycle. Each stage's registers load
+// only behind a valid vector (clock enables; the DSP's CE pins).
 //   S1 unpack and classify; registers the multiplier inputs (DSP A/B regs)
 //   S2 24x24 significand product; registers the product (DSP P regs)
 //   S3 normalize, round to nearest even, range checks, pack
@@ -29,6 +30,8 @@ module fp32_mul (
 
     localparam integer LATENCY = 3;            // cycles from i_valid to o_valid
     localparam [31:0]  QNAN    = 32'h7FC0_0000; // canonical quiet NaN
+
+    reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k + 1 holds a valid vector
 
     // ==================================================================
     // S1: unpack, classify, exponent sum
@@ -49,7 +52,7 @@ module fp32_mul (
     reg [9:0]  s1_exp;
     reg [23:0] s1_a_sig, s1_b_sig;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (i_valid) begin
         s1_sign  <= i_a[31] ^ i_b[31];
         s1_nan   <= a_nan || b_nan || inv;
         s1_nv    <= a_snan || b_snan || inv;
@@ -68,7 +71,7 @@ module fp32_mul (
     reg [9:0]  s2_exp;
     reg [47:0] s2_prod;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[0]) begin
         s2_prod <= s1_a_sig * s1_b_sig;
         s2_sign <= s1_sign;
         s2_nan  <= s1_nan;
@@ -96,7 +99,7 @@ module fp32_mul (
     reg  [31:0] s3_result;
     reg  [3:0]  s3_flags;
 
-    always @(posedge i_clk) begin
+    always @(posedge i_clk) if (vpipe[1]) begin
         if (s2_nan) begin
             s3_result <= QNAN;
             s3_flags  <= {s2_nv, 3'b000};
@@ -121,7 +124,6 @@ module fp32_mul (
     // ==================================================================
     // Valid pipeline (the only reset state)
     // ==================================================================
-    reg [LATENCY-1:0] vpipe;
     always @(posedge i_clk) begin
         if (i_reset)
             vpipe <= {LATENCY{1'b0}};

@@ -11,7 +11,9 @@
 //! - fix2fp and fp2fix, at four parameter sets each: exact integer
 //!   arithmetic (`ivisnav_model::fixed`).
 //!
-//! Odd-indexed vectors drive the adder as a subtraction. The fused
+//! Odd-indexed vectors drive the adder as a subtraction. After every vector
+//! whose index is 2 modulo 5 comes an idle cycle with other operands on
+//! the ports, so that the units' stage enables are exercised. The fused
 //! multiply-add takes its addend from `fpvec::fma_addend` (port `c`); bit 0
 //! of the index negates the addend and bit 1 the product, so the four sign
 //! forms take turns.
@@ -352,6 +354,18 @@ impl FpBench {
             }
             self.m.tick()?;
             self.check(&mut out);
+            if idx % 5 == 2 {
+                // a bubble with other operands on the ports: every stage
+                // must hold or pass on its vector, whatever the idle
+                // inputs (the units' registers load behind valids only)
+                self.m.set(self.in_valid, 0);
+                self.m.set(self.a, u64::from(!v.a));
+                self.m.set(self.b, u64::from(!v.b));
+                self.m.set(self.c, u64::from(!c));
+                self.m.set(self.fix, !v.fix);
+                self.m.tick()?;
+                self.check(&mut out);
+            }
             out.vectors += 1;
             if out.vectors % 4096 == 0 {
                 progress(out.vectors);
