@@ -249,6 +249,10 @@ module fpe #(
 `ifndef SYNTHESIS
     // the schedule must never book the shared write port twice
     always @(posedge i_clk) begin
+        if (!i_reset && w_msc_en && (w_rcp_en || w_mul_en)) begin
+            $display("fpe: the misc unit issued in a slot with the reciprocal or the multiplier");
+            $stop;
+        end
         if (!i_reset && ({1'b0, fma_ov} + {1'b0, rcp_ov} + {1'b0, msc_ov} > 2'd1)) begin
             $display("fpe: two results for the shared write port in one cycle");
             $stop;
@@ -291,8 +295,21 @@ module fpe #(
     // ==================================================================
     reg         op_mul_en, op_fm2_en, op_fma_en, op_rcp_en, op_msc_en, op_msc_cmp;
     reg         op_fm2_np, op_fm2_nc, op_fma_np, op_fma_nc;
-    reg  [31:0] op_mul_a, op_mul_b, op_fm2_a, op_fm2_b, op_fm2_c, op_fma_a, op_fma_b, op_fma_c;
-    reg  [31:0] op_rcp_b, op_msc_a, op_msc_b;
+    reg  [31:0] op_mul_b, op_fm2_a, op_fm2_b, op_fm2_c, op_fma_a, op_fma_b, op_fma_c;
+    // Read ports: the misc unit shares the reciprocal's port for its
+    // operand b and the multiplier's port a for its operand a (the
+    // scheduler never issues the misc unit in a slot with either), so the
+    // register file has 9 read ports (3 per RAM64M column: 3 columns).
+    reg  [31:0] op_rb;   // operand b of the reciprocal or the misc unit
+    reg  [31:0] op_ma;   // operand a of the multiplier or the misc unit
+    wire [5:0]  rb_addr = w_rcp_en ? w_rcp_b  : w_msc_b;
+    wire [2:0]  rb_f    = w_rcp_en ? w_rcp_fb : w_msc_fb;
+    wire [5:0]  ma_addr = w_msc_en ? w_msc_a  : w_mul_a;
+    wire [2:0]  ma_f    = w_msc_en ? w_msc_fa : w_mul_fa;
+    wire [31:0] op_rcp_b = op_rb;
+    wire [31:0] op_msc_b = op_rb;
+    wire [31:0] op_mul_a = op_ma;
+    wire [31:0] op_msc_a = op_ma;
     reg  [5:0]  op_msc_d;
 
     always @(posedge i_clk) begin
@@ -314,7 +331,7 @@ module fpe #(
         op_fma_np  <= w_fma_np;
         op_fma_nc  <= w_fma_nc;
         op_msc_cmp <= w_msc_cmp;
-        op_mul_a   <= opnd(w_mul_fa, w_mul_a);
+        op_ma      <= opnd(ma_f, ma_addr);
         op_mul_b   <= opnd(w_mul_fb, w_mul_b);
         op_fm2_a   <= opnd(w_fm2_fa, w_fm2_a);
         op_fm2_b   <= opnd(w_fm2_fb, w_fm2_b);
@@ -322,9 +339,7 @@ module fpe #(
         op_fma_a   <= opnd(w_fma_fa, w_fma_a);
         op_fma_b   <= opnd(w_fma_fb, w_fma_b);
         op_fma_c   <= opnd(w_fma_fc, w_fma_c);
-        op_rcp_b   <= opnd(w_rcp_fb, w_rcp_b);
-        op_msc_a   <= opnd(w_msc_fa, w_msc_a);
-        op_msc_b   <= opnd(w_msc_fb, w_msc_b);
+        op_rb      <= opnd(rb_f, rb_addr);
         op_msc_d   <= w_msc_d;
         mul_dp[0]  <= w_mul_d;
         fm2_dp[0]  <= w_fm2_d;

@@ -544,7 +544,14 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         !a && !b && !c
     };
     while done < n {
+        // read ports (fpe.v): the misc unit's operand b shares the
+        // reciprocal's port and its operand a the multiplier's a, so the
+        // misc unit issues only in a slot where neither does
+        let mut rcp_or_mul = false;
         for unit in Unit::ALL {
+            if rcp_or_mul && unit == Unit::Misc {
+                continue;
+            }
             let mut best: Option<usize> = None;
             for i in 0..n {
                 if issue[i] != usize::MAX || !p.ops[i].kind.runs_on(unit) {
@@ -566,6 +573,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
                 }
             }
             if let Some(i) = best {
+                rcp_or_mul |= matches!(unit, Unit::Rcp | Unit::Mul);
                 issue[i] = slot;
                 unit_of[i] = unit;
                 ready_at[i] = slot + unit.ready_after();
@@ -837,7 +845,8 @@ pub fn emit_rom(scheds: &[Schedule]) -> String {
          // the contents are data, not logic worth covering\n    \
          /* verilator coverage_off */\n    \
          always @(*) begin\n        \
-         case (i_addr)\n",
+         // a block RAM, with word_q of fpe.v as its output register\n        \
+         (* rom_style = \"block\" *) case (i_addr)\n",
         ROM_WIDTH - 1
     );
     let mut addr = 0;
@@ -1115,6 +1124,21 @@ mod tests {
                     };
                     assert!(port.insert(edge), "{}: {unit:?} at slot {t}", s.name);
                 }
+            }
+        }
+    }
+
+    /// The misc unit reads its operand b through the reciprocal's port of
+    /// the register file and its operand a through the multiplier's
+    /// (`fpe.v`), so no slot issues the misc unit with either.
+    #[test]
+    fn misc_never_shares_a_slot_with_the_reciprocal_or_the_multiplier() {
+        for s in programs().expect("schedulable") {
+            for (t, slot) in s.slots.iter().enumerate() {
+                let misc = slot.ops[Unit::Misc as usize].is_some();
+                let other = slot.ops[Unit::Rcp as usize].is_some()
+                    || slot.ops[Unit::Mul as usize].is_some();
+                assert!(!(misc && other), "{}: slot {t}", s.name);
             }
         }
     }
