@@ -62,8 +62,7 @@ impl Unit {
     pub fn latency(self) -> usize {
         match self {
             Unit::Mul => 3,
-            Unit::Fma2 => 5,
-            Unit::Fma => 5,
+            Unit::Fma | Unit::Fma2 => 5,
             Unit::Rcp => 9,
             Unit::Misc => 1,
         }
@@ -270,9 +269,9 @@ pub fn inv_program() -> Program {
     }
     // Signs. M = L^-1 and w = m inv are held negated, mn = -m and wn = -w,
     // and every sign flip of the documented order is folded into the fused
-    // multiply-add's sign inputs, so that the program needs one Neg
-    // instead of 15 and its results are bit for bit those of
-    // `core_model::ldl_inverse`, signed zeros included. Only identities that
+    // multiply-add's sign inputs, so that the program needs no Neg and its
+    // results are bit for bit those of `core_model::ldl_inverse`, signed
+    // zeros included. Only identities that
     // hold for every binary32 value are used: negating an operand of the
     // fused multiply-add is exact (its exact sum is negated term by term),
     // (-a) b = -(a b) and -(-a) = a. (Not -(x - y) = (-x) - (-y): it fails
@@ -294,9 +293,8 @@ pub fn inv_program() -> Program {
             wn[k][j] = p.push(Kind::Mul, mn[k][j], inv[k]);
         }
     }
-    // P's last column, P_i5 = w_5i = mn_5i (-inv_5): 5 multiplies more
-    // instead of 5 Neg at the very end (the shared write port is the tail's
-    // bottleneck)
+    // P's last column, P_i5 = w_5i = -(mn_5i inv_5) + (-0): the sign flip
+    // of m is the fused multiply-add's product negation
     let w5: Vec<Src> = (0..5)
         .map(|i| p.fma(mn[5][i], inv[5], ZERO_SRC, true, true))
         .collect();
@@ -463,25 +461,25 @@ pub fn writes_shared_bank(k: Kind, u: Unit) -> bool {
     matches!(u, Unit::Fma | Unit::Rcp) || k == Kind::Neg
 }
 
+/// The operands an operation reads, `[a, b, c]` with whether each is used:
+/// Rcp has no a, Neg no b, and only Fma a c.
+fn operands(op: &Op) -> [(Src, bool); 3] {
+    [
+        (op.a, op.kind != Kind::Rcp),
+        (op.b, op.kind != Kind::Neg),
+        (op.c, matches!(op.kind, Kind::Fma { .. })),
+    ]
+}
+
 /// The operands of `op` that are values (results of other ops).
 fn value_srcs(op: &Op) -> Vec<usize> {
-    let mut v = Vec::new();
-    if !matches!(op.kind, Kind::Rcp) {
-        if let Src::Val(i) = op.a {
-            v.push(i);
-        }
-    }
-    if !matches!(op.kind, Kind::Neg) {
-        if let Src::Val(i) = op.b {
-            v.push(i);
-        }
-    }
-    if matches!(op.kind, Kind::Fma { .. }) {
-        if let Src::Val(i) = op.c {
-            v.push(i);
-        }
-    }
-    v
+    operands(op)
+        .into_iter()
+        .filter_map(|(s, used)| match s {
+            Src::Val(i) if used => Some(i),
+            _ => None,
+        })
+        .collect()
 }
 
 /// Per op, the longest latency-weighted path (in slots, each op counting
@@ -513,7 +511,6 @@ pub fn critical_path(p: &Program) -> usize {
 /// List-schedules a program (critical path first) and allocates registers.
 pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let n = p.ops.len();
-    let srcs = value_srcs;
     let prio = priorities(p);
     let mut issue = vec![usize::MAX; n];
     let mut unit_of: Vec<Unit> = p.ops.iter().map(|o| o.kind.unit()).collect();
@@ -535,13 +532,9 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
         load_ready[r] = e.saturating_sub(1);
     }
     let regs_ready = |op: &Op, slot: usize| {
-        let a =
-            !matches!(op.kind, Kind::Rcp) && matches!(op.a, Src::Reg(r) if load_ready[r] > slot);
-        let b =
-            !matches!(op.kind, Kind::Neg) && matches!(op.b, Src::Reg(r) if load_ready[r] > slot);
-        let c = matches!(op.kind, Kind::Fma { .. })
-            && matches!(op.c, Src::Reg(r) if load_ready[r] > slot);
-        !a && !b && !c
+        operands(op)
+            .iter()
+            .all(|&(s, used)| !used || !matches!(s, Src::Reg(r) if load_ready[r] > slot))
     };
     while done < n {
         // read ports (fpe.v): the misc unit's operand b shares the
@@ -565,7 +558,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
                 if unit == Unit::Fma2 && load_edges.contains(&(slot + unit.latency() + 3)) {
                     continue;
                 }
-                if srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
+                if value_srcs(&p.ops[i]).iter().all(|&s| ready_at[s] <= slot)
                     && regs_ready(&p.ops[i], slot)
                     && best.is_none_or(|b| prio[i] > prio[b])
                 {
@@ -589,7 +582,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let write_edge = |i: usize| issue[i] + unit_of[i].latency() + 3;
     let mut last_read = vec![0usize; n];
     for (i, op) in p.ops.iter().enumerate() {
-        for s in srcs(op) {
+        for s in value_srcs(op) {
             last_read[s] = last_read[s].max(issue[i] + 2);
         }
     }
@@ -601,11 +594,7 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
     let mut free_at = vec![0usize; layout::NREG];
     // pinned inputs are live until their last read
     for (i, op) in p.ops.iter().enumerate() {
-        for (s, used) in [
-            (op.a, !matches!(op.kind, Kind::Rcp)),
-            (op.b, !matches!(op.kind, Kind::Neg)),
-            (op.c, matches!(op.kind, Kind::Fma { .. })),
-        ] {
+        for (s, used) in operands(op) {
             if let (Src::Reg(r), true) = (s, used) {
                 if !(layout::P..layout::FREE).contains(&r) {
                     continue;
