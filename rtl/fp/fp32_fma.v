@@ -37,6 +37,9 @@
 // so the result keeps at least 21 bits below its rounding point and the
 // sticky bit only has to be below all of them. Massive cancellation needs
 // |r - 28| <= 1, where no bit is shifted out.
+// A zero product (after input flush) with a nonzero c takes the same path
+// as a dominant addend without the sticky bit, so the sum is c exactly;
+// the other special results are carried as a 4-bit code, not as words.
 `default_nettype none
 
 module fp32_fma #(
@@ -83,51 +86,49 @@ module fp32_fma #(
     wire        inv_add = p_inf && c_inf && (sp != sc);
     wire        is_nan = a_nan || b_nan || c_nan || inv_mul;
 
-    // a result that does not need the datapath
-    reg         special;
-    reg  [31:0] spec_res;
-    reg  [3:0]  spec_flags;
+    // a result that does not need the datapath, as a 4-bit code carried
+    // down the pipeline: {kind, sign, NV}, kind 0 none, 1 NaN, 2 infinity,
+    // 3 zero (a zero product and a zero c: the sum of two zeros). A zero
+    // product with a nonzero c goes through the datapath, which returns c.
+    localparam [1:0] K_NONE = 2'd0, K_NAN = 2'd1, K_INF = 2'd2, K_ZERO = 2'd3;
+    wire        p_zero = a_zero || b_zero;
+    reg  [3:0]  spec;
     always @(*) begin
-        special    = 1'b1;
-        spec_flags = 4'b0000;
-        if (is_nan || inv_add) begin
-            spec_res   = QNAN;
-            spec_flags = {any_snan || inv_mul || inv_add, 3'b000};
-        end else if (p_inf) begin
-            spec_res   = {sp, 8'hFF, 23'd0};
-        end else if (c_inf) begin
-            spec_res   = {sc, 8'hFF, 23'd0};
-        end else if (a_zero || b_zero) begin
-            // a zero product: c itself, or the sum of two zeros
-            spec_res   = c_zero ? {sp & sc, 31'd0} : {sc, i_c[30:0]};
-        end else begin
-            special    = 1'b0;
-            spec_res   = 32'd0;
-        end
+        if (is_nan || inv_add)
+            spec = {K_NAN, 1'b0, any_snan || inv_mul || inv_add};
+        else if (p_inf)
+            spec = {K_INF, sp, 1'b0};
+        else if (c_inf)
+            spec = {K_INF, sc, 1'b0};
+        else if (p_zero && c_zero)
+            spec = {K_ZERO, sp & sc, 1'b0};
+        else
+            spec = {K_NONE, 2'b00};
     end
 
     // alignment distance r = 28 + e_p - e_c, e_p = e_a + e_b - 127
     wire signed [10:0] r_dist = $signed({3'b000, a_exp}) + $signed({3'b000, b_exp})
                               - $signed({3'b000, c_exp}) - 11'sd99;
-    wire               c_dom  = r_dist[10] && !c_zero;   // addend above the window
-    wire signed [10:0] e_win  = c_dom ? ($signed({3'b000, c_exp}) - 11'sd28)
+    // the addend above the window (the product then a sticky bit), or a zero
+    // product (then nothing): C at the top of the window, unshifted
+    wire               c_dom  = r_dist[10] && !c_zero && !p_zero;
+    wire               c_top  = c_dom || p_zero;
+    wire signed [10:0] e_win  = c_top ? ($signed({3'b000, c_exp}) - 11'sd28)
                                       : ($signed({3'b000, a_exp}) + $signed({3'b000, b_exp})
                                          - 11'sd127);
     // shift amount, clamped: 0 when the addend dominates, 76 shifts it all out
-    wire [6:0]         r_amt  = r_dist[10] ? 7'd0
+    wire [6:0]         r_amt  = (r_dist[10] || p_zero) ? 7'd0
                               : (r_dist > 11'sd76) ? 7'd76 : r_dist[6:0];
 
-    reg         s1_special, s1_sp, s1_sc, s1_c_dom;
-    reg  [31:0] s1_spec_res;
-    reg  [3:0]  s1_spec_flags;
+    reg         s1_sp, s1_sc, s1_c_dom, s1_p_zero;
+    reg  [3:0]  s1_spec;
     reg  [10:0] s1_e_win;
     reg  [6:0]  s1_r_amt;
     reg  [23:0] s1_a_sig, s1_b_sig, s1_c_sig;
 
     always @(posedge i_clk) if (i_valid) begin
-        s1_special    <= special;
-        s1_spec_res   <= spec_res;
-        s1_spec_flags <= spec_flags;
+        s1_spec       <= spec;
+        s1_p_zero     <= p_zero;
         s1_sp         <= sp;
         s1_sc         <= sc;
         s1_c_dom      <= c_dom;
@@ -149,9 +150,8 @@ module fp32_fma #(
     wire [24:0]  c_lmask = ~(25'h1FF_FFFF << c_lost);
     wire         c_stk   = |({1'b0, s1_c_sig} & c_lmask);
 
-    reg         s2_special, s2_sp, s2_sc, s2_c_dom, s2_c_stk;
-    reg  [31:0] s2_spec_res;
-    reg  [3:0]  s2_spec_flags;
+    reg         s2_sp, s2_sc, s2_c_dom, s2_p_zero, s2_c_stk;
+    reg  [3:0]  s2_spec;
     reg  [10:0] s2_e_win;
     reg  [47:0] s2_prod;
     reg  [75:0] s2_c_al;
@@ -160,9 +160,8 @@ module fp32_fma #(
         s2_prod       <= s1_a_sig * s1_b_sig;
         s2_c_al       <= c_al;
         s2_c_stk      <= c_stk;
-        s2_special    <= s1_special;
-        s2_spec_res   <= s1_spec_res;
-        s2_spec_flags <= s1_spec_flags;
+        s2_spec       <= s1_spec;
+        s2_p_zero     <= s1_p_zero;
         s2_sp         <= s1_sp;
         s2_sc         <= s1_sc;
         s2_c_dom      <= s1_c_dom;
@@ -177,17 +176,16 @@ module fp32_fma #(
     // ==================================================================
     // widths: C < 2^75 and P < 2^48, so the sum fits 76 bits; C - P needs
     // a sign bit, and P - C is only kept when it is non-negative
-    wire [75:0] p_al  = s2_c_dom ? 76'd0 : {28'd0, s2_prod};
-    wire        p_stk = s2_c_dom;   // the product is nonzero here
+    wire [75:0] p_al  = (s2_c_dom || s2_p_zero) ? 76'd0 : {28'd0, s2_prod};
+    wire        p_stk = s2_c_dom;   // the product is nonzero then
     wire        eff_sub = s2_sp ^ s2_sc;
     wire [75:0] sum   = s2_c_al + p_al;
     wire [76:0] d_cp  = {1'b0, s2_c_al} - {1'b0, p_al} - {76'd0, p_stk};  // C - P
     wire [75:0] d_pc  = p_al - s2_c_al - {75'd0, s2_c_stk};               // P - C
     wire        cp_neg = d_cp[76];
 
-    reg         s3_special, s3_sign, s3_stk;
-    reg  [31:0] s3_spec_res;
-    reg  [3:0]  s3_spec_flags;
+    reg         s3_sign, s3_stk;
+    reg  [3:0]  s3_spec;
     reg  [10:0] s3_e_win;
     reg  [75:0] s3_mag;
 
@@ -195,9 +193,7 @@ module fp32_fma #(
         s3_mag        <= !eff_sub ? sum : cp_neg ? d_pc : d_cp[75:0];
         s3_sign       <= !eff_sub ? s2_sp : cp_neg ? s2_sp : s2_sc;
         s3_stk        <= s2_c_stk || p_stk;
-        s3_special    <= s2_special;
-        s3_spec_res   <= s2_spec_res;
-        s3_spec_flags <= s2_spec_flags;
+        s3_spec       <= s2_spec;
         s3_e_win      <= s2_e_win;
     end
 
@@ -211,45 +207,37 @@ module fp32_fma #(
     // OPT_NORM_REG, with everything else that S5 needs)
     wire [6:0]  n_lz;
     wire [75:0] n_mag;
-    wire        n_special, n_sign, n_stk;
-    wire [31:0] n_spec_res;
-    wire [3:0]  n_spec_flags;
+    wire        n_sign, n_stk;
+    wire [3:0]  n_spec;
     wire [10:0] n_e_win;
 
     generate
         if (OPT_NORM_REG != 0) begin : g_norm_reg
-            reg         r_special, r_sign, r_stk;
-            reg  [31:0] r_spec_res;
-            reg  [3:0]  r_spec_flags;
+            reg         r_sign, r_stk;
+            reg  [3:0]  r_spec;
             reg  [10:0] r_e_win;
             reg  [75:0] r_mag;
             reg  [6:0]  r_lz;
             always @(posedge i_clk) if (vpipe[2]) begin
                 r_lz         <= lz_raw;
                 r_mag        <= s3_mag;
-                r_special    <= s3_special;
                 r_sign       <= s3_sign;
                 r_stk        <= s3_stk;
-                r_spec_res   <= s3_spec_res;
-                r_spec_flags <= s3_spec_flags;
+                r_spec       <= s3_spec;
                 r_e_win      <= s3_e_win;
             end
             assign n_lz = r_lz;
             assign n_mag = r_mag;
-            assign n_special = r_special;
             assign n_sign = r_sign;
             assign n_stk = r_stk;
-            assign n_spec_res = r_spec_res;
-            assign n_spec_flags = r_spec_flags;
+            assign n_spec = r_spec;
             assign n_e_win = r_e_win;
         end else begin : g_norm_direct
             assign n_lz = lz_raw;
             assign n_mag = s3_mag;
-            assign n_special = s3_special;
             assign n_sign = s3_sign;
             assign n_stk = s3_stk;
-            assign n_spec_res = s3_spec_res;
-            assign n_spec_flags = s3_spec_flags;
+            assign n_spec = s3_spec;
             assign n_e_win = s3_e_win;
         end
     endgenerate
@@ -259,9 +247,8 @@ module fp32_fma #(
     wire [75:0] norm  = n_mag << n_lz;
     wire        zero4 = (n_mag == 76'd0);   // exact cancellation (no sticky then)
 
-    reg         s4_special, s4_sign, s4_zero;
-    reg  [31:0] s4_spec_res;
-    reg  [3:0]  s4_spec_flags;
+    reg         s4_sign, s4_zero;
+    reg  [3:0]  s4_spec;
     reg  [23:0] s4_sig;
     reg         s4_guard, s4_stk;
     reg  [10:0] s4_exp;
@@ -273,9 +260,7 @@ module fp32_fma #(
         s4_exp        <= n_e_win + 11'sd29 - $signed({4'b0000, n_lz});
         s4_zero       <= zero4;
         s4_sign       <= n_sign;
-        s4_special    <= n_special;
-        s4_spec_res   <= n_spec_res;
-        s4_spec_flags <= n_spec_flags;
+        s4_spec       <= n_spec;
     end
 
     // ==================================================================
@@ -293,9 +278,15 @@ module fp32_fma #(
     reg  [3:0]  s5_flags;
 
     always @(posedge i_clk) if (vpipe[3 + OPT_NORM_REG]) begin
-        if (s4_special) begin
-            s5_result <= s4_spec_res;
-            s5_flags  <= s4_spec_flags;
+        if (s4_spec[3:2] == K_NAN) begin
+            s5_result <= QNAN;
+            s5_flags  <= {s4_spec[0], 3'b000};
+        end else if (s4_spec[3:2] == K_INF) begin
+            s5_result <= {s4_spec[1], 8'hFF, 23'd0};
+            s5_flags  <= 4'b0000;
+        end else if (s4_spec[3:2] == K_ZERO) begin
+            s5_result <= {s4_spec[1], 31'd0};
+            s5_flags  <= 4'b0000;
         end else if (s4_zero) begin
             s5_result <= 32'd0;          // exact cancellation: +0
             s5_flags  <= 4'b0000;
