@@ -16,42 +16,40 @@
 use crate::fp32::{self, Flags};
 use softfloat_sys as sf;
 
-fn run(
-    op: unsafe extern "C" fn(sf::float32_t, sf::float32_t) -> sf::float32_t,
-    a: u32,
-    b: u32,
-) -> (u32, Flags) {
+/// Runs one SoftFloat call under the project's rounding mode and tininess
+/// rule with the flags cleared, and applies the output rules to its result.
+fn call(op: impl FnOnce() -> sf::float32_t) -> (u32, Flags) {
     // SAFETY: the SoftFloat entry points are pure functions of their
     // arguments and of thread-local state, which is set right here.
     let (r, raw) = unsafe {
         sf::softfloat_roundingMode_write_helper(sf::softfloat_round_near_even);
         sf::softfloat_detectTininess_write_helper(sf::softfloat_tininess_afterRounding);
         sf::softfloat_exceptionFlags_write_helper(0);
-        let r = op(
-            sf::float32_t { v: fp32::ftz(a) },
-            sf::float32_t { v: fp32::ftz(b) },
-        );
+        let r = op();
         (r.v, sf::softfloat_exceptionFlags_read_helper())
     };
     project(r, raw)
 }
 
+/// An input after the flush-to-zero rule, as SoftFloat takes it.
+fn arg(x: u32) -> sf::float32_t {
+    sf::float32_t { v: fp32::ftz(x) }
+}
+
+fn run(
+    op: unsafe extern "C" fn(sf::float32_t, sf::float32_t) -> sf::float32_t,
+    a: u32,
+    b: u32,
+) -> (u32, Flags) {
+    // SAFETY: see `call`.
+    call(|| unsafe { op(arg(a), arg(b)) })
+}
+
 /// SoftFloat `a * b + c` (`f32_mulAdd`, one rounding) under the project's
 /// FTZ rules.
 pub fn fma(a: u32, b: u32, c: u32) -> (u32, Flags) {
-    // SAFETY: as in `run`.
-    let (r, raw) = unsafe {
-        sf::softfloat_roundingMode_write_helper(sf::softfloat_round_near_even);
-        sf::softfloat_detectTininess_write_helper(sf::softfloat_tininess_afterRounding);
-        sf::softfloat_exceptionFlags_write_helper(0);
-        let r = sf::f32_mulAdd(
-            sf::float32_t { v: fp32::ftz(a) },
-            sf::float32_t { v: fp32::ftz(b) },
-            sf::float32_t { v: fp32::ftz(c) },
-        );
-        (r.v, sf::softfloat_exceptionFlags_read_helper())
-    };
-    project(r, raw)
+    // SAFETY: see `call`.
+    call(|| unsafe { sf::f32_mulAdd(arg(a), arg(b), arg(c)) })
 }
 
 /// A SoftFloat result and its raw flags under the project's output rules.
