@@ -55,7 +55,7 @@ module ivisnav_top #(
 
     // length of the INV program in fpe_rom.v (its header; checked by
     // harness/model/tests/fpe_rom_regeneration.rs)
-    localparam integer FPE_INV_LEN = 111;
+    localparam integer FPE_INV_LEN = 107;
 
     // The CYCLES count of a clean run (no refinement step refused, not
     // singular) with a full W: the datapath's START-pulse-to-DONE-pulse

@@ -220,17 +220,22 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 ///   (`a_jk` the value before this step's scaling, i.e. unchanged), except
 ///   the next pivot: `sq = a_k+1,k * a_k+1,k`,
 ///   `a_k+1,k+1 = fma(-sq, inv_k, a_k+1,k+1)`;
-/// - for j = 0..6, i = j+1..6 (M = L^-1, unit lower):
+/// - for j = 0..6, i = j+1..5 (M = L^-1, unit lower):
 ///   `s = l_ij`; for k = j+1..i: `s = fma(l_ik, m_kj, s)`; `m_ij = -s`;
+///   the last row, i = 5, in its own sign: `s = -l_5j`; for k = j+1..5:
+///   `s = fma(-l_5k, m_kj, s)`; `m_5j = s` (the same value, except that a
+///   sum that cancels exactly is +0 here and -0 above; the engine then
+///   forms P's last column `w_5j = m_5j inv_5` on its multiplier);
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
 ///   for k = j+1..6: `s = fma(m_ki, w_kj, s)`, except the last term,
 ///   k = 5: `s = fma(m_5i * m_5j, inv_5, s)` (the product formed before
 ///   `inv_5` is ready); `P_ij = s`;
-/// - for j = 0..6 (variance inflation): `v = P_jj * t_j` (the pivot test's
-///   `t_j = a0_jj 2^-18`); SINGULAR if `!(1 > v)`. The scaling by 2^-18 is
-///   exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^18` with one
-///   rounding. A pivot test alone misses rank deficiency whose
+/// - for j = 0..6 (variance inflation): `q_j = 1 / t_j` (the pivot test's
+///   `t_j = a0_jj 2^-18`); SINGULAR if `!(q_j > P_jj)`. The scaling by
+///   2^-18 is exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^18`
+///   with one rounding (of q_j, formed long before P_jj, so that only the
+///   compare follows P). A pivot test alone misses rank deficiency whose
 ///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^18
 ///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
 pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
@@ -277,11 +282,20 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
     let mut m = [[0u32; 6]; 6];
     for j in 0..6 {
         for i in j + 1..6 {
-            let mut s = l[i][j];
-            for k in j + 1..i {
-                s = fma(l[i][k], m[k][j], s);
-            }
-            m[i][j] = s ^ 0x8000_0000;
+            m[i][j] = if i == 5 {
+                // the last row in its own sign: s = -l_5j, then s - l_5k m_kj
+                let mut s = l[5][j] ^ 0x8000_0000;
+                for k in j + 1..5 {
+                    s = fms(l[5][k], m[k][j], s);
+                }
+                s
+            } else {
+                let mut s = l[i][j];
+                for k in j + 1..i {
+                    s = fma(l[i][k], m[k][j], s);
+                }
+                s ^ 0x8000_0000
+            };
         }
     }
     let mut w = [[0u32; 6]; 6];
@@ -307,7 +321,8 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         }
     }
     for j in 0..6 {
-        if !gt(ONE, mul(p[tri_index(j, j)], t[j])) {
+        let q = fp32::div(ONE, t[j]).0;
+        if !gt(q, p[tri_index(j, j)]) {
             singular = true;
         }
     }

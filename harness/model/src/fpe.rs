@@ -279,7 +279,7 @@ pub fn inv_program() -> Program {
     // mn_ij = s, with fma(l_ik, m_kj, s) = fma(-l_ik, mn_kj, s)
     let mut mn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
-        for i in j + 1..6 {
+        for i in j + 1..5 {
             let mut s = l[i][j];
             for k in j + 1..i {
                 s = p.fma(l[i][k], mn[k][j], s, true, false);
@@ -287,17 +287,44 @@ pub fn inv_program() -> Program {
             mn[i][j] = s;
         }
     }
+    // M's last row in its own sign, m_5j for j < 4 (m_54 = -l_54 is only
+    // read through sign inputs): s = -l_5j - l_5,j+1 m_j+1,j = fma(l, mn,
+    // -l_5j), then s - l_5k m_kj = fma(l_5k, mn_kj, s)
+    let mut m5 = [ZERO_SRC; 4];
+    for j in 0..4 {
+        let mut s = p.fma(l[5][j + 1], mn[j + 1][j], l[5][j], false, true);
+        for k in j + 2..5 {
+            s = p.fma(l[5][k], mn[k][j], s, false, false);
+        }
+        m5[j] = s;
+    }
     let mut wn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
         for k in j + 1..5 {
             wn[k][j] = p.push(Kind::Mul, mn[k][j], inv[k]);
         }
     }
-    // P's last column, P_i5 = w_5i = -(mn_5i inv_5) + (-0): the sign flip
-    // of m is the fused multiply-add's product negation
+    // P's last column, P_i5 = w_5i = m_5i inv_5 on the multiplier, and
+    // P_45 = -(l_54 inv_5) + (-0): the sign flip of m_54 = -l_54 is the
+    // fused multiply-add's product negation
     let w5: Vec<Src> = (0..5)
-        .map(|i| p.fma(mn[5][i], inv[5], ZERO_SRC, true, true))
+        .map(|i| {
+            if i < 4 {
+                p.push(Kind::Mul, m5[i], inv[5])
+            } else {
+                p.fma(l[5][4], inv[5], ZERO_SRC, true, true)
+            }
+        })
         .collect();
+    // the operands of the k = 5 term's product m_5i m_5j, and whether the
+    // product's sign is flipped (m_54 = -l_54 enters as l_54)
+    let m5_of = |i: usize| {
+        if i < 4 {
+            (m5[i], false)
+        } else {
+            (l[5][4], true)
+        }
+    };
     let mut p_diag = [ZERO_SRC; 6];
     for i in 0..6 {
         for j in i..6 {
@@ -307,18 +334,20 @@ pub fn inv_program() -> Program {
             } else {
                 let mut s = if i == j { inv[j] } else { ZERO_SRC };
                 for k in j + 1..6 {
-                    // the k = 5 term as (m_5i m_5j) inv_5 = (mn_5i mn_5j)
-                    // inv_5: the product is formed before inv_5 is ready
-                    let (x, y) = if k == 5 {
-                        (p.push(Kind::Mul, mn[5][i], mn[5][j]), inv[5])
+                    // the k = 5 term as (m_5i m_5j) inv_5: the product is
+                    // formed before inv_5 is ready; with m_54 = -l_54 it is
+                    // -(m_5i l_54), its sign the product negation
+                    let (x, y, neg) = if k == 5 {
+                        let ((xi, ni), (xj, nj)) = (m5_of(i), m5_of(j));
+                        (p.push(Kind::Mul, xi, xj), inv[5], ni != nj)
                     } else {
-                        (mn[k][i], wn[k][j])
+                        (mn[k][i], wn[k][j], false)
                     };
                     s = if i < j && k == j + 1 {
                         // fma(m, w, w_ji) = fma(mn, wn, -wn_ji)
-                        p.fma(x, y, wn[j][i], false, true)
+                        p.fma(x, y, wn[j][i], neg, true)
                     } else {
-                        p.fma(x, y, s, false, false)
+                        p.fma(x, y, s, neg, false)
                     };
                 }
                 s
@@ -329,12 +358,13 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // variance-inflation test: SINGULAR if P_jj (a0_jj 2^-18) >= 1, i.e. the
-    // binary32 inverse amplifies coordinate j by 2^18 or more (t_j is the
-    // pivot test's threshold, so one multiply per coordinate)
+    // variance-inflation test: SINGULAR if P_jj >= 1 / (a0_jj 2^-18), i.e.
+    // the binary32 inverse amplifies coordinate j by 2^18 or more (t_j is
+    // the pivot test's threshold; its reciprocal is formed off the chain, so
+    // that only a compare follows P_jj)
     for j in 0..6 {
-        let scaled = p.push(Kind::Mul, p_diag[j], t[j]);
-        p.push(Kind::CmpGt, Src::Reg(ONE), scaled);
+        let q = p.push(Kind::Rcp, ZERO_SRC, t[j]);
+        p.push(Kind::CmpGt, q, p_diag[j]);
     }
     p.inputs = (0..21).map(|k| A + k).collect();
     p.loads = (0..6)
