@@ -30,7 +30,8 @@
 // the multiplier's, the second fused multiply-add's (loads included) and
 // the shared bank on the edge it happens, so that a caller can collect a
 // program's pinned outputs as they are produced. o_singular is the sticky
-// result of the compares of the last run (a pivot d with !(d > t)).
+// result of the compares of the last run (a pivot d with !(d > t), or a
+// variance check with !(q > P_jj)).
 `default_nettype none
 
 module fpe #(

@@ -223,9 +223,9 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
 /// - for j = 0..6, i = j+1..5 (M = L^-1, unit lower):
 ///   `s = l_ij`; for k = j+1..i: `s = fma(l_ik, m_kj, s)`; `m_ij = -s`;
 ///   the last row, i = 5, in its own sign: `s = -l_5j`; for k = j+1..5:
-///   `s = fma(-l_5k, m_kj, s)`; `m_5j = s` (the same value, except that a
-///   sum that cancels exactly is +0 here and -0 above; the engine then
-///   forms P's last column `w_5j = m_5j inv_5` on its multiplier);
+///   `s = fma(-l_5k, m_kj, s)`; `m_5j = s` (the same value, except that an
+///   exact-zero sum is +0 here where the rows above can give -0; the
+///   engine then forms `w_5j = m_5j inv_5`, j < 4, as a plain multiply);
 /// - for j = 0..6, k = j+1..6: `w_kj = m_kj * inv_k`;
 /// - for i <= j (P = M^T D^-1 M): `s = (i == j ? inv_j : w_ji)`;
 ///   for k = j+1..6: `s = fma(m_ki, w_kj, s)`, except the last term,

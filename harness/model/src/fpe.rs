@@ -267,8 +267,9 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // Signs. M = L^-1 and w = m inv are held negated, mn = -m and wn = -w,
-    // and every sign flip of the documented order is folded into the fused
+    // Signs. M = L^-1 (rows 1..4; row 5 is in its own sign, below) and
+    // w = m inv (k < 5) are held negated, mn = -m and wn = -w, and every
+    // sign flip of the documented order is folded into the fused
     // multiply-add's sign inputs, so that the program needs no Neg and its
     // results are bit for bit those of `core_model::ldl_inverse`, signed
     // zeros included. Only identities that
