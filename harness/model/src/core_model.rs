@@ -242,11 +242,28 @@ pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
     ldl_inverse_with(a_in, PIVOT_REL)
 }
 
-/// [`ldl_inverse`] with the relative threshold `tiny` (binary32) in place of
-/// [`PIVOT_REL`]: what a core built with another threshold computes. For
-/// studying the threshold (`examples/threshold_sweep.rs`); the RTL's is
-/// fixed.
-pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
+/// The factors of [`ldl_inverse_with`]'s order: L (strictly lower, `l[i][k]`
+/// for i > k), M = L^-1 (strictly lower, unit diagonal implied), the pivots'
+/// reciprocals, the pivot thresholds `t_k = a0_kk tiny` and the pivot test's
+/// verdict (the variance-inflation test, which needs P, is not included).
+#[derive(Clone, Copy, Debug)]
+pub struct LdlFactors {
+    /// `l[i][k] = a_ik inv_k`, i > k.
+    pub l: [[u32; 6]; 6],
+    /// `m[i][j]`, i > j: M = L^-1.
+    pub m: [[u32; 6]; 6],
+    /// `inv[k] = 1 / d_k`.
+    pub inv: [u32; 6],
+    /// `t[k] = a0_kk tiny`.
+    pub t: [u32; 6],
+    /// A pivot failed `d_k > t_k`.
+    pub singular: bool,
+}
+
+/// The factorization and M = L^-1 of [`ldl_inverse_with`] (the first two
+/// steps of its documented order), for callers that use the factors
+/// themselves (`examples/x0_from_engine.rs`).
+pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     // one rounding: x * y + z, and z - x * y
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
@@ -298,6 +315,30 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
             };
         }
     }
+    LdlFactors {
+        l,
+        m,
+        inv,
+        t,
+        singular,
+    }
+}
+
+/// [`ldl_inverse`] with the relative threshold `tiny` (binary32) in place of
+/// [`PIVOT_REL`]: what a core built with another threshold computes. For
+/// studying the threshold (`examples/threshold_sweep.rs`); the RTL's is
+/// fixed.
+pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
+    let mul = |x: u32, y: u32| fp32::mul(x, y).0;
+    let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
+    let gt = |x: u32, y: u32| fp32_gt(x, y);
+    let LdlFactors {
+        m,
+        inv,
+        t,
+        mut singular,
+        ..
+    } = ldl_factors(a_in, tiny);
     let mut w = [[0u32; 6]; 6];
     for j in 0..6 {
         for k in j + 1..6 {
@@ -327,6 +368,20 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         }
     }
     (p, singular)
+}
+
+/// The exact residual of a refinement pass, `r_j = b_j 2^X_FRAC - sum_l
+/// A_jl x_l` (A and b in the A format, x in `xfmt`; step 5).
+pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixFormat) -> [i128; 6] {
+    let mut r = [0i128; 6];
+    for j in 0..6 {
+        let mut acc = b[j] << xfmt.frac;
+        for l in 0..6 {
+            acc -= a[j][l] * x[l];
+        }
+        r[j] = acc;
+    }
+    r
 }
 
 /// binary32 `x > y` with the units' FTZ input rule; false if either is NaN.
@@ -495,14 +550,7 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let mut prev_max: u128 = 0;
     let mut passes = 0;
     for pass in 0..p.iters {
-        let mut r = [0i128; 6];
-        for j in 0..6 {
-            let mut acc = b[j] << xfmt.frac;
-            for l in 0..6 {
-                acc -= a[j][l] * x[l];
-            }
-            r[j] = acc;
-        }
+        let r = residual(&a, &b, &x, xfmt);
         let (q_r, rblk) = residual_block(&r);
         let (dx, ovf) = correction(&pfx, q_p, &rblk, q_r, afmt, xfmt);
         if ovf {

@@ -1,0 +1,180 @@
+//! The accuracy side of a latency step not yet built (docs/architecture.md,
+//! "Where the remaining time goes": pass 0 from the engine). Today pass 0
+//! is `x0 = P_fx b` on the MAC array; the alternative forms x0 in binary32
+//! on the engine from the factors it already has, rounds it to the x
+//! format, and lets the remaining ITERS - 1 passes refine it exactly as
+//! now. This compares the two on the bit-true model's arithmetic:
+//! - today: `core_model::run`;
+//! - the alternative: the same normal equations, inverse, block P and
+//!   passes 1.. (`core_model`'s own functions), with pass 0 replaced by
+//!   `z = M b` (`z_k = fma(m_kj, b_j, ...)` from `b_k`, j = 0..k),
+//!   `c_k = inv_k z_k`, `x0_i = c_i + sum_k m_ki c_k` (k = i+1..6, the
+//!   k = 5 term as `fma(m_5i z_5, inv_5, s)`), each line rounded once in
+//!   binary32, then `f32_to_fix` to the x format.
+//!
+//! The error is the normwise error of the core tests (`core_model_accuracy`)
+//! against the f64 solution of the quantized register image, per decade of
+//! kappa = cond(A'); problems from the ill-conditioned generator family.
+//!
+//! `cargo run --release -p ivisnav-model --example x0_from_engine [-- CASES]`
+
+// Index loops below mirror the documented formulas (z_k, x0_i, ...).
+#![allow(clippy::needless_range_loop)]
+
+use ivisnav_model::core_model::{self, CoreParams, PIVOT_REL};
+use ivisnav_model::{fixed, fp32, generators, quantize, reference};
+use rand::SeedableRng;
+
+/// x with pass 0 formed in binary32 from the factors (None if singular).
+fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<([u32; 6], bool)> {
+    let (a, b) = core_model::normal_equations(params, input);
+    let (afmt, xfmt) = (params.a_fmt(), params.x_fmt());
+    let mut af = [[0u32; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
+        }
+    }
+    let (pm, singular) = core_model::ldl_inverse_with(&af, PIVOT_REL);
+    if singular {
+        return None;
+    }
+    let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;
+    let f = core_model::ldl_factors(&af, PIVOT_REL);
+    let mul = |x: u32, y: u32| fp32::mul(x, y).0;
+    let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
+    let bf: Vec<u32> = b.iter().map(|&v| fixed::fix_to_f32(v, afmt).0).collect();
+    let mut z = [0u32; 6];
+    for k in 0..6 {
+        let mut s = bf[k];
+        for j in 0..k {
+            s = fma(f.m[k][j], bf[j], s);
+        }
+        z[k] = s;
+    }
+    let c: Vec<u32> = (0..6).map(|k| mul(f.inv[k], z[k])).collect();
+    let mut x0 = [0u32; 6];
+    for i in 0..6 {
+        let mut s = c[i];
+        for k in i + 1..6 {
+            s = if k == 5 {
+                fma(mul(f.m[5][i], z[5]), f.inv[5], s)
+            } else {
+                fma(f.m[k][i], c[k], s)
+            };
+        }
+        x0[i] = s;
+    }
+    let mut ovf = false;
+    let mut x = [0i128; 6];
+    for j in 0..6 {
+        let (v, fl) = fixed::f32_to_fix(x0[j], xfmt);
+        ovf |= fl.0 & (fp32::Flags::OF.0 | fp32::Flags::NV.0) != 0;
+        x[j] = v;
+    }
+    let mut prev_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+    let mut ill = false;
+    for _pass in 1..params.iters {
+        let r = core_model::residual(&a, &b, &x, xfmt);
+        let (q_r, rblk) = core_model::residual_block(&r);
+        let (dx, o) = core_model::correction(&pfx, q_p, &rblk, q_r, afmt, xfmt);
+        ovf |= o;
+        let this_max = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let x_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        if core_model::step_refused(prev_max, this_max, x_max) {
+            ill = true;
+            break;
+        }
+        for j in 0..6 {
+            x[j] = (x[j] + dx[j]).clamp(xfmt.min_raw(), xfmt.max_raw());
+        }
+        prev_max = this_max;
+    }
+    let mut xo = [0u32; 6];
+    for j in 0..6 {
+        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
+    }
+    Some((xo, ill || ovf))
+}
+
+/// Normwise error of binary32 `x` against `xr`, as in `core_model_accuracy`.
+fn err(x: &[u32; 6], xr: &[f64]) -> f64 {
+    let mut num: f64 = 0.0;
+    let mut den: f64 = 0.0;
+    for j in 0..6 {
+        num = num.max((f64::from(f32::from_bits(x[j])) - xr[j]).abs());
+        den = den.max(xr[j].abs());
+    }
+    num / den
+}
+
+fn main() {
+    let cases: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3000);
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    // per decade of kappa: worst today, worst alternative, sum ln(today),
+    // sum ln(alternative), count, flagged today, flagged alternative
+    let mut per = [(0f64, 0f64, 0f64, 0f64, 0usize, 0usize, 0usize); 8];
+    let mut same = 0usize;
+    let mut total = 0usize;
+    for case in 0..cases {
+        let target = 10f64.powf(1.0 + 6.0 * ((case % 600) as f64 / 600.0));
+        let g = generators::ill_conditioned(&mut r, target);
+        let params = CoreParams {
+            n: g.problem.n(),
+            ..CoreParams::default()
+        };
+        let Ok(s) = quantize::quantize(&g.noise_free(), params.n) else {
+            continue;
+        };
+        let Ok(rq) = reference::solve(&quantize::register_problem(&s.input)) else {
+            continue;
+        };
+        let today = core_model::run(&params, &s.input);
+        let Some((alt, alt_flag)) = run_x0_engine(&params, &s.input) else {
+            continue;
+        };
+        if today.flags.singular {
+            continue;
+        }
+        let today_flag = today.flags.ill_conditioned || today.flags.overflow;
+        let d = (rq.cond.log10().floor().max(0.0) as usize).min(7);
+        let xr: Vec<f64> = rq.x.iter().copied().collect();
+        let (et, ea) = (err(&today.x, &xr), err(&alt, &xr));
+        let e = &mut per[d];
+        e.5 += usize::from(today_flag);
+        e.6 += usize::from(alt_flag);
+        total += 1;
+        same += usize::from(today.x == alt);
+        if today_flag || alt_flag {
+            continue;
+        }
+        e.0 = e.0.max(et);
+        e.1 = e.1.max(ea);
+        // a floor for exact solutions, so that the geometric mean is finite
+        e.2 += et.max(1e-12).ln();
+        e.3 += ea.max(1e-12).ln();
+        e.4 += 1;
+    }
+    println!(
+        "decade  cases   worst: x0 = P b   x0 from engine   geomean: x0 = P b   from engine   flagged (P b / engine)"
+    );
+    for (d, e) in per.iter().enumerate() {
+        if e.4 + e.5 + e.6 > 0 {
+            let k = e.4.max(1) as f64;
+            println!(
+                "1e{d}    {:5}   {:15.2e}   {:14.2e}   {:17.2e}   {:11.2e}   {} / {}",
+                e.4,
+                e.0,
+                e.1,
+                (e.2 / k).exp(),
+                (e.3 / k).exp(),
+                e.5,
+                e.6
+            );
+        }
+    }
+    println!("x bit for bit the same in {same} of {total} solved problems");
+}
