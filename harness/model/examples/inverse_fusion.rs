@@ -10,7 +10,7 @@
 //! `cargo run --release -p ivisnav-model --example inverse_fusion [-- CASES]`
 
 use ivisnav_model::core_model::{self, tri_index, CoreParams, ONE, PIVOT_REL};
-use ivisnav_model::{fixed, fp32, generators, quantize};
+use ivisnav_model::{fp32, generators, quantize};
 use rand::SeedableRng;
 
 /// The inverse with separately rounded products (the order before the
@@ -110,12 +110,7 @@ fn main() {
             continue;
         };
         let (a, _) = core_model::normal_equations(&params, &s.input);
-        let mut af = [[0u32; 6]; 6];
-        for i in 0..6 {
-            for j in 0..=i {
-                af[i][j] = fixed::fix_to_f32(a[i][j], params.a_fmt()).0;
-            }
-        }
+        let af = core_model::a_binary32(&a, params.a_fmt());
         let (pf, sf) = core_model::ldl_inverse(&af);
         let (ps, ss) = separate_inverse(&af);
         if sf || ss {

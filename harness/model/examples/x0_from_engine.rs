@@ -6,7 +6,8 @@
 //! now. This compares the two on the bit-true model's arithmetic:
 //! - today: `core_model::run`;
 //! - the alternative: the same normal equations, inverse, block P and
-//!   passes 1.. (`core_model`'s own functions), with pass 0 replaced by
+//!   passes 1.. (`core_model`'s own functions: `ldl_factors`,
+//!   `inverse_from_factors`, `p_fixed`, `refine`), with pass 0 replaced by
 //!   `z = M b` (`z_k = fma(m_kj, b_j, ...)` from `b_k`, j = 0..k),
 //!   `c_k = inv_k z_k`, `x0_i = c_i + sum_k m_ki c_k` (k = i+1..6, the
 //!   k = 5 term as `fma(m_5i z_5, inv_5, s)`), each line rounded once in
@@ -25,22 +26,17 @@ use ivisnav_model::core_model::{self, CoreParams, PIVOT_REL};
 use ivisnav_model::{fixed, fp32, generators, quantize, reference};
 use rand::SeedableRng;
 
-/// x with pass 0 formed in binary32 from the factors (None if singular).
+/// x with pass 0 formed in binary32 from the factors, and whether a flag
+/// was raised (None if singular).
 fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<([u32; 6], bool)> {
     let (a, b) = core_model::normal_equations(params, input);
     let (afmt, xfmt) = (params.a_fmt(), params.x_fmt());
-    let mut af = [[0u32; 6]; 6];
-    for i in 0..6 {
-        for j in 0..=i {
-            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
-        }
-    }
-    let (pm, singular) = core_model::ldl_inverse_with(&af, PIVOT_REL);
+    let f = core_model::ldl_factors(&core_model::a_binary32(&a, afmt), PIVOT_REL);
+    let (pm, singular) = core_model::inverse_from_factors(&f);
     if singular {
         return None;
     }
     let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;
-    let f = core_model::ldl_factors(&af, PIVOT_REL);
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
     let bf: Vec<u32> = b.iter().map(|&v| fixed::fix_to_f32(v, afmt).0).collect();
@@ -53,7 +49,8 @@ fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<(
         z[k] = s;
     }
     let c: Vec<u32> = (0..6).map(|k| mul(f.inv[k], z[k])).collect();
-    let mut x0 = [0u32; 6];
+    let mut flags = core_model::CoreFlags::default();
+    let mut x = [0i128; 6];
     for i in 0..6 {
         let mut s = c[i];
         for k in i + 1..6 {
@@ -63,38 +60,15 @@ fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<(
                 fma(f.m[k][i], c[k], s)
             };
         }
-        x0[i] = s;
+        let (v, fl) = fixed::f32_to_fix(s, xfmt);
+        flags.overflow |= fl.0 & (fp32::Flags::OF.0 | fp32::Flags::NV.0) != 0;
+        x[i] = v;
     }
-    let mut ovf = false;
-    let mut x = [0i128; 6];
-    for j in 0..6 {
-        let (v, fl) = fixed::f32_to_fix(x0[j], xfmt);
-        ovf |= fl.0 & (fp32::Flags::OF.0 | fp32::Flags::NV.0) != 0;
-        x[j] = v;
-    }
-    let mut prev_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-    let mut ill = false;
-    for _pass in 1..params.iters {
-        let r = core_model::residual(&a, &b, &x, xfmt);
-        let (q_r, rblk) = core_model::residual_block(&r);
-        let (dx, o) = core_model::correction(&pfx, q_p, &rblk, q_r, afmt, xfmt);
-        ovf |= o;
-        let this_max = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-        let x_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-        if core_model::step_refused(prev_max, this_max, x_max) {
-            ill = true;
-            break;
-        }
-        for j in 0..6 {
-            x[j] = (x[j] + dx[j]).clamp(xfmt.min_raw(), xfmt.max_raw());
-        }
-        prev_max = this_max;
-    }
-    let mut xo = [0u32; 6];
-    for j in 0..6 {
-        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
-    }
-    Some((xo, ill || ovf))
+    // x0 is pass 0's correction: the guard of pass 1 compares against it
+    let x0_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+    core_model::refine(params, (&a, &b), (q_p, &pfx), &mut x, 1, x0_max, &mut flags);
+    let xo = x.map(|v| fixed::fix_to_f32(v, xfmt).0);
+    Some((xo, flags.overflow || flags.ill_conditioned))
 }
 
 /// Normwise error of binary32 `x` against `xr`, as in `core_model_accuracy`.

@@ -329,6 +329,13 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
 /// studying the threshold (`examples/threshold_sweep.rs`); the RTL's is
 /// fixed.
 pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
+    inverse_from_factors(&ldl_factors(a_in, tiny))
+}
+
+/// The rest of [`ldl_inverse_with`]'s order on its factors: w, P and the
+/// variance-inflation test. Returns P's upper triangle and SINGULAR (the
+/// pivot test's verdict or the variance test's).
+pub fn inverse_from_factors(f: &LdlFactors) -> ([u32; 21], bool) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
     let gt = |x: u32, y: u32| fp32_gt(x, y);
@@ -338,7 +345,7 @@ pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
         t,
         mut singular,
         ..
-    } = ldl_factors(a_in, tiny);
+    } = *f;
     let mut w = [[0u32; 6]; 6];
     for j in 0..6 {
         for k in j + 1..6 {
@@ -516,14 +523,8 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
 /// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
 pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let (a, b) = normal_equations(p, inp);
-    let afmt = p.a_fmt();
     let xfmt = p.x_fmt();
-    let mut af = [[0u32; 6]; 6];
-    for i in 0..6 {
-        for j in 0..=i {
-            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
-        }
-    }
+    let af = a_binary32(&a, p.a_fmt());
     let (pm, singular) = ldl_inverse_with(&af, tiny);
     let mut flags = CoreFlags {
         singular,
@@ -547,12 +548,54 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
         };
     };
     let mut x = [0i128; 6];
-    let mut prev_max: u128 = 0;
+    let passes = refine(p, (&a, &b), (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let mut xo = [0u32; 6];
+    for j in 0..6 {
+        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
+    }
+    CoreOutput {
+        x: xo,
+        p: pm,
+        flags,
+        passes,
+    }
+}
+
+/// Step 3: A's lower triangle in binary32 (`fix2fp` of each word, `afmt`
+/// the A format), the engine's input.
+pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
+    let mut af = [[0u32; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
+        }
+    }
+    af
+}
+
+/// Step 5's refinement passes `first..p.iters` on x (the x format): per
+/// pass the exact residual, its block, the correction `P_fx r`, the guard
+/// (from pass 1 on, against `prev_max`, the largest |dx| of the pass
+/// before; for pass 0, x = 0 and nothing is compared) and the saturating
+/// update. `ab` is (A, b) in the A format and `pq` is (q_P, P_fx). Raises
+/// OVERFLOW and ILL_CONDITIONED in `flags`; returns the passes applied.
+pub fn refine(
+    p: &CoreParams,
+    ab: (&[[i128; 6]; 6], &[i128; 6]),
+    pq: (i32, &[i128; 21]),
+    x: &mut [i128; 6],
+    first: usize,
+    mut prev_max: u128,
+    flags: &mut CoreFlags,
+) -> usize {
+    let (a, b) = ab;
+    let (q_p, pfx) = pq;
+    let (afmt, xfmt) = (p.a_fmt(), p.x_fmt());
     let mut passes = 0;
-    for pass in 0..p.iters {
-        let r = residual(&a, &b, &x, xfmt);
+    for pass in first..p.iters {
+        let r = residual(a, b, x, xfmt);
         let (q_r, rblk) = residual_block(&r);
-        let (dx, ovf) = correction(&pfx, q_p, &rblk, q_r, afmt, xfmt);
+        let (dx, ovf) = correction(pfx, q_p, &rblk, q_r, afmt, xfmt);
         if ovf {
             flags.overflow = true;
         }
@@ -577,16 +620,7 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
         prev_max = this_max;
         passes += 1;
     }
-    let mut xo = [0u32; 6];
-    for j in 0..6 {
-        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
-    }
-    CoreOutput {
-        x: xo,
-        p: pm,
-        flags,
-        passes,
-    }
+    passes
 }
 
 /// Cycles between the accepted START write and the datapath's START pulse:
