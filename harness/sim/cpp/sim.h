@@ -1,34 +1,25 @@
-// sim.h: the C++ side of the Verilator bridge.
+// sim.h: the C++ side of the cxx bridge, the loader of Verilated models.
 //
-// SimModel owns one Verilated model (any top listed in build.rs), its
-// VerilatedContext and an optional FST trace. Ports are reached through a
-// table built at construction (generated from the Verilated header), so the
-// Rust side addresses them by index after one name lookup.
+// Every RTL top is a shared object built on demand (harness/sim/src/cache.rs)
+// that exports the C table of model_abi.h. SimModel opens one instance of
+// one such object and forwards to it; port values are read and written
+// straight through the pointers of the model's port table, so a port access
+// costs what it did when the models were linked in statically.
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "ivisnav-sim/cpp/model_abi.h"
 #include "rust/cxx.h"
-
-class VerilatedContext;
-class VerilatedFstC;
 
 namespace ivisnav {
 
-struct PortEntry {
-    std::string name;
-    void* ptr;      // CData/SData/IData/QData member of the model
-    uint32_t bits;  // width in bits (above 64: a VlWide array of EData words)
-    bool input;     // true for inputs
-};
-
 class SimModel {
   public:
-    SimModel();
+    SimModel(const ivm_api* api, ivm* inst, std::string name);
     ~SimModel();
     SimModel(const SimModel&) = delete;
     SimModel& operator=(const SimModel&) = delete;
@@ -50,37 +41,22 @@ class SimModel {
     uint64_t cycles() const;
     void open_trace(rust::Str path);
     void close_trace();
-    // Writes the context's coverage points (a --coverage build; empty
-    // otherwise) in Verilator's coverage.dat format; throws if the file
-    // cannot be created.
+    // Writes the context's coverage points (a --coverage build; the format
+    // line alone otherwise); throws if the file cannot be created.
     void write_coverage(rust::Str path);
-    rust::String top_name() const;
-
-    // ----- filled in by the generated factories -----
-    std::unique_ptr<VerilatedContext> ctx;
-    std::shared_ptr<void> top;  // the V<top> object (destroyed before ctx)
-    std::function<void()> eval_fn;
-    std::function<void()> final_fn;
-    std::function<void(VerilatedFstC*)> trace_fn;
-    std::vector<PortEntry> ports;
-    std::string name;
-    bool trace_enabled = false;
-
-    // throws std::runtime_error if the context saw an error
-    void check() const;
 
   private:
-    void dump();
-    std::unique_ptr<VerilatedFstC> tfp;
-    uint64_t ncycles = 0;
+    const ivm_port& port(size_t idx) const;
+    [[noreturn]] void raise() const;
+    const ivm_api* api;
+    ivm* inst;
+    std::string name;
+    std::vector<ivm_port> ports;
 };
 
-std::unique_ptr<SimModel> new_model(rust::Str top, int32_t rand_reset, uint32_t seed,
-                                    bool trace_enabled);
-rust::Vec<rust::String> model_names();
-
-// Implemented in the generated file: returns nullptr for an unknown top.
-std::unique_ptr<SimModel> make_generated(const std::string& top, VerilatedContext* ctx);
-std::vector<std::string> generated_names();
+// Opens the shared object at `lib` (once per process) and creates an
+// instance of the top `name` in it.
+std::unique_ptr<SimModel> new_model(rust::Str lib, rust::Str name, int32_t rand_reset,
+                                    uint32_t seed);
 
 }  // namespace ivisnav

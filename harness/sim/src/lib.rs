@@ -1,6 +1,9 @@
 //! The Verilator bridge: safe Rust handles on the Verilated RTL models.
 //!
-//! `build.rs` verilates every top it lists and links them here. A [`Model`]
+//! Every top of [`tops::TOPS`] is verilated and compiled into a shared
+//! object of its own the first time a [`Model`] asks for it, and cached
+//! under `target/verilated/` until a file it reads changes ([`cache`]); the
+//! cxx bridge's loader (`cpp/sim.cpp`) opens it. A [`Model`]
 //! owns one instance of one top; ports are looked up once by name into a
 //! [`Port`] handle, then set and read by handle. [`Model::tick`] runs whole
 //! clock cycles (rising edge, then falling edge) and counts them.
@@ -24,8 +27,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub mod axil;
+pub mod cache;
 pub mod datapath;
 pub mod fpcheck;
+pub mod tops;
 
 #[cxx::bridge(namespace = "ivisnav")]
 mod ffi {
@@ -35,12 +40,11 @@ mod ffi {
         type SimModel;
 
         fn new_model(
-            top: &str,
+            lib: &str,
+            name: &str,
             rand_reset: i32,
             seed: u32,
-            trace_enabled: bool,
         ) -> Result<UniquePtr<SimModel>>;
-        fn model_names() -> Vec<String>;
 
         fn port_count(self: &SimModel) -> usize;
         fn port_name(self: &SimModel, idx: usize) -> String;
@@ -67,9 +71,12 @@ unsafe impl Send for ffi::SimModel {}
 /// Errors from the bridge.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
-    /// The requested top is not among the verilated ones.
-    #[error("unknown RTL top '{0}' (built tops: {1})")]
+    /// The requested top is not in [`tops::TOPS`].
+    #[error("unknown RTL top '{0}' (tops: {1})")]
     UnknownTop(String, String),
+    /// Verilating or compiling a top failed, or Verilator is missing.
+    #[error("cannot build the Verilated model of '{top}': {msg}")]
+    Build { top: String, msg: String },
     /// The top has no port of that name.
     #[error("top '{top}' has no port named '{port}'")]
     NoSuchPort { top: String, port: String },
@@ -181,9 +188,9 @@ fn numbered(base: &Path, n: usize) -> PathBuf {
 }
 
 impl Model {
-    /// Names of the tops this build contains.
+    /// Names of the tops the harness can build.
     pub fn tops() -> Vec<String> {
-        ffi::model_names()
+        tops::TOPS.iter().map(|t| t.name.to_string()).collect()
     }
 
     /// A new instance of `top`, clocked on `clk`, with waves if
@@ -196,18 +203,19 @@ impl Model {
         Model::with_options(top, &opts)
     }
 
-    /// A new instance of `top` with explicit options.
+    /// A new instance of `top` with explicit options. The first call for a
+    /// top (traced, when `opts.waves` is set, or not) in a process builds
+    /// it if the cache has no fresh build ([`cache::ensure`]).
     pub fn with_options(top: &str, opts: &ModelOptions) -> Result<Model, SimError> {
-        let tops = ffi::model_names();
-        if !tops.iter().any(|t| t == top) {
-            return Err(SimError::UnknownTop(top.to_string(), tops.join(", ")));
-        }
+        let spec = tops::Top::find(top)
+            .ok_or_else(|| SimError::UnknownTop(top.to_string(), Model::tops().join(", ")))?;
+        let lib = cache::ensure(spec, opts.waves.is_some())?;
         let rr = match opts.rand_reset {
             RandReset::Zeros => 0,
             RandReset::Ones => 1,
             RandReset::Random => 2,
         };
-        let inner = ffi::new_model(top, rr, opts.seed, opts.waves.is_some()).map_err(|e| {
+        let inner = ffi::new_model(&lib.to_string_lossy(), top, rr, opts.seed).map_err(|e| {
             SimError::Simulation {
                 top: top.to_string(),
                 cycles: 0,

@@ -1,0 +1,538 @@
+//! The model cache: each RTL top verilated and compiled into a shared
+//! object the first time it is asked for, and rebuilt only when a file it
+//! reads has changed.
+//!
+//! A variant is a [`Top`] with or without FST tracing (a traced build is
+//! asked for only when waves are). Its folder under the cache root
+//! ([`cache_root`]: `IVISNAV_MODEL_CACHE`, else `target/verilated/`) holds:
+//!
+//! - `obj/`: Verilator's output and objects, kept between builds so that
+//!   make recompiles only what changed (the Verilator runtime is compiled
+//!   once per folder);
+//! - `lib<name>-<key>.so`: the model, named by its key, never overwritten
+//!   in place (a process that has an older one loaded keeps it);
+//! - `stamp`: the key and the files the last build read, from Verilator's
+//!   dependency file `V<name>__ver.d`;
+//! - `build.log`: what Verilator and make printed.
+//!
+//! The key is a hash of the Verilator release, every flag, the shim's
+//! source and the content of every file the last build read; a model is
+//! fresh when the key recomputed from the files on disk matches the stamp.
+//! A new file can only join a top through an edit of a file it already
+//! reads, which changes the key. Builds of one variant are serialized by a
+//! lock file, so test threads and processes share one build.
+
+use std::collections::HashMap;
+use std::fs;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Instant;
+
+use crate::tops::{Top, RTL_DIRS};
+use crate::SimError;
+
+const SHIM: &str = include_str!("../cpp/model_shim.cpp");
+const ABI_H: &str = include_str!("../cpp/model_abi.h");
+
+/// Verilator's optimization, and the C++ optimization of its three classes
+/// of generated code (the defaults of verilated.mk are -Os).
+const VERILATOR_FLAGS: &[&str] = &["-O3", "--x-assign", "fast", "--x-initial", "fast"];
+const MAKE_OPT: &[&str] = &["OPT_FAST=-O2", "OPT_GLOBAL=-O2", "OPT_SLOW=-O1"];
+
+/// The repository root (`IVISNAV_ROOT`, else where this crate was built).
+pub fn repo_root() -> PathBuf {
+    std::env::var_os("IVISNAV_ROOT")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("IVISNAV_DEFAULT_ROOT")))
+}
+
+/// Where models are cached (`IVISNAV_MODEL_CACHE`, else `verilated/` in
+/// Cargo's target folder).
+pub fn cache_root() -> PathBuf {
+    std::env::var_os("IVISNAV_MODEL_CACHE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("IVISNAV_DEFAULT_CACHE")))
+}
+
+/// The Verilator binary (`VERILATOR`, else `verilator` on the PATH).
+pub fn verilator() -> String {
+    std::env::var("VERILATOR").unwrap_or_else(|_| "verilator".to_string())
+}
+
+fn build_err(top: &str, msg: impl Into<String>) -> SimError {
+    SimError::Build {
+        top: top.to_string(),
+        msg: msg.into(),
+    }
+}
+
+/// `verilator --version`, asked once per process.
+fn verilator_version() -> Result<String, String> {
+    static V: OnceLock<Result<String, String>> = OnceLock::new();
+    V.get_or_init(|| {
+        let bin = verilator();
+        let out = Command::new(&bin).arg("--version").output().map_err(|e| {
+            format!(
+                "cannot run `{bin}` ({e}). Install Verilator 5 (Debian: `bash ci/setup.sh`, \
+                 or apt-get install verilator zlib1g-dev) or set VERILATOR=/path/to/verilator"
+            )
+        })?;
+        if !out.status.success() {
+            return Err(format!("`{bin} --version` failed"));
+        }
+        Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
+    })
+    .clone()
+}
+
+/// 64-bit FNV-1a, enough to tell one build's inputs from another's.
+#[derive(Clone, Copy)]
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Fnv {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn bytes(&mut self, b: &[u8]) -> &mut Fnv {
+        // length first, so that ("ab", "c") and ("a", "bc") differ
+        for x in (b.len() as u64).to_le_bytes().iter().chain(b) {
+            self.0 ^= u64::from(*x);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        self
+    }
+    fn hex(&self) -> String {
+        format!("{:016x}", self.0)
+    }
+}
+
+/// The configuration part of a variant's key: everything but file content.
+fn config_hash(top: &Top, traced: bool, version: &str) -> Fnv {
+    let mut h = Fnv::new();
+    h.bytes(version.as_bytes())
+        .bytes(verilator().as_bytes())
+        .bytes(SHIM.as_bytes())
+        .bytes(ABI_H.as_bytes())
+        .bytes(top.module.as_bytes())
+        .bytes(top.file.as_bytes())
+        .bytes(&[u8::from(traced)]);
+    for f in VERILATOR_FLAGS.iter().chain(MAKE_OPT).chain(RTL_DIRS) {
+        h.bytes(f.as_bytes());
+    }
+    for (k, v) in top.params {
+        h.bytes(k.as_bytes()).bytes(v.as_bytes());
+    }
+    for f in top.flags {
+        h.bytes(f.as_bytes());
+    }
+    h
+}
+
+/// The key over the configuration and the current content of `deps`, or
+/// `None` if one of them can no longer be read.
+fn key(config: Fnv, root: &Path, deps: &[String]) -> Option<String> {
+    let mut h = config;
+    for d in deps {
+        let text = fs::read(root.join(d)).ok()?;
+        h.bytes(d.as_bytes()).bytes(&text);
+    }
+    Some(h.hex())
+}
+
+/// A variant's stamp: its key, its library's file name and the files read.
+struct Stamp {
+    key: String,
+    lib: String,
+    deps: Vec<String>,
+}
+
+impl Stamp {
+    fn read(path: &Path) -> Option<Stamp> {
+        let text = fs::read_to_string(path).ok()?;
+        let mut lines = text.lines();
+        let key = lines.next()?.strip_prefix("key ")?.to_string();
+        let lib = lines.next()?.strip_prefix("lib ")?.to_string();
+        let deps = lines
+            .filter_map(|l| l.strip_prefix("dep "))
+            .map(str::to_string)
+            .collect();
+        Some(Stamp { key, lib, deps })
+    }
+
+    fn text(&self) -> String {
+        let mut s = format!("key {}\nlib {}\n", self.key, self.lib);
+        for d in &self.deps {
+            s.push_str("dep ");
+            s.push_str(d);
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The library of a fresh build of the variant in `dir`, if there is one.
+fn fresh(dir: &Path, config: Fnv, root: &Path) -> Option<PathBuf> {
+    let stamp = Stamp::read(&dir.join("stamp"))?;
+    let lib = dir.join(&stamp.lib);
+    (key(config, root, &stamp.deps)? == stamp.key && lib.is_file()).then_some(lib)
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, and only
+/// if the content differs (an unchanged file keeps its time, so make does
+/// not rebuild what depends on it).
+fn write_if_changed(path: &Path, text: &str) -> std::io::Result<()> {
+    if fs::read_to_string(path).is_ok_and(|t| t == text) {
+        return Ok(());
+    }
+    let tmp = path.with_extension("tmp");
+    fs::write(&tmp, text)?;
+    fs::rename(&tmp, path)
+}
+
+/// The shared object of `top` (traced or not), built if it is missing or
+/// stale. Safe to call from many threads and processes at once.
+pub fn ensure(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
+    /// Per variant: its library, once this process has checked or built it.
+    type Slot = Arc<Mutex<Option<PathBuf>>>;
+    static MEMO: OnceLock<Mutex<HashMap<(String, bool), Slot>>> = OnceLock::new();
+    let slot = {
+        let mut memo = MEMO
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        memo.entry((top.name.to_string(), traced))
+            .or_default()
+            .clone()
+    };
+    // one check per variant and process; other threads wait for it
+    let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(lib) = slot.as_ref() {
+        return Ok(lib.clone());
+    }
+    let lib = ensure_uncached(top, traced)?;
+    *slot = Some(lib.clone());
+    Ok(lib)
+}
+
+fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
+    let version = verilator_version().map_err(|m| build_err(top.name, m))?;
+    let root = repo_root();
+    let config = config_hash(top, traced, &version);
+    let variant = if traced {
+        format!("{}+trace", top.name)
+    } else {
+        top.name.to_string()
+    };
+    let dir = cache_root().join(variant);
+    if let Some(lib) = fresh(&dir, config, &root) {
+        return Ok(lib);
+    }
+    fs::create_dir_all(&dir)
+        .map_err(|e| build_err(top.name, format!("cannot create {}: {e}", dir.display())))?;
+    let lock = fs::File::create(dir.join("lock")).map_err(|e| {
+        build_err(
+            top.name,
+            format!("cannot create the lock in {}: {e}", dir.display()),
+        )
+    })?;
+    lock.lock()
+        .map_err(|e| build_err(top.name, format!("cannot lock {}: {e}", dir.display())))?;
+    // another process may have built it while this one waited
+    if let Some(lib) = fresh(&dir, config, &root) {
+        return Ok(lib);
+    }
+    let t0 = Instant::now();
+    let lib = build(top, traced, &root, &dir, config)?;
+    eprintln!(
+        "ivisnav-sim: built {}{} in {:.1} s ({})",
+        top.name,
+        if traced { " (traced)" } else { "" },
+        t0.elapsed().as_secs_f64(),
+        lib.display()
+    );
+    Ok(lib)
+}
+
+/// Runs `cmd`, appending its output to `log`; on failure, the error quotes
+/// the log's last lines.
+fn run(top: &Top, what: &str, cmd: &mut Command, log: &Path) -> Result<(), SimError> {
+    let out = cmd
+        .output()
+        .map_err(|e| build_err(top.name, format!("cannot run {what}: {e}")))?;
+    let mut f = fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(log)
+        .map_err(|e| build_err(top.name, format!("cannot write {}: {e}", log.display())))?;
+    let _ = writeln!(f, "$ {cmd:?}");
+    let _ = f.write_all(&out.stdout);
+    let _ = f.write_all(&out.stderr);
+    if out.status.success() {
+        return Ok(());
+    }
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+    let tail: Vec<&str> = text.lines().rev().take(30).collect();
+    let tail: Vec<&str> = tail.into_iter().rev().collect();
+    Err(build_err(
+        top.name,
+        format!(
+            "{what} failed ({}); full log in {}:\n{}",
+            out.status,
+            log.display(),
+            tail.join("\n")
+        ),
+    ))
+}
+
+fn build(
+    top: &Top,
+    traced: bool,
+    root: &Path,
+    dir: &Path,
+    config: Fnv,
+) -> Result<PathBuf, SimError> {
+    let io = |what: &str, p: &Path, e: std::io::Error| {
+        build_err(top.name, format!("cannot {what} {}: {e}", p.display()))
+    };
+    let obj = dir.join("obj");
+    fs::create_dir_all(&obj).map_err(|e| io("create", &obj, e))?;
+    let log = dir.join("build.log");
+    let _ = fs::remove_file(&log);
+    let shim = dir.join("model_shim.cpp");
+    write_if_changed(&shim, SHIM).map_err(|e| io("write", &shim, e))?;
+    let abi = dir.join("model_abi.h");
+    write_if_changed(&abi, ABI_H).map_err(|e| io("write", &abi, e))?;
+    let prefix = format!("V{}", top.name);
+    let so = format!("lib{}.so", top.name);
+
+    // 1. verilate (the C++ and its makefile; no compile yet). Verilator
+    // rewrites every output; a file whose content it did not change gets its
+    // old time back, so make recompiles only what the edit changed (and the
+    // runtime objects, which depend on the makefile, not at all).
+    let before = snapshot(&obj);
+    let mut cmd = Command::new(verilator());
+    cmd.current_dir(root)
+        .args(["--cc", "--exe"])
+        .args(VERILATOR_FLAGS)
+        .arg("--prefix")
+        .arg(&prefix)
+        .arg("--top-module")
+        .arg(top.module)
+        .arg("-Mdir")
+        .arg(&obj)
+        .arg("-o")
+        .arg(&so)
+        // every symbol hidden but the shim's one export; each model keeps
+        // its own runtime (-Bsymbolic binds its references to itself)
+        .args(["-CFLAGS", "-fPIC -fvisibility=hidden"])
+        .args(["-LDFLAGS", "-shared -Wl,-Bsymbolic"]);
+    if traced {
+        cmd.arg("--trace-fst");
+    }
+    for d in RTL_DIRS {
+        cmd.arg("-y").arg(d);
+    }
+    for (k, v) in top.params {
+        cmd.arg(format!("-G{k}={v}"));
+    }
+    cmd.args(top.flags).arg(top.file).arg(&shim);
+    run(top, "verilator", &mut cmd, &log)?;
+    restore_times(&obj, &before);
+
+    // 2. the port table, from the model's header
+    let header = obj.join(format!("{prefix}.h"));
+    let text = fs::read_to_string(&header).map_err(|e| io("read", &header, e))?;
+    let ports = parse_ports(&text);
+    if ports.is_empty() {
+        return Err(build_err(
+            top.name,
+            format!("{}: no ports found", header.display()),
+        ));
+    }
+    let mut gen = format!(
+        "// Generated by harness/sim/src/cache.rs: do not edit.\n#pragma once\n\
+         #include \"{prefix}.h\"\n#define IVM_TOP {prefix}\n#define IVM_NAME \"{}\"\n\
+         #define IVM_PORTS(X) \\\n",
+        top.name
+    );
+    for p in &ports {
+        gen.push_str(&format!("    X({}, {}, {}) \\\n", p.0, p.1, i32::from(p.2)));
+    }
+    gen.push('\n');
+    let ports_h = dir.join("ports_gen.h");
+    write_if_changed(&ports_h, &gen).map_err(|e| io("write", &ports_h, e))?;
+
+    // 3. compile and link, all cores
+    let jobs = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let mut make = Command::new("make");
+    make.current_dir(&obj)
+        .arg("-f")
+        .arg(format!("{prefix}.mk"))
+        .arg(format!("-j{jobs}"))
+        .args(MAKE_OPT)
+        .arg(&so)
+        .env_remove("MAKEFLAGS")
+        .env_remove("MFLAGS");
+    run(top, "make", &mut make, &log)?;
+
+    // 4. install under the key, then the stamp
+    let ver_d = obj.join(format!("{prefix}__ver.d"));
+    let deps_text = fs::read_to_string(&ver_d).map_err(|e| io("read", &ver_d, e))?;
+    let deps = parse_deps(&deps_text, root);
+    let key = key(config, root, &deps)
+        .ok_or_else(|| build_err(top.name, "a file of the build vanished during it"))?;
+    let name = format!("lib{}-{key}.so", top.name);
+    let built = obj.join(&so);
+    let tmp = dir.join(format!("{name}.tmp"));
+    fs::copy(&built, &tmp).map_err(|e| io("copy", &built, e))?;
+    let lib = dir.join(&name);
+    fs::rename(&tmp, &lib).map_err(|e| io("install", &lib, e))?;
+    if let Ok(entries) = fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let n = e.file_name().to_string_lossy().into_owned();
+            if n.starts_with(&format!("lib{}-", top.name)) && n.ends_with(".so") && n != name {
+                // a process that has it loaded keeps its mapping
+                let _ = fs::remove_file(e.path());
+            }
+        }
+    }
+    let stamp = Stamp {
+        key,
+        lib: name,
+        deps,
+    };
+    write_if_changed(&dir.join("stamp"), &stamp.text()).map_err(|e| io("write", dir, e))?;
+    Ok(lib)
+}
+
+/// Content hash and modification time of every file in `dir`.
+fn snapshot(dir: &Path) -> HashMap<PathBuf, (u64, std::time::SystemTime)> {
+    let mut m = HashMap::new();
+    for e in fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        let (Ok(meta), Ok(text)) = (e.metadata(), fs::read(&p)) else {
+            continue;
+        };
+        if let Ok(t) = meta.modified() {
+            m.insert(p, (Fnv::new().bytes(&text).0, t));
+        }
+    }
+    m
+}
+
+/// Gives every file of `dir` whose content is as in `before` its old time.
+fn restore_times(dir: &Path, before: &HashMap<PathBuf, (u64, std::time::SystemTime)>) {
+    for (p, (h, t)) in snapshot(dir) {
+        if let Some(&(h0, t0)) = before.get(&p) {
+            if h0 == h && t0 != t {
+                if let Ok(f) = fs::File::options().write(true).open(&p) {
+                    let _ = f.set_modified(t0);
+                }
+            }
+        }
+    }
+}
+
+/// The Verilog files a build read, from Verilator's `V<name>__ver.d`
+/// (`outputs : inputs`), relative to the repo root.
+fn parse_deps(text: &str, root: &Path) -> Vec<String> {
+    let mut deps: Vec<String> = text
+        .split_once(':')
+        .map_or("", |(_, inputs)| inputs)
+        .split_whitespace()
+        .filter(|d| [".v", ".sv", ".vh", ".svh"].iter().any(|e| d.ends_with(e)))
+        .map(|d| {
+            Path::new(d)
+                .strip_prefix(root)
+                .map_or_else(|_| d.to_string(), |p| p.to_string_lossy().into_owned())
+        })
+        .collect();
+    deps.sort();
+    deps.dedup();
+    deps
+}
+
+/// The ports of a Verilated header: `VL_IN8(&clk,0,0);`-style lines, as
+/// (name, bits, input).
+fn parse_ports(text: &str) -> Vec<(String, u32, bool)> {
+    let mut ports = Vec::new();
+    for line in text.lines() {
+        let l = line.trim();
+        let (input, rest) = if let Some(r) = l.strip_prefix("VL_IN") {
+            (true, r)
+        } else if let Some(r) = l.strip_prefix("VL_OUT") {
+            (false, r)
+        } else {
+            continue;
+        };
+        let Some(open) = rest.find("(&") else {
+            continue;
+        };
+        let args: Vec<&str> = rest[open + 2..]
+            .trim_end_matches(';')
+            .trim_end_matches(')')
+            .split(',')
+            .map(str::trim)
+            .collect();
+        let (Some(name), Some(msb), Some(lsb)) = (args.first(), args.get(1), args.get(2)) else {
+            continue;
+        };
+        let (Ok(msb), Ok(lsb)) = (msb.parse::<u32>(), lsb.parse::<u32>()) else {
+            continue;
+        };
+        ports.push((name.to_string(), msb - lsb + 1, input));
+    }
+    ports
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deps_are_the_verilog_inputs_relative_to_the_root() {
+        let d = "/r/obj/Vx.cpp /r/obj/Vx.h : /usr/bin/verilator_bin /r/rtl/b.v rtl/a.v /r/rtl/b.v";
+        assert_eq!(parse_deps(d, Path::new("/r")), ["rtl/a.v", "rtl/b.v"]);
+    }
+
+    #[test]
+    fn ports_are_read_from_the_header() {
+        let h = "  VL_IN8(&clk,0,0);\n  VL_OUTW(&o_x,383,0,12);\n  VL_IN64(&i_q,63,0);\n int x;";
+        assert_eq!(
+            parse_ports(h),
+            [
+                ("clk".to_string(), 1, true),
+                ("o_x".to_string(), 384, false),
+                ("i_q".to_string(), 64, true)
+            ]
+        );
+    }
+
+    #[test]
+    fn key_follows_content_and_configuration() {
+        let dir = std::env::temp_dir().join(format!("ivisnav-key-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("a.v"), "module a; endmodule\n").unwrap();
+        let t = &crate::tops::TOPS[0];
+        let c = config_hash(t, false, "Verilator 5.006");
+        let deps = vec!["a.v".to_string()];
+        let k1 = key(c, &dir, &deps).unwrap();
+        assert_eq!(key(c, &dir, &deps).unwrap(), k1);
+        assert_ne!(
+            key(config_hash(t, true, "Verilator 5.006"), &dir, &deps).unwrap(),
+            k1
+        );
+        assert_ne!(
+            key(config_hash(t, false, "Verilator 5.048"), &dir, &deps).unwrap(),
+            k1
+        );
+        fs::write(dir.join("a.v"), "module a; wire w; endmodule\n").unwrap();
+        assert_ne!(key(c, &dir, &deps).unwrap(), k1);
+        fs::remove_file(dir.join("a.v")).unwrap();
+        assert_eq!(key(c, &dir, &deps), None);
+        let _ = fs::remove_dir_all(&dir);
+    }
+}
