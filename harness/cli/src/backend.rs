@@ -10,6 +10,7 @@ use ivisnav_model::core_model::CoreParams;
 use ivisnav_model::driver::{DriverError, Estimator};
 use ivisnav_model::model_device::{DeviceError, ModelDevice};
 use ivisnav_sim::axil::{AxiConfig, AxiError, AxiLiteMaster};
+use ivisnav_sim::tops;
 
 /// Which core to drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -56,24 +57,15 @@ impl RegisterBus for AnyBus {
     }
 }
 
-/// The Verilated top for a beacon count: the smallest build with at least
-/// `n` rows (the driver pads a smaller problem with zero-weight rows, which
-/// leaves its solution unchanged).
+/// The Verilated top for a beacon count ([`tops::full_top`]).
 pub fn rtl_top(n: usize) -> Option<&'static str> {
-    match n {
-        6 => Some("ivisnav_top"),
-        7 | 8 => Some("ivisnav_top_n8"),
-        _ => None,
-    }
+    tops::full_top(n)
 }
 
-/// The build N that runs `n` beacons: the RTL builds' (6, or 8 for 7 and
-/// 8), else `n` itself (the model takes any N).
+/// The build N that runs `n` beacons: the RTL builds' ([`tops::build_n`]:
+/// 6, or 8 for 7 and 8), else `n` itself (the model takes any N).
 pub fn build_n(n: usize) -> usize {
-    match n {
-        7 | 8 => 8,
-        n => n,
-    }
+    tops::build_n(n).unwrap_or(n)
 }
 
 /// Opens a backend for `n` beacons and identifies the core. The model

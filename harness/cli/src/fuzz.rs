@@ -94,7 +94,7 @@ use ivisnav_model::quantize::{self, Scaled};
 use ivisnav_model::sensor::Problem;
 use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
 use ivisnav_sim::datapath::Datapath;
-use ivisnav_sim::{Model, ModelOptions};
+use ivisnav_sim::{tops, Model, ModelOptions};
 
 /// Default `--out`.
 pub const DEFAULT_OUT: &str = "ivisnav-fuzz";
@@ -284,14 +284,16 @@ impl TopKind {
             .find(|k| k.name() == s)
     }
 
-    /// The Verilated top of this kind for a build's N (6 or 8).
+    /// The Verilated top of this kind for a build's N ([`tops::full_top`],
+    /// [`tops::datapath_top`]). A case's build N is 6 or 8 by construction;
+    /// another would name no top, and opening it would fail with
+    /// `SimError::UnknownTop`.
     pub fn top(self, n: usize) -> &'static str {
-        match (self, n == 6) {
-            (TopKind::Full, true) => "ivisnav_top",
-            (TopKind::Full, false) => "ivisnav_top_n8",
-            (TopKind::Datapath, true) => "ivisnav_core",
-            (TopKind::Datapath, false) => "ivisnav_core_n8",
-        }
+        let pick = match self {
+            TopKind::Full => tops::full_top,
+            TopKind::Datapath => tops::datapath_top,
+        };
+        pick(n).unwrap_or("no-top-for-this-n")
     }
 }
 

@@ -36,10 +36,9 @@ use crate::SimError;
 const SHIM: &str = include_str!("../cpp/model_shim.cpp");
 const ABI_H: &str = include_str!("../cpp/model_abi.h");
 
-/// Verilator's optimization, and the C++ optimization of its three classes
-/// of generated code (the defaults of verilated.mk are -Os).
+/// Verilator's own optimization and X policy, for every top (a top's
+/// flags come after these and override them).
 const VERILATOR_FLAGS: &[&str] = &["-O3", "--x-assign", "fast", "--x-initial", "fast"];
-const MAKE_OPT: &[&str] = &["OPT_FAST=-O2", "OPT_GLOBAL=-O2", "OPT_SLOW=-O1"];
 
 /// The repository root (`IVISNAV_ROOT`, else where this crate was built).
 pub fn repo_root() -> PathBuf {
@@ -118,7 +117,7 @@ fn config_hash(top: &Top, traced: bool, version: &str) -> Fnv {
         .bytes(top.module.as_bytes())
         .bytes(top.file.as_bytes())
         .bytes(&[u8::from(traced)]);
-    for f in VERILATOR_FLAGS.iter().chain(MAKE_OPT).chain(RTL_DIRS) {
+    for f in VERILATOR_FLAGS.iter().chain(top.cxx_opt).chain(RTL_DIRS) {
         h.bytes(f.as_bytes());
     }
     for (k, v) in top.params {
@@ -372,7 +371,7 @@ fn build(
         .arg("-f")
         .arg(format!("{prefix}.mk"))
         .arg(format!("-j{jobs}"))
-        .args(MAKE_OPT)
+        .args(top.cxx_opt)
         .arg(&so)
         .env_remove("MAKEFLAGS")
         .env_remove("MFLAGS");

@@ -17,13 +17,9 @@ use crate::{Model, ModelOptions, Port, SimError};
 /// Clock cycles a run may take before it is reported as hung.
 pub const MAX_CYCLES: u64 = 5000;
 
-/// The datapath top for a build's N.
+/// The datapath top for a build's N ([`crate::tops::datapath_top`]).
 pub fn top_for(n: usize) -> Option<&'static str> {
-    match n {
-        6 => Some("ivisnav_core"),
-        8 => Some("ivisnav_core_n8"),
-        _ => None,
-    }
+    crate::tops::datapath_top(n)
 }
 
 /// One datapath instance.

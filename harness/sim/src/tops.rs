@@ -22,7 +22,19 @@ pub struct Top {
     pub params: &'static [(&'static str, &'static str)],
     /// Extra Verilator flags.
     pub flags: &'static [&'static str],
+    /// C++ optimization of the generated code: make variables of
+    /// verilated.mk ([`CXX_SIM`] or [`CXX_QUICK`]).
+    pub cxx_opt: &'static [&'static str],
 }
+
+/// For tops that simulate many cycles: the fastest simulation (the
+/// defaults of verilated.mk are -Os).
+pub const CXX_SIM: &[&str] = &["OPT_FAST=-O2", "OPT_GLOBAL=-O2", "OPT_SLOW=-O1"];
+
+/// For a top whose C++ is large and whose runs are short: the coverage
+/// build is 25 MB of C++; at -O1 it compiles in 60 s instead of about 170 s
+/// and runs `tests/coverage.rs` in 2.3 s (at -O0: 47 s and 20 s).
+pub const CXX_QUICK: &[&str] = &["OPT_FAST=-O1", "OPT_GLOBAL=-O1", "OPT_SLOW=-O0"];
 
 /// Randomized initial state (`RandReset::Random` at run time): every
 /// variable the RTL does not reset starts from the model's seed, and X
@@ -42,6 +54,7 @@ const fn top(
         file,
         params,
         flags,
+        cxx_opt: CXX_SIM,
     }
 }
 
@@ -109,13 +122,16 @@ pub const TOPS: &[Top] = &[
     ),
     // Coverage build (`ivisnav coverage`): line and toggle coverage points,
     // read out with Model::write_coverage. N = 6 only.
-    top(
-        "ivisnav_top_cov",
-        "ivisnav_top",
-        "rtl/core/ivisnav_top.v",
-        &[],
-        &["--coverage-line", "--coverage-toggle"],
-    ),
+    Top {
+        cxx_opt: CXX_QUICK,
+        ..top(
+            "ivisnav_top_cov",
+            "ivisnav_top",
+            "rtl/core/ivisnav_top.v",
+            &[],
+            &["--coverage-line", "--coverage-toggle"],
+        )
+    },
     top(
         "sim_probe_xrand",
         "sim_probe_tb",
