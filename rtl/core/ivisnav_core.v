@@ -41,8 +41,8 @@ module ivisnav_core #(
     input  wire [N*32-1:0]    i_y_flat,   // y[i] at [i*32 +: 32]
     output reg                o_busy,     // a run is in progress
     output reg                o_done,     // one-cycle pulse: results valid
-    output reg  [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
-    output reg  [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
+    output wire [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
+    output wire [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
     output reg  [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
     output reg  [7:0]         o_passes,   // solve passes applied
     output wire [3:0]         o_state     // sequencer state (debug, coverage)
@@ -85,77 +85,19 @@ module ivisnav_core #(
     reg           running;         // issuing terms / conversions this phase
 
     // ------------------------------------------------------------------
-    // Stored intermediate words
+    // Words shared by the stages
     // ------------------------------------------------------------------
-    // G[i][c] at word i*7+c of g_w; [A | b][j][l] at word j*7+l of ab_w
-    // (l = 6 is b). Each word has one source (its column of the
-    // array) and a row enable, so the captures below are plain registers.
-    // word views for variable-index reads (word multiplexers, not shifters)
-    wire [47:0] g_w  [0:N*NC-1];
-    wire [47:0] ab_w [0:6*NC-1];
-    reg  [47:0] x   [0:5];
-    reg  [47:0] dx  [0:5];
-    wire [47:0] r_blk [0:5];       // the residual in block fixed point (BLK)
-    wire [RW-1:0] r [0:5];         // the residual, held by matvec_mac
+    wire [N*NC*48-1:0] g_flat;     // G[i][c] at word NC i + c; P_fx in words 0..20
+    wire [6*NC*48-1:0] ab_flat;    // [A | b][j][l] at word NC j + l (l = 6 is b)
+    wire [47:0]     ab_w [0:6*NC-1];  // its word view (a word multiplexer per read)
+    wire [6*48-1:0] x_flat;        // x (core_x_update)
+    wire [6*48-1:0] x_new_flat;    // x + dx, saturated
+    wire [5:0]      x_new_sat;
+    wire [RW-1:0]   r [0:5];       // the residual, held by matvec_mac
 
-    // ------------------------------------------------------------------
-    // Input accessors
-    // ------------------------------------------------------------------
-    // The flat input buses are split into word arrays once, so that every
-    // variable-index read below is a word multiplexer (a bit-offset select
-    // on the flat bus would synthesize into a barrel shifter per read).
-    wire [31:0] h_w [0:N*6-1];
-    wire [31:0] w_w [0:N*N-1];
-    wire [31:0] y_w [0:N-1];
     genvar gi;
-    generate
-        for (gi = 0; gi < N * 6; gi = gi + 1) begin : g_hw
-            assign h_w[gi] = i_h_flat[gi*32 +: 32];
-        end
-        for (gi = 0; gi < N * N; gi = gi + 1) begin : g_ww
-            assign w_w[gi] = i_w_flat[gi*32 +: 32];
-        end
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_yw
-            assign y_w[gi] = i_y_flat[gi*32 +: 32];
-        end
-    endgenerate
-    // W[ci][ck] and y[ck], P1's operands (word multiplexers; wires, not
-    // functions: a function reading w_w in a continuous assignment would
-    // not be re-evaluated when W changes under Icarus)
-    wire [2*CW-1:0] w_idx = ci * N[CW-1:0] + {{CW{1'b0}}, ck};
-    wire [31:0]     w_sel = w_w[{{(32-2*CW){1'b0}}, w_idx}];
-    wire [31:0]     y_sel = y_w[{24'd0, ck}];
-    // W is diagonal when every word above the diagonal (the triangle the
-    // core reads) is zero: P1 then issues only the diagonal term of each
-    // row, which gives the same exact sums in N instead of N^2 cycles
-    wire [N*N-1:0] w_upper_nz;
-    generate
-        for (gi = 0; gi < N * N; gi = gi + 1) begin : g_wnz
-            if ((gi % N) > (gi / N)) begin : g_up
-                assign w_upper_nz[gi] = |w_w[gi];
-            end else begin : g_lo
-                assign w_upper_nz[gi] = 1'b0;
-            end
-        end
-    endgenerate
-    wire w_is_diag = ~|w_upper_nz;
-    reg  w_diag;                   // latched at START
-
-    function [47:0] sx32(input [31:0] v);
-        sx32 = {{16{v[31]}}, v};
-    endfunction
-    // round half up and keep 48 bits: floor(v / 2^s + 1/2)
-    // (only the low 48 bits of the shifted sum are kept: the caller's bound
-    // guarantees the rounded value fits)
-    function [47:0] rhu(input [RW-1:0] v, input integer s);
-        /* verilator lint_off UNUSEDSIGNAL */
-        reg [RW-1:0] t;
-        /* verilator lint_on UNUSEDSIGNAL */
-        begin
-            t   = $signed(v + ({{(RW-1){1'b0}}, 1'b1} << (s - 1))) >>> s;
-            rhu = t[47:0];
-        end
-    endfunction
+    reg  w_diag;                   // W is diagonal this run (latched at START)
+    wire w_is_diag;
 
     // ==================================================================
     // MAC array
@@ -185,43 +127,16 @@ module ivisnav_core #(
         .i_last(arr_last), .i_a(arr_a), .i_b(arr_b), .o_valid(m_ovalid), .o_acc(m_acc));
 
     // ------------------------------------------------------------------
-    // Row captures of P1 (G) and P2 ([A | b]), rounded half up
+    // Row captures of P1 (G) and P2 ([A | b]), rounded half up; G's first
+    // 21 words also hold P_fx after INV (core_row_store.v)
     // ------------------------------------------------------------------
-    // G is dead after P2, so its first 21 words also hold P_fx, P in block
-    // fixed point (PC writes them after INV, PC_LANES per cycle: step m
-    // gives words PC_LANES m .. PC_LANES m + PC_LANES - 1): pfx[k] is g_w[k].
     // PC converts PC_LANES entries of P per cycle on as many fp2fix units
     // (core_model::latency: PC_STEPS + 4 cycles). Each lane costs about 175
     // FF; seven lanes (4 cycles less) measured 15329 FF, above the paper's
     // 14968, so three it is
     localparam integer PC_LANES = 3;
-    localparam integer PC_STEPS = (21 + PC_LANES - 1) / PC_LANES;   // 7
-    // Pass 0's MV starts before PC has written all of P_fx: its term l
-    // reads column l of P, which is row l of the upper triangle and the
-    // rows above it (words up to pc_need(l) - 1), in the l-th cycle after
-    // its start. PC writes one step (PC_LANES words) per cycle, so MV may
-    // start once PC_K steps are written, PC_K = max_l (step of word
-    // pc_need(l) - 1) - l + 1 (3 for three lanes; a simulation check below)
-    function integer pc_need(input integer l);   // 6 + 5 + ... + (6 - l)
-        pc_need = (l + 1) * 6 - (l * (l + 1)) / 2;
-    endfunction
-    function integer pc_last_step(input integer l, input integer lanes);
-        pc_last_step = (pc_need(l) - 1) / lanes;   // the step writing word pc_need(l) - 1
-    endfunction
-    // (elaboration only: left out of line and branch coverage)
-    /* verilator coverage_off */
-    function integer pc_k_of(input integer lanes);
-        integer l, v;
-        begin
-            pc_k_of = 1;
-            for (l = 0; l < 6; l = l + 1) begin
-                v = pc_last_step(l, lanes) - l + 1;
-                if (v > pc_k_of) pc_k_of = v;
-            end
-        end
-    endfunction
-    /* verilator coverage_on */
-    localparam integer PC_K = pc_k_of(PC_LANES);
+    // Pass 0's MV starts before PC has written all of P_fx: u_pcol's
+    // o_ready tells when (core_p_collect.v)
     // P2 issues right after P1's last term, so G's last rows come out of
     // the array while P2 runs: the first N sums of a run are G's rows
     // (g_phase), the next 6 [A | b]'s
@@ -230,203 +145,81 @@ module ivisnav_core #(
     wire ab_we = (state == S_P2) && m_ovalid && !g_phase;
     wire        pc_wb;                  // PC results this cycle (step pc_wb_step)
     wire [2:0]  pc_wb_step;
-    wire [47:0] pc_wb_val [0:PC_LANES-1];
-    genvar gr, gc;
+    wire [PC_LANES*48-1:0] pc_wb_flat;
+    core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .LANES(PC_LANES))
+        u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we), .i_row(cr),
+        .i_pfx_we(pc_wb), .i_pfx_step(pc_wb_step), .i_pfx(pc_wb_flat),
+        .o_g_flat(g_flat), .o_ab_flat(ab_flat));
     generate
-        for (gc = 0; gc < NC; gc = gc + 1) begin : g_cap_col
-            wire [47:0] g_val  = rhu(m_acc[gc*RW +: RW], G_SH);
-            wire [47:0] ab_val = rhu(m_acc[gc*RW +: RW], A_SH);
-            for (gr = 0; gr < N; gr = gr + 1) begin : g_cap_g
-                localparam integer GW = gr * NC + gc;   // word index
-                localparam integer GS = GW / PC_LANES;  // its PC step (GW < 21)
-                reg [47:0] q;
-                if (GW < 21) begin : g_pfx
-                    always @(posedge i_clk)
-                        if (g_we && cr == gr) q <= g_val;
-                        else if (pc_wb && pc_wb_step == GS[2:0]) q <= pc_wb_val[GW % PC_LANES];
-                end else begin : g_only
-                    always @(posedge i_clk)
-                        if (g_we && cr == gr) q <= g_val;
-                end
-                assign g_w[GW] = q;
-            end
-            for (gr = 0; gr < 6; gr = gr + 1) begin : g_cap_ab
-                reg [47:0] q;
-                always @(posedge i_clk)
-                    if (ab_we && cr == gr) q <= ab_val;
-                assign ab_w[gr*NC + gc] = q;
-            end
+        for (gi = 0; gi < 6 * NC; gi = gi + 1) begin : g_abw
+            assign ab_w[gi] = ab_flat[gi*48 +: 48];
         end
     endgenerate
 
     // ------------------------------------------------------------------
-    // Operand selection networks. Each is a small multiplexer over one
-    // index (row ck, or column ck) per column/row, instead of a full
-    // multiplexer over a whole matrix per operand:
-    //   hsel[c] = H[ck][c]   (P1 operand b_c)
-    //   gsel[c] = G[ck][c]   (P2 operand b_c)
-    // and the transpose stage for P2's broadcast operand a = H^T[ci][ck]
+    // The sequencer's terms: P1 row ci, term ck (a = W[ci][ck], b = [H |
+    // y][ck]; a diagonal W: ck = ci only); P2 row ci, term ck (a =
+    // H[ck][ci], b = G[ck])
     // ------------------------------------------------------------------
-    wire [31:0] hsel [0:5];
-    wire [47:0] gsel [0:NC-1];
-    wire [31:0] h_t;
+    core_p1p2_terms #(.N(N), .NC(NC), .CW(CW)) u_terms (.i_h_flat(i_h_flat),
+        .i_w_flat(i_w_flat), .i_y_flat(i_y_flat), .i_g_flat(g_flat),
+        .i_p1(state == S_P1), .i_p2((state == S_P2) && running), .i_w_diag(w_diag),
+        .i_row(ci), .i_term(ck), .o_valid(m_valid), .o_first(m_first), .o_last(m_last),
+        .o_a(m_a), .o_b(m_b), .o_w_is_diag(w_is_diag));
 
-    transpose #(.ROWS(N), .COLS(6), .W(32), .IW(CW)) u_transpose (
-        .i_m_flat(i_h_flat), .i_row(ci), .i_col(ck), .o_word(h_t));
-    genvar sc, sr;
-    generate
-        for (sc = 0; sc < 6; sc = sc + 1) begin : g_hsel
-            wire [31:0] col [0:N-1];
-            for (sr = 0; sr < N; sr = sr + 1) begin : g_r
-                assign col[sr] = h_w[sr*6 + sc];
-            end
-            assign hsel[sc] = col[ck[$clog2(N)-1:0]];
-        end
-        for (sc = 0; sc < NC; sc = sc + 1) begin : g_gsel
-            wire [47:0] col [0:N-1];
-            for (sr = 0; sr < N; sr = sr + 1) begin : g_r
-                assign col[sr] = g_w[sr*NC + sc];
-            end
-            assign gsel[sc] = col[ck[$clog2(N)-1:0]];
-        end
-    endgenerate
-
-    // the sequencer's term of this cycle: P1 row ci, term ck (a = W[ci][ck],
-    // b = [H | y][ck]); P2 row ci, term ck (a = H[ck][ci], b = G[ck])
-    wire iss_p1 = (state == S_P1);
-    wire iss_p2 = (state == S_P2) && running;
-    assign m_valid = iss_p1 || iss_p2;
-    assign m_first = (iss_p1 && w_diag) || (ck == 8'd0);
-    assign m_last  = (iss_p1 && w_diag) || (ck == NM1);
-    assign m_a     = iss_p1 ? sx32(w_sel) : sx32(h_t);
-    generate
-        for (sc = 0; sc < 6; sc = sc + 1) begin : g_mb
-            assign m_b[sc*48 +: 48] = iss_p1 ? sx32(hsel[sc]) : gsel[sc];
-        end
-    endgenerate
-    assign m_b[6*48 +: 48] = iss_p1 ? sx32(y_sel) : gsel[6];
-
-    // ------------------------------------------------------------------
-    // x + dx, saturating: UPD's update, and the x that the next pass's
-    // residual reads while DXS still runs (its term l is issued in the
-    // cycle dx_l is written, with dx_l taken from DXS's last stage: see
-    // mv_start)
-    // ------------------------------------------------------------------
-    wire [47:0] x_new [0:5];
-    wire [5:0]  x_new_sat;
-    // DXS's last stage (declared here for x_new): with dxs_v2 it writes
-    // dx[dxs_tag2] = dxs_r at this cycle's edge
-    reg         dxs_v2;
-    reg  [2:0]  dxs_tag2;
-    reg  [47:0] dxs_r;
-    generate
-        for (gi = 0; gi < 6; gi = gi + 1) begin : g_xnew
-            wire [47:0] dxv = (dxs_v2 && dxs_tag2 == gi) ? dxs_r : dx[gi];
-            wire [48:0] sum = {x[gi][47], x[gi]} + {dxv[47], dxv};
-            assign x_new_sat[gi] = (sum[48] != sum[47]);
-            assign x_new[gi]     = !x_new_sat[gi] ? sum[47:0]
-                                 : sum[48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
-        end
-    endgenerate
+    // DXS's result: with dxs_v2 it writes dx[dxs_tag2] = dxs_r at this
+    // cycle's edge
+    wire        dxs_v2;
+    wire [2:0]  dxs_tag2;
+    wire [47:0] dxs_r;
 
     // ==================================================================
-    // Residual stage: r = (b << X_FRAC) - A x on the array
+    // RES (r = (b << X_FRAC) - A x_new) and MV (acc = P_fx r_blk) on the
+    // array; r holds the residual until MV's sums replace it
     // ==================================================================
-    wire [6*6*48-1:0] mv_m;        // A[j][l], l < 6 (b is column 6 of ab_w)
-    wire [6*48-1:0]   mv_v;        // x
-    wire [6*RW-1:0]   mv_base;     // b_j << X_FRAC, sign-extended
-    wire [6*RW-1:0]   mv_r;
     wire              mv_start, mv_load, mv_done;
+    wire [6*RW-1:0]   mv_r;
+    wire [6*48-1:0]   r_blk_flat;
     /* verilator lint_off UNUSEDSIGNAL */
     wire              mv_busy;     // only the simulation checks read it
     /* verilator lint_on UNUSEDSIGNAL */
-    // the correction pass (MV) uses the same stage on P_fx, r_blk and base
-    // 0, with the sign flipped: acc = P_fx r_blk. P_fx lives in G's words
-    // (above); r_blk is rounded from r on the way to the array, as MV
-    // reads it (r holds the residual until MV's sums replace it)
-    wire mv_corr = (state == S_MV);
+    core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
+        .i_reset(i_reset), .i_corr(state == S_MV), .i_start(mv_start), .i_load(mv_load),
+        .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
+        .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
+        .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
+        .i_arr_acc(m_acc), .o_busy(mv_busy), .o_done(mv_done), .o_r_flat(mv_r));
     generate
-        for (sr = 0; sr < 6; sr = sr + 1) begin : g_mv
-            for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
-                localparam integer TI = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
-                                                   : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
-                assign mv_m[(6*sr+sc)*48 +: 48] = mv_corr ? g_w[TI] : ab_w[sr*NC + sc];
-            end
-            assign mv_v[sr*48 +: 48]    = mv_corr ? r_blk[sr] : x_new[sr];
-            assign mv_base[sr*RW +: RW] = mv_corr ? {RW{1'b0}}
-                : {{(RW-48){ab_w[sr*NC+6][47]}}, ab_w[sr*NC+6]} << X_FRAC;
-            assign r[sr] = mv_r[sr*RW +: RW];
+        for (gi = 0; gi < 6; gi = gi + 1) begin : g_r
+            assign r[gi] = mv_r[gi*RW +: RW];
         end
     endgenerate
 
-    matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
-        .i_clk(i_clk), .i_reset(i_reset), .i_start(mv_start), .i_load(mv_load), .i_neg(mv_corr),
-        .i_m_flat(mv_m), .i_v_flat(mv_v), .i_base_flat(mv_base),
-        .o_arr_valid(mv_av), .o_arr_first(mv_af), .o_arr_last(mv_al),
-        .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid), .i_arr_acc(m_acc),
-        .o_busy(mv_busy), .o_done(mv_done), .o_r_flat(mv_r));
-
     // ==================================================================
-    // Conversions
+    // x to binary32 (A's and P's conversions: u_aload, u_pcol). The last
+    // pass converts x_new[l] (x + dx) in DXS cycle 2 + l, as dx_l is
+    // written, before UPD's verdict: an applied step's OUT then only waits
+    // for these results. A refused step takes OUT's full path, whose
+    // results come later and overwrite them (SINGULAR never gets here);
+    // the core's outputs are only sampled with o_done.
     // ==================================================================
-    reg          ca_v;  reg [47:0]   ca_in;  reg [5:0] ca_tag [0:3];
-    reg          cx_v;  reg [47:0]   cx_in;  reg [2:0] cx_tag [0:3];
-    // The last pass converts x_new[l] (x + dx) in DXS cycle 2 + l, as dx_l
-    // is written, before UPD's verdict: an applied step's OUT then
-    // only waits for these results. A refused step takes OUT's full path,
-    // whose results come later and overwrite them (SINGULAR never gets
-    // here); the core's outputs are only sampled with o_done.
-    reg          sx_run;            // speculative conversions being issued
-    reg  [2:0]   sx_l;              // the next one
-    wire         last_pass = (pass + 8'd1 == ITERS[7:0]);
-    wire         sx_start = (state == S_DXS) && running && (ci == 8'd2) && last_pass;
-    wire [2:0]   sx_idx   = sx_start ? 3'd0 : sx_l;
-    reg          cd_v;  reg [2:0]    cd_tag [0:3];     // step m: entries PC_LANES m ...
-    reg  [31:0]  cd_in  [0:PC_LANES-1];
-    wire         ca_ov, cx_ov;
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [PC_LANES-1:0] cd_ov;      // the lanes run in step: lane 0's valid stands for all
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire [31:0]  ca_out, cx_out;
-    wire [47:0]  cd_out [0:PC_LANES-1];
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [3:0]   cd_flags [0:PC_LANES-1];   // never raised: P_fx < 2^46 by the choice of q_P
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire         e_busy;     // INV is running (P is collected meanwhile)
-
-    /* verilator lint_off PINCONNECTEMPTY */
-    fix2fp #(.WIDTH(48), .FRAC(A_FRAC)) u_ca (.i_clk(i_clk), .i_reset(i_reset),
-        .i_valid(ca_v), .i_fix(ca_in), .o_valid(ca_ov), .o_result(ca_out), .o_flags());
-    fix2fp #(.WIDTH(48), .FRAC(X_FRAC)) u_cx (.i_clk(i_clk), .i_reset(i_reset),
-        .i_valid(cx_v), .i_fix(cx_in), .o_valid(cx_ov), .o_result(cx_out), .o_flags());
-    /* verilator lint_on PINCONNECTEMPTY */
-    generate
-        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_cd
-            fp2fix #(.WIDTH(48), .FRAC(X_FRAC)) u_cd (.i_clk(i_clk), .i_reset(i_reset),
-                .i_valid(cd_v), .i_a(cd_in[gi]), .o_valid(cd_ov[gi]), .o_fix(cd_out[gi]),
-                .o_flags(cd_flags[gi]));
-        end
-    endgenerate
-
-    // tags travel with the 3-cycle conversions
-    integer t;
-    always @(posedge i_clk) begin
-        for (t = 3; t > 0; t = t - 1) begin
-            ca_tag[t] <= ca_tag[t-1];
-            cx_tag[t] <= cx_tag[t-1];
-            cd_tag[t] <= cd_tag[t-1];
-        end
-    end
+    wire last_pass = (pass + 8'd1 == ITERS[7:0]);
+    wire x_last;                   // x_5's result is written this cycle
+    core_x_out #(.X_FRAC(X_FRAC)) u_xout (.i_clk(i_clk), .i_reset(i_reset),
+        .i_spec_start((state == S_DXS) && running && (ci == 8'd2) && last_pass),
+        .i_x_new_flat(x_new_flat), .i_issue((state == S_OUT) && running), .i_idx(ci[2:0]),
+        .i_x_flat(x_flat), .i_zero(flag_sing), .o_x_flat(o_x_flat), .o_last(x_last));
 
     // ==================================================================
     // Engine
     // ==================================================================
-    reg          e_start;
-    reg  [8:0]   e_prog;
+    wire         e_busy;     // INV is running (P is collected meanwhile)
+    wire         e_start;    // A's loads (u_aload) start and feed the engine
+    wire [8:0]   e_prog;
     wire         e_done, e_sing;
-    reg          e_wr;
-    reg  [5:0]   e_wa;
-    reg  [31:0]  e_wd;
+    wire         e_wr;
+    wire [5:0]   e_wa;
+    wire [31:0]  e_wd;
     wire         e_wm_en, e_wn_en, e_wo_en;
     wire [5:0]   e_wm_addr, e_wn_addr, e_wo_addr;
     wire [31:0]  e_wm_data, e_wn_data, e_wo_data;
@@ -445,237 +238,83 @@ module ivisnav_core #(
     // ==================================================================
     // P: collected during INV, then block fixed point (PC)
     // ==================================================================
-    // P's 21 entries are the INV program's pinned outputs: each is written
-    // exactly once, into REG_P + k, and nothing else writes there during
-    // INV (harness/model/src/fpe.rs). So P is taken from the engine's
-    // three write ports as it is produced, with its largest exponent (the
-    // loads through the second bank's port go to A's registers, never P's).
-    wire [5:0] wm_k6 = e_wm_addr - REG_P;
-    wire [5:0] wn_k6 = e_wn_addr - REG_P;
-    wire [5:0] wo_k6 = e_wo_addr - REG_P;
-    wire       wm_p  = e_busy && e_wm_en && (e_wm_addr >= REG_P) && (wm_k6 < 6'd21);
-    wire       wn_p  = e_busy && e_wn_en && (e_wn_addr >= REG_P) && (wn_k6 < 6'd21);
-    wire       wo_p  = e_busy && e_wo_en && (e_wo_addr >= REG_P) && (wo_k6 < 6'd21);
-    wire [7:0] wm_e  = wm_p ? e_wm_data[30:23] : 8'd0;
-    wire [7:0] wn_e  = wn_p ? e_wn_data[30:23] : 8'd0;
-    wire [7:0] wo_e  = wo_p ? e_wo_data[30:23] : 8'd0;
-    // the largest of this edge's three exponents
-    wire [7:0] wmn_e = (wm_e >= wn_e) ? wm_e : wn_e;
-    wire [7:0] w_e   = (wmn_e >= wo_e) ? wmn_e : wo_e;
-    reg  [7:0] p_emax;             // largest biased exponent of P
-    // q_P = floor((172 - E_max) / 8): P_fx = P 2^(8 q_P), 2^38 <= max < 2^46
-    wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, p_emax}) >>> 3;
-    reg  signed [9:0] q_p;
-    reg        pc_run;             // PC conversions being issued (steps 1..)
-    reg  [2:0] pc_m;               // next step: entries PC_LANES pc_m ...
-    // PC issues its step 0 in INV's last cycle (e_done: P and p_emax are
-    // complete), with q_P straight from p_emax; later steps use q_p
-    wire       pc_go0  = (state == S_INV) && e_done && !e_sing && (p_emax != 8'hFF);
-    wire       pc_issue = pc_go0 || pc_run;
-    wire [2:0] pc_mi   = pc_go0 ? 3'd0 : pc_m;
-    wire signed [9:0] q_p_use = pc_go0 ? q_p_next : q_p;
-    reg  [2:0] pc_cnt;             // steps written back
-    wire       pc_ready = (pc_cnt >= PC_K[2:0]);  // MV may start (pass 0: PC_K steps in)
-    assign pc_wb        = cd_ov[0];
-    assign pc_wb_step   = cd_tag[3];
-    generate
-        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_pcwb
-            assign pc_wb_val[gi] = cd_out[gi];
-        end
-    endgenerate
-    // entry k of P at scale 2^(8 q_P - X_FRAC), so that fp2fix at the x
-    // format gives round(P 2^(8 q_P)); an adjusted exponent <= 0 is a zero
-    // (its product with 2^X_FRAC is below 2^-91, which rounds to 0)
-    // (o_p_flat as words: a word multiplexer, not a shifter over the bus)
-    wire [31:0] p_w [0:20];
-    generate
-        for (gi = 0; gi < 21; gi = gi + 1) begin : g_pw
-            assign p_w[gi] = o_p_flat[gi*32 +: 32];
-        end
-    endgenerate
-    wire [31:0] pc_in [0:PC_LANES-1];
-    generate
-        for (gi = 0; gi < PC_LANES; gi = gi + 1) begin : g_pcin
-            wire [31:0] words [0:7];   // entries gi, gi + PC_LANES, ... (< 21)
-            genvar gm;
-            for (gm = 0; gm < 8; gm = gm + 1) begin : g_m
-                if (PC_LANES * gm + gi < 21) begin : g_v
-                    assign words[gm] = p_w[PC_LANES*gm + gi];
-                end else begin : g_z
-                    assign words[gm] = 32'd0;
-                end
-            end
-            wire [31:0] pw = words[pc_mi];
-            wire signed [12:0] eadj = $signed({5'd0, pw[30:23]}) + $signed({q_p_use, 3'b000})
-                                    - $signed(X_FRAC[12:0]);
-            assign pc_in[gi] = ((pw[30:23] == 8'd0) || (eadj <= 13'sd0))
-                             ? {pw[31], 31'd0} : {pw[31], eadj[7:0], pw[22:0]};
-        end
-    endgenerate
+    // MV's term index, for u_pcol's simulation check (no logic in synthesis)
+    reg  [2:0] mv_term_q;
+    wire [2:0] mv_term = mv_start ? 3'd0 : mv_term_q;
+    always @(posedge i_clk)
+        if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
+    wire              p_nonfinite;   // E_max = 255: SINGULAR
+    wire signed [9:0] q_p;
+    wire              pc_ready;      // MV may start (pass 0: the first steps of P_fx in)
+    core_p_collect #(.LANES(PC_LANES), .REG_P(REG_P), .X_FRAC(X_FRAC)) u_pcol (
+        .i_clk(i_clk), .i_reset(i_reset), .i_start((state == S_IDLE) && i_start),
+        .i_e_busy(e_busy),
+        .i_wm_en(e_wm_en), .i_wm_addr(e_wm_addr), .i_wm_data(e_wm_data),
+        .i_wn_en(e_wn_en), .i_wn_addr(e_wn_addr), .i_wn_data(e_wn_data),
+        .i_wo_en(e_wo_en), .i_wo_addr(e_wo_addr), .i_wo_data(e_wo_data),
+        .i_inv_done((state == S_INV) && e_done && !e_sing), .i_zero((state == S_OUT) && flag_sing),
+        .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_wb(pc_wb),
+        .o_wb_step(pc_wb_step), .o_wb_flat(pc_wb_flat), .o_ready(pc_ready),
+        .i_mv_read((state == S_MV) && mv_av), .i_mv_term(mv_term));
 
     // ==================================================================
-    // BLK: the residual as block fixed point
+    // BLK: the residual as block fixed point (q_r, and r_blk at q_r)
     // ==================================================================
-    // L = bit length of the largest r_j (of ~r_j when negative), q_r =
-    // max(0, ceil((L - 46) / 8)), r_blk = round_half_up(r, 8 q_r)
     reg  [2:0]    q_r;
-    wire [6:0]    blk_lz;
-    reg  [RW-1:0] blk_orv;         // OR of the sign-normalized residuals
-    lzc #(.WIDTH(RW)) u_blk_lzc (.i_data(blk_orv), .o_count(blk_lz));
-    wire [6:0]    blk_len  = RW[6:0] - blk_lz;
-    wire [5:0]    blk_over = blk_len[5:0] - 6'd46;        // L - 46 (< 64) when L > 46
-    wire [2:0]    q_r_next = (blk_len <= 7'd46) ? 3'd0 : blk_over[5:3] + {2'b00, |blk_over[2:0]};
-    integer bj;
-    always @(*) begin
-        blk_orv = {RW{1'b0}};
-        for (bj = 0; bj < 6; bj = bj + 1)
-            blk_orv = blk_orv | (r[bj] ^ {RW{r[bj][RW-1]}});
-    end
-    // round_half_up(v, 8 q): (v >>> (8 q - 1) + 1) >>> 1 for q >= 1
-    // (only bits 48..1 of the rounded sum are kept: |r_blk| <= 2^46)
-    // (the arithmetic shift is a statement of its own: inside a sum with
-    // an unsigned operand, >>> would shift in zeros)
-    function [47:0] blk_round(input [RW-1:0] v, input [2:0] q);
-        /* verilator lint_off UNUSEDSIGNAL */
-        reg signed [RW:0] sv;
-        reg        [RW:0] bt;
-        /* verilator lint_on UNUSEDSIGNAL */
-        begin
-            if (q == 3'd0) begin
-                blk_round = v[47:0];
-            end else begin
-                sv = $signed({v[RW-1], v}) >>> (8 * q - 1);
-                bt = sv + {{RW{1'b0}}, 1'b1};
-                blk_round = bt[48:1];
-            end
-        end
-    endfunction
-    generate
-        for (gi = 0; gi < 6; gi = gi + 1) begin : g_rblk
-            assign r_blk[gi] = blk_round(r[gi], q_r);
-        end
-    endgenerate
+    wire [2:0]    q_r_next;
+    core_block_scale #(.RW(RW)) u_blk (.i_r_flat(mv_r), .i_q(q_r), .o_q_next(q_r_next),
+        .o_blk_flat(r_blk_flat));
 
     // ==================================================================
     // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + 8 (q_P - q_r)
     // ==================================================================
-    // Three stages per channel. A: a window of 150 bits, T = acc << 49,
-    // t = T >>> (sh + 48) keeps one fraction bit (floor(acc 2^(1 - sh)));
-    // only t's low 50 bits are kept, with a flag that the rest is its sign
-    // (t in [-2^49, 2^49)). sh + 48 is clamped to 149 (the result is 0
-    // there: |acc| < 2^95); below 0 the result is saturated unless acc = 0
-    // (|acc 2^-sh| >= 2^49). B: dx = (t + 1) >>> 1, saturated to 48 bits.
-    // C: dx written, the maxima of |dx| and |x| updated.
-    localparam integer DW = 150;
+    // the sequencer issues acc_j (held by matvec_mac) in DXS cycle j; the
+    // result (dxs_v2, dxs_tag2, dxs_r) comes LATENCY = 2 cycles later
     reg  signed [11:0] dxs_u;      // sh + 48
-    reg  [49:0]        dxs_t;
-    reg                dxs_hi, dxs_big, dxs_neg, dxs_v1, dxs_ovf;
-    reg  [2:0]         dxs_tag;
-    wire [RW-1:0]      dxs_acc = r[ci[2:0]];      // acc_j, held by matvec_mac
-    wire [DW-1:0]      dxs_T   = {{(DW-RW-49){dxs_acc[RW-1]}}, dxs_acc, 49'd0};
-    wire [7:0]         dxs_uc  = (dxs_u > 12'sd149) ? 8'd149 : dxs_u[7:0];
-    wire signed [DW-1:0] dxs_shr = $signed(dxs_T) >>> dxs_uc;   // own signed context
-    wire               dxs_hi_a = (&dxs_shr[DW-1:49]) || !(|dxs_shr[DW-1:49]);
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [50:0]        dxs_w   = {dxs_t[49], dxs_t} + 51'd1;   // bit 0 is shifted out
-    /* verilator lint_on UNUSEDSIGNAL */
-    wire [49:0]        dxs_p   = dxs_w[50:1];
-    wire               dxs_fit = dxs_hi && ((&dxs_p[49:47]) || !(|dxs_p[49:47]));
-    wire [47:0]        dxs_sat = dxs_neg ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
-    wire [47:0]        dxs_res = (dxs_big || !dxs_fit) ? dxs_sat : dxs_p[47:0];
-    wire [47:0]        dxs_abs = dxs_r[47] ? (~dxs_r + 48'd1) : dxs_r;
+    wire               dxs_issue = (state == S_DXS) && running;
+    wire               dxs_ovf;
+    wire [47:0]        dxs_abs;
+    core_dx_scale #(.RW(RW), .TAG_W(3)) u_dxs (.i_clk(i_clk), .i_reset(i_reset),
+        .i_valid(dxs_issue), .i_tag(ci[2:0]), .i_acc(r[ci[2:0]]), .i_shift(dxs_u),
+        .o_valid(dxs_v2), .o_tag(dxs_tag2), .o_dx(dxs_r), .o_sat(dxs_ovf), .o_dx_abs(dxs_abs));
 
     // ==================================================================
-    // Refinement bookkeeping
+    // x, dx and the step guard
     // ==================================================================
-    reg  [47:0] this_max, prev_max, x_max;
-    reg         flag_sing, flag_ovf, flag_ill;
-    // a refused step: did not halve the largest correction, and is still
-    // above the noise floor (x_max >> 22) + 2 (core_model::step_refused)
-    wire        refused = (pass != 8'd0) &&
-                          ({this_max, 1'b0} > {1'b0, prev_max}) &&
-                          ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
+    reg  flag_sing, flag_ovf, flag_ill;
+    wire refused;
+    core_x_update u_xupd (.i_clk(i_clk), .i_clear((state == S_IDLE) && i_start),
+        .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
+        .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused),
+        .i_first_pass(pass == 8'd0), .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
+        .o_x_new_sat(x_new_sat), .o_refused(refused));
 
-    // A's conversions and loads, overlapped with P2 and INV. A[i][j],
-    // j <= i, is converted QA_OFF + 6 i + j cycles after P2 captured row 0,
-    // and so written into the engine on edge 6 i + j of INV, which starts
-    // with the first load: the cadence the INV program was scheduled for
-    // (harness/model/src/fpe.rs, `load_edge`). P2 captures a row every N
-    // cycles; QA_OFF = 5 (N - 6) makes every row's first conversion come
-    // after its capture (5 (N - 6) >= (N - 6) i for i <= 5). (qa_i, qa_j)
-    // walks the lower triangle, qa_t counts the cycles since row 0's
-    // capture, qa_cnt the words written into the engine.
-    localparam integer QA_OFF_I   = 5 * (N - 6);
-    localparam [7:0]   QA_OFF     = QA_OFF_I[7:0];
-    localparam [7:0]   QA_PERIOD = 8'd6;           // fpe.rs LOAD_ROW_PERIOD
-    reg  [2:0] qa_i, qa_j;
-    reg        qa_run, qa_arm;
-    reg  [7:0] qa_t;
-    reg  [4:0] qa_cnt;
-    wire [5:0] qa_i6  = {3'd0, qa_i};
-    wire [5:0] qa_j6  = {3'd0, qa_j};
-    wire [5:0] qa_idx = qa_i6 * 6'd7 + qa_j6;                                   // word of ab_w
-    wire [5:0] qa_tri = qa_j6 * 6'd6 - ((qa_j6 * (qa_j6 - 6'd1)) >> 1) + (qa_i6 - qa_j6); // < 21
-    wire [7:0] qa_rel = QA_PERIOD * {5'd0, qa_i} + {5'd0, qa_j};                // 6 i + j
-    wire       qa_go  = qa_run && qa_arm && (qa_t == QA_OFF + qa_rel);
+    // ==================================================================
+    // A's conversions and loads into the engine (P2 and INV); the engine
+    // starts with the first write
+    // ==================================================================
+    localparam [7:0] QA_PERIOD = 8'd6;           // fpe.rs LOAD_ROW_PERIOD
+    wire [5:0] qa_idx;
+    core_a_loader #(.N(N), .NC(NC), .A_FRAC(A_FRAC), .REG_A(REG_A), .PROG(FPE_INV_START),
+        .PERIOD(QA_PERIOD)) u_aload (.i_clk(i_clk), .i_reset(i_reset),
+        .i_start((state == S_IDLE) && i_start), .i_row0(ab_we && cr == 8'd0),
+        .o_word_idx(qa_idx), .i_word(ab_w[qa_idx]), .o_e_start(e_start), .o_e_prog(e_prog),
+        .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .i_in_p2(state == S_P2), .i_rows(cr));
 
     // ==================================================================
     // Sequencer
     // ==================================================================
-    integer c;
     always @(posedge i_clk) begin
         if (i_reset) begin
             state   <= S_IDLE;
             o_busy  <= 1'b0;
             o_done  <= 1'b0;
             running <= 1'b0;
-            ca_v    <= 1'b0;
-            cx_v    <= 1'b0;
-            cd_v    <= 1'b0;
-            e_start <= 1'b0;
-            e_wr    <= 1'b0;
-            pc_run  <= 1'b0;
-            sx_run  <= 1'b0;
-            dxs_v1  <= 1'b0;
-            dxs_v2  <= 1'b0;
-            o_x_flat <= {6*32{1'b0}};
-            o_p_flat <= {21*32{1'b0}};
             o_flags  <= 3'd0;
             o_passes <= 8'd0;
-            qa_run   <= 1'b0;
-            qa_arm   <= 1'b0;
             g_phase  <= 1'b0;
         end else begin
             o_done  <= 1'b0;
-            ca_v    <= 1'b0;
-            cx_v    <= 1'b0;
-            cd_v    <= 1'b0;
-            e_start <= 1'b0;
-            e_wr    <= 1'b0;
-            dxs_v1  <= 1'b0;
-            dxs_v2  <= 1'b0;
-
-            // P collected as the engine writes it (INV)
-            for (c = 0; c < 21; c = c + 1) begin
-                if (wm_p && wm_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wm_data;
-                if (wn_p && wn_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wn_data;
-                if (wo_p && wo_k6 == c[5:0]) o_p_flat[c*32 +: 32] <= e_wo_data;
-            end
-            if (e_busy && w_e > p_emax)
-                p_emax <= w_e;
-
-            // PC: P to block fixed point, PC_LANES entries per cycle
-            // (behind pass 0's RES and BLK; MV waits for pc_ready)
-            if (pc_issue) begin
-                cd_v      <= 1'b1;
-                for (c = 0; c < PC_LANES; c = c + 1)
-                    cd_in[c] <= pc_in[c];
-                cd_tag[0] <= pc_mi;
-                pc_m      <= pc_mi + 3'd1;
-                pc_run    <= (pc_mi != PC_STEPS[2:0] - 3'd1);
-            end
-            if (cd_ov[0])        // the words themselves: g_cap_g (pc_wb)
-                pc_cnt <= pc_cnt + 3'd1;
 
             // G's rows, captured in P1 and (the last 5) in P2
             if (g_we) begin
@@ -684,52 +323,6 @@ module ivisnav_core #(
                     g_phase <= 1'b0;
                 end else begin
                     cr <= cr + 1;
-                end
-            end
-
-            // the last pass's speculative x conversions, and every x
-            // conversion's result (zero if SINGULAR)
-            if (sx_start || sx_run) begin
-                cx_v      <= 1'b1;
-                cx_in     <= x_new[sx_idx];
-                cx_tag[0] <= sx_idx;
-                sx_l      <= sx_idx + 3'd1;
-                sx_run    <= (sx_idx != 3'd5);
-            end
-            if (cx_ov)
-                o_x_flat[cx_tag[3]*32 +: 32] <= flag_sing ? 32'd0 : cx_out;
-
-            // A's conversions and their engine writes (P2 and INV); the
-            // engine starts with the first write
-            if (ab_we && cr == 8'd0) begin
-                qa_arm <= 1'b1;
-                qa_t   <= 8'd0;
-            end else if (qa_arm) begin
-                qa_t   <= qa_t + 8'd1;
-            end
-            if (qa_go) begin
-                ca_v      <= 1'b1;
-                ca_in     <= ab_w[qa_idx];
-                ca_tag[0] <= REG_A + qa_tri;
-                if (qa_j == qa_i) begin
-                    qa_j <= 3'd0;
-                    qa_i <= qa_i + 3'd1;
-                    if (qa_i == 3'd5) begin
-                        qa_run <= 1'b0;
-                        qa_arm <= 1'b0;
-                    end
-                end else begin
-                    qa_j <= qa_j + 3'd1;
-                end
-            end
-            if (ca_ov) begin
-                e_wr   <= 1'b1;
-                e_wa   <= ca_tag[3];
-                e_wd   <= ca_out;
-                qa_cnt <= qa_cnt + 5'd1;
-                if (qa_cnt == 5'd0) begin
-                    e_start <= 1'b1;
-                    e_prog  <= FPE_INV_START;
                 end
             end
 
@@ -742,20 +335,10 @@ module ivisnav_core #(
                 ci <= 0; ck <= 0; cr <= 0;
                 w_diag    <= w_is_diag;
                 g_phase   <= 1'b1;
-                qa_i      <= 3'd0;
-                qa_j      <= 3'd0;
-                qa_cnt    <= 5'd0;
-                qa_run    <= 1'b1;
-                qa_arm    <= 1'b0;
-                p_emax    <= 8'd0;
-                pc_cnt    <= 3'd0;
                 pass      <= 8'd0;
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
                 flag_ill  <= 1'b0;
-                prev_max  <= 48'd0;
-                for (c = 0; c < 6; c = c + 1)
-                    x[c] <= 48'd0;
             end
             // ----------------------------------------------------------
             // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
@@ -799,10 +382,10 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // INV: the engine has run since the first load (during P2);
-            // the loads of the last rows go on meanwhile (qa_go)
+            // the loads of the last rows go on meanwhile (u_aload)
             S_INV: if (e_done) begin
                 // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
-                if (e_sing || p_emax == 8'hFF) begin
+                if (e_sing || p_nonfinite) begin
                     flag_sing <= 1'b1;
                     state     <= S_OUT;
                     running   <= 1'b1;
@@ -811,7 +394,7 @@ module ivisnav_core #(
                     state   <= S_RES;
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
-                    q_p     <= q_p_next;  // PC's step 0 is issued now (pc_go0)
+                    // (u_pcol takes q_P and issues PC's step 0 now)
                 end
             end
             // ----------------------------------------------------------
@@ -840,43 +423,22 @@ module ivisnav_core #(
                 dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
                        + $signed({{2{q_p[9]}}, q_p} <<< 3)
                        - $signed({6'd0, q_r, 3'b000});
-                if (mv_done) begin
+                if (mv_done) begin       // (u_xupd restarts its maxima)
                     state    <= S_DXS;
                     running  <= 1'b1;
                     ci <= 0; cr <= 0;
-                    this_max <= 48'd0;
-                    x_max    <= 48'd0;
                 end
             end
             // ----------------------------------------------------------
-            // DXS: dx_j, one per cycle through a two-stage shifter;
+            // DXS: dx_j, one per cycle through u_dxs's two stages;
             // running maxima of |dx| and |x|
             S_DXS: begin
-                if (running) begin
-                    dxs_v1  <= 1'b1;
-                    dxs_tag <= ci[2:0];
-                    dxs_neg <= dxs_acc[RW-1];
-                    dxs_big <= (dxs_u < 12'sd0) && (|dxs_acc);
-                    dxs_t   <= (dxs_u < 12'sd0) ? 50'd0 : dxs_shr[49:0];
-                    dxs_hi  <= (dxs_u < 12'sd0) || dxs_hi_a;
+                if (running) begin       // acc_ci into u_dxs (dxs_issue)
                     ci <= ci + 1;
                     if (ci == C5) running <= 1'b0;
                 end
-                if (dxs_v1) begin
-                    dxs_v2   <= 1'b1;
-                    dxs_tag2 <= dxs_tag;
-                    dxs_r    <= dxs_res;
-                    dxs_ovf  <= dxs_big || !dxs_fit;
-                end
-                if (dxs_v2) begin
-                    dx[dxs_tag2] <= dxs_r;
+                if (dxs_v2) begin        // (u_xupd writes dx and its maxima)
                     if (dxs_ovf) flag_ovf <= 1'b1;
-                    if (dxs_abs > this_max) this_max <= dxs_abs;
-                    begin : xabs
-                        reg [47:0] xa;
-                        xa = x[dxs_tag2][47] ? (~x[dxs_tag2] + 48'd1) : x[dxs_tag2];
-                        if (xa > x_max) x_max <= xa;
-                    end
                     if (cr == C5) begin
                         cr <= 0;
                         state <= S_UPD;
@@ -896,14 +458,11 @@ module ivisnav_core #(
                     flag_ill <= 1'b1;
                     state    <= S_OUT;
                 end else begin
-                    for (c = 0; c < 6; c = c + 1) begin
-                        x[c] <= x_new[c];
-                        if (x_new_sat[c]) flag_ovf <= 1'b1;
-                    end
-                    prev_max <= this_max;
+                    // (u_xupd takes x = x_new)
+                    if (|x_new_sat) flag_ovf <= 1'b1;
                     pass     <= pass + 8'd1;
                     if (last_pass) begin
-                        running <= 1'b0;       // x is being converted (sx_run)
+                        running <= 1'b0;       // x is being converted (u_xout)
                         ci      <= C6;
                         state   <= S_OUT;
                     end else begin
@@ -913,23 +472,18 @@ module ivisnav_core #(
             end
             // ----------------------------------------------------------
             // OUT: x to binary32. After an applied last pass the conversions
-            // are already in flight (sx_run): wait for them (3 cycles).
+            // are already in flight (u_xout): wait for them (3 cycles).
             // Otherwise (SINGULAR, a refused step) 6 conversions of x, also
             // when SINGULAR (10 cycles). P was collected during INV; zeros
             // if SINGULAR
             S_OUT: begin
-                if (running) begin
-                    cx_v      <= 1'b1;
-                    cx_in     <= x[ci[2:0]];
-                    cx_tag[0] <= ci[2:0];
+                if (running) begin       // x_ci into u_xout
                     if (ci == C5) running <= 1'b0;
                     ci <= ci + 1;
                 end
-                if (flag_sing)
-                    o_p_flat <= {21*32{1'b0}};
                 // DONE with the edge that writes the last x (every path
                 // into OUT has its six conversions in flight or to issue)
-                if (!running && ci >= C6 && cx_ov && cx_tag[3] == 3'd5) begin
+                if (!running && ci >= C6 && x_last) begin
                     o_flags  <= {flag_ill, flag_ovf, flag_sing};
                     o_passes <= pass;
                     o_done   <= 1'b1;
@@ -945,31 +499,14 @@ module ivisnav_core #(
     assign o_state = state;
 
 `ifndef SYNTHESIS
-    // MV's term index, for the check below
-    reg  [2:0] mv_term_q;
-    wire [2:0] mv_term = mv_start ? 3'd0 : mv_term_q;
-    always @(posedge i_clk)
-        if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
-
     // ==================================================================
-    // Simulation checks of the overlaps: a row of A is converted only
-    // after P2 captured it (the load cadence, harness/model/src/fpe.rs
-    // `load_edge`, holds by construction of qa_go)
+    // Simulation checks of the overlaps (A's loads and P_fx: u_aload and
+    // u_pcol check their own)
     // ==================================================================
     always @(posedge i_clk) begin
-        if (!i_reset && qa_go && state == S_P2 && {5'd0, qa_i} >= cr) begin
-            $display("ivisnav_core: row %0d of A converted before P2 captured it", qa_i);
-            $stop;
-        end
         // P2's term i reads G's row i: it must have been captured
         if (!i_reset && state == S_P2 && running && g_phase && ck >= cr) begin
             $display("ivisnav_core: P2 reads row %0d of G before its capture", ck);
-            $stop;
-        end
-        // MV's term l reads column l of P_fx: PC has written it
-        if (!i_reset && state == S_MV && mv_av && mv_term < 3'd6
-            && pc_last_step({29'd0, mv_term}, PC_LANES) >= {29'd0, pc_cnt}) begin
-            $display("ivisnav_core: MV term %0d reads P_fx before PC wrote it", mv_term);
             $stop;
         end
         // an abandoned speculative residual (a refused step) has left the

@@ -16,13 +16,16 @@
 
 module fix2fp #(
     parameter integer WIDTH = 32,  // input width, two's complement (2..128)
-    parameter integer FRAC  = 16   // input fraction bits (0..WIDTH+126)
+    parameter integer FRAC  = 16,  // input fraction bits (0..WIDTH+126)
+    parameter integer TAG_W = 1    // width of the tag that travels with each vector
 ) (
     input  wire             i_clk,     // clock
     input  wire             i_reset,   // synchronous, active-high; clears the valids
     input  wire             i_valid,   // input valid this cycle
     input  wire [WIDTH-1:0] i_fix,     // fixed-point input
+    input  wire [TAG_W-1:0] i_tag,     // tag, returned with the result
     output wire             o_valid,   // result valid
+    output wire [TAG_W-1:0] o_tag,     // i_tag of this result
     output wire [31:0]      o_result,  // binary32 result
     output wire [3:0]       o_flags    // {NV, DZ, OF, UF}
 );
@@ -108,6 +111,15 @@ module fix2fp #(
             s3_flags  <= 4'b0000;
         end
     end
+
+    // ==================================================================
+    // Tag pipeline: LATENCY stages beside the data (no reset), so a
+    // caller's bookkeeping needs no copy of the latency
+    // ==================================================================
+    reg [LATENCY*TAG_W-1:0] tpipe;   // stage s at [s*TAG_W +: TAG_W]
+    always @(posedge i_clk)
+        tpipe <= {tpipe[(LATENCY-1)*TAG_W-1:0], i_tag};
+    assign o_tag = tpipe[(LATENCY-1)*TAG_W +: TAG_W];
 
     // ==================================================================
     // Valid pipeline (the only reset state)

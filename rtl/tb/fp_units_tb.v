@@ -101,28 +101,31 @@ module fp_units_tb (
                     .o_valid(fma6_valid), .o_result(fma6_result), .o_flags(fma6_flags));
 
     // ------------------------------------------------------------------
-    // Fixed -> float at four parameter sets
+    // Fixed -> float at four parameter sets (the converters' tags are the
+    // core's bookkeeping, checked by the core's regressions: unused here)
     // ------------------------------------------------------------------
+    /* verilator lint_off PINCONNECTEMPTY */
     fix2fp #(.WIDTH(32), .FRAC(16)) u_x0 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_fix(fix[31:0]), .o_valid(x0_valid), .o_result(x0_result), .o_flags(x0_flags));
+        .i_fix(fix[31:0]), .i_tag(1'b0), .o_tag(), .o_valid(x0_valid), .o_result(x0_result), .o_flags(x0_flags));
     fix2fp #(.WIDTH(64), .FRAC(40)) u_x1 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_fix(fix[63:0]), .o_valid(x1_valid), .o_result(x1_result), .o_flags(x1_flags));
+        .i_fix(fix[63:0]), .i_tag(1'b0), .o_tag(), .o_valid(x1_valid), .o_result(x1_result), .o_flags(x1_flags));
     fix2fp #(.WIDTH(20), .FRAC(0)) u_x2 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_fix(fix[19:0]), .o_valid(x2_valid), .o_result(x2_result), .o_flags(x2_flags));
+        .i_fix(fix[19:0]), .i_tag(1'b0), .o_tag(), .o_valid(x2_valid), .o_result(x2_result), .o_flags(x2_flags));
     fix2fp #(.WIDTH(32), .FRAC(150)) u_x3 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_fix(fix[31:0]), .o_valid(x3_valid), .o_result(x3_result), .o_flags(x3_flags));
+        .i_fix(fix[31:0]), .i_tag(1'b0), .o_tag(), .o_valid(x3_valid), .o_result(x3_result), .o_flags(x3_flags));
 
     // ------------------------------------------------------------------
     // Float -> fixed at four parameter sets
     // ------------------------------------------------------------------
     fp2fix #(.WIDTH(32), .FRAC(16)) u_f0 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_a(a), .o_valid(f0_valid), .o_fix(f0_result), .o_flags(f0_flags));
+        .i_a(a), .i_tag(1'b0), .o_tag(), .o_valid(f0_valid), .o_fix(f0_result), .o_flags(f0_flags));
     fp2fix #(.WIDTH(64), .FRAC(40)) u_f1 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_a(a), .o_valid(f1_valid), .o_fix(f1_result), .o_flags(f1_flags));
+        .i_a(a), .i_tag(1'b0), .o_tag(), .o_valid(f1_valid), .o_fix(f1_result), .o_flags(f1_flags));
     fp2fix #(.WIDTH(16), .FRAC(0)) u_f2 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_a(a), .o_valid(f2_valid), .o_fix(f2_result), .o_flags(f2_flags));
+        .i_a(a), .i_tag(1'b0), .o_tag(), .o_valid(f2_valid), .o_fix(f2_result), .o_flags(f2_flags));
     fp2fix #(.WIDTH(32), .FRAC(40)) u_f3 (.i_clk(clk), .i_reset(rst), .i_valid(in_valid),
-        .i_a(a), .o_valid(f3_valid), .o_fix(f3_result), .o_flags(f3_flags));
+        .i_a(a), .i_tag(1'b0), .o_tag(), .o_valid(f3_valid), .o_fix(f3_result), .o_flags(f3_flags));
+    /* verilator lint_on PINCONNECTEMPTY */
 
 endmodule
 

@@ -1,0 +1,74 @@
+// core_mv_stage.v: the refinement passes' two matrix-vector products on
+// the shared MAC array, with their operands.
+//
+// Purpose: RES: r = (b << X_FRAC) - A x_new, with A and b from [A | b]'s
+// words and x_new from the iterate (pass 0, x = 0: i_load gives r = b <<
+// X_FRAC in one cycle). MV (i_corr): acc = P_fx r_blk, with P_fx kept in G's
+// first 21 words (P is symmetric: entry (j, l) is word tri(min, max) of
+// the upper triangle), r_blk the residual in block fixed point and base 0,
+// the sign flipped. Both run on matvec_mac, whose sums stay on o_r_flat
+// until the next product replaces them.
+`default_nettype none
+
+module core_mv_stage #(
+    parameter integer NC     = 7,    // array columns (words per row of [A | b])
+    parameter integer RW     = 100,  // width of the sums
+    parameter integer X_FRAC = 35    // fraction bits of x (b's shift)
+) (
+    input  wire               i_clk,         // clock
+    input  wire               i_reset,       // synchronous, active high
+    input  wire               i_corr,        // MV (P_fx r_blk) rather than RES
+    input  wire               i_start,       // start the product's terms
+    input  wire               i_load,        // RES of pass 0: r = b << X_FRAC now
+    input  wire [21*48-1:0]   i_pfx_flat,    // P_fx, upper triangle row-major
+    input  wire [6*NC*48-1:0] i_ab_flat,     // [A | b][j][l] at word NC j + l
+    input  wire [6*48-1:0]    i_r_blk_flat,  // r_blk_j at [j*48 +: 48]
+    input  wire [6*48-1:0]    i_x_new_flat,  // x_new_j at [j*48 +: 48]
+    output wire               o_arr_valid,   // the stage's term for the array
+    output wire               o_arr_first,
+    output wire               o_arr_last,
+    output wire [47:0]        o_arr_a,
+    output wire [NC*48-1:0]   o_arr_b,
+    input  wire               i_arr_valid,   // the array's sums
+    input  wire [NC*RW-1:0]   i_arr_acc,
+    output wire               o_busy,        // a product is in progress
+    output wire               o_done,        // its sums are on o_r_flat
+    output wire [6*RW-1:0]    o_r_flat       // r_j (RES) or acc_j (MV) at [j*RW +: RW]
+);
+
+    // ==================================================================
+    // Operands
+    // ==================================================================
+    wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
+    wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
+    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES) or 0 (MV)
+    genvar sr, sc;
+    generate
+        for (sr = 0; sr < 6; sr = sr + 1) begin : g_row
+            wire [47:0] b_j = i_ab_flat[(sr*NC + 6)*48 +: 48];
+            for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
+                localparam integer TI = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
+                                                   : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
+                assign m_flat[(6*sr+sc)*48 +: 48] = i_corr ? i_pfx_flat[TI*48 +: 48]
+                                                           : i_ab_flat[(sr*NC + sc)*48 +: 48];
+            end
+            assign v_flat[sr*48 +: 48]    = i_corr ? i_r_blk_flat[sr*48 +: 48]
+                                                   : i_x_new_flat[sr*48 +: 48];
+            assign base_flat[sr*RW +: RW] = i_corr ? {RW{1'b0}}
+                                                   : {{(RW-48){b_j[47]}}, b_j} << X_FRAC;
+        end
+    endgenerate
+
+    // ==================================================================
+    // The products
+    // ==================================================================
+    matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_load(i_load), .i_neg(i_corr),
+        .i_m_flat(m_flat), .i_v_flat(v_flat), .i_base_flat(base_flat),
+        .o_arr_valid(o_arr_valid), .o_arr_first(o_arr_first), .o_arr_last(o_arr_last),
+        .o_arr_a(o_arr_a), .o_arr_b(o_arr_b), .i_arr_valid(i_arr_valid), .i_arr_acc(i_arr_acc),
+        .o_busy(o_busy), .o_done(o_done), .o_r_flat(o_r_flat));
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,88 @@
+// core_x_update.v: the iterate x, its correction dx, and the step guard
+// of the refinement passes.
+//
+// Purpose: holds x and dx (48-bit, the x format). x_new = x + dx saturates
+// to the format's bounds (o_x_new_sat per channel); it takes dx_j straight
+// from DXS in the cycle dx_j is written, so the next pass's residual can
+// read x_new while DXS still runs. While DXS writes dx, the largest |dx|
+// and |x| are tracked; a step is refused (o_refused) when it did not halve
+// the largest correction of the step before and is still above the noise
+// floor (x_max >> 22) + 2 (harness/model/src/core_model.rs,
+// `step_refused`). Pass 0 is never refused.
+`default_nettype none
+
+module core_x_update (
+    input  wire           i_clk,         // clock
+    input  wire           i_clear,       // a run starts: x = 0, no step before
+    input  wire           i_dxs_begin,   // DXS begins: the maxima restart
+    input  wire           i_dx_valid,    // dx_j is written this cycle
+    input  wire [2:0]     i_dx_tag,      // j
+    input  wire [47:0]    i_dx,          // dx_j
+    input  wire [47:0]    i_dx_abs,      // |dx_j|
+    input  wire           i_apply,       // the step is accepted: x = x_new
+    input  wire           i_first_pass,  // this is pass 0
+    output wire [6*48-1:0] o_x_flat,     // x_j at [j*48 +: 48]
+    output wire [6*48-1:0] o_x_new_flat, // x_j + dx_j, saturated
+    output wire [5:0]     o_x_new_sat,   // channel j saturated
+    output wire           o_refused      // the guard refuses this step
+);
+
+    // ==================================================================
+    // Declarations
+    // ==================================================================
+    reg  [47:0] x  [0:5];
+    reg  [47:0] dx [0:5];
+    reg  [47:0] this_max, prev_max, x_max;
+
+    // ==================================================================
+    // x + dx, saturating
+    // ==================================================================
+    genvar gj;
+    generate
+        for (gj = 0; gj < 6; gj = gj + 1) begin : g_x
+            wire [47:0] dxv = (i_dx_valid && i_dx_tag == gj) ? i_dx : dx[gj];
+            wire [48:0] sum = {x[gj][47], x[gj]} + {dxv[47], dxv};
+            assign o_x_new_sat[gj]           = (sum[48] != sum[47]);
+            assign o_x_new_flat[gj*48 +: 48] = !o_x_new_sat[gj] ? sum[47:0]
+                                             : sum[48] ? {1'b1, 47'd0} : {1'b0, {47{1'b1}}};
+            assign o_x_flat[gj*48 +: 48]     = x[gj];
+        end
+    endgenerate
+
+    // ==================================================================
+    // The guard
+    // ==================================================================
+    assign o_refused = !i_first_pass &&
+                       ({this_max, 1'b0} > {1'b0, prev_max}) &&
+                       ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
+
+    // ==================================================================
+    // Register logic
+    // ==================================================================
+    wire [47:0] x_abs = x[i_dx_tag][47] ? (~x[i_dx_tag] + 48'd1) : x[i_dx_tag];
+    integer j;
+    always @(posedge i_clk) begin
+        if (i_dxs_begin) begin
+            this_max <= 48'd0;
+            x_max    <= 48'd0;
+        end
+        if (i_dx_valid) begin
+            dx[i_dx_tag] <= i_dx;
+            if (i_dx_abs > this_max) this_max <= i_dx_abs;
+            if (x_abs > x_max) x_max <= x_abs;
+        end
+        if (i_apply) begin
+            for (j = 0; j < 6; j = j + 1)
+                x[j] <= o_x_new_flat[j*48 +: 48];
+            prev_max <= this_max;
+        end
+        if (i_clear) begin
+            for (j = 0; j < 6; j = j + 1)
+                x[j] <= 48'd0;
+            prev_max <= 48'd0;
+        end
+    end
+
+endmodule
+
+`default_nettype wire
