@@ -67,7 +67,8 @@ module fpe #(
     localparam integer LMUL    = 3;                       // fp32_mul latency
     localparam integer LFMA    = 5;                       // fp32_fma latency (no OPT_NORM_REG)
     localparam integer LRCP    = 2 + (26 + RCP_BPS - 1) / RCP_BPS;  // fp32_div latency: 9
-    localparam integer WW      = 140;                     // ROM word width
+    `include "fpe_fields.vh"
+    localparam integer WW      = FPE_WORD_BITS;           // ROM word width
 
     reg  [8:0]    pc;
     reg           fetching;
@@ -76,46 +77,47 @@ module fpe #(
 
     fpe_rom u_rom (.i_addr(pc), .o_word(rom_word));
 
-    // decoded fields of the fetched word (layout: fpe_rom.v header);
-    // *_fa / *_fb are the bypass selects of operands a and b
-    wire        w_end     = word_q[139];
-    wire        w_mul_en  = word_q[138];
-    wire [5:0]  w_mul_a   = word_q[137:132];
-    wire [2:0]  w_mul_fa  = word_q[131:129];
-    wire [5:0]  w_mul_b   = word_q[128:123];
-    wire [2:0]  w_mul_fb  = word_q[122:120];
-    wire [5:0]  w_mul_d   = word_q[119:114];
-    wire        w_fm2_en  = word_q[113];
-    wire        w_fm2_np  = word_q[112];
-    wire        w_fm2_nc  = word_q[111];
-    wire [5:0]  w_fm2_a   = word_q[110:105];
-    wire [2:0]  w_fm2_fa  = word_q[104:102];
-    wire [5:0]  w_fm2_b   = word_q[101:96];
-    wire [2:0]  w_fm2_fb  = word_q[95:93];
-    wire [5:0]  w_fm2_c   = word_q[92:87];
-    wire [2:0]  w_fm2_fc  = word_q[86:84];
-    wire [5:0]  w_fm2_d   = word_q[83:78];
-    wire        w_fma_en  = word_q[77];
-    wire        w_fma_np  = word_q[76];
-    wire        w_fma_nc  = word_q[75];
-    wire [5:0]  w_fma_a   = word_q[74:69];
-    wire [2:0]  w_fma_fa  = word_q[68:66];
-    wire [5:0]  w_fma_b   = word_q[65:60];
-    wire [2:0]  w_fma_fb  = word_q[59:57];
-    wire [5:0]  w_fma_c   = word_q[56:51];
-    wire [2:0]  w_fma_fc  = word_q[50:48];
-    wire [5:0]  w_fma_d   = word_q[47:42];
-    wire        w_rcp_en  = word_q[41];
-    wire [5:0]  w_rcp_b   = word_q[40:35];
-    wire [2:0]  w_rcp_fb  = word_q[34:32];
-    wire [5:0]  w_rcp_d   = word_q[31:26];
-    wire        w_msc_en  = word_q[25];
-    wire        w_msc_cmp = word_q[24];
-    wire [5:0]  w_msc_a   = word_q[23:18];
-    wire [2:0]  w_msc_fa  = word_q[17:15];
-    wire [5:0]  w_msc_b   = word_q[14:9];
-    wire [2:0]  w_msc_fb  = word_q[8:6];
-    wire [5:0]  w_msc_d   = word_q[5:0];
+    // decoded fields of the fetched word (positions: fpe_fields.vh,
+    // generated with the ROM); *_fa / *_fb are the bypass selects of
+    // operands a and b
+    wire        w_end     = word_q[FPE_END];
+    wire        w_mul_en  = word_q[FPE_MUL_EN];
+    wire [5:0]  w_mul_a   = word_q[FPE_MUL_A +: FPE_REG_BITS];
+    wire [2:0]  w_mul_fa  = word_q[FPE_MUL_FA +: FPE_FWD_BITS];
+    wire [5:0]  w_mul_b   = word_q[FPE_MUL_B +: FPE_REG_BITS];
+    wire [2:0]  w_mul_fb  = word_q[FPE_MUL_FB +: FPE_FWD_BITS];
+    wire [5:0]  w_mul_d   = word_q[FPE_MUL_D +: FPE_REG_BITS];
+    wire        w_fm2_en  = word_q[FPE_FM2_EN];
+    wire        w_fm2_np  = word_q[FPE_FM2_NP];
+    wire        w_fm2_nc  = word_q[FPE_FM2_NC];
+    wire [5:0]  w_fm2_a   = word_q[FPE_FM2_A +: FPE_REG_BITS];
+    wire [2:0]  w_fm2_fa  = word_q[FPE_FM2_FA +: FPE_FWD_BITS];
+    wire [5:0]  w_fm2_b   = word_q[FPE_FM2_B +: FPE_REG_BITS];
+    wire [2:0]  w_fm2_fb  = word_q[FPE_FM2_FB +: FPE_FWD_BITS];
+    wire [5:0]  w_fm2_c   = word_q[FPE_FM2_C +: FPE_REG_BITS];
+    wire [2:0]  w_fm2_fc  = word_q[FPE_FM2_FC +: FPE_FWD_BITS];
+    wire [5:0]  w_fm2_d   = word_q[FPE_FM2_D +: FPE_REG_BITS];
+    wire        w_fma_en  = word_q[FPE_FMA_EN];
+    wire        w_fma_np  = word_q[FPE_FMA_NP];
+    wire        w_fma_nc  = word_q[FPE_FMA_NC];
+    wire [5:0]  w_fma_a   = word_q[FPE_FMA_A +: FPE_REG_BITS];
+    wire [2:0]  w_fma_fa  = word_q[FPE_FMA_FA +: FPE_FWD_BITS];
+    wire [5:0]  w_fma_b   = word_q[FPE_FMA_B +: FPE_REG_BITS];
+    wire [2:0]  w_fma_fb  = word_q[FPE_FMA_FB +: FPE_FWD_BITS];
+    wire [5:0]  w_fma_c   = word_q[FPE_FMA_C +: FPE_REG_BITS];
+    wire [2:0]  w_fma_fc  = word_q[FPE_FMA_FC +: FPE_FWD_BITS];
+    wire [5:0]  w_fma_d   = word_q[FPE_FMA_D +: FPE_REG_BITS];
+    wire        w_rcp_en  = word_q[FPE_RCP_EN];
+    wire [5:0]  w_rcp_b   = word_q[FPE_RCP_B +: FPE_REG_BITS];
+    wire [2:0]  w_rcp_fb  = word_q[FPE_RCP_FB +: FPE_FWD_BITS];
+    wire [5:0]  w_rcp_d   = word_q[FPE_RCP_D +: FPE_REG_BITS];
+    wire        w_msc_en  = word_q[FPE_MSC_EN];
+    wire        w_msc_cmp = word_q[FPE_MSC_CMP];
+    wire [5:0]  w_msc_a   = word_q[FPE_MSC_A +: FPE_REG_BITS];
+    wire [2:0]  w_msc_fa  = word_q[FPE_MSC_FA +: FPE_FWD_BITS];
+    wire [5:0]  w_msc_b   = word_q[FPE_MSC_B +: FPE_REG_BITS];
+    wire [2:0]  w_msc_fb  = word_q[FPE_MSC_FB +: FPE_FWD_BITS];
+    wire [5:0]  w_msc_d   = word_q[FPE_MSC_D +: FPE_REG_BITS];
 
     // ==================================================================
     // Sequencer: fetch one ROM word per cycle until END
@@ -137,7 +139,7 @@ module fpe #(
             end else if (fetching) begin
                 word_q <= rom_word;
                 pc     <= pc + 9'd1;
-                if (rom_word[WW-1])
+                if (rom_word[FPE_END])
                     fetching <= 1'b0;
             end else begin
                 word_q <= {WW{1'b0}};

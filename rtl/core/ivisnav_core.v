@@ -66,13 +66,9 @@ module ivisnav_core #(
     localparam [CW-1:0] C5    = 8'd5;
     localparam [CW-1:0] C6    = 8'd6;
 
-    // engine register layout (harness/model/src/fpe.rs, `layout`)
-    localparam [5:0] REG_P  = 6'd3;
-    localparam [5:0] REG_A  = 6'd36;
-
-    // start address of the INV program in fpe_rom.v (its header; checked
-    // by harness/model/tests/fpe_rom_regeneration.rs)
-    localparam [8:0] FPE_INV_START = 9'd0;
+    // the engine's register layout, INV's start address and its load
+    // cadence: generated from harness/model/src/fpe.rs with the ROM
+    `include "fpe_layout.vh"
 
     localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_INV = 4'd3,
                      S_RES = 4'd4, S_BLK = 4'd5, S_MV = 4'd6, S_DXS = 4'd7,
@@ -246,7 +242,7 @@ module ivisnav_core #(
     wire              p_nonfinite;   // E_max = 255: SINGULAR
     wire signed [9:0] q_p;
     wire              pc_ready;      // MV may start (pass 0: the first steps of P_fx in)
-    core_p_collect #(.LANES(PC_LANES), .REG_P(REG_P), .X_FRAC(X_FRAC)) u_pcol (
+    core_p_collect #(.LANES(PC_LANES), .REG_P(FPE_REG_P), .X_FRAC(X_FRAC)) u_pcol (
         .i_clk(i_clk), .i_reset(i_reset), .i_start((state == S_IDLE) && i_start),
         .i_e_busy(e_busy),
         .i_wm_en(e_wm_en), .i_wm_addr(e_wm_addr), .i_wm_data(e_wm_data),
@@ -293,10 +289,9 @@ module ivisnav_core #(
     // A's conversions and loads into the engine (P2 and INV); the engine
     // starts with the first write
     // ==================================================================
-    localparam [7:0] QA_PERIOD = 8'd6;           // fpe.rs LOAD_ROW_PERIOD
     wire [5:0] qa_idx;
-    core_a_loader #(.N(N), .NC(NC), .A_FRAC(A_FRAC), .REG_A(REG_A), .PROG(FPE_INV_START),
-        .PERIOD(QA_PERIOD)) u_aload (.i_clk(i_clk), .i_reset(i_reset),
+    core_a_loader #(.N(N), .NC(NC), .A_FRAC(A_FRAC), .REG_A(FPE_REG_A), .PROG(FPE_INV_START),
+        .PERIOD(FPE_LOAD_ROW_PERIOD)) u_aload (.i_clk(i_clk), .i_reset(i_reset),
         .i_start((state == S_IDLE) && i_start), .i_row0(ab_we && cr == 8'd0),
         .o_word_idx(qa_idx), .i_word(ab_w[qa_idx]), .o_e_start(e_start), .o_e_prog(e_prog),
         .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .i_in_p2(state == S_P2), .i_rows(cr));

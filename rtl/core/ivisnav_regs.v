@@ -97,41 +97,10 @@ module ivisnav_regs #(
 );
 
     // ==================================================================
-    // Register map (byte addresses, fields). Mirrored by
-    // harness/model/src/regs.rs; harness/sim/tests/axil_regs.rs parses
-    // these lines and checks that both agree.
+    // Register map (byte addresses, fields, state codes): generated from
+    // harness/model/src/regs.rs, the one source both sides use
     // ==================================================================
-    localparam integer ADDR_ID       = 'h000;        // RO identification word
-    localparam integer ADDR_CONFIG0  = 'h004;        // RO {X_FRAC, IN_FRAC, ITERS, N}
-    localparam integer ADDR_CONFIG1  = 'h008;        // RO {0, RES_FRAC, A_FRAC, G_FRAC}
-    localparam integer ADDR_CONFIG2  = 'h00C;        // RO LAT_NOMINAL
-    localparam integer ADDR_CTRL     = 'h010;        // RW control
-    localparam integer ADDR_STATUS   = 'h014;        // RO state, run flags, sticky errors
-    localparam integer ADDR_CYCLES   = 'h018;        // RO cycles of the last run
-    localparam integer ADDR_PASSES   = 'h01C;        // RO solve passes of the last run
-    localparam integer ADDR_H_BASE   = 'h100;        // RW H[i][j] at + 4*(6*i+j)
-    localparam integer ADDR_W_BASE   = 'h400;        // RW W[i][j] at + 4*(NMAX*i+j), j >= i
-    localparam integer ADDR_Y_BASE   = 'h800;        // RW y[i] at + 4*i
-    localparam integer ADDR_X_BASE   = 'hC00;        // RO x[j] at + 4*j
-    localparam integer ADDR_P_BASE   = 'hC40;        // RO P[k] at + 4*k
-    localparam [31:0]  ID_VALUE      = 32'h4956_4E01; // "IVN", version 1
-    localparam integer H_COLS        = 6;            // columns of H (rate components)
-    localparam integer NX            = 6;            // entries of x
-    localparam integer NP            = 21;           // entries of P (6x6 upper triangle)
-    localparam integer CTRL_START_BIT      = 0;      // W1: start a run (reads 0)
-    localparam integer CTRL_SOFT_RESET_BIT = 1;      // W1: soft reset (reads 0)
-    localparam integer CTRL_IRQ_EN_BIT     = 2;      // RW: interrupt enable
-    localparam integer CTRL_CLEAR_BIT      = 3;      // W1: DONE -> IDLE, clear sticky errors (reads 0)
-    localparam integer STATUS_STATE_LSB    = 0;      // [1:0] FSM state
-    localparam integer STATUS_SINGULAR_BIT = 4;      // run flag: SINGULAR
-    localparam integer STATUS_OVERFLOW_BIT = 5;      // run flag: OVERFLOW
-    localparam integer STATUS_ILL_COND_BIT = 6;      // run flag: ILL_COND
-    localparam integer STATUS_ERR_WRITE_BUSY_BIT = 8; // sticky: input write during COMPUTE
-    localparam integer STATUS_ERR_START_BUSY_BIT = 9; // sticky: START during COMPUTE
-    localparam [1:0]   ST_IDLE       = 2'd0;         // state: reset, or CLEAR from DONE
-    localparam [1:0]   ST_SEND_DATA  = 2'd1;         // state: inputs being written
-    localparam [1:0]   ST_COMPUTE    = 2'd2;         // state: datapath running
-    localparam [1:0]   ST_DONE       = 2'd3;         // state: results latched
+    `include "ivisnav_regmap.vh"
 
     // AXI response codes
     localparam [1:0]   RESP_OKAY     = 2'b00;        // success
@@ -155,7 +124,7 @@ module ivisnav_regs #(
         if (N < 6 || N > 16) begin : g_bad_n
             ivisnav_regs_parameter_N_must_be_6_to_16 u_bad ();
         end
-        if (NMAX != 16) begin : g_bad_nmax
+        if (NMAX != W_ROW_STRIDE) begin : g_bad_nmax
             ivisnav_regs_parameter_NMAX_must_be_16 u_bad ();
         end
     endgenerate

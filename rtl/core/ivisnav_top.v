@@ -53,9 +53,8 @@ module ivisnav_top #(
     localparam integer A_FRAC = 47 - $clog2(N * N + 1);
     localparam integer X_FRAC = 47 - X_INT;
 
-    // length of the INV program in fpe_rom.v (its header; checked by
-    // harness/model/tests/fpe_rom_regeneration.rs)
-    localparam integer FPE_INV_LEN = 107;
+    // INV's length in slots (FPE_INV_LEN), generated with the ROM
+    `include "fpe_layout.vh"
 
     // The CYCLES count of a clean run (no refinement step refused, not
     // singular) with a full W: the datapath's START-pulse-to-DONE-pulse

@@ -33,6 +33,7 @@ module fix2fp #(
     // ==================================================================
     // Declarations
     // ==================================================================
+    `include "fp32_defs.vh"
     localparam integer LATENCY = 3;                 // cycles i_valid -> o_valid
     localparam integer CW      = $clog2(WIDTH + 1); // leading-zero count width
     // padded width so the significand plus guard and sticky always exist
@@ -99,16 +100,16 @@ module fix2fp #(
     always @(posedge i_clk) begin
         if (s2_zero) begin
             s3_result <= 32'd0;
-            s3_flags  <= 4'b0000;
+            s3_flags  <= FLAGS_NONE;
         end else if (r_huge) begin
             s3_result <= {s2_sign, 8'hFF, 23'd0};
-            s3_flags  <= 4'b0010;
+            s3_flags  <= FLAGS_OF;
         end else if (r_tiny) begin
             s3_result <= {s2_sign, 31'd0};
-            s3_flags  <= 4'b0001;
+            s3_flags  <= FLAGS_UF;
         end else begin
             s3_result <= {s2_sign, r_exp[7:0], r_frac};
-            s3_flags  <= 4'b0000;
+            s3_flags  <= FLAGS_NONE;
         end
     end
 

@@ -34,6 +34,7 @@ module fp2fix #(
     // ==================================================================
     // Declarations
     // ==================================================================
+    `include "fp32_defs.vh"
     localparam integer LATENCY = 3;                        // cycles i_valid -> o_valid
     localparam integer MW      = ((WIDTH > 25) ? WIDTH : 25) + 1; // magnitude width
     // value * 2^FRAC = sig24 * 2^(exp - 150 + FRAC); SH0 is that shift at exp = 0
@@ -43,9 +44,9 @@ module fp2fix #(
     // S1: unpack, classify, signed shift distance
     // ==================================================================
     wire [7:0]  a_exp  = i_a[30:23];
-    wire        a_zero = (a_exp == 8'd0);
-    wire        a_inf  = (a_exp == 8'hFF) && (i_a[22:0] == 23'd0);
-    wire        a_nan  = (a_exp == 8'hFF) && (i_a[22:0] != 23'd0);
+    wire        a_zero = fp32_is_zero(i_a);
+    wire        a_inf  = fp32_is_inf(i_a);
+    wire        a_nan  = fp32_is_nan(i_a);
     // 12-bit two's complement shift: exp in [1,254], FRAC bounded by WIDTH+126
     wire [11:0] sh     = {4'd0, a_exp} + SH0[11:0];
     // left shift that certainly overflows: leading one lands at bit >= WIDTH-1
@@ -117,16 +118,16 @@ module fp2fix #(
     always @(posedge i_clk) begin
         if (s2_nan) begin
             s3_fix   <= {WIDTH{1'b0}};
-            s3_flags <= 4'b1000;
+            s3_flags <= FLAGS_NV;
         end else if (s2_sat || (!s2_zero && ovf)) begin
             s3_fix   <= s2_sign ? OUT_NEG : OUT_POS;
-            s3_flags <= 4'b0010;
+            s3_flags <= FLAGS_OF;
         end else if (s2_zero) begin
             s3_fix   <= {WIDTH{1'b0}};
-            s3_flags <= 4'b0000;
+            s3_flags <= FLAGS_NONE;
         end else begin
             s3_fix   <= s2_sign ? (~r_lo + 1'b1) : r_lo;
-            s3_flags <= 4'b0000;
+            s3_flags <= FLAGS_NONE;
         end
     end
 

@@ -35,8 +35,9 @@ module fp32_add (
     output wire [3:0]  o_flags    // {NV, DZ, OF, UF}
 );
 
+    `include "fp32_defs.vh"
+
     localparam integer LATENCY = 4;            // cycles from i_valid to o_valid
-    localparam [31:0]  QNAN    = 32'h7FC0_0000; // canonical quiet NaN
 
     // ==================================================================
     // S1: unpack, classify, order by magnitude
@@ -45,14 +46,14 @@ module fp32_add (
     wire        b_sign = i_b[31] ^ i_sub;
     wire [7:0]  a_exp  = i_a[30:23];
     wire [7:0]  b_exp  = i_b[30:23];
-    wire        a_zero = (a_exp == 8'd0);
-    wire        b_zero = (b_exp == 8'd0);
-    wire        a_inf  = (a_exp == 8'hFF) && (i_a[22:0] == 23'd0);
-    wire        b_inf  = (b_exp == 8'hFF) && (i_b[22:0] == 23'd0);
-    wire        a_nan  = (a_exp == 8'hFF) && (i_a[22:0] != 23'd0);
-    wire        b_nan  = (b_exp == 8'hFF) && (i_b[22:0] != 23'd0);
-    wire        a_snan = a_nan && !i_a[22];
-    wire        b_snan = b_nan && !i_b[22];
+    wire        a_zero = fp32_is_zero(i_a);
+    wire        b_zero = fp32_is_zero(i_b);
+    wire        a_inf  = fp32_is_inf(i_a);
+    wire        b_inf  = fp32_is_inf(i_b);
+    wire        a_nan  = fp32_is_nan(i_a);
+    wire        b_nan  = fp32_is_nan(i_b);
+    wire        a_snan = fp32_is_snan(i_a);
+    wire        b_snan = fp32_is_snan(i_b);
     // magnitudes with FTZ applied: subnormals compare as zero
     wire [30:0] a_mag  = a_zero ? 31'd0 : i_a[30:0];
     wire [30:0] b_mag  = b_zero ? 31'd0 : i_b[30:0];
@@ -161,23 +162,23 @@ module fp32_add (
 
     always @(posedge i_clk) begin
         if (s3_nan) begin
-            s4_result <= QNAN;
+            s4_result <= FP32_QNAN;
             s4_flags  <= {s3_nv, 3'b000};
         end else if (s3_inf) begin
             s4_result <= {s3_sign, 8'hFF, 23'd0};
-            s4_flags  <= 4'b0000;
+            s4_flags  <= FLAGS_NONE;
         end else if (s3_zero) begin
             s4_result <= {s3_sign, 31'd0};
-            s4_flags  <= 4'b0000;
+            s4_flags  <= FLAGS_NONE;
         end else if (r_huge) begin
             s4_result <= {s3_sign, 8'hFF, 23'd0};
-            s4_flags  <= 4'b0010;
+            s4_flags  <= FLAGS_OF;
         end else if (r_tiny) begin
             s4_result <= {s3_sign, 31'd0};
-            s4_flags  <= 4'b0001;
+            s4_flags  <= FLAGS_UF;
         end else begin
             s4_result <= {s3_sign, r_exp[7:0], r_frac};
-            s4_flags  <= 4'b0000;
+            s4_flags  <= FLAGS_NONE;
         end
     end
 

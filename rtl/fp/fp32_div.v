@@ -47,12 +47,12 @@ module fp32_div #(
     // ==================================================================
     // Declarations
     // ==================================================================
+    `include "fp32_defs.vh"
     localparam integer QB      = 26;                               // quotient bits
     localparam integer NS      = (QB + BITS_PER_STAGE - 1) / BITS_PER_STAGE; // recurrence stages
     localparam integer LATENCY = NS + 2;                           // cycles i_valid -> o_valid
     localparam integer RW      = 25;                               // remainder width
     localparam integer SBW     = 16;                               // side-band bits per stage
-    localparam [31:0]  QNAN    = 32'h7FC0_0000;                    // canonical quiet NaN
     reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k (S0 = 0) holds a valid vector
 
     // ==================================================================
@@ -60,14 +60,14 @@ module fp32_div #(
     // ==================================================================
     wire [7:0] a_exp  = i_a[30:23];
     wire [7:0] b_exp  = i_b[30:23];
-    wire       a_zero = (a_exp == 8'd0);
-    wire       b_zero = (b_exp == 8'd0);
-    wire       a_inf  = (a_exp == 8'hFF) && (i_a[22:0] == 23'd0);
-    wire       b_inf  = (b_exp == 8'hFF) && (i_b[22:0] == 23'd0);
-    wire       a_nan  = (a_exp == 8'hFF) && (i_a[22:0] != 23'd0);
-    wire       b_nan  = (b_exp == 8'hFF) && (i_b[22:0] != 23'd0);
-    wire       a_snan = a_nan && !i_a[22];
-    wire       b_snan = b_nan && !i_b[22];
+    wire       a_zero = fp32_is_zero(i_a);
+    wire       b_zero = fp32_is_zero(i_b);
+    wire       a_inf  = fp32_is_inf(i_a);
+    wire       b_inf  = fp32_is_inf(i_b);
+    wire       a_nan  = fp32_is_nan(i_a);
+    wire       b_nan  = fp32_is_nan(i_b);
+    wire       a_snan = fp32_is_snan(i_a);
+    wire       b_snan = fp32_is_snan(i_b);
     wire       inv    = (a_zero && b_zero) || (a_inf && b_inf);
     wire       nan    = a_nan || b_nan || inv;
     wire       dz     = !nan && !a_inf && !a_zero && b_zero;
@@ -266,23 +266,23 @@ module fp32_div #(
 
     always @(posedge i_clk) if (vpipe[NS]) begin
         if (f_nan) begin
-            sr_result <= QNAN;
+            sr_result <= FP32_QNAN;
             sr_flags  <= {f_nv, 3'b000};
         end else if (f_inf) begin
             sr_result <= {f_sign, 8'hFF, 23'd0};
             sr_flags  <= {1'b0, f_dz, 2'b00};
         end else if (f_zero) begin
             sr_result <= {f_sign, 31'd0};
-            sr_flags  <= 4'b0000;
+            sr_flags  <= FLAGS_NONE;
         end else if (r_huge) begin
             sr_result <= {f_sign, 8'hFF, 23'd0};
-            sr_flags  <= 4'b0010;
+            sr_flags  <= FLAGS_OF;
         end else if (r_tiny) begin
             sr_result <= {f_sign, 31'd0};
-            sr_flags  <= 4'b0001;
+            sr_flags  <= FLAGS_UF;
         end else begin
             sr_result <= {f_sign, r_exp[7:0], r_frac};
-            sr_flags  <= 4'b0000;
+            sr_flags  <= FLAGS_NONE;
         end
     end
 

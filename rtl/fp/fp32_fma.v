@@ -58,8 +58,9 @@ module fp32_fma #(
     output wire [3:0]  o_flags    // {NV, DZ, OF, UF}
 );
 
+    `include "fp32_defs.vh"
+
     localparam integer LATENCY = 5 + OPT_NORM_REG;  // cycles from i_valid to o_valid
-    localparam [31:0]  QNAN    = 32'h7FC0_0000;      // canonical quiet NaN
 
     reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k + 1 holds a valid vector
 
@@ -69,16 +70,16 @@ module fp32_fma #(
     wire [7:0]  a_exp  = i_a[30:23];
     wire [7:0]  b_exp  = i_b[30:23];
     wire [7:0]  c_exp  = i_c[30:23];
-    wire        a_zero = (a_exp == 8'd0);
-    wire        b_zero = (b_exp == 8'd0);
-    wire        c_zero = (c_exp == 8'd0);
-    wire        a_inf  = (a_exp == 8'hFF) && (i_a[22:0] == 23'd0);
-    wire        b_inf  = (b_exp == 8'hFF) && (i_b[22:0] == 23'd0);
-    wire        c_inf  = (c_exp == 8'hFF) && (i_c[22:0] == 23'd0);
-    wire        a_nan  = (a_exp == 8'hFF) && (i_a[22:0] != 23'd0);
-    wire        b_nan  = (b_exp == 8'hFF) && (i_b[22:0] != 23'd0);
-    wire        c_nan  = (c_exp == 8'hFF) && (i_c[22:0] != 23'd0);
-    wire        any_snan = (a_nan && !i_a[22]) || (b_nan && !i_b[22]) || (c_nan && !i_c[22]);
+    wire        a_zero = fp32_is_zero(i_a);
+    wire        b_zero = fp32_is_zero(i_b);
+    wire        c_zero = fp32_is_zero(i_c);
+    wire        a_inf  = fp32_is_inf(i_a);
+    wire        b_inf  = fp32_is_inf(i_b);
+    wire        c_inf  = fp32_is_inf(i_c);
+    wire        a_nan  = fp32_is_nan(i_a);
+    wire        b_nan  = fp32_is_nan(i_b);
+    wire        c_nan  = fp32_is_nan(i_c);
+    wire        any_snan = fp32_is_snan(i_a) || fp32_is_snan(i_b) || fp32_is_snan(i_c);
     wire        sp     = i_a[31] ^ i_b[31] ^ i_neg_p;   // product sign
     wire        sc     = i_c[31] ^ i_neg_c;             // addend sign
     wire        p_inf  = a_inf || b_inf;
@@ -279,26 +280,26 @@ module fp32_fma #(
 
     always @(posedge i_clk) if (vpipe[3 + OPT_NORM_REG]) begin
         if (s4_spec[3:2] == K_NAN) begin
-            s5_result <= QNAN;
+            s5_result <= FP32_QNAN;
             s5_flags  <= {s4_spec[0], 3'b000};
         end else if (s4_spec[3:2] == K_INF) begin
             s5_result <= {s4_spec[1], 8'hFF, 23'd0};
-            s5_flags  <= 4'b0000;
+            s5_flags  <= FLAGS_NONE;
         end else if (s4_spec[3:2] == K_ZERO) begin
             s5_result <= {s4_spec[1], 31'd0};
-            s5_flags  <= 4'b0000;
+            s5_flags  <= FLAGS_NONE;
         end else if (s4_zero) begin
             s5_result <= 32'd0;          // exact cancellation: +0
-            s5_flags  <= 4'b0000;
+            s5_flags  <= FLAGS_NONE;
         end else if (r_huge) begin
             s5_result <= {s4_sign, 8'hFF, 23'd0};
-            s5_flags  <= 4'b0010;
+            s5_flags  <= FLAGS_OF;
         end else if (r_tiny) begin
             s5_result <= {s4_sign, 31'd0};
-            s5_flags  <= 4'b0001;
+            s5_flags  <= FLAGS_UF;
         end else begin
             s5_result <= {s4_sign, r_exp[7:0], r_frac};
-            s5_flags  <= 4'b0000;
+            s5_flags  <= FLAGS_NONE;
         end
     end
 

@@ -28,8 +28,9 @@ module fp32_mul (
     output wire [3:0]  o_flags    // {NV, DZ, OF, UF}
 );
 
+    `include "fp32_defs.vh"
+
     localparam integer LATENCY = 3;            // cycles from i_valid to o_valid
-    localparam [31:0]  QNAN    = 32'h7FC0_0000; // canonical quiet NaN
 
     reg [LATENCY-1:0] vpipe;   // vpipe[k]: stage k + 1 holds a valid vector
 
@@ -38,14 +39,14 @@ module fp32_mul (
     // ==================================================================
     wire [7:0] a_exp  = i_a[30:23];
     wire [7:0] b_exp  = i_b[30:23];
-    wire       a_zero = (a_exp == 8'd0);
-    wire       b_zero = (b_exp == 8'd0);
-    wire       a_inf  = (a_exp == 8'hFF) && (i_a[22:0] == 23'd0);
-    wire       b_inf  = (b_exp == 8'hFF) && (i_b[22:0] == 23'd0);
-    wire       a_nan  = (a_exp == 8'hFF) && (i_a[22:0] != 23'd0);
-    wire       b_nan  = (b_exp == 8'hFF) && (i_b[22:0] != 23'd0);
-    wire       a_snan = a_nan && !i_a[22];
-    wire       b_snan = b_nan && !i_b[22];
+    wire       a_zero = fp32_is_zero(i_a);
+    wire       b_zero = fp32_is_zero(i_b);
+    wire       a_inf  = fp32_is_inf(i_a);
+    wire       b_inf  = fp32_is_inf(i_b);
+    wire       a_nan  = fp32_is_nan(i_a);
+    wire       b_nan  = fp32_is_nan(i_b);
+    wire       a_snan = fp32_is_snan(i_a);
+    wire       b_snan = fp32_is_snan(i_b);
     wire       inv    = (a_inf && b_zero) || (b_inf && a_zero);
 
     reg        s1_sign, s1_nan, s1_nv, s1_inf, s1_zero;
@@ -101,23 +102,23 @@ module fp32_mul (
 
     always @(posedge i_clk) if (vpipe[1]) begin
         if (s2_nan) begin
-            s3_result <= QNAN;
+            s3_result <= FP32_QNAN;
             s3_flags  <= {s2_nv, 3'b000};
         end else if (s2_inf) begin
             s3_result <= {s2_sign, 8'hFF, 23'd0};
-            s3_flags  <= 4'b0000;
+            s3_flags  <= FLAGS_NONE;
         end else if (s2_zero) begin
             s3_result <= {s2_sign, 31'd0};
-            s3_flags  <= 4'b0000;
+            s3_flags  <= FLAGS_NONE;
         end else if (r_huge) begin
             s3_result <= {s2_sign, 8'hFF, 23'd0};
-            s3_flags  <= 4'b0010;
+            s3_flags  <= FLAGS_OF;
         end else if (r_tiny) begin
             s3_result <= {s2_sign, 31'd0};
-            s3_flags  <= 4'b0001;
+            s3_flags  <= FLAGS_UF;
         end else begin
             s3_result <= {s2_sign, r_exp[7:0], r_frac};
-            s3_flags  <= 4'b0000;
+            s3_flags  <= FLAGS_NONE;
         end
     end
 

@@ -200,7 +200,22 @@ fn script(opts: &FormalOptions, mode: Mode) -> Result<String, FormalError> {
     check_ident("top", &opts.top)?;
     let mut s = String::new();
     let src = script_path("source", &opts.source)?;
-    let _ = writeln!(s, "read_verilog -formal -DFORMAL {src}");
+    // generated includes (ivisnav_regmap.vh, fp32_defs.vh): beside the
+    // source, then in the repository's RTL folders (a broken copy under
+    // test lives in a work directory of its own)
+    let mut inc = String::new();
+    let root = ivisnav_sim::cache::repo_root();
+    let dirs = opts
+        .source
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map(Path::to_path_buf)
+        .into_iter()
+        .chain(ivisnav_sim::tops::RTL_DIRS.iter().map(|d| root.join(d)));
+    for d in dirs {
+        let _ = write!(inc, " -I{}", script_path("include directory", &d)?);
+    }
+    let _ = writeln!(s, "read_verilog -formal -DFORMAL{inc} {src}");
     for (k, v) in &opts.params {
         check_ident("parameter name", k)?;
         check_ident("parameter value", v)?;

@@ -372,13 +372,28 @@ mod tests {
 
     #[test]
     fn encodings_match_the_rtl() {
-        for (fsm, prefix) in [(SEQUENCER, "S_"), (REGS, "ST_")] {
-            let enc = parse_encodings(&rtl(fsm.rtl), prefix);
-            assert_eq!(enc.len(), fsm.states.len(), "{}: {enc:?}", fsm.rtl);
-            for (name, code) in enc {
-                assert_eq!(fsm.state_name(code), name, "{}", fsm.rtl);
-            }
+        let enc = parse_encodings(&rtl(SEQUENCER.rtl), "S_");
+        assert_eq!(
+            enc.len(),
+            SEQUENCER.states.len(),
+            "{}: {enc:?}",
+            SEQUENCER.rtl
+        );
+        for (name, code) in enc {
+            assert_eq!(SEQUENCER.state_name(code), name, "{}", SEQUENCER.rtl);
         }
+        // the register block's ST_* codes are generated from regs::State
+        // (rtl/core/ivisnav_regmap.vh)
+        use ivisnav_model::regs::State;
+        for (name, st) in [
+            ("IDLE", State::Idle),
+            ("SEND_DATA", State::SendData),
+            ("COMPUTE", State::Compute),
+            ("DONE", State::Done),
+        ] {
+            assert_eq!(REGS.state_name(st.code() as u8), name);
+        }
+        assert_eq!(REGS.states.len(), 4);
     }
 
     #[test]

@@ -590,7 +590,7 @@ pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, 
         files.push(' ');
         files.push_str(f);
     }
-    let _ = writeln!(s, "read_verilog -sv -Icore{files}");
+    let _ = writeln!(s, "read_verilog -sv -Icore -Ifp{files}");
     if !opts.params.is_empty() {
         let sets: Vec<String> = opts
             .params

@@ -355,7 +355,7 @@ fn script_shape_and_argument_checks() {
     };
     let s = yosys_script(&opts, &[PathBuf::from("core/a.v"), PathBuf::from("fp/b.v")]).unwrap();
     let lines: Vec<&str> = s.lines().collect();
-    assert_eq!(lines[0], "read_verilog -sv -Icore core/a.v fp/b.v");
+    assert_eq!(lines[0], "read_verilog -sv -Icore -Ifp core/a.v fp/b.v");
     assert_eq!(lines[1], "chparam -set N 6 -set ITERS 3 ivisnav_core");
     assert_eq!(
         lines[2],

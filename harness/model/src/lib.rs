@@ -18,6 +18,8 @@
 //! - [`sensor`]: the iVisNav measurement model (beacons, H rows, y);
 //! - [`reference`]: the double-precision weighted least-squares reference;
 //! - [`regs`]: the register map of the core (addresses, fields);
+//! - [`rtl_gen`]: the Verilog generated from this crate (ROM, ROM fields,
+//!   engine layout, register map): the one source of what RTL and Rust share;
 //! - [`csvio`]: readers and writers for the documented CSV formats;
 //! - [`benchtop`]: the bench-top geometry, manoeuvre and data-set generator;
 //! - [`bus`]: the [`bus::RegisterBus`] trait the driver talks through;
@@ -43,6 +45,7 @@ pub mod model_device;
 pub mod quantize;
 pub mod reference;
 pub mod regs;
+pub mod rtl_gen;
 pub mod sensor;
 pub mod softfloat_ref;
 pub mod stats;

@@ -19,7 +19,6 @@
 //! and `passes = (y[1] & 0xFF) ^ 3`; without `fake_hold`, CYCLES is
 //! `fake_delay + 3`.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
@@ -1208,123 +1207,13 @@ fn randomized_transactions_against_shadow_n8() {
 }
 
 // ----------------------------------------------------------------------
-// one source of truth: the Verilog localparams equal the Rust map
+// the register map's documentation (the RTL's copy is generated from
+// ivisnav_model::regs: harness/model/tests/generated_rtl.rs)
 // ----------------------------------------------------------------------
 
-fn parse_verilog_number(v: &str) -> Option<u64> {
-    let v: String = v
-        .chars()
-        .filter(|c| *c != '_' && !c.is_whitespace())
-        .collect();
-    match v.find('\'') {
-        None => v.parse().ok(),
-        Some(pos) => {
-            let rest = &v[pos + 1..];
-            let mut chars = rest.chars();
-            let base = chars.next()?.to_ascii_lowercase();
-            let digits = chars.as_str();
-            let radix = match base {
-                'h' => 16,
-                'd' => 10,
-                'b' => 2,
-                'o' => 8,
-                _ => return None,
-            };
-            u64::from_str_radix(digits, radix).ok()
-        }
-    }
-}
-
-/// `localparam` and `parameter` names with a literal value.
-fn verilog_constants(text: &str) -> BTreeMap<String, u64> {
-    let mut out = BTreeMap::new();
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        let body = code.trim_start();
-        let rest = if let Some(r) = body.strip_prefix("localparam") {
-            r
-        } else if let Some(r) = body.strip_prefix("parameter") {
-            r
-        } else {
-            continue;
-        };
-        let Some((lhs, rhs)) = rest.split_once('=') else {
-            continue;
-        };
-        let Some(name) = lhs.split_whitespace().last() else {
-            continue;
-        };
-        let rhs = rhs.trim().trim_end_matches([';', ',']).trim();
-        if let Some(v) = parse_verilog_number(rhs) {
-            out.insert(name.to_string(), v);
-        }
-    }
-    out
-}
-
 #[test]
-fn verilog_register_map_equals_rust_map() {
+fn documentation_lists_every_register() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let text = std::fs::read_to_string(root.join("rtl/core/ivisnav_regs.v")).expect("read RTL");
-    let v = verilog_constants(&text);
-    let expect: &[(&str, u64)] = &[
-        ("ADDR_ID", regs::ID.into()),
-        ("ADDR_CONFIG0", regs::CONFIG0.into()),
-        ("ADDR_CONFIG1", regs::CONFIG1.into()),
-        ("ADDR_CONFIG2", regs::CONFIG2.into()),
-        ("ADDR_CTRL", regs::CTRL.into()),
-        ("ADDR_STATUS", regs::STATUS.into()),
-        ("ADDR_CYCLES", regs::CYCLES.into()),
-        ("ADDR_PASSES", regs::PASSES.into()),
-        ("ADDR_H_BASE", regs::H_BASE.into()),
-        ("ADDR_W_BASE", regs::W_BASE.into()),
-        ("ADDR_Y_BASE", regs::Y_BASE.into()),
-        ("ADDR_X_BASE", regs::X_BASE.into()),
-        ("ADDR_P_BASE", regs::P_BASE.into()),
-        ("ID_VALUE", regs::ID_VALUE.into()),
-        ("H_COLS", regs::H_COLS as u64),
-        ("NX", regs::NX as u64),
-        ("NP", regs::NP as u64),
-        ("NMAX", regs::NMAX as u64),
-        ("CTRL_START_BIT", ctrl::START_BIT.into()),
-        ("CTRL_SOFT_RESET_BIT", ctrl::SOFT_RESET_BIT.into()),
-        ("CTRL_IRQ_EN_BIT", ctrl::IRQ_EN_BIT.into()),
-        ("CTRL_CLEAR_BIT", ctrl::CLEAR_BIT.into()),
-        ("STATUS_STATE_LSB", status::STATE_LSB.into()),
-        ("STATUS_SINGULAR_BIT", status::SINGULAR_BIT.into()),
-        ("STATUS_OVERFLOW_BIT", status::OVERFLOW_BIT.into()),
-        ("STATUS_ILL_COND_BIT", status::ILL_COND_BIT.into()),
-        (
-            "STATUS_ERR_WRITE_BUSY_BIT",
-            status::ERR_WRITE_BUSY_BIT.into(),
-        ),
-        (
-            "STATUS_ERR_START_BUSY_BIT",
-            status::ERR_START_BUSY_BIT.into(),
-        ),
-        ("ST_IDLE", State::Idle.code().into()),
-        ("ST_SEND_DATA", State::SendData.code().into()),
-        ("ST_COMPUTE", State::Compute.code().into()),
-        ("ST_DONE", State::Done.code().into()),
-    ];
-    for &(name, want) in expect {
-        assert_eq!(
-            v.get(name).copied(),
-            Some(want),
-            "Verilog {name} vs ivisnav_model::regs"
-        );
-    }
-    // every map localparam of the Verilog has its Rust counterpart above
-    let covered: Vec<&str> = expect.iter().map(|e| e.0).collect();
-    for name in v.keys() {
-        let is_map = ["ADDR_", "CTRL_", "STATUS_", "ST_", "ID_"]
-            .iter()
-            .any(|p| name.starts_with(p));
-        assert!(
-            !is_map || covered.contains(&name.as_str()),
-            "Verilog localparam {name} has no counterpart in ivisnav_model::regs"
-        );
-    }
     // the two-bit state field and the flag order of the STATUS word
     assert_eq!(status::STATE_MASK, 0x3);
     assert_eq!(status::FLAGS_MASK, 0x70);

@@ -1,10 +1,6 @@
-//! The committed `rtl/core/fpe_rom.v` is exactly what the scheduler
-//! produces now (regenerate with `cargo run -p ivisnav-model --bin gen-fpe-rom`),
-//! and the two copies of its program constants in hand-written RTL agree
-//! with it: `FPE_INV_START` and the load cadence `QA_PERIOD` in
-//! `ivisnav_core.v`, and `FPE_INV_LEN` in `ivisnav_top.v` (the nominal
-//! latency, CONFIG2). The reciprocal's and the fused multiply-adds'
-//! configurations in `fpe.v` give the latencies the scheduler was told.
+//! The reciprocal's and the fused multiply-adds' configurations in `fpe.v`
+//! give the latencies the scheduler was told. (The ROM and every constant
+//! the RTL shares with the scheduler are generated: tests/generated_rtl.rs.)
 
 fn rtl(name: &str) -> String {
     let path = format!("{}/../../rtl/core/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -37,32 +33,6 @@ fn constant(text: &str, name: &str) -> usize {
     digits
         .parse()
         .unwrap_or_else(|_| panic!("{name}: cannot read `{value}`"))
-}
-
-#[test]
-fn committed_rom_matches_the_scheduler() {
-    let progs = ivisnav_model::fpe::programs().expect("programs schedule");
-    let fresh = ivisnav_model::fpe::emit_rom(&progs);
-    assert!(
-        rtl("fpe_rom.v") == fresh,
-        "rtl/core/fpe_rom.v is stale: run `cargo run -p ivisnav-model --bin gen-fpe-rom`"
-    );
-    assert_eq!(progs[0].name, "inv");
-    assert_eq!(
-        constant(&rtl("ivisnav_core.v"), "FPE_INV_START"),
-        0,
-        "ivisnav_core.v: FPE_INV_START is INV's start address in fpe_rom.v"
-    );
-    assert_eq!(
-        constant(&rtl("ivisnav_core.v"), "QA_PERIOD"),
-        ivisnav_model::fpe::LOAD_ROW_PERIOD,
-        "ivisnav_core.v: QA_PERIOD is the load cadence INV was scheduled for"
-    );
-    assert_eq!(
-        constant(&rtl("ivisnav_top.v"), "FPE_INV_LEN"),
-        progs[0].len(),
-        "ivisnav_top.v: FPE_INV_LEN must be INV's length in fpe_rom.v"
-    );
 }
 
 /// `fpe.v` instantiates `fp32_div` at `RCP_BPS` quotient bits per stage, so
