@@ -31,12 +31,11 @@ use crate::fp32;
 pub const IN_FRAC: i32 = 31;
 /// Width of the G, A, b and x words.
 pub const WORD48: u32 = 48;
-/// binary32 2^-18, the relative pivot threshold: a pivot d_k <= 2^-18 a_kk
-/// (about 64 n 2^-24: beyond binary32 rounding noise of an equilibrated
-/// matrix) is SINGULAR; no matrix with cond(A) < 2^18 can trip it.
-pub const PIVOT_REL: u32 = 0x3680_0000;
-/// binary32 1.0.
-pub const ONE: u32 = 0x3F80_0000;
+// shared with the engine's programs (defined where fpe.rs can use them
+// without importing this module)
+pub use crate::fp32::{gt as fp32_gt, ONE};
+pub use crate::fpe::PIVOT_REL;
+pub use crate::tri::tri_index;
 
 /// Build-time parameters of the core (Verilog parameters of the top).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -142,12 +141,6 @@ pub struct CoreOutput {
     pub flags: CoreFlags,
     /// Solve passes completed (a refused refinement step is not counted).
     pub passes: usize,
-}
-
-/// Index of (i, j), i <= j, in the row-major upper triangle of a 6x6.
-pub fn tri_index(i: usize, j: usize) -> usize {
-    let (i, j) = if i <= j { (i, j) } else { (j, i) };
-    i * 6 - i * (i.saturating_sub(1)) / 2 - if i > 0 { i } else { 0 } + j
 }
 
 /// Arithmetic shift right by `s` with rounding half up: floor(v/2^s + 1/2).
@@ -389,23 +382,6 @@ pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixForma
         r[j] = acc;
     }
     r
-}
-
-/// binary32 `x > y` with the units' FTZ input rule; false if either is NaN.
-pub fn fp32_gt(x: u32, y: u32) -> bool {
-    if fp32::is_nan(x) || fp32::is_nan(y) {
-        return false;
-    }
-    let key = |v: u32| -> i64 {
-        let v = fp32::ftz(v);
-        let mag = i64::from(v & 0x7FFF_FFFF);
-        if v & 0x8000_0000 != 0 {
-            -mag
-        } else {
-            mag
-        }
-    };
-    key(x) > key(y)
 }
 
 /// Step 5a: P as block fixed point for the correction pass on the array.

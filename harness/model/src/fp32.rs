@@ -30,6 +30,9 @@ pub const MIN_NORMAL: u32 = 0x0080_0000;
 /// Largest finite binary32.
 pub const MAX_FINITE: u32 = 0x7F7F_FFFF;
 
+/// binary32 1.0.
+pub const ONE: u32 = 0x3F80_0000;
+
 /// Exception flags, in the RTL's `o_flags` bit order `{NV, DZ, OF, UF}`.
 #[derive(Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Flags(pub u8);
@@ -335,6 +338,23 @@ pub fn fma(a: u32, b: u32, c: u32) -> (u32, Flags) {
 /// Convenience: the f32 value of a result encoding.
 pub fn to_f32(x: u32) -> f32 {
     f32::from_bits(x)
+}
+
+/// binary32 `x > y` with the units' FTZ input rule; false if either is NaN.
+pub fn gt(x: u32, y: u32) -> bool {
+    if is_nan(x) || is_nan(y) {
+        return false;
+    }
+    let key = |v: u32| -> i64 {
+        let v = ftz(v);
+        let mag = i64::from(v & 0x7FFF_FFFF);
+        if v & 0x8000_0000 != 0 {
+            -mag
+        } else {
+            mag
+        }
+    };
+    key(x) > key(y)
 }
 
 #[cfg(test)]

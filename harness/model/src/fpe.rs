@@ -35,8 +35,9 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use crate::core_model::{tri_index, ONE, PIVOT_REL};
 use crate::fp32;
+use crate::fp32::ONE;
+use crate::tri::tri_index;
 
 /// Functional units of the engine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -395,7 +396,7 @@ pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
             Kind::Rcp => fp32::div(ONE, b).0,
             Kind::Neg => a ^ 0x8000_0000,
             Kind::CmpGt => {
-                if !crate::core_model::fp32_gt(a, b) {
+                if !fp32::gt(a, b) {
                     singular = true;
                 }
                 0
@@ -788,7 +789,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                         (Unit::Rcp, _) => fp32::div(ONE, vb).0,
                         (Unit::Misc, false) => va ^ 0x8000_0000,
                         (Unit::Misc, true) => {
-                            if !crate::core_model::fp32_gt(va, vb) {
+                            if !fp32::gt(va, vb) {
                                 singular = true;
                             }
                             continue;
@@ -826,7 +827,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
 /// lists each program's start address and length; `ivisnav_core` starts
 /// INV at its address and `ivisnav_top` holds its length as `FPE_INV_LEN`
 /// (both from `rtl/core/fpe_layout.vh`, generated with the ROM by
-/// [`crate::rtl_gen`]).
+/// `rtl_gen`).
 pub fn emit_rom(scheds: &[Schedule]) -> String {
     let mut out = String::new();
     let _ = writeln!(
@@ -959,6 +960,12 @@ pub fn encode(slot: &Issue, end: bool) -> Vec<bool> {
     debug_assert_eq!(w.len(), ROM_WIDTH);
     w
 }
+
+/// binary32 2^-18, the relative pivot threshold (the engine's constant
+/// register [`layout::TINY`]): a pivot d_k <= 2^-18 a_kk (about 64 n 2^-24:
+/// beyond binary32 rounding noise of an equilibrated matrix) is SINGULAR;
+/// no matrix with cond(A) < 2^18 can trip it.
+pub const PIVOT_REL: u32 = 0x3680_0000;
 
 /// Bits of a register field of the ROM word.
 pub const ROM_REG_BITS: usize = 6;

@@ -26,7 +26,8 @@
 //! - [`generators`]: random problem families for proptest and fuzzing;
 //! - [`softfloat_ref`]: Berkeley SoftFloat with the same flush-to-zero rules,
 //!   the oracle the fp units and [`fp32`] are checked against;
-//! - [`stats`]: consistency statistics (3-sigma fraction, NEES).
+//! - [`stats`]: consistency statistics (3-sigma fraction, NEES);
+//! - [`tri`]: the upper-triangle layout of the 6x6 symmetric matrices.
 
 pub mod bench;
 pub mod benchtop;
@@ -49,3 +50,4 @@ pub mod rtl_gen;
 pub mod sensor;
 pub mod softfloat_ref;
 pub mod stats;
+pub mod tri;
