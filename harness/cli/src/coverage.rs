@@ -646,12 +646,12 @@ pub fn command(opts: &CoverageOptions) -> std::process::ExitCode {
                 std::process::ExitCode::SUCCESS
             } else {
                 eprintln!("ivisnav: the regression failed (see the summary)");
-                std::process::ExitCode::from(3)
+                std::process::ExitCode::from(crate::exit::Exit::Mismatch)
             }
         }
         Err(e) => {
             eprintln!("ivisnav: error: {e}");
-            std::process::ExitCode::from(1)
+            std::process::ExitCode::from(crate::exit::Exit::Error)
         }
     }
 }

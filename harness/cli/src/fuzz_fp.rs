@@ -33,7 +33,8 @@ use ivisnav_model::fpvec::FpStream;
 use ivisnav_sim::fpcheck::{self, FpBench, FpFailure, MAX_KEPT};
 use ivisnav_sim::{Model, ModelOptions};
 
-use crate::fuzz::{FuzzError, Shard, MODEL_LOCK};
+use crate::campaign::{CampaignError as FuzzError, Shard, MODEL_LOCK};
+use crate::exit::Exit;
 
 /// Random vectors per block.
 pub const BLOCK: u64 = 1 << 20;
@@ -133,7 +134,7 @@ pub fn run(args: &FuzzFpArgs) -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             eprintln!("ivisnav: error: {e}");
-            ExitCode::from(1)
+            ExitCode::from(Exit::Error)
         }
     }
 }
@@ -307,7 +308,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
         rate / args.jobs as f64
     );
     Ok(if failures > 0 {
-        ExitCode::from(3)
+        ExitCode::from(Exit::Mismatch)
     } else {
         ExitCode::SUCCESS
     })

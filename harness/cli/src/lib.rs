@@ -1,6 +1,8 @@
 //! The `ivisnav` command's library: everything the subcommands share.
 //!
 //! - [`backend`]: the RTL or bit-true model behind one register bus;
+//! - [`campaign`]: what both campaigns share (shards, errors, the model lock);
+//! - [`exit`]: the exit codes, one meaning each;
 //! - [`coverage`]: `ivisnav coverage`, the regression on the coverage build
 //!   (line, branch, toggle and FSM coverage, lcov output);
 //! - [`formal`]: `ivisnav formal`, the proof of the AXI4-Lite register file's
@@ -14,7 +16,9 @@
 //! - [`wave`]: `ivisnav wave`, one sample through the RTL with an FST trace.
 
 pub mod backend;
+pub mod campaign;
 pub mod coverage;
+pub mod exit;
 pub mod formal;
 pub mod fsm;
 pub mod fuzz;

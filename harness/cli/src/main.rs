@@ -22,6 +22,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use ivisnav::backend::{self, Backend};
+use ivisnav::exit::Exit;
 use ivisnav_model::bench;
 use ivisnav_model::csvio::{self, EstimateRow, InputSet};
 use ivisnav_model::driver::{DriverError, Warning};
@@ -161,7 +162,7 @@ enum Cmd {
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
     eprintln!("ivisnav: error: {msg}");
-    ExitCode::from(1)
+    ExitCode::from(Exit::Error)
 }
 
 fn main() -> ExitCode {
@@ -240,7 +241,7 @@ fn main() -> ExitCode {
                     if r.latches.is_empty() && r.loops.is_empty() {
                         ExitCode::SUCCESS
                     } else {
-                        ExitCode::from(4)
+                        ExitCode::from(Exit::Structure)
                     }
                 }
                 Ok(r) => {
@@ -320,7 +321,7 @@ fn formal(
     if ok {
         ExitCode::SUCCESS
     } else {
-        ExitCode::from(5)
+        ExitCode::from(Exit::NotCovered)
     }
 }
 
@@ -371,7 +372,7 @@ fn benchtop(
         }
     }
     if report.mismatches > 0 {
-        return ExitCode::from(3);
+        return ExitCode::from(Exit::Mismatch);
     }
     ExitCode::SUCCESS
 }
@@ -493,7 +494,7 @@ fn solve(input: &Path, output: Option<&Path>, f0: f64, backend: Backend) -> Exit
         return fail(e);
     }
     if flagged {
-        return ExitCode::from(2);
+        return ExitCode::from(Exit::Flagged);
     }
     ExitCode::SUCCESS
 }

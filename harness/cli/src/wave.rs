@@ -358,7 +358,7 @@ pub fn command(opts: &WaveOptions) -> std::process::ExitCode {
         }
         Err(e) => {
             eprintln!("ivisnav: error: {e}");
-            std::process::ExitCode::from(1)
+            std::process::ExitCode::from(crate::exit::Exit::Error)
         }
     }
 }
