@@ -1,0 +1,390 @@
+//! One case of `ivisnav fuzz`: what `(S, i)` determines ([`CaseSpec`]),
+//! the Verilated top it runs on, its run and checks, and its record line.
+
+use super::*;
+
+/// Which Verilated tops a campaign runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TopKind {
+    /// The full core behind AXI4-Lite (`ivisnav_top`, `ivisnav_top_n8`),
+    /// driven through the register map by the driver.
+    Full,
+    /// The datapath alone on wide ports (`ivisnav_core`, `ivisnav_core_n8`).
+    Datapath,
+}
+
+impl TopKind {
+    /// As on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            TopKind::Full => "full",
+            TopKind::Datapath => "datapath",
+        }
+    }
+
+    pub(super) fn from_name(s: &str) -> Option<TopKind> {
+        [TopKind::Full, TopKind::Datapath]
+            .into_iter()
+            .find(|k| k.name() == s)
+    }
+
+    /// The Verilated top of this kind for a build's N ([`tops::full_top`],
+    /// [`tops::datapath_top`]). A case's build N is 6 or 8 by construction;
+    /// another would name no top, and opening it would fail with
+    /// `SimError::UnknownTop`.
+    pub fn top(self, n: usize) -> &'static str {
+        let pick = match self {
+            TopKind::Full => tops::full_top,
+            TopKind::Datapath => tops::datapath_top,
+        };
+        pick(n).unwrap_or("no-top-for-this-n")
+    }
+}
+
+/// A case before it runs: what `(S, i)` determines.
+#[derive(Debug, Clone)]
+pub struct CaseSpec {
+    /// Campaign index.
+    pub index: u64,
+    /// `cases::case_seed(S, index)`.
+    pub seed: u64,
+    /// The family.
+    pub family: CaseFamily,
+    /// N of the build (6 or 8).
+    pub build_n: usize,
+}
+
+impl CaseSpec {
+    /// Case `index` of the campaign with seed `campaign_seed`.
+    pub fn new(campaign_seed: u64, index: u64) -> CaseSpec {
+        let seed = cases::case_seed(campaign_seed, index);
+        CaseSpec {
+            index,
+            seed,
+            family: cases::case_family(seed),
+            build_n: if cases::case_wide_build(seed) { 8 } else { 6 },
+        }
+    }
+}
+
+/// The problem of a case, as its CSV reads back, and its register image.
+pub(super) struct Prepared {
+    pub(super) csv: String,
+    pub(super) rows: usize,
+    pub(super) scaled: Option<Scaled>,
+}
+
+pub(super) fn prepare(spec: &CaseSpec) -> Result<Prepared, String> {
+    let (lo, hi) = if spec.build_n == 6 { (6, 6) } else { (7, 8) };
+    let g = cases::generate_rows(spec.seed, spec.family, lo, hi);
+    let csv = csvio::problem_csv_string(&[(spec.index, g.problem)]).map_err(|e| e.to_string())?;
+    let problem: Problem = match csvio::read_input_str("<case>", &csv) {
+        Ok(InputSet::Problem(mut v)) if v.len() == 1 => v.remove(0).1,
+        Ok(_) => return Err("the case CSV does not read back as one problem".into()),
+        Err(e) => return Err(format!("the case CSV does not read back: {e}")),
+    };
+    let rows = problem.n();
+    let scaled = quantize::quantize(&problem, spec.build_n).ok();
+    Ok(Prepared { csv, rows, scaled })
+}
+
+/// Why a case failed.
+#[derive(Debug, Clone)]
+pub enum CaseFailure {
+    /// A check of `cases::check` (or CYCLES).
+    Check(CheckFailure),
+    /// The simulation or the bus failed (`$stop`, an assertion, an AXI
+    /// protocol violation, a timeout, a bus error).
+    Rtl(String),
+}
+
+impl CaseFailure {
+    /// Short kind for files and counts.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CaseFailure::Check(c) => c.kind(),
+            CaseFailure::Rtl(_) => "rtl_error",
+        }
+    }
+}
+
+impl fmt::Display for CaseFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CaseFailure::Check(c) => c.fmt(f),
+            CaseFailure::Rtl(m) => write!(f, "RTL: {m}"),
+        }
+    }
+}
+
+/// The record of one case.
+#[derive(Debug, Clone)]
+pub struct CaseRecord {
+    /// What it was.
+    pub spec: CaseSpec,
+    /// Rows of its problem.
+    pub rows: usize,
+    /// Passed (with what outcome) or failed.
+    pub verdict: Result<Outcome, CaseFailure>,
+    /// CYCLES read back.
+    pub cycles: Option<u32>,
+    /// Digest of the register image read back (x, P, flags, passes, CYCLES).
+    pub digest: Option<u64>,
+    /// The kind of top it ran on.
+    pub kind: TopKind,
+}
+
+impl CaseRecord {
+    /// The line of `cases.csv`.
+    pub fn line(&self) -> String {
+        let f = |v: Option<f64>| v.map(csvio::fmt_f64).unwrap_or_default();
+        let (verdict, outcome, e, b, k) = match &self.verdict {
+            Ok(o) => {
+                let (e, b, k) = match o {
+                    Outcome::Solved {
+                        error,
+                        bound,
+                        kappa,
+                    } => (Some(*error), Some(*bound), Some(*kappa)),
+                    _ => (None, None, None),
+                };
+                ("ok", o.name(), e, b, k)
+            }
+            Err(fl) => {
+                let (e, b, k) = match fl {
+                    CaseFailure::Check(CheckFailure::Bound {
+                        error,
+                        bound,
+                        kappa,
+                    }) => (Some(*error), Some(*bound), Some(*kappa)),
+                    _ => (None, None, None),
+                };
+                ("fail", fl.kind(), e, b, k)
+            }
+        };
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.spec.index,
+            self.spec.seed,
+            self.spec.family,
+            self.rows,
+            self.kind.top(self.spec.build_n),
+            verdict,
+            outcome,
+            self.cycles.map(|c| c.to_string()).unwrap_or_default(),
+            self.digest.map(|d| format!("{d:016x}")).unwrap_or_default(),
+            f(e),
+            f(b),
+            f(k)
+        )
+    }
+}
+
+/// Header of `cases.csv`.
+pub const CASES_HEADER: &str =
+    "index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa";
+
+pub(super) fn digest(out: &CoreOutput, cycles: u32) -> u64 {
+    // FNV-1a over the words read back
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |w: u32| {
+        for b in w.to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    out.x.iter().for_each(|&w| eat(w));
+    out.p.iter().for_each(|&w| eat(w));
+    eat(u32::from(out.flags.singular)
+        | u32::from(out.flags.overflow) << 1
+        | u32::from(out.flags.ill_conditioned) << 2);
+    eat(out.passes as u32);
+    eat(cycles);
+    h
+}
+
+/// One build's RTL: the driver over the AXI master of a full top, or the
+/// datapath alone.
+pub(super) struct RtlCore {
+    pub(super) dut: Dut,
+    pub(super) params: CoreParams,
+}
+
+pub(super) enum Dut {
+    Full(Box<Estimator<AxiLiteMaster>>),
+    Datapath(Box<Datapath>),
+}
+
+pub(super) fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Result<RtlCore, String> {
+    let top = kind.top(n);
+    if kind == TopKind::Datapath {
+        let dp = {
+            let _guard = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+            Datapath::new(top, n, waves).map_err(|e| format!("cannot open RTL top {top}: {e}"))?
+        };
+        return Ok(RtlCore {
+            dut: Dut::Datapath(Box::new(dp)),
+            params: CoreParams {
+                n,
+                ..CoreParams::default()
+            },
+        });
+    }
+    let opts = ModelOptions {
+        waves,
+        clock: "S_AXI_ACLK".to_string(),
+        ..ModelOptions::default()
+    };
+    let model = {
+        let _guard = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        Model::with_options(top, &opts).map_err(|e| format!("cannot open RTL top {top}: {e}"))?
+    };
+    let mut m = AxiLiteMaster::new(model, AxiConfig::default())
+        .map_err(|e| format!("cannot open RTL top {top}: {e}"))?;
+    m.reset(4).map_err(|e| format!("reset of {top}: {e}"))?;
+    let est = Estimator::new(m).map_err(|e| format!("cannot identify the core {top}: {e}"))?;
+    let params = est.params();
+    if params.n != n {
+        return Err(format!("{top} reports N = {}, expected {n}", params.n));
+    }
+    Ok(RtlCore {
+        dut: Dut::Full(Box::new(est)),
+        params,
+    })
+}
+
+impl RtlCore {
+    pub(super) fn close_waves(&mut self) {
+        match &mut self.dut {
+            Dut::Full(est) => est.bus().model_mut().close_waves(),
+            Dut::Datapath(dp) => dp.close_waves(),
+        }
+    }
+
+    /// The expected start-to-done count: the full top's CYCLES register
+    /// counts the cycle from the START write to the datapath's start pulse.
+    pub(super) fn expected_cycles(
+        &self,
+        inp: &CoreInput,
+        want: &CoreOutput,
+        progs: Programs,
+    ) -> u64 {
+        let c = cases::expected_cycles(&self.params, inp, want, progs.inv);
+        match self.dut {
+            Dut::Full(_) => c,
+            Dut::Datapath(_) => c - u64::from(core_model::START_TO_PULSE),
+        }
+    }
+}
+
+/// The engine program length (for the expected CYCLES).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Programs {
+    pub(super) inv: usize,
+}
+
+pub(super) fn programs() -> Result<Programs, FuzzError> {
+    let p = fpe::programs().map_err(|e| FuzzError::Harness(format!("engine programs: {e}")))?;
+    Ok(Programs { inv: p[0].len() })
+}
+
+/// What the RTL did in one run.
+pub(super) struct RtlRun {
+    pub(super) out: CoreOutput,
+    pub(super) cycles: u32,
+}
+
+pub(super) fn run_rtl(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> {
+    match &mut core.dut {
+        Dut::Full(est) => {
+            est.bus().reset(2).map_err(|e| e.to_string())?;
+            let raw = est.run_image(&s.input).map_err(|e| e.to_string())?;
+            Ok(RtlRun {
+                out: raw.out,
+                cycles: raw.cycles,
+            })
+        }
+        Dut::Datapath(dp) => {
+            dp.reset(2).map_err(|e| e.to_string())?;
+            let (out, cycles) = dp.run(&s.input).map_err(|e| e.to_string())?;
+            Ok(RtlRun {
+                out,
+                cycles: u32::try_from(cycles).unwrap_or(u32::MAX),
+            })
+        }
+    }
+}
+
+/// The evidence of a failing case, for its files.
+pub(super) struct Evidence {
+    pub(super) csv: String,
+    pub(super) scaled: Option<Scaled>,
+    pub(super) rtl: Option<RtlRun>,
+    pub(super) want: Option<CoreOutput>,
+}
+
+/// Runs one case on `core` (the build of `spec`).
+pub(super) fn run_case(
+    core: &mut RtlCore,
+    spec: &CaseSpec,
+    progs: Programs,
+    inject: Option<u64>,
+) -> Result<(CaseRecord, Option<Evidence>), String> {
+    let prep = prepare(spec)?;
+    let mut record = CaseRecord {
+        spec: spec.clone(),
+        rows: prep.rows,
+        verdict: Ok(Outcome::NotRun),
+        cycles: None,
+        digest: None,
+        kind: match core.dut {
+            Dut::Full(_) => TopKind::Full,
+            Dut::Datapath(_) => TopKind::Datapath,
+        },
+    };
+    let Some(s) = prep.scaled.clone() else {
+        return Ok((record, None));
+    };
+    let params = core.params;
+    let mut want = core_model::run(&params, &s.input);
+    if inject == Some(spec.index) {
+        want.x[0] ^= 1;
+    }
+    let rtl = match run_rtl(core, &s) {
+        Ok(r) => r,
+        Err(msg) => {
+            record.verdict = Err(CaseFailure::Rtl(msg));
+            let ev = Evidence {
+                csv: prep.csv,
+                scaled: Some(s),
+                rtl: None,
+                want: Some(want),
+            };
+            return Ok((record, Some(ev)));
+        }
+    };
+    record.cycles = Some(rtl.cycles);
+    record.digest = Some(digest(&rtl.out, rtl.cycles));
+    let mut verdict =
+        cases::check(&params, spec.family, &s.input, &rtl.out, &want).map_err(CaseFailure::Check);
+    if verdict.is_ok() {
+        let model = core.expected_cycles(&s.input, &want, progs);
+        if u64::from(rtl.cycles) != model {
+            verdict = Err(CaseFailure::Check(CheckFailure::Cycles {
+                rtl: u64::from(rtl.cycles),
+                model,
+            }));
+        }
+    }
+    record.verdict = verdict;
+    if record.verdict.is_ok() {
+        return Ok((record, None));
+    }
+    let ev = Evidence {
+        csv: prep.csv,
+        scaled: Some(s),
+        rtl: Some(rtl),
+        want: Some(want),
+    };
+    Ok((record, Some(ev)))
+}
