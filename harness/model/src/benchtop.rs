@@ -112,9 +112,13 @@ pub const MOVING_FRACTION: f64 = 0.5;
 /// A ramp of a piecewise profile: from `v0` at `t0` to `v1` at `t1`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ramp {
+    /// Start of the ramp, s.
     pub t0: f64,
+    /// End of the ramp, s.
     pub t1: f64,
+    /// Value at `t0` (m/s for `v_z`, rad/s for `w_z`).
     pub v0: f64,
+    /// Value at `t1` (m/s for `v_z`, rad/s for `w_z`).
     pub v1: f64,
 }
 
@@ -285,11 +289,13 @@ pub fn hits(h: f64) -> Vec<Hit> {
 /// One sample of the data set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BenchtopSample {
+    /// Sample id, 0-based: `t = sample / SAMPLE_RATE_HZ`.
     pub sample: u64,
     /// Time, s.
     pub t: f64,
     /// Plate height h(t), m.
     pub plate_height: f64,
+    /// The six beacon measurements (sensor level) of this sample.
     pub measurements: Measurements,
     /// True `[vx, vy, vz, wx, wy, wz]`.
     pub truth: Vector6<f64>,
@@ -298,11 +304,13 @@ pub struct BenchtopSample {
 /// The bench-top data set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BenchtopSet {
+    /// Seed of the noise RNG ([`rng_for_seed`]); unused when `noisy` is false.
     pub seed: u64,
     /// Modulation frequency used for `dphi`, Hz.
     pub f0: f64,
     /// Whether noise was added.
     pub noisy: bool,
+    /// The [`N_SAMPLES`] samples, in time order.
     pub samples: Vec<BenchtopSample>,
 }
 

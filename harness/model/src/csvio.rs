@@ -35,9 +35,13 @@ const STATE_COLUMNS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 /// The file formats, as detected from a header.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
+    /// Sensor-level input ([`SENSOR_COLUMNS`]).
     Sensor,
+    /// Problem-level input ([`PROBLEM_COLUMNS`]).
     Problem,
+    /// Estimates output ([`ESTIMATE_COLUMNS`], then extra columns).
     Estimates,
+    /// Truth ([`TRUTH_COLUMNS`]).
     Truth,
 }
 
@@ -55,63 +59,136 @@ impl fmt::Display for Format {
 /// A column of a file: 1-based index and header name.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Column {
+    /// 1-based index in the file (for a missing column, its position in the
+    /// documented header).
     pub index: usize,
+    /// Header name.
     pub name: String,
 }
 
 /// What is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CsvErrorKind {
+    /// Reading or writing the file failed; the I/O error message.
     #[error("cannot read or write the file: {0}")]
     Io(String),
+    /// The CSV reader rejected the text (or valid rows did not form a
+    /// problem); the underlying message.
     #[error("malformed CSV: {0}")]
     Parse(String),
+    /// The file has no header line.
     #[error("the file is empty (no header)")]
     Empty,
+    /// The file has a header but no data rows.
     #[error("the file has a header but no data rows")]
     NoData,
+    /// The header has the columns of none of the formats.
     #[error("unrecognised header `{header}`; expected one of: {}, {}, {} ..., {}",
         SENSOR_COLUMNS.join(","), PROBLEM_COLUMNS.join(","), ESTIMATE_COLUMNS.join(","), TRUTH_COLUMNS.join(","))]
-    UnknownFormat { header: String },
+    UnknownFormat {
+        /// The header, comma-joined.
+        header: String,
+    },
+    /// The header has columns of more than one format.
     #[error("header `{header}` mixes the columns of several formats")]
-    AmbiguousFormat { header: String },
+    AmbiguousFormat {
+        /// The header, comma-joined.
+        header: String,
+    },
+    /// The file's format is not one the reader accepts.
     #[error("this is a {found} file; a {expected} file is required")]
-    WrongFormat { expected: Format, found: Format },
+    WrongFormat {
+        /// The (first) format the reader accepts.
+        expected: Format,
+        /// The format detected from the header.
+        found: Format,
+    },
+    /// A column the detected format requires is not in the header.
     #[error("missing column (a {format} header needs {})", columns_of(*.format))]
-    MissingColumn { format: Format },
+    MissingColumn {
+        /// The format detected from the header.
+        format: Format,
+    },
+    /// Two header columns have the same name.
     #[error("duplicate column name")]
     DuplicateColumn,
+    /// A row has too few fields, or a required field is empty.
     #[error("missing value (the row has too few fields or this field is empty)")]
     MissingField,
+    /// A field does not parse as a float.
     #[error("not a number: `{text}`")]
-    NotANumber { text: String },
+    NotANumber {
+        /// The field's text.
+        text: String,
+    },
+    /// A field is NaN or infinite where a finite value is required.
     #[error("not finite: `{text}` (NaN and infinities are not allowed)")]
-    NotFinite { text: String },
+    NotFinite {
+        /// The field's text.
+        text: String,
+    },
+    /// A `sample`, `beacon` or `row` field is not a non-negative integer.
     #[error("not a non-negative integer: `{text}`")]
-    NotAnInteger { text: String },
+    NotAnInteger {
+        /// The field's text.
+        text: String,
+    },
+    /// A `sigma` field is zero or negative.
     #[error("sigma = {value}; it must be > 0")]
-    NonPositiveSigma { value: f64 },
+    NonPositiveSigma {
+        /// The parsed sigma.
+        value: f64,
+    },
+    /// A sensor-level row's direction `rhat` is the zero vector.
     #[error("the direction (rhat_x, rhat_y, rhat_z) is the zero vector")]
     ZeroDirection,
+    /// A sensor-level row's `|rhat|` differs from 1 by more than
+    /// [`UNIT_TOLERANCE`].
     #[error("the direction (rhat_x, rhat_y, rhat_z) has norm {norm}; it must be a unit vector (|norm - 1| <= {UNIT_TOLERANCE:e})")]
-    NonUnitDirection { norm: f64 },
+    NonUnitDirection {
+        /// `|rhat|`.
+        norm: f64,
+    },
+    /// An input sample has fewer than [`MIN_BEACONS`] rows.
     #[error("sample {sample} has {rows} rows (lines {first_line} to {last_line}); at least {MIN_BEACONS} are required")]
     TooFewRows {
+        /// The sample id.
         sample: u64,
+        /// Its number of rows.
         rows: usize,
+        /// Line of its first row.
         first_line: u64,
+        /// Line of its last row.
         last_line: u64,
     },
+    /// An input sample's rows resume after the rows of another sample.
     #[error("sample {sample} appears again, but its rows ended at line {previous_line}; the rows of a sample must be contiguous")]
-    NonContiguousSample { sample: u64, previous_line: u64 },
-    #[error("index {index} appears twice in sample {sample} (first at line {previous_line})")]
-    DuplicateIndex {
+    NonContiguousSample {
+        /// The sample id.
         sample: u64,
-        index: u64,
+        /// Last line of the sample's earlier rows.
         previous_line: u64,
     },
+    /// A `beacon` or `row` index appears twice within one input sample.
+    #[error("index {index} appears twice in sample {sample} (first at line {previous_line})")]
+    DuplicateIndex {
+        /// The sample id.
+        sample: u64,
+        /// The repeated `beacon` or `row` index.
+        index: u64,
+        /// Line of the index's first occurrence.
+        previous_line: u64,
+    },
+    /// A sample id appears twice in a truth or estimates file.
     #[error("sample {sample} appears twice (first at line {previous_line})")]
-    DuplicateSample { sample: u64, previous_line: u64 },
+    DuplicateSample {
+        /// The sample id.
+        sample: u64,
+        /// Line of its first occurrence.
+        previous_line: u64,
+    },
+    /// A writer was given data its format cannot express (a non-diagonal
+    /// `W`, a bad cell text, duplicate or missing extra columns); the reason.
     #[error("cannot be written in this format: {0}")]
     Unrepresentable(String),
 }
@@ -131,9 +208,14 @@ fn columns_of(f: Format) -> String {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", self.render())]
 pub struct CsvError {
+    /// The file's name as given (a placeholder such as `<estimates output>`
+    /// for the string writers).
     pub file: String,
+    /// 1-based line in the file; 0 for the whole file.
     pub line: u64,
+    /// The column at fault, when there is one.
     pub column: Option<Column>,
+    /// What is wrong.
     pub kind: CsvErrorKind,
 }
 
@@ -162,11 +244,14 @@ impl CsvError {
 /// Parsed inputs, in file order, with their sample ids.
 #[derive(Debug, Clone, PartialEq)]
 pub enum InputSet {
+    /// A sensor-level file: `(sample id, measurements)` per sample.
     Sensor(Vec<(u64, Measurements)>),
+    /// A problem-level file: `(sample id, problem)` per sample.
     Problem(Vec<(u64, Problem)>),
 }
 
 impl InputSet {
+    /// Number of samples.
     pub fn len(&self) -> usize {
         match self {
             InputSet::Sensor(v) => v.len(),
@@ -174,6 +259,7 @@ impl InputSet {
         }
     }
 
+    /// True when there are no samples.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -182,6 +268,7 @@ impl InputSet {
 /// One row of a truth file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthRow {
+    /// Sample id (`sample` column).
     pub sample: u64,
     /// Time, s.
     pub t: f64,
@@ -192,6 +279,7 @@ pub struct TruthRow {
 /// One row of an estimates file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EstimateRow {
+    /// Sample id (`sample` column).
     pub sample: u64,
     /// `[vx, vy, vz, wx, wy, wz]`; may be non-finite when `status` says so.
     pub x: Vector6<f64>,
@@ -206,6 +294,7 @@ pub struct EstimateRow {
 pub struct EstimateSet {
     /// Names of the columns after `status`, in file order.
     pub extra_columns: Vec<String>,
+    /// The data rows, in file order.
     pub rows: Vec<EstimateRow>,
 }
 

@@ -56,25 +56,41 @@ pub enum Deficiency {
     /// Every beam meets one common line: rank 5.
     MeetOneLine,
     /// Only `distinct` (1 to 5) different beams, each repeated: rank `distinct`.
-    RepeatedBeams { distinct: usize },
+    RepeatedBeams {
+        /// Number of different beams, 1 to 5.
+        distinct: usize,
+    },
     /// `sqrt(W) H = U S V^T` with `6 - rank` exact zero singular values.
-    Svd { rank: usize },
+    Svd {
+        /// Rank of `sqrt(W) H`, 0 to 5.
+        rank: usize,
+    },
 }
 
 /// The family a problem comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Family {
+    /// [`well_spread`]: random geometry, equilibrated condition number at
+    /// most [`WELL_SPREAD_MAX_COND`].
     WellSpread,
+    /// [`ill_conditioned`]: singular values chosen for a target condition
+    /// number.
     IllConditioned {
+        /// Requested `cond(H^T W H)`.
         target_cond: f64,
     },
+    /// [`near_concurrent`]: beams from mounts `c + eps m_i`.
     NearConcurrent {
+        /// Requested `cond(H^T W H)`.
         target_cond: f64,
+        /// Mount scale `eps` found by bisection.
         eps: f64,
     },
+    /// [`rank_deficient`] of the given kind.
     RankDeficient(Deficiency),
     /// [`weight_spread`]: weights spread by `10^spread`.
     WeightSpread {
+        /// Decades `k` (in [2, 8)) by which the precise rows' weights are raised.
         spread: f64,
     },
 }
@@ -82,11 +98,13 @@ pub enum Family {
 /// A generated problem.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generated {
+    /// The family (and its parameters) the problem was drawn from.
     pub family: Family,
     /// `y = H x_true + e`, `e ~ N(0, W^-1)`.
     pub problem: Problem,
     /// `H x_true`.
     pub y_exact: DVector<f64>,
+    /// True state `[vx, vy, vz, wx, wy, wz]`, m/s and rad/s.
     pub x_true: Vector6<f64>,
     /// `(rhat_i, rho_i)` for the geometric families.
     pub geometry: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,

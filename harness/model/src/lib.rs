@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! Pure-Rust models of the iVisNav rate-estimation core.
 //!
 //! Nothing in this crate depends on Verilator. It owns:

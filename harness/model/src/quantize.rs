@@ -35,12 +35,20 @@ use crate::sensor::Problem;
 pub enum QuantizeError {
     /// The core is built for a fixed N.
     #[error("problem has {got} rows but the core is built for N = {want} (6..=N rows accepted)")]
-    WrongN { got: usize, want: usize },
+    WrongN {
+        /// Rows of `H` in the problem.
+        got: usize,
+        /// The core's N.
+        want: usize,
+    },
     /// A value is NaN or infinite.
     #[error("{what} contains a non-finite value at ({row}, {col})")]
     NonFinite {
+        /// Which input: `H`, `y` or `W`.
         what: &'static str,
+        /// Row of the value.
         row: usize,
+        /// Column of the value (0 for `y`).
         col: usize,
     },
     /// W is all zero.

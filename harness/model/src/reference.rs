@@ -36,25 +36,42 @@ pub const MAX_COND: f64 = 1e14;
 /// Errors of the reference solver.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RefError {
+    /// The problem fails [`Problem::validate`]; the model error.
     #[error("invalid problem: {0}")]
     Invalid(#[from] ModelError),
+    /// A full (non-diagonal) `W` has no Cholesky factor, so it cannot be
+    /// whitened.
     #[error("the weight matrix is not positive definite")]
     WeightNotPositiveDefinite,
+    /// The raw or equilibrated condition number of `H^T W H` is above
+    /// [`MAX_COND`] (or NaN), or QR of the whitened `H` is singular.
     #[error(
         "H^T W H is rank deficient or too ill-conditioned: cond = {cond:e} (equilibrated \
          {cond_equilibrated:e}), limit {MAX_COND:e}; numerical rank {rank} of 6"
     )]
     RankDeficient {
+        /// `cond_2(H^T W H)` (raw units); `inf` when QR failed.
         cond: f64,
+        /// Condition number after Jacobi equilibration; `inf` when QR failed.
         cond_equilibrated: f64,
+        /// Numerical rank of `sqrt(W) H`, at most 5.
         rank: usize,
     },
+    /// The Cholesky factorisation of `H^T W H` failed in f64.
     #[error("the Cholesky factorisation of H^T W H failed (not positive definite in f64)")]
     CholeskyFailed,
+    /// The solution, `P` or the singular values of `sqrt(W) H` are not finite.
     #[error("the solution is not finite")]
     NonFiniteResult,
+    /// The Cholesky and QR solutions differ by more than
+    /// [`agreement_tolerance`].
     #[error("Cholesky and QR solutions differ by {diff:e}, more than the rounding bound {tol:e}")]
-    CrossCheckFailed { diff: f64, tol: f64 },
+    CrossCheckFailed {
+        /// `|x_chol - x_qr|_2`.
+        diff: f64,
+        /// The bound from [`agreement_tolerance`].
+        tol: f64,
+    },
 }
 
 /// Condition numbers of `H^T W H`.

@@ -250,15 +250,34 @@ pub enum Reg {
     /// [`PASSES`].
     Passes,
     /// `H[i][j]`.
-    H { i: usize, j: usize },
+    H {
+        /// Row (beacon), `i < N`.
+        i: usize,
+        /// Column (rate component), `j < 6`.
+        j: usize,
+    },
     /// `W[i][j]` (upper or lower triangle).
-    W { i: usize, j: usize },
+    W {
+        /// Row, `i < N`.
+        i: usize,
+        /// Column, `j < N`.
+        j: usize,
+    },
     /// `y[i]`.
-    Y { i: usize },
+    Y {
+        /// Row (beacon), `i < N`.
+        i: usize,
+    },
     /// `x[j]`.
-    X { j: usize },
+    X {
+        /// Component, `j < 6`.
+        j: usize,
+    },
     /// `P[k]`.
-    P { k: usize },
+    P {
+        /// Index in the row-major upper triangle, `k < 21` (see [`p_index`]).
+        k: usize,
+    },
 }
 
 /// How a register answers the bus.

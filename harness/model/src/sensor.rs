@@ -46,34 +46,80 @@ pub const UNIT_TOLERANCE: f64 = 1e-6;
 /// and returns one of these instead of building a meaningless problem.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
+    /// Fewer than [`MIN_BEACONS`] beacons (rows).
     #[error("{n} beacons given; at least {MIN_BEACONS} are required")]
-    TooFewBeacons { n: usize },
+    TooFewBeacons {
+        /// Number of beacons (rows) given.
+        n: usize,
+    },
+    /// An input value is NaN or infinite.
     #[error("{what} of row {index} is not finite ({value})")]
     NonFinite {
+        /// Which quantity: `rhat`, `rho`, `dphi`, `sigma`, `H`, `y`,
+        /// `weight` or `covariance`.
         what: &'static str,
+        /// Row (beacon) of the value.
         index: usize,
+        /// The value.
         value: f64,
     },
+    /// A sigma, or a diagonal entry of `W`, is zero or negative.
     #[error("sigma of row {index} is {value}; it must be > 0")]
-    NonPositiveSigma { index: usize, value: f64 },
+    NonPositiveSigma {
+        /// Row (beacon) of the value.
+        index: usize,
+        /// The sigma (rad/s or m/s) or the diagonal weight ((m/s)^-2).
+        value: f64,
+    },
+    /// A beacon's direction `rhat` is the zero vector.
     #[error("direction of beacon {index} is the zero vector")]
-    ZeroDirection { index: usize },
+    ZeroDirection {
+        /// The beacon.
+        index: usize,
+    },
+    /// A beacon's `|rhat|` differs from 1 by more than [`UNIT_TOLERANCE`].
     #[error("direction of beacon {index} has norm {norm}; it must be a unit vector")]
-    NonUnitDirection { index: usize, norm: f64 },
+    NonUnitDirection {
+        /// The beacon.
+        index: usize,
+        /// `|rhat|`.
+        norm: f64,
+    },
+    /// The modulation frequency is not finite and positive.
     #[error("modulation frequency f0 = {f0} Hz; it must be finite and > 0")]
-    BadF0 { f0: f64 },
+    BadF0 {
+        /// The frequency given, Hz.
+        f0: f64,
+    },
+    /// An input has the wrong shape or length.
     #[error("{what}: expected {expected}, got {got}")]
     DimensionMismatch {
+        /// Which input.
         what: &'static str,
+        /// The expected shape or length, as text.
         expected: String,
+        /// The shape or length given, as text.
         got: String,
     },
+    /// `sigma_full` is not symmetric (to 1e-12 of its largest entry).
     #[error("the covariance matrix is not symmetric (entry ({row}, {col}))")]
-    CovarianceNotSymmetric { row: usize, col: usize },
+    CovarianceNotSymmetric {
+        /// Row of the first asymmetric entry.
+        row: usize,
+        /// Column of the first asymmetric entry (`col > row`).
+        col: usize,
+    },
+    /// `sigma_full` has no Cholesky factor, or its inverse is not finite.
     #[error("the covariance matrix is not positive definite")]
     CovarianceNotPositiveDefinite,
+    /// `W` is not symmetric (to 1e-12 of its largest entry).
     #[error("the weight matrix is not symmetric (entry ({row}, {col}))")]
-    WeightNotSymmetric { row: usize, col: usize },
+    WeightNotSymmetric {
+        /// Row of the first asymmetric entry.
+        row: usize,
+        /// Column of the first asymmetric entry (`col > row`).
+        col: usize,
+    },
 }
 
 /// One beacon measurement (sensor level).
@@ -92,6 +138,7 @@ pub struct Beacon {
 /// The measurements of one sample (one solve).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Measurements {
+    /// The beacon measurements, one per row of `H`.
     pub beacons: Vec<Beacon>,
     /// Full covariance of the `dphi`, (rad/s)^2. When given it replaces the
     /// diagonal built from the beacons' `sigma`.

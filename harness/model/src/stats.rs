@@ -57,8 +57,11 @@ pub fn erf(x: f64) -> f64 {
 /// Result of a coverage check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoverageCheck {
+    /// Number of values with `|z| <= k`.
     pub inside: usize,
+    /// Number of values checked.
     pub total: usize,
+    /// `inside / total` (NaN when `total` is 0).
     pub fraction: f64,
     /// `erf(k / sqrt 2)`.
     pub expected: f64,
@@ -66,6 +69,7 @@ pub struct CoverageCheck {
     pub std: f64,
     /// `n_std * std`.
     pub tol: f64,
+    /// `|fraction - expected| <= tol`.
     pub pass: bool,
 }
 
@@ -104,7 +108,9 @@ pub fn nees(e: &Vector6<f64>, p: &Matrix6<f64>) -> Option<f64> {
 /// Result of a mean-NEES check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NeesCheck {
+    /// Mean of the NEES values.
     pub mean: f64,
+    /// Number of NEES values `M`.
     pub samples: usize,
     /// Degrees of freedom (expected mean).
     pub dof: f64,
@@ -112,6 +118,7 @@ pub struct NeesCheck {
     pub std: f64,
     /// `n_std * std`.
     pub tol: f64,
+    /// `|mean - dof| <= tol`.
     pub pass: bool,
 }
 
