@@ -5,7 +5,7 @@
 // after P2 captured A's row 0 (i_row0), and so written into the engine's
 // register REG_A + tri_k(i, j) on edge PERIOD i + j of INV, which starts with
 // the first write (o_e_start): the cadence the INV program was scheduled
-// for (harness/model/src/fpe.rs, `load_edge`). P2 captures a row every N
+// for (harness/model/src/engine/fpe.rs, `load_edge`). P2 captures a row every N
 // cycles; QA_OFF = 5 (N - 6) makes every row's first conversion come
 // after its capture (5 (N - 6) >= (N - 6) i for i <= 5).
 `default_nettype none

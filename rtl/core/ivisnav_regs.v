@@ -8,7 +8,7 @@
 // run ends: x (6 binary32), P (21 binary32, upper triangle), the run flags,
 // the pass count, and the run's cycle count, measured here. The register
 // map, the field semantics and every error rule are in docs/registers.md;
-// the map is mirrored in harness/model/src/regs.rs and a test checks the
+// the map is mirrored in harness/model/src/device/regs.rs and a test checks the
 // localparams of the "Register map" section below against it.
 //
 // AXI4-Lite slave
@@ -98,7 +98,7 @@ module ivisnav_regs #(
 
     // ==================================================================
     // Register map (byte addresses, fields, state codes): generated from
-    // harness/model/src/regs.rs, the one source both sides use
+    // harness/model/src/device/regs.rs, the one source both sides use
     // ==================================================================
     `include "ivisnav_regmap.vh"
 

@@ -1,7 +1,7 @@
 // ivisnav_top.v: the iVisNav rate-estimation core with its AXI4-Lite slave.
 //
 // Purpose: the IP a Zynq design instantiates. The ARM side (the driver,
-// harness/model/src/driver.rs) writes H, W and y through AXI4-Lite, starts a
+// harness/model/src/device/driver.rs) writes H, W and y through AXI4-Lite, starts a
 // run, waits for DONE (polling STATUS or the level interrupt o_irq) and reads
 // x, P, the flags and the cycle count. Register map: docs/registers.md.
 //   ivisnav_regs  AXI4-Lite slave, register file, IDLE/SEND_DATA/COMPUTE/DONE FSM

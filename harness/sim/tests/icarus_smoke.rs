@@ -59,7 +59,7 @@ fn benchtop_samples_under_icarus() {
     let mut cmd = Command::new("iverilog");
     cmd.args(["-g2012", "-o"]).arg(dir.join("tb.vvp"));
     cmd.arg(format!("-P ivisnav_core_tb.CASES={}", cases.len()).replace("-P ", "-P"));
-    for d in ["rtl/common", "rtl/fp", "rtl/core"] {
+    for d in ivisnav_sim::tops::RTL_DIRS {
         cmd.arg("-y")
             .arg(root.join(d))
             .arg(format!("-I{}", root.join(d).display()));

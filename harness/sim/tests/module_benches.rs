@@ -39,7 +39,7 @@ fn run_bench(tb: &str, params: &[(&str, i64)]) -> String {
     for (k, v) in params {
         cmd.arg(format!("-P{tb}.{k}={v}"));
     }
-    for d in ["rtl/common", "rtl/fp", "rtl/core"] {
+    for d in ivisnav_sim::tops::RTL_DIRS {
         cmd.arg("-y")
             .arg(root().join(d))
             .arg(format!("-I{}", root().join(d).display()));

@@ -47,6 +47,18 @@ fn lib_dirs() -> Vec<String> {
     dirs
 }
 
+/// Every folder that holds RTL is in `tops::RTL_DIRS`, the one list the
+/// model cache, the formal flow and the Icarus benches search.
+#[test]
+fn every_rtl_folder_is_listed_once() {
+    let mut listed: Vec<String> = ivisnav_sim::tops::RTL_DIRS
+        .iter()
+        .map(|d| root().join(d).display().to_string())
+        .collect();
+    listed.sort();
+    assert_eq!(lib_dirs(), listed);
+}
+
 #[test]
 fn one_module_per_file_with_default_nettype_none() {
     for f in rtl_files() {

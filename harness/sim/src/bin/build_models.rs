@@ -5,9 +5,9 @@
 //! With no TOP, every top of `tops::TOPS`; `--traced` builds the traced
 //! variants too; `TOP+trace` names one traced variant. Models are built in
 //! the order given. A model already fresh in the cache costs a hash of its
-//! files. `.ci/run` starts it in the background while the tests run, so
-//! that the builds use the cores the tests leave idle; a test that needs a
-//! model waits on that model's lock instead of building it again.
+//! files; a test that needs a model being built waits on that model's
+//! lock instead of building it again. (Run in the background of `.ci/run`
+//! it saved no time: docs/design-log.md.)
 //! Exit 0 when every model built, 1 otherwise (each failure printed).
 
 use std::process::ExitCode;

@@ -1,0 +1,9 @@
+//! The core as a device: its register map, the register bus, the driver's
+//! scaling and quantization, the ARM-side driver, and the bit-true model
+//! behind the bus.
+
+pub mod bus;
+pub mod driver;
+pub mod model_device;
+pub mod quantize;
+pub mod regs;

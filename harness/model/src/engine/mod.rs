@@ -1,0 +1,3 @@
+//! The binary32 engine: its programs, static schedule and ROM.
+
+pub mod fpe;
