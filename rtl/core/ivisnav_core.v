@@ -26,6 +26,9 @@
 //                                   next pass's RES starts during DXS)
 //   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR
 // o_done pulses with the results; they stay valid until the next start.
+// This file is the wiring: core_sequencer steps through the states above,
+// and each stage is a core_* module of its own (docs/architecture.md,
+// "Datapath").
 `default_nettype none
 
 module ivisnav_core #(
@@ -39,12 +42,12 @@ module ivisnav_core #(
     input  wire [N*6*32-1:0]  i_h_flat,   // H[i][j] at [(6*i+j)*32 +: 32]
     input  wire [N*N*32-1:0]  i_w_flat,   // W[i][j] at [(N*i+j)*32 +: 32], symmetric
     input  wire [N*32-1:0]    i_y_flat,   // y[i] at [i*32 +: 32]
-    output reg                o_busy,     // a run is in progress
-    output reg                o_done,     // one-cycle pulse: results valid
+    output wire               o_busy,     // a run is in progress
+    output wire               o_done,     // one-cycle pulse: results valid
     output wire [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
     output wire [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
-    output reg  [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
-    output reg  [7:0]         o_passes,   // solve passes applied
+    output wire [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
+    output wire [7:0]         o_passes,   // solve passes applied
     output wire [3:0]         o_state     // sequencer state (debug, coverage)
 );
 
@@ -61,24 +64,24 @@ module ivisnav_core #(
     localparam integer A_SH   = 31 + G_FRAC - A_FRAC;   // H*G products carry 31+G_FRAC
     localparam integer NC     = 7;                      // array columns: [H | y]
     localparam integer CW     = 8;                      // counter width
-    localparam integer  NM1_I = N - 1;
-    localparam [CW-1:0] NM1   = NM1_I[CW-1:0];          // last row / term index
-    localparam [CW-1:0] C5    = 8'd5;
-    localparam [CW-1:0] C6    = 8'd6;
 
     // the engine's register layout, INV's start address and its load
     // cadence: generated from harness/model/src/engine/fpe.rs with the ROM
     `include "fpe_layout.vh"
 
-    localparam [3:0] S_IDLE = 4'd0, S_P1 = 4'd1, S_P2 = 4'd2, S_INV = 4'd3,
-                     S_RES = 4'd4, S_BLK = 4'd5, S_MV = 4'd6, S_DXS = 4'd7,
-                     S_UPD = 4'd8, S_OUT = 4'd9;
+    // the sequencer's state codes (S_IDLE .. S_OUT), generated from
+    // core_model::SEQUENCER_STATES
+    `include "core_states.vh"
 
-    reg  [3:0]    state;
-    reg  [CW-1:0] ci, ck;          // issue counters (row, term)
-    reg  [CW-1:0] cr;              // result counter
-    reg  [7:0]    pass;
-    reg           running;         // issuing terms / conversions this phase
+    // the sequencer's state and counters (core_sequencer)
+    wire [3:0]    state;
+    wire [CW-1:0] ci, ck;          // issue counters (row, term)
+    wire [CW-1:0] cr;              // result counter
+    wire [7:0]    pass;
+    wire          running;         // issuing terms / conversions this phase
+    wire          g_we, ab_we;     // the array's sums are G's / [A | b]'s row cr
+    wire          last_pass;
+    wire          flag_sing;       // SINGULAR (this run)
 
     // ------------------------------------------------------------------
     // Words shared by the stages
@@ -92,7 +95,7 @@ module ivisnav_core #(
     wire [RW-1:0]   r [0:5];       // the residual, held by matvec_mac
 
     genvar gi;
-    reg  w_diag;                   // W is diagonal this run (latched at START)
+    wire w_diag;                   // W is diagonal this run (latched at START)
     wire w_is_diag;
 
     // ==================================================================
@@ -133,12 +136,6 @@ module ivisnav_core #(
     localparam integer PC_LANES = 3;
     // Pass 0's MV starts before PC has written all of P_fx: u_pcol's
     // o_ready tells when (core_p_collect.v)
-    // P2 issues right after P1's last term, so G's last rows come out of
-    // the array while P2 runs: the first N sums of a run are G's rows
-    // (g_phase), the next 6 [A | b]'s
-    reg  g_phase;
-    wire g_we  = g_phase && m_ovalid;
-    wire ab_we = (state == S_P2) && m_ovalid && !g_phase;
     wire        pc_wb;                  // PC results this cycle (step pc_wb_step)
     wire [2:0]  pc_wb_step;
     wire [PC_LANES*48-1:0] pc_wb_flat;
@@ -199,7 +196,6 @@ module ivisnav_core #(
     // results come later and overwrite them (SINGULAR never gets here);
     // the core's outputs are only sampled with o_done.
     // ==================================================================
-    wire last_pass = (pass + 8'd1 == ITERS[7:0]);
     wire x_last;                   // x_5's result is written this cycle
     core_x_out #(.X_FRAC(X_FRAC)) u_xout (.i_clk(i_clk), .i_reset(i_reset),
         .i_spec_start((state == S_DXS) && running && (ci == 8'd2) && last_pass),
@@ -256,7 +252,7 @@ module ivisnav_core #(
     // ==================================================================
     // BLK: the residual as block fixed point (q_r, and r_blk at q_r)
     // ==================================================================
-    reg  [2:0]    q_r;
+    wire [2:0]    q_r;
     wire [2:0]    q_r_next;
     core_block_scale #(.RW(RW)) u_blk (.i_r_flat(mv_r), .i_q(q_r), .o_q_next(q_r_next),
         .o_blk_flat(r_blk_flat));
@@ -266,7 +262,7 @@ module ivisnav_core #(
     // ==================================================================
     // the sequencer issues acc_j (held by matvec_mac) in DXS cycle j; the
     // result (dxs_v2, dxs_tag2, dxs_r) comes LATENCY = 2 cycles later
-    reg  signed [11:0] dxs_u;      // sh + 48
+    wire signed [11:0] dxs_u;      // sh + 48
     wire               dxs_issue = (state == S_DXS) && running;
     wire               dxs_ovf;
     wire [47:0]        dxs_abs;
@@ -277,7 +273,6 @@ module ivisnav_core #(
     // ==================================================================
     // x, dx and the step guard
     // ==================================================================
-    reg  flag_sing, flag_ovf, flag_ill;
     wire refused;
     core_x_update u_xupd (.i_clk(i_clk), .i_clear((state == S_IDLE) && i_start),
         .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
@@ -297,231 +292,21 @@ module ivisnav_core #(
         .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .i_in_p2(state == S_P2), .i_rows(cr));
 
     // ==================================================================
-    // Sequencer
+    // Sequencer: the state, the counters and the run flags
     // ==================================================================
-    always @(posedge i_clk) begin
-        if (i_reset) begin
-            state   <= S_IDLE;
-            o_busy  <= 1'b0;
-            o_done  <= 1'b0;
-            running <= 1'b0;
-            o_flags  <= 3'd0;
-            o_passes <= 8'd0;
-            g_phase  <= 1'b0;
-        end else begin
-            o_done  <= 1'b0;
-
-            // G's rows, captured in P1 and (the last 5) in P2
-            if (g_we) begin
-                if (cr == NM1) begin
-                    cr      <= 0;
-                    g_phase <= 1'b0;
-                end else begin
-                    cr <= cr + 1;
-                end
-            end
-
-            case (state)
-            // ----------------------------------------------------------
-            S_IDLE: if (i_start) begin
-                o_busy    <= 1'b1;
-                state     <= S_P1;
-                running   <= 1'b1;
-                ci <= 0; ck <= 0; cr <= 0;
-                w_diag    <= w_is_diag;
-                g_phase   <= 1'b1;
-                pass      <= 8'd0;
-                flag_sing <= 1'b0;
-                flag_ovf  <= 1'b0;
-                flag_ill  <= 1'b0;
-            end
-            // ----------------------------------------------------------
-            // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
-            // (diagonal W: the single term k = i per row)
-            // (P1 issues every cycle until it hands over to P2; running,
-            // set by START, stays set for P2)
-            S_P1: begin
-                // (the term itself: the m_* wires, above)
-                if (w_diag || ck == NM1) begin
-                    ck <= w_diag ? ci + 1 : 8'd0;
-                    ci <= ci + 1;
-                    // the last term: P2 issues from the next cycle (its
-                    // term i reads G's row i, captured 4 cycles after
-                    // its last term: N >= 6 makes that in time)
-                    if (ci == NM1) begin
-                        ci <= 0; ck <= 0;
-                        state <= S_P2;
-                    end
-                end else begin
-                    ck <= ck + 1;
-                end
-            end
-            // ----------------------------------------------------------
-            // P2: row j of [A | b], term i: a = H[i][j], b_c = G[i][c]
-            S_P2: begin
-                if (running) begin
-                    // (the term itself: the m_* wires, above)
-                    if (ck == NM1) begin
-                        ck <= 0;
-                        ci <= ci + 1;
-                        if (ci == C5) running <= 1'b0;
-                    end else begin
-                        ck <= ck + 1;
-                    end
-                end
-                if (ab_we) begin
-                    cr <= cr + 1;          // rows captured (the loads read them)
-                    if (cr == C5)
-                        state <= S_INV;
-                end
-            end
-            // ----------------------------------------------------------
-            // INV: the engine has run since the first load (during P2);
-            // the loads of the last rows go on meanwhile (u_aload)
-            S_INV: if (e_done) begin
-                // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
-                if (e_sing || p_nonfinite) begin
-                    flag_sing <= 1'b1;
-                    state     <= S_OUT;
-                    running   <= 1'b1;
-                    ci <= 0; cr <= 0;
-                end else begin
-                    state   <= S_RES;
-                    running <= 1'b1;
-                    ci <= 0; ck <= 0; cr <= 0;
-                    // (u_pcol takes q_P and issues PC's step 0 now)
-                end
-            end
-            // ----------------------------------------------------------
-            // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
-            S_RES: begin
-                // pass 0: mv_load (r = b << XF) this cycle; later passes:
-                // the residual started in DXS; wait for its sums
-                running <= 1'b0;
-                if (mv_done)
-                    state <= S_BLK;
-            end
-            // ----------------------------------------------------------
-            // BLK: q_r (OR of the residuals, leading zeros); MV rounds r
-            // to r_blk at q_r as it reads it
-            S_BLK: begin
-                q_r     <= q_r_next;
-                state   <= S_MV;
-                running <= 1'b1;
-            end
-            // ----------------------------------------------------------
-            // MV: acc = P_fx r_blk on the array (mv_start once PC is PC_K
-            // steps in: the rest of P_fx is written while MV reads it)
-            S_MV: begin
-                if (pc_ready) running <= 1'b0;
-                // DXS's shift: sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
-                dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
-                       + $signed({{2{q_p[9]}}, q_p} <<< 3)
-                       - $signed({6'd0, q_r, 3'b000});
-                if (mv_done) begin       // (u_xupd restarts its maxima)
-                    state    <= S_DXS;
-                    running  <= 1'b1;
-                    ci <= 0; cr <= 0;
-                end
-            end
-            // ----------------------------------------------------------
-            // DXS: dx_j, one per cycle through u_dxs's two stages;
-            // running maxima of |dx| and |x|
-            S_DXS: begin
-                if (running) begin       // acc_ci into u_dxs (dxs_issue)
-                    ci <= ci + 1;
-                    if (ci == C5) running <= 1'b0;
-                end
-                if (dxs_v2) begin        // (u_xupd writes dx and its maxima)
-                    if (dxs_ovf) flag_ovf <= 1'b1;
-                    if (cr == C5) begin
-                        cr <= 0;
-                        state <= S_UPD;
-                    end else begin
-                        cr <= cr + 1;
-                    end
-                end
-            end
-            // ----------------------------------------------------------
-            // UPD: the guard, then x = x + dx (saturating). The next pass's
-            // residual is already on the array (started in DXS with x_new);
-            // a refused step abandons it (its sums land in OUT, unread)
-            S_UPD: begin
-                running <= 1'b1;
-                ci <= 0; ck <= 0; cr <= 0;
-                if (refused) begin
-                    flag_ill <= 1'b1;
-                    state    <= S_OUT;
-                end else begin
-                    // (u_xupd takes x = x_new)
-                    if (|x_new_sat) flag_ovf <= 1'b1;
-                    pass     <= pass + 8'd1;
-                    if (last_pass) begin
-                        running <= 1'b0;       // x is being converted (u_xout)
-                        ci      <= C6;
-                        state   <= S_OUT;
-                    end else begin
-                        state   <= S_RES;
-                    end
-                end
-            end
-            // ----------------------------------------------------------
-            // OUT: x to binary32. After an applied last pass the conversions
-            // are already in flight (u_xout): wait for them (3 cycles).
-            // Otherwise (SINGULAR, a refused step) 6 conversions of x, also
-            // when SINGULAR (10 cycles). P was collected during INV; zeros
-            // if SINGULAR
-            S_OUT: begin
-                if (running) begin       // x_ci into u_xout
-                    if (ci == C5) running <= 1'b0;
-                    ci <= ci + 1;
-                end
-                // DONE with the edge that writes the last x (every path
-                // into OUT has its six conversions in flight or to issue)
-                if (!running && ci >= C6 && x_last) begin
-                    o_flags  <= {flag_ill, flag_ovf, flag_sing};
-                    o_passes <= pass;
-                    o_done   <= 1'b1;
-                    o_busy   <= 1'b0;
-                    state    <= S_IDLE;
-                end
-            end
-            default: state <= S_IDLE;
-            endcase
-        end
-    end
+    core_sequencer #(.N(N), .ITERS(ITERS), .A_FRAC(A_FRAC), .CW(CW)) u_seq (
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
+        .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing),
+        .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_mv_done(mv_done),
+        .i_mv_busy(mv_busy), .i_q_r_next(q_r_next), .i_dx_valid(dxs_v2), .i_dx_sat(dxs_ovf),
+        .i_refused(refused), .i_x_new_sat(x_new_sat), .i_x_last(x_last),
+        .o_state(state), .o_row(ci), .o_term(ck), .o_result(cr), .o_pass(pass),
+        .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
+        .o_last_pass(last_pass), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
+        .o_mv_load(mv_load), .o_mv_start(mv_start), .o_busy(o_busy), .o_done(o_done),
+        .o_flags(o_flags), .o_passes(o_passes));
 
     assign o_state = state;
-
-`ifndef SYNTHESIS
-    // ==================================================================
-    // Simulation checks of the overlaps (A's loads and P_fx: u_aload and
-    // u_pcol check their own)
-    // ==================================================================
-    always @(posedge i_clk) begin
-        // P2's term i reads G's row i: it must have been captured
-        if (!i_reset && state == S_P2 && running && g_phase && ck >= cr) begin
-            $display("ivisnav_core: P2 reads row %0d of G before its capture", ck);
-            $stop;
-        end
-        // an abandoned speculative residual (a refused step) has left the
-        // array before the next run needs it
-        if (!i_reset && state == S_IDLE && i_start && mv_busy) begin
-            $display("ivisnav_core: start while the residual stage is busy");
-            $stop;
-        end
-    end
-`endif
-
-    // matrix-vector stage control: RES loads r = b (pass 0); DXS starts
-    // the next pass's residual in its 3rd cycle (term l reads x_new[l] in
-    // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
-    // takes it from DXS's last stage),
-    // unless this is the last pass; MV starts the correction once PC has
-    // written the columns of P_fx it reads first (pc_ready)
-    assign mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !last_pass)
-                   || ((state == S_MV) && running && pc_ready);
 
 endmodule
 

@@ -1,7 +1,7 @@
 //! The two state machines of the full top (`ivisnav_top`), their legal
 //! transitions as the RTL defines them, and a per-cycle recorder.
 //!
-//! - [`SEQUENCER`]: the datapath sequencer of `rtl/core/ivisnav_core.v`
+//! - [`SEQUENCER`]: the datapath sequencer, `rtl/core/core_sequencer.v`
 //!   (`state`, the `S_*` encodings), seen on the top's debug port `o_state`;
 //! - [`REGS`]: the register block's IDLE/SEND_DATA/COMPUTE/DONE FSM of
 //!   `rtl/core/ivisnav_regs.v` (`state`, the `ST_*` encodings), seen on the
@@ -12,9 +12,10 @@
 //! (a state left for IDLE only by a reset: ARESETN low, or SOFT_RESET).
 //! An arc that both can take (the sequencer's OUT -> IDLE, the register
 //! block's DONE -> IDLE, also taken by CLEAR) is listed once, as a
-//! sequencer arc. The tests of this module read both RTL files and check
-//! the encodings and the sequencer's arcs against them, so the lists cannot
-//! drift from the RTL unnoticed.
+//! sequencer arc. Both state encodings are generated into the RTL from the
+//! model crate (`core_model::SEQUENCER_STATES`, `regs::State`); the tests
+//! of this module read the sequencer's arcs from the RTL, so the list
+//! cannot drift from it unnoticed.
 //!
 //! [`Recorder`] is fed the state after every clock edge (through the AXI
 //! master's cycle hook) and counts cycles per state and taken arcs;
@@ -57,11 +58,9 @@ const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
 /// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 9).
 pub const SEQUENCER: Fsm = Fsm {
     name: "datapath sequencer",
-    rtl: "rtl/core/ivisnav_core.v",
+    rtl: "rtl/core/core_sequencer.v",
     port: "o_state",
-    states: &[
-        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
-    ],
+    states: &ivisnav_model::core_model::SEQUENCER_STATES,
     arcs: &[
         arc(0, 1, "start pulse"),
         arc(1, 2, "last row of G captured"),
@@ -268,7 +267,7 @@ impl FsmCoverage {
 }
 
 /// The `(from, to)` state-name pairs of the `state <=` assignments in each
-/// `S_X:` arm of the sequencer's `case (state)` in `ivisnav_core.v` text
+/// `S_X:` arm of the sequencer's `case (state)` in `core_sequencer.v` text
 /// (self-loops and the `default` arm left out). Used by the tests to check
 /// [`SEQUENCER`] against the RTL.
 pub fn parse_sequencer_arcs(text: &str) -> Vec<(String, String)> {
@@ -325,39 +324,6 @@ pub fn parse_sequencer_arcs(text: &str) -> Vec<(String, String)> {
     out
 }
 
-/// The `(name, code)` pairs of `localparam` state encodings with a prefix
-/// (`S_` in `ivisnav_core.v`, `ST_` in `ivisnav_regs.v`), e.g.
-/// `S_P1 = 4'd1` or `ST_DONE = 2'd3`.
-pub fn parse_encodings(text: &str, prefix: &str) -> Vec<(String, u8)> {
-    let mut out = Vec::new();
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        if !code.contains("localparam") && !code.trim_start().starts_with(prefix) {
-            continue;
-        }
-        for part in code.split([',', ';']) {
-            let Some(eq) = part.find('=') else { continue };
-            let name = part[..eq].split_whitespace().last().unwrap_or("");
-            let Some(state) = name.strip_prefix(prefix) else {
-                continue;
-            };
-            if state.is_empty()
-                || !state
-                    .chars()
-                    .all(|c| c.is_ascii_uppercase() || c.is_ascii_digit() || c == '_')
-            {
-                continue;
-            }
-            let value = part[eq + 1..].trim();
-            let digits = value.rsplit(['d', '\'']).next().unwrap_or(value);
-            if let Ok(v) = digits.trim().parse::<u8>() {
-                out.push((state.to_string(), v));
-            }
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -372,16 +338,10 @@ mod tests {
 
     #[test]
     fn encodings_match_the_rtl() {
-        let enc = parse_encodings(&rtl(SEQUENCER.rtl), "S_");
-        assert_eq!(
-            enc.len(),
-            SEQUENCER.states.len(),
-            "{}: {enc:?}",
-            SEQUENCER.rtl
-        );
-        for (name, code) in enc {
-            assert_eq!(SEQUENCER.state_name(code), name, "{}", SEQUENCER.rtl);
-        }
+        // the sequencer's S_* codes are generated from the same list
+        // (rtl/core/core_states.vh)
+        assert_eq!(SEQUENCER.states.len(), 10);
+        assert_eq!(SEQUENCER.state_name(9), "OUT");
         // the register block's ST_* codes are generated from regs::State
         // (rtl/core/ivisnav_regmap.vh)
         use ivisnav_model::regs::State;

@@ -77,6 +77,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
         "rtl/core/ivisnav_top.v",
         "rtl/core/ivisnav_regs.v",
         "rtl/core/ivisnav_core.v",
+        "rtl/core/core_sequencer.v",
         "rtl/core/mac_pe.v",
         "rtl/core/fpe.v",
         "rtl/fp/fp32_fma.v",
@@ -95,7 +96,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
         "summary.txt differs from stdout"
     );
     assert!(summary.contains("\nuncovered line and branch points:\n"));
-    for f in ["rtl/core/ivisnav_regs.v", "rtl/core/ivisnav_core.v"] {
+    for f in ["rtl/core/ivisnav_regs.v", "rtl/core/core_sequencer.v"] {
         let row = stdout
             .lines()
             .find(|l| l.starts_with(f))
@@ -113,7 +114,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
     // FSMs: every state, transition and reset transition, none unexpected
     assert!(
         stdout.contains(
-            "FSM datapath sequencer (rtl/core/ivisnav_core.v, port o_state): states 10/10, transitions 12/12, reset transitions 8/8"
+            "FSM datapath sequencer (rtl/core/core_sequencer.v, port o_state): states 10/10, transitions 12/12, reset transitions 8/8"
         ),
         "{stdout}"
     );

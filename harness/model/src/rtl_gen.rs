@@ -10,6 +10,8 @@
 //! - `rtl/core/fpe_layout.vh`: the engine's register layout and the INV
 //!   program's start, length and load cadence, included by `ivisnav_core.v`
 //!   and `ivisnav_top.v`;
+//! - `rtl/core/core_states.vh`: the datapath sequencer's state codes
+//!   ([`crate::core_model::SEQUENCER_STATES`]), included by `ivisnav_core.v`;
 //! - `rtl/core/ivisnav_regmap.vh`: the register map ([`crate::regs`]),
 //!   included by `ivisnav_regs.v`;
 //! - `rtl/fp/fp32_defs.vh`: the binary32 units' shared vocabulary: the
@@ -62,6 +64,10 @@ pub fn all() -> Result<Vec<Generated>, SchedError> {
         Generated {
             path: "rtl/core/fpe_layout.vh",
             text: fpe_layout(&progs),
+        },
+        Generated {
+            path: "rtl/core/core_states.vh",
+            text: core_states(),
         },
         Generated {
             path: "rtl/core/ivisnav_regmap.vh",
@@ -174,6 +180,22 @@ pub fn fpe_layout(progs: &[Schedule]) -> String {
         &format!("8'd{}", fpe::LOAD_ROW_PERIOD),
         "A's row i is loaded from edge PERIOD i of INV",
     );
+    vh(header, out)
+}
+
+/// `core_states.vh`: `S_<name>` for each state of the datapath sequencer.
+pub fn core_states() -> String {
+    let header = format!("// core_states.vh: {HEADER}.\n");
+    let mut out = String::new();
+    for (code, name) in crate::core_model::SEQUENCER_STATES.iter().enumerate() {
+        param(
+            &mut out,
+            "[3:0]",
+            &format!("S_{name}"),
+            &format!("4'd{code}"),
+            "sequencer state (o_state)",
+        );
+    }
     vh(header, out)
 }
 
@@ -366,7 +388,7 @@ mod tests {
     #[test]
     fn every_file_is_generated_with_its_header() {
         let files = all().expect("programs schedule");
-        assert_eq!(files.len(), 5);
+        assert_eq!(files.len(), 6);
         for f in &files {
             assert!(f.text.contains("gen-rtl"), "{}", f.path);
             assert!(f.text.ends_with('\n'), "{}", f.path);

@@ -37,6 +37,13 @@ pub use crate::fp32::{gt as fp32_gt, ONE};
 pub use crate::fpe::PIVOT_REL;
 pub use crate::tri::tri_index;
 
+/// The datapath sequencer's states in code order: `S_<name>` of
+/// `ivisnav_core.v` (generated into `rtl/core/core_states.vh`), the value of
+/// the top's debug port `o_state`.
+pub const SEQUENCER_STATES: [&str; 10] = [
+    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
+];
+
 /// Build-time parameters of the core (Verilog parameters of the top).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CoreParams {

@@ -1,0 +1,323 @@
+// core_sequencer.v: the datapath's sequencer: its state, its row, term
+// and result counters, the pass count and the run flags.
+//
+// Purpose: steps the core through IDLE, P1, P2, INV, then ITERS passes of
+// RES, BLK, MV, DXS, UPD, and OUT (ivisnav_core.v's header; the state codes
+// are generated into core_states.vh), from the stages' handshakes. Every
+// datapath stage is a module of its own; this one only decides when each
+// runs: the counters it drives (o_row, o_term, o_result) index their work.
+`default_nettype none
+
+module core_sequencer #(
+    parameter integer N      = 6,    // beacons (rows of H)
+    parameter integer ITERS  = 3,    // solve passes
+    parameter integer A_FRAC = 41,   // fraction bits of A (DXS's shift)
+    parameter integer CW     = 8     // counter width
+) (
+    input  wire              i_clk,          // clock
+    input  wire              i_reset,        // synchronous, active high
+    input  wire              i_start,        // one-cycle pulse: start a run
+    input  wire              i_arr_valid,    // the MAC array has a row of sums
+    input  wire              i_w_is_diag,    // W is diagonal now
+    input  wire              i_e_done,       // the engine's INV finished
+    input  wire              i_e_sing,       // ... with a failed pivot or variance test
+    input  wire              i_p_nonfinite,  // P has a non-finite entry
+    input  wire              i_pc_ready,     // P_fx's first steps are written
+    input  wire signed [9:0] i_q_p,          // q_P
+    input  wire              i_mv_done,      // RES's or MV's sums are in
+    input  wire              i_mv_busy,      // the matrix-vector stage runs (checks only)
+    input  wire [2:0]        i_q_r_next,     // the residual's block exponent
+    input  wire              i_dx_valid,     // DXS writes a dx this cycle
+    input  wire              i_dx_sat,       // ... saturated
+    input  wire              i_refused,      // the step guard refuses this step
+    input  wire [5:0]        i_x_new_sat,    // x + dx saturated, per channel
+    input  wire              i_x_last,       // x_5's binary32 result is written
+    output wire [3:0]        o_state,        // S_* (core_states.vh)
+    output wire [CW-1:0]     o_row,          // issue counter: row
+    output wire [CW-1:0]     o_term,         // issue counter: term
+    output wire [CW-1:0]     o_result,       // result counter
+    output wire [7:0]        o_pass,         // passes applied so far
+    output wire              o_running,      // issuing terms / conversions this phase
+    output wire              o_w_diag,       // this run's W is diagonal (latched at START)
+    output wire              o_g_we,         // the array's sums are G's row o_result
+    output wire              o_ab_we,        // ... [A | b]'s row o_result
+    output wire              o_last_pass,    // this pass is the last
+    output wire [2:0]        o_q_r,          // the residual's block exponent (BLK)
+    output wire signed [11:0] o_dx_shift,    // DXS's sh + 48
+    output wire              o_singular,     // SINGULAR (this run)
+    output wire              o_mv_load,      // RES of pass 0: r = b << X_FRAC
+    output wire              o_mv_start,     // start RES's or MV's terms
+    output reg               o_busy,         // a run is in progress
+    output reg               o_done,         // one-cycle pulse: results valid
+    output reg  [2:0]        o_flags,        // {ILL_COND, OVERFLOW, SINGULAR}
+    output reg  [7:0]        o_passes        // passes of the last run
+);
+
+    // ==================================================================
+    // Declarations (the names ivisnav_core.v's header uses)
+    // ==================================================================
+    `include "core_states.vh"
+    localparam integer  NM1_I = N - 1;
+    localparam [CW-1:0] NM1   = NM1_I[CW-1:0];          // last row / term index
+    localparam [CW-1:0] C5    = 8'd5;
+    localparam [CW-1:0] C6    = 8'd6;
+    reg  [3:0]    state;
+    reg  [CW-1:0] ci, ck;          // issue counters (row, term)
+    reg  [CW-1:0] cr;              // result counter
+    reg  [7:0]    pass;
+    reg           running;         // issuing terms / conversions this phase
+    reg           w_diag;          // W is diagonal this run
+    reg           g_phase;         // the first N sums of a run are G's rows
+    reg  [2:0]    q_r;
+    reg  signed [11:0] dxs_u;      // sh + 48
+    reg           flag_sing, flag_ovf, flag_ill;
+    assign o_state    = state;
+    assign o_row      = ci;
+    assign o_term     = ck;
+    assign o_result   = cr;
+    assign o_pass     = pass;
+    assign o_running  = running;
+    assign o_w_diag   = w_diag;
+    assign o_q_r      = q_r;
+    assign o_dx_shift = dxs_u;
+    assign o_singular = flag_sing;
+
+    // P2 issues right after P1's last term, so G's last rows come out of
+    // the array while P2 runs: the first N sums of a run are G's rows
+    // (g_phase), the next 6 [A | b]'s
+    assign o_g_we      = g_phase && i_arr_valid;
+    assign o_ab_we     = (state == S_P2) && i_arr_valid && !g_phase;
+    assign o_last_pass = (pass + 8'd1 == ITERS[7:0]);
+    wire g_we      = o_g_we;
+    wire ab_we     = o_ab_we;
+    wire last_pass = o_last_pass;
+
+    // ==================================================================
+    // Register logic
+    // ==================================================================
+    always @(posedge i_clk) begin
+        if (i_reset) begin
+            state   <= S_IDLE;
+            o_busy  <= 1'b0;
+            o_done  <= 1'b0;
+            running <= 1'b0;
+            o_flags  <= 3'd0;
+            o_passes <= 8'd0;
+            g_phase  <= 1'b0;
+        end else begin
+            o_done  <= 1'b0;
+
+            // G's rows, captured in P1 and (the last 5) in P2
+            if (g_we) begin
+                if (cr == NM1) begin
+                    cr      <= 0;
+                    g_phase <= 1'b0;
+                end else begin
+                    cr <= cr + 1;
+                end
+            end
+
+            case (state)
+            // ----------------------------------------------------------
+            S_IDLE: if (i_start) begin
+                o_busy    <= 1'b1;
+                state     <= S_P1;
+                running   <= 1'b1;
+                ci <= 0; ck <= 0; cr <= 0;
+                w_diag    <= i_w_is_diag;
+                g_phase   <= 1'b1;
+                pass      <= 8'd0;
+                flag_sing <= 1'b0;
+                flag_ovf  <= 1'b0;
+                flag_ill  <= 1'b0;
+            end
+            // ----------------------------------------------------------
+            // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
+            // (diagonal W: the single term k = i per row)
+            // (P1 issues every cycle until it hands over to P2; running,
+            // set by START, stays set for P2)
+            S_P1: begin
+                // (the term itself: the m_* wires, above)
+                if (w_diag || ck == NM1) begin
+                    ck <= w_diag ? ci + 1 : 8'd0;
+                    ci <= ci + 1;
+                    // the last term: P2 issues from the next cycle (its
+                    // term i reads G's row i, captured 4 cycles after
+                    // its last term: N >= 6 makes that in time)
+                    if (ci == NM1) begin
+                        ci <= 0; ck <= 0;
+                        state <= S_P2;
+                    end
+                end else begin
+                    ck <= ck + 1;
+                end
+            end
+            // ----------------------------------------------------------
+            // P2: row j of [A | b], term i: a = H[i][j], b_c = G[i][c]
+            S_P2: begin
+                if (running) begin
+                    // (the term itself: the m_* wires, above)
+                    if (ck == NM1) begin
+                        ck <= 0;
+                        ci <= ci + 1;
+                        if (ci == C5) running <= 1'b0;
+                    end else begin
+                        ck <= ck + 1;
+                    end
+                end
+                if (ab_we) begin
+                    cr <= cr + 1;          // rows captured (the loads read them)
+                    if (cr == C5)
+                        state <= S_INV;
+                end
+            end
+            // ----------------------------------------------------------
+            // INV: the engine has run since the first load (during P2);
+            // the loads of the last rows go on meanwhile (u_aload)
+            S_INV: if (i_e_done) begin
+                // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
+                if (i_e_sing || i_p_nonfinite) begin
+                    flag_sing <= 1'b1;
+                    state     <= S_OUT;
+                    running   <= 1'b1;
+                    ci <= 0; cr <= 0;
+                end else begin
+                    state   <= S_RES;
+                    running <= 1'b1;
+                    ci <= 0; ck <= 0; cr <= 0;
+                    // (u_pcol takes q_P and issues PC's step 0 now)
+                end
+            end
+            // ----------------------------------------------------------
+            // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
+            S_RES: begin
+                // pass 0: mv_load (r = b << XF) this cycle; later passes:
+                // the residual started in DXS; wait for its sums
+                running <= 1'b0;
+                if (i_mv_done)
+                    state <= S_BLK;
+            end
+            // ----------------------------------------------------------
+            // BLK: q_r (OR of the residuals, leading zeros); MV rounds r
+            // to r_blk at q_r as it reads it
+            S_BLK: begin
+                q_r     <= i_q_r_next;
+                state   <= S_MV;
+                running <= 1'b1;
+            end
+            // ----------------------------------------------------------
+            // MV: acc = P_fx r_blk on the array (mv_start once PC is PC_K
+            // steps in: the rest of P_fx is written while MV reads it)
+            S_MV: begin
+                if (i_pc_ready) running <= 1'b0;
+                // DXS's shift: sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
+                dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
+                       + $signed({{2{i_q_p[9]}}, i_q_p} <<< 3)
+                       - $signed({6'd0, q_r, 3'b000});
+                if (i_mv_done) begin       // (u_xupd restarts its maxima)
+                    state    <= S_DXS;
+                    running  <= 1'b1;
+                    ci <= 0; cr <= 0;
+                end
+            end
+            // ----------------------------------------------------------
+            // DXS: dx_j, one per cycle through u_dxs's two stages;
+            // running maxima of |dx| and |x|
+            S_DXS: begin
+                if (running) begin       // acc_ci into u_dxs (dxs_issue)
+                    ci <= ci + 1;
+                    if (ci == C5) running <= 1'b0;
+                end
+                if (i_dx_valid) begin        // (u_xupd writes dx and its maxima)
+                    if (i_dx_sat) flag_ovf <= 1'b1;
+                    if (cr == C5) begin
+                        cr <= 0;
+                        state <= S_UPD;
+                    end else begin
+                        cr <= cr + 1;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            // UPD: the guard, then x = x + dx (saturating). The next pass's
+            // residual is already on the array (started in DXS with x_new);
+            // a i_refused step abandons it (its sums land in OUT, unread)
+            S_UPD: begin
+                running <= 1'b1;
+                ci <= 0; ck <= 0; cr <= 0;
+                if (i_refused) begin
+                    flag_ill <= 1'b1;
+                    state    <= S_OUT;
+                end else begin
+                    // (u_xupd takes x = x_new)
+                    if (|i_x_new_sat) flag_ovf <= 1'b1;
+                    pass     <= pass + 8'd1;
+                    if (last_pass) begin
+                        running <= 1'b0;       // x is being converted (u_xout)
+                        ci      <= C6;
+                        state   <= S_OUT;
+                    end else begin
+                        state   <= S_RES;
+                    end
+                end
+            end
+            // ----------------------------------------------------------
+            // OUT: x to binary32. After an applied last pass the conversions
+            // are already in flight (u_xout): wait for them (3 cycles).
+            // Otherwise (SINGULAR, a i_refused step) 6 conversions of x, also
+            // when SINGULAR (10 cycles). P was collected during INV; zeros
+            // if SINGULAR
+            S_OUT: begin
+                if (running) begin       // x_ci into u_xout
+                    if (ci == C5) running <= 1'b0;
+                    ci <= ci + 1;
+                end
+                // DONE with the edge that writes the last x (every path
+                // into OUT has its six conversions in flight or to issue)
+                if (!running && ci >= C6 && i_x_last) begin
+                    o_flags  <= {flag_ill, flag_ovf, flag_sing};
+                    o_passes <= pass;
+                    o_done   <= 1'b1;
+                    o_busy   <= 1'b0;
+                    state    <= S_IDLE;
+                end
+            end
+            default: state <= S_IDLE;
+            endcase
+        end
+    end
+
+
+`ifndef SYNTHESIS
+    // ==================================================================
+    // Simulation checks of the overlaps (A's loads and P_fx: u_aload and
+    // u_pcol check their own)
+    // ==================================================================
+    always @(posedge i_clk) begin
+        // P2's term i reads G's row i: it must have been captured
+        if (!i_reset && state == S_P2 && running && g_phase && ck >= cr) begin
+            $display("core_sequencer: P2 reads row %0d of G before its capture", ck);
+            $stop;
+        end
+        // an abandoned speculative residual (a refused step) has left the
+        // array before the next run needs it
+        if (!i_reset && state == S_IDLE && i_start && i_mv_busy) begin
+            $display("core_sequencer: start while the residual stage is busy");
+            $stop;
+        end
+    end
+`endif
+
+    // matrix-vector stage control: RES loads r = b (pass 0); DXS starts
+    // the next pass's residual in its 3rd cycle (term l reads x_new[l] in
+    // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
+    // takes it from DXS's last stage),
+    // unless this is the last pass; MV starts the correction once PC has
+    // written the columns of P_fx it reads first (pc_ready)
+    assign o_mv_load  = (state == S_RES) && (pass == 8'd0);
+    assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !last_pass)
+                   || ((state == S_MV) && running && i_pc_ready);
+
+endmodule
+
+`default_nettype wire
