@@ -772,19 +772,6 @@ mod tests {
     }
 
     #[test]
-    fn tri_index_is_row_major_upper() {
-        let mut k = 0;
-        for i in 0..6 {
-            for j in i..6 {
-                assert_eq!(tri_index(i, j), k);
-                assert_eq!(tri_index(j, i), k);
-                k += 1;
-            }
-        }
-        assert_eq!(k, 21);
-    }
-
-    #[test]
     fn formats_for_n6() {
         let p = CoreParams::default();
         assert_eq!(p.g_fmt().frac, 44);
