@@ -5,7 +5,7 @@
 // after P2 captured A's row 0 (i_row0), and so written into the engine's
 // register REG_A + tri_k(i, j) on edge PERIOD i + j of INV, which starts with
 // the first write (o_e_start): the cadence the INV program was scheduled
-// for (harness/model/src/engine/fpe.rs, `load_edge`). P2 captures a row every N
+// for (harness/model/src/engine/fpe/, `load_edge`). P2 captures a row every N
 // cycles; QA_OFF = 5 (N - 6) makes every row's first conversion come
 // after its capture (5 (N - 6) >= (N - 6) i for i <= 5).
 `default_nettype none
@@ -16,7 +16,7 @@ module core_a_loader #(
     parameter integer A_FRAC = 41,     // fraction bits of A's words
     parameter [5:0]   REG_A  = 6'd36,  // engine register of A's first entry
     parameter [8:0]   PROG   = 9'd0,   // the INV program's start address
-    parameter [7:0]   PERIOD = 8'd6    // load cadence, fpe.rs LOAD_ROW_PERIOD
+    parameter [7:0]   PERIOD = 8'd6    // load cadence, fpe::LOAD_ROW_PERIOD
 ) (
     input  wire        i_clk,        // clock
     input  wire        i_reset,      // synchronous, active high

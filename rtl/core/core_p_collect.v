@@ -4,7 +4,7 @@
 // Purpose: P's 21 entries (upper triangle, row-major) are the INV
 // program's pinned outputs: each is written exactly once, into engine
 // register REG_P + k, and nothing else writes there during INV
-// (harness/model/src/engine/fpe.rs). They are collected from the engine's three
+// (harness/model/src/engine/fpe/). They are collected from the engine's three
 // write ports as they are produced, with their largest biased exponent
 // E_max. At INV's end (i_inv_done) PC converts them, LANES per cycle, to
 // P_fx = round(P 2^(8 q_P)) with q_P = floor((172 - E_max) / 8), so that

@@ -7,7 +7,7 @@
 // read x_new while DXS still runs. While DXS writes dx, the largest |dx|
 // and |x| are tracked; a step is refused (o_refused) when it did not halve
 // the largest correction of the step before and is still above the noise
-// floor (x_max >> 22) + 2 (harness/model/src/model/core_model.rs,
+// floor (x_max >> 22) + 2 (harness/model/src/model/core_model/,
 // `step_refused`). Pass 0 is never refused.
 `default_nettype none
 

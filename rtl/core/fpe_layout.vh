@@ -6,4 +6,8 @@
     localparam [8:0]    FPE_INV_START              = 9'd0;          // INV's start address in fpe_rom.v
     localparam integer  FPE_INV_LEN                = 107;           // INV's length in slots
     localparam [7:0]    FPE_LOAD_ROW_PERIOD        = 8'd6;          // A's row i is loaded from edge PERIOD i of INV
+    localparam integer  FPE_RCP_BPS                = 4;             // reciprocal (fp32_div, radix 4): quotient bits per stage
+    localparam integer  FPE_LMUL                   = 3;             // fp32_mul latency
+    localparam integer  FPE_LFMA                   = 5;             // fp32_fma latency (both, no OPT_NORM_REG)
+    localparam integer  FPE_LRCP                   = 9;             // fp32_div latency: 2 + ceil(26 / FPE_RCP_BPS)
     /* verilator lint_on UNUSEDPARAM */

@@ -8,7 +8,7 @@
 // 1 mul, 2 fma, 3 rcp, 4 misc, 5 fma2 output.
 // Programs (start address, length in slots):
 //   INV: 0, 107
-//     (21 registers loaded while it runs, on edges 0..35: fpe.rs load_edge)
+//     (21 registers loaded while it runs, on edges 0..35: fpe::load_edge)
 `default_nettype none
 
 module fpe_rom (

@@ -3,7 +3,7 @@
 // Purpose: from H (N x 6), W (N x N, symmetric) and y (N), all Q1.31,
 // computes x = (H^T W H)^-1 H^T W y and P = (H^T W H)^-1 as binary32, with
 // the arithmetic of docs/numerics.md ("The core"), bit for bit equal to
-// harness/model/src/model/core_model.rs:
+// harness/model/src/model/core_model/:
 //   P1   G = W [H | y]              mac_array, exact, rounded half up to 48 b
 //                                   (diagonal W: one term per row)
 //   P2   [A | b] = H^T G            transpose (H^T by addressing) into
@@ -66,7 +66,7 @@ module ivisnav_core #(
     localparam integer CW     = 8;                      // counter width
 
     // the engine's register layout, INV's start address and its load
-    // cadence: generated from harness/model/src/engine/fpe.rs with the ROM
+    // cadence: generated from harness/model/src/engine/fpe/ with the ROM
     `include "fpe_layout.vh"
 
     // the sequencer's state codes (S_IDLE .. S_OUT), generated from

@@ -8,20 +8,21 @@
 // run ends: x (6 binary32), P (21 binary32, upper triangle), the run flags,
 // the pass count, and the run's cycle count, measured here. The register
 // map, the field semantics and every error rule are in docs/registers.md;
-// the map is mirrored in harness/model/src/device/regs.rs and a test checks the
-// localparams of the "Register map" section below against it.
+// the addresses and fields come from ivisnav_regmap.vh, generated from
+// harness/model/src/device/regs.rs.
 //
-// AXI4-Lite slave
-//   Each request channel (AW, W, AR) has a one-entry holding register; its
-//   READY is "holding register empty", so no READY depends combinationally
-//   on any input. A write is performed in the cycle in which an address and
-//   a data word are both available (held, or on the bus this cycle) and the
-//   B channel is empty or being emptied; a read likewise with R. So AW and W
-//   are fully independent (AW first, W first, or together), a response is
-//   produced only when the previous one has been taken (none is dropped,
-//   BRESP/RDATA/RRESP stay put under backpressure), and each channel
-//   sustains one transaction per cycle. AxPROT and address bits [1:0] are
-//   ignored. Responses are OKAY, SLVERR or DECERR, never EXOKAY.
+// Parts (rtl/core/):
+//   regs_write_channel  AW, W and B: holding registers, the write performed
+//   regs_read_channel   AR and R: holding register, the read performed
+//   regs_addr_decode    word address -> {region, read slot}, one table
+//   regs_input_bank     the stored H, W (upper triangle) and y words
+//   this file           write rules and responses, the control FSM, the
+//                       results, the read multiplexer, formal properties
+// No READY depends combinationally on any input; AW and W are fully
+// independent; each channel sustains one transaction per cycle; no
+// response is dropped and none changes under backpressure. AxPROT and
+// address bits [1:0] are ignored. Responses are OKAY, SLVERR or DECERR,
+// never EXOKAY.
 //
 // Control FSM: IDLE -> SEND_DATA -> COMPUTE -> DONE, see docs/registers.md.
 //
@@ -68,16 +69,16 @@ module ivisnav_regs #(
     input  wire [3:0]          S_AXI_WSTRB,    // write byte lanes
     input  wire                S_AXI_WVALID,   // write data valid
     output wire                S_AXI_WREADY,   // write data ready
-    output reg  [1:0]          S_AXI_BRESP,    // write response
-    output reg                 S_AXI_BVALID,   // write response valid
+    output wire [1:0]          S_AXI_BRESP,    // write response
+    output wire                S_AXI_BVALID,   // write response valid
     input  wire                S_AXI_BREADY,   // write response ready
     input  wire [11:0]         S_AXI_ARADDR,   // read address (byte)
     input  wire [2:0]          S_AXI_ARPROT,   // ignored
     input  wire                S_AXI_ARVALID,  // read address valid
     output wire                S_AXI_ARREADY,  // read address ready
-    output reg  [31:0]         S_AXI_RDATA,    // read data
-    output reg  [1:0]          S_AXI_RRESP,    // read response
-    output reg                 S_AXI_RVALID,   // read data valid
+    output wire [31:0]         S_AXI_RDATA,    // read data
+    output wire [1:0]          S_AXI_RRESP,    // read response
+    output wire                S_AXI_RVALID,   // read data valid
     input  wire                S_AXI_RREADY,   // read data ready
     // ------------------------------------------------------------------
     // To and from the datapath
@@ -107,16 +108,6 @@ module ivisnav_regs #(
     localparam [1:0]   RESP_SLVERR   = 2'b10;        // read-only, mirror or busy
     localparam [1:0]   RESP_DECERR   = 2'b11;        // no register at this address
 
-    // region codes of the address decoder
-    localparam [2:0]   K_HOLE = 3'd0;                // no register: DECERR
-    localparam [2:0]   K_CSR  = 3'd1;                // 0x000..0x01C
-    localparam [2:0]   K_H    = 3'd2;                // H[i][j], i < N
-    localparam [2:0]   K_WU   = 3'd3;                // W[i][j], j >= i (stored)
-    localparam [2:0]   K_WL   = 3'd4;                // W[i][j], j < i (mirror)
-    localparam [2:0]   K_Y    = 3'd5;                // y[i], i < N
-    localparam [2:0]   K_X    = 3'd6;                // x[j], j < 6
-    localparam [2:0]   K_P    = 3'd7;                // P[k], k < 21
-
     // ==================================================================
     // Parameter checks (elaboration stops at a missing module)
     // ==================================================================
@@ -130,161 +121,40 @@ module ivisnav_regs #(
     endgenerate
 
     // ==================================================================
-    // Read slots: every distinct readable word has a slot number, in the
-    // order hole (slot 0, reads 0 with DECERR), CSRs, H, W upper triangle,
-    // y, x, P. A lower-triangle W address reads the slot of its mirror, so
-    // the read multiplexer has one input per distinct word.
+    // Read slots (ivisnav_regs_slots.vh) and the address decoder
     // ==================================================================
-    localparam integer NCSR      = 8;                     // CSR words, 0x000..0x01C
-    localparam integer NW_UP     = N * (N + 1) / 2;       // stored W words
-    localparam integer SLOT_CSR  = 1;                     // first CSR slot
-    localparam integer SLOT_H    = SLOT_CSR + NCSR;       // first H slot
-    localparam integer SLOT_W    = SLOT_H + H_COLS * N;   // first W slot
-    localparam integer SLOT_Y    = SLOT_W + NW_UP;        // first y slot
-    localparam integer SLOT_X    = SLOT_Y + N;            // first x slot
-    localparam integer SLOT_P    = SLOT_X + NX;           // first P slot
-    localparam integer NSLOT     = SLOT_P + NP;           // slots, hole included
+    `include "ivisnav_regs_slots.vh"
     localparam integer SLOT_BITS = $clog2(NSLOT);         // width of a slot number
     localparam integer NSLOT_PAD = 1 << SLOT_BITS;        // slots of the padded mux
 
-    // w_slot, decode and decode_table run only at elaboration (constants
-    // and DEC_TABLE), so they are left out of line and branch coverage
-    /* verilator coverage_off */
-    // slot of W[i][j], i <= j: row-major upper triangle after SLOT_W
-    function integer w_slot;
-        input integer i, j;                // row, column, i <= j
-        integer r, base;
-        begin
-            base = 0;
-            for (r = 0; r < N; r = r + 1)
-                if (i == r)
-                    base = r * N - r * (r - 1) / 2;   // slots before row r
-            w_slot = SLOT_W + base + (j - i);
-        end
-    endfunction
+    wire [9:0]           wr_word;         // address of the write performed
+    wire [9:0]           rd_word;         // address of the read performed
+    wire [2:0]           wr_kind, rd_kind;
+    wire [SLOT_BITS-1:0] wr_slot, rd_slot;
+    regs_addr_decode #(.N(N), .NMAX(NMAX), .SLOT_BITS(SLOT_BITS)) u_decode (
+        .i_wr_word(wr_word), .o_wr_kind(wr_kind), .o_wr_slot(wr_slot),
+        .i_rd_word(rd_word), .o_rd_kind(rd_kind), .o_rd_slot(rd_slot));
 
     // ==================================================================
-    // Address decoder: word address -> {region, slot}
+    // AXI-Lite signalling: write channels (regs_write_channel)
     // ==================================================================
-    function [3+SLOT_BITS-1:0] decode;
-        input [9:0] word;                 // byte address [11:2]
-        integer ba;                       // the byte address, word aligned
-        integer off;                      // word offset into the block
-        integer wi, wj;                   // W row and column
-        // only the low SLOT_BITS bits of the slot number are returned
-        /* verilator lint_off UNUSEDSIGNAL */
-        integer slot;
-        /* verilator lint_on UNUSEDSIGNAL */
-        reg [2:0] kind;
-        begin
-            ba   = {20'd0, word, 2'b00};
-            kind = K_HOLE;
-            slot = 0;
-            if (ba < ADDR_PASSES + 4) begin
-                kind = K_CSR;
-                slot = SLOT_CSR + ba / 4;
-            end else if (ba >= ADDR_H_BASE && ba < ADDR_H_BASE + 4 * H_COLS * N) begin
-                kind = K_H;
-                slot = SLOT_H + (ba - ADDR_H_BASE) / 4;
-            end else if (ba >= ADDR_W_BASE && ba < ADDR_W_BASE + 4 * NMAX * NMAX) begin
-                off = (ba - ADDR_W_BASE) / 4;
-                wi  = off / NMAX;
-                wj  = off % NMAX;
-                if (wi < N && wj < N) begin
-                    if (wj >= wi) begin
-                        kind = K_WU;
-                        slot = w_slot(wi, wj);
-                    end else begin
-                        kind = K_WL;
-                        slot = w_slot(wj, wi);
-                    end
-                end
-            end else if (ba >= ADDR_Y_BASE && ba < ADDR_Y_BASE + 4 * N) begin
-                kind = K_Y;
-                slot = SLOT_Y + (ba - ADDR_Y_BASE) / 4;
-            end else if (ba >= ADDR_X_BASE && ba < ADDR_X_BASE + 4 * NX) begin
-                kind = K_X;
-                slot = SLOT_X + (ba - ADDR_X_BASE) / 4;
-            end else if (ba >= ADDR_P_BASE && ba < ADDR_P_BASE + 4 * NP) begin
-                kind = K_P;
-                slot = SLOT_P + (ba - ADDR_P_BASE) / 4;
-            end
-            decode = {kind, slot[SLOT_BITS-1:0]};
-        end
-    endfunction
-
-    // The decoder as a table over the 1024 word addresses, evaluated at
-    // elaboration: the hardware is a 10-input lookup per output bit (a few
-    // LUT levels) instead of decode's compares, subtracts and W's triangle
-    // arithmetic on the address (32 levels in front of the read
-    // multiplexer, the design's longest path).
-    localparam integer DEC_W = 3 + SLOT_BITS;            // {kind, slot}
-    function [1024*DEC_W-1:0] decode_table(input integer unused);
-        integer wa;                       // word address
-        begin
-            // every entry is written (a constant function needs an input)
-            for (wa = 0; wa < 1024 + unused; wa = wa + 1)
-                decode_table[wa*DEC_W +: DEC_W] = decode(wa[9:0]);
-        end
-    endfunction
-    /* verilator coverage_on */
-    localparam [1024*DEC_W-1:0] DEC_TABLE = decode_table(0);
-    wire [DEC_W-1:0] dec_w [0:1023];                     // DEC_TABLE as words
-    genvar gd;
-    generate
-        for (gd = 0; gd < 1024; gd = gd + 1) begin : g_dec
-            assign dec_w[gd] = DEC_TABLE[gd*DEC_W +: DEC_W];
-        end
-    endgenerate
-
-    // ==================================================================
-    // Write address and write data channels: one holding register each
-    // ==================================================================
-    reg         aw_full;                  // an accepted address waits for its data
-    reg  [9:0]  aw_word_q;                // held address, [11:2]
-    reg         w_full;                   // an accepted data word waits for its address
-    reg  [31:0] w_data_q;                 // held data
-    reg  [3:0]  w_strb_q;                 // held strobes
-
-    assign S_AXI_AWREADY = !aw_full;
-    assign S_AXI_WREADY  = !w_full;
-
-    wire        aw_avail = aw_full || S_AXI_AWVALID;
-    wire        w_avail  = w_full  || S_AXI_WVALID;
-    wire [9:0]  wr_word  = aw_full ? aw_word_q : S_AXI_AWADDR[11:2];
-    wire [31:0] wr_data  = w_full  ? w_data_q  : S_AXI_WDATA;
-    wire [3:0]  wr_strb  = w_full  ? w_strb_q  : S_AXI_WSTRB;
-    // the write is performed at this edge
-    wire        wr_go    = aw_avail && w_avail && (!S_AXI_BVALID || S_AXI_BREADY);
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            aw_full <= 1'b0;
-        else
-            aw_full <= aw_avail && !wr_go;
-
-    always @(posedge S_AXI_ACLK)
-        if (!aw_full)
-            aw_word_q <= S_AXI_AWADDR[11:2];
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            w_full <= 1'b0;
-        else
-            w_full <= w_avail && !wr_go;
-
-    always @(posedge S_AXI_ACLK)
-        if (!w_full) begin
-            w_data_q <= S_AXI_WDATA;
-            w_strb_q <= S_AXI_WSTRB;
-        end
+    wire        wr_go;                    // the write is performed at this edge
+    wire [31:0] wr_data;
+    wire [3:0]  wr_strb;
+    reg  [1:0]  wr_resp;
+    wire        aw_full, w_full;          // holding registers (formal bookkeeping)
+    regs_write_channel u_wr (
+        .i_clk(S_AXI_ACLK), .i_aresetn(S_AXI_ARESETN),
+        .i_awword(S_AXI_AWADDR[11:2]), .i_awvalid(S_AXI_AWVALID), .o_awready(S_AXI_AWREADY),
+        .i_wdata(S_AXI_WDATA), .i_wstrb(S_AXI_WSTRB), .i_wvalid(S_AXI_WVALID),
+        .o_wready(S_AXI_WREADY),
+        .o_bresp(S_AXI_BRESP), .o_bvalid(S_AXI_BVALID), .i_bready(S_AXI_BREADY),
+        .o_wr_go(wr_go), .o_wr_word(wr_word), .o_wr_data(wr_data), .o_wr_strb(wr_strb),
+        .i_wr_resp(wr_resp), .o_aw_full(aw_full), .o_w_full(w_full));
 
     // ==================================================================
     // Write decode and response
     // ==================================================================
-    wire [3+SLOT_BITS-1:0] wr_dec  = dec_w[wr_word];
-    wire [2:0]             wr_kind = wr_dec[3+SLOT_BITS-1:SLOT_BITS];
-    wire [SLOT_BITS-1:0]   wr_slot = wr_dec[SLOT_BITS-1:0];
     wire [11:0] wr_addr  = {wr_word, 2'b00};
 
     reg  [1:0]  state;                    // FSM state (ST_*)
@@ -304,7 +174,6 @@ module ivisnav_regs #(
     // registers that ARESETN and SOFT_RESET both clear
     wire        clr      = !S_AXI_ARESETN || soft_go;
 
-    reg  [1:0]  wr_resp;
     always @(*) begin
         case (wr_kind)
             K_HOLE:           wr_resp = RESP_DECERR;
@@ -315,69 +184,41 @@ module ivisnav_regs #(
     end
 
     // ==================================================================
-    // Write response channel
+    // Input registers: H, W (upper triangle, mirrored), y (regs_input_bank)
     // ==================================================================
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            S_AXI_BVALID <= 1'b0;
-        else if (wr_go)
-            S_AXI_BVALID <= 1'b1;
-        else if (S_AXI_BREADY)
-            S_AXI_BVALID <= 1'b0;
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            S_AXI_BRESP <= RESP_OKAY;
-        else if (wr_go)
-            S_AXI_BRESP <= wr_resp;
-
-    // ==================================================================
-    // Input registers: H, W (upper triangle, mirrored), y. A stored
-    // register is written when wr_store (region H, W upper or y) and the
-    // slot is its own (the W mirror shares the slot but not the region),
-    // one byte lane per strobe bit. Each register also drives its slot of
-    // the read multiplexer.
-    // ==================================================================
-    // slot s reads rd_words[s]: a word array, not one flat vector (a flat
-    // vector assembled from 100+ slices costs a simulator a 4 kbit
-    // concatenation on every evaluation; the hardware is the same mux)
-    wire [31:0] rd_words [0:NSLOT_PAD-1];
     // The input words (H, then W's upper triangle, then y) occupy the
-    // contiguous slots SLOT_H .. SLOT_H + NIN - 1: one byte-strobed 32-bit
-    // register per slot, then wired to the datapath's flat buses.
+    // contiguous slots SLOT_H .. SLOT_H + NIN - 1. A stored word is written
+    // when wr_store (region H, W upper or y) and the slot is its own (the W
+    // mirror shares the slot but not the region). Each word also drives its
+    // slot of the read multiplexer: rd_words is a word array, not one flat
+    // vector (a flat vector assembled from 100+ slices costs a simulator a
+    // 4 kbit concatenation on every evaluation; the hardware is the same).
     localparam integer NIN = SLOT_X - SLOT_H;             // input words
-    wire [31:0] in_w [0:NIN-1];
-    genvar gi, gj, gb;
-    generate
-        for (gi = 0; gi < NIN; gi = gi + 1) begin : g_in
-            localparam integer SLOT = SLOT_H + gi;           // read slot
-            reg  [31:0] r;
-            wire        we = wr_store && (wr_slot == SLOT[SLOT_BITS-1:0]);
-            for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
-                always @(posedge S_AXI_ACLK)
-                    if (clr)
-                        r[gb*8 +: 8] <= 8'd0;
-                    else if (we && wr_strb[gb])
-                        r[gb*8 +: 8] <= wr_data[gb*8 +: 8];
-            end
-            assign in_w[gi]       = r;
-            assign rd_words[SLOT] = r;
-        end
+    wire [NIN*32-1:0] in_flat;
+    wire [31:0] rd_words [0:NSLOT_PAD-1];
+    regs_input_bank #(.NWORDS(NIN), .BASE(SLOT_H), .SLOT_BITS(SLOT_BITS)) u_inputs (
+        .i_clk(S_AXI_ACLK), .i_clr(clr), .i_we(wr_store), .i_slot(wr_slot),
+        .i_strb(wr_strb), .i_data(wr_data), .o_words(in_flat));
 
+    genvar gi, gj;
+    generate
+        for (gi = 0; gi < NIN; gi = gi + 1) begin : g_rd_in
+            assign rd_words[SLOT_H + gi] = in_flat[gi*32 +: 32];
+        end
         for (gi = 0; gi < N * H_COLS; gi = gi + 1) begin : g_h
-            assign o_h_flat[gi*32 +: 32] = in_w[gi];             // H[i][j], 6i + j
+            assign o_h_flat[gi*32 +: 32] = in_flat[gi*32 +: 32];  // H[i][j], 6i + j
         end
         for (gi = 0; gi < N; gi = gi + 1) begin : g_w_row
             for (gj = gi; gj < N; gj = gj + 1) begin : g_w_col
                 localparam integer K = w_slot(gi, gj) - SLOT_H;  // input word
-                assign o_w_flat[(N*gi+gj)*32 +: 32] = in_w[K];
+                assign o_w_flat[(N*gi+gj)*32 +: 32] = in_flat[K*32 +: 32];
                 if (gj != gi) begin : g_mirror
-                    assign o_w_flat[(N*gj+gi)*32 +: 32] = in_w[K];
+                    assign o_w_flat[(N*gj+gi)*32 +: 32] = in_flat[K*32 +: 32];
                 end
             end
         end
         for (gi = 0; gi < N; gi = gi + 1) begin : g_y
-            assign o_y_flat[gi*32 +: 32] = in_w[SLOT_Y - SLOT_H + gi];
+            assign o_y_flat[gi*32 +: 32] = in_flat[(SLOT_Y - SLOT_H + gi)*32 +: 32];
         end
     endgenerate
 
@@ -481,36 +322,23 @@ module ivisnav_regs #(
         end
 
     // ==================================================================
-    // Read address channel (one holding register) and read data channel
+    // AXI-Lite signalling: read channels (regs_read_channel)
     // ==================================================================
-    reg         ar_full;                  // an accepted address waits for R
-    reg  [9:0]  ar_word_q;                // held address, [11:2]
-
-    assign S_AXI_ARREADY = !ar_full;
-
-    wire        ar_avail = ar_full || S_AXI_ARVALID;
-    wire [9:0]  rd_word  = ar_full ? ar_word_q : S_AXI_ARADDR[11:2];
-    // the read is performed at this edge
-    wire        rd_go    = ar_avail && (!S_AXI_RVALID || S_AXI_RREADY);
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            ar_full <= 1'b0;
-        else
-            ar_full <= ar_avail && !rd_go;
-
-    always @(posedge S_AXI_ACLK)
-        if (!ar_full)
-            ar_word_q <= S_AXI_ARADDR[11:2];
+    wire        rd_go;                    // the read is performed at this edge
+    wire [31:0] rd_data;
+    wire        ar_full;                  // holding register (formal bookkeeping)
+    regs_read_channel u_rd (
+        .i_clk(S_AXI_ACLK), .i_aresetn(S_AXI_ARESETN),
+        .i_arword(S_AXI_ARADDR[11:2]), .i_arvalid(S_AXI_ARVALID), .o_arready(S_AXI_ARREADY),
+        .o_rdata(S_AXI_RDATA), .o_rresp(S_AXI_RRESP), .o_rvalid(S_AXI_RVALID),
+        .i_rready(S_AXI_RREADY),
+        .o_rd_go(rd_go), .o_rd_word(rd_word), .i_rd_data(rd_data),
+        .i_rd_resp((rd_kind == K_HOLE) ? RESP_DECERR : RESP_OKAY), .o_ar_full(ar_full));
 
     // ------------------------------------------------------------------
     // read multiplexer: one input per slot (the input registers drive
     // theirs above); slot 0 and the padding read 0
     // ------------------------------------------------------------------
-    wire [3+SLOT_BITS-1:0] rd_dec  = dec_w[rd_word];
-    wire [2:0]             rd_kind = rd_dec[3+SLOT_BITS-1:SLOT_BITS];
-    wire [SLOT_BITS-1:0]   rd_slot = rd_dec[SLOT_BITS-1:0];
-
     reg  [31:0] ctrl_word, status_word;
     always @(*) begin
         ctrl_word                  = 32'd0;
@@ -548,32 +376,17 @@ module ivisnav_regs #(
         end
     endgenerate
 
-    wire [31:0] rd_data = rd_words[rd_slot];
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN)
-            S_AXI_RVALID <= 1'b0;
-        else if (rd_go)
-            S_AXI_RVALID <= 1'b1;
-        else if (S_AXI_RREADY)
-            S_AXI_RVALID <= 1'b0;
-
-    always @(posedge S_AXI_ACLK)
-        if (!S_AXI_ARESETN) begin
-            S_AXI_RDATA <= 32'd0;
-            S_AXI_RRESP <= RESP_OKAY;
-        end else if (rd_go) begin
-            S_AXI_RDATA <= rd_data;
-            S_AXI_RRESP <= (rd_kind == K_HOLE) ? RESP_DECERR : RESP_OKAY;
-        end
+    assign rd_data = rd_words[rd_slot];
 
     // ==================================================================
     // Unused inputs: the protection types and the byte offset of the
-    // addresses (the map is word aligned; [1:0] is ignored).
+    // addresses (the map is word aligned; [1:0] is ignored); and the
+    // channels' bookkeeping, which only the formal section reads.
     // ==================================================================
     // Verilator lint_off UNUSEDSIGNAL
     wire unused = &{1'b0, S_AXI_AWPROT, S_AXI_ARPROT,
-                    S_AXI_AWADDR[1:0], S_AXI_ARADDR[1:0]};
+                    S_AXI_AWADDR[1:0], S_AXI_ARADDR[1:0],
+                    aw_full, w_full, ar_full, rd_go};
     // Verilator lint_on UNUSEDSIGNAL
 
 `ifdef FORMAL

@@ -61,7 +61,7 @@ module ivisnav_top #(
     // latency (core_model::latency) plus the cycle from the accepted START
     // write to the START pulse. A diagonal W takes N^2 - N cycles less.
     // (the engine starts with A's first load, 35 cycles before its last,
-    // which comes 10 cycles after P2: fpe.rs load_edge)
+    // which comes 10 cycles after P2: fpe::load_edge)
     localparam integer LAT = 1 + (N * N) + (6 * N + 4) + 10 - 35 + (FPE_INV_LEN + 3)
                            + (6 + 10 + 8 + 1) + (ITERS - 1) * (3 + 1 + 10 + 8 + 1) + 3
                            + 1;

@@ -2,7 +2,7 @@
 //
 // Purpose: drives ivisnav_regs (the AXI4-Lite register file, FSM and
 // interrupt of the core) from the Rust AXI4-Lite master of
-// harness/sim/src/axil.rs, with a fake datapath in place of the real one so
+// harness/sim/src/axil/, with a fake datapath in place of the real one so
 // that the tests can check the whole register round trip, and with checkers
 // for what the register block promises the datapath.
 //

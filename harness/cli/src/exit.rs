@@ -46,6 +46,13 @@ impl From<Exit> for ExitCode {
     }
 }
 
+/// Prints `ivisnav: error: {msg}` on stderr and returns exit 1
+/// ([`Exit::Error`]): how a subcommand that could not run ends.
+pub fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("ivisnav: error: {msg}");
+    ExitCode::from(Exit::Error)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,10 +23,15 @@
 //! to AND gates, `write_aiger -zinit` (flip-flops without an `initial`
 //! value start anywhere; the assumptions put ARESETN low in the first
 //! cycle).
+//!
+//! [`command`] is `ivisnav formal` itself: [`prove`], then [`cover`], one
+//! line of output each, and the exit code.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, ExitCode};
+
+use crate::exit::{fail, Exit};
 
 /// What to prove, and with which tools.
 #[derive(Debug, Clone)]
@@ -212,15 +217,22 @@ fn script(opts: &FormalOptions, mode: Mode) -> Result<String, FormalError> {
         .map(Path::to_path_buf)
         .into_iter()
         .chain(ivisnav_sim::tops::RTL_DIRS.iter().map(|d| root.join(d)));
+    let mut lib = String::new();
     for d in dirs {
-        let _ = write!(inc, " -I{}", script_path("include directory", &d)?);
+        let d = script_path("include directory", &d)?;
+        let _ = write!(inc, " -I{d}");
+        let _ = write!(lib, " -libdir {d}");
     }
-    let _ = writeln!(s, "read_verilog -formal -DFORMAL{inc} {src}");
+    // the submodules, found by name in the same folders (`hierarchy
+    // -libdir` reads them with these defaults)
+    let _ = writeln!(s, "verilog_defaults -add{inc}");
+    let _ = writeln!(s, "read_verilog -formal -DFORMAL {src}");
     for (k, v) in &opts.params {
         check_ident("parameter name", k)?;
         check_ident("parameter value", v)?;
         let _ = writeln!(s, "chparam -set {k} {v} {}", opts.top);
     }
+    let _ = writeln!(s, "hierarchy{lib} -top {}", opts.top);
     let _ = writeln!(s, "prep -top {}", opts.top);
     match mode {
         Mode::Prove => s.push_str("chformal -cover -remove\n"),
@@ -385,4 +397,92 @@ pub fn parse_bmc_all(text: &str) -> Option<CoverReport> {
     })?;
     let reached = text.lines().filter_map(asserted).collect();
     Some(CoverReport { total, reached })
+}
+
+// ----------------------------------------------------------------------
+// the command
+// ----------------------------------------------------------------------
+
+/// The flags of `ivisnav formal`; [`command`] turns them into
+/// [`FormalOptions`].
+#[derive(Debug, Clone)]
+pub struct FormalArgs {
+    /// Beacon count N (parameter of `ivisnav_regs`; short for
+    /// `--param N=..`, applied after the `--param`s).
+    pub n: Option<usize>,
+    /// The source with the `ifdef FORMAL` section; its top is the module
+    /// named after the file ([`module_of`]).
+    pub source: PathBuf,
+    /// Parameters of the top, `(name, value)`.
+    pub params: Vec<(String, String)>,
+    /// Scripts, models, logs and counterexamples go here.
+    pub out: PathBuf,
+    /// Cycles within which every cover point must be reached.
+    pub cover_depth: usize,
+}
+
+/// `ivisnav formal`: proves the assertions, then looks for every cover
+/// point, printing one line for each. Exit 0 when every assertion holds and
+/// every cover point is reached, 5 ([`Exit::NotCovered`]) when
+/// an assertion fails or a cover point is missed, 1 when a tool cannot run
+/// or gives no verdict.
+pub fn command(args: &FormalArgs) -> ExitCode {
+    let Some(top) = module_of(&args.source) else {
+        return fail(format!(
+            "{}: not a Verilog file name",
+            args.source.display()
+        ));
+    };
+    let mut params = args.params.clone();
+    if let Some(n) = args.n {
+        params.push(("N".to_string(), n.to_string()));
+    }
+    let cover_depth = args.cover_depth;
+    let opts = FormalOptions {
+        source: args.source.clone(),
+        top,
+        params,
+        work: args.out.clone(),
+        cover_depth,
+        ..FormalOptions::default()
+    };
+    let mut ok = true;
+    match prove(&opts) {
+        Ok(Verdict::Proved) => println!("prove: every assertion holds (pdr, unbounded)"),
+        Ok(Verdict::Failed {
+            output,
+            frame,
+            witness,
+        }) => {
+            println!(
+                "prove: assertion output {output} fails in frame {frame}; counterexample {}",
+                witness.display()
+            );
+            ok = false;
+        }
+        Err(e) => return fail(e),
+    }
+    match cover(&opts) {
+        Ok(r) if r.total == 0 => println!("cover: no cover points in the source"),
+        Ok(r) => {
+            let missed = r.missed();
+            println!(
+                "cover: {} of {} points reached within {cover_depth} cycles{}",
+                r.reached.len(),
+                r.total,
+                if missed.is_empty() {
+                    String::new()
+                } else {
+                    format!("; not reached: {missed:?}")
+                }
+            );
+            ok &= missed.is_empty();
+        }
+        Err(e) => return fail(e),
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(Exit::NotCovered)
+    }
 }

@@ -13,9 +13,12 @@
 //! An arc that both can take (the sequencer's OUT -> IDLE, the register
 //! block's DONE -> IDLE, also taken by CLEAR) is listed once, as a
 //! sequencer arc. Both state encodings are generated into the RTL from the
-//! model crate (`core_model::SEQUENCER_STATES`, `regs::State`); the tests
-//! of this module read the sequencer's arcs from the RTL, so the list
-//! cannot drift from it unnoticed.
+//! model crate (`core_model::SEQUENCER_STATES`, `regs::State`). The arc
+//! lists are checked against the RTL's behaviour, not its text: the
+//! regression of `ivisnav coverage` (harness/cli/tests/coverage.rs) must
+//! take every listed arc and no unlisted one, so an arc dropped from the
+//! RTL, or one added to it and taken, fails it; an arc never taken shows
+//! among the report's uncovered branch points.
 //!
 //! [`Recorder`] is fed the state after every clock edge (through the AXI
 //! master's cycle hook) and counts cycles per state and taken arcs;
@@ -266,75 +269,9 @@ impl FsmCoverage {
     }
 }
 
-/// The `(from, to)` state-name pairs of the `state <=` assignments in each
-/// `S_X:` arm of the sequencer's `case (state)` in `core_sequencer.v` text
-/// (self-loops and the `default` arm left out). Used by the tests to check
-/// [`SEQUENCER`] against the RTL.
-pub fn parse_sequencer_arcs(text: &str) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    let mut in_case = false;
-    let mut arm: Option<String> = None;
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        let t = code.trim();
-        if t.starts_with("case (state)") {
-            in_case = true;
-            continue;
-        }
-        if !in_case {
-            continue;
-        }
-        if t.starts_with("endcase") {
-            break;
-        }
-        if let Some(rest) = t.strip_prefix("S_") {
-            if let Some(colon) = rest.find(':') {
-                let name = &rest[..colon];
-                if name.chars().all(|c| c.is_ascii_alphanumeric()) {
-                    arm = Some(name.to_string());
-                }
-            }
-        }
-        if t.starts_with("default") {
-            arm = None;
-        }
-        let Some(from) = arm.as_ref() else { continue };
-        // `state <= ...;` but not `o_state`/`e_state`: a word boundary
-        let mut rest = code;
-        while let Some(pos) = rest.find("state") {
-            let before = rest[..pos].chars().last();
-            let after = &rest[pos + "state".len()..];
-            rest = after;
-            if before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_') {
-                continue;
-            }
-            let Some(rhs) = after.trim_start().strip_prefix("<=") else {
-                continue;
-            };
-            let rhs = rhs.split(';').next().unwrap_or("");
-            for tok in rhs.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')) {
-                if let Some(to) = tok.strip_prefix("S_") {
-                    if to != from.as_str() {
-                        out.push((from.clone(), to.to_string()));
-                    }
-                }
-            }
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::collections::BTreeSet;
-
-    fn rtl(path: &str) -> String {
-        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../..")
-            .join(path);
-        std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-    }
 
     #[test]
     fn encodings_match_the_rtl() {
@@ -354,60 +291,6 @@ mod tests {
             assert_eq!(REGS.state_name(st.code() as u8), name);
         }
         assert_eq!(REGS.states.len(), 4);
-    }
-
-    #[test]
-    fn sequencer_arcs_match_the_rtl() {
-        let parsed: BTreeSet<(String, String)> = parse_sequencer_arcs(&rtl(SEQUENCER.rtl))
-            .into_iter()
-            .collect();
-        let listed: BTreeSet<(String, String)> = SEQUENCER
-            .arcs
-            .iter()
-            .map(|a| (SEQUENCER.state_name(a.from), SEQUENCER.state_name(a.to)))
-            .collect();
-        assert_eq!(parsed, listed);
-        // every non-IDLE state has a reset arc except OUT, whose arc to IDLE
-        // is the normal one
-        let resets: BTreeSet<u8> = SEQUENCER.reset_arcs.iter().map(|a| a.from).collect();
-        let out = (SEQUENCER.states.len() - 1) as u8;
-        assert_eq!(resets, (1..out).collect());
-    }
-
-    #[test]
-    fn regs_next_state_logic_is_the_listed_one() {
-        // the register block's FSM is an if/else chain, not a case: check
-        // the order of its `state <=` targets, which the arcs are read from
-        let text = rtl(REGS.rtl);
-        let start = text
-            .find("// Control: FSM")
-            .expect("the Control section of ivisnav_regs.v");
-        let block = &text[start..];
-        let end = block.find("o_core_start <=").expect("end of the FSM block");
-        let targets: Vec<&str> = block[..end]
-            .lines()
-            .filter_map(|l| l.split("state <=").nth(1))
-            .map(|r| r.trim().trim_end_matches(';'))
-            .collect();
-        assert_eq!(
-            targets,
-            [
-                "ST_IDLE",
-                "ST_DONE",
-                "ST_COMPUTE",
-                "ST_SEND_DATA",
-                "ST_IDLE"
-            ]
-        );
-    }
-
-    #[test]
-    fn parser_reads_ternaries_and_skips_other_state_names() {
-        let text = "case (state)\nS_A: begin\n  o_state <= S_X;\n  state <= c ? S_B : S_C;\nend\nS_B: if (x) state <= S_B;\ndefault: state <= S_A;\nendcase\n";
-        assert_eq!(
-            parse_sequencer_arcs(text),
-            vec![("A".into(), "B".into()), ("A".into(), "C".into())]
-        );
     }
 
     #[test]

@@ -1,6 +1,8 @@
 //! The `ivisnav` command's library: everything the subcommands share.
 //!
 //! - [`backend`]: the RTL or bit-true model behind one register bus;
+//! - [`benchtop`]: `ivisnav benchtop`, the bench-top set through the core
+//!   (report, per-sample CSV, plots);
 //! - [`campaign`]: what both campaigns share (shards, errors, the model lock);
 //! - [`exit`]: the exit codes, one meaning each;
 //! - [`coverage`]: `ivisnav coverage`, the regression on the coverage build
@@ -12,10 +14,13 @@
 //! - [`fuzz`]: `ivisnav fuzz`, the sharded, resumable random campaign through
 //!   the RTL; [`fuzz_fp`]: `ivisnav fuzz-fp`, the binary32 unit campaign;
 //! - [`plots`]: PNG figures of a bench-top run (the paper's figures);
-//! - [`synth`]: the Yosys synthesis report (resources and logic depth);
+//! - [`solve`]: `ivisnav solve`, estimates for every sample of a CSV;
+//! - [`synth`]: `ivisnav synth`, the Yosys synthesis report (resources and
+//!   logic depth) and the structural check;
 //! - [`wave`]: `ivisnav wave`, one sample through the RTL with an FST trace.
 
 pub mod backend;
+pub mod benchtop;
 pub mod campaign;
 pub mod coverage;
 pub mod exit;
@@ -24,5 +29,6 @@ pub mod fsm;
 pub mod fuzz;
 pub mod fuzz_fp;
 pub mod plots;
+pub mod solve;
 pub mod synth;
 pub mod wave;

@@ -15,18 +15,18 @@
 //! (`coverage`: or a corner-case check failed); 4 `synth --check-only` found
 //! a latch or a combinational loop; 5 `formal` found a failing property or
 //! an unreached cover point.
+//!
+//! This file holds the flags and the dispatch only: each subcommand's
+//! handler is in the library, `ivisnav::<subcommand>::command` (`run` for
+//! the two campaigns).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use ivisnav::backend::{self, Backend};
-use ivisnav::exit::Exit;
-use ivisnav_model::bench;
-use ivisnav_model::csvio::{self, EstimateRow, InputSet};
-use ivisnav_model::driver::{DriverError, Warning};
-use ivisnav_model::sensor::{Problem, DEFAULT_F0_HZ};
+use ivisnav::backend::Backend;
+use ivisnav_model::sensor::DEFAULT_F0_HZ;
 
 #[derive(Parser)]
 #[command(
@@ -157,12 +157,12 @@ enum Cmd {
         /// Which core to run.
         #[arg(long, value_enum, default_value = "rtl")]
         backend: Backend,
+        /// Report the core's run flags (SINGULAR, ILL_COND, OVERFLOW) as
+        /// they are, without the processor-side float64 fallback (solver
+        /// column always `core`).
+        #[arg(long)]
+        no_fallback: bool,
     },
-}
-
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("ivisnav: error: {msg}");
-    ExitCode::from(Exit::Error)
 }
 
 fn main() -> ExitCode {
@@ -204,53 +204,53 @@ fn main() -> ExitCode {
             backend,
             clock_mhz,
             f0,
-        } => benchtop(&input, &truth, out.as_deref(), backend, clock_mhz, f0),
+        } => ivisnav::benchtop::command(&ivisnav::benchtop::BenchtopOptions {
+            input,
+            truth,
+            out,
+            backend,
+            clock_mhz,
+            f0,
+        }),
         Cmd::Solve {
             input,
             output,
             f0,
             backend,
-        } => solve(&input, output.as_deref(), f0, backend),
+            no_fallback,
+        } => ivisnav::solve::command(&ivisnav::solve::SolveOptions {
+            input,
+            output,
+            f0,
+            backend,
+            ps_fallback: !no_fallback,
+        }),
         Cmd::Formal {
             n,
             source,
             params,
             out,
             cover_depth,
-        } => formal(n, source, params, out, cover_depth),
+        } => ivisnav::formal::command(&ivisnav::formal::FormalArgs {
+            n,
+            source,
+            params,
+            out,
+            cover_depth,
+        }),
         Cmd::Synth {
             top,
             n,
             rtl,
             log,
             check_only,
-        } => {
-            let opts = ivisnav::synth::SynthOptions {
-                top,
-                params: n
-                    .map(|n| vec![("N".to_string(), n.to_string())])
-                    .unwrap_or_default(),
-                rtl_root: rtl,
-                log,
-                structure_only: check_only,
-                ..ivisnav::synth::SynthOptions::default()
-            };
-            match ivisnav::synth::run_yosys(&opts) {
-                Ok(r) if check_only => {
-                    print!("{}", ivisnav::synth::format_structure(&r));
-                    if r.latches.is_empty() && r.loops.is_empty() {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::from(Exit::Structure)
-                    }
-                }
-                Ok(r) => {
-                    print!("{}", ivisnav::synth::format_table(&r));
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(e),
-            }
-        }
+        } => ivisnav::synth::command(&ivisnav::synth::SynthArgs {
+            top,
+            n,
+            rtl,
+            log,
+            check_only,
+        }),
     }
 }
 
@@ -260,241 +260,4 @@ fn parse_param(s: &str) -> Result<(String, String), String> {
         Some((k, v)) if !k.is_empty() && !v.is_empty() => Ok((k.to_string(), v.to_string())),
         _ => Err(format!("`{s}`: expected NAME=VALUE")),
     }
-}
-
-fn formal(
-    n: Option<usize>,
-    source: PathBuf,
-    mut params: Vec<(String, String)>,
-    out: PathBuf,
-    cover_depth: usize,
-) -> ExitCode {
-    use ivisnav::formal::{self, FormalOptions, Verdict};
-    let Some(top) = formal::module_of(&source) else {
-        return fail(format!("{}: not a Verilog file name", source.display()));
-    };
-    if let Some(n) = n {
-        params.push(("N".to_string(), n.to_string()));
-    }
-    let opts = FormalOptions {
-        source,
-        top,
-        params,
-        work: out,
-        cover_depth,
-        ..FormalOptions::default()
-    };
-    let mut ok = true;
-    match formal::prove(&opts) {
-        Ok(Verdict::Proved) => println!("prove: every assertion holds (pdr, unbounded)"),
-        Ok(Verdict::Failed {
-            output,
-            frame,
-            witness,
-        }) => {
-            println!(
-                "prove: assertion output {output} fails in frame {frame}; counterexample {}",
-                witness.display()
-            );
-            ok = false;
-        }
-        Err(e) => return fail(e),
-    }
-    match formal::cover(&opts) {
-        Ok(r) if r.total == 0 => println!("cover: no cover points in the source"),
-        Ok(r) => {
-            let missed = r.missed();
-            println!(
-                "cover: {} of {} points reached within {cover_depth} cycles{}",
-                r.reached.len(),
-                r.total,
-                if missed.is_empty() {
-                    String::new()
-                } else {
-                    format!("; not reached: {missed:?}")
-                }
-            );
-            ok &= missed.is_empty();
-        }
-        Err(e) => return fail(e),
-    }
-    if ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(Exit::NotCovered)
-    }
-}
-
-fn benchtop(
-    input: &Path,
-    truth: &Path,
-    out: Option<&Path>,
-    backend: Backend,
-    clock_mhz: f64,
-    f0: f64,
-) -> ExitCode {
-    let samples = match csvio::read_input(input) {
-        Ok(InputSet::Sensor(s)) => s,
-        Ok(InputSet::Problem(_)) => {
-            return fail(format!(
-                "{}: benchtop needs sensor-level rows",
-                input.display()
-            ))
-        }
-        Err(e) => return fail(e),
-    };
-    let truth = match csvio::read_truth(truth) {
-        Ok(t) => t,
-        Err(e) => return fail(e),
-    };
-    let n = samples.first().map(|(_, m)| m.beacons.len()).unwrap_or(6);
-    let mut est = match backend::open(backend, n) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
-    };
-    eprintln!(
-        "ivisnav: {} samples through the {} (N = {n}, {} passes)",
-        samples.len(),
-        match backend {
-            Backend::Rtl => "RTL",
-            Backend::Model => "bit-true model",
-        },
-        est.params().iters
-    );
-    let report = match bench::run_set(&mut est, &samples, &truth, f0) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
-    print!("{}", bench::format_report(&report, clock_mhz));
-    if let Some(dir) = out {
-        if let Err(e) = write_benchtop_outputs(dir, &report) {
-            return fail(e);
-        }
-    }
-    if report.mismatches > 0 {
-        return ExitCode::from(Exit::Mismatch);
-    }
-    ExitCode::SUCCESS
-}
-
-fn write_benchtop_outputs(dir: &Path, r: &bench::Report) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let rows: Vec<EstimateRow> = r
-        .rows
-        .iter()
-        .map(|s| {
-            let mut extra = vec![s.cycles.to_string()];
-            extra.extend((0..6).map(|j| csvio::fmt_f64(s.p[(j, j)].sqrt())));
-            extra.extend((0..6).map(|j| csvio::fmt_f64(s.x_ref[j])));
-            extra.extend((0..6).map(|j| csvio::fmt_f64(s.truth[j])));
-            extra.push(u8::from(s.bit_exact).to_string());
-            EstimateRow {
-                sample: s.sample,
-                x: s.x,
-                status: "ok".to_string(),
-                extra,
-            }
-        })
-        .collect();
-    let mut header: Vec<String> = vec!["cycles".into()];
-    for p in ["sigma", "ref", "true"] {
-        header.extend(
-            ["vx", "vy", "vz", "wx", "wy", "wz"]
-                .iter()
-                .map(|c| format!("{p}_{c}")),
-        );
-    }
-    header.push("bit_exact".into());
-    let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    let path = dir.join("benchtop_results.csv");
-    csvio::write_estimates(&path, &h, &rows).map_err(|e| e.to_string())?;
-    eprintln!("ivisnav: wrote {}", path.display());
-    let plots =
-        ivisnav::plots::write_benchtop_plots(r, dir, ivisnav_model::benchtop::SAMPLE_RATE_HZ)
-            .map_err(|e| e.to_string())?;
-    for p in plots {
-        eprintln!("ivisnav: wrote {}", p.display());
-    }
-    Ok(())
-}
-
-fn solve(input: &Path, output: Option<&Path>, f0: f64, backend: Backend) -> ExitCode {
-    let problems: Vec<(u64, Result<Problem, String>)> = match csvio::read_input(input) {
-        Ok(InputSet::Sensor(s)) => s
-            .into_iter()
-            .map(|(id, m)| (id, m.to_problem(f0).map_err(|e| e.to_string())))
-            .collect(),
-        Ok(InputSet::Problem(p)) => p.into_iter().map(|(id, p)| (id, Ok(p))).collect(),
-        Err(e) => return fail(e),
-    };
-    // the build must take the largest sample
-    let mut n = 0;
-    for (id, p) in &problems {
-        match p {
-            Ok(p) => n = n.max(p.n()),
-            Err(e) => return fail(format!("{}: sample {id}: {e}", input.display())),
-        }
-    }
-    if problems.is_empty() {
-        return fail(format!("{}: no samples", input.display()));
-    }
-    let mut est = match backend::open(backend, n) {
-        Ok(e) => e,
-        Err(e) => return fail(e),
-    };
-    let mut rows = Vec::with_capacity(problems.len());
-    let mut flagged = false;
-    for (id, p) in problems {
-        let p = match p {
-            Ok(p) => p,
-            Err(e) => return fail(format!("{}: sample {id}: {e}", input.display())),
-        };
-        let nan = nalgebra::Vector6::repeat(f64::NAN);
-        let (x, status, cycles, sigma) = match est.estimate_problem(&p) {
-            Ok(e) => {
-                let status = if e.warnings.contains(&Warning::IllConditioned) {
-                    "ill_conditioned"
-                } else {
-                    "ok"
-                };
-                (e.x, status, e.cycles, e.sigma)
-            }
-            Err(DriverError::Singular { cycles }) => {
-                flagged = true;
-                (nan, "singular", cycles, nan)
-            }
-            Err(DriverError::Overflow { cycles }) => {
-                flagged = true;
-                (nan, "overflow", cycles, nan)
-            }
-            Err(DriverError::Quantize(e)) => {
-                return fail(format!("{}: sample {id}: {e}", input.display()))
-            }
-            Err(e) => return fail(format!("sample {id}: {e}")),
-        };
-        let mut extra = vec![cycles.to_string()];
-        extra.extend((0..6).map(|j| csvio::fmt_f64(sigma[j])));
-        rows.push(EstimateRow {
-            sample: id,
-            x,
-            status: status.to_string(),
-            extra,
-        });
-    }
-    let header = [
-        "cycles", "sigma_vx", "sigma_vy", "sigma_vz", "sigma_wx", "sigma_wy", "sigma_wz",
-    ];
-    let res = match output {
-        Some(path) => csvio::write_estimates(path, &header, &rows).map_err(|e| e.to_string()),
-        None => csvio::estimates_csv_string(&header, &rows)
-            .map(|s| print!("{s}"))
-            .map_err(|e| e.to_string()),
-    };
-    if let Err(e) = res {
-        return fail(e);
-    }
-    if flagged {
-        return ExitCode::from(Exit::Flagged);
-    }
-    ExitCode::SUCCESS
 }

@@ -67,15 +67,16 @@ fn solve_writes_the_documented_csv_atomically() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("sample,vx,vy,vz,wx,wy,wz,status,cycles,sigma_vx,sigma_vy,sigma_vz,sigma_wx,sigma_wy,sigma_wz")
+        Some("sample,vx,vy,vz,wx,wy,wz,status,solver,cycles,sigma_vx,sigma_vy,sigma_vz,sigma_wx,sigma_wy,sigma_wz")
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 3);
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f[7], "ok");
+        assert_eq!(f[8], "core", "a bench-top sample is the core's");
         let lat = clean_diag_cycles();
-        assert_eq!(f[8], lat.to_string());
+        assert_eq!(f[9], lat.to_string());
     }
     // nothing but the output was left in the directory
     let names: Vec<_> = std::fs::read_dir(dir.path())
@@ -181,8 +182,68 @@ fn singular_samples_exit_2_with_every_row_written() {
     let csv = std::fs::read_to_string(&output).expect("output");
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 2);
-    assert!(rows[0].contains(",ok,"), "{}", rows[0]);
-    assert!(rows[1].contains(",singular,"), "{}", rows[1]);
+    assert!(rows[0].contains(",ok,core,"), "{}", rows[0]);
+    // rank deficient in float64 too: the fallback's refusal
+    assert!(rows[1].contains(",singular,ps,"), "{}", rows[1]);
+}
+
+#[test]
+fn full_rank_beyond_binary32_is_solved_on_the_ps() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let input = dir.path().join("p.csv");
+    // columns 0 and 1 nearly parallel (rows [1, 1] and [1, 1 + 1e-4]):
+    // cond of the equilibrated normal matrix ~16 / d^2 = 1.6e9, full rank;
+    // x = (1, ..., 1)
+    let mut text = String::from(
+        "sample,row,h1,h2,h3,h4,h5,h6,y,sigma
+",
+    );
+    for r in 0..6 {
+        let mut h = [0.0f64; 6];
+        match r {
+            0 => h[..2].copy_from_slice(&[1.0, 1.0]),
+            1 => h[..2].copy_from_slice(&[1.0, 1.0001]),
+            _ => h[r] = 1.0,
+        }
+        let y: f64 = h.iter().sum();
+        let cols: Vec<String> = h.iter().map(|v| v.to_string()).collect();
+        text += &format!("0,{r},{},{y},0.01\n", cols.join(","));
+    }
+    std::fs::write(&input, text).expect("write");
+    let run = |extra: &[&str]| {
+        let output = dir.path().join("out.csv");
+        let out = ivisnav()
+            .args(["solve", "--backend", "model", "--input"])
+            .arg(&input)
+            .arg("--output")
+            .arg(&output)
+            .args(extra)
+            .output()
+            .expect("run");
+        let csv = std::fs::read_to_string(&output).expect("output");
+        (
+            out.status.code(),
+            csv.lines().nth(1).expect("row").to_string(),
+        )
+    };
+    let (code, row) = run(&[]);
+    assert_eq!(code, Some(0), "{row}");
+    let f: Vec<&str> = row.split(',').collect();
+    assert_eq!((f[7], f[8]), ("ok", "ps"), "{row}");
+    // float64 on the unquantized problem: x = 1 to its rounding, cond 1.6e9
+    // times 2^-52 is 4e-7 at most
+    for v in &f[1..7] {
+        let v: f64 = v.parse().expect("number");
+        assert!((v - 1.0).abs() < 1e-6, "{row}");
+    }
+    // without the fallback, the core's own flag
+    let (code, row) = run(&["--no-fallback"]);
+    let f: Vec<&str> = row.split(',').collect();
+    assert_eq!(f[8], "core", "{row}");
+    assert!(
+        (f[7] == "singular" && code == Some(2)) || (f[7] == "ill_conditioned" && code == Some(0)),
+        "{row}"
+    );
 }
 
 /// Runs `solve` on `text` (named bad.csv) with an output path, and returns
@@ -364,7 +425,8 @@ fn wrong_n_for_the_build_exits_1_and_7_rows_use_the_n8_build() {
     // a diagonal W (the sigma column): the N = 8 build's full-W latency
     // less the N^2 - N = 56 terms P1 skips, plus the START write's cycle
     let nominal = ivisnav_model::core_model::nominal_latency(&n8, progs[0].len()) - 56 + 1;
-    assert_eq!(row[8], nominal.to_string(), "N = 8 build's CYCLES");
+    assert_eq!(row[8], "core");
+    assert_eq!(row[9], nominal.to_string(), "N = 8 build's CYCLES");
 }
 
 /// A missing input leaves no output file behind either.

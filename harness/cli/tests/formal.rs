@@ -121,11 +121,26 @@ fn mutant(dir: &Path, old: &str, new: &str) -> PathBuf {
 }
 
 fn assert_caught(old: &str, new: &str) {
+    assert_caught_in("ivisnav_regs.v", old, new);
+}
+
+/// `assert_caught` for a mutation in `file`, a part of the register block
+/// under rtl/core/: the broken part sits beside a copy of ivisnav_regs.v in
+/// the work directory, where the proof finds its submodules first.
+fn assert_caught_in(file: &str, old: &str, new: &str) {
     if !have_tools() {
         return;
     }
     let work = tempfile::tempdir().expect("temp dir");
-    let src = mutant(work.path(), old, new);
+    let src = if file == "ivisnav_regs.v" {
+        mutant(work.path(), old, new)
+    } else {
+        let part = regs_source().with_file_name(file);
+        mutant_of(&part, work.path(), old, new);
+        let top = work.path().join("ivisnav_regs.v");
+        std::fs::copy(regs_source(), &top).expect("copy ivisnav_regs.v");
+        top
+    };
     // both failures need at most a reset, one request and a cycle or two
     // of backpressure or COMPUTE (`ivisnav formal --source` on each copy,
     // pdr: frames 4 and 5); 12 frames are ample
@@ -147,9 +162,10 @@ fn assert_failed(v: Verdict, mutation: &str) {
 /// backpressure (AXI A3.2.1).
 #[test]
 fn a_lost_write_response_is_caught() {
-    assert_caught(
-        "        else if (S_AXI_BREADY)\n            S_AXI_BVALID <= 1'b0;",
-        "        else\n            S_AXI_BVALID <= 1'b0;",
+    assert_caught_in(
+        "regs_write_channel.v",
+        "        else if (i_bready)\n            o_bvalid <= 1'b0;",
+        "        else\n            o_bvalid <= 1'b0;",
     );
 }
 

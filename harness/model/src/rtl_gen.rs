@@ -180,6 +180,28 @@ pub fn fpe_layout(progs: &[Schedule]) -> String {
         &format!("8'd{}", fpe::LOAD_ROW_PERIOD),
         "A's row i is loaded from edge PERIOD i of INV",
     );
+    param(
+        &mut out,
+        "integer",
+        "FPE_RCP_BPS",
+        &fpe::RCP_BITS_PER_STAGE.to_string(),
+        "reciprocal (fp32_div, radix 4): quotient bits per stage",
+    );
+    for (name, unit, what) in [
+        ("FPE_LMUL", fpe::Unit::Mul, "fp32_mul latency"),
+        (
+            "FPE_LFMA",
+            fpe::Unit::Fma,
+            "fp32_fma latency (both, no OPT_NORM_REG)",
+        ),
+        (
+            "FPE_LRCP",
+            fpe::Unit::Rcp,
+            "fp32_div latency: 2 + ceil(26 / FPE_RCP_BPS)",
+        ),
+    ] {
+        param(&mut out, "integer", name, &unit.latency().to_string(), what);
+    }
     vh(header, out)
 }
 

@@ -21,6 +21,38 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("", &["rtl_gen"]),
 ];
 
+/// The code of module `m` in a layer folder: `m.rs`, or every file of a
+/// folder `m/` but its `tests.rs` (test code, like what follows
+/// `#[cfg(test)]`).
+fn module_sources(folder: &Path, m: &str) -> Vec<(std::path::PathBuf, String)> {
+    let read = |p: std::path::PathBuf| {
+        let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        (p, text)
+    };
+    let file = folder.join(format!("{m}.rs"));
+    let dir = folder.join(m);
+    if dir.is_dir() {
+        assert!(
+            !file.exists(),
+            "{} and {} both exist",
+            file.display(),
+            dir.display()
+        );
+        let mut out: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "rs") && !p.ends_with("tests.rs"))
+            .map(read)
+            .collect();
+        out.sort();
+        assert!(!out.is_empty(), "{}: no source", dir.display());
+        out
+    } else {
+        vec![read(file)]
+    }
+}
+
 /// The modules a source file names as `crate::<module>` in its code.
 fn imports(text: &str) -> Vec<String> {
     let code = text.split("#[cfg(test)]").next().unwrap_or("");
@@ -57,28 +89,27 @@ fn every_module_imports_only_earlier_layers() {
     let mut checked = 0;
     for (k, (folder, mods)) in LAYERS.iter().enumerate() {
         for m in *mods {
-            let path = src.join(folder).join(format!("{m}.rs"));
-            let text = std::fs::read_to_string(&path)
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            for dep in imports(&text) {
-                let Some(&dk) = layer_of.get(dep.as_str()) else {
-                    panic!("{}: crate::{dep} is in no layer", path.display());
-                };
-                assert!(
-                    dk <= k,
-                    "{} (layer {folder}) imports crate::{dep} of a later layer ({})",
-                    path.display(),
-                    LAYERS[dk].0
-                );
-                if dk == k && dep != *m {
-                    // within a layer: the later module may import the earlier
-                    let pos = |x: &str| mods.iter().position(|y| *y == x);
-                    if let (Some(a), Some(b)) = (pos(m), pos(&dep)) {
-                        assert!(
-                            b < a,
-                            "{}: crate::{dep} comes later in its layer",
-                            path.display()
-                        );
+            for (path, text) in module_sources(&src.join(folder), m) {
+                for dep in imports(&text) {
+                    let Some(&dk) = layer_of.get(dep.as_str()) else {
+                        panic!("{}: crate::{dep} is in no layer", path.display());
+                    };
+                    assert!(
+                        dk <= k,
+                        "{} (layer {folder}) imports crate::{dep} of a later layer ({})",
+                        path.display(),
+                        LAYERS[dk].0
+                    );
+                    if dk == k && dep != *m {
+                        // within a layer: the later module may import the earlier
+                        let pos = |x: &str| mods.iter().position(|y| *y == x);
+                        if let (Some(a), Some(b)) = (pos(m), pos(&dep)) {
+                            assert!(
+                                b < a,
+                                "{}: crate::{dep} comes later in its layer",
+                                path.display()
+                            );
+                        }
                     }
                 }
             }

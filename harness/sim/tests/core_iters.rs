@@ -62,7 +62,8 @@ fn two_pass_build_matches_the_model() {
     let mut counts = std::collections::BTreeMap::new();
     for i in 0..300 {
         let seed = cases::case_seed(0x1752, i);
-        let family = CaseFamily::from_index((i % 5) as u8).expect("family");
+        let family =
+            CaseFamily::from_index((i % CaseFamily::ALL.len() as u64) as u8).expect("family");
         let g = cases::generate(seed, family, 6);
         let Ok(s) = quantize::quantize(&g.problem, 6) else {
             continue;

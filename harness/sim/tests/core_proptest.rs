@@ -30,7 +30,7 @@ fn check_case(
     seed: u64,
     family: u8,
 ) -> Result<(), TestCaseError> {
-    let family = CaseFamily::from_index(family).expect("family index 0..5");
+    let family = CaseFamily::from_index(family).expect("family index in CaseFamily::ALL");
     let g = cases::generate(seed, family, core.n());
     let Ok(s) = quantize::quantize(&g.problem, core.n()) else {
         return Ok(()); // e.g. W = 0: the driver refuses, nothing to run

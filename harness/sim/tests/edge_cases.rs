@@ -21,7 +21,7 @@
 //! y, extreme (but valid) scalings, and non-finite inputs.
 
 use ivisnav_model::core_model::{self, CoreFlags, CoreInput, CoreOutput, CoreParams};
-use ivisnav_model::driver::{DriverError, Estimate, Estimator};
+use ivisnav_model::driver::{DriverError, Estimate, Estimator, Solver};
 use ivisnav_model::fp32::is_nan;
 use ivisnav_model::generators::{self, rng};
 use ivisnav_model::quantize::{self, QuantizeError};
@@ -163,6 +163,11 @@ fn expect_singular(est: &mut Est, p: &Problem, what: &str) {
         Err(DriverError::Singular { cycles }) => assert!(cycles > 0 && cycles <= 710),
         other => panic!("{what}: driver returned {other:?}"),
     }
+    // rank deficient in float64 as well: the fallback refuses it too
+    match est.estimate_problem(p) {
+        Err(DriverError::Singular { .. }) => {}
+        other => panic!("{what}: driver with its float64 fallback returned {other:?}"),
+    }
 }
 
 #[test]
@@ -293,7 +298,7 @@ fn near_singular_sweep_around_the_threshold() {
     let mut r = rng(603);
     // target raw conditions from 1e3 to 1e10 in half decades; kappa is
     // measured on the register image, which the driver has equilibrated
-    let mut bins: std::collections::BTreeMap<i32, [u32; 4]> = Default::default();
+    let mut bins: std::collections::BTreeMap<i32, [u32; 5]> = Default::default();
     for step in 6..=20 {
         let target = 10f64.powf(0.5 * step as f64);
         let mut done = 0;
@@ -318,10 +323,29 @@ fn near_singular_sweep_around_the_threshold() {
                 (Outcome::Solved, Ok(e)) => assert!(e.warnings.is_empty()),
                 (o, e) => panic!("outcome {o:?} but the driver returned {e:?}"),
             }
+            // with the float64 fallback: what the core flags is solved on
+            // the processor side, exactly as the reference solves it,
+            // unless float64 finds it rank deficient
+            let fell_back = o != Outcome::Solved;
+            match (
+                fell_back,
+                reference::solve(&g.problem),
+                est.estimate_problem(&g.problem),
+            ) {
+                (false, _, Ok(e)) => assert_eq!(e.solver, Solver::Core),
+                (true, Ok(r), Ok(e)) => {
+                    assert_eq!(e.solver, Solver::Ps);
+                    assert_eq!((e.x, e.p), (r.x, r.p));
+                    assert!(e.warnings.is_empty());
+                    bins.entry(decade).or_default()[4] += 1;
+                }
+                (true, Err(_), Err(DriverError::Singular { .. })) => {}
+                (_, r, e) => panic!("outcome {o:?}, reference {r:?}, driver {e:?}"),
+            }
             done += 1;
         }
     }
-    println!("kappa decade: solved / ill-conditioned / overflow / singular");
+    println!("kappa decade: solved / ill-conditioned / overflow / singular / solved on the PS");
     for (d, c) in &bins {
         println!("1e{d}: {c:?}");
     }

@@ -2,7 +2,7 @@
 //! test `harness/sim/tests/core_proptest.rs` and the `ivisnav fuzz` campaign.
 //!
 //! It owns:
-//! - the five case families ([`CaseFamily`]) and [`generate`], which draws a
+//! - the six case families ([`CaseFamily`]) and [`generate`], which draws a
 //!   problem of at most `nmax` rows from one of them;
 //! - the campaign seed derivation ([`case_seed`], [`case_family`],
 //!   [`case_wide_build`]): case `i` of a campaign with seed `S` depends on
@@ -40,24 +40,29 @@ pub enum CaseFamily {
     /// cases of a 20,000-case campaign were above the bound, the worst by
     /// 7e5).
     WeightSpread,
+    /// [`generators::paper_like`]: the paper's bench geometry (Table I
+    /// directions with a jitter, lever arms of 0.1 to 0.5 m), cond_eq from
+    /// about 1e2 to beyond 1e8, so many cases are flagged.
+    PaperLike,
 }
 
 impl CaseFamily {
     /// All families, in index order.
-    pub const ALL: [CaseFamily; 5] = [
+    pub const ALL: [CaseFamily; 6] = [
         CaseFamily::WellSpread,
         CaseFamily::IllConditioned,
         CaseFamily::RankDeficient,
         CaseFamily::FullScale,
         CaseFamily::WeightSpread,
+        CaseFamily::PaperLike,
     ];
 
-    /// The family of an index 0..5 (the proptest's `family` draw).
+    /// The family of an index 0..6 (the proptest's `family` draw).
     pub fn from_index(i: u8) -> Option<CaseFamily> {
         CaseFamily::ALL.get(usize::from(i)).copied()
     }
 
-    /// Index 0..5.
+    /// Index 0..6.
     pub fn index(self) -> u8 {
         self as u8
     }
@@ -70,6 +75,7 @@ impl CaseFamily {
             CaseFamily::RankDeficient => "rank_deficient",
             CaseFamily::FullScale => "full_scale",
             CaseFamily::WeightSpread => "weight_spread",
+            CaseFamily::PaperLike => "paper_like",
         }
     }
 
@@ -112,6 +118,7 @@ pub fn generate_rows(seed: u64, family: CaseFamily, min_rows: usize, max_rows: u
                 g
             }
             CaseFamily::WeightSpread => generators::weight_spread(&mut r),
+            CaseFamily::PaperLike => generators::paper_like(&mut r),
         };
         if (lo..=hi).contains(&g.problem.n()) {
             return g;
@@ -132,7 +139,7 @@ pub fn case_seed(campaign_seed: u64, index: u64) -> u64 {
     mix64(mix64(campaign_seed) ^ index)
 }
 
-/// The family of a case, from its seed (uniform over the five).
+/// The family of a case, from its seed (uniform over the six).
 pub fn case_family(case_seed: u64) -> CaseFamily {
     let k = CaseFamily::ALL.len() as u64;
     CaseFamily::ALL[(mix64(case_seed ^ 0xFA17) % k) as usize]
@@ -405,14 +412,15 @@ mod tests {
         assert_eq!(s.len(), 1000);
         assert_eq!(case_seed(7, 3), a[3]);
         assert_ne!(case_seed(8, 3), a[3]);
-        let mut fam = [0usize; 5];
+        let mut fam = [0usize; CaseFamily::ALL.len()];
         let mut wide = 0;
         for &c in &a {
             fam[case_family(c).index() as usize] += 1;
             wide += usize::from(case_wide_build(c));
         }
-        // 1000 draws: 200 expected per family (std 12.6), 500 wide (std 15.8)
-        assert!(fam.iter().all(|&f| (140..260).contains(&f)), "{fam:?}");
+        // 1000 draws: 166.7 expected per family (binomial std 11.8; the
+        // bounds are 5 std out), 500 wide (std 15.8)
+        assert!(fam.iter().all(|&f| (107..227).contains(&f)), "{fam:?}");
         assert!((420..580).contains(&wide), "{wide}");
     }
 
@@ -422,7 +430,7 @@ mod tests {
             assert_eq!(CaseFamily::from_name(f.name()), Some(f));
             assert_eq!(CaseFamily::from_index(f.index()), Some(f));
         }
-        assert_eq!(CaseFamily::from_index(5), None);
+        assert_eq!(CaseFamily::from_index(6), None);
     }
 
     #[test]

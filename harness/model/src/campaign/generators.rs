@@ -23,6 +23,9 @@
 //!   distinct beams (rank `k`), or exact zero singular values (any rank).
 //! - [`weight_spread`]: weights spread over 2 to 8 decades, the precise
 //!   beacons nearly blind to one state component;
+//! - [`paper_like`]: the paper's bench: its Table I directions with a
+//!   jitter, lever arms of 0.1 to 0.5 m on a ring at two heights; not
+//!   filtered by condition (cond_eq from about 1e2 to beyond 1e8);
 //! - [`random_rates`]: states whose components span five decades, with
 //!   exact zeros, positive and negative.
 //!
@@ -88,6 +91,9 @@ pub enum Family {
     },
     /// [`rank_deficient`] of the given kind.
     RankDeficient(Deficiency),
+    /// [`paper_like`]: Table I directions with a jitter, a ring of lever
+    /// arms at two heights.
+    PaperLike,
     /// [`weight_spread`]: weights spread by `10^spread`.
     WeightSpread {
         /// Decades `k` (in [2, 8)) by which the precise rows' weights are raised.
@@ -260,6 +266,48 @@ pub fn well_spread(rng: &mut ChaCha8Rng) -> Generated {
             return out;
         }
     }
+}
+
+/// Standard deviation of the jitter [`paper_like`] adds to each component
+/// of a Table I direction before normalising it (about 1 degree).
+pub const PAPER_LIKE_JITTER: f64 = 0.02;
+
+/// A problem like the paper's bench (the geometry the issue that asked for
+/// it measured): six beams along the Table I directions
+/// ([`crate::benchtop::directions`], elevation about 0.13), each component
+/// jittered by `N(0, PAPER_LIKE_JITTER^2)` and renormalised; lever arms
+/// `rho_i` on a ring of radius uniform in [0.1, 0.5] m about the z axis at
+/// uniform random azimuths, the odd beacons at one height and the even ones
+/// at another (each uniform in [0.1, 0.5] m); random sigmas and
+/// [`random_rates`]. The paper does not give rho_i, so they are drawn; many
+/// of these problems are ill-conditioned (cond_eq up to 1e8 and beyond),
+/// none is rank deficient in exact arithmetic.
+pub fn paper_like(rng: &mut ChaCha8Rng) -> Generated {
+    let n = 6;
+    let radius = rng.gen_range(0.1..0.5);
+    let heights = [rng.gen_range(0.1..0.5), rng.gen_range(0.1..0.5)];
+    let g: Vec<(Vector3<f64>, Vector3<f64>)> = crate::benchtop::directions()
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let j = Vector3::new(normal(rng), normal(rng), normal(rng)) * PAPER_LIKE_JITTER;
+            let r = (d + j).normalize();
+            let a = rng.gen_range(0.0..std::f64::consts::TAU);
+            let rho = Vector3::new(radius * a.cos(), radius * a.sin(), heights[i % 2]);
+            (r, rho)
+        })
+        .collect();
+    let sigma = random_sigmas(rng, n);
+    let x = random_rates(rng);
+    finish(
+        rng,
+        Family::PaperLike,
+        sensor::h_matrix(&g),
+        &sigma,
+        x,
+        Some(g),
+        6,
+    )
 }
 
 /// A random `rows x cols` matrix with orthonormal columns (`rows >= cols`).

@@ -7,12 +7,27 @@
 //! P, the flags and the cycle count, undo the scaling and turn the flags into
 //! typed errors or warnings. The same code drives the Verilated RTL (through
 //! the AXI4-Lite master of `ivisnav-sim`) and real hardware.
+//!
+//! # The processor-side fallback
+//! When the core raises a run flag (SINGULAR, ILL_COND or OVERFLOW), the
+//! problem may still have full rank: the core refuses what binary32 cannot
+//! factor or refine, or what its fixed-point x format cannot hold
+//! (docs/numerics.md, "Edge cases"). [`Estimator::estimate_problem`] then solves
+//! the same, unquantized problem in float64 on the processor side
+//! ([`crate::reference::solve`]: Cholesky of H^T W H cross-checked against
+//! QR of the whitened H) and says so, [`Estimate::solver`] =
+//! [`Solver::Ps`], as LAPACK's DSPOSV falls back to a double factorization
+//! when single-precision refinement does not converge. Only a problem that
+//! float64 also finds rank deficient (condition number, raw or Jacobi-
+//! equilibrated, above [`crate::reference::MAX_COND`] = 1e14) comes back
+//! [`DriverError::Singular`]. [`Estimator::ps_fallback`] turns this off.
 
 use nalgebra::{Matrix6, Vector6};
 
 use crate::bus::RegisterBus;
 use crate::core_model::{CoreFlags, CoreInput, CoreOutput, CoreParams};
 use crate::quantize::{self, QuantizeError, Scaled};
+use crate::reference;
 use crate::regs::{self, ctrl, status, Config0, State};
 use crate::sensor::{Measurements, ModelError, Problem};
 
@@ -66,6 +81,26 @@ pub enum Warning {
     IllConditioned,
 }
 
+/// Who computed an [`Estimate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// The core (the RTL, or its bit-true model).
+    Core,
+    /// The processor side, in float64, after the core raised a run flag
+    /// (see the module's "processor-side fallback").
+    Ps,
+}
+
+impl Solver {
+    /// The name in the `solver` column of `ivisnav solve`: `core` or `ps`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Core => "core",
+            Solver::Ps => "ps",
+        }
+    }
+}
+
 /// The raw result of one run: the register image read back.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RawRun {
@@ -88,8 +123,11 @@ pub struct Estimate {
     pub cycles: u32,
     /// Solve passes applied (1 + refinement steps).
     pub passes: usize,
-    /// Warnings (empty for a clean run).
+    /// Warnings (empty for a clean run, and for a [`Solver::Ps`] one).
     pub warnings: Vec<Warning>,
+    /// Who computed x and P: the core, or the float64 fallback (then
+    /// `raw.out.flags` says which flag the core raised).
+    pub solver: Solver,
     /// The register image the core produced.
     pub raw: RawRun,
 }
@@ -102,6 +140,9 @@ pub struct Estimator<B: RegisterBus> {
     pub nominal_cycles: u32,
     /// STATUS polls before giving up.
     pub max_polls: u32,
+    /// Solve in float64 when the core raises a run flag (on by default;
+    /// see the module's "processor-side fallback").
+    pub ps_fallback: bool,
 }
 
 impl<B: RegisterBus> Estimator<B> {
@@ -136,6 +177,7 @@ impl<B: RegisterBus> Estimator<B> {
             params,
             nominal_cycles,
             max_polls: 100_000,
+            ps_fallback: true,
         })
     }
 
@@ -230,15 +272,43 @@ impl<B: RegisterBus> Estimator<B> {
         self.start_and_wait()
     }
 
-    /// Estimates the rates of one least-squares problem.
+    /// Estimates the rates of one least-squares problem: on the core, or,
+    /// when the core raises a run flag (SINGULAR, ILL_COND, OVERFLOW) and
+    /// [`Self::ps_fallback`] is on, in float64 on the processor side ([`Solver::Ps`]). Fails with
+    /// [`DriverError::Singular`] only when float64 finds the problem rank
+    /// deficient too (or cannot solve it to its own rounding bound).
     pub fn estimate_problem(&mut self, p: &Problem) -> Result<Estimate, DriverError<B::Error>> {
         let s = quantize::quantize(p, self.params.n)?;
-        self.estimate_scaled(&s)
+        let raw = self.run_image(&s.input)?;
+        let f = raw.out.flags;
+        if !(self.ps_fallback && (f.singular || f.ill_conditioned || f.overflow)) {
+            return Self::from_core(&s, raw);
+        }
+        match reference::solve(p) {
+            Ok(r) => Ok(Estimate {
+                x: r.x,
+                sigma: r.sigma(),
+                p: r.p,
+                cycles: raw.cycles,
+                passes: raw.out.passes,
+                warnings: Vec::new(),
+                solver: Solver::Ps,
+                raw,
+            }),
+            Err(_) => Err(DriverError::Singular { cycles: raw.cycles }),
+        }
     }
 
-    /// Estimates the rates of an already scaled and quantized problem.
+    /// Estimates the rates of an already scaled and quantized problem, on
+    /// the core alone (no fallback: the unquantized problem is not known
+    /// here).
     pub fn estimate_scaled(&mut self, s: &Scaled) -> Result<Estimate, DriverError<B::Error>> {
         let raw = self.run_image(&s.input)?;
+        Self::from_core(s, raw)
+    }
+
+    /// The core's answer: its flags as errors or warnings, x and P unscaled.
+    fn from_core(s: &Scaled, raw: RawRun) -> Result<Estimate, DriverError<B::Error>> {
         if raw.out.flags.singular {
             return Err(DriverError::Singular { cycles: raw.cycles });
         }
@@ -257,6 +327,7 @@ impl<B: RegisterBus> Estimator<B> {
             cycles: raw.cycles,
             passes: raw.out.passes,
             warnings,
+            solver: Solver::Core,
             raw,
         })
     }

@@ -8,6 +8,8 @@
 use ivisnav_model::core_model::{CoreInput, CoreOutput};
 use ivisnav_sim::datapath::Datapath;
 
+pub mod axil_tb;
+
 /// One datapath instance.
 pub struct Core {
     inner: Datapath,

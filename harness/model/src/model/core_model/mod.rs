@@ -1,0 +1,453 @@
+//! Bit-true model of the full iVisNav core.
+//!
+//! [`run`] takes the exact register contents the driver writes (H, W, y as
+//! Q1.31 words) and returns the exact contents the RTL produces (x and P as
+//! binary32 bit patterns, and the status flags). It is written from the
+//! arithmetic documented in `docs/numerics.md` ("The core"), with the
+//! binary32 operations of [`crate::fp32`] and the conversions of
+//! [`crate::fixed`]:
+//!
+//! 1. `G = W [H | y]`, exact products and sums, rounded half-up to the
+//!    48-bit G format;
+//! 2. `A = H^T G_H`, `b = H^T g_y`, exact, rounded half-up to the 48-bit A
+//!    format;
+//! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
+//!    (operation order given in [`ldl_inverse`]), with the pivot test
+//!    `d_k > 2^-18 * a_kk` (else SINGULAR);
+//! 4. `ITERS` passes of `r = b - A x` (exact, wide fixed point), `r` to
+//!    binary32, `dx = P r` in binary32, `dx` to the 48-bit x format, and
+//!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
+//!    plain binary32 solve, and the later ones are iterative refinement,
+//!    guarded against divergence (ILL_CONDITIONED);
+//! 5. `x` to binary32.
+//!
+//! The parts: this file (the parameters and formats, the register images,
+//! the normal equations, the fixed-point refinement and [`run`]), `ldl.rs`
+//! (the binary32 inverse: [`ldl_inverse`] and its factors), `timing.rs`
+//! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
+//! unit tests).
+
+// Index loops below (and in ldl.rs) mirror the documented formulas
+// (a_ij, l_ik, ...).
+#![allow(clippy::needless_range_loop)]
+
+use crate::fixed::{self, FixFormat};
+
+mod ldl;
+mod timing;
+
+pub use ldl::{inverse_from_factors, ldl_factors, ldl_inverse, ldl_inverse_with, LdlFactors};
+pub use timing::{latency, nominal_latency, w_is_diagonal, START_TO_PULSE};
+
+/// Width of the input registers (H, W, y): Q1.31.
+pub const IN_FRAC: i32 = 31;
+/// Width of the G, A, b and x words.
+pub const WORD48: u32 = 48;
+// shared with the engine's programs (defined where the engine (fpe) can use them
+// without importing this module)
+pub use crate::fp32::{gt as fp32_gt, ONE};
+pub use crate::fpe::PIVOT_REL;
+pub use crate::tri::tri_index;
+
+/// The datapath sequencer's states in code order: `S_<name>` of
+/// `ivisnav_core.v` (generated into `rtl/core/core_states.vh`), the value of
+/// the top's debug port `o_state`.
+pub const SEQUENCER_STATES: [&str; 10] = [
+    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
+];
+
+/// Build-time parameters of the core (Verilog parameters of the top).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CoreParams {
+    /// Number of beacons (rows of H), 6..=16.
+    pub n: usize,
+    /// Solve passes: 1 = plain binary32 solve, each further pass is one
+    /// step of iterative refinement.
+    pub iters: usize,
+    /// Integer bits of the x format (excluding the sign).
+    pub x_int: u32,
+}
+
+impl Default for CoreParams {
+    fn default() -> Self {
+        CoreParams {
+            n: 6,
+            iters: 3,
+            x_int: 12,
+        }
+    }
+}
+
+/// ceil(log2(v + 1)): bits needed for magnitudes up to v.
+fn bits_for(v: u64) -> u32 {
+    64 - v.leading_zeros()
+}
+
+impl CoreParams {
+    /// Integer bits of G (|G| <= N for Q1.31 inputs).
+    pub fn g_int(&self) -> u32 {
+        bits_for(self.n as u64)
+    }
+    /// G format: 48 bits, fraction 47 - g_int.
+    pub fn g_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.g_int() as i32)
+    }
+    /// Integer bits of A and b (|A|, |b| <= N^2).
+    pub fn a_int(&self) -> u32 {
+        bits_for((self.n * self.n) as u64)
+    }
+    /// A and b format: 48 bits, fraction 47 - a_int.
+    pub fn a_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.a_int() as i32)
+    }
+    /// x format: 48 bits, fraction 47 - x_int.
+    pub fn x_fmt(&self) -> FixFormat {
+        FixFormat::new(WORD48, 47 - self.x_int as i32)
+    }
+    /// Residual format: exact `b - A x`, fraction a_frac + x_frac.
+    pub fn r_fmt(&self) -> FixFormat {
+        // |A x| <= 6 * 2^47 * 2^47, plus |b| << x_frac: 96 + 3 + 1 bits
+        FixFormat::new(2 * WORD48 + 4, self.a_fmt().frac + self.x_fmt().frac)
+    }
+}
+
+/// Status flags of a run (the STATUS register's error bits).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CoreFlags {
+    /// A pivot failed `d_k > 2^-18 a_kk`; x and P are zero.
+    pub singular: bool,
+    /// x or a correction saturated its fixed-point format.
+    pub overflow: bool,
+    /// A refinement step failed to contract; it was not applied.
+    pub ill_conditioned: bool,
+}
+
+impl CoreFlags {
+    /// The run's outcome as the lower-case status name of `ivisnav solve`
+    /// (`ok`, `ill_conditioned`, `overflow`, `singular`; SINGULAR first).
+    pub fn status(&self) -> &'static str {
+        if self.singular {
+            "singular"
+        } else if self.overflow {
+            "overflow"
+        } else if self.ill_conditioned {
+            "ill_conditioned"
+        } else {
+            "ok"
+        }
+    }
+}
+
+/// Register contents written by the driver.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CoreInput {
+    /// H, N rows of 6 Q1.31 words.
+    pub h: Vec<[i32; 6]>,
+    /// W, N x N, symmetric; only the upper triangle (j >= i) is read.
+    pub w: Vec<Vec<i32>>,
+    /// y, N Q1.31 words.
+    pub y: Vec<i32>,
+}
+
+/// Register contents produced by the core.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CoreOutput {
+    /// x as binary32 bits.
+    pub x: [u32; 6],
+    /// P = A^-1 upper triangle, row-major (P00, P01, ..., P05, P11, ...).
+    pub p: [u32; 21],
+    /// Status flags.
+    pub flags: CoreFlags,
+    /// Solve passes completed (a refused refinement step is not counted).
+    pub passes: usize,
+}
+
+/// Arithmetic shift right by `s` with rounding half up: floor(v/2^s + 1/2).
+pub fn round_half_up(v: i128, s: u32) -> i128 {
+    if s == 0 {
+        v
+    } else {
+        (v + (1i128 << (s - 1))) >> s
+    }
+}
+
+/// Stage 1 and 2: G = W [H | y], then A = H^T G_H and b = H^T g_y, exact
+/// and rounded half-up. Returns (A as 6x6 symmetric raw words, b raw).
+pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i128; 6]) {
+    let n = p.n;
+    let wij = |i: usize, j: usize| -> i128 {
+        if i <= j {
+            i128::from(inp.w[i][j])
+        } else {
+            i128::from(inp.w[j][i])
+        }
+    };
+    // products of two Q1.31 words carry 62 fraction bits
+    let g_shift = (2 * IN_FRAC - p.g_fmt().frac) as u32;
+    let mut g = vec![[0i128; 7]; n];
+    for (i, gi) in g.iter_mut().enumerate() {
+        for (c, gic) in gi.iter_mut().enumerate() {
+            let mut acc: i128 = 0;
+            for k in 0..n {
+                let m = if c < 6 {
+                    i128::from(inp.h[k][c])
+                } else {
+                    i128::from(inp.y[k])
+                };
+                acc += wij(i, k) * m;
+            }
+            *gic = round_half_up(acc, g_shift);
+        }
+    }
+    // products H (31) x G (g_frac)
+    let a_shift = (IN_FRAC + p.g_fmt().frac - p.a_fmt().frac) as u32;
+    let mut a = [[0i128; 6]; 6];
+    let mut b = [0i128; 6];
+    for j in 0..6 {
+        for c in 0..7 {
+            let mut acc: i128 = 0;
+            for (hi, gi) in inp.h.iter().zip(&g) {
+                acc += i128::from(hi[j]) * gi[c];
+            }
+            let v = round_half_up(acc, a_shift);
+            if c < 6 {
+                a[j][c] = v;
+            } else {
+                b[j] = v;
+            }
+        }
+    }
+    (a, b)
+}
+
+/// The exact residual of a refinement pass, `r_j = b_j 2^X_FRAC - sum_l
+/// A_jl x_l` (A and b in the A format, x in `xfmt`; step 5).
+pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixFormat) -> [i128; 6] {
+    let mut r = [0i128; 6];
+    for j in 0..6 {
+        let mut acc = b[j] << xfmt.frac;
+        for l in 0..6 {
+            acc -= a[j][l] * x[l];
+        }
+        r[j] = acc;
+    }
+    r
+}
+
+/// Step 5a: P as block fixed point for the correction pass on the array.
+/// The scale is byte-granular: `q_P = floor((172 - E_max) / 8)` with
+/// `E_max` the largest biased exponent of the 21 entries, so that
+/// `P_fx = round(P 2^(8 q_P))` (to nearest even, by `fp2fix` at the x
+/// format on `P 2^(8 q_P - X_FRAC)`, an exact exponent change; entries
+/// whose adjusted exponent would be <= 0 are 0, which is what rounding
+/// gives) has `2^38 <= max |P_fx| < 2^46`. `None` when an entry is not
+/// finite (`E_max = 255`): the core then reports SINGULAR.
+pub fn p_fixed(p: &[u32; 21], xfmt: FixFormat) -> Option<(i32, [i128; 21])> {
+    let e_max = p
+        .iter()
+        .map(|&v| ((v >> 23) & 0xFF) as i32)
+        .max()
+        .unwrap_or(0);
+    if e_max == 0xFF {
+        return None;
+    }
+    let q_p = (172 - e_max).div_euclid(8);
+    let mut out = [0i128; 21];
+    for (o, &v) in out.iter_mut().zip(p) {
+        let e = ((v >> 23) & 0xFF) as i32;
+        let e_adj = e + 8 * q_p - xfmt.frac;
+        if e == 0 || e_adj <= 0 {
+            continue;
+        }
+        let bits = (v & 0x807F_FFFF) | ((e_adj as u32) << 23);
+        *o = fixed::f32_to_fix(bits, xfmt).0;
+    }
+    Some((q_p, out))
+}
+
+/// Step 5b: the residual as block fixed point. `L` is the largest bit
+/// length of `r_j` (of `!r_j` when negative); `q_r = max(0, ceil((L - 46)
+/// / 8))` and `r_blk_j = round_half_up(r_j, 8 q_r)`, so `|r_blk| <= 2^46`.
+pub fn residual_block(r: &[i128; 6]) -> (i32, [i128; 6]) {
+    let len = r
+        .iter()
+        .map(|&v| 128 - (v ^ (v >> 127)).leading_zeros() as i32)
+        .max()
+        .unwrap_or(0);
+    let q_r = if len <= 46 { 0 } else { (len - 46 + 7) / 8 };
+    (q_r, r.map(|v| round_half_up(v, 8 * q_r as u32)))
+}
+
+/// Step 5c: the correction `dx = P r` on the array, in the x format:
+/// `acc_j = sum_l P_fx[j][l] r_blk_l` (exact), then
+/// `dx_j = sat(round_half_up(acc_j 2^-sh))` with
+/// `sh = A_FRAC + 8 (q_P - q_r)` (a left shift, exact, when `sh <= 0`).
+/// Returns dx and whether any channel saturated.
+pub fn correction(
+    pfx: &[i128; 21],
+    q_p: i32,
+    rblk: &[i128; 6],
+    q_r: i32,
+    afmt: FixFormat,
+    xfmt: FixFormat,
+) -> ([i128; 6], bool) {
+    let sh = afmt.frac + 8 * (q_p - q_r);
+    let mut ovf = false;
+    let mut dx = [0i128; 6];
+    for (j, d) in dx.iter_mut().enumerate() {
+        let acc: i128 = (0..6)
+            .map(|l| pfx[tri_index(j.min(l), j.max(l))] * rblk[l])
+            .sum();
+        // |acc| < 2^95: a right shift of 97 or more rounds to 0
+        let v = if sh >= 1 {
+            if sh >= 100 {
+                0
+            } else {
+                round_half_up(acc, sh as u32)
+            }
+        } else if acc == 0 {
+            0
+        } else {
+            let bits = 128 - acc.unsigned_abs().leading_zeros() as i32;
+            if bits - sh > 100 {
+                // far beyond the 48-bit x format
+                if acc > 0 {
+                    i128::MAX
+                } else {
+                    i128::MIN
+                }
+            } else {
+                acc << (-sh)
+            }
+        };
+        *d = if v > xfmt.max_raw() {
+            ovf = true;
+            xfmt.max_raw()
+        } else if v < xfmt.min_raw() {
+            ovf = true;
+            xfmt.min_raw()
+        } else {
+            v
+        };
+    }
+    (dx, ovf)
+}
+
+/// The refinement guard: a step is refused when it did not halve the
+/// largest correction and is still above the noise floor
+/// `(max |x| >> 22) + 2` LSBs of the x format.
+pub fn step_refused(prev_max: u128, this_max: u128, x_max: u128) -> bool {
+    2 * this_max > prev_max && this_max > (x_max >> 22) + 2
+}
+
+/// Runs the whole core on one register image.
+pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
+    run_with(p, inp, PIVOT_REL)
+}
+
+/// [`run`] with the relative pivot threshold `tiny` in place of
+/// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
+pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
+    let (a, b) = normal_equations(p, inp);
+    let xfmt = p.x_fmt();
+    let af = a_binary32(&a, p.a_fmt());
+    let (pm, singular) = ldl_inverse_with(&af, tiny);
+    let mut flags = CoreFlags {
+        singular,
+        ..CoreFlags::default()
+    };
+    if singular {
+        return CoreOutput {
+            x: [0; 6],
+            p: [0; 21],
+            flags,
+            passes: 0,
+        };
+    }
+    let Some((q_p, pfx)) = p_fixed(&pm, xfmt) else {
+        flags.singular = true;
+        return CoreOutput {
+            x: [0; 6],
+            p: [0; 21],
+            flags,
+            passes: 0,
+        };
+    };
+    let mut x = [0i128; 6];
+    let passes = refine(p, (&a, &b), (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let mut xo = [0u32; 6];
+    for j in 0..6 {
+        xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
+    }
+    CoreOutput {
+        x: xo,
+        p: pm,
+        flags,
+        passes,
+    }
+}
+
+/// Step 3: A's lower triangle in binary32 (`fix2fp` of each word, `afmt`
+/// the A format), the engine's input.
+pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
+    let mut af = [[0u32; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            af[i][j] = fixed::fix_to_f32(a[i][j], afmt).0;
+        }
+    }
+    af
+}
+
+/// Step 5's refinement passes `first..p.iters` on x (the x format): per
+/// pass the exact residual, its block, the correction `P_fx r`, the guard
+/// (from pass 1 on, against `prev_max`, the largest |dx| of the pass
+/// before; for pass 0, x = 0 and nothing is compared) and the saturating
+/// update. `ab` is (A, b) in the A format and `pq` is (q_P, P_fx). Raises
+/// OVERFLOW and ILL_CONDITIONED in `flags`; returns the passes applied.
+pub fn refine(
+    p: &CoreParams,
+    ab: (&[[i128; 6]; 6], &[i128; 6]),
+    pq: (i32, &[i128; 21]),
+    x: &mut [i128; 6],
+    first: usize,
+    mut prev_max: u128,
+    flags: &mut CoreFlags,
+) -> usize {
+    let (a, b) = ab;
+    let (q_p, pfx) = pq;
+    let (afmt, xfmt) = (p.a_fmt(), p.x_fmt());
+    let mut passes = 0;
+    for pass in first..p.iters {
+        let r = residual(a, b, x, xfmt);
+        let (q_r, rblk) = residual_block(&r);
+        let (dx, ovf) = correction(pfx, q_p, &rblk, q_r, afmt, xfmt);
+        if ovf {
+            flags.overflow = true;
+        }
+        let this_max = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let x_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        if pass > 0 && step_refused(prev_max, this_max, x_max) {
+            flags.ill_conditioned = true;
+            break;
+        }
+        for j in 0..6 {
+            let s = x[j] + dx[j];
+            x[j] = if s > xfmt.max_raw() {
+                flags.overflow = true;
+                xfmt.max_raw()
+            } else if s < xfmt.min_raw() {
+                flags.overflow = true;
+                xfmt.min_raw()
+            } else {
+                s
+            };
+        }
+        prev_max = this_max;
+        passes += 1;
+    }
+    passes
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,82 @@
+//! The core's cycle count: [`latency`] from the START pulse to DONE for a
+//! given input and outcome, [`nominal_latency`] (the CONFIG2 value) and
+//! what they depend on ([`w_is_diagonal`], [`START_TO_PULSE`]).
+
+use super::{CoreFlags, CoreInput, CoreOutput, CoreParams};
+
+/// Cycles between the accepted START write and the datapath's START pulse:
+/// the CYCLES register counts `latency + START_TO_PULSE` (docs/registers.md).
+pub const START_TO_PULSE: u32 = 1;
+
+/// True when W is diagonal as the core sees it: every word above the
+/// diagonal (the upper triangle the core reads) is zero. P1 then issues one
+/// term per row instead of N (the sums are the same, exactly).
+pub fn w_is_diagonal(inp: &CoreInput) -> bool {
+    let n = inp.y.len();
+    (0..n).all(|i| (i + 1..n).all(|j| inp.w[i][j] == 0))
+}
+
+/// Cycles from the START pulse to the DONE pulse of `ivisnav_core` for the
+/// input `inp` and a run that ended as `out` did (docs/architecture.md,
+/// "Latency"): `1 + P1 + (6N + 4) + (10 - 35) + (INV + 3)` with P1 = N^2
+/// terms (N for a diagonal W, [`w_is_diagonal`]): P2 issues right after
+/// P1's last term, while G's last rows are still in the array (the array
+/// takes each term into its operand registers in the cycle the sequencer
+/// reads it, and its sums come 4 cycles after the last). A's conversions
+/// overlap P2: the last load comes 10 cycles after P2 (the last row's 6
+/// conversions, 3 cycles of conversion latency and the engine write), and
+/// the engine starts with the first load, 35 cycles before the last
+/// ([`crate::fpe::load_edge`]`(5, 5)`); INV's program takes INV + 3 cycles
+/// from there. Then, unless SINGULAR:
+/// - pass 0: `6 + 10 + 8 + 1`: PC converts P's 21 entries, three per
+///   cycle from INV's last cycle on, and MV starts once its first three
+///   steps are written (3 + 3; the rest is written while MV reads the
+///   columns before them; pass 0's one-cycle RES and one-cycle BLK run
+///   behind PC's first steps), then MV (6 terms + 3 + 1: `matvec_mac`
+///   presents each term to the array's operand registers in the cycle it
+///   is read), DXS (6 + 2, a three-stage shifter) and UPD (guard and
+///   update);
+/// - each later pass `3 + 1 + 10 + 8 + 1` (RES, BLK, MV, DXS, UPD), applied
+///   or refused: its residual (6 terms + 3 + 1) starts in the previous
+///   pass's DXS, 2 cycles in (term l reads x + dx_l in the cycle DXS's last
+///   stage writes dx_l), so that RES waits 10 - (8 - 2) - 1 = 3;
+///
+/// and finally the output stage: 3 cycles after an applied last pass (its
+/// 6 x conversions started in DXS, 2 cycles in, before UPD's verdict), 10
+/// after SINGULAR or a refused step (6 conversions + 3 + 1); DONE comes
+/// with the edge that writes the last x. INV is the
+/// engine program length of [`crate::fpe::programs`].
+pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
+    let n = p.n as u64;
+    let inv = inv_len as u64;
+    let p1 = if w_is_diagonal(inp) { n } else { n * n };
+    let last_load = crate::fpe::load_edge(5, 5) as u64;
+    let mut c = 1 + p1 + (6 * n + 4) + 10 + (inv + 3) - last_load;
+    if !out.flags.singular {
+        let passes = out.passes as u64;
+        c += 6 + 10 + 8 + 1; // pass 0 is always applied
+        c += passes.saturating_sub(1) * (3 + 1 + 10 + 8 + 1);
+        if out.flags.ill_conditioned {
+            c += 3 + 1 + 10 + 8 + 1;
+        }
+    }
+    let clean = !out.flags.singular && !out.flags.ill_conditioned;
+    c + if clean { 3 } else { 10 }
+}
+
+/// The latency of a clean run (no flag) with a full (non-diagonal) W: the
+/// CONFIG2 value. A diagonal W takes N^2 - N cycles less.
+pub fn nominal_latency(p: &CoreParams, inv_len: usize) -> u64 {
+    let clean = CoreOutput {
+        x: [0; 6],
+        p: [0; 21],
+        flags: CoreFlags::default(),
+        passes: p.iters,
+    };
+    let full = CoreInput {
+        h: vec![[0; 6]; p.n],
+        w: vec![vec![1; p.n]; p.n],
+        y: vec![0; p.n],
+    };
+    latency(p, &full, &clean, inv_len)
+}
