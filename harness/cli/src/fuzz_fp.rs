@@ -19,6 +19,9 @@
 //! the block ends. Exit codes: 0 no mismatch, 1 bad arguments or a harness
 //! error, 3 a mismatch. The hidden `--inject-failure I` flips bit 0 of the
 //! adder's expected result for vector `I` (a self-test of that path).
+//!
+//! The shard, the progress bar and the failure folder are the campaign
+//! layer shared with `ivisnav fuzz` ([`crate::campaign`]).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,14 +29,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ivisnav_model::cases;
-use ivisnav_model::csvio;
 use ivisnav_model::fpvec::FpStream;
 use ivisnav_sim::fpcheck::{self, FpBench, FpFailure, MAX_KEPT};
 use ivisnav_sim::{Model, ModelOptions};
 
-use crate::campaign::{CampaignError as FuzzError, Shard, MODEL_LOCK};
+use crate::campaign::{
+    CampaignError as FuzzError, FailureStore, Progress, Shard, Unit, MODEL_LOCK,
+};
 use crate::exit::Exit;
 
 /// Random vectors per block.
@@ -169,14 +172,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
         all.len(),
         args.jobs
     );
-    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:32}] {human_pos}/{human_len} vectors  {per_sec}  ETA {eta}  {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
+    let progress = Progress::new("ivisnav fuzz-fp", Unit::Vectors, total);
     let next = AtomicU64::new(0);
     let t0 = Instant::now();
     let mut vectors = 0u64;
@@ -187,7 +183,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
         let (tx, rx) = mpsc::channel::<Msg>();
         for _ in 0..args.jobs {
             let tx = tx.clone();
-            let (next, mine, bar) = (&next, &mine, bar.clone());
+            let (next, mine, progress) = (&next, &mine, &progress);
             scope.spawn(move || {
                 let model = {
                     let _g = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
@@ -210,7 +206,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
                     };
                     let mut sent = 0u64;
                     let res = bench.run(block.stream(), block.first, |n| {
-                        bar.inc(n - sent);
+                        progress.inc(n - sent);
                         sent = n;
                     });
                     match res {
@@ -241,12 +237,10 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
                     vectors += n;
                     failures += f;
                     if f > 0 {
-                        bar.suspend(|| {
-                            eprintln!(
-                                "ivisnav fuzz-fp: block {} (seed {}): {f} mismatches",
-                                block.b, block.seed
-                            )
-                        });
+                        progress.say(format_args!(
+                            "block {} (seed {}): {f} mismatches",
+                            block.b, block.seed
+                        ));
                         if let Some(dir) = &args.out {
                             if let Err(e) = save_block(dir, args, shard, &block, f, &k) {
                                 fatal.get_or_insert(e);
@@ -254,7 +248,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
                         }
                     }
                     kept.extend(k.into_iter().map(|x| (block.b, x)));
-                    bar.set_message(format!("failures: {failures}"));
+                    progress.set_failures(failures);
                 }
                 Msg::Fatal(e) => {
                     fatal.get_or_insert(FuzzError::Harness(e));
@@ -262,7 +256,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
             }
         }
     });
-    bar.finish_and_clear();
+    progress.finish();
     if let Some(e) = fatal {
         return Err(e);
     }
@@ -322,12 +316,7 @@ fn save_block(
     failures: u64,
     kept: &[FpFailure],
 ) -> Result<(), FuzzError> {
-    let fdir = dir.join("failures");
-    std::fs::create_dir_all(&fdir).map_err(|e| FuzzError::Io {
-        path: fdir.clone(),
-        msg: e.to_string(),
-    })?;
-    let path = fdir.join(format!("fp-block-{}.txt", block.b));
+    let store = FailureStore::open(dir)?;
     let mut t = format!(
         "# ivisnav fuzz-fp: a block with mismatches\nseed = {}\nvectors = {}\nshard = {shard}\nblock = {}\nblock_seed = {}\nfirst_index = {}\nfailures = {failures}\nreplay = ivisnav fuzz-fp --vectors {} --seed {} --shard {shard}\n",
         args.seed, args.vectors, block.b, block.seed, block.first, args.vectors, args.seed
@@ -335,10 +324,8 @@ fn save_block(
     for f in kept {
         t.push_str(&format!("mismatch = {f}\n"));
     }
-    csvio::write_atomic(&path, &t).map_err(|e| FuzzError::Io {
-        path: path.clone(),
-        msg: e.to_string(),
-    })
+    store.write(&format!("fp-block-{}.txt", block.b), &t)?;
+    Ok(())
 }
 
 #[cfg(test)]

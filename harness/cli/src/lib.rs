@@ -3,7 +3,8 @@
 //! - [`backend`]: the RTL or bit-true model behind one register bus;
 //! - [`benchtop`]: `ivisnav benchtop`, the bench-top set through the core
 //!   (report, per-sample CSV, plots);
-//! - [`campaign`]: what both campaigns share (shards, errors, the model lock);
+//! - [`campaign`]: what both campaigns share (shards, errors, the model lock,
+//!   the progress bar, the failure store, the checkpoint primitives);
 //! - [`exit`]: the exit codes, one meaning each;
 //! - [`coverage`]: `ivisnav coverage`, the regression on the coverage build
 //!   (line, branch, toggle and FSM coverage, lcov output);

@@ -356,9 +356,10 @@ fn an_injected_failure_is_saved_at_once_and_replays_with_solve() {
         "{info}"
     );
     // the CSV replays: `ivisnav solve` gives exactly the RTL estimate recorded
+    // (the core's own answer, so without the float64 fallback)
     let csv = fdir.join(format!("case-{i}.csv"));
     let out = ivisnav()
-        .args(["solve", "--backend", "rtl", "--input"])
+        .args(["solve", "--backend", "rtl", "--no-fallback", "--input"])
         .arg(&csv)
         .output()
         .expect("solve");
@@ -368,7 +369,8 @@ fn an_injected_failure_is_saved_at_once_and_replays_with_solve() {
     assert_eq!(row[0], i);
     assert_eq!(row[1..7].join(","), get("rtl_x"));
     assert_eq!(row[7], get("rtl_status"));
-    assert_eq!(row[8], get("rtl_cycles"));
+    assert_eq!(row[8], "core");
+    assert_eq!(row[9], get("rtl_cycles"));
     // and `--only` reruns just that case: clean without the injection
     let c = tempfile::tempdir().expect("tmp");
     let ro = run(&["--cases", "12", "--seed", "21", "--only", &i], c.path());

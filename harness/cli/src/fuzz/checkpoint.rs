@@ -1,5 +1,8 @@
 //! The checkpoint of `ivisnav fuzz`: the campaign's identity and progress,
 //! written atomically, read back by `--resume`.
+//!
+//! Only the fields and the outcome counts are here; the atomic write and
+//! the `key = value` reader are the campaign layer's ([`crate::campaign`]).
 
 use super::*;
 
@@ -106,78 +109,49 @@ impl Checkpoint {
 
     /// Parses [`Checkpoint::to_text`]; `path` names the file in errors.
     pub fn parse(path: &Path, text: &str) -> Result<Checkpoint, FuzzError> {
-        let err = |line: usize, msg: String| FuzzError::Checkpoint {
-            path: path.to_path_buf(),
-            line,
-            msg,
-        };
-        let mut kv: BTreeMap<String, (usize, String)> = BTreeMap::new();
         let mut counts = BTreeMap::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let (k, v) = line
-                .split_once('=')
-                .ok_or_else(|| err(i + 1, format!("expected `key = value`, found `{line}`")))?;
-            let (k, v) = (k.trim(), v.trim());
-            if let Some(rest) = k.strip_prefix("count.") {
-                let (f, o) = rest
-                    .split_once('.')
-                    .ok_or_else(|| err(i + 1, format!("bad count key `{k}`")))?;
-                let n: u64 = v
-                    .parse()
-                    .map_err(|_| err(i + 1, format!("`{k}`: not a count: `{v}`")))?;
-                counts.insert((f.to_string(), o.to_string()), n);
-            } else {
-                kv.insert(k.to_string(), (i + 1, v.to_string()));
-            }
-        }
-        fn get<T: std::str::FromStr>(
-            kv: &BTreeMap<String, (usize, String)>,
-            key: &str,
-            err: &dyn Fn(usize, String) -> FuzzError,
-        ) -> Result<T, FuzzError> {
-            let (line, v) = kv
-                .get(key)
-                .ok_or_else(|| err(0, format!("missing `{key}`")))?;
-            v.parse()
-                .map_err(|_| err(*line, format!("`{key}`: cannot read `{v}`")))
-        }
-        let format: u32 = get(&kv, "format", &err)?;
-        if format != 1 {
-            return Err(err(0, format!("format {format} (this ivisnav writes 1)")));
-        }
-        let shard_text: String = get(&kv, "shard", &err)?;
-        let shard = Shard::parse(&shard_text).map_err(|e| {
-            err(
-                kv.get("shard").map_or(0, |(l, _)| *l),
-                format!("bad shard: {e}"),
-            )
+        let kv = KeyValues::parse_with(path, text, |k, v| {
+            let Some(rest) = k.strip_prefix("count.") else {
+                return Ok(false);
+            };
+            let (f, o) = rest
+                .split_once('.')
+                .ok_or_else(|| format!("bad count key `{k}`"))?;
+            let n: u64 = v
+                .parse()
+                .map_err(|_| format!("`{k}`: not a count: `{v}`"))?;
+            counts.insert((f.to_string(), o.to_string()), n);
+            Ok(true)
         })?;
-        let top_text: String = get(&kv, "top", &err)?;
+        let format: u32 = kv.get("format")?;
+        if format != 1 {
+            return Err(kv.error(0, format!("format {format} (this ivisnav writes 1)")));
+        }
+        let shard_text: String = kv.get("shard")?;
+        let shard = Shard::parse(&shard_text)
+            .map_err(|e| kv.error(kv.line("shard"), format!("bad shard: {e}")))?;
+        let top_text: String = kv.get("top")?;
         let top = TopKind::from_name(&top_text).ok_or_else(|| {
-            err(
-                kv.get("top").map_or(0, |(l, _)| *l),
+            kv.error(
+                kv.line("top"),
                 format!("unknown top `{top_text}` (full or datapath)"),
             )
         })?;
         let cp = Checkpoint {
             top,
-            seed: get(&kv, "seed", &err)?,
+            seed: kv.get("seed")?,
             shard,
-            cases: get(&kv, "cases", &err)?,
-            done: get(&kv, "done", &err)?,
-            failures: get(&kv, "failures", &err)?,
-            solves: get(&kv, "solves", &err)?,
-            worst_ratio: get(&kv, "worst_ratio", &err)?,
-            cases_csv_bytes: get(&kv, "cases_csv_bytes", &err)?,
-            elapsed_s: get(&kv, "elapsed_s", &err)?,
+            cases: kv.get("cases")?,
+            done: kv.get("done")?,
+            failures: kv.get("failures")?,
+            solves: kv.get("solves")?,
+            worst_ratio: kv.get("worst_ratio")?,
+            cases_csv_bytes: kv.get("cases_csv_bytes")?,
+            elapsed_s: kv.get("elapsed_s")?,
             counts,
         };
         if cp.done > cp.shard.len(cp.cases) {
-            return Err(err(
+            return Err(kv.error(
                 0,
                 format!(
                     "done = {} but shard {} of {} cases has only {}",

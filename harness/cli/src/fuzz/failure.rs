@@ -1,11 +1,10 @@
 //! The failure files of `ivisnav fuzz`: a failing case's problem CSV, its
 //! waveform and its description, each written atomically as it fails.
+//!
+//! What goes in them is here; the folder and the atomic writes are the
+//! campaign layer's [`FailureStore`].
 
 use super::*;
-
-pub(super) fn write_atomic(path: &Path, text: &str) -> Result<(), FuzzError> {
-    csvio::write_atomic(path, text).map_err(|e| io_err(path, e))
-}
 
 /// What `ivisnav solve` prints for a run: status and x.
 pub(super) fn solve_view(s: &Scaled, out: &CoreOutput) -> (String, [String; 6]) {
@@ -46,17 +45,15 @@ pub(super) fn save_failure(
     ev: &Evidence,
     inject: Option<u64>,
 ) -> Result<PathBuf, FuzzError> {
-    let fdir = dir.join("failures");
-    std::fs::create_dir_all(&fdir).map_err(|e| io_err(&fdir, e))?;
+    let store = FailureStore::open(dir)?;
     let stem = format!("case-{}", rec.spec.index);
-    let csv = fdir.join(format!("{stem}.csv"));
-    write_atomic(&csv, &ev.csv)?;
+    let csv = store.write(&format!("{stem}.csv"), &ev.csv)?;
     // the waveform: the same case on a fresh model with tracing
-    let fst = fdir.join(format!("{stem}.fst"));
-    let tmp = fdir.join(format!(".{stem}.fst.tmp-{}", std::process::id()));
+    let fst_name = format!("{stem}.fst");
+    let fst = store.path(&fst_name);
     let mut replay = String::from("not replayed (the driver refused the problem)");
     if let Some(s) = &ev.scaled {
-        match open_rtl(rec.kind, rec.spec.build_n, Some(tmp.clone())) {
+        match open_rtl(rec.kind, rec.spec.build_n, Some(store.staging(&fst_name))) {
             Ok(mut core) => {
                 let r = run_rtl(&mut core, s);
                 core.close_waves();
@@ -76,7 +73,7 @@ pub(super) fn save_failure(
                     }
                     Err(e) => format!("RTL error again: {e}"),
                 };
-                std::fs::rename(&tmp, &fst).map_err(|e| io_err(&fst, e))?;
+                store.commit(&fst_name)?;
             }
             Err(e) => replay = format!("no waveform: {e}"),
         }
@@ -126,7 +123,7 @@ pub(super) fn save_failure(
     kv("fst", &fst.display());
     kv(
         "replay",
-        &format!("ivisnav solve --input {}", csv.display()),
+        &format!("ivisnav solve --no-fallback --input {}", csv.display()),
     );
     kv(
         "rerun",
@@ -138,8 +135,6 @@ pub(super) fn save_failure(
             rec.spec.index
         ),
     );
-    let txt = fdir.join(format!("{stem}.txt"));
     let head = "# ivisnav fuzz: a failing case (csv: the problem, replayable; fst: its waveform)\n";
-    write_atomic(&txt, &format!("{head}{t}"))?;
-    Ok(txt)
+    store.write(&format!("{stem}.txt"), &format!("{head}{t}"))
 }

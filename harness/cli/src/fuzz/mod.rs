@@ -5,7 +5,9 @@
 //! runner on the Verilated tops, the per-case record file, the
 //! checkpoint, the failure files and the summary. The families, the
 //! per-case seeds and the checks themselves are `ivisnav_model::cases`
-//! (shared with `harness/sim/tests/core_proptest.rs`).
+//! (shared with `harness/sim/tests/core_proptest.rs`). The shard, the
+//! progress bar, the failure folder and the checkpoint primitives are the
+//! campaign layer shared with `ivisnav fuzz-fp` ([`crate::campaign`]).
 //!
 //! # What a case is
 //! Case `i` of a campaign with seed `S` has the seed
@@ -15,7 +17,7 @@
 //! its problem. The problem is written to the problem-level CSV of
 //! `vectors/README.md` and read back, and the read-back problem is the one
 //! that runs, so the CSV saved for a failure replays the case exactly with
-//! `ivisnav solve --input FILE` (which picks the same build from the row
+//! `ivisnav solve --no-fallback --input FILE` (which picks the same build from the row
 //! count). The driver scales and quantizes it; with `--top full` the
 //! register image goes through the real AXI4-Lite register path of the top (reset, 63 or
 //! 92 register writes, START, STATUS polls, 27 reads, CYCLES, PASSES), and
@@ -77,14 +79,13 @@
 
 use std::collections::BTreeMap;
 use std::fmt;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use ivisnav_model::cases::{self, CaseFamily, CheckFailure, Outcome};
 use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use ivisnav_model::csvio::{self, InputSet};
@@ -97,7 +98,9 @@ use ivisnav_sim::datapath::Datapath;
 use ivisnav_sim::{tops, Model, ModelOptions};
 
 pub use crate::campaign::CampaignError as FuzzError;
-use crate::campaign::{io_err, Shard, MODEL_LOCK};
+use crate::campaign::{
+    io_err, write_atomic, FailureStore, KeyValues, Progress, Shard, Unit, MODEL_LOCK,
+};
 use crate::exit::Exit;
 
 /// Default `--out`.
@@ -351,8 +354,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     let t0 = Instant::now();
     let elapsed_before = cp.elapsed_s;
     let solves_before = cp.solves;
-    let bar = progress_bar(slice, start);
-    let plain = !std::io::stderr().is_terminal();
+    let mut progress = Progress::new("ivisnav fuzz", Unit::Cases, slice).starting_at(start, 0);
     let mut failures_this_run: Vec<(u64, PathBuf)> = Vec::new();
     let mut fatal: Option<FuzzError> = None;
 
@@ -367,16 +369,13 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
         let mut pending: BTreeMap<u64, CaseRecord> = BTreeMap::new();
         let mut since_ck = 0u64;
         let mut last_ck = Instant::now();
-        let mut last_plain = Instant::now();
         loop {
             match rx.recv_timeout(Duration::from_millis(200)) {
                 Ok(Msg::Done(pos, rec)) => {
                     pending.insert(pos, rec);
                 }
                 Ok(Msg::Saved(index, path)) => {
-                    bar.suspend(|| {
-                        eprintln!("ivisnav fuzz: case {index} FAILED: {}", path.display())
-                    });
+                    progress.say(format_args!("case {index} FAILED: {}", path.display()));
                     failures_this_run.push((index, path));
                 }
                 Ok(Msg::Fatal(e)) => {
@@ -408,15 +407,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                 committed = true;
             }
             if committed {
-                bar.set_position(cp.done);
-                bar.set_message(format!("failures: {}", cp.failures));
-                if plain && last_plain.elapsed() >= Duration::from_secs(10) {
-                    eprintln!(
-                        "ivisnav fuzz: {} of {slice} cases, {} failures",
-                        cp.done, cp.failures
-                    );
-                    last_plain = Instant::now();
-                }
+                progress.advance(cp.done, cp.failures);
             }
             if since_ck >= args.checkpoint_every
                 || (since_ck > 0 && last_ck.elapsed() >= Duration::from_secs(2))
@@ -431,7 +422,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
             }
         }
     });
-    bar.finish_and_clear();
+    progress.finish();
     let wall = t0.elapsed().as_secs_f64();
     cp.elapsed_s = elapsed_before + wall;
     checkpoint(&mut cases_file, &cases_path, &ck_path, &cp)?;
@@ -443,7 +434,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     if !failures_this_run.is_empty() || cp.failures > 0 {
         println!(
             "failing cases are saved under {} (csv + txt + fst each)",
-            dir.join("failures").display()
+            FailureStore::dir_in(dir).display()
         );
     }
     if cp.done < slice {
@@ -473,20 +464,6 @@ fn checkpoint(
     cases_file.flush().map_err(|e| io_err(cases_path, e))?;
     cases_file.sync_data().map_err(|e| io_err(cases_path, e))?;
     write_atomic(ck_path, &cp.to_text())
-}
-
-fn progress_bar(len: u64, pos: u64) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    let style = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:32}] {pos}/{len} cases  {per_sec}  ETA {eta}  {msg}",
-    )
-    .unwrap_or_else(|_| ProgressStyle::default_bar())
-    .progress_chars("=> ");
-    bar.set_style(style);
-    bar.set_position(pos);
-    bar.set_message("failures: 0");
-    bar.reset_eta();
-    bar
 }
 
 enum Msg {

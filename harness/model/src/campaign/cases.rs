@@ -19,6 +19,7 @@ use crate::fp32;
 use crate::generators::{self, rng, Generated};
 use crate::reference;
 use crate::sensor::Problem;
+use rand::Rng;
 
 /// A family of random cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -118,7 +119,10 @@ pub fn generate_rows(seed: u64, family: CaseFamily, min_rows: usize, max_rows: u
                 g
             }
             CaseFamily::WeightSpread => generators::weight_spread(&mut r),
-            CaseFamily::PaperLike => generators::paper_like(&mut r),
+            CaseFamily::PaperLike => {
+                let n = r.gen_range(lo..=hi);
+                generators::paper_like(&mut r, n)
+            }
         };
         if (lo..=hi).contains(&g.problem.n()) {
             return g;

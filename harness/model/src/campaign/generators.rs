@@ -273,23 +273,27 @@ pub fn well_spread(rng: &mut ChaCha8Rng) -> Generated {
 pub const PAPER_LIKE_JITTER: f64 = 0.02;
 
 /// A problem like the paper's bench (the geometry the issue that asked for
-/// it measured): six beams along the Table I directions
-/// ([`crate::benchtop::directions`], elevation about 0.13), each component
-/// jittered by `N(0, PAPER_LIKE_JITTER^2)` and renormalised; lever arms
+/// it measured): `n` beams (6 to 12; the bench has 6) along the Table I
+/// directions ([`crate::benchtop::directions`], elevation about 0.13; beam
+/// `i` takes direction `i mod 6`), each component jittered by
+/// `N(0, PAPER_LIKE_JITTER^2)` and renormalised; lever arms
 /// `rho_i` on a ring of radius uniform in [0.1, 0.5] m about the z axis at
 /// uniform random azimuths, the odd beacons at one height and the even ones
 /// at another (each uniform in [0.1, 0.5] m); random sigmas and
 /// [`random_rates`]. The paper does not give rho_i, so they are drawn; many
 /// of these problems are ill-conditioned (cond_eq up to 1e8 and beyond),
 /// none is rank deficient in exact arithmetic.
-pub fn paper_like(rng: &mut ChaCha8Rng) -> Generated {
-    let n = 6;
+pub fn paper_like(rng: &mut ChaCha8Rng, n: usize) -> Generated {
+    assert!(
+        (6..=12).contains(&n),
+        "paper_like: n = {n} is outside 6..=12"
+    );
     let radius = rng.gen_range(0.1..0.5);
     let heights = [rng.gen_range(0.1..0.5), rng.gen_range(0.1..0.5)];
-    let g: Vec<(Vector3<f64>, Vector3<f64>)> = crate::benchtop::directions()
-        .iter()
-        .enumerate()
-        .map(|(i, d)| {
+    let dirs = crate::benchtop::directions();
+    let g: Vec<(Vector3<f64>, Vector3<f64>)> = (0..n)
+        .map(|i| {
+            let d = dirs[i % 6];
             let j = Vector3::new(normal(rng), normal(rng), normal(rng)) * PAPER_LIKE_JITTER;
             let r = (d + j).normalize();
             let a = rng.gen_range(0.0..std::f64::consts::TAU);

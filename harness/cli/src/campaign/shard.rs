@@ -1,54 +1,9 @@
-//! What the campaigns share (`ivisnav fuzz` through the core, `ivisnav
-//! fuzz-fp` through the binary32 units): the slice of a campaign a process
-//! runs ([`Shard`]), the errors that stop one ([`CampaignError`]), and the
-//! lock around the creation of Verilated models ([`MODEL_LOCK`]).
+//! The slice `K/M` of a campaign that one process runs ([`Shard`]): its
+//! parsing, its length and the campaign index of each of its positions.
 
 use std::fmt;
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
-/// Serializes the creation of Verilated models (Verilator 5.006 reseeds a
-/// process-wide random generator whenever a context is given a seed).
-pub static MODEL_LOCK: Mutex<()> = Mutex::new(());
-
-/// Errors of a campaign (all exit 1: [`crate::exit::Exit::Error`]).
-#[derive(Debug, thiserror::Error)]
-pub enum CampaignError {
-    /// Arguments that cannot be run.
-    #[error("{0}")]
-    Args(String),
-    /// `--resume` against a checkpoint of another campaign.
-    #[error("cannot resume: {0}")]
-    Resume(String),
-    /// A file that cannot be read or written.
-    #[error("{path}: {msg}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What went wrong.
-        msg: String,
-    },
-    /// A checkpoint file that does not parse.
-    #[error("{path}, line {line}: {msg}")]
-    Checkpoint {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (0: the file as a whole).
-        line: usize,
-        /// What is wrong.
-        msg: String,
-    },
-    /// The RTL cannot be opened, or the harness itself failed.
-    #[error("{0}")]
-    Harness(String),
-}
-
-pub fn io_err(path: &Path, e: impl fmt::Display) -> CampaignError {
-    CampaignError::Io {
-        path: path.to_path_buf(),
-        msg: e.to_string(),
-    }
-}
+use super::CampaignError;
 
 /// A slice `K/M` of a campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
