@@ -57,11 +57,6 @@ impl RegisterBus for AnyBus {
     }
 }
 
-/// The Verilated top for a beacon count ([`tops::full_top`]).
-pub fn rtl_top(n: usize) -> Option<&'static str> {
-    tops::full_top(n)
-}
-
 /// The build N that runs `n` beacons: the RTL builds' ([`tops::build_n`]:
 /// 6, or 8 for 7 and 8), else `n` itself (the model takes any N).
 pub fn build_n(n: usize) -> usize {
@@ -78,7 +73,7 @@ pub fn open(backend: Backend, n: usize) -> Result<Estimator<AnyBus>, String> {
             ..CoreParams::default()
         }))),
         Backend::Rtl => {
-            let top = rtl_top(n).ok_or_else(|| {
+            let top = tops::full_top(n).ok_or_else(|| {
                 format!(
                     "no RTL build for N = {n} beacons (built: N = 6 `ivisnav_top`, N = 8 `ivisnav_top_n8`, which takes 6 to 8)"
                 )

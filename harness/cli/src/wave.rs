@@ -29,7 +29,6 @@ use ivisnav_model::sensor::ModelError;
 use ivisnav_sim::axil::{AxiConfig, AxiError, AxiLiteMaster};
 use ivisnav_sim::{Model, ModelOptions, SimError};
 
-use crate::backend;
 use crate::fsm::{Recorder, REGS};
 
 /// What to replay.
@@ -187,7 +186,7 @@ pub fn run(opts: &WaveOptions) -> Result<WaveReport, WaveError> {
         InputSet::Problem(mut v) => v.swap_remove(index).1,
     };
     let n = problem.n();
-    let top = backend::rtl_top(n).ok_or_else(|| WaveError::NoBuild {
+    let top = ivisnav_sim::tops::full_top(n).ok_or_else(|| WaveError::NoBuild {
         path: path.clone(),
         sample,
         n,

@@ -17,11 +17,6 @@ use crate::{Model, ModelOptions, Port, SimError};
 /// Clock cycles a run may take before it is reported as hung.
 pub const MAX_CYCLES: u64 = 5000;
 
-/// The datapath top for a build's N ([`crate::tops::datapath_top`]).
-pub fn top_for(n: usize) -> Option<&'static str> {
-    crate::tops::datapath_top(n)
-}
-
 /// One datapath instance.
 pub struct Datapath {
     m: Model,
