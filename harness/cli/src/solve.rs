@@ -4,9 +4,11 @@
 //!
 //! One build serves the whole file: the one that takes its largest sample.
 //! Each row says who solved it (`solver`): `core`, or `ps` when the core
-//! raised a run flag and the driver solved the same problem in float64
+//! raised a run flag, or its refinement did not reach the driver's
+//! precision, and the driver solved the same problem in float64
 //! (`ivisnav_model::driver`, "processor-side fallback"; `--no-fallback`
-//! turns it off). A sample that comes back `singular` (rank deficient in
+//! turns it off), and in how many core runs (`core_runs`: more than 1 when
+//! the driver refined on the core; `cycles` is their sum). A sample that comes back `singular` (rank deficient in
 //! float64 too) or, with the fallback off, `overflow` gets a row of NaN
 //! with its status, and the command exits 2 once every row is
 //! written; a sample that cannot be estimated at all (bad measurements, not
@@ -80,13 +82,21 @@ pub fn command(opts: &SolveOptions) -> ExitCode {
         } else {
             Solver::Core
         };
+        let mut runs = 1;
         let (x, status, solver, cycles, sigma) = match est.estimate_problem(&p) {
             Ok(e) => {
                 let status = if e.warnings.contains(&Warning::IllConditioned) {
                     "ill_conditioned"
+                } else if e
+                    .warnings
+                    .iter()
+                    .any(|w| matches!(w, Warning::Precision { .. }))
+                {
+                    "imprecise"
                 } else {
                     "ok"
                 };
+                runs = e.core_runs;
                 (e.x, status, e.solver, e.cycles, e.sigma)
             }
             Err(DriverError::Singular { cycles }) => {
@@ -104,6 +114,7 @@ pub fn command(opts: &SolveOptions) -> ExitCode {
         };
         let mut extra = vec![solver.name().to_string(), cycles.to_string()];
         extra.extend((0..6).map(|j| csvio::fmt_f64(sigma[j])));
+        extra.push(runs.to_string());
         rows.push(EstimateRow {
             sample: id,
             x,
@@ -112,7 +123,15 @@ pub fn command(opts: &SolveOptions) -> ExitCode {
         });
     }
     let header = [
-        "solver", "cycles", "sigma_vx", "sigma_vy", "sigma_vz", "sigma_wx", "sigma_wy", "sigma_wz",
+        "solver",
+        "cycles",
+        "sigma_vx",
+        "sigma_vy",
+        "sigma_vz",
+        "sigma_wx",
+        "sigma_wy",
+        "sigma_wz",
+        "core_runs",
     ];
     let res = match &opts.output {
         Some(path) => csvio::write_estimates(path, &header, &rows).map_err(|e| e.to_string()),

@@ -67,7 +67,7 @@ fn solve_writes_the_documented_csv_atomically() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("sample,vx,vy,vz,wx,wy,wz,status,solver,cycles,sigma_vx,sigma_vy,sigma_vz,sigma_wx,sigma_wy,sigma_wz")
+        Some("sample,vx,vy,vz,wx,wy,wz,status,solver,cycles,sigma_vx,sigma_vy,sigma_vz,sigma_wx,sigma_wy,sigma_wz,core_runs")
     );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 3);
@@ -75,6 +75,7 @@ fn solve_writes_the_documented_csv_atomically() {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f[7], "ok");
         assert_eq!(f[8], "core", "a bench-top sample is the core's");
+        assert_eq!(f[16], "1", "in one run: precise without refinement");
         let lat = clean_diag_cycles();
         assert_eq!(f[9], lat.to_string());
     }

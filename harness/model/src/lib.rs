@@ -13,7 +13,7 @@
 //! - [`model`]: [`core_model`], the bit-true model of the whole core
 //!   (register image in, register image out);
 //! - [`problem`]: [`sensor`] (the iVisNav measurement model: beacons, H
-//!   rows, y) and [`reference`] (the double-precision weighted
+//!   rows, y) and [`reference`](mod@reference) (the double-precision weighted
 //!   least-squares reference);
 //! - [`device`]: [`regs`] (the register map), [`bus`] (the
 //!   [`bus::RegisterBus`] trait), [`quantize`] (the driver's power-of-two

@@ -9,7 +9,10 @@
 //!   comes back `Singular`, and none is lost to another error;
 //! - an estimate of the fallback (`Solver::Ps`) is the reference's
 //!   solution, and comes only after a run flag;
-//! - an estimate of the core (`Solver::Core`) comes from a run with no flag.
+//! - an estimate of the core (`Solver::Core`) comes from a run with no flag,
+//!   and is within 1e-3 standard deviations of float64 on the original
+//!   problem on every channel (the issue's end-to-end target), and within
+//!   the driver's a-posteriori bound `driver::error_in_sigmas`.
 //!
 //! It prints the table the issue asks for: per decade, the share the core
 //! solved, the worst normwise error of x against float64 on the original
@@ -24,7 +27,7 @@ use std::collections::BTreeMap;
 use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::CoreParams;
 use ivisnav_model::csvio;
-use ivisnav_model::driver::{DriverError, Estimator, Solver};
+use ivisnav_model::driver::{error_in_sigmas, DriverError, Estimator, Solver, MAX_CORE_RUNS};
 use ivisnav_model::model_device::ModelDevice;
 use ivisnav_model::reference;
 
@@ -36,6 +39,7 @@ struct Decade {
     singular: u32,
     worst_norm: f64,
     worst_sigma: f64,
+    refined: u32,
 }
 
 #[test]
@@ -77,9 +81,13 @@ fn no_full_rank_problem_is_refused() {
                         Solver::Core => {
                             assert!(!flagged, "{what}: a core estimate after a flag");
                             d.core += 1;
+                            d.refined += u32::from(e.core_runs > 1);
                         }
                         Solver::Ps => {
-                            assert!(flagged, "{what}: the fallback without a flag");
+                            assert!(
+                                flagged || e.core_runs == MAX_CORE_RUNS,
+                                "{what}: the fallback without a flag or refinement"
+                            );
                             assert_eq!((e.x, e.p), (r.x, r.p), "{what}");
                             d.ps += 1;
                         }
@@ -89,6 +97,30 @@ fn no_full_rank_problem_is_refused() {
                     let by_sigma = (0..6)
                         .map(|j| (e.x[j] - r.x[j]).abs() / sig[j])
                         .fold(0.0, f64::max);
+                    // the driver's a-posteriori bound, with the exact P:
+                    // Cauchy-Schwarz bounds the distance of e.x, and of the
+                    // reference's own x, from the least-squares solution;
+                    // the triangle inequality adds them. Both are evaluated
+                    // in f64: the residual of row i is off by at most about
+                    // N eps (|y_i| + sum_j |H_ij x_j|), sqrt(W_ii) times
+                    // that in sigmas, and sqrt(N) rows add up (the floor)
+                    let bound = error_in_sigmas(p, &e.x, &r.p) + error_in_sigmas(p, &r.x, &r.p);
+                    let nf = p.n() as f64;
+                    let floor = (0..p.n())
+                        .map(|i| {
+                            let hx: f64 = (0..6).map(|j| (p.h[(i, j)] * r.x[j]).abs()).sum();
+                            nf * f64::EPSILON * (p.y[i].abs() + hx) * p.w[(i, i)].sqrt()
+                        })
+                        .fold(0.0, f64::max)
+                        * nf.sqrt();
+                    assert!(
+                        by_sigma <= bound * (1.0 + 1e-6) + floor,
+                        "{what}: {by_sigma:e} sigma, bound {bound:e} + floor {floor:e}"
+                    );
+                    // the end-to-end target of the issue: 1e-3 sigma on
+                    // every channel (the driver refines to INPUT_SIGMA_TOL
+                    // by the core's P, whose error is about kappa 2^-24)
+                    assert!(by_sigma <= 1e-3, "{what}: {by_sigma:e} sigma off");
                     d.worst_norm = d.worst_norm.max(norm);
                     d.worst_sigma = d.worst_sigma.max(by_sigma);
                 }
@@ -102,14 +134,15 @@ fn no_full_rank_problem_is_refused() {
         }
     }
     println!(
-        "family         cond_eq  cases  core    ps  singular  worst |dx|/|x|  worst |dx_j|/sigma_j"
+        "family         cond_eq  cases  core  refined    ps  singular  worst |dx|/|x|  worst |dx_j|/sigma_j"
     );
     for ((family, dec), d) in &table {
         println!(
-            "{:<14} 1e{dec:<5} {:>5} {:>5} {:>5} {:>9} {:>15.3e} {:>21.3e}",
+            "{:<14} 1e{dec:<5} {:>5} {:>5} {:>8} {:>5} {:>9} {:>15.3e} {:>21.3e}",
             family.name(),
             d.cases,
             d.core,
+            d.refined,
             d.ps,
             d.singular,
             d.worst_norm,

@@ -470,6 +470,7 @@ fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
         col_exp: [0; 6],
         w_exp: 0,
         y_exp: 0,
+        exact: quantize::register_problem(&inp),
     };
     match est.estimate_scaled(&s) {
         Err(DriverError::Overflow { .. }) => {}
@@ -517,6 +518,11 @@ fn estimate(est: &mut Est, p: &Problem) -> Estimate {
 #[test]
 fn extreme_scalings_are_handled_exactly() {
     let mut est = open("ivisnav_top");
+    // the core's first answer: the driver's refinement asks for a precision
+    // in standard deviations, which these scalings change (W by 2^b and y
+    // by 2^c change the signal-to-noise ratio), so it may refine one copy
+    // and not another; what is tested here is the scaling's exactness
+    est.sigma_tol = f64::INFINITY;
     let mut r = rng(606);
     for t in 0..12 {
         let g = generators::random_geometry(&mut r, 6);

@@ -8,6 +8,13 @@
 //! typed errors or warnings. The same code drives the Verilated RTL (through
 //! the AXI4-Lite master of `ivisnav-sim`) and real hardware.
 //!
+//! # Refinement on the core
+//! A core answer is checked against the original problem in float64
+//! ([`error_in_sigmas`]: a bound, in standard deviations, on its distance
+//! from the least-squares solution) and refined on the core, the residual
+//! written as y, while that is above [`INPUT_SIGMA_TOL`]
+//! (docs/numerics.md, "Refinement on the core").
+//!
 //! # The processor-side fallback
 //! When the core raises a run flag (SINGULAR, ILL_COND or OVERFLOW), the
 //! problem may still have full rank: the core refuses what binary32 cannot
@@ -74,12 +81,30 @@ pub enum DriverError<E: std::error::Error> {
 }
 
 /// A warning attached to a successful estimate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Warning {
     /// A refinement step failed to contract and was not applied: the
     /// estimate is the last accepted one, with roughly cond * 2^-24 accuracy.
     IllConditioned,
+    /// x may be more than [`INPUT_SIGMA_TOL`] standard deviations from the
+    /// least-squares solution ([`error_in_sigmas`]) after
+    /// [`MAX_CORE_RUNS`] core runs (only with the fallback off; with it on,
+    /// such a problem is solved on the processor side).
+    Precision {
+        /// [`error_in_sigmas`] after the last run.
+        sigmas: f64,
+    },
 }
+
+/// The precision the driver asks of a core estimate, in standard deviations
+/// of x: while [`error_in_sigmas`] is above this, the driver refines on the
+/// core (see [`Estimator::estimate_problem`]). A tenth of the 1e-3 sigma
+/// the end-to-end check allows (harness/model/tests/fallback_range.rs).
+pub const INPUT_SIGMA_TOL: f64 = 1e-4;
+
+/// Core runs per estimate at most: the first, and refinement runs on the
+/// residual.
+pub const MAX_CORE_RUNS: usize = 4;
 
 /// Who computed an [`Estimate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,8 +146,11 @@ pub struct Estimate {
     pub sigma: Vector6<f64>,
     /// START to DONE cycles.
     pub cycles: u32,
-    /// Solve passes applied (1 + refinement steps).
+    /// Solve passes applied (1 + refinement steps) in the first core run.
     pub passes: usize,
+    /// Core runs: 1, or more when the driver refined on the residual
+    /// (`cycles` is then their sum).
+    pub core_runs: usize,
     /// Warnings (empty for a clean run, and for a [`Solver::Ps`] one).
     pub warnings: Vec<Warning>,
     /// Who computed x and P: the core, or the float64 fallback (then
@@ -140,9 +168,15 @@ pub struct Estimator<B: RegisterBus> {
     pub nominal_cycles: u32,
     /// STATUS polls before giving up.
     pub max_polls: u32,
-    /// Solve in float64 when the core raises a run flag (on by default;
-    /// see the module's "processor-side fallback").
+    /// Solve in float64 when the core raises a run flag, or when refinement
+    /// does not reach `sigma_tol` (on by default; see the module's
+    /// "processor-side fallback").
     pub ps_fallback: bool,
+    /// The precision asked of a core estimate, in standard deviations
+    /// ([`INPUT_SIGMA_TOL`] by default): the driver refines on the core
+    /// while its a-posteriori bound is above it. `f64::INFINITY` takes the
+    /// core's first answer as it is.
+    pub sigma_tol: f64,
 }
 
 impl<B: RegisterBus> Estimator<B> {
@@ -178,6 +212,7 @@ impl<B: RegisterBus> Estimator<B> {
             nominal_cycles,
             max_polls: 100_000,
             ps_fallback: true,
+            sigma_tol: INPUT_SIGMA_TOL,
         })
     }
 
@@ -272,18 +307,98 @@ impl<B: RegisterBus> Estimator<B> {
         self.start_and_wait()
     }
 
-    /// Estimates the rates of one least-squares problem: on the core, or,
-    /// when the core raises a run flag (SINGULAR, ILL_COND, OVERFLOW) and
-    /// [`Self::ps_fallback`] is on, in float64 on the processor side ([`Solver::Ps`]). Fails with
+    /// Estimates the rates of one least-squares problem on the core, to
+    /// [`Self::sigma_tol`] standard deviations of the float64 solution:
+    /// while [`error_in_sigmas`] (in register coordinates) is above it, the
+    /// residual is solved on the core and added, in at most
+    /// [`MAX_CORE_RUNS`] runs. When the core raises a run flag (SINGULAR,
+    /// ILL_COND, OVERFLOW), or the runs fall short, and
+    /// [`Self::ps_fallback`] is on, the problem is solved in float64 on the
+    /// processor side ([`Solver::Ps`]). Fails with
     /// [`DriverError::Singular`] only when float64 finds the problem rank
     /// deficient too (or cannot solve it to its own rounding bound).
     pub fn estimate_problem(&mut self, p: &Problem) -> Result<Estimate, DriverError<B::Error>> {
         let s = quantize::quantize(p, self.params.n)?;
         let raw = self.run_image(&s.input)?;
-        let f = raw.out.flags;
-        if !(self.ps_fallback && (f.singular || f.ill_conditioned || f.overflow)) {
-            return Self::from_core(&s, raw);
+        if raw.out.flags.any() {
+            return if self.ps_fallback {
+                Self::on_ps(p, raw, 1)
+            } else {
+                Self::from_core(&s, raw)
+            };
         }
+        let mut est = Self::from_core(&s, raw)?;
+        // refinement on the core (DSPOSV's, with the core as the low
+        // precision solver), in register coordinates (every magnitude below
+        // 1, so no f64 overflow whatever the problem's units): the residual
+        // of the scaled problem in f64, its Q1.31 rounding at an exponent of
+        // its own written as y (H and W stay), solved on the core, added to
+        // x; each step scales every rounding down to the residual's size
+        let e = &s.exact;
+        let p_reg = Matrix6::from_fn(|i, j| {
+            f64::from(f32::from_bits(est.raw.out.p[crate::tri::tri_index(i, j)]))
+        });
+        let mut x_reg = Vector6::from_fn(|j, _| f64::from(f32::from_bits(est.raw.out.x[j])));
+        // the covariance of x' is P' 2^(w + 2u) (docs/numerics.md,
+        // "Refinement"): error_in_sigmas with P', then that factor's root
+        let sigma_scale = |v: f64| {
+            let k = s.w_exp + 2 * s.y_exp;
+            let half = quantize::scale2(v, -k.div_euclid(2));
+            if k.rem_euclid(2) == 1 {
+                half * std::f64::consts::FRAC_1_SQRT_2
+            } else {
+                half
+            }
+        };
+        let mut bound = sigma_scale(error_in_sigmas(e, &x_reg, &p_reg));
+        // NaN is not precise
+        let tol = self.sigma_tol;
+        let precise = |b: f64| b <= tol;
+        while !precise(bound) && est.core_runs < MAX_CORE_RUNS {
+            let r = &e.y - &e.h * nalgebra::DVector::from_column_slice(x_reg.as_slice());
+            let rmax = r.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            if rmax.is_nan() || rmax <= 0.0 {
+                break;
+            }
+            let u2 = quantize::unit_exponent(rmax);
+            let input = CoreInput {
+                y: r.iter()
+                    .map(|v| quantize::q31(quantize::scale2(*v, u2)))
+                    .collect(),
+                ..s.input.clone()
+            };
+            let raw = self.run_image(&input)?;
+            est.core_runs += 1;
+            est.cycles = est.cycles.saturating_add(raw.cycles);
+            if raw.out.flags.any() {
+                break;
+            }
+            for j in 0..6 {
+                x_reg[j] += quantize::scale2(f64::from(f32::from_bits(raw.out.x[j])), -u2);
+            }
+            bound = sigma_scale(error_in_sigmas(e, &x_reg, &p_reg));
+        }
+        for j in 0..6 {
+            est.x[j] = quantize::scale2(x_reg[j], s.col_exp[j] - s.y_exp);
+        }
+        if !precise(bound) {
+            if self.ps_fallback {
+                let mut e = Self::on_ps(p, est.raw, est.core_runs)?;
+                e.cycles = est.cycles;
+                return Ok(e);
+            }
+            est.warnings.push(Warning::Precision { sigmas: bound });
+        }
+        Ok(est)
+    }
+
+    /// The float64 solution of `p` after the core's run `raw` (the
+    /// fallback), or `Singular` when float64 finds `p` rank deficient.
+    fn on_ps(
+        p: &Problem,
+        raw: RawRun,
+        core_runs: usize,
+    ) -> Result<Estimate, DriverError<B::Error>> {
         match reference::solve(p) {
             Ok(r) => Ok(Estimate {
                 x: r.x,
@@ -291,6 +406,7 @@ impl<B: RegisterBus> Estimator<B> {
                 p: r.p,
                 cycles: raw.cycles,
                 passes: raw.out.passes,
+                core_runs,
                 warnings: Vec::new(),
                 solver: Solver::Ps,
                 raw,
@@ -326,6 +442,7 @@ impl<B: RegisterBus> Estimator<B> {
             p: pm,
             cycles: raw.cycles,
             passes: raw.out.passes,
+            core_runs: 1,
             warnings,
             solver: Solver::Core,
             raw,
@@ -342,4 +459,19 @@ impl<B: RegisterBus> Estimator<B> {
         let p = m.to_problem(f0)?;
         self.estimate_problem(&p)
     }
+}
+
+/// How far `x` is from the least-squares solution of `p`, in standard
+/// deviations: `sqrt(g^T P g)` with `g = H^T W (y - H x)` in f64 and `P`
+/// the core's covariance. With `x_ls` the solution, `x - x_ls = -A^-1 g`,
+/// and Cauchy-Schwarz in the `A^-1` inner product gives `|x_j - x_ls,j| <=
+/// sqrt(P_jj) sqrt(g^T A^-1 g)` on every channel j: this is the bound, with
+/// the core's P for A^-1 (binary32, relative error about kappa 2^-24). It
+/// counts every source of error at once: the inputs' Q1.31 rounding, the
+/// core's arithmetic, x's binary32 rounding.
+pub fn error_in_sigmas(p: &Problem, x: &Vector6<f64>, pm: &Matrix6<f64>) -> f64 {
+    let r = &p.y - &p.h * nalgebra::DVector::from_column_slice(x.as_slice());
+    let g = p.h.transpose() * (&p.w * r);
+    let g = Vector6::from_column_slice(g.as_slice());
+    (g.transpose() * pm * g)[(0, 0)].max(0.0).sqrt()
 }

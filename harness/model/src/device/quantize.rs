@@ -67,6 +67,12 @@ pub struct Scaled {
     pub w_exp: i32,
     /// Exponent u of y.
     pub y_exp: i32,
+    /// The scaled problem before rounding (register coordinates, every
+    /// magnitude below 1): `H_ij 2^(r_i + c_j)`, `W_ik 2^(w - r_i - r_k)`,
+    /// `y_i 2^(r_i + u)` (docs/numerics.md, "Driver scaling", steps 1 to 5;
+    /// rows beyond the problem's are zero). The register image is its
+    /// Q1.31 rounding; the driver's refinement computes residuals on it.
+    pub exact: Problem,
 }
 
 /// `v * 2^e`, exact whenever the result is a normal number (also for
@@ -258,11 +264,20 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
         })
         .collect();
     let y = (0..n).map(|i| q31(scale2(p.y[i], y_exp))).collect();
+    let exact = Problem {
+        h: nalgebra::DMatrix::from_fn(n, 6, |i, j| scale2(p.h[(i, j)], col_exp[j])),
+        w: nalgebra::DMatrix::from_fn(n, n, |i, k| {
+            let (a, b) = if i <= k { (i, k) } else { (k, i) };
+            scale2(p.w[(a, b)], w_exp)
+        }),
+        y: nalgebra::DVector::from_fn(n, |i, _| scale2(p.y[i], y_exp)),
+    };
     Ok(Scaled {
         input: CoreInput { h, w, y },
         col_exp,
         w_exp,
         y_exp,
+        exact,
     })
 }
 

@@ -123,6 +123,11 @@ pub struct CoreFlags {
 }
 
 impl CoreFlags {
+    /// Any run flag raised.
+    pub fn any(&self) -> bool {
+        self.singular || self.overflow || self.ill_conditioned
+    }
+
     /// The run's outcome as the lower-case status name of `ivisnav solve`
     /// (`ok`, `ill_conditioned`, `overflow`, `singular`; SINGULAR first).
     pub fn status(&self) -> &'static str {
