@@ -140,6 +140,6 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
     }
     // the sweep reaches both ends
     let lo = *table.keys().next().expect("cases");
-    let hi = *table.keys().filter(|k| **k < 99).last().expect("cases");
+    let hi = *table.keys().rfind(|k| **k < 99).expect("cases");
     assert!(lo <= 1 && hi >= 12, "cond_eq decades 1e{lo} .. 1e{hi}");
 }
