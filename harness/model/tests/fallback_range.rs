@@ -40,6 +40,8 @@ struct Decade {
     worst_norm: f64,
     worst_sigma: f64,
     refined: u32,
+    worst_p: f64,
+    worst_p_bound: f64,
 }
 
 #[test]
@@ -121,6 +123,19 @@ fn no_full_rank_problem_is_refused() {
                     // every channel (the driver refines to INPUT_SIGMA_TOL
                     // by the core's P, whose error is about kappa 2^-24)
                     assert!(by_sigma <= 1e-3, "{what}: {by_sigma:e} sigma off");
+                    // P against float64's, within the driver's bound plus
+                    // the reference's own error (its Cholesky inverse:
+                    // about n eps cond(A) relative, 64 n eps cond here)
+                    let spec = |m: nalgebra::Matrix6<f64>| m.singular_values().max();
+                    let p_err = spec(e.p - r.p) / spec(e.p);
+                    let allowance = 64.0 * 6.0 * f64::EPSILON * r.cond;
+                    assert!(
+                        p_err <= e.p_bound * (1.0 + 1e-6) + allowance,
+                        "{what}: P off by {p_err:e}, bound {:e} + {allowance:e}",
+                        e.p_bound
+                    );
+                    d.worst_p = d.worst_p.max(p_err);
+                    d.worst_p_bound = d.worst_p_bound.max(e.p_bound);
                     d.worst_norm = d.worst_norm.max(norm);
                     d.worst_sigma = d.worst_sigma.max(by_sigma);
                 }
@@ -134,11 +149,11 @@ fn no_full_rank_problem_is_refused() {
         }
     }
     println!(
-        "family         cond_eq  cases  core  refined    ps  singular  worst |dx|/|x|  worst |dx_j|/sigma_j"
+        "family         cond_eq  cases  core  refined    ps  singular  worst |dx|/|x|  worst |dx_j|/sigma_j  worst |dP|/|P|  worst P bound"
     );
     for ((family, dec), d) in &table {
         println!(
-            "{:<14} 1e{dec:<5} {:>5} {:>5} {:>8} {:>5} {:>9} {:>15.3e} {:>21.3e}",
+            "{:<14} 1e{dec:<5} {:>5} {:>5} {:>8} {:>5} {:>9} {:>15.3e} {:>21.3e} {:>15.3e} {:>14.3e}",
             family.name(),
             d.cases,
             d.core,
@@ -146,7 +161,9 @@ fn no_full_rank_problem_is_refused() {
             d.ps,
             d.singular,
             d.worst_norm,
-            d.worst_sigma
+            d.worst_sigma,
+            d.worst_p,
+            d.worst_p_bound
         );
     }
     let total: u32 = table.values().map(|d| d.cases).sum();

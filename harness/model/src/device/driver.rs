@@ -144,6 +144,12 @@ pub struct Estimate {
     pub p: Matrix6<f64>,
     /// Square roots of P's diagonal.
     pub sigma: Vector6<f64>,
+    /// Bound on P's error: `|P - A^-1|_2 <= p_bound |P|_2`, A = H^T W H
+    /// formed in f64 (docs/numerics.md, "The covariance"); infinite when
+    /// there is none (the core's P not contractive against A, or a run
+    /// without the driver's check: `estimate_scaled`, or a flag with the
+    /// fallback off).
+    pub p_bound: f64,
     /// START to DONE cycles.
     pub cycles: u32,
     /// Solve passes applied (1 + refinement steps) in the first core run.
@@ -335,9 +341,17 @@ impl<B: RegisterBus> Estimator<B> {
         // its own written as y (H and W stay), solved on the core, added to
         // x; each step scales every rounding down to the residual's size
         let e = &s.exact;
-        let p_reg = Matrix6::from_fn(|i, j| {
+        let p_core = Matrix6::from_fn(|i, j| {
             f64::from(f32::from_bits(est.raw.out.p[crate::tri::tri_index(i, j)]))
         });
+        // P refined on the processor side (Newton-Schulz against A in f64),
+        // with its a-posteriori bound; x's test below uses it
+        let (p_reg, rho) = refine_covariance(e, &p_core);
+        est.p_bound = rho / (1.0 - rho);
+        est.p = Matrix6::from_fn(|i, j| {
+            quantize::scale2(p_reg[(i, j)], s.w_exp + s.col_exp[i] + s.col_exp[j])
+        });
+        est.sigma = est.p.diagonal().map(f64::sqrt);
         let mut x_reg = Vector6::from_fn(|j, _| f64::from(f32::from_bits(est.raw.out.x[j])));
         // the covariance of x' is P' 2^(w + 2u) (docs/numerics.md,
         // "Refinement"): error_in_sigmas with P', then that factor's root
@@ -403,6 +417,8 @@ impl<B: RegisterBus> Estimator<B> {
             Ok(r) => Ok(Estimate {
                 x: r.x,
                 sigma: r.sigma(),
+                p_bound: covariance_residual(p, &r.p)
+                    .map_or(f64::INFINITY, |rho| rho / (1.0 - rho)),
                 p: r.p,
                 cycles: raw.cycles,
                 passes: raw.out.passes,
@@ -443,6 +459,7 @@ impl<B: RegisterBus> Estimator<B> {
             cycles: raw.cycles,
             passes: raw.out.passes,
             core_runs: 1,
+            p_bound: f64::INFINITY,
             warnings,
             solver: Solver::Core,
             raw,
@@ -474,4 +491,45 @@ pub fn error_in_sigmas(p: &Problem, x: &Vector6<f64>, pm: &Matrix6<f64>) -> f64 
     let g = p.h.transpose() * (&p.w * r);
     let g = Vector6::from_column_slice(g.as_slice());
     (g.transpose() * pm * g)[(0, 0)].max(0.0).sqrt()
+}
+
+/// `rho = |I - A P|_F`, with `A = H^T W H` of `p` formed in f64, when it
+/// is below 1 (`None` when not, or not finite). Then, since `P - A^-1 =
+/// A^-1 (A P - I)` and `|A^-1|_2 <= |P|_2 / (1 - rho)`, `|P - A^-1|_2 <=
+/// rho / (1 - rho) |P|_2` (the Frobenius norm bounds the spectral one).
+pub fn covariance_residual(p: &Problem, pm: &Matrix6<f64>) -> Option<f64> {
+    let a = p.h.transpose() * &p.w * &p.h;
+    let a = Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let rho = (Matrix6::identity() - a * pm).norm();
+    (rho < 1.0).then_some(rho)
+}
+
+/// The core's covariance `p_core` (register units) refined against the
+/// scaled problem `e`'s `A = H^T W H` in f64 by Newton-Schulz steps
+/// `P <- P + P (I - A P)`, each of which squares `I - A P`, until that is
+/// below 1e-12 or stops shrinking (at most 8 steps). Returns P and
+/// `rho = |I - A P|_F` (1 or more when the core's P was not contractive:
+/// then P is the core's, unrefined).
+fn refine_covariance(e: &Problem, p_core: &Matrix6<f64>) -> (Matrix6<f64>, f64) {
+    let Some(mut rho) = covariance_residual(e, p_core) else {
+        return (*p_core, f64::INFINITY);
+    };
+    let a = e.h.transpose() * &e.w * &e.h;
+    let a = Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let mut pm = *p_core;
+    for _ in 0..8 {
+        if rho < 1e-12 {
+            break;
+        }
+        let next = pm + pm * (Matrix6::identity() - a * pm);
+        let next = Matrix6::from_fn(|i, j| 0.5 * (next[(i, j)] + next[(j, i)]));
+        match covariance_residual(e, &next) {
+            Some(r) if r < rho => {
+                pm = next;
+                rho = r;
+            }
+            _ => break,
+        }
+    }
+    (pm, rho)
 }
