@@ -158,6 +158,13 @@ int32_t open_trace(ivm* m, const char* path) {
 #if VM_TRACE
     bind(m);
     if (m->tfp) m->tfp->close();
+    // the file must be writable: 5.048's FST writer reports isOpen() for a
+    // path it cannot create, so the shim tries it first, on every release
+    if (std::FILE* probe = std::fopen(path, "wb")) {
+        std::fclose(probe);
+    } else {
+        return fail(m, std::string("cannot open FST file ") + path);
+    }
     m->tfp = std::make_unique<VerilatedFstC>();
     m->top->trace(m->tfp.get(), 99);
     m->tfp->open(path);

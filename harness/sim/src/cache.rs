@@ -15,6 +15,9 @@
 //!   dependency file `V<name>__ver.d`;
 //! - `build.log`: what Verilator and make printed.
 //!
+//! Each Verilator release but Debian 12's 5.006 has a folder of its own,
+//! `verilator-<major.minor>/` ([`crate::release`]).
+//!
 //! The key is a hash of the Verilator release, every flag, the shim's
 //! source and the content of every file the last build read; a model is
 //! fresh when the key recomputed from the files on disk matches the stamp.
@@ -30,6 +33,7 @@ use std::process::Command;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
+use crate::release::Release;
 use crate::tops::{Top, RTL_DIRS};
 use crate::SimError;
 
@@ -67,25 +71,6 @@ fn build_err(top: &str, msg: impl Into<String>) -> SimError {
     }
 }
 
-/// `verilator --version`, asked once per process.
-fn verilator_version() -> Result<String, String> {
-    static V: OnceLock<Result<String, String>> = OnceLock::new();
-    V.get_or_init(|| {
-        let bin = verilator();
-        let out = Command::new(&bin).arg("--version").output().map_err(|e| {
-            format!(
-                "cannot run `{bin}` ({e}). Install Verilator 5 (Debian: `bash ci/setup.sh`, \
-                 or apt-get install verilator zlib1g-dev) or set VERILATOR=/path/to/verilator"
-            )
-        })?;
-        if !out.status.success() {
-            return Err(format!("`{bin} --version` failed"));
-        }
-        Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
-    })
-    .clone()
-}
-
 /// 64-bit FNV-1a, enough to tell one build's inputs from another's.
 #[derive(Clone, Copy)]
 struct Fnv(u64);
@@ -108,10 +93,10 @@ impl Fnv {
 }
 
 /// The configuration part of a variant's key: everything but file content.
-fn config_hash(top: &Top, traced: bool, version: &str) -> Fnv {
+fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
     let mut h = Fnv::new();
-    h.bytes(version.as_bytes())
-        .bytes(verilator().as_bytes())
+    h.bytes(release.version.as_bytes())
+        .bytes(release.bin.as_bytes())
         .bytes(SHIM.as_bytes())
         .bytes(ABI_H.as_bytes())
         .bytes(top.module.as_bytes())
@@ -125,6 +110,9 @@ fn config_hash(top: &Top, traced: bool, version: &str) -> Fnv {
     }
     for f in top.flags {
         h.bytes(f.as_bytes());
+    }
+    for v in &release.make_vars {
+        h.bytes(v.as_bytes());
     }
     h
 }
@@ -216,15 +204,26 @@ pub fn ensure(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
 }
 
 fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
-    let version = verilator_version().map_err(|m| build_err(top.name, m))?;
+    let release = Release::get().map_err(|m| build_err(top.name, m))?;
+    if traced {
+        release.check_trace().map_err(|m| build_err(top.name, m))?;
+    }
     let root = repo_root();
-    let config = config_hash(top, traced, &version);
+    let config = config_hash(top, traced, release);
     let variant = if traced {
         format!("{}+trace", top.name)
     } else {
         top.name.to_string()
     };
-    let dir = cache_root().join(variant);
+    // one folder per release, so that switching releases rebuilds nothing
+    // twice (Debian's 5.006 keeps the plain folder names)
+    let dir = if release.number == crate::release::MIN_VERSION {
+        cache_root().join(variant)
+    } else {
+        cache_root()
+            .join(format!("verilator-{}", release.tag()))
+            .join(variant)
+    };
     if let Some(lib) = fresh(&dir, config, &root) {
         return Ok(lib);
     }
@@ -372,6 +371,11 @@ fn build(
         .arg(format!("{prefix}.mk"))
         .arg(format!("-j{jobs}"))
         .args(top.cxx_opt)
+        .args(
+            &Release::get()
+                .map_err(|m| build_err(top.name, m))?
+                .make_vars,
+        )
         .arg(&so)
         .env_remove("MAKEFLAGS")
         .env_remove("MFLAGS");
@@ -516,16 +520,35 @@ mod tests {
         fs::create_dir_all(&dir).unwrap();
         fs::write(dir.join("a.v"), "module a; endmodule\n").unwrap();
         let t = &crate::tops::TOPS[0];
-        let c = config_hash(t, false, "Verilator 5.006");
+        let rel = |version: &str, make_vars: &[&str]| Release {
+            bin: "verilator".into(),
+            root: "/usr/share/verilator".into(),
+            version: version.into(),
+            number: crate::release::parse_version(version).unwrap(),
+            make_vars: make_vars.iter().map(|v| v.to_string()).collect(),
+            fst_needs_lz4: false,
+        };
+        let r5006 = rel("5.006 2023-01-22", &[]);
+        let c = config_hash(t, false, &r5006);
         let deps = vec!["a.v".to_string()];
         let k1 = key(c, &dir, &deps).unwrap();
         assert_eq!(key(c, &dir, &deps).unwrap(), k1);
+        assert_ne!(key(config_hash(t, true, &r5006), &dir, &deps).unwrap(), k1);
         assert_ne!(
-            key(config_hash(t, true, "Verilator 5.006"), &dir, &deps).unwrap(),
+            key(config_hash(t, false, &rel("5.49", &[])), &dir, &deps).unwrap(),
             k1
         );
         assert_ne!(
-            key(config_hash(t, false, "Verilator 5.048"), &dir, &deps).unwrap(),
+            key(
+                config_hash(
+                    t,
+                    false,
+                    &rel("5.006 2023-01-22", &["CFG_CXXFLAGS_PCH_I=-include"])
+                ),
+                &dir,
+                &deps
+            )
+            .unwrap(),
             k1
         );
         fs::write(dir.join("a.v"), "module a; wire w; endmodule\n").unwrap();

@@ -2,7 +2,8 @@
 //!
 //! Every top of [`tops::TOPS`] is verilated and compiled into a shared
 //! object of its own the first time a [`Model`] asks for it, and cached
-//! under `target/verilated/` until a file it reads changes ([`cache`]); the
+//! under `target/verilated/` until a file it reads changes ([`cache`]), by
+//! the Verilator release that [`release`] reads (any from 5.006); the
 //! cxx bridge's loader (`cpp/sim.cpp`) opens it. A [`Model`]
 //! owns one instance of one top; ports are looked up once by name into a
 //! [`Port`] handle, then set and read by handle. [`Model::tick`] runs whole
@@ -30,6 +31,7 @@ pub mod axil;
 pub mod cache;
 pub mod datapath;
 pub mod fpcheck;
+pub mod release;
 pub mod tops;
 
 #[cxx::bridge(namespace = "ivisnav")]
@@ -233,6 +235,12 @@ impl Model {
             top: top.to_string(),
         };
         m.clk = m.input(&opts.clock)?;
+        // the clock starts low, so that the first tick is a rising edge: a
+        // release that randomizes the inputs' initial values as well
+        // (5.048 under --x-initial unique) may start it high, and that
+        // tick's "rising edge" would then be none
+        m.set(m.clk, 0);
+        m.eval()?;
         if let Some(path) = &opts.waves {
             m.inner
                 .pin_mut()
