@@ -24,6 +24,8 @@ pub enum Exit {
     /// 5: `formal` proved the properties but did not reach every cover
     /// point.
     NotCovered,
+    /// 6: `synth --timing` estimated a path over the logic budget.
+    OverBudget,
 }
 
 impl Exit {
@@ -36,6 +38,7 @@ impl Exit {
             Exit::Mismatch => 3,
             Exit::Structure => 4,
             Exit::NotCovered => 5,
+            Exit::OverBudget => 6,
         }
     }
 }
@@ -66,6 +69,7 @@ mod tests {
             Exit::Mismatch,
             Exit::Structure,
             Exit::NotCovered,
+            Exit::OverBudget,
         ];
         for (i, a) in all.iter().enumerate() {
             assert_eq!(usize::from(a.code()), i);

@@ -80,6 +80,17 @@ enum Cmd {
         /// coarse stage, ~35 s for the top); exit 4 if any is found.
         #[arg(long)]
         check_only: bool,
+        /// The static-timing estimate (abc9 + sta: cell delays, no routing)
+        /// instead of the area; exit 6 if a path is over the budget.
+        #[arg(long, conflicts_with = "check_only")]
+        timing: bool,
+        /// With --timing: every major block (fp units, MAC element and
+        /// array, engine, register file) instead of --top.
+        #[arg(long, requires = "timing")]
+        blocks: bool,
+        /// With --timing: the logic budget in ns (half the 10 ns period).
+        #[arg(long, default_value_t = 5.0)]
+        budget_ns: f64,
     },
     /// Prove the properties of an RTL file's FORMAL section (Yosys + ABC
     /// pdr) and reach its cover points; by default the AXI4-Lite register
@@ -244,12 +255,18 @@ fn main() -> ExitCode {
             rtl,
             log,
             check_only,
+            timing,
+            blocks,
+            budget_ns,
         } => ivisnav::synth::command(&ivisnav::synth::SynthArgs {
             top,
             n,
             rtl,
             log,
             check_only,
+            timing,
+            blocks,
+            budget_ns,
         }),
     }
 }

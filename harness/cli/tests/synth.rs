@@ -541,3 +541,92 @@ fn structural_check_finds_a_latch_and_a_loop() {
         ivisnav::synth::format_structure(&r)
     );
 }
+
+/// The timing estimate of a block (abc9 + sta) against the 5 ns budget.
+fn timing_of(top: &str, params: &[(&str, &str)]) -> ivisnav::synth::TimingReport {
+    let opts = SynthOptions {
+        top: top.into(),
+        params: params
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+        rtl_root: rtl_root(),
+        ..SynthOptions::default()
+    };
+    let r = ivisnav::synth::run_timing(&opts, ivisnav::synth::LOGIC_BUDGET_PS).expect("estimate");
+    eprintln!("{}", ivisnav::synth::format_timing(&r));
+    // a real path: from a register's clock (the BUFG and a clock-to-output
+    // come first), and more than a register's worth of delay
+    assert!(r.path.len() >= 3, "{:?}", r.path);
+    assert!(r.worst_ps > 1000, "{}", r.worst_ps);
+    assert_eq!(r.path[0].arrival_ps, r.worst_ps);
+    r
+}
+
+/// The binary32 units, as the core instantiates them, each within the logic
+/// budget of 100 MHz (5 ns of cell delay, half the period; the estimate's
+/// terms: src/synth/timing.rs). The full top, the MAC array, the engine and
+/// the register file run in the nightly workflow (`ivisnav synth --timing
+/// --blocks`, about 3 minutes).
+#[test]
+fn timing_of_the_fp_units_is_within_the_budget() {
+    if !have_yosys() {
+        eprintln!("yosys not installed: skipping");
+        return;
+    }
+    // one Yosys per block, side by side (each is single-threaded)
+    let reports: Vec<(&str, ivisnav::synth::TimingReport)> = std::thread::scope(|sc| {
+        let handles: Vec<_> = ivisnav::synth::TIMING_BLOCKS
+            .iter()
+            .filter(|(t, _)| {
+                t.starts_with("fp32_") || t.starts_with("fix2") || t.starts_with("fp2")
+            })
+            .map(|(top, params)| (*top, sc.spawn(move || timing_of(top, params))))
+            .collect();
+        handles
+            .into_iter()
+            .map(|(top, h)| (top, h.join().expect("estimate thread")))
+            .collect()
+    });
+    assert_eq!(reports.len(), 5);
+    for (top, r) in reports {
+        assert!(
+            r.within_budget() && r.over_budget == (0, 0),
+            "{top}: {} ps over the {} ps budget, through {:?} ({:?})",
+            r.worst_ps,
+            r.budget_ps,
+            r.source_lines(),
+            r.signals()
+        );
+    }
+}
+
+/// The MAC element is the one block over the budget today: its 96-bit
+/// product is split over several DSP48E1s whose partial products are summed
+/// in the fabric (two carry chains) before the product register, 7.06 ns.
+/// This records the measurement and where it is (the multiply of
+/// rtl/core/mac_pe.v, line 57); it fails once the element is pipelined,
+/// and then joins the within-budget test above (issue "Timing evidence").
+#[test]
+fn timing_of_mac_pe_is_over_the_budget_at_its_product() {
+    if !have_yosys() {
+        eprintln!("yosys not installed: skipping");
+        return;
+    }
+    let r = timing_of("mac_pe", &[]);
+    assert!(
+        !r.within_budget(),
+        "mac_pe is within the budget now: {} ps",
+        r.worst_ps
+    );
+    assert!(
+        r.source_lines().iter().any(|l| l == "core/mac_pe.v:57"),
+        "{:?}",
+        r.source_lines()
+    );
+    assert!(
+        r.path.iter().any(|s| s.arc.starts_with("DSP48E1")),
+        "{:?}",
+        r.path
+    );
+}

@@ -44,12 +44,17 @@ use crate::exit::{fail, Exit};
 mod format;
 mod parse;
 mod run;
+mod timing;
 
 pub use format::{format_structure, format_table};
 pub use parse::{
     parse_inferred_latches, parse_log, parse_loops, parse_ltp, parse_stat, CellCounts, LogicDepth,
 };
 pub use run::{failure_tail, rtl_sources, run_yosys, yosys_script, LTP_SELECTION};
+pub use timing::{
+    format_timing, parse_histogram, parse_sta, run_timing, timing_script, Step, TimingReport,
+    LOGIC_BUDGET_PS,
+};
 
 /// Resources of the Zynq-7020 (xc7z020) fabric.
 pub mod xc7z020 {
@@ -233,13 +238,38 @@ pub struct SynthArgs {
     pub log: Option<PathBuf>,
     /// Only the structural check ([`SynthOptions::structure_only`]).
     pub check_only: bool,
+    /// The static-timing estimate ([`run_timing`]) instead of the area.
+    pub timing: bool,
+    /// With `timing`: every block of [`TIMING_BLOCKS`] instead of `top`.
+    pub blocks: bool,
+    /// The logic budget, ns ([`LOGIC_BUDGET_PS`] by default).
+    pub budget_ns: f64,
 }
+
+/// The major blocks `ivisnav synth --timing --blocks` estimates, with the
+/// parameters the core instantiates them with where they differ from the
+/// defaults: the binary32 units, a MAC element and the MAC array, the
+/// engine and the register file.
+pub const TIMING_BLOCKS: &[(&str, &[(&str, &str)])] = &[
+    ("fp32_mul", &[]),
+    ("fp32_fma", &[]),
+    ("fp32_div", &[("BITS_PER_STAGE", "4"), ("OPT_RADIX4", "1")]),
+    ("fix2fp", &[]),
+    ("fp2fix", &[]),
+    ("mac_pe", &[]),
+    ("mac_array", &[]),
+    ("fpe", &[]),
+    ("ivisnav_regs", &[]),
+];
 
 /// `ivisnav synth`: runs Yosys and prints [`format_table`], or with
 /// `--check-only` [`format_structure`]. Exit 0; 4 ([`Exit::Structure`])
 /// when the check found a latch or a combinational loop; 1 when Yosys could
 /// not run or its log not be parsed.
 pub fn command(args: &SynthArgs) -> ExitCode {
+    if args.timing {
+        return timing_command(args);
+    }
     let opts = SynthOptions {
         top: args.top.clone(),
         params: args
@@ -265,5 +295,59 @@ pub fn command(args: &SynthArgs) -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => fail(e),
+    }
+}
+
+/// `ivisnav synth --timing [--blocks]`: the estimate of the top, or of
+/// every block, against the budget. Exit 0; 6 ([`Exit::OverBudget`]) when
+/// one is over it; 1 when Yosys could not run.
+fn timing_command(args: &SynthArgs) -> ExitCode {
+    if !(args.budget_ns.is_finite() && args.budget_ns > 0.0) {
+        return fail(format!(
+            "--budget-ns {}: expected a positive number of ns",
+            args.budget_ns
+        ));
+    }
+    let budget_ps = (args.budget_ns * 1000.0).round() as u32;
+    let tops: Vec<(String, Vec<(String, String)>)> = if args.blocks {
+        TIMING_BLOCKS
+            .iter()
+            .map(|(t, p)| {
+                (
+                    t.to_string(),
+                    p.iter()
+                        .map(|(k, v)| (k.to_string(), v.to_string()))
+                        .collect(),
+                )
+            })
+            .collect()
+    } else {
+        let params = args
+            .n
+            .map(|n| vec![("N".to_string(), n.to_string())])
+            .unwrap_or_default();
+        vec![(args.top.clone(), params)]
+    };
+    let mut over = false;
+    for (top, params) in tops {
+        let opts = SynthOptions {
+            top,
+            params,
+            rtl_root: args.rtl.clone(),
+            log: args.log.clone(),
+            ..SynthOptions::default()
+        };
+        match run_timing(&opts, budget_ps) {
+            Ok(r) => {
+                over |= !r.within_budget();
+                print!("{}", format_timing(&r));
+            }
+            Err(e) => return fail(e),
+        }
+    }
+    if over {
+        ExitCode::from(Exit::OverBudget)
+    } else {
+        ExitCode::SUCCESS
     }
 }

@@ -95,12 +95,26 @@ pub fn rtl_sources(rtl_root: &Path) -> Result<Vec<PathBuf>, SynthError> {
 /// Yosys 0.23 cannot re-elaborate the top with new values. An unknown
 /// parameter name is a Yosys error.
 pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, SynthError> {
+    check_top_and_params(opts)?;
+    let mut s = String::new();
+    let files = source_list(sources)?;
+    let _ = writeln!(s, "read_verilog -sv -Icore -Ifp{files}");
+    yosys_script_tail(opts, s)
+}
+
+/// Checks the top's and the parameters' names and values that a script
+/// interpolates.
+pub(super) fn check_top_and_params(opts: &SynthOptions) -> Result<(), SynthError> {
     check_ident("top module", &opts.top)?;
     for (k, v) in &opts.params {
         check_ident("parameter name", k)?;
         check_value(v)?;
     }
-    let mut s = String::new();
+    Ok(())
+}
+
+/// The sources as a script argument list (` a.v b.v`), each checked.
+pub(super) fn source_list(sources: &[PathBuf]) -> Result<String, SynthError> {
     let mut files = String::new();
     for f in sources {
         let f = f.to_str().ok_or_else(|| SynthError::BadArgument {
@@ -118,7 +132,10 @@ pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, 
         files.push(' ');
         files.push_str(f);
     }
-    let _ = writeln!(s, "read_verilog -sv -Icore -Ifp{files}");
+    Ok(files)
+}
+
+fn yosys_script_tail(opts: &SynthOptions, mut s: String) -> Result<String, SynthError> {
     if !opts.params.is_empty() {
         let sets: Vec<String> = opts
             .params
@@ -153,6 +170,13 @@ pub fn yosys_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String, 
 pub fn run_yosys(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
     let sources = rtl_sources(&opts.rtl_root)?;
     let script = yosys_script(opts, &sources)?;
+    let log = run_script(opts, &script)?;
+    parse_log(&opts.top, &opts.params, &log)
+}
+
+/// Runs a Yosys `script` in `opts.rtl_root` and returns its log (kept at
+/// `opts.log` too, also when Yosys fails).
+pub(super) fn run_script(opts: &SynthOptions, script: &str) -> Result<String, SynthError> {
     let script_file = tempfile::Builder::new()
         .prefix("ivisnav-synth-")
         .suffix(".ys")
@@ -161,7 +185,7 @@ pub fn run_yosys(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
             path: std::env::temp_dir(),
             source,
         })?;
-    std::fs::write(script_file.path(), &script).map_err(|source| SynthError::Io {
+    std::fs::write(script_file.path(), script).map_err(|source| SynthError::Io {
         path: script_file.path().to_path_buf(),
         source,
     })?;
@@ -197,7 +221,7 @@ pub fn run_yosys(opts: &SynthOptions) -> Result<SynthReport, SynthError> {
             tail: failure_tail(&log),
         });
     }
-    parse_log(&opts.top, &opts.params, &log)
+    Ok(log)
 }
 
 /// What to show of a failed tool's log: its ERROR lines, or else its last
