@@ -59,6 +59,24 @@ pub fn cache_root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(env!("IVISNAV_DEFAULT_CACHE")))
 }
 
+/// Extra make variables for the C++ compile, from `IVISNAV_CXX_OPT`
+/// (space-separated `NAME=value` words, a value may not contain spaces:
+/// `OPT_FAST=-O3`), after the top's own; for speed studies
+/// (docs/architecture.md, "Simulation speed"). Part of the key.
+pub fn extra_cxx_opt() -> Vec<String> {
+    std::env::var("IVISNAV_CXX_OPT")
+        .map(|v| v.split_whitespace().map(str::to_string).collect())
+        .unwrap_or_default()
+}
+
+/// Extra Verilator flags, from `IVISNAV_VERILATOR_FLAGS` (space-separated:
+/// `--threads 2`), after the top's own; for speed studies. Part of the key.
+pub fn extra_verilator_flags() -> Vec<String> {
+    std::env::var("IVISNAV_VERILATOR_FLAGS")
+        .map(|v| v.split_whitespace().map(str::to_string).collect())
+        .unwrap_or_default()
+}
+
 /// The Verilator binary (`VERILATOR`, else `verilator` on the PATH).
 pub fn verilator() -> String {
     std::env::var("VERILATOR").unwrap_or_else(|_| "verilator".to_string())
@@ -111,7 +129,12 @@ fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
     for f in top.flags {
         h.bytes(f.as_bytes());
     }
-    for v in &release.make_vars {
+    for v in release
+        .make_vars
+        .iter()
+        .chain(&extra_cxx_opt())
+        .chain(&extra_verilator_flags())
+    {
         h.bytes(v.as_bytes());
     }
     h
@@ -336,7 +359,10 @@ fn build(
     for (k, v) in top.params {
         cmd.arg(format!("-G{k}={v}"));
     }
-    cmd.args(top.flags).arg(top.file).arg(&shim);
+    cmd.args(top.flags)
+        .args(extra_verilator_flags())
+        .arg(top.file)
+        .arg(&shim);
     run(top, "verilator", &mut cmd, &log)?;
     restore_times(&obj, &before);
 
@@ -376,6 +402,7 @@ fn build(
                 .map_err(|m| build_err(top.name, m))?
                 .make_vars,
         )
+        .args(extra_cxx_opt())
         .arg(&so)
         .env_remove("MAKEFLAGS")
         .env_remove("MFLAGS");

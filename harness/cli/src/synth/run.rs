@@ -135,15 +135,22 @@ pub(super) fn source_list(sources: &[PathBuf]) -> Result<String, SynthError> {
     Ok(files)
 }
 
-fn yosys_script_tail(opts: &SynthOptions, mut s: String) -> Result<String, SynthError> {
-    if !opts.params.is_empty() {
-        let sets: Vec<String> = opts
-            .params
-            .iter()
-            .map(|(k, v)| format!("-set {k} {v}"))
-            .collect();
-        let _ = writeln!(s, "chparam {} {}", sets.join(" "), opts.top);
+/// The `chparam` line for the top's parameters (none when there are none):
+/// right after `read_verilog`, before any `hierarchy`.
+pub(super) fn chparam_line(opts: &SynthOptions) -> String {
+    if opts.params.is_empty() {
+        return String::new();
     }
+    let sets: Vec<String> = opts
+        .params
+        .iter()
+        .map(|(k, v)| format!("-set {k} {v}"))
+        .collect();
+    format!("chparam {} {}\n", sets.join(" "), opts.top)
+}
+
+fn yosys_script_tail(opts: &SynthOptions, mut s: String) -> Result<String, SynthError> {
+    s.push_str(&chparam_line(opts));
     let run = if opts.structure_only {
         " -run begin:coarse"
     } else {

@@ -14,7 +14,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use super::run::{check_top_and_params, run_script, source_list};
+use super::run::{check_top_and_params, chparam_line, run_script, source_list};
 use super::{SynthError, SynthOptions, MARK_END};
 
 /// The logic budget at 100 MHz: half the period, the other half left for
@@ -126,14 +126,7 @@ pub fn timing_script(opts: &SynthOptions, sources: &[PathBuf]) -> Result<String,
     check_top_and_params(opts)?;
     let mut s = String::new();
     let _ = writeln!(s, "read_verilog -sv -Icore -Ifp{}", source_list(sources)?);
-    if !opts.params.is_empty() {
-        let sets: Vec<String> = opts
-            .params
-            .iter()
-            .map(|(k, v)| format!("-set {k} {v}"))
-            .collect();
-        let _ = writeln!(s, "chparam {} {}", sets.join(" "), opts.top);
-    }
+    s.push_str(&chparam_line(opts));
     let _ = writeln!(
         s,
         "synth_xilinx -family xc7 -flatten -noiopad -abc9 -top {}",
