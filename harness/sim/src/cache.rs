@@ -60,12 +60,18 @@ pub fn cache_root() -> PathBuf {
 }
 
 /// Extra make variables for the C++ compile, from `IVISNAV_CXX_OPT`
-/// (space-separated `NAME=value` words, a value may not contain spaces:
-/// `OPT_FAST=-O3`), after the top's own; for speed studies
+/// (`NAME=value` assignments separated by `;`, a value may hold spaces:
+/// `OPT_FAST=-O3 -march=native`), after the top's own; for speed studies
 /// (docs/architecture.md, "Simulation speed"). Part of the key.
 pub fn extra_cxx_opt() -> Vec<String> {
     std::env::var("IVISNAV_CXX_OPT")
-        .map(|v| v.split_whitespace().map(str::to_string).collect())
+        .map(|v| {
+            v.split(';')
+                .map(str::trim)
+                .filter(|a| !a.is_empty())
+                .map(str::to_string)
+                .collect()
+        })
         .unwrap_or_default()
 }
 
@@ -389,20 +395,40 @@ fn build(
     let ports_h = dir.join("ports_gen.h");
     write_if_changed(&ports_h, &gen).map_err(|e| io("write", &ports_h, e))?;
 
-    // 3. compile and link, all cores
+    // 3. compile and link, all cores. make knows files, not variables: when
+    // the make variables differ from the last build's (the top's C++
+    // optimization, the release's overrides, IVISNAV_CXX_OPT), every object
+    // is removed first, so that all of them are compiled with the new ones
+    let release = Release::get().map_err(|m| build_err(top.name, m))?;
+    let make_vars: Vec<String> = top
+        .cxx_opt
+        .iter()
+        .map(|v| v.to_string())
+        .chain(release.make_vars.iter().cloned())
+        .chain(extra_cxx_opt())
+        .collect();
+    let vars_file = obj.join("make_vars");
+    let vars_text = make_vars.join("\n");
+    if fs::read_to_string(&vars_file).ok().as_deref() != Some(vars_text.as_str()) {
+        if let Ok(entries) = fs::read_dir(&obj) {
+            for e in entries.flatten() {
+                let p = e.path();
+                if p.extension()
+                    .is_some_and(|x| x == "o" || x == "a" || x == "so")
+                {
+                    fs::remove_file(&p).map_err(|e| io("remove", &p, e))?;
+                }
+            }
+        }
+        fs::write(&vars_file, &vars_text).map_err(|e| io("write", &vars_file, e))?;
+    }
     let jobs = std::thread::available_parallelism().map_or(2, |n| n.get());
     let mut make = Command::new("make");
     make.current_dir(&obj)
         .arg("-f")
         .arg(format!("{prefix}.mk"))
         .arg(format!("-j{jobs}"))
-        .args(top.cxx_opt)
-        .args(
-            &Release::get()
-                .map_err(|m| build_err(top.name, m))?
-                .make_vars,
-        )
-        .args(extra_cxx_opt())
+        .args(&make_vars)
         .arg(&so)
         .env_remove("MAKEFLAGS")
         .env_remove("MFLAGS");

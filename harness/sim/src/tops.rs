@@ -27,9 +27,12 @@ pub struct Top {
     pub cxx_opt: &'static [&'static str],
 }
 
-/// For tops that simulate many cycles: the fastest simulation (the
-/// defaults of verilated.mk are -Os).
-pub const CXX_SIM: &[&str] = &["OPT_FAST=-O2", "OPT_GLOBAL=-O2", "OPT_SLOW=-O1"];
+/// For tops that simulate many cycles: the fastest simulation measured
+/// (the defaults of verilated.mk are -Os). -O3 on the evaluation code gave
+/// 1636 solves/s through the full top against 1372 at -O2, and 4170 against
+/// 3220 for the datapath; `-march=native` and `--threads 2` were slower
+/// (docs/architecture.md, "Simulation speed").
+pub const CXX_SIM: &[&str] = &["OPT_FAST=-O3", "OPT_GLOBAL=-O2", "OPT_SLOW=-O1"];
 
 /// For a top whose C++ is large and whose runs are short: the coverage
 /// build is 25 MB of C++; at -O1 it compiles in 60 s instead of about 170 s
