@@ -591,7 +591,7 @@ fn timing_of_the_fp_units_is_within_the_budget() {
     assert_eq!(reports.len(), 5);
     for (top, r) in reports {
         assert!(
-            r.within_budget() && r.over_budget == (0, 0),
+            r.within_budget() && r.over_budget == (0.0, 0.0),
             "{top}: {} ps over the {} ps budget, through {:?} ({:?})",
             r.worst_ps,
             r.budget_ps,

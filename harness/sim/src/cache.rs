@@ -135,13 +135,18 @@ fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
     for f in top.flags {
         h.bytes(f.as_bytes());
     }
-    for v in release
-        .make_vars
-        .iter()
-        .chain(&extra_cxx_opt())
-        .chain(&extra_verilator_flags())
-    {
-        h.bytes(v.as_bytes());
+    // each list tagged and counted, so that no word can move from one to
+    // the next without changing the key
+    for (tag, list) in [
+        ("make_vars", release.make_vars.clone()),
+        ("cxx_opt", extra_cxx_opt()),
+        ("verilator_flags", extra_verilator_flags()),
+    ] {
+        h.bytes(tag.as_bytes())
+            .bytes(&(list.len() as u64).to_le_bytes());
+        for v in &list {
+            h.bytes(v.as_bytes()).bytes(&[0]);
+        }
     }
     h
 }
@@ -413,8 +418,10 @@ fn build(
         if let Ok(entries) = fs::read_dir(&obj) {
             for e in entries.flatten() {
                 let p = e.path();
+                // objects, archives, the library, and precompiled headers
+                // (built with OPT_FAST too, and not rebuilt by make for it)
                 if p.extension()
-                    .is_some_and(|x| x == "o" || x == "a" || x == "so")
+                    .is_some_and(|x| x == "o" || x == "a" || x == "so" || x == "gch")
                 {
                     fs::remove_file(&p).map_err(|e| io("remove", &p, e))?;
                 }

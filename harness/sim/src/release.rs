@@ -146,7 +146,7 @@ impl Release {
     /// Checks what a traced build needs on this machine: with
     /// [`Release::fst_needs_lz4`], that `lz4.h` compiles.
     pub fn check_trace(&self) -> Result<(), String> {
-        if !self.fst_needs_lz4 || header_compiles("lz4.h") {
+        if !self.fst_needs_lz4 || lz4_compiles() {
             return Ok(());
         }
         Err(format!(
@@ -162,9 +162,10 @@ impl Release {
     }
 }
 
-/// Whether `#include <name>` compiles with the C++ compiler (`CXX`, else
-/// `g++`), asked once per process and header.
-fn header_compiles(name: &str) -> bool {
+/// Whether `#include <lz4.h>` compiles with the C++ compiler (`CXX`, else
+/// `g++`), asked once per process.
+fn lz4_compiles() -> bool {
+    let name = "lz4.h";
     static LZ4: OnceLock<bool> = OnceLock::new();
     let probe = || {
         let cxx = std::env::var("CXX").unwrap_or_else(|_| "g++".to_string());

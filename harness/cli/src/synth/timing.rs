@@ -5,8 +5,10 @@
 //! It gives the latest arrival time of any endpoint (in ps, from the clock
 //! input through the BUFG and a register's clock-to-output, then the
 //! logic), the path to it named at the RTL level (the source lines and the
-//! RTL signals its cells and nets come from), and how many endpoints
-//! arrive after the budget ([`LOGIC_BUDGET_PS`]). It is an estimate and
+//! RTL signals its cells and nets come from), and the share of endpoints
+//! that arrive after the budget ([`LOGIC_BUDGET_PS`]), read from `sta`'s
+//! arrival histogram (its bars are scaled to 60 marks for the fullest
+//! bucket, so they give shares, not counts). It is an estimate and
 //! not a sign-off: cell delays from Yosys's Xilinx models, no routing, no
 //! placement, no setup time. On 7-series parts routing commonly adds as much
 //! again as the logic, so the budget is half the 10 ns period.
@@ -32,7 +34,8 @@ pub struct Step {
     pub cell: String,
     /// Its type and the arc taken (`CARRY4.CI->O`, `DSP48E1.CLK->P`).
     pub arc: String,
-    /// The net it drives (or, at the start, the net it is driven from).
+    /// The net on the arc's input pin (for a register's clock-to-output
+    /// step, the clock).
     pub net: String,
 }
 
@@ -45,9 +48,10 @@ pub struct TimingReport {
     pub worst_ps: u32,
     /// The path to it, endpoint first.
     pub path: Vec<Step>,
-    /// Endpoints that arrive after the budget: at least, at most (from
-    /// Yosys's arrival histogram, whose buckets straddle the budget).
-    pub over_budget: (u32, u32),
+    /// The share of endpoints that arrive after the budget, at least and
+    /// at most (from the arrival histogram: a bucket that straddles the
+    /// budget counts only for the upper end).
+    pub over_budget: (f64, f64),
     /// The budget, ps.
     pub budget_ps: u32,
 }
@@ -205,19 +209,14 @@ pub fn parse_sta(top: &str, log: &str, budget_ps: u32) -> Result<TimingReport, S
     })
 }
 
-/// Endpoints after `budget_ps` from the arrival histogram: (at least, at
-/// most). A bucket `(hi, lo]` wholly above the budget counts for both, one
-/// that straddles it for the upper bound only; `*` is `legend` endpoints
-/// and a trailing `+` less than that many more.
-pub fn parse_histogram(section: &str, budget_ps: u32) -> (u32, u32) {
-    let legend: u32 = section
-        .lines()
-        .find_map(|l| {
-            let r = l.trim().strip_prefix("legend: * represents ")?;
-            r.split_whitespace().next()?.parse().ok()
-        })
-        .unwrap_or(1);
-    let (mut lo_count, mut hi_count) = (0u32, 0u32);
+/// The share of endpoints after `budget_ps` from the arrival histogram:
+/// (at least, at most). Its buckets `(hi, lo]` hold arrivals above `lo` up
+/// to `hi`, their bars scaled so that the fullest has 60 marks (`*`, and a
+/// `+` for a remainder), so a bucket's share is its marks over all marks
+/// (a `+` counted as half a mark). A bucket with `lo >= budget_ps` is over
+/// it; one with `lo < budget_ps < hi` counts for the upper end only.
+pub fn parse_histogram(section: &str, budget_ps: u32) -> (f64, f64) {
+    let (mut over, mut straddle, mut all) = (0.0f64, 0.0f64, 0.0f64);
     for l in section.lines() {
         let t = l.trim();
         let Some(body) = t.strip_prefix('(') else {
@@ -232,17 +231,19 @@ pub fn parse_histogram(section: &str, budget_ps: u32) -> (u32, u32) {
         let (Ok(hi), Ok(lo)) = (hi.trim().parse::<u32>(), lo.trim().parse::<u32>()) else {
             continue;
         };
-        let stars = bars.chars().filter(|c| *c == '*').count() as u32;
-        let plus = u32::from(bars.contains('+'));
-        let (min, max) = (stars * legend, stars * legend + plus * (legend - 1));
+        let marks = bars.chars().filter(|c| *c == '*').count() as f64
+            + if bars.contains('+') { 0.5 } else { 0.0 };
+        all += marks;
         if lo >= budget_ps {
-            lo_count += min;
-            hi_count += max;
+            over += marks;
         } else if hi > budget_ps {
-            hi_count += max;
+            straddle += marks;
         }
     }
-    (lo_count, hi_count)
+    if all == 0.0 {
+        return (0.0, 0.0);
+    }
+    (over / all, (over + straddle) / all)
 }
 
 /// The estimate as text.
@@ -263,9 +264,14 @@ pub fn format_timing(r: &TimingReport) -> String {
     );
     let (lo, hi) = r.over_budget;
     if lo == hi {
-        let _ = writeln!(t, "endpoints over the budget: {lo}");
+        let _ = writeln!(t, "share of endpoints over the budget: {:.1} %", 100.0 * lo);
     } else {
-        let _ = writeln!(t, "endpoints over the budget: {lo} to {hi}");
+        let _ = writeln!(
+            t,
+            "share of endpoints over the budget: {:.1} % to {:.1} %",
+            100.0 * lo,
+            100.0 * hi
+        );
     }
     let _ = writeln!(t, "path, RTL source lines: {}", r.source_lines().join(", "));
     let _ = writeln!(t, "path, RTL signals: {}", r.signals().join(", "));
@@ -305,18 +311,24 @@ Arrival histogram:\n legend: * represents 1 endpoint(s)\n         + represents [
         assert_eq!(r.source_lines(), ["core/mac_pe.v:57"]);
         // the clock tree is not a signal of the path
         assert!(r.signals().is_empty(), "{:?}", r.signals());
-        assert_eq!(r.over_budget, (5, 5));
+        // 2.5 + 3.5 of 12.5 marks over 5000 ps; the 4900 budget straddles
+        // the (5000, 4800] bucket
+        assert_eq!(r.over_budget, (6.0 / 12.5, 6.0 / 12.5));
         assert!(!r.within_budget());
         assert_eq!(
             parse_sta("mac_pe", LOG, 4900).expect("parsed").over_budget,
-            (5, 6)
+            (6.0 / 12.5, 7.5 / 12.5)
         );
         assert!(parse_sta("other", LOG, 5000).is_err());
     }
 
     #[test]
-    fn legends_above_one_give_a_range() {
-        let h = " legend: * represents 4 endpoint(s)\n(  9000,   6000] |**+\n";
-        assert_eq!(parse_histogram(h, 5000), (8, 11));
+    fn shares_do_not_depend_on_the_scale() {
+        let h =
+            " legend: * represents 4 endpoint(s)\n(  9000,   6000] |**+\n(  6000,   0] |******\n";
+        // the second bucket straddles 5000 ps
+        assert_eq!(parse_histogram(h, 5000), (2.5 / 8.5, 1.0));
+        assert_eq!(parse_histogram(h, 7000), (0.0, 2.5 / 8.5));
+        assert_eq!(parse_histogram("", 5000), (0.0, 0.0));
     }
 }

@@ -347,11 +347,13 @@ impl<B: RegisterBus> Estimator<B> {
         // P refined on the processor side (Newton-Schulz against A in f64),
         // with its a-posteriori bound; x's test below uses it
         let (p_reg, rho) = refine_covariance(e, &p_core);
-        est.p_bound = rho / (1.0 - rho);
         est.p = Matrix6::from_fn(|i, j| {
             quantize::scale2(p_reg[(i, j)], s.w_exp + s.col_exp[i] + s.col_exp[j])
         });
         est.sigma = est.p.diagonal().map(f64::sqrt);
+        // the bound is the SI matrix's: rho of register coordinates does
+        // not carry over (I - A P is D^-1 (I - A' P') D)
+        est.p_bound = covariance_residual(p, &est.p).map_or(f64::INFINITY, |r| r / (1.0 - r));
         let mut x_reg = Vector6::from_fn(|j, _| f64::from(f32::from_bits(est.raw.out.x[j])));
         // the covariance of x' is P' 2^(w + 2u) (docs/numerics.md,
         // "Refinement"): error_in_sigmas with P', then that factor's root
@@ -364,14 +366,20 @@ impl<B: RegisterBus> Estimator<B> {
                 half
             }
         };
-        let mut bound = sigma_scale(error_in_sigmas(e, &x_reg, &p_reg));
+        // with a P that is not contractive against A there is no bound: the
+        // estimate goes to the fallback (NaN is not precise)
+        let mut bound = if rho < 1.0 {
+            sigma_scale(error_in_sigmas(e, &x_reg, &p_reg))
+        } else {
+            f64::NAN
+        };
         // NaN is not precise
         let tol = self.sigma_tol;
         let precise = |b: f64| b <= tol;
-        while !precise(bound) && est.core_runs < MAX_CORE_RUNS {
+        while !precise(bound) && rho < 1.0 && est.core_runs < MAX_CORE_RUNS {
             let r = &e.y - &e.h * nalgebra::DVector::from_column_slice(x_reg.as_slice());
             let rmax = r.iter().map(|v| v.abs()).fold(0.0, f64::max);
-            if rmax.is_nan() || rmax <= 0.0 {
+            if r.iter().any(|v| !v.is_finite()) || rmax <= 0.0 {
                 break;
             }
             let u2 = quantize::unit_exponent(rmax);
@@ -490,7 +498,14 @@ pub fn error_in_sigmas(p: &Problem, x: &Vector6<f64>, pm: &Matrix6<f64>) -> f64 
     let r = &p.y - &p.h * nalgebra::DVector::from_column_slice(x.as_slice());
     let g = p.h.transpose() * (&p.w * r);
     let g = Vector6::from_column_slice(g.as_slice());
-    (g.transpose() * pm * g)[(0, 0)].max(0.0).sqrt()
+    let q = (g.transpose() * pm * g)[(0, 0)];
+    // NaN (a non-finite P or x) and a negative form (P not positive
+    // definite) give no bound: NaN, which no test takes as precise
+    if q >= 0.0 {
+        q.sqrt()
+    } else {
+        f64::NAN
+    }
 }
 
 /// `rho = |I - A P|_F`, with `A = H^T W H` of `p` formed in f64, when it
