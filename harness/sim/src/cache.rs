@@ -126,7 +126,7 @@ fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
         .bytes(top.module.as_bytes())
         .bytes(top.file.as_bytes())
         .bytes(&[u8::from(traced)]);
-    for f in VERILATOR_FLAGS.iter().chain(top.cxx_opt).chain(RTL_DIRS) {
+    for f in VERILATOR_FLAGS.iter().chain(RTL_DIRS) {
         h.bytes(f.as_bytes());
     }
     for (k, v) in top.params {
@@ -138,8 +138,7 @@ fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
     // each list tagged and counted, so that no word can move from one to
     // the next without changing the key
     for (tag, list) in [
-        ("make_vars", release.make_vars.clone()),
-        ("cxx_opt", extra_cxx_opt()),
+        ("make_vars", make_vars(top, release)),
         ("verilator_flags", extra_verilator_flags()),
     ] {
         h.bytes(tag.as_bytes())
@@ -149,6 +148,17 @@ fn config_hash(top: &Top, traced: bool, release: &Release) -> Fnv {
         }
     }
     h
+}
+
+/// The make variables of a top's compile: its C++ optimization, the
+/// release's overrides, then `IVISNAV_CXX_OPT`.
+fn make_vars(top: &Top, release: &Release) -> Vec<String> {
+    top.cxx_opt
+        .iter()
+        .map(|v| v.to_string())
+        .chain(release.make_vars.iter().cloned())
+        .chain(extra_cxx_opt())
+        .collect()
 }
 
 /// The key over the configuration and the current content of `deps`, or
@@ -405,13 +415,7 @@ fn build(
     // optimization, the release's overrides, IVISNAV_CXX_OPT), every object
     // is removed first, so that all of them are compiled with the new ones
     let release = Release::get().map_err(|m| build_err(top.name, m))?;
-    let make_vars: Vec<String> = top
-        .cxx_opt
-        .iter()
-        .map(|v| v.to_string())
-        .chain(release.make_vars.iter().cloned())
-        .chain(extra_cxx_opt())
-        .collect();
+    let make_vars = make_vars(top, release);
     let vars_file = obj.join("make_vars");
     let vars_text = make_vars.join("\n");
     if fs::read_to_string(&vars_file).ok().as_deref() != Some(vars_text.as_str()) {

@@ -513,8 +513,17 @@ pub fn error_in_sigmas(p: &Problem, x: &Vector6<f64>, pm: &Matrix6<f64>) -> f64 
 /// A^-1 (A P - I)` and `|A^-1|_2 <= |P|_2 / (1 - rho)`, `|P - A^-1|_2 <=
 /// rho / (1 - rho) |P|_2` (the Frobenius norm bounds the spectral one).
 pub fn covariance_residual(p: &Problem, pm: &Matrix6<f64>) -> Option<f64> {
+    residual_norm(&normal_matrix(p), pm)
+}
+
+/// `A = H^T W H` of `p` in f64, symmetrised.
+fn normal_matrix(p: &Problem) -> Matrix6<f64> {
     let a = p.h.transpose() * &p.w * &p.h;
-    let a = Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)]))
+}
+
+/// `|I - A P|_F` when below 1 (see [`covariance_residual`]).
+fn residual_norm(a: &Matrix6<f64>, pm: &Matrix6<f64>) -> Option<f64> {
     let rho = (Matrix6::identity() - a * pm).norm();
     (rho < 1.0).then_some(rho)
 }
@@ -526,11 +535,10 @@ pub fn covariance_residual(p: &Problem, pm: &Matrix6<f64>) -> Option<f64> {
 /// `rho = |I - A P|_F` (1 or more when the core's P was not contractive:
 /// then P is the core's, unrefined).
 fn refine_covariance(e: &Problem, p_core: &Matrix6<f64>) -> (Matrix6<f64>, f64) {
-    let Some(mut rho) = covariance_residual(e, p_core) else {
+    let a = normal_matrix(e);
+    let Some(mut rho) = residual_norm(&a, p_core) else {
         return (*p_core, f64::INFINITY);
     };
-    let a = e.h.transpose() * &e.w * &e.h;
-    let a = Matrix6::from_fn(|i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
     let mut pm = *p_core;
     for _ in 0..8 {
         if rho < 1e-12 {
@@ -538,7 +546,7 @@ fn refine_covariance(e: &Problem, p_core: &Matrix6<f64>) -> (Matrix6<f64>, f64) 
         }
         let next = pm + pm * (Matrix6::identity() - a * pm);
         let next = Matrix6::from_fn(|i, j| 0.5 * (next[(i, j)] + next[(j, i)]));
-        match covariance_residual(e, &next) {
+        match residual_norm(&a, &next) {
             Some(r) if r < rho => {
                 pm = next;
                 rho = r;
