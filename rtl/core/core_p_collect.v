@@ -79,19 +79,28 @@ module core_p_collect #(
     // ==================================================================
     // Collection: the three ports' writes into REG_P .. REG_P + 20
     // ==================================================================
-    wire [5:0] m_k  = i_wm_addr - REG_P;
-    wire [5:0] n_k  = i_wn_addr - REG_P;
-    wire [5:0] o_k  = i_wo_addr - REG_P;
-    wire       m_p  = i_e_busy && i_wm_en && (i_wm_addr >= REG_P) && (m_k < 6'd21);
-    wire       n_p  = i_e_busy && i_wn_en && (i_wn_addr >= REG_P) && (n_k < 6'd21);
-    wire       o_p  = i_e_busy && i_wo_en && (i_wo_addr >= REG_P) && (o_k < 6'd21);
-    wire [7:0] m_e  = m_p ? i_wm_data[30:23] : 8'd0;
-    wire [7:0] n_e  = n_p ? i_wn_data[30:23] : 8'd0;
-    wire [7:0] o_e  = o_p ? i_wo_data[30:23] : 8'd0;
-    wire [7:0] mn_e = (m_e >= n_e) ? m_e : n_e;
-    wire [7:0] w_e  = (mn_e >= o_e) ? mn_e : o_e;   // the largest of this edge's three
+    // An address is one of P's when its bit in IN_P is set: a lookup of
+    // six address bits (one LUT6), not a subtract and a compare in
+    // series. (These and the E_max update below are on the path from the
+    // engine's write ports, which start in shift-register LUTs.) P's
+    // entries fit the engine's 64 registers: REG_P + 21 <= 64.
+    localparam [63:0] IN_P = ((64'd1 << 21) - 64'd1) << REG_P;
+    wire       m_p  = i_e_busy && i_wm_en && IN_P[i_wm_addr];
+    wire       n_p  = i_e_busy && i_wn_en && IN_P[i_wn_addr];
+    wire       o_p  = i_e_busy && i_wo_en && IN_P[i_wo_addr];
+    wire [7:0] m_e  = i_wm_data[30:23];
+    wire [7:0] n_e  = i_wn_data[30:23];
+    wire [7:0] o_e  = i_wo_data[30:23];
     reg  [7:0] emax;
     assign o_nonfinite = (emax == 8'hFF);
+
+    // E_max <= max(E_max, this edge's exponents): each port's exponent
+    // compared with E_max and with the other ports' at once, then one
+    // select (ties go to the first port; equal values either way)
+    wire m_ge_n = (m_e >= n_e), m_ge_o = (m_e >= o_e), n_ge_o = (n_e >= o_e);
+    wire take_m = m_p && (m_e > emax) && (!n_p || m_ge_n) && (!o_p || m_ge_o);
+    wire take_n = n_p && (n_e > emax) && (!m_p || !m_ge_n) && (!o_p || n_ge_o);
+    wire take_o = o_p && (o_e > emax) && (!m_p || !m_ge_o) && (!n_p || !n_ge_o);
     wire signed [9:0] q_p_next = $signed(10'd172 - {2'b00, emax}) >>> 3;
 
     integer k;
@@ -100,9 +109,9 @@ module core_p_collect #(
             o_p_flat <= {21*32{1'b0}};
         end else begin
             for (k = 0; k < 21; k = k + 1) begin
-                if (m_p && m_k == k[5:0]) o_p_flat[k*32 +: 32] <= i_wm_data;
-                if (n_p && n_k == k[5:0]) o_p_flat[k*32 +: 32] <= i_wn_data;
-                if (o_p && o_k == k[5:0]) o_p_flat[k*32 +: 32] <= i_wo_data;
+                if (m_p && i_wm_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wm_data;
+                if (n_p && i_wn_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wn_data;
+                if (o_p && i_wo_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wo_data;
             end
             if (i_zero)
                 o_p_flat <= {21*32{1'b0}};
@@ -187,8 +196,12 @@ module core_p_collect #(
             run  <= 1'b0;
         end else begin
             cv_v <= 1'b0;
-            if (i_e_busy && w_e > emax)
-                emax <= w_e;
+            if (take_m)
+                emax <= m_e;
+            else if (take_n)
+                emax <= n_e;
+            else if (take_o)
+                emax <= o_e;
             if (go0)
                 o_q_p <= q_p_next;
             if (issue) begin

@@ -90,12 +90,21 @@ module fp32_mul (
     wire        n_grd  = hi ? s2_prod[23]    : s2_prod[22];
     wire        n_stk  = hi ? (|s2_prod[22:0]) : (|s2_prod[21:0]);
     wire [9:0]  n_exp  = hi ? (s2_exp + 10'd1) : s2_exp;
+    wire [9:0]  n_exp1 = hi ? (s2_exp + 10'd2) : (s2_exp + 10'd1);  // n_exp + 1
     wire        rnd_up = n_grd & (n_stk | n_sig[0]);
     wire [24:0] r_sig  = {1'b0, n_sig} + {24'd0, rnd_up};
-    wire [9:0]  r_exp  = r_sig[24] ? (n_exp + 10'd1) : n_exp;
-    wire [22:0] r_frac = r_sig[24] ? r_sig[23:1] : r_sig[22:0];
-    wire        r_tiny = r_exp[9] || (r_exp == 10'd0);
-    wire        r_huge = !r_exp[9] && (r_exp >= 10'd255);
+    wire        r_cy   = r_sig[24];         // rounding carried into a new bit
+    wire [7:0]  r_exp  = r_cy ? n_exp1[7:0] : n_exp[7:0];  // packed when in range
+    wire [22:0] r_frac = r_cy ? r_sig[23:1] : r_sig[22:0];
+    // the range checks of both exponents, picked by the carry: one LUT
+    // after the rounding's carry chain, not a compare (the full top's
+    // timing estimate had this path at 5.02 ns)
+    wire        tiny0  = n_exp[9] || (n_exp == 10'd0);
+    wire        tiny1  = n_exp1[9] || (n_exp1 == 10'd0);
+    wire        huge0  = !n_exp[9] && (n_exp >= 10'd255);
+    wire        huge1  = !n_exp1[9] && (n_exp1 >= 10'd255);
+    wire        r_tiny = r_cy ? tiny1 : tiny0;
+    wire        r_huge = r_cy ? huge1 : huge0;
 
     reg  [31:0] s3_result;
     reg  [3:0]  s3_flags;
@@ -117,7 +126,7 @@ module fp32_mul (
             s3_result <= {s2_sign, 31'd0};
             s3_flags  <= FLAGS_UF;
         end else begin
-            s3_result <= {s2_sign, r_exp[7:0], r_frac};
+            s3_result <= {s2_sign, r_exp, r_frac};
             s3_flags  <= FLAGS_NONE;
         end
     end

@@ -268,14 +268,25 @@ fn prove_unit(source: &str, params: &[(&str, usize)]) -> Verdict {
 const LZC: &str = "rtl/common/lzc.v";
 const MAC_PE: &str = "rtl/core/mac_pe.v";
 
-/// `mac_pe`'s parameter sets: (AW, BW, ACCW). Square, and lopsided both
-/// ways. A product is at most 2^(AW + BW - 2) in magnitude, so each ACCW
-/// holds 2^(ACCW - AW - BW + 1) extreme products exactly; the proved
-/// property (the sum modulo 2^ACCW) holds for longer sums too.
-const MAC_SETS: [(usize, usize, usize); 3] = [(4, 4, 11), (3, 6, 10), (6, 2, 9)];
+/// `mac_pe`'s parameter sets: (AW, BW, ACCW, A_PIECE, B_PIECE). Square,
+/// and lopsided both ways. The first and last split both operands into
+/// pieces (2 x 2 partial products; the last has a top piece of b one bit
+/// wide); the middle one multiplies in one piece. In the first, a partial
+/// product is narrower than its row sum, so its sign extension counts. A
+/// product is at most 2^(AW + BW - 2) in magnitude, so each ACCW holds
+/// 2^(ACCW - AW - BW + 1) extreme products exactly; the proved property
+/// (the sum modulo 2^ACCW) holds for longer sums too.
+const MAC_SETS: [(usize, usize, usize, usize, usize); 3] =
+    [(4, 4, 11, 2, 2), (3, 6, 10, 24, 17), (6, 2, 9, 4, 1)];
 
-fn mac_params(set: (usize, usize, usize)) -> [(&'static str, usize); 3] {
-    [("AW", set.0), ("BW", set.1), ("ACCW", set.2)]
+fn mac_params(set: (usize, usize, usize, usize, usize)) -> [(&'static str, usize); 5] {
+    [
+        ("AW", set.0),
+        ("BW", set.1),
+        ("ACCW", set.2),
+        ("A_PIECE", set.3),
+        ("B_PIECE", set.4),
+    ]
 }
 
 /// The tree's count equals a scan from the MSB for every input: at the
@@ -349,19 +360,31 @@ fn assert_mac_caught(old: &str, new: &str) {
     assert_unit_caught(MAC_PE, &mac_params(MAC_SETS[0]), old, new);
 }
 
-/// Three broken copies: the product zero-extended instead of
-/// sign-extended, the valid one stage early, and a sum that ignores
-/// i_first (it adds to the previous sum).
+/// Five broken copies: a partial product zero-extended instead of
+/// sign-extended, the top piece of a taken as unsigned, the valid one
+/// stage early, a sum that ignores i_first (it adds to the previous sum),
+/// and a carry select that drops the lower part's carry.
 #[test]
 fn broken_mac_pes_are_caught() {
     assert_mac_caught(
-        "{{(ACCW-AW-BW){s2_p[AW+BW-1]}}, s2_p}",
-        "{{(ACCW-AW-BW){1'b0}}, s2_p}",
+        "x    = {{(WX-PPW){pp[PPW-1]}}, pp} << (EB * k);",
+        "x    = {{(WX-PPW){1'b0}}, pp} << (EB * k);",
     );
-    assert_mac_caught("o_valid <= s2_v && s2_last;", "o_valid <= s1_v && s1_last;");
     assert_mac_caught(
-        "o_acc <= s2_first ? p_ext : (o_acc + p_ext);",
-        "o_acc <= o_acc + p_ext;",
+        "{{(PAW-TA){s0_a[AW-1]}}, s0_a[AW-1 -: TA]}",
+        "{{(PAW-TA){1'b0}}, s0_a[AW-1 -: TA]}",
+    );
+    assert_mac_caught(
+        "o_valid                   <= s2_v && s2_last;",
+        "o_valid                   <= s1_v && s1_last;",
+    );
+    assert_mac_caught(
+        "o_acc <= accumulate(s2_first ? {ACCW{1'b0}} : o_acc, s2_row);",
+        "o_acc <= accumulate(o_acc, s2_row);",
+    );
+    assert_mac_caught(
+        "accumulate = {lo[LO] ? hi1 : hi0, lo[LO-1:0]};",
+        "accumulate = {hi0, lo[LO-1:0]};",
     );
 }
 

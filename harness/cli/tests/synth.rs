@@ -563,13 +563,13 @@ fn timing_of(top: &str, params: &[(&str, &str)]) -> ivisnav::synth::TimingReport
     r
 }
 
-/// The binary32 units, as the core instantiates them, each within the logic
-/// budget of 100 MHz (5 ns of cell delay, half the period; the estimate's
-/// terms: src/synth/timing.rs). The full top, the MAC array, the engine and
-/// the register file run in the nightly workflow (`ivisnav synth --timing
-/// --blocks`, about 3 minutes).
+/// The binary32 units and the MAC element, as the core instantiates them,
+/// each within the logic budget of 100 MHz (5 ns of cell delay, half the
+/// period; the estimate's terms: src/synth/timing.rs). The full top, the
+/// MAC array, the engine and the register file run in the nightly workflow
+/// (`ivisnav synth --timing --blocks`, about 3 minutes).
 #[test]
-fn timing_of_the_fp_units_is_within_the_budget() {
+fn timing_of_the_fp_units_and_the_mac_element_is_within_the_budget() {
     if !have_yosys() {
         eprintln!("yosys not installed: skipping");
         return;
@@ -579,7 +579,10 @@ fn timing_of_the_fp_units_is_within_the_budget() {
         let handles: Vec<_> = ivisnav::synth::TIMING_BLOCKS
             .iter()
             .filter(|(t, _)| {
-                t.starts_with("fp32_") || t.starts_with("fix2") || t.starts_with("fp2")
+                t.starts_with("fp32_")
+                    || t.starts_with("fix2")
+                    || t.starts_with("fp2")
+                    || *t == "mac_pe"
             })
             .map(|(top, params)| (*top, sc.spawn(move || timing_of(top, params))))
             .collect();
@@ -588,7 +591,7 @@ fn timing_of_the_fp_units_is_within_the_budget() {
             .map(|(top, h)| (top, h.join().expect("estimate thread")))
             .collect()
     });
-    assert_eq!(reports.len(), 5);
+    assert_eq!(reports.len(), 6);
     for (top, r) in reports {
         assert!(
             r.within_budget() && r.over_budget == (0.0, 0.0),
@@ -599,34 +602,4 @@ fn timing_of_the_fp_units_is_within_the_budget() {
             r.signals()
         );
     }
-}
-
-/// The MAC element is the one block over the budget today: its 96-bit
-/// product is split over several DSP48E1s whose partial products are summed
-/// in the fabric (two carry chains) before the product register, 7.06 ns.
-/// This records the measurement and where it is (the multiply of
-/// rtl/core/mac_pe.v, line 57); it fails once the element is pipelined,
-/// and then joins the within-budget test above (issue "Timing evidence").
-#[test]
-fn timing_of_mac_pe_is_over_the_budget_at_its_product() {
-    if !have_yosys() {
-        eprintln!("yosys not installed: skipping");
-        return;
-    }
-    let r = timing_of("mac_pe", &[]);
-    assert!(
-        !r.within_budget(),
-        "mac_pe is within the budget now: {} ps",
-        r.worst_ps
-    );
-    assert!(
-        r.source_lines().iter().any(|l| l == "core/mac_pe.v:57"),
-        "{:?}",
-        r.source_lines()
-    );
-    assert!(
-        r.path.iter().any(|s| s.arc.starts_with("DSP48E1")),
-        "{:?}",
-        r.path
-    );
 }

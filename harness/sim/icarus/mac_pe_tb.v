@@ -17,6 +17,8 @@ module mac_pe_tb;
     parameter integer ACCW = 100;   // accumulator width (>= AW + BW + log2(MAXT))
     parameter integer MAXT = 8;     // most terms in one sum
     parameter integer SEED = 1;     // $random seed
+    parameter integer A_PIECE = 24; // mac_pe's piece width of a
+    parameter integer B_PIECE = 17; // mac_pe's piece width of b
 
     localparam integer LATENCY = 4; // mac_pe's documented latency
     localparam integer NSUMS   = 3000;
@@ -29,7 +31,7 @@ module mac_pe_tb;
     wire                 o_valid;
     wire signed [ACCW-1:0] o_acc;
 
-    mac_pe #(.AW(AW), .BW(BW), .ACCW(ACCW)) dut (
+    mac_pe #(.AW(AW), .BW(BW), .ACCW(ACCW), .A_PIECE(A_PIECE), .B_PIECE(B_PIECE)) dut (
         .i_clk(clk), .i_reset(reset), .i_valid(valid), .i_first(first),
         .i_last(last), .i_a(a), .i_b(b), .o_valid(o_valid), .o_acc(o_acc));
 

@@ -161,16 +161,20 @@ fn mac_pe_across_parameter_sets() {
     if !have_iverilog() {
         return;
     }
-    // (AW, BW, ACCW, MAXT): the core's element (48 x 48 into 100 bits), an
-    // asymmetric one, the DSP48E1's native 25 x 18, and a single-term sum
-    // whose accumulator is exactly the product's width (the most negative
-    // squared is the largest product, 2^(AW+BW-2)); ACCW holds MAXT such
+    // (AW, BW, ACCW, MAXT, A_PIECE, B_PIECE): the core's element (48 x 48
+    // into 100 bits, 2 x 3 partial products), an asymmetric one, the
+    // DSP48E1's native 25 x 18 (pieces of 24 and 17 bits and a top piece
+    // of one bit each), a single-term sum whose accumulator is exactly the
+    // product's width (the most negative squared is the largest product,
+    // 2^(AW+BW-2)), and small pieces (4 x 3 of them, top pieces of 1 and 2
+    // bits) against an odd accumulator split; ACCW holds MAXT such
     // products: AW + BW + ceil(log2 MAXT) bits
-    for (aw, bw, accw, maxt, seed) in [
-        (48, 48, 100, 8, 1),
-        (32, 48, 83, 8, 2),
-        (25, 18, 46, 8, 3),
-        (8, 5, 13, 1, 4),
+    for (aw, bw, accw, maxt, pa, pb, seed) in [
+        (48, 48, 100, 8, 24, 17, 1),
+        (32, 48, 83, 8, 24, 17, 2),
+        (25, 18, 46, 8, 24, 17, 3),
+        (8, 5, 13, 1, 24, 17, 4),
+        (13, 8, 25, 8, 4, 3, 5),
     ] {
         let log = run_bench(
             "mac_pe_tb",
@@ -179,11 +183,13 @@ fn mac_pe_across_parameter_sets() {
                 ("BW", bw),
                 ("ACCW", accw),
                 ("MAXT", maxt),
+                ("A_PIECE", pa),
+                ("B_PIECE", pb),
                 ("SEED", seed),
             ],
         );
         eprintln!(
-            "mac_pe AW={aw} BW={bw} ACCW={accw} MAXT={maxt}: {}",
+            "mac_pe AW={aw} BW={bw} ACCW={accw} MAXT={maxt} pieces {pa} x {pb}: {}",
             log.trim()
         );
         assert!(
