@@ -20,6 +20,12 @@
 //! error, 3 a mismatch. The hidden `--inject-failure I` flips bit 0 of the
 //! adder's expected result for vector `I` (a self-test of that path).
 //!
+//! Every vector is also binned into the functional coverage's `fp` group
+//! ([`block_coverage`]: the operation, the operands' classes and signs, the
+//! result's class and the rounding); the summary prints the group's closure
+//! and `--out DIR` writes `coverage.json`, `coverage.txt` and
+//! `coverage.png` (`ivisnav coverage merge` adds shards and `fuzz` runs).
+//!
 //! The shard, the progress bar and the failure folder are the campaign
 //! layer shared with `ivisnav fuzz` ([`crate::campaign`]).
 
@@ -29,9 +35,14 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
+use std::collections::HashMap;
+
 use ivisnav_model::cases;
+use ivisnav_model::fixed;
+use ivisnav_model::fp32;
 use ivisnav_model::fpvec::FpStream;
-use ivisnav_sim::fpcheck::{self, FpBench, FpFailure, MAX_KEPT};
+use ivisnav_model::funcov::groups::{self, FpBins};
+use ivisnav_sim::fpcheck::{self, FpBench, FpFailure, Kind, MAX_KEPT};
 use ivisnav_sim::{Model, ModelOptions};
 
 use crate::campaign::{
@@ -58,7 +69,8 @@ pub struct FuzzFpArgs {
     /// Threads, each with its own Verilated fp_units_tb.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Write each failing block's mismatches to DIR/failures/fp-block-<b>.txt.
+    /// Write each failing block's mismatches to DIR/failures/fp-block-<b>.txt,
+    /// and the functional coverage to DIR/coverage.json, .txt and .png.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Random vectors per block (for tests; blocks are the unit of sharding).
@@ -127,8 +139,58 @@ impl Block {
 }
 
 enum Msg {
-    Done(Block, u64, u64, Vec<FpFailure>),
+    Done(Block, u64, u64, Vec<FpFailure>, HashMap<FpBins, u64>),
     Fatal(String),
+}
+
+/// The functional coverage of a block: each vector's operation on every
+/// unit kind of `fp_units_tb` (the adder, multiplier, divider and FMA once
+/// each, every converter format), binned as [`groups::FP`] with the bit-true
+/// model's results, tallied by bins. (The divider's and FMA's other
+/// configurations see the same operands.)
+pub fn block_coverage(block: &Block) -> HashMap<FpBins, u64> {
+    let mut t: HashMap<FpBins, u64> = HashMap::new();
+    let mut seen_div = false;
+    let mut seen_fma = false;
+    let units: Vec<Kind> = fpcheck::UNITS
+        .iter()
+        .map(|(_, k)| *k)
+        .filter(|k| match k {
+            Kind::Div => !std::mem::replace(&mut seen_div, true),
+            Kind::Fma => !std::mem::replace(&mut seen_fma, true),
+            _ => true,
+        })
+        .collect();
+    for (k, v) in block.stream().enumerate() {
+        let idx = block.first + k as u64;
+        for kind in &units {
+            let bins = match *kind {
+                Kind::Add => {
+                    let sub = idx & 1 == 1;
+                    let r = if sub {
+                        fp32::sub(v.a, v.b)
+                    } else {
+                        fp32::add(v.a, v.b)
+                    };
+                    FpBins::add(v.a, v.b, sub, r.0)
+                }
+                Kind::Mul => FpBins::mul(v.a, v.b, fp32::mul(v.a, v.b).0),
+                Kind::Div => FpBins::div(v.a, v.b, fp32::div(v.a, v.b).0),
+                Kind::Fma => {
+                    let (a, b, c, np, nc) = fpcheck::fma_operands(&v, idx);
+                    let (a, c) = (a ^ (u32::from(np) << 31), c ^ (u32::from(nc) << 31));
+                    FpBins::fma(a, b, c, fp32::fma(a, b, c).0)
+                }
+                Kind::ToFloat(fmt) => {
+                    let raw = fmt.sign_extend(u128::from(v.fix));
+                    FpBins::fix2fp(raw, fixed::fix_to_f32(raw, fmt).0)
+                }
+                Kind::ToFix(fmt) => FpBins::fp2fix(v.a, fmt.frac),
+            };
+            *t.entry(bins).or_insert(0) += 1;
+        }
+    }
+    t
 }
 
 /// Runs `ivisnav fuzz-fp`; returns the exit code.
@@ -179,6 +241,7 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
     let mut failures = 0u64;
     let mut kept: Vec<(u64, FpFailure)> = Vec::new();
     let mut fatal: Option<FuzzError> = None;
+    let mut cov = groups::coverage();
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Msg>();
         for _ in 0..args.jobs {
@@ -211,8 +274,9 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
                     });
                     match res {
                         Ok(o) => {
+                            let tally = block_coverage(&block);
                             if tx
-                                .send(Msg::Done(block, o.vectors, o.failures, o.kept))
+                                .send(Msg::Done(block, o.vectors, o.failures, o.kept, tally))
                                 .is_err()
                             {
                                 return;
@@ -233,7 +297,12 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
         drop(tx);
         for msg in rx {
             match msg {
-                Msg::Done(block, n, f, k) => {
+                Msg::Done(block, n, f, k, tally) => {
+                    for (bins, count) in tally {
+                        if let Err(e) = bins.sample_into(&mut cov, count) {
+                            fatal.get_or_insert(e.into());
+                        }
+                    }
                     vectors += n;
                     failures += f;
                     if f > 0 {
@@ -291,6 +360,17 @@ fn campaign(args: &FuzzFpArgs) -> Result<ExitCode, FuzzError> {
         vectors - directed
     );
     println!("failures: {failures}");
+    if let Some(sum) = cov.group_summary(groups::FP) {
+        println!("coverage: {sum}");
+    }
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).map_err(|e| crate::campaign::io_err(dir, e))?;
+        crate::fuzz::write_coverage(dir, &cov)?;
+        println!(
+            "coverage files: {}",
+            dir.join(crate::fuzz::COVERAGE_TXT).display()
+        );
+    }
     let rate = if wall > 0.0 {
         vectors as f64 / wall
     } else {

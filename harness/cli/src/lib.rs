@@ -14,6 +14,9 @@
 //!   per-cycle recorder;
 //! - [`fuzz`]: `ivisnav fuzz`, the sharded, resumable random campaign through
 //!   the RTL; [`fuzz_fp`]: `ivisnav fuzz-fp`, the binary32 unit campaign;
+//! - [`funcov_merge`]: `ivisnav coverage merge`, functional coverage of
+//!   several runs in one report; [`funcov_plot`]: a PNG heat map of the
+//!   crosses of a functional coverage;
 //! - [`plots`]: PNG figures of a bench-top run (the paper's figures);
 //! - [`solve`]: `ivisnav solve`, estimates for every sample of a CSV;
 //! - [`synth`]: `ivisnav synth`, the Yosys synthesis report (resources and
@@ -27,6 +30,8 @@ pub mod coverage;
 pub mod exit;
 pub mod formal;
 pub mod fsm;
+pub mod funcov_merge;
+pub mod funcov_plot;
 pub mod fuzz;
 pub mod fuzz_fp;
 pub mod plots;

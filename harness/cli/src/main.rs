@@ -3,7 +3,8 @@
 //! Subcommands: `benchtop` (the main job: the bench-top set through the RTL,
 //! checked against the bit-true model and the f64 reference), `solve`
 //! (estimates for a recorded CSV), `wave` (one sample with an FST trace),
-//! `coverage` (the regression on the coverage build), `fuzz` and `fuzz-fp`
+//! `coverage` (the regression on the coverage build; `coverage merge`, the
+//! functional coverage of several runs), `fuzz` and `fuzz-fp`
 //! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails), `synth`
 //! (Yosys resources and logic depth against the paper's Table II) and
 //! `formal` (the properties of an RTL file's FORMAL section, proved: the
@@ -129,7 +130,11 @@ enum Cmd {
         f0: f64,
     },
     /// Run the regression on the coverage build; write lcov and a summary.
+    /// (`coverage merge DIR...`: add functional coverage files.)
+    #[command(args_conflicts_with_subcommands = true)]
     Coverage {
+        #[command(subcommand)]
+        action: Option<CoverageCmd>,
         /// Output directory (coverage.dat, coverage.info, summary.txt).
         #[arg(long, default_value = "out/coverage")]
         out: PathBuf,
@@ -176,6 +181,14 @@ enum Cmd {
     },
 }
 
+#[derive(Subcommand)]
+enum CoverageCmd {
+    /// Merge the functional coverage of several runs (each DIR holds the
+    /// coverage.json of an `ivisnav fuzz` or `fuzz-fp` run); write the
+    /// merged coverage.json, coverage.txt, coverage.png; print the report.
+    Merge(ivisnav::funcov_merge::MergeArgs),
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.cmd {
@@ -193,6 +206,11 @@ fn main() -> ExitCode {
             f0,
         }),
         Cmd::Coverage {
+            action: Some(CoverageCmd::Merge(args)),
+            ..
+        } => ivisnav::funcov_merge::command(&args),
+        Cmd::Coverage {
+            action: None,
             out,
             cases,
             benchtop,

@@ -41,7 +41,10 @@ fn case_lines(dir: &Path) -> Vec<String> {
     let mut lines = t.lines();
     assert_eq!(
         lines.next(),
-        Some("index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa")
+        Some(
+            "index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa,\
+             cond_eq,w,spread,xmag,passes"
+        )
     );
     lines.map(str::to_string).collect()
 }
@@ -129,6 +132,46 @@ fn small_campaign_passes_and_records_every_case() {
     }
     assert_eq!(checkpoint_value(d.path(), "done").as_deref(), Some("40"));
     assert!(!d.path().join("failures").exists());
+    // the functional coverage: every case sampled once, in the bins its
+    // line records (the campaign's W is diagonal), its text report, and
+    // its summary line
+    let cov = coverage_of(d.path());
+    assert_eq!(cov.samples("problem"), Some(40));
+    assert_eq!(cov.count("problem", "w", "diag"), Some(40));
+    for rows in ["6", "7", "8"] {
+        let n = fields.iter().filter(|f| f[3] == rows).count() as u64;
+        assert_eq!(cov.count("problem", "rows", rows), Some(n), "rows {rows}");
+    }
+    let solved = fields.iter().filter(|f| f[6] == "solved").count() as u64;
+    assert_eq!(cov.count("problem", "outcome", "solved"), Some(solved));
+    let txt = std::fs::read_to_string(d.path().join("coverage.txt")).expect("coverage.txt");
+    assert!(txt.contains("cond_x_outcome"), "{txt}");
+    assert_eq!(
+        summary(&so, "coverage"),
+        cov.group_summary("problem").expect("group").to_string()
+    );
+}
+
+/// `--until-closed` runs to --cases when the coverage does not close, and
+/// says how many holes are left; the holes are the report's.
+#[test]
+fn until_closed_reports_the_holes_it_did_not_close() {
+    let d = tempfile::tempdir().expect("tmp");
+    let out = run(&["--cases", "6", "--seed", "3", "--until-closed"], d.path());
+    let so = text(&out.stdout);
+    assert!(out.status.success(), "{so}\n{}", text(&out.stderr));
+    assert_eq!(summary(&so, "cases"), "6 of 6");
+    let holes = coverage_of(d.path()).group_holes("problem").len();
+    assert!(holes > 0);
+    assert!(
+        so.contains(&format!("coverage not closed: {holes} holes")),
+        "{so}"
+    );
+}
+
+/// The coverage file of a campaign directory.
+fn coverage_of(dir: &Path) -> ivisnav_model::funcov::Coverage {
+    ivisnav_model::funcov::Coverage::read(&dir.join("coverage.json")).expect("coverage.json")
 }
 
 #[test]
@@ -160,6 +203,7 @@ fn shards_are_disjoint_and_cover_the_campaign() {
     let r = run(&["--cases", "25", "--seed", "9"], full.path());
     assert!(r.status.success(), "{}", text(&r.stderr));
     let mut union: BTreeMap<u64, String> = BTreeMap::new();
+    let mut dirs = Vec::new();
     for k in 0..3u64 {
         let d = tempfile::tempdir().expect("tmp");
         let shard = format!("{k}/3");
@@ -176,9 +220,51 @@ fn shards_are_disjoint_and_cover_the_campaign() {
             assert_eq!(i % 3, k, "{l}");
             assert!(union.insert(i, l).is_none(), "case {i} in two shards");
         }
+        dirs.push(d);
     }
     let whole: Vec<String> = union.into_values().collect();
     assert_eq!(whole, case_lines(full.path()));
+    // the shards' coverage merged is the whole campaign's
+    let merged = tempfile::tempdir().expect("tmp");
+    let mut args: Vec<String> = vec!["coverage".into(), "merge".into()];
+    args.extend(dirs.iter().map(|d| d.path().display().to_string()));
+    args.extend(["--out".into(), merged.path().display().to_string()]);
+    let out = Command::new(env!("CARGO_BIN_EXE_ivisnav"))
+        .args(&args)
+        .output()
+        .expect("run ivisnav coverage merge");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("merged 3 files"),
+        "{}",
+        text(&out.stdout)
+    );
+    let m = coverage_of(merged.path());
+    assert_eq!(m.samples("problem"), Some(25));
+    assert_eq!(m.to_json(), coverage_of(full.path()).to_json());
+    // a file of another model is refused, naming it
+    let bad = merged.path().join("other.json");
+    std::fs::write(
+        &bad,
+        coverage_of(full.path())
+            .to_json()
+            .replace("\"cond_x_w\"", "\"cond_x_v\""),
+    )
+    .expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_ivisnav"))
+        .args(["coverage", "merge"])
+        .arg(full.path())
+        .arg(&bad)
+        .arg("--out")
+        .arg(merged.path().join("again"))
+        .output()
+        .expect("run ivisnav coverage merge");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("other.json"),
+        "{}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
@@ -224,6 +310,11 @@ fn resume_after_a_stop_gives_the_same_campaign_as_one_run() {
     assert_eq!(summary(&so3, "cases"), "60 of 60");
     assert_eq!(summary(&so3, "failures"), summary(&so1, "failures"));
     assert_eq!(summary(&so3, "seed"), "13");
+    // the coverage rebuilt on resume counts no case twice (nor the garbage)
+    assert_eq!(
+        coverage_of(two.path()).to_json(),
+        coverage_of(one.path()).to_json()
+    );
     // resuming a finished campaign runs nothing and reports the same totals
     let r4 = run(&["--cases", "60", "--resume"], two.path());
     assert!(r4.status.success());
@@ -498,9 +589,49 @@ fn fuzz_fp_runs_sharded_blocks() {
         summary(&so, "vectors"),
         "13065 (9065 directed, 4000 random)"
     );
-    let s0 = fp(&[&base[..], &["--shard", "0/2"]].concat());
-    let s1 = fp(&[&base[..], &["--shard", "1/2"]].concat());
+    // the shards' coverage files merge into the whole campaign's: each
+    // vector sampled on the 12 unit kinds (adder, multiplier, divider, FMA,
+    // four formats of each converter), the directed vectors reaching every
+    // operand class on the binary operations
+    let (cd, c0, c1) = (
+        tempfile::tempdir().expect("tmp"),
+        tempfile::tempdir().expect("tmp"),
+        tempfile::tempdir().expect("tmp"),
+    );
+    fn with_out<'a>(base: &[&'a str], d: &'a Path) -> Vec<&'a str> {
+        let mut v = base.to_vec();
+        v.extend(["--jobs", "2", "--out", d.to_str().expect("utf-8")]);
+        v
+    }
+    assert!(fp(&with_out(&base, cd.path())).status.success());
+    let whole = coverage_of(cd.path());
+    assert_eq!(whole.samples("fp"), Some(13065 * 12));
+    for op in ["add", "mul", "div", "fma"] {
+        for class in [
+            "zero",
+            "subnormal",
+            "min_normal",
+            "normal",
+            "max_normal",
+            "inf",
+            "nan",
+        ] {
+            assert!(
+                whole.cross_count("fp", "op_x_a", op, class) > Some(0),
+                "{op} x {class}"
+            );
+        }
+    }
+    assert!(whole.count("fp", "rounding", "tie") > Some(0));
+    // the units flush subnormal results to zero: never one out
+    assert_eq!(whole.count("fp", "result", "subnormal"), Some(0));
+    assert_eq!(whole.group_holes("fp"), vec![]);
+    let s0 = fp(&[&with_out(&base, c0.path())[..], &["--shard", "0/2"]].concat());
+    let s1 = fp(&[&with_out(&base, c1.path())[..], &["--shard", "1/2"]].concat());
     assert!(s0.status.success() && s1.status.success());
+    let mut merged = coverage_of(c0.path());
+    merged.merge(&coverage_of(c1.path())).expect("same model");
+    assert_eq!(merged.to_json(), whole.to_json());
     assert_eq!(
         summary(&text(&s0.stdout), "vectors"),
         "11065 (9065 directed, 2000 random)"

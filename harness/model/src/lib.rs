@@ -27,8 +27,9 @@
 //!   and the error bound) and [`fpvec`] (operand streams for the fp
 //!   campaigns);
 //! - [`report`]: [`stats`] (3-sigma fraction, NEES), [`evaluate`]
-//!   (bench-top figures) and [`bench`] (a data set through a core, checked
-//!   and evaluated);
+//!   (bench-top figures), [`bench`] (a data set through a core, checked
+//!   and evaluated) and [`funcov`] (functional coverage: covergroups with
+//!   bins, crosses and goals, merged, saved as JSON and reported);
 //! - [`rtl_gen`]: the Verilog generated from this crate (ROM, ROM fields,
 //!   engine layout, register map, the binary32 vocabulary): the one source
 //!   of what RTL and Rust share.
@@ -53,4 +54,4 @@ pub use device::{bus, driver, model_device, quantize, regs};
 pub use engine::fpe;
 pub use model::core_model;
 pub use problem::{reference, sensor};
-pub use report::{bench, evaluate, stats};
+pub use report::{bench, evaluate, funcov, stats};

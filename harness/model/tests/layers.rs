@@ -17,7 +17,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("data", &["csvio", "benchtop"]),
     ("campaign", &["generators", "cases", "fpvec"]),
-    ("report", &["stats", "evaluate", "bench"]),
+    ("report", &["stats", "evaluate", "bench", "funcov"]),
     ("", &["rtl_gen"]),
 ];
 

@@ -31,6 +31,23 @@ pub enum CampaignError {
         /// What is wrong.
         msg: String,
     },
+    /// A line of a campaign's record file that does not parse.
+    #[error("{path}, line {line}, column {column} (`{field}`): {msg}")]
+    Record {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column (field) of the line.
+        column: usize,
+        /// The column's name.
+        field: &'static str,
+        /// What is wrong.
+        msg: String,
+    },
+    /// A functional-coverage file or sample that cannot be used.
+    #[error("{0}")]
+    Coverage(#[from] ivisnav_model::funcov::CoverError),
     /// The RTL cannot be opened, or the harness itself failed.
     #[error("{0}")]
     Harness(String),

@@ -72,6 +72,8 @@ pub(super) struct Prepared {
     pub(super) csv: String,
     pub(super) rows: usize,
     pub(super) scaled: Option<Scaled>,
+    /// Its features for the functional coverage (no outcome yet).
+    pub(super) sample: ProblemSample,
 }
 
 pub(super) fn prepare(spec: &CaseSpec) -> Result<Prepared, String> {
@@ -85,8 +87,17 @@ pub(super) fn prepare(spec: &CaseSpec) -> Result<Prepared, String> {
     };
     let rows = problem.n();
     let scaled = quantize::quantize(&problem, spec.build_n).ok();
-    Ok(Prepared { csv, rows, scaled })
+    let sample = ProblemSample::of(spec.family.name(), &problem);
+    Ok(Prepared {
+        csv,
+        rows,
+        scaled,
+        sample,
+    })
 }
+
+/// The `outcome` bin of a case that failed a check.
+pub const FAILED: &str = "failed";
 
 /// Why a case failed.
 #[derive(Debug, Clone)]
@@ -132,6 +143,9 @@ pub struct CaseRecord {
     pub digest: Option<u64>,
     /// The kind of top it ran on.
     pub kind: TopKind,
+    /// What it adds to the functional coverage ([`groups::PROBLEM`]):
+    /// its features, its outcome (`failed` for a failed check) and PASSES.
+    pub sample: ProblemSample,
 }
 
 impl CaseRecord {
@@ -162,8 +176,9 @@ impl CaseRecord {
                 ("fail", fl.kind(), e, b, k)
             }
         };
+        let c = &self.sample;
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.spec.index,
             self.spec.seed,
             self.spec.family,
@@ -175,14 +190,18 @@ impl CaseRecord {
             self.digest.map(|d| format!("{d:016x}")).unwrap_or_default(),
             f(e),
             f(b),
-            f(k)
+            f(k),
+            csvio::fmt_f64(c.cond_eq),
+            if c.w_full { "full" } else { "diag" },
+            csvio::fmt_f64(c.spread),
+            csvio::fmt_f64(c.xmag),
+            c.passes.map(|p| p.to_string()).unwrap_or_default(),
         )
     }
 }
 
 /// Header of `cases.csv`.
-pub const CASES_HEADER: &str =
-    "index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa";
+pub const CASES_HEADER: &str = "index,case_seed,family,rows,top,verdict,outcome,cycles,digest,error,bound,kappa,cond_eq,w,spread,xmag,passes";
 
 pub(super) fn digest(out: &CoreOutput, cycles: u32) -> u64 {
     // FNV-1a over the words read back
@@ -331,6 +350,8 @@ pub(super) fn run_case(
     inject: Option<u64>,
 ) -> Result<(CaseRecord, Option<Evidence>), String> {
     let prep = prepare(spec)?;
+    let mut sample = prep.sample.clone();
+    sample.outcome = Some(Outcome::NotRun.name().to_string());
     let mut record = CaseRecord {
         spec: spec.clone(),
         rows: prep.rows,
@@ -341,6 +362,7 @@ pub(super) fn run_case(
             Dut::Full(_) => TopKind::Full,
             Dut::Datapath(_) => TopKind::Datapath,
         },
+        sample,
     };
     let Some(s) = prep.scaled.clone() else {
         return Ok((record, None));
@@ -354,6 +376,7 @@ pub(super) fn run_case(
         Ok(r) => r,
         Err(msg) => {
             record.verdict = Err(CaseFailure::Rtl(msg));
+            record.sample.outcome = Some(FAILED.to_string());
             let ev = Evidence {
                 csv: prep.csv,
                 scaled: Some(s),
@@ -377,6 +400,11 @@ pub(super) fn run_case(
         }
     }
     record.verdict = verdict;
+    record.sample.passes = Some(rtl.out.passes);
+    record.sample.outcome = Some(match &record.verdict {
+        Ok(o) => o.name().to_string(),
+        Err(_) => FAILED.to_string(),
+    });
     if record.verdict.is_ok() {
         return Ok((record, None));
     }

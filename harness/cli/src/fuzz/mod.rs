@@ -12,9 +12,10 @@
 //! # What a case is
 //! Case `i` of a campaign with seed `S` has the seed
 //! `cases::case_seed(S, i)`, from which alone come its family (well spread,
-//! ill conditioned, rank deficient, full scale, weight spread), its build (half the cases
-//! on `ivisnav_top` with 6 rows, half on `ivisnav_top_n8` with 7 or 8) and
-//! its problem. The problem is written to the problem-level CSV of
+//! ill conditioned, rank deficient, full scale, weight spread, paper-like),
+//! its build (half the cases on `ivisnav_top` with 6 rows, half on
+//! `ivisnav_top_n8` with 7 or 8) and its problem (with a diagonal W: the
+//! problem-level CSV that replays a case has no full W). The problem is written to the problem-level CSV of
 //! `vectors/README.md` and read back, and the read-back problem is the one
 //! that runs, so the CSV saved for a failure replays the case exactly with
 //! `ivisnav solve --no-fallback --input FILE` (which picks the same build from the row
@@ -52,12 +53,18 @@
 //! # Files under `--out DIR`
 //! - `cases.csv`: one line per case in case order (index, case seed,
 //!   family, rows, top, verdict, outcome, CYCLES, a digest of the register
-//!   image read back, error, bound, kappa);
+//!   image read back, error, bound, kappa, and the coverage features:
+//!   cond_eq, w (diag or full), spread, xmag, passes);
 //! - `checkpoint`: written atomically every `--checkpoint-every` cases (and
 //!   at least every 2 s, and at the end) after `cases.csv` is flushed to
 //!   disk; `--resume` truncates `cases.csv` to the length it names and
 //!   continues after its last case, refusing a different seed, shard or
 //!   case count;
+//! - `coverage.json`, `coverage.txt`, `coverage.png`: the functional
+//!   coverage of the cases so far (the `problem` group of
+//!   `ivisnav_model::funcov::groups`; the JSON with each checkpoint, all
+//!   three at the end; `ivisnav coverage merge` adds shards together);
+//!   `--until-closed` stops the campaign when every goal bin is met;
 //! - `failures/case-<i>.csv` (the problem, replayable), `case-<i>.fst` (the
 //!   case replayed on a fresh model with tracing) and `case-<i>.txt`
 //!   (campaign seed, case index, case seed, family, build, what failed, the
@@ -91,6 +98,8 @@ use ivisnav_model::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use ivisnav_model::csvio::{self, InputSet};
 use ivisnav_model::driver::Estimator;
 use ivisnav_model::fpe;
+use ivisnav_model::funcov::groups::{self, ProblemSample};
+use ivisnav_model::funcov::Coverage;
 use ivisnav_model::quantize::{self, Scaled};
 use ivisnav_model::sensor::Problem;
 use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
@@ -149,6 +158,11 @@ pub struct FuzzArgs {
     /// cases.csv; a failure is saved under --out/failures as usual).
     #[arg(long, value_name = "I")]
     pub only: Option<u64>,
+    /// Stop once the functional coverage is closed (every goal bin of the
+    /// `problem` group met; coverage.txt lists them), or at --time-limit,
+    /// --stop-after or --cases, whichever comes first.
+    #[arg(long)]
+    pub until_closed: bool,
     /// Self-test: corrupt the expected bits of case I (see the module docs).
     #[arg(long, hide = true, value_name = "I")]
     pub inject_failure: Option<u64>,
@@ -156,12 +170,16 @@ pub struct FuzzArgs {
 
 mod case;
 mod checkpoint;
+mod coverage;
 mod failure;
 
 use case::*;
 pub use case::{CaseFailure, CaseRecord, CaseSpec, TopKind, CASES_HEADER};
 pub use checkpoint::Checkpoint;
 use checkpoint::*;
+pub use coverage::{
+    sample_of_line, write_all as write_coverage, COVERAGE_JSON, COVERAGE_PNG, COVERAGE_TXT,
+};
 use failure::*;
 
 // ----------------------------------------------------------------------
@@ -323,6 +341,13 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
         cases: cp.cases,
         top: cp.top,
     };
+    // the coverage of the cases so far (cases.csv is cut back to them)
+    let mut cov = if args.resume {
+        coverage::rebuild(&cases_path)?
+    } else {
+        groups::coverage()
+    };
+    let mut closed_at: Option<u64> = None;
     let slice = id.shard.len(id.cases);
     let start = cp.done;
     let end = args
@@ -403,8 +428,17 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                 }
                 cp.cases_csv_bytes += line.len() as u64;
                 cp.add(&rec);
+                if let Err(e) = rec.sample.sample_into(&mut cov) {
+                    stop.store(true, Ordering::SeqCst);
+                    fatal.get_or_insert(e.into());
+                    break;
+                }
                 since_ck += 1;
                 committed = true;
+            }
+            if committed && args.until_closed && closed_at.is_none() && problem_closed(&cov) {
+                closed_at = Some(cp.done);
+                stop.store(true, Ordering::SeqCst);
             }
             if committed {
                 progress.advance(cp.done, cp.failures);
@@ -413,7 +447,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                 || (since_ck > 0 && last_ck.elapsed() >= Duration::from_secs(2))
             {
                 cp.elapsed_s = elapsed_before + t0.elapsed().as_secs_f64();
-                if let Err(e) = checkpoint(&mut cases_file, &cases_path, &ck_path, &cp) {
+                if let Err(e) = checkpoint(&mut cases_file, &cases_path, &ck_path, &cp, &cov) {
                     stop.store(true, Ordering::SeqCst);
                     fatal.get_or_insert(e);
                 }
@@ -425,12 +459,26 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     progress.finish();
     let wall = t0.elapsed().as_secs_f64();
     cp.elapsed_s = elapsed_before + wall;
-    checkpoint(&mut cases_file, &cases_path, &ck_path, &cp)?;
+    checkpoint(&mut cases_file, &cases_path, &ck_path, &cp, &cov)?;
     if let Some(e) = fatal {
         return Err(e);
     }
+    coverage::write_all(dir, &cov)?;
     let ran = cp.done - start;
     print_summary(&cp, slice, ran, wall, args.jobs, cp.solves - solves_before);
+    if let Some(sum) = cov.group_summary(groups::PROBLEM) {
+        println!("coverage: {sum}");
+    }
+    if args.until_closed {
+        match closed_at {
+            Some(n) => println!("coverage closed after {n} cases"),
+            None => println!(
+                "coverage not closed: {} holes (listed in {})",
+                cov.group_holes(groups::PROBLEM).len(),
+                dir.join(COVERAGE_TXT).display()
+            ),
+        }
+    }
     if !failures_this_run.is_empty() || cp.failures > 0 {
         println!(
             "failing cases are saved under {} (csv + txt + fst each)",
@@ -455,14 +503,28 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     })
 }
 
+/// Flushes `cases.csv`, writes the coverage of its cases, then the
+/// checkpoint (the coverage file may run ahead of a checkpoint that a kill
+/// prevented; `--resume` rebuilds it from `cases.csv` anyway).
+/// Every goal bin of the `problem` group met (the group this campaign
+/// samples).
+fn problem_closed(cov: &Coverage) -> bool {
+    cov.group_summary(groups::PROBLEM)
+        .is_some_and(|s| s.closed())
+}
+
 fn checkpoint(
     cases_file: &mut std::fs::File,
     cases_path: &Path,
     ck_path: &Path,
     cp: &Checkpoint,
+    cov: &Coverage,
 ) -> Result<(), FuzzError> {
     cases_file.flush().map_err(|e| io_err(cases_path, e))?;
     cases_file.sync_data().map_err(|e| io_err(cases_path, e))?;
+    if let Some(dir) = ck_path.parent() {
+        coverage::write_json(dir, cov)?;
+    }
     write_atomic(ck_path, &cp.to_text())
 }
 

@@ -1,6 +1,7 @@
-//! Reports: consistency statistics, bench-top figures, and a data set run
-//! through a core.
+//! Reports: consistency statistics, bench-top figures, a data set run
+//! through a core, and functional coverage (covergroups, goals, closure).
 
 pub mod bench;
 pub mod evaluate;
+pub mod funcov;
 pub mod stats;
