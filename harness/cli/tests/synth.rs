@@ -496,9 +496,10 @@ fn ivisnav_top_has_no_latches_or_loops() {
     assert!(r.loops.is_empty(), "loops: {:?}", r.loops);
     // the netlist really was read: the MAC array's and the engine's DSPs
     // are mapped before the coarse stage (flip-flops are still generic cells):
-    // 7 lanes x 9 for the 48 x 48 products, 3 x 2 for the engine's
-    // binary32 multiplier and two fused multiply-adds (24 x 24 significands)
-    assert_eq!(r.dsp, 7 * 9 + 3 * 2, "DSP48E1 count");
+    // 7 lanes x 6 partial products (2 x 3 pieces of the 48 x 48 product,
+    // rtl/core/mac_pe.v), 3 x 2 for the engine's binary32 multiplier and
+    // two fused multiply-adds (24 x 24 significands)
+    assert_eq!(r.dsp, 7 * 6 + 3 * 2, "DSP48E1 count");
 }
 
 /// The structural check does find a latch and a loop (a module with both,
