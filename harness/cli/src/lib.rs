@@ -17,6 +17,8 @@
 //! - [`funcov_merge`]: `ivisnav coverage merge`, functional coverage of
 //!   several runs in one report; [`funcov_plot`]: a PNG heat map of the
 //!   crosses of a functional coverage;
+//! - [`mutate`]: `ivisnav mutate`, single-site mutants of the RTL run
+//!   against a fast selection and, for survivors, the full regression;
 //! - [`plots`]: PNG figures of a bench-top run (the paper's figures);
 //! - [`solve`]: `ivisnav solve`, estimates for every sample of a CSV;
 //! - [`synth`]: `ivisnav synth`, the Yosys synthesis report (resources and
@@ -34,6 +36,7 @@ pub mod funcov_merge;
 pub mod funcov_plot;
 pub mod fuzz;
 pub mod fuzz_fp;
+pub mod mutate;
 pub mod plots;
 pub mod solve;
 pub mod synth;

@@ -5,7 +5,8 @@
 //! (estimates for a recorded CSV), `wave` (one sample with an FST trace),
 //! `coverage` (the regression on the coverage build; `coverage merge`, the
 //! functional coverage of several runs), `fuzz` and `fuzz-fp`
-//! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails), `synth`
+//! (random campaigns, `ivisnav::fuzz`; exit 3 when a case fails), `mutate`
+//! (mutation testing of the RTL), `synth`
 //! (Yosys resources and logic depth against the paper's Table II) and
 //! `formal` (the properties of an RTL file's FORMAL section, proved: the
 //! register file's AXI4-Lite rules by default).
@@ -159,6 +160,9 @@ enum Cmd {
     Fuzz(ivisnav::fuzz::FuzzArgs),
     /// Binary32 unit campaign: RTL units against SoftFloat (sharded).
     FuzzFp(ivisnav::fuzz_fp::FuzzFpArgs),
+    /// Mutation testing: single-site mutants of the RTL against the
+    /// regression; the score and the survivors (sharded, resumable).
+    Mutate(ivisnav::mutate::MutateArgs),
     /// Estimate every sample of a CSV (sensor-level or problem-level).
     Solve {
         /// Input CSV (format detected from the header).
@@ -194,6 +198,7 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Fuzz(args) => ivisnav::fuzz::run(&args),
         Cmd::FuzzFp(args) => ivisnav::fuzz_fp::run(&args),
+        Cmd::Mutate(args) => ivisnav::mutate::command(&args),
         Cmd::Wave {
             input,
             sample,
