@@ -98,8 +98,66 @@ jobs:
             fuzz-out/failures/
             fuzz-out/cases.csv
             fuzz-out/checkpoint
+            fuzz-out/coverage.json
+            fuzz-out/coverage.txt
+            fuzz-out/coverage.png
           if-no-files-found: ignore
           retention-days: 30
+
+  # the shards' functional coverage merged into one closure report
+  coverage:
+    needs: fuzz
+    if: always()
+    runs-on: ubuntu-latest
+    container: debian:bookworm
+    timeout-minutes: 60
+    steps:
+      - name: Tools for the checkout and the toolchain
+        run: apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates curl git build-essential
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+      - name: Packages
+        run: bash ci/setup.sh
+      - uses: actions/download-artifact@v4
+        with:
+          pattern: fuzz-*-shard-*
+          path: shards
+      - name: Merge
+        run: cargo run --release -p ivisnav -- coverage merge shards/* --out coverage-merged
+      - uses: actions/upload-artifact@v4
+        with:
+          name: coverage-merged
+          path: coverage-merged/
+
+  # mutation testing: 200 mutants in 4 shards, survivors through the full
+  # RTL regression; each shard's report.txt gives its score and survivors
+  mutate:
+    runs-on: ubuntu-latest
+    container: debian:bookworm
+    timeout-minutes: 360
+    strategy:
+      fail-fast: false
+      matrix:
+        shard: [0, 1, 2, 3]
+    steps:
+      - name: Tools for the checkout and the toolchain
+        run: apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates curl git build-essential
+      - uses: actions/checkout@v4
+      - uses: dtolnay/rust-toolchain@stable
+      - name: Packages
+        run: bash ci/setup.sh
+      - name: Shard ${{ matrix.shard }}/4 of a 200-mutant sample
+        run: |
+          cargo build --release -p ivisnav
+          ./target/release/ivisnav mutate --sample 200 --seed "$(date -u +%Y%m%d)" \
+            --shard ${{ matrix.shard }}/4 --full --out mutate-out
+      - uses: actions/upload-artifact@v4
+        if: always()
+        with:
+          name: mutate-shard-${{ matrix.shard }}
+          path: |
+            mutate-out/mutants.csv
+            mutate-out/report.txt
 
   fp-units:
     needs: seed

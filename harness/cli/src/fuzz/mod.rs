@@ -163,6 +163,11 @@ pub struct FuzzArgs {
     /// --stop-after or --cases, whichever comes first.
     #[arg(long)]
     pub until_closed: bool,
+    /// Stop at the first failing case, without saving it (no CSV, no
+    /// waveform); exit 3. For `ivisnav mutate`, where a failure is the
+    /// answer and its files are not needed.
+    #[arg(long, hide = true)]
+    pub first_failure: bool,
     /// Self-test: corrupt the expected bits of case I (see the module docs).
     #[arg(long, hide = true, value_name = "I")]
     pub inject_failure: Option<u64>,
@@ -388,7 +393,20 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
         for _ in 0..args.jobs {
             let tx = tx.clone();
             let (next, stop) = (&next, &stop);
-            scope.spawn(move || worker(id, dir, progs, args.inject_failure, end, next, stop, tx));
+            let first = args.first_failure;
+            scope.spawn(move || {
+                worker(
+                    id,
+                    dir,
+                    progs,
+                    args.inject_failure,
+                    first,
+                    end,
+                    next,
+                    stop,
+                    tx,
+                )
+            });
         }
         drop(tx);
         let mut pending: BTreeMap<u64, CaseRecord> = BTreeMap::new();
@@ -540,6 +558,7 @@ fn worker(
     dir: &Path,
     progs: Programs,
     inject: Option<u64>,
+    first_failure: bool,
     end: u64,
     next: &AtomicU64,
     stop: &AtomicBool,
@@ -581,6 +600,11 @@ fn worker(
         if matches!(rec.verdict, Err(CaseFailure::Rtl(_))) {
             // the bus or the model is in an unknown state: a fresh one next
             cores[slot] = None;
+        }
+        if first_failure && rec.verdict.is_err() {
+            stop.store(true, Ordering::SeqCst);
+            let _ = tx.send(Msg::Done(pos, rec));
+            return;
         }
         if let Some(ev) = ev {
             match save_failure(dir, id, &rec, &ev, inject) {

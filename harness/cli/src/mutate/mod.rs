@@ -182,28 +182,32 @@ pub struct Verdict {
     pub by: String,
 }
 
+/// The message of a check whose mutant Verilator rejected.
+const BUILD_FAILED: &str = "the mutant does not build";
+
 fn is_fp_file(f: &str) -> bool {
     f.starts_with("rtl/fp/") || f.starts_with("rtl/common/")
 }
 
-/// Runs one check; `Ok(true)` when it passed, `Ok(false)` when it found a
-/// mismatch, `Err(msg)` when the mutant did not build or the check could
-/// not run.
+/// Runs one check; `Ok(true)` when it passed, `Ok(false)` when it failed
+/// (a mismatch, exit 3, or the harness stopping on the model, e.g. an ID
+/// register that reads wrong, exit 1), `Err(msg)` when the mutant did not
+/// build or the check could not run.
 fn check(cmd: &mut Command, what: &str) -> Result<bool, String> {
     let out = cmd
         .output()
         .map_err(|e| format!("cannot run {what}: {e}"))?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
     match out.status.code() {
         Some(0) => Ok(true),
         Some(3) => Ok(false),
-        _ => Err(format!(
-            "{what}: {}",
-            String::from_utf8_lossy(&out.stderr)
-                .lines()
-                .rev()
-                .find(|l| !l.trim().is_empty())
-                .unwrap_or("no message")
-        )),
+        // Verilator refused the mutant (its lint warnings are errors)
+        _ if stderr.contains("%Error") || stderr.contains("%Warning") => {
+            Err(format!("{what}: {BUILD_FAILED}"))
+        }
+        // the model built but the harness stopped on it (it could not
+        // identify the core, a bus that never answers): the RTL is wrong
+        _ => Ok(false),
     }
 }
 
@@ -217,7 +221,7 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         c
     };
     let invalid = |msg: &str| {
-        if msg.contains("build") || msg.contains("Verilator") || msg.contains("verilat") {
+        if msg.ends_with(BUILD_FAILED) {
             Ok(Verdict {
                 status: "invalid",
                 by: "build".into(),
@@ -234,6 +238,7 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         &args.seed.to_string(),
         "--top",
         "full",
+        "--first-failure",
     ])
     .arg("--out")
     .arg(scratch.join("fuzz"));

@@ -179,6 +179,30 @@ fn mutable_mask(text: &str) -> Vec<bool> {
     m
 }
 
+/// An expression of literals only (`{21*32{1'b0}}`, `8'd0`): no name in
+/// it. Its stuck bit is a constant mutant, or none at all.
+fn is_constant(s: &str) -> bool {
+    let b = s.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if c.is_ascii_alphabetic() || c == b'_' || c == b'$' {
+            // a name, unless it is a literal's base and digits (`'b0`, `'hFF`)
+            let after_quote = i > 0 && b[i - 1] == b'\'';
+            let start = i;
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            if !after_quote && !is_literal(&s[start..i]) {
+                return false;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    true
+}
+
 /// A number: `12`, or a sized or based literal (`6'd21`, `1'b0`,
 /// `8'hFF`).
 fn is_literal(s: &str) -> bool {
@@ -374,7 +398,7 @@ pub fn mutants_of(file: &str, text: &str) -> Vec<Mutant> {
                     let (rs, re) = (i + 2, i + semi);
                     let rhs = text[rs..re].trim();
                     // (a literal's stuck bit is a constant mutant, or none)
-                    let literal = is_literal(rhs);
+                    let literal = is_constant(rhs);
                     if !rhs.is_empty() && !literal && m[rs..re].iter().any(|&x| x) {
                         push(rs, re, "stuck1", format!(" ({rhs}) | 1'b1"));
                         push(rs, re, "stuck0", format!(" (({rhs}) >> 1) << 1"));
@@ -413,6 +437,8 @@ endmodule
         assert!(is_literal("12") && is_literal("6'd21") && is_literal("8'hFF"));
         assert!(is_literal("1'b0"));
         assert!(!is_literal("x + 1") && !is_literal("S_INV") && !is_literal("{1'b0, a}"));
+        assert!(is_constant("{21*32{1'b0}}") && is_constant("8'hFF") && is_constant("48'd0"));
+        assert!(!is_constant("{1'b0, a}") && !is_constant("S_INV") && !is_constant("x + 8'd1"));
     }
 
     #[test]
