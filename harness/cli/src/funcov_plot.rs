@@ -24,7 +24,6 @@
 //! and renamed over the target, so a reader never sees a partial file. Text
 //! uses the font of [`crate::plots`] ([`load_font`], [`font_path`]).
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use ivisnav_model::funcov::{Coverage, Grid};
@@ -340,13 +339,9 @@ fn draw_panel(area: &Area<'_>, grid: &Grid) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes `bytes` to `path` through a temporary file in its directory and
-/// a rename. The temporary file is removed on every error path.
+/// Writes `bytes` to `path` whole or not at all (the bench-top figures'
+/// writer: a temporary file in the same directory, then a rename).
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HeatmapError> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| HeatmapError::Io { path, source }
-    };
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -358,26 +353,12 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), HeatmapError> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let prefix = format!(".{name}.");
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(".tmp");
-    // tempfile creates 0600 files; a figure is an ordinary file (0644,
-    // less the umask).
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt as _;
-        builder.permissions(std::fs::Permissions::from_mode(0o644));
-    }
-    let mut tmp = builder.tempfile_in(dir).map_err(io(dir))?;
-    tmp.write_all(bytes).map_err(io(tmp.path()))?;
-    tmp.as_file().sync_all().map_err(io(tmp.path()))?;
-    // On failure `persist` hands the temporary file back inside the error;
-    // dropping it deletes it.
-    tmp.persist(path).map_err(|e| HeatmapError::Io {
-        path: path.to_path_buf(),
-        source: e.error,
-    })?;
-    Ok(())
+    crate::plots::write_atomic(dir, &name, bytes)
+        .map(|_| ())
+        .map_err(|e| match e {
+            PlotError::Io { path, source } => HeatmapError::Io { path, source },
+            other => HeatmapError::Font(other),
+        })
 }
 
 #[cfg(test)]

@@ -222,7 +222,7 @@ pub fn write_benchtop_plots(
 
 /// Writes `bytes` to `dir/name` through a temporary file in `dir` and a
 /// rename. The temporary file is removed on every error path.
-fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<PathBuf, PlotError> {
+pub(crate) fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<PathBuf, PlotError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }

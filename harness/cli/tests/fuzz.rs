@@ -607,15 +607,7 @@ fn fuzz_fp_runs_sharded_blocks() {
     let whole = coverage_of(cd.path());
     assert_eq!(whole.samples("fp"), Some(13065 * 12));
     for op in ["add", "mul", "div", "fma"] {
-        for class in [
-            "zero",
-            "subnormal",
-            "min_normal",
-            "normal",
-            "max_normal",
-            "inf",
-            "nan",
-        ] {
+        for class in ivisnav_model::funcov::groups::FP_CLASSES {
             assert!(
                 whole.cross_count("fp", "op_x_a", op, class) > Some(0),
                 "{op} x {class}"
