@@ -6,17 +6,9 @@
 
 use super::*;
 
-/// The column names of the outcome counts, in report order.
-pub(super) const OUTCOMES: [&str; 8] = [
-    "solved",
-    "unbounded",
-    "singular",
-    "overflow",
-    "ill_conditioned",
-    "quantized_full_rank",
-    "not_run",
-    "failed",
-];
+/// The column names of the outcome counts, in report order: the
+/// coverage model's outcome bins.
+pub(super) use ivisnav_model::funcov::groups::OUTCOMES;
 
 /// The state of a campaign after a prefix of its shard.
 #[derive(Debug, Clone, PartialEq)]
