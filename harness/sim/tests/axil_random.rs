@@ -6,13 +6,17 @@
 //!   random backpressure); every AW/W order with and without pauses;
 //! - a randomized run of 100,000 transactions against a shadow model of
 //!   the register file, with random pauses on all five channels and random
-//!   AW/W order (and a shorter one at N = 8).
+//!   AW/W order (and a shorter one at N = 8), recording the bus
+//!   covergroup (`ivisnav_model::funcov::bus`) of every transaction: the
+//!   100k run must close it, and both runs leave their coverage under
+//!   `target/funcov/` (`common::funcov_out`).
 //!
 //! The directed register and FSM tests are in `axil_regs.rs`; the bench
 //! (`Tb`, `Shadow`) is in `common/axil_tb.rs`.
 
 use std::time::Instant;
 
+use ivisnav_model::funcov::{bus::BUS, Coverage};
 use ivisnav_model::regs::{self, ctrl, Reg, State};
 use ivisnav_sim::axil::{AxiConfig, Backpressure, Resp, WriteOrder};
 use rand::{Rng, SeedableRng};
@@ -20,6 +24,7 @@ use rand_chacha::ChaCha8Rng;
 
 mod common;
 use common::axil_tb::{Shadow, Tb};
+use common::funcov_out;
 
 // ----------------------------------------------------------------------
 // bursts and write orders under backpressure
@@ -164,8 +169,9 @@ fn random_backpressure(rng: &mut ChaCha8Rng) -> Backpressure {
     }
 }
 
-/// Runs `count` random transactions and returns (cycles, seconds).
-fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
+/// Runs `count` random transactions and returns (cycles, seconds, the bus
+/// coverage).
+fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64, Coverage) {
     let cfg = AxiConfig {
         seed,
         backpressure: Backpressure::NONE,
@@ -175,6 +181,8 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
     let mut tb = Tb::open(top, n, cfg);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut sh = Shadow::new(n);
+    tb.m.record_bus(n, Some("regs_state"))
+        .expect("regs_state port");
     tb.set_hold(true);
     let t0 = Instant::now();
     let c0 = tb.m.stats().cycles;
@@ -198,7 +206,15 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
                 done += 1;
             }
             420..=809 => {
-                let a = random_addr(&mut rng, n);
+                // (in IDLE, half the writes go to the control and
+                // information words, so the run dwells there: an input
+                // write leaves IDLE at once, and the bus group's IDLE bins
+                // need the time)
+                let a = if sh.state == State::Idle && rng.gen_bool(0.5) {
+                    4 * rng.gen_range(0..8)
+                } else {
+                    random_addr(&mut rng, n)
+                };
                 if regs::decode(a, n) == Some(Reg::Ctrl) {
                     continue;
                 }
@@ -225,7 +241,9 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
                 if rng.gen_bool(0.5) {
                     d |= ctrl::IRQ_EN;
                 }
-                if rng.gen_bool(0.03) {
+                // (more often from IDLE, where the run spends the least
+                // time: the bus group crosses SOFT_RESET with each state)
+                if rng.gen_bool(if sh.state == State::Idle { 0.2 } else { 0.05 }) {
                     d |= ctrl::SOFT_RESET;
                 }
                 let s = if rng.gen_bool(0.85) {
@@ -302,12 +320,49 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64) {
         done as f64 / secs,
         cycles as f64 / secs / 1e6
     );
-    (cycles, secs)
+    let cov = match tb.m.bus_recorder().map(|r| r.coverage()) {
+        Some(Ok(c)) => c.clone(),
+        Some(Err(e)) => panic!("{top}: bus coverage: {e}"),
+        None => unreachable!("recording was started above"),
+    };
+    let path = funcov_out::save(&format!("axil_random_{top}"), &cov);
+    eprintln!(
+        "{top}: bus coverage {} ({})",
+        cov.group_summary(BUS)
+            .map(|s| s.to_string())
+            .unwrap_or_default(),
+        path.display()
+    );
+    (cycles, secs, cov)
 }
 
 #[test]
 fn randomized_100k_transactions_against_shadow_n6() {
-    randomized("regs_tb", 6, 0x1F15_4A11, 100_000);
+    let (_, _, cov) = randomized("regs_tb", 6, 0x1F15_4A11, 100_000);
+    // every bus bin and cross bin met its goal (the goals are set for this
+    // run: bus.rs); the counts the issue named, spelled out
+    let holes = cov.group_holes(BUS);
+    assert!(
+        holes.is_empty(),
+        "bus coverage open:\n{}",
+        holes
+            .iter()
+            .map(|h| h.to_string())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    for (cross, a, b) in [
+        ("access_x_state", "write_input", "compute"),
+        ("ctrl_x_state", "start", "compute"),
+        ("ctrl_x_state", "clear_start", "done"),
+        ("ctrl_x_state", "soft_reset", "compute"),
+        ("order_x_strobe", "w_first", "partial"),
+    ] {
+        assert!(
+            cov.cross_count(BUS, cross, a, b).unwrap_or(0) > 0,
+            "{cross} {a} x {b} never hit"
+        );
+    }
 }
 
 #[test]

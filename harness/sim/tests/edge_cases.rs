@@ -19,10 +19,18 @@
 //! SINGULAR threshold, register images at full scale and at the
 //! accumulators' worst case, estimates that overflow the x format, all-zero
 //! y, extreme (but valid) scalings, and non-finite inputs.
+//!
+//! Every register image run through `run_checked` is binned into the
+//! problem covergroup (family `edge_case`; the condition number is that of
+//! the image's weighted rows) and the tests together leave their coverage
+//! as `target/funcov/edge_cases.json` (and `.txt`), rewritten after each
+//! run.
 
 use ivisnav_model::core_model::{self, CoreFlags, CoreInput, CoreOutput, CoreParams};
 use ivisnav_model::driver::{DriverError, Estimate, Estimator, Solver};
 use ivisnav_model::fp32::is_nan;
+use ivisnav_model::funcov::groups::{self, ProblemSample, PROBLEM};
+use ivisnav_model::funcov::Coverage;
 use ivisnav_model::generators::{self, rng};
 use ivisnav_model::quantize::{self, QuantizeError};
 use ivisnav_model::reference;
@@ -31,7 +39,37 @@ use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use rand::Rng;
 
+mod common;
+use common::funcov_out;
+
 type Est = Estimator<AxiLiteMaster>;
+
+/// The edge cases' coverage so far, over every test of this file.
+static COVERAGE: std::sync::Mutex<Option<Coverage>> = std::sync::Mutex::new(None);
+
+/// Bins one run of `inp` into [`COVERAGE`], saves it, and returns how
+/// often the run's outcome has been hit so far.
+fn record(inp: &CoreInput, out: &CoreOutput) -> u64 {
+    let mut s = ProblemSample::of(
+        groups::EDGE_FAMILY,
+        &quantize::weighted_register_problem(inp),
+    );
+    let name = match outcome(&out.flags) {
+        Outcome::Solved => "solved",
+        Outcome::IllConditioned => "ill_conditioned",
+        Outcome::Overflow => "overflow",
+        Outcome::Singular => "singular",
+    };
+    s.outcome = Some(name.to_string());
+    s.passes = Some(out.passes);
+    // (a test that panicked holding the lock left whole counts behind)
+    let mut guard = COVERAGE.lock().unwrap_or_else(|e| e.into_inner());
+    let cov = guard.get_or_insert_with(groups::coverage);
+    s.sample_into(cov)
+        .expect("an edge case's bins are in the model");
+    funcov_out::save("edge_cases", cov);
+    cov.count(PROBLEM, "outcome", name).unwrap_or(0)
+}
 
 fn open(top: &str) -> Est {
     let mut m = AxiLiteMaster::open(top, AxiConfig::default()).expect("open top");
@@ -60,6 +98,7 @@ fn run_checked(est: &mut Est, inp: &CoreInput, what: &str) -> CoreOutput {
             "{what}: SINGULAR but outputs not zero: {out:?}"
         );
     }
+    record(inp, &out);
     out
 }
 
@@ -461,6 +500,17 @@ fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
     inp.h[5][5] = -(1 << 17); // -2^-14
     let out = run_checked(&mut est, &inp, "x beyond the format");
     assert!(out.flags.overflow && !out.flags.singular, "{:?}", out.flags);
+    // (the coverage saw it: the fuzz families never reach this bin)
+    let hits = {
+        let guard = COVERAGE.lock().unwrap_or_else(|e| e.into_inner());
+        guard
+            .as_ref()
+            .and_then(|c| {
+                c.cross_count(PROBLEM, "family_x_outcome", groups::EDGE_FAMILY, "overflow")
+            })
+            .unwrap_or(0)
+    };
+    assert!(hits >= 1, "the overflow run is not in the coverage");
     let xmax = 2f64.powi(p.x_int as i32);
     let x5 = f64::from(f32::from_bits(out.x[5]));
     assert_eq!(x5, xmax, "x_5 clamps to the format's bound");

@@ -12,8 +12,9 @@
 //!    latency model, the error bound, the AXI4-Lite protocol monitor) and,
 //!    for a mutant of a binary32 unit or of `lzc`, `ivisnav fuzz-fp
 //!    --vectors V` (the units against SoftFloat). The Verilated tops are
-//!    rebuilt incrementally in the model cache (only the objects the
-//!    mutated module touches recompile);
+//!    rebuilt incrementally in the campaign's own model cache,
+//!    `--out/cache` (only the objects the mutated module touches
+//!    recompile; the first mutant builds each top once);
 //! 3. with `--full`, runs the full RTL regression on a survivor (`cargo
 //!    test --release -p ivisnav-sim` against the copy);
 //! 4. appends its line to `DIR/mutants.csv` (id, file, line, kind, the
@@ -25,13 +26,18 @@
 //! the counts by kind and the survivors with file:line and diff; it is
 //! rewritten after every mutant. `--shard K/M` takes the drawn mutants
 //! with position % M == K; `--resume` skips the ids already in
-//! `mutants.csv`. Equivalent mutants are not screened by a proof here: a
-//! survivor is triaged by hand (a test that kills it, or the argument that
-//! it is equivalent), docs/verification.md, "Mutation testing".
+//! `mutants.csv`. With `--equiv`, a survivor of the fast selection is
+//! screened by a formal miter of its module against the original
+//! ([`equiv`]): one proved equivalent is `equivalent` (left out of the
+//! score, and not run further); for the others the miter's verdict
+//! (`differs`: a real gap; `unknown`) is recorded in `killed_by`. What no
+//! proof settles is triaged by hand (a test that kills it, or the argument
+//! that it is equivalent), docs/verification.md, "Mutation testing".
 //!
 //! Exit codes: 0 the run finished (whatever the score); 1 bad arguments or
 //! a harness error.
 
+pub mod equiv;
 pub mod sites;
 
 use std::collections::BTreeSet;
@@ -118,6 +124,16 @@ pub struct MutateArgs {
     /// survivors of the fast selection.
     #[arg(long)]
     pub full: bool,
+    /// Screen the survivors of the fast selection with a formal miter of
+    /// the mutated module against the original (Yosys `sat -tempinduct`).
+    #[arg(long)]
+    pub equiv: bool,
+    /// Induction depth of the miter (cycles after reset).
+    #[arg(long, default_value_t = 24)]
+    pub equiv_depth: u32,
+    /// Time limit of one miter, in seconds.
+    #[arg(long, default_value_t = 120)]
+    pub equiv_limit: u64,
     /// The repository (rtl/ and, for --full, the cargo workspace).
     #[arg(long, default_value = ".")]
     pub root: PathBuf,
@@ -175,10 +191,12 @@ pub fn draw(n_sites: usize, sample: usize, seed: u64, only: &[usize]) -> Vec<usi
 /// The outcome of one mutant.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Verdict {
-    /// `killed`, `survived` or `invalid`.
+    /// `killed`, `survived`, `equivalent` or `invalid`.
     pub status: &'static str,
-    /// What killed it (`fuzz`, `fuzz-fp`, `regression`), or why it is
-    /// invalid (`build`).
+    /// What killed it (`fuzz`, `fuzz-fp`, `regression`), why it is
+    /// invalid (`build`), what proved it equivalent (`miter`), or for a
+    /// survivor screened with `--equiv` the miter's verdict (`miter:
+    /// differs`, `miter: unknown (...)`).
     pub by: String,
 }
 
@@ -215,9 +233,17 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
     let exe = std::env::current_exe().map_err(|e| format!("the ivisnav binary: {e}"))?;
     let scratch = work.join(format!("run-{id}"));
     let _ = std::fs::remove_dir_all(&scratch);
+    // the mutants' models live in a cache of their own (`--out/cache`,
+    // unless IVISNAV_MODEL_CACHE says otherwise), so a regression run
+    // beside the campaign never waits for, or rebuilds over, a mutant
+    let cache = std::env::var_os("IVISNAV_MODEL_CACHE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| work.parent().unwrap_or(work).join("cache"));
     let env_cmd = |sub: &str| {
         let mut c = Command::new(&exe);
-        c.arg(sub).env("IVISNAV_ROOT", work);
+        c.arg(sub)
+            .env("IVISNAV_ROOT", work)
+            .env("IVISNAV_MODEL_CACHE", &cache);
         c
     };
     let invalid = |msg: &str| {
@@ -271,11 +297,32 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
             Err(msg) => return invalid(&msg),
         }
     }
+    let mut screened = String::new();
+    if args.equiv {
+        let v = equiv::screen(
+            "yosys",
+            &args.root,
+            work,
+            &m.file,
+            &scratch.join("equiv"),
+            args.equiv_depth,
+            std::time::Duration::from_secs(args.equiv_limit),
+        );
+        if v == equiv::Equiv::Equivalent {
+            let _ = std::fs::remove_dir_all(&scratch);
+            return Ok(Verdict {
+                status: "equivalent",
+                by: "miter".into(),
+            });
+        }
+        screened = format!("miter: {}", v.word());
+    }
     if args.full {
         let out = Command::new("cargo")
             .args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
             .current_dir(&args.root)
             .env("IVISNAV_ROOT", work)
+            .env("IVISNAV_MODEL_CACHE", &cache)
             .output()
             .map_err(|e| format!("cannot run cargo test: {e}"))?;
         if !out.status.success() {
@@ -288,7 +335,7 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(Verdict {
         status: "survived",
-        by: String::new(),
+        by: screened,
     })
 }
 
@@ -354,6 +401,7 @@ fn read_rows(path: &Path) -> Result<Vec<Row>, CampaignError> {
 fn report(rows: &[Row], sites: &[Site], texts: &[(String, String)]) -> String {
     let n = |st: &str| rows.iter().filter(|r| r.status == st).count();
     let (killed, survived, invalid) = (n("killed"), n("survived"), n("invalid"));
+    let equivalent = n("equivalent");
     let scored = killed + survived;
     let score = if scored > 0 {
         100.0 * killed as f64 / scored as f64
@@ -362,7 +410,7 @@ fn report(rows: &[Row], sites: &[Site], texts: &[(String, String)]) -> String {
     };
     let secs: f64 = rows.iter().map(|r| r.seconds).sum();
     let mut t = format!(
-        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, fuzz-fp {}, regression {})\nsurvived: {survived}\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
+        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, fuzz-fp {}, regression {})\nsurvived: {survived}\nequivalent: {equivalent} (proved by the miter; not scored)\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
         rows.len(),
         rows.iter().filter(|r| r.by == "fuzz").count(),
         rows.iter().filter(|r| r.by == "fuzz-fp").count(),
@@ -385,7 +433,12 @@ fn report(rows: &[Row], sites: &[Site], texts: &[(String, String)]) -> String {
     }
     t.push_str("survivors:\n");
     for r in rows.iter().filter(|r| r.status == "survived") {
-        t.push_str(&format!("  #{} {}\n", r.id, r.describe));
+        let miter = if r.by.is_empty() {
+            String::new()
+        } else {
+            format!(" [{}]", r.by)
+        };
+        t.push_str(&format!("  #{} {}{miter}\n", r.id, r.describe));
         if let Some(s) = sites.get(r.id) {
             if let Some((_, text)) = texts.iter().find(|(f, _)| *f == s.mutant.file) {
                 let line = text.lines().nth(s.mutant.line - 1).unwrap_or("");
@@ -509,7 +562,7 @@ fn run(args: &MutateArgs) -> Result<(), CampaignError> {
             csv_field(m.original(text)),
             csv_field(&m.replacement),
             v.status,
-            v.by
+            csv_field(&v.by)
         );
         let mut f = std::fs::OpenOptions::new()
             .append(true)

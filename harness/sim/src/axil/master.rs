@@ -8,6 +8,7 @@ use ivisnav_model::bus::RegisterBus;
 use super::config::{AxiConfig, Backpressure, Stats, Stream, WriteOrder};
 use super::error::{AxiError, Op, Resp};
 use super::monitor::{Monitor, Sample};
+use super::recorder::BusRecorder;
 use crate::{Model, ModelOptions, Port};
 
 /// Port handles of the slave.
@@ -83,6 +84,8 @@ pub struct AxiLiteMaster {
     cfg: AxiConfig,
     stats: Stats,
     addr_bits: u32,
+    /// The bus covergroup's recorder and the FSM state port it reads.
+    recorder: Option<(BusRecorder, Option<Port>)>,
 }
 
 impl AxiLiteMaster {
@@ -135,6 +138,7 @@ impl AxiLiteMaster {
             cfg,
             stats: Stats::default(),
             addr_bits,
+            recorder: None,
         };
         m.apply_all();
         Ok(m)
@@ -175,6 +179,25 @@ impl AxiLiteMaster {
     /// Installs (or, with `None`, removes) the per-cycle observer.
     pub fn set_cycle_hook(&mut self, hook: Option<CycleHook>) {
         self.hook = hook;
+    }
+
+    /// Starts recording the bus covergroup (`ivisnav_model::funcov::bus`)
+    /// of every transaction from now on, for a register map of `n`
+    /// beacons; `state_port` names the top's output that shows the
+    /// register FSM's state (`o_regs_state` on `ivisnav_top`, `regs_state`
+    /// on `regs_tb`), if it has one.
+    pub fn record_bus(&mut self, n: usize, state_port: Option<&str>) -> Result<(), AxiError> {
+        let port = match state_port {
+            Some(name) => Some(self.model.port(name)?),
+            None => None,
+        };
+        self.recorder = Some((BusRecorder::new(n), port));
+        Ok(())
+    }
+
+    /// The bus recorder, once [`AxiLiteMaster::record_bus`] started it.
+    pub fn bus_recorder(&self) -> Option<&BusRecorder> {
+        self.recorder.as_ref().map(|(r, _)| r)
     }
 
     /// Counters so far.
@@ -300,6 +323,10 @@ impl AxiLiteMaster {
         };
         let cycle = self.model.cycles();
         self.mon.sample(&s, cycle)?;
+        if let Some((rec, port)) = self.recorder.as_mut() {
+            let state = port.map(|p| self.model.get(p) as u8);
+            rec.observe(&s, state);
+        }
         self.model.tick()?;
         self.stats.cycles += 1;
         if let Some(hook) = self.hook.as_mut() {

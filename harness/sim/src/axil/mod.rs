@@ -32,6 +32,9 @@
 //! - `monitor`: [`Sample`] and the protocol [`Monitor`];
 //! - `master`: [`AxiLiteMaster`], its [`CycleHook`] and the
 //!   [`RegisterBus`] implementation;
+//! - `recorder`: [`BusRecorder`], the bus covergroup's samples (one per
+//!   transaction: access, FSM state, AW/W order, strobe, CTRL command,
+//!   response, waits), recorded when [`AxiLiteMaster::record_bus`] is on;
 //! - `tests`: unit tests of the streams, the monitor and the response codes.
 //!
 //! [`Model`]: crate::Model
@@ -41,11 +44,13 @@ mod config;
 mod error;
 mod master;
 mod monitor;
+mod recorder;
 
 pub use config::{AxiConfig, Backpressure, Stats, WriteOrder};
 pub use error::{AxiError, Op, Resp, Rule};
 pub use master::{AxiLiteMaster, CycleHook};
 pub use monitor::{Monitor, Sample};
+pub use recorder::BusRecorder;
 
 #[cfg(test)]
 mod tests;

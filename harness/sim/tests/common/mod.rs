@@ -9,6 +9,7 @@ use ivisnav_model::core_model::{CoreInput, CoreOutput};
 use ivisnav_sim::datapath::Datapath;
 
 pub mod axil_tb;
+pub mod funcov_out;
 
 /// One datapath instance.
 pub struct Core {

@@ -14,12 +14,15 @@
 //!   operation, each operand's class (zero, subnormal, smallest and largest
 //!   normal, other normal, infinity, NaN) and sign, the result's class, and
 //!   whether the result was exact, a rounding tie or inexact, crossed with
-//!   the operation.
+//!   the operation;
+//! - [`BUS`], one sample per AXI4-Lite transaction ([`BusSample`], in
+//!   [`super::bus`]).
 //!
 //! The goals are what a campaign of about 100k problem cases and 1M
 //! operations reaches; the design log gives a closure report.
 
 use super::bins::{decade_names, decade_of};
+pub use super::bus::{bus_group, BusSample, Order, WriteInfo, BUS};
 use super::{Bin, CoverError, Coverage, Covergroup, Coverpoint, Cross, Model};
 use crate::reference;
 use crate::sensor::Problem;
@@ -40,6 +43,11 @@ pub const FAMILIES: [&str; 6] = [
     "weight_spread",
     "paper_like",
 ];
+
+/// The family of the directed edge cases (`edge_cases.rs` of the
+/// simulation crate: register images and problems built by hand), an
+/// informational bin of `family`.
+pub const EDGE_FAMILY: &str = "edge_case";
 
 /// Outcomes, as `cases::Outcome::name` spells them, and `failed` for a case
 /// that failed a check (informational: a campaign does not aim at it).
@@ -122,7 +130,12 @@ pub fn problem_group() -> Covergroup {
     Covergroup {
         name: PROBLEM.to_string(),
         points: vec![
-            point("family", named(FAMILIES, 50)),
+            point(
+                "family",
+                named(FAMILIES, 50)
+                    .into_iter()
+                    .chain([(EDGE_FAMILY.to_string(), 0)]),
+            ),
             point("rows", named(["6", "7", "8"], 50)),
             point("w", named(["diag", "full"], 50)),
             point("cond", decades(COND.0, COND.1, 20, 0)),
@@ -182,7 +195,7 @@ pub fn fp_group() -> Covergroup {
 pub fn model() -> Model {
     Model {
         name: MODEL.to_string(),
-        groups: vec![problem_group(), fp_group()],
+        groups: vec![problem_group(), fp_group(), bus_group()],
     }
 }
 

@@ -47,10 +47,12 @@
 //! - `json.rs`: the file format and atomic file writes;
 //! - [`bins`]: binning helpers (decades);
 //! - [`groups`]: the project's covergroups (problem space, binary32
-//!   operands) and how a case or an operation is binned;
+//!   operands) and how a case or an operation is binned; [`bus`]: the
+//!   AXI4-Lite group and how a transaction is binned;
 //! - `tests.rs`: the unit tests.
 
 pub mod bins;
+pub mod bus;
 mod error;
 pub mod groups;
 mod json;
