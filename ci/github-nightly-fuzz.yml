@@ -150,7 +150,7 @@ jobs:
         run: |
           cargo build --release -p ivisnav
           ./target/release/ivisnav mutate --sample 200 --seed "$(date -u +%Y%m%d)" \
-            --shard ${{ matrix.shard }}/4 --full --out mutate-out
+            --shard ${{ matrix.shard }}/4 --equiv --full --out mutate-out
       - uses: actions/upload-artifact@v4
         if: always()
         with:
