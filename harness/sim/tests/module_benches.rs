@@ -2,16 +2,25 @@
 //! across parameter sets: the self-checking benches in `harness/sim/icarus/`
 //! for the datapath stages that are not covered on their own by a Verilated
 //! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
-//! `mac_pe`) and the leading-zero counter `lzc`. Each bench prints
+//! `mac_pe`, the correction's scaling `core_dx_scale`) and the
+//! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
 //! test with the bench's log. Skipped (with a message) when iverilog is not
-//! installed; CI installs it.
+//! installed; CI installs it. The RTL comes from `IVISNAV_ROOT` when it is
+//! set (the benches themselves from this repository), so `ivisnav mutate
+//! --full` runs them on its mutants.
 
 use std::path::PathBuf;
 use std::process::Command;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Where the RTL under test is read from: `IVISNAV_ROOT` (a mutated copy,
+/// `ivisnav mutate --full`), else the repository, as the Verilated tops.
+fn rtl_root() -> PathBuf {
+    ivisnav_sim::cache::repo_root()
 }
 
 fn have_iverilog() -> bool {
@@ -41,8 +50,8 @@ fn run_bench(tb: &str, params: &[(&str, i64)]) -> String {
     }
     for d in ivisnav_sim::tops::RTL_DIRS {
         cmd.arg("-y")
-            .arg(root().join(d))
-            .arg(format!("-I{}", root().join(d).display()));
+            .arg(rtl_root().join(d))
+            .arg(format!("-I{}", rtl_root().join(d).display()));
     }
     cmd.arg(root().join(format!("harness/sim/icarus/{tb}.v")));
     let out = cmd.output().expect("run iverilog");
@@ -196,5 +205,19 @@ fn mac_pe_across_parameter_sets() {
             log.contains("PASS "),
             "mac_pe_tb AW={aw} BW={bw} ACCW={accw}:\n{log}"
         );
+    }
+}
+
+#[test]
+fn core_dx_scale_against_the_documented_rounding() {
+    if !have_iverilog() {
+        return;
+    }
+    // the core's accumulator (100 bits), and narrower ones (the bench's
+    // ties need RW >= 35)
+    for (rw, seed) in [(100, 1), (100, 2), (64, 3), (40, 4)] {
+        let log = run_bench("core_dx_scale_tb", &[("RW", rw), ("SEED", seed)]);
+        eprintln!("core_dx_scale RW={rw}: {}", log.trim());
+        assert!(log.contains("PASS "), "core_dx_scale_tb RW={rw}:\n{log}");
     }
 }

@@ -9,9 +9,10 @@
 //! 2. runs the fast selection against it, with `IVISNAV_ROOT` pointing at
 //!    that copy: `ivisnav fuzz --cases C` through the full top (every case
 //!    bit for bit against the bit-true model, its flags, CYCLES against the
-//!    latency model, the error bound, the AXI4-Lite protocol monitor) and,
-//!    for a mutant of a binary32 unit or of `lzc`, `ivisnav fuzz-fp
-//!    --vectors V` (the units against SoftFloat). The Verilated tops are
+//!    latency model, the error bound, the AXI4-Lite protocol monitor),
+//!    for a module with an Icarus bench of its own ([`BENCHED`]) that
+//!    bench, and for a mutant of a binary32 unit or of `lzc`, `ivisnav
+//!    fuzz-fp --vectors V` (the units against SoftFloat). The Verilated tops are
 //!    rebuilt incrementally in the campaign's own model cache,
 //!    `--out/cache` (only the objects the mutated module touches
 //!    recompile; the first mutant builds each top once);
@@ -193,12 +194,17 @@ pub fn draw(n_sites: usize, sample: usize, seed: u64, only: &[usize]) -> Vec<usi
 pub struct Verdict {
     /// `killed`, `survived`, `equivalent` or `invalid`.
     pub status: &'static str,
-    /// What killed it (`fuzz`, `fuzz-fp`, `regression`), why it is
+    /// What killed it (`fuzz`, `bench`, `fuzz-fp`, `regression`), why it is
     /// invalid (`build`), what proved it equivalent (`miter`), or for a
     /// survivor screened with `--equiv` the miter's verdict (`miter:
     /// differs`, `miter: unknown (...)`).
     pub by: String,
 }
+
+/// The modules with an Icarus bench of their own (`module_benches.rs`,
+/// each test named after its module): a mutant of one also runs its bench
+/// in the fast selection.
+pub const BENCHED: &[&str] = &["core_dx_scale", "lzc", "mac_pe", "matvec_mac", "transpose"];
 
 /// The message of a check whose mutant Verilator rejected.
 const BUILD_FAILED: &str = "the mutant does not build";
@@ -277,6 +283,28 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
             })
         }
         Err(msg) => return invalid(&msg),
+    }
+    let stem = Path::new(&m.file)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("");
+    if BENCHED.contains(&stem) {
+        let mut bench = Command::new("cargo");
+        bench
+            .args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
+            .args(["--test", "module_benches", "--", stem])
+            .current_dir(&args.root)
+            .env("IVISNAV_ROOT", work);
+        match check(&mut bench, "the module bench") {
+            Ok(true) => {}
+            Ok(false) => {
+                return Ok(Verdict {
+                    status: "killed",
+                    by: "bench".into(),
+                })
+            }
+            Err(msg) => return invalid(&msg),
+        }
     }
     if is_fp_file(&m.file) {
         let mut fp = env_cmd("fuzz-fp");
@@ -410,9 +438,10 @@ fn report(rows: &[Row], sites: &[Site], texts: &[(String, String)]) -> String {
     };
     let secs: f64 = rows.iter().map(|r| r.seconds).sum();
     let mut t = format!(
-        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, fuzz-fp {}, regression {})\nsurvived: {survived}\nequivalent: {equivalent} (proved by the miter; not scored)\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
+        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, bench {}, fuzz-fp {}, regression {})\nsurvived: {survived}\nequivalent: {equivalent} (proved by the miter; not scored)\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
         rows.len(),
         rows.iter().filter(|r| r.by == "fuzz").count(),
+        rows.iter().filter(|r| r.by == "bench").count(),
         rows.iter().filter(|r| r.by == "fuzz-fp").count(),
         rows.iter().filter(|r| r.by == "regression").count(),
         if rows.is_empty() { 0.0 } else { secs / rows.len() as f64 },
