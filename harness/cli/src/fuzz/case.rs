@@ -227,6 +227,8 @@ pub(super) fn digest(out: &CoreOutput, cycles: u32) -> u64 {
 pub(super) struct RtlCore {
     pub(super) dut: Dut,
     pub(super) params: CoreParams,
+    /// No reset before a case (`--back-to-back`).
+    pub(super) back_to_back: bool,
 }
 
 pub(super) enum Dut {
@@ -247,6 +249,7 @@ pub(super) fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Resul
                 n,
                 ..CoreParams::default()
             },
+            back_to_back: false,
         });
     }
     let opts = ModelOptions {
@@ -269,6 +272,7 @@ pub(super) fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Resul
     Ok(RtlCore {
         dut: Dut::Full(Box::new(est)),
         params,
+        back_to_back: false,
     })
 }
 
@@ -316,7 +320,9 @@ pub(super) struct RtlRun {
 pub(super) fn run_rtl(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> {
     match &mut core.dut {
         Dut::Full(est) => {
-            est.bus().reset(2).map_err(|e| e.to_string())?;
+            if !core.back_to_back {
+                est.bus().reset(2).map_err(|e| e.to_string())?;
+            }
             let raw = est.run_image(&s.input).map_err(|e| e.to_string())?;
             Ok(RtlRun {
                 out: raw.out,
@@ -324,7 +330,9 @@ pub(super) fn run_rtl(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> 
             })
         }
         Dut::Datapath(dp) => {
-            dp.reset(2).map_err(|e| e.to_string())?;
+            if !core.back_to_back {
+                dp.reset(2).map_err(|e| e.to_string())?;
+            }
             let (out, cycles) = dp.run(&s.input).map_err(|e| e.to_string())?;
             Ok(RtlRun {
                 out,

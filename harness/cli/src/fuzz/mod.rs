@@ -168,6 +168,13 @@ pub struct FuzzArgs {
     /// answer and its files are not needed.
     #[arg(long, hide = true)]
     pub first_failure: bool,
+    /// Run the cases back to back on each core, as the driver runs
+    /// problems, without the reset the campaign puts before every case (so
+    /// that a state one run leaves behind shows in the next). For `ivisnav
+    /// mutate`'s fast selection; a failing case found so may not replay
+    /// alone, so use it with --first-failure.
+    #[arg(long, hide = true)]
+    pub back_to_back: bool,
     /// Self-test: corrupt the expected bits of case I (see the module docs).
     #[arg(long, hide = true, value_name = "I")]
     pub inject_failure: Option<u64>,
@@ -394,6 +401,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
             let tx = tx.clone();
             let (next, stop) = (&next, &stop);
             let first = args.first_failure;
+            let chained = args.back_to_back;
             scope.spawn(move || {
                 worker(
                     id,
@@ -401,6 +409,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                     progs,
                     args.inject_failure,
                     first,
+                    chained,
                     end,
                     next,
                     stop,
@@ -559,6 +568,7 @@ fn worker(
     progs: Programs,
     inject: Option<u64>,
     first_failure: bool,
+    back_to_back: bool,
     end: u64,
     next: &AtomicU64,
     stop: &AtomicBool,
@@ -577,7 +587,10 @@ fn worker(
         let slot = usize::from(spec.build_n == 8);
         if cores[slot].is_none() {
             match open_rtl(id.top, spec.build_n, None) {
-                Ok(c) => cores[slot] = Some(c),
+                Ok(mut c) => {
+                    c.back_to_back = back_to_back;
+                    cores[slot] = Some(c)
+                }
                 Err(e) => {
                     let _ = tx.send(Msg::Fatal(FuzzError::Harness(e)));
                     return;

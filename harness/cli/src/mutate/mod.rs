@@ -7,9 +7,12 @@
 //! each one:
 //! 1. writes the mutated file into a copy of `rtl/` under `--out DIR/work`;
 //! 2. runs the fast selection against it, with `IVISNAV_ROOT` pointing at
-//!    that copy: `ivisnav fuzz --cases C` through the full top (every case
-//!    bit for bit against the bit-true model, its flags, CYCLES against the
-//!    latency model, the error bound, the AXI4-Lite protocol monitor),
+//!    that copy: `ivisnav fuzz --cases C --back-to-back` through the full
+//!    top (the cases run one after the other with no reset between them,
+//!    as the driver runs problems, so a state one run leaves behind shows;
+//!    every case bit for bit against the bit-true model, its flags, CYCLES
+//!    against the latency model, the error bound, the AXI4-Lite protocol
+//!    monitor),
 //!    for a module with an Icarus bench of its own ([`BENCHED`]) that
 //!    bench, and for a mutant of a binary32 unit or of `lzc`, `ivisnav
 //!    fuzz-fp --vectors V` (the units against SoftFloat). The Verilated tops are
@@ -132,8 +135,9 @@ pub struct MutateArgs {
     /// Induction depth of the miter (cycles after reset).
     #[arg(long, default_value_t = 24)]
     pub equiv_depth: u32,
-    /// Time limit of one miter, in seconds.
-    #[arg(long, default_value_t = 120)]
+    /// Time limit of one miter, in seconds (a small module's miter closes
+    /// in seconds; the datapath's wide ones run out of any limit).
+    #[arg(long, default_value_t = 60)]
     pub equiv_limit: u64,
     /// The repository (rtl/ and, for --full, the cargo workspace).
     #[arg(long, default_value = ".")]
@@ -245,11 +249,19 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
     let cache = std::env::var_os("IVISNAV_MODEL_CACHE")
         .map(PathBuf::from)
         .unwrap_or_else(|| work.parent().unwrap_or(work).join("cache"));
+    // (a stuck bit `(e) | 1'b1` widens 1'b1 to e's width, as Verilog
+    // does; Verilator only warns about it, and a mutant is not invalid
+    // for a width warning alone)
+    let vflags = match std::env::var("IVISNAV_VERILATOR_FLAGS") {
+        Ok(f) => format!("{f} -Wno-WIDTH"),
+        Err(_) => "-Wno-WIDTH".to_string(),
+    };
     let env_cmd = |sub: &str| {
         let mut c = Command::new(&exe);
         c.arg(sub)
             .env("IVISNAV_ROOT", work)
-            .env("IVISNAV_MODEL_CACHE", &cache);
+            .env("IVISNAV_MODEL_CACHE", &cache)
+            .env("IVISNAV_VERILATOR_FLAGS", &vflags);
         c
     };
     let invalid = |msg: &str| {
@@ -271,6 +283,7 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         "--top",
         "full",
         "--first-failure",
+        "--back-to-back",
     ])
     .arg("--out")
     .arg(scratch.join("fuzz"));
@@ -351,6 +364,7 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
             .current_dir(&args.root)
             .env("IVISNAV_ROOT", work)
             .env("IVISNAV_MODEL_CACHE", &cache)
+            .env("IVISNAV_VERILATOR_FLAGS", &vflags)
             .output()
             .map_err(|e| format!("cannot run cargo test: {e}"))?;
         if !out.status.success() {
