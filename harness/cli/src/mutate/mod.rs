@@ -12,9 +12,9 @@
 //!    as the driver runs problems, so a state one run leaves behind shows;
 //!    every case bit for bit against the bit-true model, its flags, CYCLES
 //!    against the latency model, the error bound, the AXI4-Lite protocol
-//!    monitor),
-//!    for a module with an Icarus bench of its own ([`BENCHED`]) that
-//!    bench, and for a mutant of a binary32 unit or of `lzc`, `ivisnav
+//!    monitor), the regressions that check the mutated module on a top of
+//!    its own ([`TARGETED`]: an Icarus bench, the register block's AXI
+//!    tests, the engine's tests), and for a mutant of a binary32 unit or of `lzc`, `ivisnav
 //!    fuzz-fp --vectors V` (the units against SoftFloat). The Verilated tops are
 //!    rebuilt incrementally in the campaign's own model cache,
 //!    `--out/cache` (only the objects the mutated module touches
@@ -198,17 +198,54 @@ pub fn draw(n_sites: usize, sample: usize, seed: u64, only: &[usize]) -> Vec<usi
 pub struct Verdict {
     /// `killed`, `survived`, `equivalent` or `invalid`.
     pub status: &'static str,
-    /// What killed it (`fuzz`, `bench`, `fuzz-fp`, `regression`), why it is
+    /// What killed it (`fuzz`, `test <target>`, `fuzz-fp`, `regression`), why it is
     /// invalid (`build`), what proved it equivalent (`miter`), or for a
     /// survivor screened with `--equiv` the miter's verdict (`miter:
     /// differs`, `miter: unknown (...)`).
     pub by: String,
 }
 
-/// The modules with an Icarus bench of their own (`module_benches.rs`,
-/// each test named after its module): a mutant of one also runs its bench
-/// in the fast selection.
-pub const BENCHED: &[&str] = &["core_dx_scale", "lzc", "mac_pe", "matvec_mac", "transpose"];
+/// The regressions that check a module on its own top, run in the fast
+/// selection for that module's mutants: (module, test target of the
+/// simulation crate, test-name filter). The Icarus benches
+/// (`module_benches.rs`, each test named after its module), the register
+/// block's AXI4-Lite tests on `regs_tb` (directed and 100k random
+/// transactions against a shadow model), the engine's own tests, and the
+/// datapath top's random problems for the datapath's files.
+pub const TARGETED: &[(&str, &str, &str)] = &[
+    ("core_dx_scale", "module_benches", "core_dx_scale"),
+    ("lzc", "module_benches", "lzc"),
+    ("mac_pe", "module_benches", "mac_pe"),
+    ("matvec_mac", "module_benches", "matvec_mac"),
+    ("transpose", "module_benches", "transpose"),
+    ("fpe", "fpe", ""),
+    // (random problems through the datapath top, every other one with a
+    // full W: the fuzz campaign's problems all have a diagonal W)
+    ("core_a_loader", "core_datapath", "random_problems"),
+    ("core_block_scale", "core_datapath", "random_problems"),
+    ("core_dx_scale", "core_datapath", "random_problems"),
+    ("core_mv_stage", "core_datapath", "random_problems"),
+    ("core_p1p2_terms", "core_datapath", "random_problems"),
+    ("core_p_collect", "core_datapath", "random_problems"),
+    ("core_row_store", "core_datapath", "random_problems"),
+    ("core_sequencer", "core_datapath", "random_problems"),
+    ("core_x_out", "core_datapath", "random_problems"),
+    ("core_x_update", "core_datapath", "random_problems"),
+    ("ivisnav_core", "core_datapath", "random_problems"),
+    ("mac_pe", "core_datapath", "random_problems"),
+    ("matvec_mac", "core_datapath", "random_problems"),
+    ("transpose", "core_datapath", "random_problems"),
+    ("ivisnav_regs", "axil_regs", ""),
+    ("ivisnav_regs", "axil_random", ""),
+    ("regs_addr_decode", "axil_regs", ""),
+    ("regs_addr_decode", "axil_random", ""),
+    ("regs_input_bank", "axil_regs", ""),
+    ("regs_input_bank", "axil_random", ""),
+    ("regs_read_channel", "axil_regs", ""),
+    ("regs_read_channel", "axil_random", ""),
+    ("regs_write_channel", "axil_regs", ""),
+    ("regs_write_channel", "axil_random", ""),
+];
 
 /// The message of a check whose mutant Verilator rejected.
 const BUILD_FAILED: &str = "the mutant does not build";
@@ -301,19 +338,20 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("");
-    if BENCHED.contains(&stem) {
-        let mut bench = Command::new("cargo");
-        bench
-            .args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
-            .args(["--test", "module_benches", "--", stem])
+    for &(_, target, filter) in TARGETED.iter().filter(|(module, _, _)| *module == stem) {
+        let mut t = Command::new("cargo");
+        t.args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
+            .args(["--test", target, "--", filter])
             .current_dir(&args.root)
-            .env("IVISNAV_ROOT", work);
-        match check(&mut bench, "the module bench") {
+            .env("IVISNAV_ROOT", work)
+            .env("IVISNAV_MODEL_CACHE", &cache)
+            .env("IVISNAV_VERILATOR_FLAGS", &vflags);
+        match check(&mut t, target) {
             Ok(true) => {}
             Ok(false) => {
                 return Ok(Verdict {
                     status: "killed",
-                    by: "bench".into(),
+                    by: format!("test {target}"),
                 })
             }
             Err(msg) => return invalid(&msg),
@@ -452,10 +490,10 @@ fn report(rows: &[Row], sites: &[Site], texts: &[(String, String)]) -> String {
     };
     let secs: f64 = rows.iter().map(|r| r.seconds).sum();
     let mut t = format!(
-        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, bench {}, fuzz-fp {}, regression {})\nsurvived: {survived}\nequivalent: {equivalent} (proved by the miter; not scored)\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
+        "ivisnav mutate\nmutants: {}\nkilled: {killed} (fuzz {}, targeted tests {}, fuzz-fp {}, regression {})\nsurvived: {survived}\nequivalent: {equivalent} (proved by the miter; not scored)\ninvalid: {invalid}\nscore: {score:.1} % of {scored} valid mutants\ntime per mutant: {:.1} s\n",
         rows.len(),
         rows.iter().filter(|r| r.by == "fuzz").count(),
-        rows.iter().filter(|r| r.by == "bench").count(),
+        rows.iter().filter(|r| r.by.starts_with("test ")).count(),
         rows.iter().filter(|r| r.by == "fuzz-fp").count(),
         rows.iter().filter(|r| r.by == "regression").count(),
         if rows.is_empty() { 0.0 } else { secs / rows.len() as f64 },
@@ -547,10 +585,10 @@ fn run(args: &MutateArgs) -> Result<(), CampaignError> {
         .collect();
     std::fs::create_dir_all(&args.out).map_err(|e| io_err(&args.out, e))?;
     let csv_path = args.out.join("mutants.csv");
-    let done: BTreeSet<usize> = if args.resume {
+    let done: BTreeSet<usize> = if args.resume && csv_path.exists() {
         read_rows(&csv_path)?.iter().map(|r| r.id).collect()
     } else {
-        if csv_path.exists() {
+        if csv_path.exists() && !args.resume {
             return Err(CampaignError::Args(format!(
                 "{} exists: continue with --resume, or choose another --out",
                 csv_path.display()
