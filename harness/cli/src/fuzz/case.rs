@@ -407,6 +407,18 @@ pub(super) fn run_case(
             }));
         }
     }
+    // CONFIG2, the nominal latency the driver reads at open: a clean
+    // full-W run's CYCLES (docs/registers.md)
+    if let (true, Dut::Full(est)) = (verdict.is_ok(), &core.dut) {
+        let nominal =
+            core_model::nominal_latency(&params, progs.inv) + u64::from(core_model::START_TO_PULSE);
+        if u64::from(est.nominal_cycles) != nominal {
+            verdict = Err(CaseFailure::Rtl(format!(
+                "CONFIG2 (the nominal latency) reads {}, the latency model gives {nominal}",
+                est.nominal_cycles
+            )));
+        }
+    }
     record.verdict = verdict;
     record.sample.passes = Some(rtl.out.passes);
     record.sample.outcome = Some(match &record.verdict {
