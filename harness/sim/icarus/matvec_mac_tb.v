@@ -9,7 +9,8 @@
 // bench, and o_done's cycle: TERMS + 3 cycles after i_start, TERMS + 4
 // with OPT_ARR_REG (i_load: the same cycle). Run across parameter sets by
 // harness/sim/tests/module_benches.rs. Prints "PASS <passes>" or
-// "FAIL ..." and finishes.
+// "FAIL ..." and finishes. Before the first pass it checks that the stage
+// is idle out of reset.
 `timescale 1ns / 1ps
 `default_nettype none
 
@@ -71,6 +72,19 @@ module matvec_mac_tb;
         repeat (3) @(posedge clk);
         rst <= 1'b0;
         @(posedge clk);
+        // out of reset the stage is idle: no term on the array port and no
+        // o_done until the first i_start or i_load ("o_arr_valid is high
+        // only for this stage's terms")
+        for (cyc = 0; cyc < 2 * TERMS + 8; cyc = cyc + 1) begin
+            #1;
+            if (av || done) begin
+                errors = errors + 1;
+                if (errors < 8)
+                    $display("FAIL cycle %0d after reset: o_arr_valid %b o_done %b with nothing started",
+                             cyc, av, done);
+            end
+            @(posedge clk);
+        end
         for (p = 0; p < PASSES; p = p + 1) begin
             mode = (p % 17 == 3) ? 1 : 0;
             for (j = 0; j < ROWS * TERMS; j = j + 1) m[j*MW +: MW] = rnd_m(mode);
