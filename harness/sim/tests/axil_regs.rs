@@ -635,3 +635,41 @@ fn documentation_lists_every_register() {
         );
     }
 }
+
+/// The register block refuses, at elaboration, a beacon count outside
+/// 6..16 (its generate check instantiates a module that does not exist,
+/// named after the rule), and elaborates N = 6 and 16 cleanly: Verilator
+/// lints `ivisnav_regs` alone at each N (the RTL from `IVISNAV_ROOT` when
+/// set, as the tops).
+#[test]
+fn a_beacon_count_outside_6_to_16_is_refused_at_elaboration() {
+    let root = ivisnav_sim::cache::repo_root();
+    let lint = |n: u32| {
+        let mut c = std::process::Command::new(ivisnav_sim::cache::verilator());
+        c.args(["--lint-only", "-Wall", "--top-module", "ivisnav_regs"])
+            .arg(format!("-GN={n}"));
+        for d in ivisnav_sim::tops::RTL_DIRS {
+            c.arg("-y")
+                .arg(root.join(d))
+                .arg(format!("-I{}", root.join(d).display()));
+        }
+        c.arg(root.join("rtl/core/ivisnav_regs.v"));
+        c.output().expect("run verilator")
+    };
+    for n in [6, 16] {
+        let out = lint(n);
+        assert!(
+            out.status.success(),
+            "N = {n} must elaborate:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for n in [5, 17] {
+        let out = lint(n);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains("ivisnav_regs_parameter_N_must_be_6_to_16"),
+            "N = {n} must be refused by the parameter check:\n{err}"
+        );
+    }
+}

@@ -15,7 +15,9 @@
 //!    monitor), the regressions that check the mutated module on a top of
 //!    its own ([`TARGETED`]: an Icarus bench, the register block's AXI
 //!    tests, the engine's tests), and for a mutant of a binary32 unit or of `lzc`, `ivisnav
-//!    fuzz-fp --vectors V` (the units against SoftFloat). The Verilated tops are
+//!    fuzz-fp --vectors V` (the units against SoftFloat); a mutant that
+//!    survives those also runs [`SURVIVOR_TESTS`] (the full top from
+//!    random initial states). The Verilated tops are
 //!    rebuilt incrementally in the campaign's own model cache,
 //!    `--out/cache` (only the objects the mutated module touches
 //!    recompile; the first mutant builds each top once);
@@ -247,6 +249,13 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("regs_write_channel", "axil_random", ""),
 ];
 
+/// The regressions every mutant that survived the rest of the fast
+/// selection runs (slower, or needing a top of their own): (test target,
+/// filter). The full top from random initial states (`--x-initial
+/// unique`, three seeds), which finds a register that reset no longer
+/// defines: the other tops start from zeros.
+pub const SURVIVOR_TESTS: &[(&str, &str)] = &[("benchtop_rtl", "random_initial_state")];
+
 /// The message of a check whose mutant Verilator rejected.
 const BUILD_FAILED: &str = "the mutant does not build";
 
@@ -371,6 +380,25 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
                 return Ok(Verdict {
                     status: "killed",
                     by: "fuzz-fp".into(),
+                })
+            }
+            Err(msg) => return invalid(&msg),
+        }
+    }
+    for &(target, filter) in SURVIVOR_TESTS {
+        let mut t = Command::new("cargo");
+        t.args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
+            .args(["--test", target, "--", filter])
+            .current_dir(&args.root)
+            .env("IVISNAV_ROOT", work)
+            .env("IVISNAV_MODEL_CACHE", &cache)
+            .env("IVISNAV_VERILATOR_FLAGS", &vflags);
+        match check(&mut t, target) {
+            Ok(true) => {}
+            Ok(false) => {
+                return Ok(Verdict {
+                    status: "killed",
+                    by: format!("test {target}"),
                 })
             }
             Err(msg) => return invalid(&msg),
