@@ -212,8 +212,9 @@ pub struct Verdict {
 /// simulation crate, test-name filter). The Icarus benches
 /// (`module_benches.rs`, each test named after its module), the register
 /// block's AXI4-Lite tests on `regs_tb` (directed and 100k random
-/// transactions against a shadow model), the engine's own tests, and the
-/// datapath top's random problems for the datapath's files.
+/// transactions against a shadow model), the engine's own tests, the
+/// datapath top's random problems for the datapath's files, and the edge
+/// case that raises OVERFLOW for the files that raise it.
 pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_dx_scale", "module_benches", "core_dx_scale"),
     ("lzc", "module_benches", "lzc"),
@@ -237,6 +238,28 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("mac_pe", "core_datapath", "random_problems"),
     ("matvec_mac", "core_datapath", "random_problems"),
     ("transpose", "core_datapath", "random_problems"),
+    // (OVERFLOW: an estimate beyond the x format, which no fuzz family
+    // produces)
+    (
+        "core_dx_scale",
+        "edge_cases",
+        "an_estimate_beyond_the_x_format",
+    ),
+    (
+        "core_sequencer",
+        "edge_cases",
+        "an_estimate_beyond_the_x_format",
+    ),
+    (
+        "core_x_update",
+        "edge_cases",
+        "an_estimate_beyond_the_x_format",
+    ),
+    (
+        "ivisnav_core",
+        "edge_cases",
+        "an_estimate_beyond_the_x_format",
+    ),
     ("ivisnav_regs", "axil_regs", ""),
     ("ivisnav_regs", "axil_random", ""),
     ("regs_addr_decode", "axil_regs", ""),
