@@ -298,6 +298,8 @@ fn check(cmd: &mut Command, what: &str) -> Result<bool, String> {
     match out.status.code() {
         Some(0) => Ok(true),
         Some(3) => Ok(false),
+        // (killed from outside: no verdict on the mutant)
+        None => Err(format!("{what} was stopped by a signal")),
         // Verilator refused the mutant (its lint warnings are errors)
         _ if stderr.contains("%Error") || stderr.contains("%Warning") => {
             Err(format!("{what}: {BUILD_FAILED}"))
