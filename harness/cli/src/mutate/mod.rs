@@ -372,7 +372,9 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("");
-    for &(_, target, filter) in TARGETED.iter().filter(|(module, _, _)| *module == stem) {
+    // one regression test of the simulation crate against the mutant:
+    // `Some(verdict)` when it decides the mutant
+    let sim_test = |target: &str, filter: &str| -> Result<Option<Verdict>, String> {
         let mut t = Command::new("cargo");
         t.args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
             .args(["--test", target, "--", filter])
@@ -381,14 +383,17 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
             .env("IVISNAV_MODEL_CACHE", &cache)
             .env("IVISNAV_VERILATOR_FLAGS", &vflags);
         match check(&mut t, target) {
-            Ok(true) => {}
-            Ok(false) => {
-                return Ok(Verdict {
-                    status: "killed",
-                    by: format!("test {target}"),
-                })
-            }
-            Err(msg) => return invalid(&msg),
+            Ok(true) => Ok(None),
+            Ok(false) => Ok(Some(Verdict {
+                status: "killed",
+                by: format!("test {target}"),
+            })),
+            Err(msg) => invalid(&msg).map(Some),
+        }
+    };
+    for &(_, target, filter) in TARGETED.iter().filter(|(module, _, _)| *module == stem) {
+        if let Some(v) = sim_test(target, filter)? {
+            return Ok(v);
         }
     }
     if is_fp_file(&m.file) {
@@ -411,22 +416,8 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         }
     }
     for &(target, filter) in SURVIVOR_TESTS {
-        let mut t = Command::new("cargo");
-        t.args(["test", "--release", "-p", "ivisnav-sim", "--quiet"])
-            .args(["--test", target, "--", filter])
-            .current_dir(&args.root)
-            .env("IVISNAV_ROOT", work)
-            .env("IVISNAV_MODEL_CACHE", &cache)
-            .env("IVISNAV_VERILATOR_FLAGS", &vflags);
-        match check(&mut t, target) {
-            Ok(true) => {}
-            Ok(false) => {
-                return Ok(Verdict {
-                    status: "killed",
-                    by: format!("test {target}"),
-                })
-            }
-            Err(msg) => return invalid(&msg),
+        if let Some(v) = sim_test(target, filter)? {
+            return Ok(v);
         }
     }
     let mut screened = String::new();
