@@ -43,6 +43,19 @@ pub struct BusRecorder {
     reads: VecDeque<BusSample>,
 }
 
+/// One channel in one cycle: counts a cycle of VALID without READY into
+/// `wait`, and at the handshake returns the wait it ended (and restarts it).
+fn handshake(valid: bool, ready: bool, wait: &mut u64) -> Option<u64> {
+    match (valid, ready) {
+        (true, true) => Some(std::mem::take(wait)),
+        (true, false) => {
+            *wait += 1;
+            None
+        }
+        _ => None,
+    }
+}
+
 fn state_of(v: u8) -> State {
     match v & 3 {
         0 => State::Idle,
@@ -110,29 +123,19 @@ impl BusRecorder {
         let state = state.map(state_of);
         let cycle = self.cycle;
         // ---- write address and data
-        if s.awvalid {
-            if s.awready {
-                self.aws.push_back(Half {
-                    cycle,
-                    payload: s.awaddr,
-                    wait: self.aw_wait,
-                });
-                self.aw_wait = 0;
-            } else {
-                self.aw_wait += 1;
-            }
+        if let Some(wait) = handshake(s.awvalid, s.awready, &mut self.aw_wait) {
+            self.aws.push_back(Half {
+                cycle,
+                payload: s.awaddr,
+                wait,
+            });
         }
-        if s.wvalid {
-            if s.wready {
-                self.ws.push_back(Half {
-                    cycle,
-                    payload: (s.wdata, s.wstrb),
-                    wait: self.w_wait,
-                });
-                self.w_wait = 0;
-            } else {
-                self.w_wait += 1;
-            }
+        if let Some(wait) = handshake(s.wvalid, s.wready, &mut self.w_wait) {
+            self.ws.push_back(Half {
+                cycle,
+                payload: (s.wdata, s.wstrb),
+                wait,
+            });
         }
         // a write is taken when its second half is: this cycle, since the
         // halves pair as soon as both are in
@@ -159,44 +162,33 @@ impl BusRecorder {
             });
         }
         // ---- write response
-        if s.bvalid {
-            if s.bready {
-                if let Some(mut t) = self.writes.pop_front() {
-                    t.resp = s.bresp;
-                    t.resp_wait = self.b_wait;
-                    self.record(t);
-                }
-                self.b_wait = 0;
-            } else {
-                self.b_wait += 1;
+        if let Some(wait) = handshake(s.bvalid, s.bready, &mut self.b_wait) {
+            if let Some(t) = self.writes.pop_front() {
+                self.record(BusSample {
+                    resp: s.bresp,
+                    resp_wait: wait,
+                    ..t
+                });
             }
         }
         // ---- read address and data
-        if s.arvalid {
-            if s.arready {
-                self.reads.push_back(BusSample {
-                    addr: s.araddr,
-                    write: None,
-                    state,
-                    resp: 0,
-                    addr_wait: self.ar_wait,
-                    resp_wait: 0,
-                });
-                self.ar_wait = 0;
-            } else {
-                self.ar_wait += 1;
-            }
+        if let Some(wait) = handshake(s.arvalid, s.arready, &mut self.ar_wait) {
+            self.reads.push_back(BusSample {
+                addr: s.araddr,
+                write: None,
+                state,
+                resp: 0,
+                addr_wait: wait,
+                resp_wait: 0,
+            });
         }
-        if s.rvalid {
-            if s.rready {
-                if let Some(mut t) = self.reads.pop_front() {
-                    t.resp = s.rresp;
-                    t.resp_wait = self.r_wait;
-                    self.record(t);
-                }
-                self.r_wait = 0;
-            } else {
-                self.r_wait += 1;
+        if let Some(wait) = handshake(s.rvalid, s.rready, &mut self.r_wait) {
+            if let Some(t) = self.reads.pop_front() {
+                self.record(BusSample {
+                    resp: s.rresp,
+                    resp_wait: wait,
+                    ..t
+                });
             }
         }
     }
