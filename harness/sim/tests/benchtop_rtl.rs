@@ -169,3 +169,56 @@ fn random_initial_state_does_not_change_results() {
         }
     }
 }
+
+/// SOFT_RESET may come in any cycle of a run, and the next START may
+/// follow it at once: the datapath is reset in the cycle after SOFT_RESET
+/// (docs/registers.md, "Reset, soft reset"), so nothing of the interrupted
+/// run may leak into the next one. For every cycle d of a run (START, d
+/// idle cycles, SOFT_RESET, START at once on the cleared image, then the
+/// bench-top image again), both runs give the model's register image and
+/// CYCLES. A block whose reset were lost (an A conversion still in flight,
+/// an engine start from the old walk) would show in the run that follows
+/// at once, which the other tests, whose resets are followed by a whole
+/// image write, never try.
+#[test]
+fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
+    use ivisnav_model::core_model::{self, CoreInput, CoreParams};
+    use ivisnav_model::quantize;
+    use ivisnav_model::regs::{self, ctrl};
+    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
+        Ok(csvio::InputSet::Sensor(s)) => s,
+        other => panic!("vectors/benchtop.csv: {other:?}"),
+    };
+    let prob = samples[0].1.to_problem(DEFAULT_F0_HZ).expect("problem");
+    let img = quantize::quantize(&prob, 6).expect("quantize").input;
+    let zero = CoreInput {
+        h: vec![[0; 6]; 6],
+        w: vec![vec![0; 6]; 6],
+        y: vec![0; 6],
+    };
+    let params = CoreParams::default();
+    let inv_len = ivisnav_model::fpe::programs().expect("schedule")[0].len();
+    let want_img = core_model::run(&params, &img);
+    let want_zero = core_model::run(&params, &zero);
+    let lat = |inp: &CoreInput, out: &core_model::CoreOutput| {
+        core_model::latency(&params, inp, out, inv_len) as u32 + core_model::START_TO_PULSE
+    };
+    let mut m = AxiLiteMaster::open("ivisnav_top", AxiConfig::default()).expect("open top");
+    m.reset(4).expect("reset");
+    let mut est = Estimator::new(m).expect("identify the core");
+    let run_len = lat(&img, &want_img);
+    for d in 0..run_len + 4 {
+        est.write_image(&img).expect("write image");
+        est.bus().write32(regs::CTRL, ctrl::START).expect("START");
+        est.bus().idle(d).expect("idle");
+        est.bus()
+            .write32(regs::CTRL, ctrl::SOFT_RESET)
+            .expect("SOFT_RESET");
+        let raw = est.start_and_wait().expect("the run after SOFT_RESET");
+        assert_eq!(raw.out, want_zero, "d = {d}: the run after SOFT_RESET");
+        assert_eq!(raw.cycles, lat(&zero, &want_zero), "d = {d}: its CYCLES");
+        let raw = est.run_image(&img).expect("the next run");
+        assert_eq!(raw.out, want_img, "d = {d}: the image run after it");
+        assert_eq!(raw.cycles, run_len, "d = {d}: its CYCLES");
+    }
+}

@@ -2,7 +2,8 @@
 //! across parameter sets: the self-checking benches in `harness/sim/icarus/`
 //! for the datapath stages that are not covered on their own by a Verilated
 //! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
-//! `mac_pe`, the correction's scaling `core_dx_scale`) and the
+//! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
+//! step guard `core_x_update`) and the
 //! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
 //! test with the bench's log. Skipped (with a message) when iverilog is not
@@ -219,5 +220,22 @@ fn core_dx_scale_against_the_documented_rounding() {
         let log = run_bench("core_dx_scale_tb", &[("RW", rw), ("SEED", seed)]);
         eprintln!("core_dx_scale RW={rw}: {}", log.trim());
         assert!(log.contains("PASS "), "core_dx_scale_tb RW={rw}:\n{log}");
+    }
+}
+
+#[test]
+fn core_x_update_against_the_documented_guard() {
+    if !have_iverilog() {
+        return;
+    }
+    // three seeds: each run of the bench reaches the guard's edges (it
+    // fails itself when it does not)
+    for seed in [1, 2, 3] {
+        let log = run_bench("core_x_update_tb", &[("SEED", seed)]);
+        eprintln!("core_x_update SEED={seed}: {}", log.trim());
+        assert!(
+            log.contains("PASS "),
+            "core_x_update_tb SEED={seed}:\n{log}"
+        );
     }
 }

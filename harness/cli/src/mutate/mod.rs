@@ -17,7 +17,8 @@
 //!    tests, the engine's tests), and for a mutant of a binary32 unit or of `lzc`, `ivisnav
 //!    fuzz-fp --vectors V` (the units against SoftFloat); a mutant that
 //!    survives those also runs [`SURVIVOR_TESTS`] (the full top from
-//!    random initial states). The Verilated tops are
+//!    random initial states, and SOFT_RESET in every cycle of a run
+//!    followed at once by START). The Verilated tops are
 //!    rebuilt incrementally in the campaign's own model cache,
 //!    `--out/cache` (only the objects the mutated module touches
 //!    recompile; the first mutant builds each top once);
@@ -217,6 +218,7 @@ pub struct Verdict {
 /// case that raises OVERFLOW for the files that raise it.
 pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_dx_scale", "module_benches", "core_dx_scale"),
+    ("core_x_update", "module_benches", "core_x_update"),
     ("lzc", "module_benches", "lzc"),
     ("mac_pe", "module_benches", "mac_pe"),
     ("matvec_mac", "module_benches", "matvec_mac"),
@@ -240,26 +242,10 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("transpose", "core_datapath", "random_problems"),
     // (OVERFLOW: an estimate beyond the x format, which no fuzz family
     // produces)
-    (
-        "core_dx_scale",
-        "edge_cases",
-        "an_estimate_beyond_the_x_format",
-    ),
-    (
-        "core_sequencer",
-        "edge_cases",
-        "an_estimate_beyond_the_x_format",
-    ),
-    (
-        "core_x_update",
-        "edge_cases",
-        "an_estimate_beyond_the_x_format",
-    ),
-    (
-        "ivisnav_core",
-        "edge_cases",
-        "an_estimate_beyond_the_x_format",
-    ),
+    ("core_dx_scale", "edge_cases", "beyond_the_x_format"),
+    ("core_sequencer", "edge_cases", "beyond_the_x_format"),
+    ("core_x_update", "edge_cases", "beyond_the_x_format"),
+    ("ivisnav_core", "edge_cases", "beyond_the_x_format"),
     ("ivisnav_regs", "axil_regs", ""),
     ("ivisnav_regs", "axil_random", ""),
     ("regs_addr_decode", "axil_regs", ""),
@@ -276,8 +262,13 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
 /// selection runs (slower, or needing a top of their own): (test target,
 /// filter). The full top from random initial states (`--x-initial
 /// unique`, three seeds), which finds a register that reset no longer
-/// defines: the other tops start from zeros.
-pub const SURVIVOR_TESTS: &[(&str, &str)] = &[("benchtop_rtl", "random_initial_state")];
+/// defines: the other tops start from zeros; and SOFT_RESET in every cycle
+/// of a run followed at once by START, which finds a reset that no longer
+/// stops what the interrupted run had in flight.
+pub const SURVIVOR_TESTS: &[(&str, &str)] = &[
+    ("benchtop_rtl", "random_initial_state"),
+    ("benchtop_rtl", "soft_reset_in_any_cycle"),
+];
 
 /// The message of a check whose mutant Verilator rejected.
 const BUILD_FAILED: &str = "the mutant does not build";
