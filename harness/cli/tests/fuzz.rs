@@ -133,11 +133,15 @@ fn small_campaign_passes_and_records_every_case() {
     assert_eq!(checkpoint_value(d.path(), "done").as_deref(), Some("40"));
     assert!(!d.path().join("failures").exists());
     // the functional coverage: every case sampled once, in the bins its
-    // line records (the campaign's W is diagonal), its text report, and
-    // its summary line
+    // line records (W diagonal or full, about one case in four full), its
+    // text report, and its summary line
     let cov = coverage_of(d.path());
     assert_eq!(cov.samples("problem"), Some(40));
-    assert_eq!(cov.count("problem", "w", "diag"), Some(40));
+    for w in ["diag", "full"] {
+        let n = fields.iter().filter(|f| f[13] == w).count() as u64;
+        assert!(n > 0, "no case with W {w}");
+        assert_eq!(cov.count("problem", "w", w), Some(n), "w {w}");
+    }
     for rows in ["6", "7", "8"] {
         let n = fields.iter().filter(|f| f[3] == rows).count() as u64;
         assert_eq!(cov.count("problem", "rows", rows), Some(n), "rows {rows}");

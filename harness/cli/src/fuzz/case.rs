@@ -52,6 +52,9 @@ pub struct CaseSpec {
     pub family: CaseFamily,
     /// N of the build (6 or 8).
     pub build_n: usize,
+    /// The correlation of a full W (`cases::case_full_w`), or None for
+    /// the family's diagonal W.
+    pub full_w: Option<f64>,
 }
 
 impl CaseSpec {
@@ -63,6 +66,7 @@ impl CaseSpec {
             seed,
             family: cases::case_family(seed),
             build_n: if cases::case_wide_build(seed) { 8 } else { 6 },
+            full_w: cases::case_full_w(seed),
         }
     }
 }
@@ -78,7 +82,11 @@ pub(super) struct Prepared {
 
 pub(super) fn prepare(spec: &CaseSpec) -> Result<Prepared, String> {
     let (lo, hi) = if spec.build_n == 6 { (6, 6) } else { (7, 8) };
-    let g = cases::generate_rows(spec.seed, spec.family, lo, hi);
+    let mut g = cases::generate_rows(spec.seed, spec.family, lo, hi);
+    // (the correlation is applied to the family's diagonal W)
+    if let Some(rho) = spec.full_w {
+        g = ivisnav_model::generators::with_correlated_weights(&g, rho);
+    }
     let csv = csvio::problem_csv_string(&[(spec.index, g.problem)]).map_err(|e| e.to_string())?;
     let problem: Problem = match csvio::read_input_str("<case>", &csv) {
         Ok(InputSet::Problem(mut v)) if v.len() == 1 => v.remove(0).1,

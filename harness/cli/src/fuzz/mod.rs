@@ -14,8 +14,9 @@
 //! `cases::case_seed(S, i)`, from which alone come its family (well spread,
 //! ill conditioned, rank deficient, full scale, weight spread, paper-like),
 //! its build (half the cases on `ivisnav_top` with 6 rows, half on
-//! `ivisnav_top_n8` with 7 or 8) and its problem (with a diagonal W: the
-//! problem-level CSV that replays a case has no full W). The problem is written to the problem-level CSV of
+//! `ivisnav_top_n8` with 7 or 8), its weights (one case in four a full,
+//! correlated W, `cases::case_full_w`; the others the family's diagonal
+//! W) and its problem. The problem is written to the problem-level CSV of
 //! `vectors/README.md` and read back, and the read-back problem is the one
 //! that runs, so the CSV saved for a failure replays the case exactly with
 //! `ivisnav solve --no-fallback --input FILE` (which picks the same build from the row
@@ -775,13 +776,19 @@ mod tests {
     fn case_specs_depend_only_on_seed_and_index() {
         let a = CaseSpec::new(5, 17);
         let b = CaseSpec::new(5, 17);
-        assert_eq!((a.seed, a.family, a.build_n), (b.seed, b.family, b.build_n));
+        assert_eq!(
+            (a.seed, a.family, a.build_n, a.full_w),
+            (b.seed, b.family, b.build_n, b.full_w)
+        );
         assert_ne!(CaseSpec::new(6, 17).seed, a.seed);
         // the CSV of a case reads back to the problem that runs, with the
-        // row count that names its build
-        for i in 0..16 {
+        // row count that names its build and the W the spec asks for
+        let mut full = 0;
+        for i in 0..64 {
             let s = CaseSpec::new(5, i);
             let p = prepare(&s).expect("prepares");
+            assert_eq!(p.sample.w_full, s.full_w.is_some(), "{i}: W");
+            full += usize::from(s.full_w.is_some());
             let want = if s.build_n == 6 { 6..=6 } else { 7..=8 };
             assert!(
                 want.contains(&p.rows),
@@ -792,5 +799,7 @@ mod tests {
             let again = prepare(&s).expect("prepares");
             assert_eq!(p.csv, again.csv);
         }
+        // one case in four, give or take (64 cases: 16 expected)
+        assert!((8..=24).contains(&full), "{full} of 64 with a full W");
     }
 }

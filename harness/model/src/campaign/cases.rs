@@ -157,6 +157,16 @@ pub fn case_wide_build(case_seed: u64) -> bool {
     mix64(case_seed ^ 0xB17D) & 1 == 1
 }
 
+/// The correlation of a case's full weight matrix, from the case seed: one
+/// case in four has `W = Sigma^-1` with `Sigma_ij = sigma_i sigma_j
+/// rho^|i - j|` ([`generators::with_correlated_weights`]), rho in [0.2,
+/// 0.9); the others keep their family's diagonal W. The core then takes
+/// P1's full path (N^2 terms per row).
+pub fn case_full_w(case_seed: u64) -> Option<f64> {
+    let z = mix64(case_seed ^ 0xC0_77E1);
+    (z & 3 == 0).then(|| 0.2 + 0.7 * ((z >> 11) as f64 / (1u64 << 53) as f64))
+}
+
 /// The problem that a register image encodes exactly, without its
 /// zero-weight rows ([`crate::quantize::weighted_register_problem`]).
 pub fn quantized_problem(inp: &CoreInput) -> Problem {

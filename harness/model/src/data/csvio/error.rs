@@ -161,6 +161,11 @@ pub enum CsvErrorKind {
         /// Line of its first occurrence.
         previous_line: u64,
     },
+    /// A problem-level row's weights are inconsistent: both `sigma` and
+    /// `w` cells, a `w` cell beyond the sample's rows, or a sample whose
+    /// rows mix the two forms; the reason.
+    #[error("weights: {0}")]
+    Weights(String),
     /// A writer was given data its format cannot express (a non-diagonal
     /// `W`, a bad cell text, duplicate or missing extra columns); the reason.
     #[error("cannot be written in this format: {0}")]

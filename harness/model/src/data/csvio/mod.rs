@@ -47,10 +47,15 @@ use nalgebra::Vector6;
 pub const SENSOR_COLUMNS: [&str; 10] = [
     "sample", "beacon", "rhat_x", "rhat_y", "rhat_z", "rho_x", "rho_y", "rho_z", "dphi", "sigma",
 ];
-/// Problem-level header.
+/// Problem-level header. A full weight matrix adds the columns `w1` ..
+/// `wK` ([`PROBLEM_W_PREFIX`]): row i of a sample then leaves `sigma` empty
+/// and gives `W[i][j]` in `w(j+1)` for the sample's N rows (in file order),
+/// the cells beyond N empty.
 pub const PROBLEM_COLUMNS: [&str; 10] = [
     "sample", "row", "h1", "h2", "h3", "h4", "h5", "h6", "y", "sigma",
 ];
+/// The prefix of the problem-level weight columns `w1`, `w2`, ...
+pub const PROBLEM_W_PREFIX: &str = "w";
 /// The first columns of an estimates (output) file; more may follow.
 pub const ESTIMATE_COLUMNS: [&str; 8] = ["sample", "vx", "vy", "vz", "wx", "wy", "wz", "status"];
 /// Truth header.

@@ -6,10 +6,11 @@
 
 use super::{
     Column, CsvError, CsvErrorKind, EstimateRow, EstimateSet, Format, InputSet, TruthRow,
-    ESTIMATE_COLUMNS, PROBLEM_COLUMNS, SENSOR_COLUMNS, STATE_COLUMNS, TRUTH_COLUMNS,
+    ESTIMATE_COLUMNS, PROBLEM_COLUMNS, PROBLEM_W_PREFIX, SENSOR_COLUMNS, STATE_COLUMNS,
+    TRUTH_COLUMNS,
 };
 use crate::sensor::{Beacon, Measurements, Problem, MIN_BEACONS, UNIT_TOLERANCE};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -187,6 +188,13 @@ impl Table {
             Some(t) if !t.is_empty() => Ok(t),
             _ => Err(self.err(line, name, CsvErrorKind::MissingField)),
         }
+    }
+
+    /// True when the record has no text in column `name` (or no such
+    /// column).
+    fn is_empty_cell(&self, rec: &csv::StringRecord, name: &str) -> bool {
+        let idx = self.cols.get(name).copied().unwrap_or(usize::MAX);
+        rec.get(idx).is_none_or(|t| t.trim().is_empty())
     }
 
     /// A float that may be non-finite (estimates).
@@ -380,10 +388,29 @@ fn read_sensor(t: &Table) -> Result<InputSet, CsvError> {
     ))
 }
 
+/// One problem-level line: H's row, y, sigma (diagonal form) or the
+/// weight cells `w1..wK` (full form), and its line number.
+struct ProblemRow {
+    h: [f64; 6],
+    y: f64,
+    sigma: Option<f64>,
+    w: Vec<Option<f64>>,
+    line: u64,
+}
+
+/// The weight columns `w1` .. `wK` of the header (K = 0 without them; the
+/// run stops at the first missing index).
+fn weight_columns(t: &Table) -> Vec<String> {
+    (1..)
+        .map(|j| format!("{PROBLEM_W_PREFIX}{j}"))
+        .take_while(|c| t.cols.contains_key(c.as_str()))
+        .collect()
+}
+
 fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
-    type Row = ([f64; 6], f64, f64, u64);
-    let mut g: Grouper<Row> = Grouper::new();
+    let mut g: Grouper<ProblemRow> = Grouper::new();
     const H: [&str; 6] = ["h1", "h2", "h3", "h4", "h5", "h6"];
+    let wcols = weight_columns(t);
     for (line, rec) in &t.records {
         let line = *line;
         let sample = t.u64(line, rec, "sample")?;
@@ -393,22 +420,114 @@ fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
             h[j] = t.f64(line, rec, name)?;
         }
         let y = t.f64(line, rec, "y")?;
-        let sigma = t.sigma(line, rec)?;
-        g.push(t, line, sample, ("row", row), (h, y, sigma, line))?;
+        let mut w = Vec::with_capacity(wcols.len());
+        for c in &wcols {
+            w.push(if t.is_empty_cell(rec, c) {
+                None
+            } else {
+                Some(t.f64(line, rec, c)?)
+            });
+        }
+        let full = w.iter().any(Option::is_some);
+        let sigma = if full {
+            if !t.is_empty_cell(rec, "sigma") {
+                return Err(t.err(
+                    line,
+                    "sigma",
+                    CsvErrorKind::Weights(
+                        "a row gives either sigma or the w cells of a full W, not both".into(),
+                    ),
+                ));
+            }
+            None
+        } else {
+            Some(t.sigma(line, rec)?)
+        };
+        g.push(
+            t,
+            line,
+            sample,
+            ("row", row),
+            ProblemRow {
+                h,
+                y,
+                sigma,
+                w,
+                line,
+            },
+        )?;
     }
     let mut out = Vec::new();
     for (s, rows) in g.finish(t)? {
-        let h: Vec<[f64; 6]> = rows.iter().map(|r| r.0).collect();
-        let y: Vec<f64> = rows.iter().map(|r| r.1).collect();
-        let sigma: Vec<f64> = rows.iter().map(|r| r.2).collect();
-        // Every field was validated above, so this cannot fail; map the
-        // error anyway rather than unwrap.
-        let p = Problem::from_rows(&h, &y, &sigma).map_err(|e| CsvError {
+        let first = rows.first().map_or(0, |r| r.line);
+        let n = rows.len();
+        let h: Vec<[f64; 6]> = rows.iter().map(|r| r.h).collect();
+        let y: Vec<f64> = rows.iter().map(|r| r.y).collect();
+        let to_err = |e: crate::sensor::ModelError| CsvError {
             file: t.file.clone(),
-            line: rows.first().map_or(0, |r| r.3),
+            line: first,
             column: None,
-            kind: CsvErrorKind::Parse(e.to_string()),
-        })?;
+            kind: CsvErrorKind::Parse(format!("sample {s}: {e}")),
+        };
+        let p = if rows[0].sigma.is_some() {
+            if let Some(r) = rows.iter().find(|r| r.sigma.is_none()) {
+                return Err(t.err(
+                    r.line,
+                    "sigma",
+                    CsvErrorKind::Weights(format!(
+                        "sample {s} gives sigma on line {first} and a full W's row here"
+                    )),
+                ));
+            }
+            let sigma: Vec<f64> = rows.iter().filter_map(|r| r.sigma).collect();
+            // Every field was validated above, so this cannot fail; map the
+            // error anyway rather than unwrap.
+            Problem::from_rows(&h, &y, &sigma).map_err(to_err)?
+        } else {
+            let mut w = DMatrix::zeros(n, n);
+            for (i, r) in rows.iter().enumerate() {
+                if r.sigma.is_some() {
+                    return Err(t.err(
+                        r.line,
+                        "sigma",
+                        CsvErrorKind::Weights(format!(
+                            "sample {s} gives a full W's row on line {first} and sigma here"
+                        )),
+                    ));
+                }
+                for (j, c) in wcols.iter().enumerate() {
+                    match (j < n, r.w[j]) {
+                        (true, Some(v)) => w[(i, j)] = v,
+                        (true, None) => {
+                            return Err(t.err(r.line, c, CsvErrorKind::MissingField));
+                        }
+                        (false, Some(_)) => {
+                            return Err(t.err(
+                                r.line,
+                                c,
+                                CsvErrorKind::Weights(format!(
+                                    "sample {s} has {n} rows: {c} must be empty"
+                                )),
+                            ));
+                        }
+                        (false, None) => {}
+                    }
+                }
+                if n > wcols.len() {
+                    let c = format!("{PROBLEM_W_PREFIX}{}", wcols.len() + 1);
+                    return Err(CsvError {
+                        file: t.file.clone(),
+                        line: r.line,
+                        column: None,
+                        kind: CsvErrorKind::Weights(format!(
+                            "sample {s} has {n} rows but the header has no column {c}"
+                        )),
+                    });
+                }
+            }
+            let h = DMatrix::from_fn(n, 6, |i, j| h[i][j]);
+            Problem::from_parts(h, DVector::from_column_slice(&y), w).map_err(to_err)?
+        };
         out.push((s, p));
     }
     Ok(InputSet::Problem(out))

@@ -76,10 +76,15 @@ fn round_trips_bit_exact() {
 }
 
 #[test]
-fn problem_round_trip_and_full_w_refused() {
+fn problem_round_trip_diagonal_and_full_w() {
     let rows = [[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]; 6];
     let p = Problem::from_rows(&rows, &[0.1; 6], &[0.5, 1.0, 2.0, 0.25, 3.0, 1e-3]).expect("valid");
     let text = problem_csv_string(&[(9, p.clone())]).expect("diagonal");
+    // (diagonal samples only: the plain ten-column header)
+    assert_eq!(
+        text.lines().next(),
+        Some(PROBLEM_COLUMNS.join(",").as_str())
+    );
     let InputSet::Problem(v) = read_input_str("p", &text).expect("valid") else {
         panic!()
     };
@@ -88,13 +93,104 @@ fn problem_round_trip_and_full_w_refused() {
     assert_eq!(v[0].1.y, p.y);
     // 1/sigma^2 then 1/sqrt round trip: equal to within an ulp or two.
     assert!((&v[0].1.w - &p.w).amax() < 1e-15 * p.w.amax());
-    let mut q = p;
-    q.w[(0, 1)] = 1.0;
-    q.w[(1, 0)] = 1.0;
-    assert!(matches!(
-        problem_csv_string(&[(0, q)]).map_err(|e| e.kind),
-        Err(CsvErrorKind::Unrepresentable(_))
-    ));
+    // a full W beside a diagonal sample of 7 rows: w1..w6, bit for bit
+    let mut q = p.clone();
+    q.w[(0, 1)] = -0.3;
+    q.w[(1, 0)] = -0.3;
+    q.w[(5, 2)] = 1.0 / 3.0;
+    q.w[(2, 5)] = 1.0 / 3.0;
+    let rows7 = [[0.5, -1.0, 0.0, 2.0, 1e-7, 3.0]; 7];
+    let d7 = Problem::from_rows(&rows7, &[0.2; 7], &[1.0; 7]).expect("valid");
+    let text = problem_csv_string(&[(1, q.clone()), (2, d7.clone())]).expect("full W");
+    let header = text.lines().next().unwrap_or_default();
+    assert!(header.ends_with(",sigma,w1,w2,w3,w4,w5,w6"), "{header}");
+    let InputSet::Problem(v) = read_input_str("p", &text).expect("valid") else {
+        panic!()
+    };
+    assert_eq!((v[0].1.h.clone(), v[0].1.y.clone()), (q.h, q.y));
+    assert_eq!(v[0].1.w, q.w, "W bit for bit");
+    assert!(!v[0].1.is_diagonal());
+    assert!(v[1].1.is_diagonal() && v[1].1.n() == 7);
+    assert!((&v[1].1.w - &d7.w).amax() < 1e-15);
+}
+
+/// The lines of `problem_csv_string` for one full-W sample of 6 rows.
+fn full_w_lines() -> Vec<String> {
+    let rows = [[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]; 6];
+    let mut p = Problem::from_rows(&rows, &[0.1; 6], &[1.0; 6]).expect("valid");
+    p.w[(0, 1)] = 0.25;
+    p.w[(1, 0)] = 0.25;
+    let text = problem_csv_string(&[(4, p)]).expect("full W");
+    text.lines().map(str::to_string).collect()
+}
+
+fn set_cell(lines: &mut [String], line: usize, col: usize, value: &str) {
+    let mut f: Vec<String> = lines[line - 1].split(',').map(str::to_string).collect();
+    f[col - 1] = value.to_string();
+    lines[line - 1] = f.join(",");
+}
+
+#[test]
+fn full_w_errors_are_located() {
+    let read = |lines: &[String]| read_input_str("f.csv", &(lines.join("\n") + "\n"));
+    assert!(read(&full_w_lines()).is_ok());
+    // (columns: sigma 10, w1 11 .. w6 16; data lines 2..7)
+    let mut l = full_w_lines();
+    set_cell(&mut l, 3, 10, "0.5");
+    let e = read(&l).expect_err("sigma and w on one row");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.index)),
+        (3, Some(10)),
+        "{e}"
+    );
+    assert!(matches!(e.kind, CsvErrorKind::Weights(_)), "{e}");
+    let mut l = full_w_lines();
+    set_cell(&mut l, 4, 13, "");
+    let e = read(&l).expect_err("a missing w cell");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.name.as_str())),
+        (4, Some("w3")),
+        "{e}"
+    );
+    assert_eq!(e.kind, CsvErrorKind::MissingField, "{e}");
+    let mut l = full_w_lines();
+    set_cell(&mut l, 5, 12, "0.7");
+    let e = read(&l).expect_err("W not symmetric");
+    assert_eq!(e.line, 2, "{e}");
+    assert!(e.to_string().contains("sample 4"), "{e}");
+    let mut l = full_w_lines();
+    set_cell(&mut l, 6, 15, "nan");
+    let e = read(&l).expect_err("a NaN weight");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.index)),
+        (6, Some(15)),
+        "{e}"
+    );
+    // a diagonal row inside a full-W sample
+    let mut l = full_w_lines();
+    for c in 11..=16 {
+        set_cell(&mut l, 7, c, "");
+    }
+    set_cell(&mut l, 7, 10, "1e0");
+    let e = read(&l).expect_err("mixed forms");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.index)),
+        (7, Some(10)),
+        "{e}"
+    );
+    assert!(matches!(e.kind, CsvErrorKind::Weights(_)), "{e}");
+    // a w cell beyond the sample's rows (a 7th column w7)
+    let mut l = full_w_lines();
+    l[0] += ",w7";
+    for (i, line) in l.iter_mut().enumerate().skip(1) {
+        line.push_str(if i == 2 { ",1" } else { "," });
+    }
+    let e = read(&l).expect_err("w7 for 6 rows");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.name.as_str())),
+        (3, Some("w7")),
+        "{e}"
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use super::{
     CsvError, CsvErrorKind, EstimateRow, TruthRow, ESTIMATE_COLUMNS, PROBLEM_COLUMNS,
-    SENSOR_COLUMNS, TRUTH_COLUMNS,
+    PROBLEM_W_PREFIX, SENSOR_COLUMNS, TRUTH_COLUMNS,
 };
 use crate::sensor::{Measurements, Problem};
 use std::path::Path;
@@ -45,24 +45,54 @@ pub fn sensor_csv_string(samples: &[(u64, Measurements)]) -> String {
     s
 }
 
-/// Problem-level CSV text (rows numbered 0..N-1). Fails for a problem whose
-/// `W` is not diagonal, which this format cannot express.
+/// Problem-level CSV text (rows numbered 0..N-1). A diagonal `W` is
+/// written as `sigma`; when some sample's `W` is not diagonal, the header
+/// gains `w1` .. `wK` (K the largest such sample's N) and those samples
+/// give W's rows there, with `sigma` empty. A file of diagonal samples only
+/// is the plain ten-column format.
 pub fn problem_csv_string(samples: &[(u64, Problem)]) -> Result<String, CsvError> {
-    let mut s = PROBLEM_COLUMNS.join(",") + "\n";
+    let k = samples
+        .iter()
+        .filter(|(_, p)| !p.is_diagonal())
+        .map(|(_, p)| p.n())
+        .max()
+        .unwrap_or(0);
+    let mut header: Vec<String> = PROBLEM_COLUMNS.iter().map(|c| c.to_string()).collect();
+    header.extend((1..=k).map(|j| format!("{PROBLEM_W_PREFIX}{j}")));
+    let mut s = header.join(",") + "\n";
     for (id, p) in samples {
-        let sigma = p.diag_sigma().ok_or_else(|| {
-            CsvError::whole(
+        if p.w.nrows() != p.n() || p.w.ncols() != p.n() {
+            return Err(CsvError::whole(
                 "<problem-level output>",
                 CsvErrorKind::Unrepresentable(format!(
-                    "sample {id} has a non-diagonal weight matrix"
+                    "sample {id}: W is {} x {} for {} rows",
+                    p.w.nrows(),
+                    p.w.ncols(),
+                    p.n()
                 )),
-            )
-        })?;
+            ));
+        }
+        let sigma = p.diag_sigma();
         for i in 0..p.n() {
             let mut f = vec![id.to_string(), i.to_string()];
             f.extend((0..p.h.ncols()).map(|j| fmt_f64(p.h[(i, j)])));
             f.push(fmt_f64(p.y[i]));
-            f.push(fmt_f64(sigma[i]));
+            match &sigma {
+                Some(sd) => {
+                    f.push(fmt_f64(sd[i]));
+                    f.extend((0..k).map(|_| String::new()));
+                }
+                None => {
+                    f.push(String::new());
+                    f.extend((0..k).map(|j| {
+                        if j < p.n() {
+                            fmt_f64(p.w[(i, j)])
+                        } else {
+                            String::new()
+                        }
+                    }));
+                }
+            }
             push_row(&mut s, &f);
         }
     }

@@ -112,6 +112,28 @@ fn cross(name: &str, a: &str, b: &str, goal: u64) -> Cross {
     Cross::new(name, a, b, goal)
 }
 
+/// Outcomes and passes that no campaign aims at, informational (goal 0),
+/// each for a reason of the design (docs/verification.md, "Functional
+/// coverage"):
+/// - `overflow`: through the driver, x' beyond 2^X_INT needs cond(A') above
+///   about 2^24 (the scaled y' is below 1, H' at full scale), where SINGULAR
+///   comes first; only the directed register images of `edge_cases` reach
+///   it, and that test asserts the hit;
+/// - `ill_conditioned`, and `passes` 1 and 2 (which only a refused step
+///   gives): no image has reached a refused step (0 in every campaign, 0 of
+///   85,215 hard model runs, cond 1e5..1e8): the SINGULAR tests come first.
+///   The guard itself is checked on its own by `core_x_update_tb`;
+/// - `quantized_full_rank`: a rank-deficient problem that quantization
+///   made full rank, an accepted outcome rather than a target;
+/// - `not_run`, `failed`: a campaign does not aim at them.
+pub const UNAIMED_OUTCOMES: [&str; 5] = [
+    "overflow",
+    "ill_conditioned",
+    "quantized_full_rank",
+    "not_run",
+    "failed",
+];
+
 /// The problem-space group.
 pub fn problem_group() -> Covergroup {
     let outcomes: Vec<(String, u64)> = OUTCOMES
@@ -119,11 +141,7 @@ pub fn problem_group() -> Covergroup {
         .map(|o| {
             (
                 o.to_string(),
-                if matches!(*o, "not_run" | "failed") {
-                    0
-                } else {
-                    20
-                },
+                if UNAIMED_OUTCOMES.contains(o) { 0 } else { 20 },
             )
         })
         .collect();
@@ -140,7 +158,11 @@ pub fn problem_group() -> Covergroup {
             point("w", named(["diag", "full"], 50)),
             point("cond", decades(COND.0, COND.1, 20, 0)),
             point("outcome", outcomes),
-            point("passes", named(["0", "1", "2", "3"], 20)),
+            // (1 and 2 only after a refused step: see UNAIMED_OUTCOMES)
+            point(
+                "passes",
+                [("0", 20), ("1", 0), ("2", 0), ("3", 20)].map(|(n, g)| (n.to_string(), g)),
+            ),
             point("spread", decades(SPREAD.0, SPREAD.1, 20, 0)),
             point("xmag", decades(XMAG.0, XMAG.1, 10, 10)),
         ],
