@@ -55,6 +55,19 @@ impl RegisterBus for AnyBus {
         }
         Ok(())
     }
+    fn write_many(&mut self, items: &[(u32, u32)]) -> Result<(), AnyBusError> {
+        match self {
+            AnyBus::Model(d) => d.write_many(items)?,
+            AnyBus::Rtl(m) => m.write_many(items)?,
+        }
+        Ok(())
+    }
+    fn read_many(&mut self, addrs: &[u32]) -> Result<Vec<u32>, AnyBusError> {
+        Ok(match self {
+            AnyBus::Model(d) => d.read_many(addrs)?,
+            AnyBus::Rtl(m) => m.read_many(addrs)?,
+        })
+    }
 }
 
 /// The build N that runs `n` beacons: the RTL builds' ([`tops::build_n`]:

@@ -673,3 +673,55 @@ fn a_beacon_count_outside_6_to_16_is_refused_at_elaboration() {
         );
     }
 }
+
+/// The register bus's overlapped transfers (`RegisterBus::write_many` and
+/// `read_many`, which the driver uses for the image and the results): one
+/// transaction a cycle, the same effect as one write after another, and the
+/// first failing item's address in the error.
+#[test]
+fn register_bus_many_overlaps_and_names_the_first_error() {
+    let mut tb = Tb::n6();
+    let items: Vec<(u32, u32)> = (0..6)
+        .flat_map(|i| (0..6).map(move |j| (regs::h_addr(i, j), h_val(i, j))))
+        .chain((0..6).map(|i| (regs::y_addr(i), y_val(i))))
+        .collect();
+    let c0 = tb.m.stats().cycles;
+    RegisterBus::write_many(&mut tb.m, &items).expect("write_many");
+    let wcycles = tb.m.stats().cycles - c0;
+    // (a write a cycle once AW and W flow, plus the last response's latency)
+    assert!(
+        wcycles <= items.len() as u64 + 3,
+        "{} writes took {wcycles} cycles",
+        items.len()
+    );
+    let addrs: Vec<u32> = items.iter().map(|&(a, _)| a).collect();
+    let c0 = tb.m.stats().cycles;
+    let got = RegisterBus::read_many(&mut tb.m, &addrs).expect("read_many");
+    let rcycles = tb.m.stats().cycles - c0;
+    assert!(
+        rcycles <= addrs.len() as u64 + 3,
+        "{} reads took {rcycles} cycles",
+        addrs.len()
+    );
+    let want: Vec<u32> = items.iter().map(|&(_, v)| v).collect();
+    assert_eq!(got, want);
+    // a read-only register in the middle: its address is the error, and the
+    // writes around it are performed (every item is issued)
+    let bad = [
+        (regs::y_addr(0), 0x1111),
+        (regs::ID, 0x2222),
+        (regs::y_addr(1), 0x3333),
+    ];
+    match RegisterBus::write_many(&mut tb.m, &bad) {
+        Err(AxiError::WriteResponse { addr, resp }) => {
+            assert_eq!((addr, resp), (regs::ID, Resp::SlvErr))
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(tb.rd(regs::y_addr(0)), 0x1111);
+    assert_eq!(tb.rd(regs::y_addr(1)), 0x3333);
+    match RegisterBus::read_many(&mut tb.m, &[regs::ID, 0xFFC, regs::ID]) {
+        Err(AxiError::ReadResponse { addr, .. }) => assert_eq!(addr, 0xFFC),
+        other => panic!("{other:?}"),
+    }
+}

@@ -25,4 +25,26 @@ pub trait RegisterBus {
     /// Writes `value` to the 32-bit register at byte address `addr`, all four
     /// byte lanes.
     fn write32(&mut self, addr: u32, value: u32) -> Result<(), Self::Error>;
+
+    /// Writes each `(addr, value)` in order, all four byte lanes. An
+    /// implementation may overlap the transactions (AXI4-Lite allows
+    /// several outstanding; the slave performs them in order), which is
+    /// what makes it faster than as many [`Self::write32`]; the default is
+    /// one [`Self::write32`] after another. On an error, the error of the
+    /// first item that failed is returned; whether the items after it were
+    /// performed depends on the implementation.
+    fn write_many(&mut self, items: &[(u32, u32)]) -> Result<(), Self::Error> {
+        for &(addr, value) in items {
+            self.write32(addr, value)?;
+        }
+        Ok(())
+    }
+
+    /// Reads every address in order and returns the words in that order,
+    /// overlapping the transactions where the implementation can (as
+    /// [`Self::write_many`]); the default is one [`Self::read32`] after
+    /// another. On an error, the error of the first read that failed.
+    fn read_many(&mut self, addrs: &[u32]) -> Result<Vec<u32>, Self::Error> {
+        addrs.iter().map(|&a| self.read32(a)).collect()
+    }
 }

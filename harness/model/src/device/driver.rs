@@ -70,6 +70,15 @@ pub enum DriverError<E: std::error::Error> {
         /// START to DONE cycles.
         cycles: u32,
     },
+    /// A [`RegisterBus::read_many`] returned another number of words than
+    /// it was asked for (a defect of the bus implementation).
+    #[error("the register bus returned {got} words for {want} reads")]
+    ShortRead {
+        /// Reads asked for.
+        want: usize,
+        /// Words returned.
+        got: usize,
+    },
     /// DONE did not arrive.
     #[error("no DONE after {polls} STATUS polls (state {state:?})")]
     Timeout {
@@ -237,29 +246,26 @@ impl<B: RegisterBus> Estimator<B> {
         self.bus
     }
 
-    /// Writes a register image: H (N x 6), W's upper triangle, y.
+    /// Writes a register image: H (N x 6), W's upper triangle, y, in that
+    /// order, as one [`RegisterBus::write_many`] (overlapped on a bus that
+    /// can).
     pub fn write_image(&mut self, inp: &CoreInput) -> Result<(), DriverError<B::Error>> {
         let n = self.params.n;
+        let mut items = Vec::with_capacity(6 * n + n * (n + 1) / 2 + n);
         for (i, row) in inp.h.iter().enumerate().take(n) {
             for (j, v) in row.iter().enumerate() {
-                self.bus
-                    .write32(regs::h_addr(i, j), *v as u32)
-                    .map_err(DriverError::Bus)?;
+                items.push((regs::h_addr(i, j), *v as u32));
             }
         }
         for i in 0..n {
             for j in i..n {
-                self.bus
-                    .write32(regs::w_addr(i, j), inp.w[i][j] as u32)
-                    .map_err(DriverError::Bus)?;
+                items.push((regs::w_addr(i, j), inp.w[i][j] as u32));
             }
         }
         for (i, v) in inp.y.iter().enumerate().take(n) {
-            self.bus
-                .write32(regs::y_addr(i), *v as u32)
-                .map_err(DriverError::Bus)?;
+            items.push((regs::y_addr(i), *v as u32));
         }
-        Ok(())
+        self.bus.write_many(&items).map_err(DriverError::Bus)
     }
 
     /// Starts a run and polls STATUS until DONE; reads the results back.
@@ -281,16 +287,24 @@ impl<B: RegisterBus> Estimator<B> {
                 });
             }
         };
+        // the results as one RegisterBus::read_many: x, P, CYCLES, PASSES
+        let addrs: Vec<u32> = (0..6)
+            .map(regs::x_addr)
+            .chain((0..21).map(regs::p_addr))
+            .chain([regs::CYCLES, regs::PASSES])
+            .collect();
+        let words = self.bus.read_many(&addrs).map_err(DriverError::Bus)?;
+        if words.len() != addrs.len() {
+            return Err(DriverError::ShortRead {
+                want: addrs.len(),
+                got: words.len(),
+            });
+        }
         let mut x = [0u32; 6];
-        for (j, v) in x.iter_mut().enumerate() {
-            *v = self.bus.read32(regs::x_addr(j)).map_err(DriverError::Bus)?;
-        }
+        x.copy_from_slice(&words[..6]);
         let mut p = [0u32; 21];
-        for (k, v) in p.iter_mut().enumerate() {
-            *v = self.bus.read32(regs::p_addr(k)).map_err(DriverError::Bus)?;
-        }
-        let cycles = self.bus.read32(regs::CYCLES).map_err(DriverError::Bus)?;
-        let passes = self.bus.read32(regs::PASSES).map_err(DriverError::Bus)? as usize;
+        p.copy_from_slice(&words[6..27]);
+        let (cycles, passes) = (words[27], words[28] as usize);
         let flags = CoreFlags {
             singular: st & status::SINGULAR != 0,
             overflow: st & status::OVERFLOW != 0,

@@ -646,4 +646,26 @@ impl RegisterBus for AxiLiteMaster {
     fn write32(&mut self, addr: u32, value: u32) -> Result<(), AxiError> {
         AxiLiteMaster::write32(self, addr, value)
     }
+
+    /// One [`AxiLiteMaster::write_burst`]: AW and W back to back (one write
+    /// a cycle when the slave keeps up). Every item is issued; the first
+    /// non-OKAY response is the error.
+    fn write_many(&mut self, items: &[(u32, u32)]) -> Result<(), AxiError> {
+        let burst: Vec<(u32, u32, u8)> = items.iter().map(|&(a, d)| (a, d, 0xF)).collect();
+        let resps = self.write_burst(&burst)?;
+        match items.iter().zip(resps).find(|(_, r)| *r != Resp::Okay) {
+            Some((&(addr, _), resp)) => Err(AxiError::WriteResponse { addr, resp }),
+            None => Ok(()),
+        }
+    }
+
+    /// One [`AxiLiteMaster::read_burst`]; the first non-OKAY response is
+    /// the error.
+    fn read_many(&mut self, addrs: &[u32]) -> Result<Vec<u32>, AxiError> {
+        let got = self.read_burst(addrs)?;
+        match addrs.iter().zip(&got).find(|(_, (_, r))| *r != Resp::Okay) {
+            Some((&addr, &(_, resp))) => Err(AxiError::ReadResponse { addr, resp }),
+            None => Ok(got.into_iter().map(|(v, _)| v).collect()),
+        }
+    }
 }
