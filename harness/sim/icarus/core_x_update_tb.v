@@ -19,8 +19,11 @@
 // above it), at half the step before (-1 .. +1), at random sizes, and
 // pushing x past the format's bounds. Run across seeds by
 // harness/sim/tests/module_benches.rs. Prints "PASS <checks> ..." or
-// "FAIL ..." and finishes; it fails as well when a run did not reach the
-// guard's edges (refusals at and just above the floor, saturations).
+// "FAIL ..." and finishes; it fails as well when its runs together missed
+// one side of an edge of the guard: max|dx| at the floor (kept) and one
+// above it (refused), each with 2 max|dx| > max|dx_prev|; 2 max|dx| equal
+// to max|dx_prev| (kept) and one above it (refused), each above the
+// floor; or a saturation.
 `timescale 1ns / 1ps
 `default_nettype none
 
@@ -65,6 +68,9 @@ module core_x_update_tb;
     reg  [47:0] m_xmax;      // largest |x| before this step
     integer seed, errors, checks, refusals, floor_refusals, floor_edges,
             half_edges, sats, run, pass, j, mode, big, len;
+    // the guard's edges hit, each side: at the floor, one above it; twice
+    // max|dx| equal to max|dx_prev|, one above it
+    integer e_floor_kept, e_floor_ref, e_half_kept, e_half_ref;
     reg  [63:0] rnd;
     reg  [47:0] mag, target, flr, v;
     reg         want_ref;
@@ -210,6 +216,14 @@ module core_x_update_tb;
                        (m_this > (m_xmax >> 22) + 48'd2);
             checks = checks + 1;
             if (refused !== want_ref) fail("the guard");
+            if (!first && {m_this, 1'b0} > {1'b0, m_prev}) begin
+                if (m_this == (m_xmax >> 22) + 48'd2) e_floor_kept = e_floor_kept + 1;
+                if (m_this == (m_xmax >> 22) + 48'd3) e_floor_ref = e_floor_ref + 1;
+            end
+            if (!first && m_this > (m_xmax >> 22) + 48'd2) begin
+                if ({m_this, 1'b0} == {1'b0, m_prev}) e_half_kept = e_half_kept + 1;
+                if ({m_this, 1'b0} == {1'b0, m_prev} + 49'd1) e_half_ref = e_half_ref + 1;
+            end
             for (k = 0; k < 6; k = k + 1) begin
                 checks = checks + 1;
                 if (x_new_flat[k*48 +: 48] !== satsum(mx[k], mdx[k]) ||
@@ -248,6 +262,7 @@ module core_x_update_tb;
         seed = SEED;
         errors = 0; checks = 0; refusals = 0; floor_refusals = 0;
         floor_edges = 0; half_edges = 0; sats = 0; pass = 0;
+        e_floor_kept = 0; e_floor_ref = 0; e_half_kept = 0; e_half_ref = 0;
         for (run = 0; run < RUNS; run = run + 1) begin
             // a run starts: x = 0, no step before
             @(negedge clk);
@@ -268,14 +283,15 @@ module core_x_update_tb;
             for (pass = 0; pass < passes_in_run && applied; pass = pass + 1)
                 one_pass(pass == 0, applied);
         end
-        if (errors == 0 && (floor_refusals == 0 || refusals == 0 || sats == 0)) begin
-            $display("FAIL the guard's edges not reached: %0d refusals, %0d at the floor, %0d saturations",
-                     refusals, floor_refusals, sats);
+        if (errors == 0 && (e_floor_kept == 0 || e_floor_ref == 0 || e_half_kept == 0 ||
+                            e_half_ref == 0 || sats == 0)) begin
+            $display("FAIL the guard's edges not reached: floor %0d kept / %0d refused, halving %0d kept / %0d refused, %0d saturations",
+                     e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats);
             errors = 1;
         end
         if (errors == 0)
-            $display("PASS %0d checks (%0d refusals, %0d within 2 LSBs of the floor; %0d floor and %0d halving edges; %0d saturations)",
-                     checks, refusals, floor_refusals, floor_edges, half_edges, sats);
+            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, halving %0d kept / %0d refused; %0d saturations)",
+                     checks, refusals, e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats);
         else
             $display("FAIL %0d errors", errors);
         $finish;

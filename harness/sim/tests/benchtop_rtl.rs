@@ -182,6 +182,7 @@ fn random_initial_state_does_not_change_results() {
 /// image write, never try.
 #[test]
 fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
+    use ivisnav_model::bus::RegisterBus;
     use ivisnav_model::core_model::{self, CoreInput, CoreParams};
     use ivisnav_model::quantize;
     use ivisnav_model::regs::{self, ctrl};
@@ -207,14 +208,20 @@ fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
     m.reset(4).expect("reset");
     let mut est = Estimator::new(m).expect("identify the core");
     let run_len = lat(&img, &want_img);
+    // (the CTRL writes go back to back, one a cycle, as one burst: START,
+    // d idle cycles, then SOFT_RESET and START on consecutive edges; d = 0
+    // puts all three on consecutive edges)
     for d in 0..run_len + 4 {
+        let (start, soft) = ((regs::CTRL, ctrl::START), (regs::CTRL, ctrl::SOFT_RESET));
         est.write_image(&img).expect("write image");
-        est.bus().write32(regs::CTRL, ctrl::START).expect("START");
-        est.bus().idle(d).expect("idle");
-        est.bus()
-            .write32(regs::CTRL, ctrl::SOFT_RESET)
-            .expect("SOFT_RESET");
-        let raw = est.start_and_wait().expect("the run after SOFT_RESET");
+        if d == 0 {
+            RegisterBus::write_many(est.bus(), &[start, soft, start]).expect("CTRL writes");
+        } else {
+            RegisterBus::write_many(est.bus(), &[start]).expect("START");
+            est.bus().idle(d).expect("idle");
+            RegisterBus::write_many(est.bus(), &[soft, start]).expect("CTRL writes");
+        }
+        let raw = est.wait_and_read().expect("the run after SOFT_RESET");
         assert_eq!(raw.out, want_zero, "d = {d}: the run after SOFT_RESET");
         assert_eq!(raw.cycles, lat(&zero, &want_zero), "d = {d}: its CYCLES");
         let raw = est.run_image(&img).expect("the next run");

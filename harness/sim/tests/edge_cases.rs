@@ -534,17 +534,34 @@ fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
     assert!(e.x.iter().take(5).all(|v| *v == 1.0), "{:?}", e.x);
 }
 
-/// Pass 0 of the core's refinement on `inp` (x = 0): whether its
-/// correction `dx = P_fx r` saturated in the x format (the model's steps
-/// 3-5 of docs/numerics.md, one pass).
-fn pass0_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
+/// The core's refinement passes on `inp` (the model's steps 3-5 of
+/// docs/numerics.md, pass by pass): whether the correction `dx = P_fx r`
+/// of any pass saturated in the x format.
+fn some_dx_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
     let (a, b) = core_model::normal_equations(p, inp);
     let (pm, singular) = core_model::ldl_inverse(&core_model::a_binary32(&a, p.a_fmt()));
     assert!(!singular, "a diagonal image with nonzero pivots");
     let (q_p, pfx) = core_model::p_fixed(&pm, p.x_fmt()).expect("finite P");
-    let r = core_model::residual(&a, &b, &[0; 6], p.x_fmt());
-    let (q_r, rblk) = core_model::residual_block(&r);
-    core_model::correction(&pfx, q_p, &rblk, q_r, p.a_fmt(), p.x_fmt()).1
+    let xf = p.x_fmt();
+    let (mut x, mut prev) = ([0i128; 6], 0u128);
+    for pass in 0..p.iters {
+        let r = core_model::residual(&a, &b, &x, xf);
+        let (q_r, rblk) = core_model::residual_block(&r);
+        let (dx, ovf) = core_model::correction(&pfx, q_p, &rblk, q_r, p.a_fmt(), xf);
+        if ovf {
+            return true;
+        }
+        let this = dx.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        let xmax = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
+        if pass > 0 && core_model::step_refused(prev, this, xmax) {
+            break;
+        }
+        for j in 0..6 {
+            x[j] = (x[j] + dx[j]).clamp(xf.min_raw(), xf.max_raw());
+        }
+        prev = this;
+    }
+    false
 }
 
 /// OVERFLOW has two sources in the core (docs/numerics.md, "Edge cases"):
@@ -552,7 +569,8 @@ fn pass0_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
 /// has the second alone: x'_5 = b_5 / A_55 lies just above the format's
 /// bound 2^X_INT, and binary32's rounding of P_55 = 1/A_55 (below the exact
 /// inverse) puts pass 0's x'_5 just under it, so pass 0's dx is within the
-/// format and a later pass's x + dx is not. The image is found on the model:
+/// format and a later pass's x + dx is not (no pass's dx saturates,
+/// which the test checks). The image is found on the model:
 /// the first H_55 = -(2^17 + k) for which both hold, with y_5 one LSB
 /// beyond 2^12 H_55 (y_5 / H_55 - 2^12 = 2^-31 / |H_55|, about 2^18 LSBs of
 /// the x format; P_55's rounding moves pass 0 by up to 2^-24 of 2^12, 2^23
@@ -574,15 +592,11 @@ fn x_plus_dx_beyond_the_x_format_raises_overflow() {
             let y = ((bound * h) >> 31) - 1;
             inp.y[5] = i32::try_from(y).ok()?;
             let out = core_model::run(&p, &inp);
-            (out.flags.overflow && !pass0_saturates(&p, &inp)).then_some(inp)
+            (out.flags.overflow && !some_dx_saturates(&p, &inp)).then_some(inp)
         })
         .expect("an H_55 whose P_55 rounds below 1/A_55");
     let out = run_checked(&mut est, &inp, "x + dx beyond the format");
     assert!(out.flags.overflow && !out.flags.singular, "{:?}", out.flags);
-    assert!(
-        !pass0_saturates(&p, &inp),
-        "pass 0's dx is within the format"
-    );
     let xmax = 2f64.powi(p.x_int as i32);
     assert_eq!(f64::from(f32::from_bits(out.x[5])), xmax, "x_5 clamps");
 }

@@ -273,6 +273,12 @@ impl<B: RegisterBus> Estimator<B> {
         self.bus
             .write32(regs::CTRL, ctrl::START)
             .map_err(DriverError::Bus)?;
+        self.wait_and_read()
+    }
+
+    /// Polls STATUS until DONE and reads the results back, for a run that
+    /// was started on the bus directly.
+    pub fn wait_and_read(&mut self) -> Result<RawRun, DriverError<B::Error>> {
         let mut polls = 0;
         let st = loop {
             let st = self.bus.read32(regs::STATUS).map_err(DriverError::Bus)?;

@@ -3,7 +3,8 @@
 //! estimates (outputs).
 //!
 //! Readers find columns by header name (any order; unknown extra columns
-//! are ignored), detect the format from the header, and report malformed
+//! are ignored, except that a problem-level file's `w1`, `w2`, ... are its
+//! full weight matrix), detect the format from the header, and report malformed
 //! input as a [`CsvError`] naming the file, the 1-based line as in the file,
 //! the column (name and 1-based index) and what is wrong. Writers format
 //! every float with Rust's shortest round-trip exponent form (`{:e}`, e.g.

@@ -429,6 +429,13 @@ fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
             });
         }
         let full = w.iter().any(Option::is_some);
+        if !full && !wcols.is_empty() && t.is_empty_cell(rec, "sigma") {
+            return Err(t.err(
+                line,
+                "sigma",
+                CsvErrorKind::Weights("a row needs sigma or the w cells of a full W".into()),
+            ));
+        }
         let sigma = if full {
             if !t.is_empty_cell(rec, "sigma") {
                 return Err(t.err(
@@ -523,6 +530,35 @@ fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
                             "sample {s} has {n} rows but the header has no column {c}"
                         )),
                     });
+                }
+            }
+            // W as the core and the f64 reference will both see it: exactly
+            // symmetric (the core reads the upper triangle only), with a
+            // positive diagonal; each fault located at its cell
+            for (i, r) in rows.iter().enumerate() {
+                if w[(i, i)] <= 0.0 {
+                    return Err(t.err(
+                        r.line,
+                        &format!("{PROBLEM_W_PREFIX}{}", i + 1),
+                        CsvErrorKind::Weights(format!(
+                            "the diagonal weight W[{i}][{i}] = {} is not positive",
+                            w[(i, i)]
+                        )),
+                    ));
+                }
+                for j in 0..i {
+                    if w[(i, j)] != w[(j, i)] {
+                        return Err(t.err(
+                            r.line,
+                            &format!("{PROBLEM_W_PREFIX}{}", j + 1),
+                            CsvErrorKind::Weights(format!(
+                                "W is not symmetric: W[{i}][{j}] = {} here, W[{j}][{i}] = {} on line {}",
+                                w[(i, j)],
+                                w[(j, i)],
+                                rows[j].line
+                            )),
+                        ));
+                    }
                 }
             }
             let h = DMatrix::from_fn(n, 6, |i, j| h[i][j]);

@@ -153,11 +153,50 @@ fn full_w_errors_are_located() {
         "{e}"
     );
     assert_eq!(e.kind, CsvErrorKind::MissingField, "{e}");
+    // (row 3, line 5: W[3][1] = 0.7 against W[1][3] = 0 on line 3), also
+    // for a difference far below any tolerance
+    for v in ["0.7", "1e-300"] {
+        let mut l = full_w_lines();
+        set_cell(&mut l, 5, 12, v);
+        let e = read(&l).expect_err("W not symmetric");
+        assert_eq!(
+            (e.line, e.column.as_ref().map(|c| c.name.as_str())),
+            (5, Some("w2")),
+            "{e}"
+        );
+        assert!(e.to_string().contains("on line 3"), "{e}");
+    }
     let mut l = full_w_lines();
-    set_cell(&mut l, 5, 12, "0.7");
-    let e = read(&l).expect_err("W not symmetric");
-    assert_eq!(e.line, 2, "{e}");
-    assert!(e.to_string().contains("sample 4"), "{e}");
+    set_cell(&mut l, 4, 13, "-1");
+    let e = read(&l).expect_err("a negative diagonal weight");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.name.as_str())),
+        (4, Some("w3")),
+        "{e}"
+    );
+    assert!(matches!(e.kind, CsvErrorKind::Weights(_)), "{e}");
+    // a row with neither form
+    let mut l = full_w_lines();
+    for c in 11..=16 {
+        set_cell(&mut l, 6, c, "");
+    }
+    let e = read(&l).expect_err("no weights");
+    assert_eq!(
+        (e.line, e.column.as_ref().map(|c| c.index)),
+        (6, Some(10)),
+        "{e}"
+    );
+    assert!(matches!(e.kind, CsvErrorKind::Weights(_)), "{e}");
+    // more rows than the header's w columns (w6 dropped from the header)
+    let l: Vec<String> = full_w_lines()
+        .iter()
+        .map(|line| {
+            line.rsplit_once(',')
+                .map_or(line.clone(), |(a, _)| a.to_string())
+        })
+        .collect();
+    let e = read(&l).expect_err("6 rows, w1..w5");
+    assert!(e.to_string().contains("no column w6"), "{e}");
     let mut l = full_w_lines();
     set_cell(&mut l, 6, 15, "nan");
     let e = read(&l).expect_err("a NaN weight");
