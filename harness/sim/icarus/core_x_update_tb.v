@@ -66,8 +66,7 @@ module core_x_update_tb;
     reg  [47:0] m_prev;      // largest |dx| of the step last applied
     reg  [47:0] m_this;      // largest |dx| of this step
     reg  [47:0] m_xmax;      // largest |x| before this step
-    integer seed, errors, checks, refusals, floor_refusals, floor_edges,
-            half_edges, sats, run, pass, j, mode, big, len;
+    integer seed, errors, checks, refusals, sats, run, pass, j, mode, big, len;
     // the guard's edges hit, each side: at the floor, one above it; twice
     // max|dx| equal to max|dx_prev|, one above it
     integer e_floor_kept, e_floor_ref, e_half_kept, e_half_ref;
@@ -160,11 +159,9 @@ module core_x_update_tb;
                         3'd3: target = flr + 48'd2;
                         default: target = flr + {21'd0, rnd[39:13]};
                     endcase
-                    floor_edges = floor_edges + 1;
                 end
                 1: begin  // at half the step before
                     target = (m_prev >> 1) + {46'd0, rnd[1:0]} - 48'd1;
-                    half_edges = half_edges + 1;
                 end
                 2: begin  // past the format's bounds from a large x
                     rand_mag(46 + (rnd[4:0] % 2), target);
@@ -234,8 +231,6 @@ module core_x_update_tb;
             end
             if (want_ref) begin
                 refusals = refusals + 1;
-                if (m_this <= (m_xmax >> 22) + 48'd2 + 48'd2)
-                    floor_refusals = floor_refusals + 1;
                 applied = 0;
             end else begin
                 apply = 1'b1;
@@ -260,8 +255,7 @@ module core_x_update_tb;
     integer applied, passes_in_run;
     initial begin
         seed = SEED;
-        errors = 0; checks = 0; refusals = 0; floor_refusals = 0;
-        floor_edges = 0; half_edges = 0; sats = 0; pass = 0;
+        errors = 0; checks = 0; refusals = 0; sats = 0; pass = 0;
         e_floor_kept = 0; e_floor_ref = 0; e_half_kept = 0; e_half_ref = 0;
         for (run = 0; run < RUNS; run = run + 1) begin
             // a run starts: x = 0, no step before

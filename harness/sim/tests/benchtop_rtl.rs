@@ -26,12 +26,17 @@ fn root() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-#[test]
-fn benchtop_through_the_rtl() {
-    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
+/// The bench-top samples, `vectors/benchtop.csv`.
+fn benchtop_samples() -> Vec<(u64, ivisnav_model::sensor::Measurements)> {
+    match csvio::read_input(&root().join("vectors/benchtop.csv")) {
         Ok(csvio::InputSet::Sensor(s)) => s,
         other => panic!("vectors/benchtop.csv: {other:?}"),
-    };
+    }
+}
+
+#[test]
+fn benchtop_through_the_rtl() {
+    let samples = benchtop_samples();
     let truth = csvio::read_truth(&root().join("vectors/benchtop_truth.csv")).expect("truth");
     let mut m = AxiLiteMaster::open("ivisnav_top", AxiConfig::default()).expect("open top");
     m.reset(4).expect("reset");
@@ -141,10 +146,7 @@ fn random_initial_state_does_not_change_results() {
     use ivisnav_model::core_model::{self, CoreParams};
     use ivisnav_model::quantize;
     use ivisnav_sim::{Model, ModelOptions, RandReset};
-    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
-        Ok(csvio::InputSet::Sensor(s)) => s,
-        other => panic!("vectors/benchtop.csv: {other:?}"),
-    };
+    let samples = benchtop_samples();
     let params = CoreParams::default();
     for seed in [7u32, 1234, 987_654] {
         let opts = ModelOptions {
@@ -186,10 +188,7 @@ fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
     use ivisnav_model::core_model::{self, CoreInput, CoreParams};
     use ivisnav_model::quantize;
     use ivisnav_model::regs::{self, ctrl};
-    let samples = match csvio::read_input(&root().join("vectors/benchtop.csv")) {
-        Ok(csvio::InputSet::Sensor(s)) => s,
-        other => panic!("vectors/benchtop.csv: {other:?}"),
-    };
+    let samples = benchtop_samples();
     let prob = samples[0].1.to_problem(DEFAULT_F0_HZ).expect("problem");
     let img = quantize::quantize(&prob, 6).expect("quantize").input;
     let zero = CoreInput {

@@ -491,6 +491,17 @@ fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
             // error anyway rather than unwrap.
             Problem::from_rows(&h, &y, &sigma).map_err(to_err)?
         } else {
+            if n > wcols.len() {
+                let c = format!("{PROBLEM_W_PREFIX}{}", wcols.len() + 1);
+                return Err(CsvError {
+                    file: t.file.clone(),
+                    line: first,
+                    column: None,
+                    kind: CsvErrorKind::Weights(format!(
+                        "sample {s} has {n} rows but the header has no column {c}"
+                    )),
+                });
+            }
             let mut w = DMatrix::zeros(n, n);
             for (i, r) in rows.iter().enumerate() {
                 if r.sigma.is_some() {
@@ -519,17 +530,6 @@ fn read_problem(t: &Table) -> Result<InputSet, CsvError> {
                         }
                         (false, None) => {}
                     }
-                }
-                if n > wcols.len() {
-                    let c = format!("{PROBLEM_W_PREFIX}{}", wcols.len() + 1);
-                    return Err(CsvError {
-                        file: t.file.clone(),
-                        line: r.line,
-                        column: None,
-                        kind: CsvErrorKind::Weights(format!(
-                            "sample {s} has {n} rows but the header has no column {c}"
-                        )),
-                    });
                 }
             }
             // W as the core and the f64 reference will both see it: exactly
