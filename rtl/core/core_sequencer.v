@@ -1,8 +1,10 @@
 // core_sequencer.v: the datapath's sequencer: its state, its row, term
 // and result counters, the pass count and the run flags.
 //
-// Purpose: steps the core through IDLE, P1, P2, INV, then ITERS passes of
-// RES, BLK, MV, DXS, UPD, and OUT (ivisnav_core.v's header; the state codes
+// Purpose: steps the core through IDLE, P1, P2, INV, then passes of RES,
+// BLK, MV, DXS, UPD (at least ITERS; from pass ITERS - 1 on, until one
+// passes the convergence test, at most ITERS_MAX), and OUT (ivisnav_core.v's
+// header; the state codes
 // are generated into core_states.vh), from the stages' handshakes. Every
 // datapath stage is a module of its own; this one only decides when each
 // runs: the counters it drives (o_row, o_term, o_result) index their work.
@@ -10,7 +12,8 @@
 
 module core_sequencer #(
     parameter integer N      = 6,    // beacons (rows of H)
-    parameter integer ITERS  = 3,    // solve passes
+    parameter integer ITERS  = 3,    // solve passes always made (>= 1)
+    parameter integer ITERS_MAX = 23, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A (DXS's shift)
     parameter integer CW     = 8     // counter width
 ) (
@@ -30,6 +33,7 @@ module core_sequencer #(
     input  wire              i_dx_valid,     // DXS writes a dx this cycle
     input  wire              i_dx_sat,       // ... saturated
     input  wire              i_refused,      // the step guard refuses this step
+    input  wire              i_converged,    // the step applied last converged (valid after UPD)
     input  wire [5:0]        i_x_new_sat,    // x + dx saturated, per channel
     input  wire              i_x_last,       // x_5's binary32 result is written
     output wire [3:0]        o_state,        // S_* (core_states.vh)
@@ -41,7 +45,7 @@ module core_sequencer #(
     output wire              o_w_diag,       // this run's W is diagonal (latched at START)
     output wire              o_g_we,         // the array's sums are G's row o_result
     output wire              o_ab_we,        // ... [A | b]'s row o_result
-    output wire              o_last_pass,    // this pass is the last
+    output wire              o_spec_out,     // this pass may be the last: convert x + dx in DXS
     output wire [2:0]        o_q_r,          // the residual's block exponent (BLK)
     output wire signed [11:0] o_dx_shift,    // DXS's sh + 48
     output wire              o_singular,     // SINGULAR (this run)
@@ -71,6 +75,8 @@ module core_sequencer #(
     reg  [2:0]    q_r;
     reg  signed [11:0] dxs_u;      // sh + 48
     reg           flag_sing, flag_ovf, flag_ill;
+    reg           conv_check;      // RES's first cycle: stop if the step converged
+    reg           lim_check;       // OUT's first cycle: the pass limit, flag unless converged
     assign o_state    = state;
     assign o_row      = ci;
     assign o_term     = ck;
@@ -87,10 +93,13 @@ module core_sequencer #(
     // (g_phase), the next 6 [A | b]'s
     assign o_g_we      = g_phase && i_arr_valid;
     assign o_ab_we     = (state == S_P2) && i_arr_valid && !g_phase;
-    assign o_last_pass = (pass + 8'd1 == ITERS[7:0]);
-    wire g_we      = o_g_we;
-    wire ab_we     = o_ab_we;
-    wire last_pass = o_last_pass;
+    // from pass ITERS - 1 on a pass may end the run (its x + dx is
+    // converted speculatively in DXS); pass ITERS_MAX - 1 ends it
+    assign o_spec_out = (pass + 8'd1 >= ITERS[7:0]);
+    wire g_we       = o_g_we;
+    wire ab_we      = o_ab_we;
+    wire may_stop   = o_spec_out;
+    wire final_pass = (pass + 8'd1 == ITERS_MAX[7:0]);
 
     // ==================================================================
     // Register logic
@@ -104,6 +113,8 @@ module core_sequencer #(
             o_flags  <= 3'd0;
             o_passes <= 8'd0;
             g_phase  <= 1'b0;
+            conv_check <= 1'b0;
+            lim_check  <= 1'b0;
         end else begin
             o_done  <= 1'b0;
 
@@ -130,6 +141,8 @@ module core_sequencer #(
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
                 flag_ill  <= 1'b0;
+                conv_check <= 1'b0;
+                lim_check  <= 1'b0;
             end
             // ----------------------------------------------------------
             // P1: row i of G, term k: a = W[i][k], b_c = [H | y][k][c]
@@ -190,12 +203,21 @@ module core_sequencer #(
             end
             // ----------------------------------------------------------
             // RES: r_j = (b_j << XF) - sum_l A[j][l] x_l; pass 0 has x = 0
+            // In its first cycle after a pass that may stop the run, a
+            // converged step ends it: OUT waits for the x conversions
+            // started in DXS, and the residual is abandoned (its sums land
+            // in OUT, unread; they come 3 cycles in, never in this cycle)
             S_RES: begin
                 // pass 0: mv_load (r = b << XF) this cycle; later passes:
                 // the residual started in DXS; wait for its sums
-                running <= 1'b0;
-                if (i_mv_done)
+                running    <= 1'b0;
+                conv_check <= 1'b0;
+                if (conv_check && i_converged) begin
+                    ci    <= C6;
+                    state <= S_OUT;
+                end else if (i_mv_done) begin
                     state <= S_BLK;
+                end
             end
             // ----------------------------------------------------------
             // BLK: q_r (OR of the residuals, leading zeros); MV rounds r
@@ -240,8 +262,11 @@ module core_sequencer #(
             end
             // ----------------------------------------------------------
             // UPD: the guard, then x = x + dx (saturating). The next pass's
-            // residual is already on the array (started in DXS with x_new);
-            // a i_refused step abandons it (its sums land in OUT, unread)
+            // residual is already on the array (started in DXS with x_new,
+            // unless this is the final pass); a i_refused step abandons it
+            // (its sums land in OUT, unread). The convergence verdict on
+            // the step applied here comes in the next cycle (RES's first,
+            // or OUT's first after the final pass)
             S_UPD: begin
                 running <= 1'b1;
                 ci <= 0; ck <= 0; cr <= 0;
@@ -252,12 +277,14 @@ module core_sequencer #(
                     // (u_xupd takes x = x_new)
                     if (|i_x_new_sat) flag_ovf <= 1'b1;
                     pass     <= pass + 8'd1;
-                    if (last_pass) begin
-                        running <= 1'b0;       // x is being converted (u_xout)
-                        ci      <= C6;
-                        state   <= S_OUT;
+                    if (final_pass) begin
+                        running   <= 1'b0;     // x is being converted (u_xout)
+                        ci        <= C6;
+                        state     <= S_OUT;
+                        lim_check <= 1'b1;
                     end else begin
-                        state   <= S_RES;
+                        state      <= S_RES;
+                        conv_check <= may_stop;
                     end
                 end
             end
@@ -268,6 +295,10 @@ module core_sequencer #(
             // when SINGULAR (10 cycles). P was collected during INV; zeros
             // if SINGULAR
             S_OUT: begin
+                // the pass limit reached without convergence: ILL_COND,
+                // x the last iterate
+                lim_check <= 1'b0;
+                if (lim_check && !i_converged) flag_ill <= 1'b1;
                 if (running) begin       // x_ci into u_xout
                     if (ci == C5) running <= 1'b0;
                     ci <= ci + 1;
@@ -312,10 +343,10 @@ module core_sequencer #(
     // the next pass's residual in its 3rd cycle (term l reads x_new[l] in
     // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
     // takes it from DXS's last stage),
-    // unless this is the last pass; MV starts the correction once PC has
+    // unless this is the final pass; MV starts the correction once PC has
     // written the columns of P_fx it reads first (pc_ready)
     assign o_mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !last_pass)
+    assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !final_pass)
                    || ((state == S_MV) && running && i_pc_ready);
 
 endmodule

@@ -8,7 +8,11 @@
 // and |x| are tracked; a step is refused (o_refused) when it did not halve
 // the largest correction of the step before and is still above the noise
 // floor (x_max >> 22) + 2 (harness/model/src/model/core_model/,
-// `step_refused`). Pass 0 is never refused.
+// `step_refused`). Pass 0 is never refused. The convergence test
+// (`converged`) reads the bit lengths of this step's, the step before's
+// and x's maxima: they are registered on the edge that applies the step,
+// so o_converged is valid from the cycle after UPD (the sequencer decides
+// there, while the speculative x conversions are still in flight).
 `default_nettype none
 
 module core_x_update (
@@ -24,7 +28,8 @@ module core_x_update (
     output wire [6*48-1:0] o_x_flat,     // x_j at [j*48 +: 48]
     output wire [6*48-1:0] o_x_new_flat, // x_j + dx_j, saturated
     output wire [5:0]     o_x_new_sat,   // channel j saturated
-    output wire           o_refused      // the guard refuses this step
+    output wire           o_refused,     // the guard refuses this step
+    output wire           o_converged    // the step applied last passes the convergence test
 );
 
     // ==================================================================
@@ -33,6 +38,8 @@ module core_x_update (
     reg  [47:0] x  [0:5];
     reg  [47:0] dx [0:5];
     reg  [47:0] this_max, prev_max, x_max;
+    reg  [5:0]  len_m, len_p, len_x;    // bit lengths, registered at i_apply
+    wire [5:0]  lz_m, lz_p, lz_x;       // leading zeros (48 for zero)
 
     // ==================================================================
     // x + dx, saturating
@@ -57,6 +64,20 @@ module core_x_update (
                        ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
 
     // ==================================================================
+    // The convergence test: Lm + 21 <= Lx, or Lm <= 1, or
+    // 2 Lm + 2 <= Lp + LF with LF = max(Lx - 24, 2) (7-bit sums: no wrap)
+    // ==================================================================
+    lzc #(.WIDTH(48)) u_lz_m (.i_data(this_max), .o_count(lz_m));
+    lzc #(.WIDTH(48)) u_lz_p (.i_data(prev_max), .o_count(lz_p));
+    lzc #(.WIDTH(48)) u_lz_x (.i_data(x_max),    .o_count(lz_x));
+    wire [6:0] lm = {1'b0, len_m};
+    wire [6:0] lp = {1'b0, len_p};
+    wire [6:0] lx = {1'b0, len_x};
+    wire [6:0] lf = (lx > 7'd26) ? (lx - 7'd24) : 7'd2;
+    assign o_converged = (lm + 7'd21 <= lx) || (lm <= 7'd1) ||
+                         ({lm[5:0], 1'b0} + 7'd2 <= lp + lf);
+
+    // ==================================================================
     // Register logic
     // ==================================================================
     wire [47:0] x_abs = x[i_dx_tag][47] ? (~x[i_dx_tag] + 48'd1) : x[i_dx_tag];
@@ -75,6 +96,9 @@ module core_x_update (
             for (j = 0; j < 6; j = j + 1)
                 x[j] <= o_x_new_flat[j*48 +: 48];
             prev_max <= this_max;
+            len_m    <= 6'd48 - lz_m;
+            len_p    <= 6'd48 - lz_p;
+            len_x    <= 6'd48 - lz_x;
         end
         if (i_clear) begin
             for (j = 0; j < 6; j = j + 1)

@@ -15,7 +15,8 @@
 //                                   SINGULAR; P collected as it is written
 //   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
 //                                   behind pass 0's RES and BLK)
-//   then ITERS passes of
+//   then passes (ITERS at least, then until one converges, ITERS_MAX at
+//   most) of
 //   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
 //                                   (x = 0 on pass 0: r = b << XF)
 //   BLK  r -> block fixed point     scale q_r; r rounded half up to 48 b
@@ -23,7 +24,10 @@
 //   MV   acc = P r                  matvec_mac on mac_array, exact
 //   DXS  dx = acc 2^-sh             rounded half up; saturation -> OVERFLOW
 //   UPD  guard, x += dx             refused step -> ILL_CONDITIONED (the
-//                                   next pass's RES starts during DXS)
+//                                   next pass's RES starts during DXS);
+//                                   from pass ITERS - 1 on, the convergence
+//                                   test (the next cycle) may end the run;
+//                                   the pass limit without it -> ILL_COND
 //   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR
 // o_done pulses with the results; they stay valid until the next start.
 // This file is the wiring: core_sequencer steps through the states above,
@@ -33,7 +37,8 @@
 
 module ivisnav_core #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
-    parameter integer ITERS = 3,   // solve passes (1 = plain binary32 solve)
+    parameter integer ITERS = 3,   // solve passes always made (1 = plain binary32 solve)
+    parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255)
     parameter integer X_INT = 12   // integer bits of the x format (sign excluded)
 ) (
     input  wire               i_clk,      // clock
@@ -80,7 +85,7 @@ module ivisnav_core #(
     wire [7:0]    pass;
     wire          running;         // issuing terms / conversions this phase
     wire          g_we, ab_we;     // the array's sums are G's / [A | b]'s row cr
-    wire          last_pass;
+    wire          spec_out;
     wire          flag_sing;       // SINGULAR (this run)
 
     // ------------------------------------------------------------------
@@ -189,16 +194,18 @@ module ivisnav_core #(
     endgenerate
 
     // ==================================================================
-    // x to binary32 (A's and P's conversions: u_aload, u_pcol). The last
-    // pass converts x_new[l] (x + dx) in DXS cycle 2 + l, as dx_l is
-    // written, before UPD's verdict: an applied step's OUT then only waits
-    // for these results. A refused step takes OUT's full path, whose
-    // results come later and overwrite them (SINGULAR never gets here);
-    // the core's outputs are only sampled with o_done.
+    // x to binary32 (A's and P's conversions: u_aload, u_pcol). A pass
+    // that may end the run (pass ITERS - 1 on) converts x_new[l] (x + dx)
+    // in DXS cycle 2 + l, as dx_l is written, before UPD's verdict: when
+    // the step is applied and ends the run, OUT only waits for these
+    // results. When the run goes on, the next such pass overwrites them; a
+    // refused step takes OUT's full path, whose results come later and
+    // overwrite them (SINGULAR never gets here); the core's outputs are
+    // only sampled with o_done.
     // ==================================================================
     wire x_last;                   // x_5's result is written this cycle
     core_x_out #(.X_FRAC(X_FRAC)) u_xout (.i_clk(i_clk), .i_reset(i_reset),
-        .i_spec_start((state == S_DXS) && running && (ci == 8'd2) && last_pass),
+        .i_spec_start((state == S_DXS) && running && (ci == 8'd2) && spec_out),
         .i_x_new_flat(x_new_flat), .i_issue((state == S_OUT) && running), .i_idx(ci[2:0]),
         .i_x_flat(x_flat), .i_zero(flag_sing), .o_x_flat(o_x_flat), .o_last(x_last));
 
@@ -273,12 +280,12 @@ module ivisnav_core #(
     // ==================================================================
     // x, dx and the step guard
     // ==================================================================
-    wire refused;
+    wire refused, converged;
     core_x_update u_xupd (.i_clk(i_clk), .i_clear((state == S_IDLE) && i_start),
         .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
         .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused),
         .i_first_pass(pass == 8'd0), .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
-        .o_x_new_sat(x_new_sat), .o_refused(refused));
+        .o_x_new_sat(x_new_sat), .o_refused(refused), .o_converged(converged));
 
     // ==================================================================
     // A's conversions and loads into the engine (P2 and INV); the engine
@@ -294,15 +301,15 @@ module ivisnav_core #(
     // ==================================================================
     // Sequencer: the state, the counters and the run flags
     // ==================================================================
-    core_sequencer #(.N(N), .ITERS(ITERS), .A_FRAC(A_FRAC), .CW(CW)) u_seq (
+    core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
         .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing),
         .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_mv_done(mv_done),
         .i_mv_busy(mv_busy), .i_q_r_next(q_r_next), .i_dx_valid(dxs_v2), .i_dx_sat(dxs_ovf),
-        .i_refused(refused), .i_x_new_sat(x_new_sat), .i_x_last(x_last),
+        .i_refused(refused), .i_converged(converged), .i_x_new_sat(x_new_sat), .i_x_last(x_last),
         .o_state(state), .o_row(ci), .o_term(ck), .o_result(cr), .o_pass(pass),
         .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
-        .o_last_pass(last_pass), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
+        .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
         .o_mv_load(mv_load), .o_mv_start(mv_start), .o_busy(o_busy), .o_done(o_done),
         .o_flags(o_flags), .o_passes(o_passes));
 

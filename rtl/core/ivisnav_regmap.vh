@@ -3,7 +3,7 @@
     /* verilator lint_off UNUSEDPARAM */
     localparam integer  ADDR_ID                    = 'h000;         // RO identification word
     localparam integer  ADDR_CONFIG0               = 'h004;         // RO {X_FRAC, IN_FRAC, ITERS, N}
-    localparam integer  ADDR_CONFIG1               = 'h008;         // RO {0, RES_FRAC, A_FRAC, G_FRAC}
+    localparam integer  ADDR_CONFIG1               = 'h008;         // RO {ITERS_MAX, RES_FRAC, A_FRAC, G_FRAC}
     localparam integer  ADDR_CONFIG2               = 'h00C;         // RO LAT_NOMINAL
     localparam integer  ADDR_CTRL                  = 'h010;         // RW control
     localparam integer  ADDR_STATUS                = 'h014;         // RO state, run flags, sticky errors

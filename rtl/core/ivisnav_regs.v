@@ -50,6 +50,7 @@ module ivisnav_regs #(
     parameter integer N           = 6,   // beacons: rows of H, order of W, length of y (6..16)
     parameter integer NMAX        = 16,  // W row stride in the address map (fixed at 16)
     parameter integer ITERS       = 3,   // solve passes of the datapath (CONFIG0 readback)
+    parameter integer ITERS_MAX   = 23,  // the datapath's pass limit (CONFIG1 readback)
     parameter integer IN_FRAC     = 31,  // fraction bits of the H, W, y inputs (CONFIG0 readback)
     parameter integer X_FRAC      = 35,  // fraction bits of the internal x format (CONFIG0 readback)
     parameter integer G_FRAC      = 44,  // fraction bits of G = W [H | y] (CONFIG1 readback)
@@ -358,7 +359,7 @@ module ivisnav_regs #(
     assign rd_words[SLOT_CSR + ADDR_CONFIG0 / 4] =
         {X_FRAC[7:0], IN_FRAC[7:0], ITERS[7:0], N[7:0]};
     assign rd_words[SLOT_CSR + ADDR_CONFIG1 / 4] =
-        {8'd0, A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
+        {ITERS_MAX[7:0], A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
     assign rd_words[SLOT_CSR + ADDR_CONFIG2 / 4] = LAT_NOMINAL[31:0];
     assign rd_words[SLOT_CSR + ADDR_CTRL / 4]    = ctrl_word;
     assign rd_words[SLOT_CSR + ADDR_STATUS / 4]  = status_word;

@@ -17,7 +17,8 @@
 
 module ivisnav_top #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
-    parameter integer ITERS = 3,   // solve passes (1 = plain binary32)
+    parameter integer ITERS = 3,   // solve passes always made (1 = plain binary32)
+    parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255; CONFIG1)
     parameter integer X_INT = 12   // integer bits of the internal x format
 ) (
     input  wire        S_AXI_ACLK,     // clock
@@ -79,7 +80,7 @@ module ivisnav_top #(
     wire [7:0]        passes;
 
     ivisnav_regs #(
-        .N(N), .ITERS(ITERS), .IN_FRAC(31), .X_FRAC(X_FRAC), .G_FRAC(G_FRAC),
+        .N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .IN_FRAC(31), .X_FRAC(X_FRAC), .G_FRAC(G_FRAC),
         .A_FRAC(A_FRAC), .LAT_NOMINAL(LAT)
     ) u_regs (
         .S_AXI_ACLK(S_AXI_ACLK), .S_AXI_ARESETN(S_AXI_ARESETN),
@@ -100,7 +101,7 @@ module ivisnav_top #(
         .o_state(o_regs_state));
 
     /* verilator lint_off PINCONNECTEMPTY */
-    ivisnav_core #(.N(N), .ITERS(ITERS), .X_INT(X_INT)) u_core (
+    ivisnav_core #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .X_INT(X_INT)) u_core (
         .i_clk(S_AXI_ACLK), .i_reset(core_reset), .i_start(core_start),
         .i_h_flat(h_flat), .i_w_flat(w_flat), .i_y_flat(y_flat),
         .o_busy(), .o_done(core_done), .o_x_flat(x_flat), .o_p_flat(p_flat),

@@ -23,7 +23,7 @@ use ivisnav_model::csvio::{self, InputSet};
 use ivisnav_model::driver::Estimator;
 use ivisnav_model::model_device::ModelDevice;
 use ivisnav_model::quantize;
-use ivisnav_model::regs::{self, Config0, State};
+use ivisnav_model::regs::{self, Config0, Config1, State};
 use ivisnav_model::sensor::DEFAULT_F0_HZ;
 use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
 use ivisnav_sim::{Model, ModelOptions};
@@ -31,7 +31,7 @@ use ivisnav_sim::{Model, ModelOptions};
 #[path = "../../sim/tests/common/mod.rs"]
 mod common;
 
-/// A bus that answers ID, CONFIG0 and STATUS (always DONE), returns the
+/// A bus that answers ID, CONFIG0, CONFIG1 and STATUS (always DONE), returns the
 /// running sum of the writes for every other read, and keeps that sum (so
 /// the traffic cannot be optimized away).
 struct NullBus(u32);
@@ -46,6 +46,13 @@ impl RegisterBus for NullBus {
                 iters: 3,
                 in_frac: 31,
                 x_frac: 35,
+            }
+            .to_word(),
+            regs::CONFIG1 => Config1 {
+                g_frac: 44,
+                a_frac: 41,
+                res_frac: 76,
+                iters_max: 23,
             }
             .to_word(),
             regs::STATUS => State::Done as u32,

@@ -75,10 +75,19 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(3, 9, "INV done, pivot or variance test: SINGULAR"),
         arc(3, 4, "INV done, not singular"),
         arc(4, 5, "residual formed"),
+        arc(
+            4,
+            9,
+            "the step just applied converged (from pass ITERS - 1 on): the run ends",
+        ),
         arc(5, 6, "residual in block fixed point"),
         arc(6, 7, "correction P r summed on the array"),
         arc(7, 8, "6th correction shifted into the x format"),
-        arc(8, 9, "step refused (ILL_COND), or the last pass applied"),
+        arc(
+            8,
+            9,
+            "step refused (ILL_COND), or the pass limit's pass (ITERS_MAX) applied",
+        ),
         arc(
             8,
             4,

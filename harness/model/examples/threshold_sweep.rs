@@ -1,11 +1,13 @@
-//! How the relative pivot threshold was chosen (docs/numerics.md,
-//! "Singular detection"): runs the bit-true model at thresholds 2^-18 ..
-//! 2^-22 over rank-deficient problems (which must all be flagged) and
+//! The relative pivot threshold swept from 2^-18 to 2^-22 on the shipped
+//! adaptive refinement (docs/numerics.md, "The core"): runs the bit-true
+//! model over rank-deficient problems (which must all be flagged) and
 //! ill-conditioned ones (kappa = cond(A') of the register image from 1e4 to
 //! 1e8), and prints, per threshold, how many rank-deficient cases escape
 //! the flag, and per decade of kappa how many are solved within the error
-//! bound, refused (ILL_CONDITIONED), flagged SINGULAR, or solved outside
-//! the bound (a failure).
+//! bound, refused or stopped at the pass limit (ILL_CONDITIONED), flagged
+//! SINGULAR, or solved outside the bound (a failure). The threshold's
+//! choice on a larger sample, with the pivot and variance thresholds
+//! apart: `examples/rank_escape.rs`.
 //!
 //! `cargo run --release -p ivisnav-model --example threshold_sweep [-- CASES]`
 

@@ -175,6 +175,17 @@ pub fn fpe_layout(progs: &[Schedule]) -> String {
     );
     param(
         &mut out,
+        "[31:0]",
+        "FPE_PIVOT_REL",
+        &format!(
+            "32'h{:04X}_{:04X}",
+            fpe::PIVOT_REL >> 16,
+            fpe::PIVOT_REL & 0xFFFF
+        ),
+        "constant register 2: the relative pivot threshold (binary32)",
+    );
+    param(
+        &mut out,
         "[7:0]",
         "FPE_LOAD_ROW_PERIOD",
         &format!("8'd{}", fpe::LOAD_ROW_PERIOD),
@@ -237,7 +248,7 @@ pub fn regmap() -> String {
         (
             "ADDR_CONFIG1",
             regs::CONFIG1,
-            "RO {0, RES_FRAC, A_FRAC, G_FRAC}",
+            "RO {ITERS_MAX, RES_FRAC, A_FRAC, G_FRAC}",
         ),
         ("ADDR_CONFIG2", regs::CONFIG2, "RO LAT_NOMINAL"),
         ("ADDR_CTRL", regs::CTRL, "RW control"),

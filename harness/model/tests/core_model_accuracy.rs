@@ -96,9 +96,9 @@ fn model_meets_error_bounds() {
             // beyond the refinement's reach: only the flag logic applies
             continue;
         }
-        if c.singular && c.kappa >= 2f64.powi(17) {
-            // the pivot test d_k <= 2^-18 a_kk may fire once cond(A') nears
-            // 2^18 (it cannot below: d_k / a_kk >= 1 / cond(A'))
+        if c.singular && c.kappa >= 2f64.powi(20) {
+            // the pivot test d_k <= 2^-21 a_kk may fire once cond(A') nears
+            // 2^21 (it cannot below: d_k / a_kk >= 1 / cond(A'))
             continue;
         }
         checked += 1;

@@ -88,7 +88,8 @@ fn no_full_rank_problem_is_refused() {
                         Solver::Ps => {
                             assert!(
                                 flagged || e.core_runs == MAX_CORE_RUNS,
-                                "{what}: the fallback without a flag or refinement"
+                                "{what}: the fallback without a flag or refinement (cond {cond:.2e}, runs {}, passes {}, p_bound {:e})",
+                                e.core_runs, e.raw.out.passes, e.p_bound
                             );
                             assert_eq!((e.x, e.p), (r.x, r.p), "{what}");
                             d.ps += 1;

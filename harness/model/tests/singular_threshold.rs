@@ -1,11 +1,15 @@
-//! The shipped relative pivot threshold, 2^-18 (docs/numerics.md,
-//! "Singular detection"), held to what its analysis and the sweep
-//! (`cargo run --release -p ivisnav-model --example threshold_sweep`)
-//! promise, on the bit-true model:
-//! - every rank-deficient problem raises a flag;
+//! The shipped relative pivot threshold, 2^-21, and the adaptive
+//! refinement (docs/numerics.md, "The core"), held to what their analysis
+//! and the sweeps (`cargo run --release -p ivisnav-model --example
+//! rank_escape`, `--example adaptive_range`) promise, on the bit-true
+//! model:
+//! - every rank-deficient problem raises a flag (SINGULAR in every case
+//!   measured);
 //! - every ill-conditioned problem with kappa = cond(A') < 1e6 (the
 //!   register image's) is solved, with no flag, within the error bound;
-//! - every one with kappa >= 1e7 raises a flag.
+//! - between 1e6 and 2^26 either outcome, an unflagged one within the
+//!   bound (`cases::check`);
+//! - every one with kappa > 2^26 (kappa 2^-24 > 4) raises a flag.
 //!
 //! `PROPTEST_CASES` is not used; `IVISNAV_THRESHOLD_CASES` raises the count
 //! (default 3000 per family).
@@ -49,7 +53,7 @@ fn rank_deficient_problems_are_all_flagged() {
 }
 
 #[test]
-fn kappa_below_1e6_is_solved_and_above_1e7_is_flagged() {
+fn kappa_below_1e6_is_solved_and_above_2_26_is_flagged() {
     let (mut solved, mut flagged, mut between) = (0, 0, 0);
     for k in 0..count() {
         let g = cases::generate(cases::case_seed(22, k), CaseFamily::IllConditioned, 8);
@@ -70,13 +74,13 @@ fn kappa_below_1e6_is_solved_and_above_1e7_is_flagged() {
                 c.raw
             );
             solved += 1;
-        } else if c.raw >= 1e7 {
+        } else if c.raw > 2f64.powi(26) {
             assert!(
                 matches!(
                     res,
                     Outcome::Singular | Outcome::IllConditioned | Outcome::Overflow
                 ),
-                "case {k}: kappa {:.3e} >= 1e7 gave {res:?}",
+                "case {k}: kappa {:.3e} > 2^26 gave {res:?}",
                 c.raw
             );
             flagged += 1;
@@ -85,7 +89,7 @@ fn kappa_below_1e6_is_solved_and_above_1e7_is_flagged() {
         }
     }
     eprintln!(
-        "singular_threshold: kappa < 1e6: {solved} solved; 1e6..1e7: {between} (either); >= 1e7: {flagged} flagged"
+        "singular_threshold: kappa < 1e6: {solved} solved; 1e6..2^26: {between} (either); > 2^26: {flagged} flagged"
     );
     assert!(solved > 0 && flagged > 0);
 }

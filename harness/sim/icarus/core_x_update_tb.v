@@ -13,7 +13,11 @@
 // - o_refused = !first && 2 max|dx| > max|dx_prev| && max|dx| > (max|x| >>
 //   22) + 2, with max|x| over x before the step and max|dx_prev| the
 //   largest |dx| of the step last applied (0 after i_clear);
-// - x after i_apply and after i_clear.
+// - x after i_apply and after i_clear;
+// - o_converged in the cycle after i_apply: with Lm, Lp, Lx the bit
+//   lengths of max|dx|, max|dx_prev| and max|x| (x before the step) and
+//   LF = max(Lx - 24, 2), Lm + 21 <= Lx or Lm <= 1 or 2 Lm + 2 <= Lp + LF
+//   (`core_model::converged`).
 // The corrections are drawn to sit on the guard's edges: the largest |dx|
 // at the noise floor (floor - 1 .. floor + 2, and at random up to 2^27
 // above it), at half the step before (-1 .. +1), at random sizes, and
@@ -23,7 +27,10 @@
 // one side of an edge of the guard: max|dx| at the floor (kept) and one
 // above it (refused), each with 2 max|dx| > max|dx_prev|; 2 max|dx| equal
 // to max|dx_prev| (kept) and one above it (refused), each above the
-// floor; or a saturation.
+// floor; or a saturation; or a verdict of the convergence test either way
+// on each of its three clauses' edges (Lm + 21 = Lx kept and Lx + 1 not,
+// each with the other clauses false; likewise 2 Lm + 2 = Lp + LF and one
+// more).
 `timescale 1ns / 1ps
 `default_nettype none
 
@@ -50,13 +57,14 @@ module core_x_update_tb;
     wire [6*48-1:0] x_new_flat;
     wire [5:0]      x_new_sat;
     wire            refused;
+    wire            converged;
 
     core_x_update dut (
         .i_clk(clk), .i_clear(clear), .i_dxs_begin(dxs_begin),
         .i_dx_valid(dx_valid), .i_dx_tag(dx_tag), .i_dx(dx_in),
         .i_dx_abs(dx_abs_in), .i_apply(apply), .i_first_pass(first_pass),
         .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
-        .o_x_new_sat(x_new_sat), .o_refused(refused)
+        .o_x_new_sat(x_new_sat), .o_refused(refused), .o_converged(converged)
     );
 
     always #5 clk = ~clk;
@@ -70,6 +78,11 @@ module core_x_update_tb;
     // the guard's edges hit, each side: at the floor, one above it; twice
     // max|dx| equal to max|dx_prev|, one above it
     integer e_floor_kept, e_floor_ref, e_half_kept, e_half_ref;
+    // the convergence test's edges: clause 1 (Lm + 21 vs Lx) on and just
+    // off, clause 3 (2 Lm + 2 vs Lp + LF) on and just off, others false
+    integer e_c1_on, e_c1_off, e_c3_on, e_c3_off;
+    integer lm, lp, lx, lf;
+    reg         want_conv;
     reg  [63:0] rnd;
     reg  [47:0] mag, target, flr, v;
     reg         want_ref;
@@ -77,6 +90,15 @@ module core_x_update_tb;
     // ==================================================================
     // The documented arithmetic
     // ==================================================================
+    function integer bitlen(input [47:0] a);     // floor(log2 a) + 1, 0 for 0
+        integer b;
+        begin
+            bitlen = 0;
+            for (b = 0; b < 48; b = b + 1)
+                if (a[b]) bitlen = b + 1;
+        end
+    endfunction
+
     function [47:0] abs48(input [47:0] a);       // |a| (2^47 for -2^47)
         abs48 = a[47] ? (~a + 48'd1) : a;
     endfunction
@@ -163,6 +185,20 @@ module core_x_update_tb;
                 1: begin  // at half the step before
                     target = (m_prev >> 1) + {46'd0, rnd[1:0]} - 48'd1;
                 end
+                4: begin  // on the convergence test's edges
+                    lx = bitlen(m_xmax);
+                    lp = bitlen(m_prev);
+                    lf = (lx > 26) ? lx - 24 : 2;
+                    if (rnd[3])   // clause 1: Lm = Lx - 21 or Lx - 20
+                        len = lx - 21 + rnd[4];
+                    else          // clause 3: 2 Lm + 2 = Lp + LF, or one more
+                        len = (lp + lf - 2 + rnd[4] + 1) / 2;
+                    if (len < 1) len = 1;
+                    if (len > 47) len = 47;
+                    // a magnitude of exactly that bit length
+                    rand_mag(len - 1, target);
+                    target = target | (48'd1 << (len - 1));
+                end
                 2: begin  // past the format's bounds from a large x
                     rand_mag(46 + (rnd[4:0] % 2), target);
                 end
@@ -221,6 +257,21 @@ module core_x_update_tb;
                 if ({m_this, 1'b0} == {1'b0, m_prev}) e_half_kept = e_half_kept + 1;
                 if ({m_this, 1'b0} == {1'b0, m_prev} + 49'd1) e_half_ref = e_half_ref + 1;
             end
+            // the convergence test's verdict on this step (valid the
+            // cycle after i_apply)
+            lm = bitlen(m_this);
+            lp = bitlen(m_prev);
+            lx = bitlen(m_xmax);
+            lf = (lx > 26) ? lx - 24 : 2;
+            want_conv = (lm + 21 <= lx) || (lm <= 1) || (2 * lm + 2 <= lp + lf);
+            if (lm > 1 && !(2 * lm + 2 <= lp + lf)) begin
+                if (lm + 21 == lx) e_c1_on = e_c1_on + 1;
+                if (lm + 21 == lx + 1) e_c1_off = e_c1_off + 1;
+            end
+            if (lm > 1 && !(lm + 21 <= lx)) begin
+                if (2 * lm + 2 == lp + lf) e_c3_on = e_c3_on + 1;
+                if (2 * lm + 2 == lp + lf + 1 || 2 * lm + 2 == lp + lf + 2) e_c3_off = e_c3_off + 1;
+            end
             for (k = 0; k < 6; k = k + 1) begin
                 checks = checks + 1;
                 if (x_new_flat[k*48 +: 48] !== satsum(mx[k], mdx[k]) ||
@@ -244,6 +295,8 @@ module core_x_update_tb;
                     checks = checks + 1;
                     if (x_flat[k*48 +: 48] !== mx[k]) fail("x after the step");
                 end
+                checks = checks + 1;
+                if (converged !== want_conv) fail("the convergence test");
                 applied = 1;
             end
         end
@@ -257,6 +310,7 @@ module core_x_update_tb;
         seed = SEED;
         errors = 0; checks = 0; refusals = 0; sats = 0; pass = 0;
         e_floor_kept = 0; e_floor_ref = 0; e_half_kept = 0; e_half_ref = 0;
+        e_c1_on = 0; e_c1_off = 0; e_c3_on = 0; e_c3_off = 0;
         for (run = 0; run < RUNS; run = run + 1) begin
             // a run starts: x = 0, no step before
             @(negedge clk);
@@ -271,7 +325,7 @@ module core_x_update_tb;
                 checks = checks + 1;
                 if (x_flat[j*48 +: 48] !== 48'd0) fail("x after i_clear");
             end
-            mode = $unsigned($random(seed)) % 4;
+            mode = $unsigned($random(seed)) % 5;
             passes_in_run = 1 + $unsigned($random(seed)) % 6;
             applied = 1;
             for (pass = 0; pass < passes_in_run && applied; pass = pass + 1)
@@ -283,9 +337,15 @@ module core_x_update_tb;
                      e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats);
             errors = 1;
         end
+        if (errors == 0 && (e_c1_on == 0 || e_c1_off == 0 || e_c3_on == 0 || e_c3_off == 0)) begin
+            $display("FAIL the convergence test's edges not reached: Lm + 21 = Lx %0d, = Lx + 1 %0d; 2 Lm + 2 = Lp + LF %0d, above %0d",
+                     e_c1_on, e_c1_off, e_c3_on, e_c3_off);
+            errors = 1;
+        end
         if (errors == 0)
-            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, halving %0d kept / %0d refused; %0d saturations)",
-                     checks, refusals, e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats);
+            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, halving %0d kept / %0d refused; %0d saturations; convergence edges %0d/%0d, %0d/%0d)",
+                     checks, refusals, e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats,
+                     e_c1_on, e_c1_off, e_c3_on, e_c3_off);
         else
             $display("FAIL %0d errors", errors);
         $finish;

@@ -52,10 +52,10 @@ fn id_and_config_read_back() {
             Config1 {
                 g_frac: 44,
                 a_frac: 41,
-                res_frac: 76
+                res_frac: 76,
+                iters_max: 23
             }
         );
-        assert_eq!(tb.rd(regs::CONFIG1) >> 24, 0);
         assert_eq!(tb.rd(regs::CONFIG2), 0, "LAT_NOMINAL default");
         // reset values
         assert_eq!(tb.rd(regs::CTRL), 0);

@@ -40,6 +40,8 @@ struct Decade {
     singular: u32,
     worst_sigma: f64,
     max_cycles: u32,
+    max_image_cycles: u32,
+    max_passes: usize,
 }
 
 #[test]
@@ -50,10 +52,15 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
         m.reset(4).expect("reset");
         Estimator::new(m).expect("identify the core")
     };
-    let params = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let params = rtl.params();
+    assert_eq!(
+        params,
+        CoreParams {
+            n,
+            ..CoreParams::default()
+        },
+        "the N = 8 top's CONFIG0/1 against the model's defaults"
+    );
     let mut model = Estimator::new(ModelDevice::new(params)).expect("model");
     let mut r = rng(0xC0DE);
     let mut cases_run: Vec<(String, CaseFamily, Problem)> = Vec::new();
@@ -89,9 +96,33 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
         d.cases += 1;
         // the register image: bits, then the documented outcome
         let s = quantize::quantize(p, n).expect("quantize");
-        let got = rtl.run_image(&s.input).expect("run").out;
+        let raw = rtl.run_image(&s.input).expect("run");
+        let got = raw.out;
         let want = core_model::run(&params, &s.input);
         assert_eq!(got, want, "{what}: RTL and model differ");
+        // the latency limits of docs/architecture.md ("Latency"): a
+        // problem with cond_eq <= 1e4 stops after the ITERS passes (the
+        // nominal CONFIG2 figure, less N^2 - N for a diagonal W), and no
+        // run takes more than CONFIG2 + (ITERS_MAX - ITERS) 23 + 7 cycles
+        let full = u64::from(rtl.nominal_cycles);
+        let diag = full - (n * n - n) as u64;
+        let w_diag = core_model::w_is_diagonal(&s.input);
+        if cond <= 1e4 && !got.flags.any() {
+            assert_eq!(got.passes, params.iters, "{what}: cond_eq {cond:.2e}");
+            assert_eq!(
+                u64::from(raw.cycles),
+                if w_diag { diag } else { full },
+                "{what}: CYCLES"
+            );
+        }
+        let limit = full + 23 * (params.max_iters - params.iters) as u64 + 7;
+        assert!(
+            u64::from(raw.cycles) <= limit,
+            "{what}: {} cycles, above {limit}",
+            raw.cycles
+        );
+        d.max_image_cycles = d.max_image_cycles.max(raw.cycles);
+        d.max_passes = d.max_passes.max(got.passes);
         if let Err(e) = cases::check(&params, *family, &s.input, &got, &want) {
             panic!("{what}: {e}");
         }
@@ -131,11 +162,21 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
             ),
         }
     }
-    println!("cond_eq  cases  core  refined  ps  singular  worst sigma (core)  max cycles");
+    println!(
+        "cond_eq  cases  core  refined  ps  singular  worst sigma (core)  max passes  max CYCLES (one run)  max cycles (estimate)"
+    );
     for (dec, d) in &table {
         println!(
-            "1e{dec:<6} {:>5} {:>5} {:>8} {:>3} {:>9} {:>19.3e} {:>11}",
-            d.cases, d.core, d.refined, d.ps, d.singular, d.worst_sigma, d.max_cycles
+            "1e{dec:<6} {:>5} {:>5} {:>8} {:>3} {:>9} {:>19.3e} {:>11} {:>21} {:>22}",
+            d.cases,
+            d.core,
+            d.refined,
+            d.ps,
+            d.singular,
+            d.worst_sigma,
+            d.max_passes,
+            d.max_image_cycles,
+            d.max_cycles
         );
     }
     // the sweep reaches both ends

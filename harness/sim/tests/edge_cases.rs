@@ -8,9 +8,11 @@
 //! - by the condition number kappa = cond(A') of the register image (the
 //!   matrix the core actually sees, after the driver's equilibration):
 //!   kappa <= 2^16 must be solved, unflagged, within the error bound of
-//!   docs/numerics.md; kappa >= 2^24 (binary32 cannot resolve it, kappa u >= 1)
-//!   must carry a flag; in between any flag may be raised, and an unflagged
-//!   result must still be within the bound while kappa u <= 1/4;
+//!   docs/numerics.md; kappa > 2^26 (kappa u > 4: no binary32 inverse
+//!   contracts) must carry a flag; in between any flag may be raised, and
+//!   an unflagged result must still be within the bound
+//!   (`cases::error_bound`: the contraction over the passes applied while
+//!   kappa u <= 1/4, the convergence test's reach up to kappa u = 4);
 //! - the driver turns the flags into typed errors or a warning.
 //!
 //! The cases are the list of issue 6: rank-deficient geometries (duplicated
@@ -158,14 +160,14 @@ fn check_by_kappa(est: &mut Est, inp: &CoreInput, what: &str) -> (Outcome, f64) 
             "{what}: kappa {kappa:.3e} must be solved"
         );
     }
-    if kappa >= 2f64.powi(24) {
+    if kappa > 4.0 * 2f64.powi(24) {
         assert_ne!(
             o,
             Outcome::Solved,
             "{what}: kappa {kappa:.3e} returned without a flag"
         );
     }
-    if let (Outcome::Solved, Some(bound)) = (o, error_bound(kappa, params(est).iters)) {
+    if let (Outcome::Solved, Some(bound)) = (o, error_bound(kappa, out.passes)) {
         let rx = ref_x(inp).expect("A' positive definite below 2^22");
         let x = out.x.map(|b| f64::from(f32::from_bits(b)));
         let den = rx.amax();
@@ -317,8 +319,7 @@ fn zero_and_near_zero_weights() {
         // against the reduced problem's solution: the bound above plus the
         // Q1.31 input quantization, kappa 2^-28 (docs/numerics.md)
         let err = (e.x - rref.x).amax() / rref.x.amax();
-        let bound = error_bound(kappa, params(&est8).iters).expect("kappa in reach")
-            + kappa * 2f64.powi(-28);
+        let bound = error_bound(kappa, e.passes).expect("kappa in reach") + kappa * 2f64.powi(-28);
         assert!(
             err <= bound,
             "two zero weights #{trial}: {err:.3e} > {bound:.3e}"

@@ -32,7 +32,7 @@ pub enum CaseFamily {
     RankDeficient,
     /// Full scale and overflowing: cond 1e8 and a large rate in the weak
     /// direction (y times 1e3). (In practice nearly always SINGULAR: cond
-    /// 1e8 is far beyond the 2^18 threshold.)
+    /// 1e8 is far beyond the 2^21 threshold.)
     FullScale,
     /// [`generators::weight_spread`]: weights spread over 2 to 8 decades,
     /// the precise beacons nearly blind to one state component. Held to the
@@ -177,16 +177,28 @@ pub fn quantized_problem(inp: &CoreInput) -> Problem {
 pub const U32: f64 = 1.0 / 16_777_216.0;
 
 /// The normwise relative error bound of docs/numerics.md against the f64
-/// solution of the quantized register image, in the scaled coordinates:
-/// `2^-22 + 64 (kappa 2^-24)^iters + kappa 2^-32`. `None` when
-/// `kappa 2^-24 > 1/4`, beyond the reach of refinement (only the flags are
-/// checked there).
-pub fn error_bound(kappa: f64, iters: usize) -> Option<f64> {
+/// solution of the quantized register image, in the scaled coordinates,
+/// for a clean run that applied `passes` passes:
+/// - `2^-22 + 64 (kappa 2^-24)^passes + kappa 2^-32` while
+///   `kappa 2^-24 <= 1/4` (binary32 output rounding, the refinement's
+///   contraction, the fixed LSB of A and b);
+/// - `2^-22 + 2^-20 + kappa 2^-32` for `1/4 < kappa 2^-24 <= 4`, where
+///   the contraction is not assured and only the convergence test speaks:
+///   it stops when the last correction is below `2^-20 max|x|` or the next
+///   one, predicted from the last two, below `2^-24 max|x|`;
+/// - `None` beyond (only the bits and flags are checked there; the
+///   driver's precision test covers the estimate end to end).
+pub fn error_bound(kappa: f64, passes: usize) -> Option<f64> {
     let ku = kappa * U32;
-    if ku.is_nan() || ku > 0.25 {
+    if ku.is_nan() || ku > 4.0 {
         return None;
     }
-    Some(2f64.powi(-22) + 64.0 * ku.powi(iters as i32) + kappa * 2f64.powi(-32))
+    let contraction = if ku <= 0.25 {
+        64.0 * ku.powi(passes as i32)
+    } else {
+        2f64.powi(-20)
+    };
+    Some(2f64.powi(-22) + contraction + kappa * 2f64.powi(-32))
 }
 
 /// What a passing case did.
@@ -254,6 +266,17 @@ pub enum CheckFailure {
     /// A NaN in x or P.
     #[error("NaN in the outputs")]
     NaN,
+    /// More passes than the build's limit ITERS_MAX (or, when the run
+    /// raised no flag, fewer than ITERS).
+    #[error("{passes} passes, outside the build's {min}..={max}")]
+    Passes {
+        /// PASSES of the run.
+        passes: usize,
+        /// ITERS.
+        min: usize,
+        /// ITERS_MAX.
+        max: usize,
+    },
     /// SINGULAR with nonzero x or P.
     #[error("SINGULAR but x or P not zero")]
     SingularNotZero,
@@ -282,6 +305,7 @@ impl CheckFailure {
             CheckFailure::Mismatch { .. } => "mismatch",
             CheckFailure::Cycles { .. } => "cycles",
             CheckFailure::NaN => "nan",
+            CheckFailure::Passes { .. } => "passes",
             CheckFailure::SingularNotZero => "singular_not_zero",
             CheckFailure::Unflagged { .. } => "unflagged",
             CheckFailure::Bound { .. } => "bound",
@@ -352,6 +376,14 @@ pub fn check(
     if got.x.iter().any(nan) || got.p.iter().any(nan) {
         return Err(CheckFailure::NaN);
     }
+    let (min, max) = (params.iters, params.max_iters.max(params.iters));
+    if got.passes > max || (!got.flags.any() && got.passes < min) {
+        return Err(CheckFailure::Passes {
+            passes: got.passes,
+            min,
+            max,
+        });
+    }
     if got.flags.singular {
         if got.x != [0; 6] || got.p != [0; 21] {
             return Err(CheckFailure::SingularNotZero);
@@ -386,7 +418,7 @@ pub fn check(
         return Ok(Outcome::Unbounded);
     };
     let kappa = rq.cond;
-    let Some(bound) = error_bound(kappa, params.iters) else {
+    let Some(bound) = error_bound(kappa, got.passes) else {
         return Ok(Outcome::Unbounded);
     };
     let x = got.x.map(|b| f64::from(f32::from_bits(b)));
@@ -452,7 +484,9 @@ mod tests {
         let b = error_bound(1e3, 3).expect("in reach");
         let want = 2f64.powi(-22) + 64.0 * (1e3 * U32).powi(3) + 1e3 * 2f64.powi(-32);
         assert_eq!(b, want);
-        assert!(error_bound(0.26 / U32, 3).is_none());
+        let b = error_bound(1e7, 9).expect("converged");
+        assert_eq!(b, 2f64.powi(-22) + 2f64.powi(-20) + 1e7 * 2f64.powi(-32));
+        assert!(error_bound(4.01 / U32, 30).is_none());
         assert!(error_bound(f64::NAN, 3).is_none());
     }
 

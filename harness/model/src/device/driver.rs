@@ -35,7 +35,7 @@ use crate::bus::RegisterBus;
 use crate::core_model::{CoreFlags, CoreInput, CoreOutput, CoreParams};
 use crate::quantize::{self, QuantizeError, Scaled};
 use crate::reference;
-use crate::regs::{self, ctrl, status, Config0, State};
+use crate::regs::{self, ctrl, status, Config0, Config1, State};
 use crate::sensor::{Measurements, ModelError, Problem};
 
 /// Driver errors; `E` is the bus's error type.
@@ -57,7 +57,7 @@ pub enum DriverError<E: std::error::Error> {
     #[error("cannot quantize: {0}")]
     Quantize(#[from] QuantizeError),
     /// The normal matrix is singular to working precision.
-    #[error("the core reports SINGULAR (a pivot at or below 2^-18 of its diagonal, or a variance inflation P_jj a_jj of 2^18 or more) after {cycles} cycles")]
+    #[error("the core reports SINGULAR (a pivot at or below 2^-21 of its diagonal, or a variance inflation P_jj a_jj of 2^21 or more) after {cycles} cycles")]
     Singular {
         /// START to DONE cycles.
         cycles: u32,
@@ -215,9 +215,17 @@ impl<B: RegisterBus> Estimator<B> {
         if !(1..=47).contains(&c0.x_frac) {
             return Err(DriverError::Config(format!("x fraction {}", c0.x_frac)));
         }
+        let c1 = Config1::from_word(bus.read32(regs::CONFIG1).map_err(DriverError::Bus)?);
+        if c0.iters == 0 || c1.iters_max < c0.iters {
+            return Err(DriverError::Config(format!(
+                "passes: ITERS = {} and ITERS_MAX = {} (need 1 <= ITERS <= ITERS_MAX)",
+                c0.iters, c1.iters_max
+            )));
+        }
         let params = CoreParams {
             n,
             iters: usize::from(c0.iters),
+            max_iters: usize::from(c1.iters_max),
             x_int: 47 - u32::from(c0.x_frac),
         };
         let nominal_cycles = bus.read32(regs::CONFIG2).map_err(DriverError::Bus)?;
@@ -412,13 +420,25 @@ impl<B: RegisterBus> Estimator<B> {
             let raw = self.run_image(&input)?;
             est.core_runs += 1;
             est.cycles = est.cycles.saturating_add(raw.cycles);
-            if raw.out.flags.any() {
+            // SINGULAR and OVERFLOW leave no correction; an ILL_COND run's
+            // x is the core's best correction, outside its own bound. Either
+            // way a step is kept only when it lowers the bound (the test is
+            // the driver's own, so no flag decides it)
+            let f = raw.out.flags;
+            if f.singular || f.overflow {
                 break;
             }
+            let mut x_next = x_reg;
             for j in 0..6 {
-                x_reg[j] += quantize::scale2(f64::from(f32::from_bits(raw.out.x[j])), -u2);
+                x_next[j] += quantize::scale2(f64::from(f32::from_bits(raw.out.x[j])), -u2);
             }
-            bound = sigma_scale(error_in_sigmas(e, &x_reg, &p_reg));
+            let b_next = sigma_scale(error_in_sigmas(e, &x_next, &p_reg));
+            // (NaN, a P that is not positive definite, is no improvement)
+            if b_next.partial_cmp(&bound) != Some(std::cmp::Ordering::Less) {
+                break;
+            }
+            x_reg = x_next;
+            bound = b_next;
         }
         for j in 0..6 {
             est.x[j] = quantize::scale2(x_reg[j], s.col_exp[j] - s.y_exp);
@@ -551,15 +571,27 @@ fn residual_norm(a: &Matrix6<f64>, pm: &Matrix6<f64>) -> Option<f64> {
 /// The core's covariance `p_core` (register units) refined against the
 /// scaled problem `e`'s `A = H^T W H` in f64 by Newton-Schulz steps
 /// `P <- P + P (I - A P)`, each of which squares `I - A P`, until that is
-/// below 1e-12 or stops shrinking (at most 8 steps). Returns P and
-/// `rho = |I - A P|_F` (1 or more when the core's P was not contractive:
-/// then P is the core's, unrefined).
+/// below 1e-12 or stops shrinking (at most 8 steps). A core P that is not
+/// contractive (`|I - A P|_F >= 1`: binary32's inverse of an A with
+/// kappa 2^-24 near 1) is replaced by the float64 Cholesky inverse of the
+/// same A first. Returns P and `rho = |I - A P|_F` (infinite when neither
+/// is contractive, or A is not positive definite in f64: then P is the
+/// core's, unrefined).
 fn refine_covariance(e: &Problem, p_core: &Matrix6<f64>) -> (Matrix6<f64>, f64) {
     let a = normal_matrix(e);
-    let Some(mut rho) = residual_norm(&a, p_core) else {
-        return (*p_core, f64::INFINITY);
+    let (mut pm, mut rho) = match residual_norm(&a, p_core) {
+        Some(r) => (*p_core, r),
+        None => {
+            let Some(inv) = a.cholesky().map(|c| c.inverse()) else {
+                return (*p_core, f64::INFINITY);
+            };
+            let inv = Matrix6::from_fn(|i, j| 0.5 * (inv[(i, j)] + inv[(j, i)]));
+            match residual_norm(&a, &inv) {
+                Some(r) => (inv, r),
+                None => return (*p_core, f64::INFINITY),
+            }
+        }
     };
-    let mut pm = *p_core;
     for _ in 0..8 {
         if rho < 1e-12 {
             break;

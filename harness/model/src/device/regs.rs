@@ -18,7 +18,7 @@ pub const ADDR_BITS: u32 = 12;
 pub const ID: u32 = 0x000;
 /// `{X_FRAC[31:24], IN_FRAC[23:16], ITERS[15:8], N[7:0]}` (RO), see [`Config0`].
 pub const CONFIG0: u32 = 0x004;
-/// `{0[31:24], RES_FRAC[23:16], A_FRAC[15:8], G_FRAC[7:0]}` (RO), see [`Config1`].
+/// `{ITERS_MAX[31:24], RES_FRAC[23:16], A_FRAC[15:8], G_FRAC[7:0]}` (RO), see [`Config1`].
 pub const CONFIG1: u32 = 0x008;
 /// Nominal START -> DONE cycles (RO, readback of a build parameter).
 pub const CONFIG2: u32 = 0x00C;
@@ -181,20 +181,26 @@ pub struct Config1 {
     pub a_frac: u8,
     /// Fraction bits of the residual, `A_FRAC + X_FRAC`.
     pub res_frac: u8,
+    /// The pass limit of a run (`CoreParams::max_iters`).
+    pub iters_max: u8,
 }
 
 impl Config1 {
-    /// Splits a CONFIG1 value (bits [31:24] are zero).
+    /// Splits a CONFIG1 value.
     pub const fn from_word(w: u32) -> Config1 {
         Config1 {
             g_frac: w as u8,
             a_frac: (w >> 8) as u8,
             res_frac: (w >> 16) as u8,
+            iters_max: (w >> 24) as u8,
         }
     }
     /// The CONFIG1 value.
     pub const fn to_word(self) -> u32 {
-        (self.res_frac as u32) << 16 | (self.a_frac as u32) << 8 | self.g_frac as u32
+        (self.iters_max as u32) << 24
+            | (self.res_frac as u32) << 16
+            | (self.a_frac as u32) << 8
+            | self.g_frac as u32
     }
 }
 
@@ -439,7 +445,9 @@ mod tests {
             g_frac: 44,
             a_frac: 41,
             res_frac: 76,
+            iters_max: 23,
         };
+        assert_eq!(c1.to_word(), 0x174C_292C);
         assert_eq!(Config1::from_word(c1.to_word()), c1);
         assert_eq!(State::from_status(0x203), State::Done);
     }

@@ -245,6 +245,7 @@ impl Shadow {
                 g_frac: 44,
                 a_frac: 41,
                 res_frac: 76,
+                iters_max: 23,
             }
             .to_word(),
             Reg::Config2 => 0,

@@ -101,7 +101,7 @@ pub mod layout {
     pub const ZERO: usize = 0;
     /// Read-only constant 1.0.
     pub const ONE: usize = 1;
-    /// Read-only constant 2^-18 (pivot threshold factor).
+    /// Read-only constant 2^-21 (pivot threshold factor).
     pub const TINY: usize = 2;
     /// P (21 entries, upper triangle row-major), written by INV.
     pub const P: usize = 3;
@@ -188,11 +188,15 @@ impl Program {
 
 const ZERO_SRC: Src = Src::Reg(layout::ZERO);
 
-/// binary32 2^-18, the relative pivot threshold (the engine's constant
-/// register [`layout::TINY`]): a pivot d_k <= 2^-18 a_kk (about 64 n 2^-24:
-/// beyond binary32 rounding noise of an equilibrated matrix) is SINGULAR;
-/// no matrix with cond(A) < 2^18 can trip it.
-pub const PIVOT_REL: u32 = 0x3680_0000;
+/// binary32 2^-21, the relative pivot threshold (the engine's constant
+/// register [`layout::TINY`], generated into `fpe_layout.vh` as
+/// `FPE_PIVOT_REL`): a pivot d_k <= 2^-21 a_kk (8 times binary32's 2^-24:
+/// the rounding noise of an equilibrated matrix), or a variance
+/// `P_jj a_jj >= 2^21`, is SINGULAR; no matrix with cond(A) < 2^21 can trip
+/// either (docs/numerics.md, "The core"). 2^-22 lets rank-deficient images
+/// through unflagged (8 of 300,000; 0 at 2^-21: `cargo run --release -p
+/// ivisnav-model --example rank_escape -- 300000`).
+pub const PIVOT_REL: u32 = 0x3500_0000;
 
 /// Cycles between the loads of consecutive rows of A: `ivisnav_core` issues
 /// the conversion of A[i][j] (j <= i) at a fixed cadence, so that it is
@@ -339,8 +343,8 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // variance-inflation test: SINGULAR if P_jj >= 1 / (a0_jj 2^-18), i.e.
-    // the binary32 inverse amplifies coordinate j by 2^18 or more (t_j is
+    // variance-inflation test: SINGULAR if P_jj >= 1 / (a0_jj 2^-21), i.e.
+    // the binary32 inverse amplifies coordinate j by 2^21 or more (t_j is
     // the pivot test's threshold; its reciprocal is formed off the chain, so
     // that only a compare follows P_jj)
     for j in 0..6 {

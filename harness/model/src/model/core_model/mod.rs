@@ -13,12 +13,14 @@
 //!    format;
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
-//!    `d_k > 2^-18 * a_kk` (else SINGULAR);
-//! 4. `ITERS` passes of `r = b - A x` (exact, wide fixed point), `r` to
-//!    binary32, `dx = P r` in binary32, `dx` to the 48-bit x format, and
+//!    `d_k > 2^-21 * a_kk` and the variance-inflation test (else SINGULAR);
+//! 4. passes of `r = b - A x` (exact, wide fixed point), `r` to block fixed
+//!    point, `dx = P r` exact on the array, `dx` to the 48-bit x format, and
 //!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
 //!    plain binary32 solve, and the later ones are iterative refinement,
-//!    guarded against divergence (ILL_CONDITIONED);
+//!    guarded against divergence: at least `ITERS` passes, then until the
+//!    convergence test holds or `ITERS_MAX` passes are made (else
+//!    ILL_CONDITIONED);
 //! 5. `x` to binary32.
 //!
 //! The parts: this file (the parameters and formats, the register images,
@@ -61,9 +63,14 @@ pub const SEQUENCER_STATES: [&str; 10] = [
 pub struct CoreParams {
     /// Number of beacons (rows of H), 6..=16.
     pub n: usize,
-    /// Solve passes: 1 = plain binary32 solve, each further pass is one
-    /// step of iterative refinement.
+    /// Solve passes always made (CONFIG0's ITERS): 1 = plain binary32
+    /// solve, each further pass is one step of iterative refinement. From
+    /// pass `iters - 1` on, the run stops at the first pass that passes
+    /// the convergence test ([`converged`]).
     pub iters: usize,
+    /// The pass limit (CONFIG1's ITERS_MAX, >= `iters`): a run that has not
+    /// converged after this many passes raises ILL_CONDITIONED.
+    pub max_iters: usize,
     /// Integer bits of the x format (excluding the sign).
     pub x_int: u32,
 }
@@ -73,10 +80,17 @@ impl Default for CoreParams {
         CoreParams {
             n: 6,
             iters: 3,
+            max_iters: MAX_ITERS,
             x_int: 12,
         }
     }
 }
+
+/// The default pass limit: a pass after the first costs 23 cycles, so at
+/// N = 6 the longest run (a full W, a step refused on the last of 23
+/// passes) is CONFIG2 + 20 x 23 + 7 = 704 cycles, within the paper's 710
+/// (docs/architecture.md, "Latency").
+pub const MAX_ITERS: usize = 23;
 
 /// ceil(log2(v + 1)): bits needed for magnitudes up to v.
 fn bits_for(v: u64) -> u32 {
@@ -114,11 +128,15 @@ impl CoreParams {
 /// Status flags of a run (the STATUS register's error bits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
-    /// A pivot failed `d_k > 2^-18 a_kk`; x and P are zero.
+    /// A pivot failed `d_k > 2^-21 a_kk`, or the variance-inflation test
+    /// `P_jj a_jj >= 2^21`, or P has a non-finite entry; x and P are zero.
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
-    /// A refinement step failed to contract; it was not applied.
+    /// The refinement did not converge: a step failed to halve the
+    /// correction (it was not applied), or `max_iters` passes did not reach
+    /// the convergence test. x is the last iterate and P the binary32
+    /// inverse: the core's best answer, outside its error bound.
     pub ill_conditioned: bool,
 }
 
@@ -345,6 +363,25 @@ pub fn step_refused(prev_max: u128, this_max: u128, x_max: u128) -> bool {
     2 * this_max > prev_max && this_max > (x_max >> 22) + 2
 }
 
+/// Bit length of a magnitude: `floor(log2 v) + 1`, 0 for 0.
+pub fn bit_len(v: u128) -> u32 {
+    128 - v.leading_zeros()
+}
+
+/// The convergence test after an applied pass (from pass `iters - 1` on),
+/// on bit lengths only: with `Lm`, `Lp`, `Lx` the bit lengths of the
+/// largest |dx| of this pass, of the pass before (0 on pass 0) and of the
+/// largest |x| before the update, and `LF = max(Lx - 24, 2)`, the run has
+/// converged when `Lm + 21 <= Lx` or `Lm <= 1` (this correction is below
+/// `2^-20 max|x|`, or at most one LSB), or `2 Lm + 2 <= Lp + LF` (the next
+/// correction predicted from the last two, `m^2 / p < 2^(2 Lm - Lp + 1)`,
+/// is below `2^(LF - 1) <= 2^-24 max|x|`, or below one LSB).
+pub fn converged(prev_max: u128, this_max: u128, x_max: u128) -> bool {
+    let (lm, lp, lx) = (bit_len(this_max), bit_len(prev_max), bit_len(x_max));
+    let lf = lx.saturating_sub(24).max(2);
+    lm + 21 <= lx || lm <= 1 || 2 * lm + 2 <= lp + lf
+}
+
 /// Runs the whole core on one register image.
 pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
     run_with(p, inp, PIVOT_REL)
@@ -404,12 +441,15 @@ pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
     af
 }
 
-/// Step 5's refinement passes `first..p.iters` on x (the x format): per
-/// pass the exact residual, its block, the correction `P_fx r`, the guard
-/// (from pass 1 on, against `prev_max`, the largest |dx| of the pass
-/// before; for pass 0, x = 0 and nothing is compared) and the saturating
-/// update. `ab` is (A, b) in the A format and `pq` is (q_P, P_fx). Raises
-/// OVERFLOW and ILL_CONDITIONED in `flags`; returns the passes applied.
+/// Step 5's refinement passes from `first` on x (the x format): per pass
+/// the exact residual, its block, the correction `P_fx r`, the guard (from
+/// pass 1 on, against `prev_max`, the largest |dx| of the pass before; for
+/// pass 0, x = 0 and nothing is compared), the saturating update and, from
+/// pass `p.iters - 1` on, the convergence test ([`converged`]), which ends
+/// the run; pass `p.max_iters - 1` is the last. `ab` is (A, b) in the A
+/// format and `pq` is (q_P, P_fx). Raises OVERFLOW and ILL_CONDITIONED (a
+/// refused step, or the last pass applied without convergence) in
+/// `flags`; returns the passes applied.
 pub fn refine(
     p: &CoreParams,
     ab: (&[[i128; 6]; 6], &[i128; 6]),
@@ -423,7 +463,7 @@ pub fn refine(
     let (q_p, pfx) = pq;
     let (afmt, xfmt) = (p.a_fmt(), p.x_fmt());
     let mut passes = 0;
-    for pass in first..p.iters {
+    for pass in first..p.max_iters.max(p.iters) {
         let r = residual(a, b, x, xfmt);
         let (q_r, rblk) = residual_block(&r);
         let (dx, ovf) = correction(pfx, q_p, &rblk, q_r, afmt, xfmt);
@@ -448,8 +488,14 @@ pub fn refine(
                 s
             };
         }
-        prev_max = this_max;
         passes += 1;
+        if pass + 1 >= p.iters && converged(prev_max, this_max, x_max) {
+            break;
+        }
+        if pass + 1 >= p.max_iters {
+            flags.ill_conditioned = true;
+        }
+        prev_max = this_max;
     }
     passes
 }

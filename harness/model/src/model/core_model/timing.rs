@@ -41,8 +41,9 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 ///   pass's DXS, 2 cycles in (term l reads x + dx_l in the cycle DXS's last
 ///   stage writes dx_l), so that RES waits 10 - (8 - 2) - 1 = 3;
 ///
-/// and finally the output stage: 3 cycles after an applied last pass (its
-/// 6 x conversions started in DXS, 2 cycles in, before UPD's verdict), 10
+/// and finally the output stage: 3 cycles after an applied last pass (the
+/// converged one, or the pass limit's; from pass ITERS - 1 on, each pass's
+/// 6 x conversions start in DXS, 2 cycles in, before UPD's verdict), 10
 /// after SINGULAR or a refused step (6 conversions + 3 + 1); DONE comes
 /// with the edge that writes the last x. INV is the
 /// engine program length of [`crate::fpe::programs`].
@@ -56,12 +57,19 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
         let passes = out.passes as u64;
         c += 6 + 10 + 8 + 1; // pass 0 is always applied
         c += passes.saturating_sub(1) * (3 + 1 + 10 + 8 + 1);
-        if out.flags.ill_conditioned {
+        if refused(p, out) {
             c += 3 + 1 + 10 + 8 + 1;
         }
     }
-    let clean = !out.flags.singular && !out.flags.ill_conditioned;
-    c + if clean { 3 } else { 10 }
+    let applied_last = !out.flags.singular && !refused(p, out);
+    c + if applied_last { 3 } else { 10 }
+}
+
+/// The run ended on a refused step: ILL_CONDITIONED with fewer than
+/// `max_iters` passes applied (a run that reached the pass limit without
+/// converging applied its last pass, and raises the same flag).
+fn refused(p: &CoreParams, out: &CoreOutput) -> bool {
+    out.flags.ill_conditioned && out.passes < p.max_iters.max(p.iters)
 }
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the

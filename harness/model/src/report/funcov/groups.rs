@@ -112,6 +112,35 @@ fn cross(name: &str, a: &str, b: &str, goal: u64) -> Cross {
     Cross::new(name, a, b, goal)
 }
 
+/// The `passes` bins and their goals: 0 (SINGULAR), 1 and 2 (a refused
+/// step), 3 (ITERS: every well-conditioned problem), then the adaptive
+/// passes of ill-conditioned ones, and 23 (ITERS_MAX, the limit).
+pub const PASS_BINS: [(&str, u64); 8] = [
+    ("0", 20),
+    ("1", 0),
+    ("2", 0),
+    ("3", 20),
+    ("4-6", 20),
+    ("7-12", 20),
+    ("13-22", 5),
+    ("23", 0),
+];
+
+/// The `passes` bin of a pass count (None beyond the default ITERS_MAX).
+pub fn pass_bin(p: usize) -> Option<&'static str> {
+    Some(match p {
+        0 => "0",
+        1 => "1",
+        2 => "2",
+        3 => "3",
+        4..=6 => "4-6",
+        7..=12 => "7-12",
+        13..=22 => "13-22",
+        23 => "23",
+        _ => return None,
+    })
+}
+
 /// Outcomes and passes that no campaign aims at, informational (goal 0),
 /// each for a reason of the design (docs/verification.md, "Functional
 /// coverage"):
@@ -120,9 +149,11 @@ fn cross(name: &str, a: &str, b: &str, goal: u64) -> Cross {
 ///   comes first; only the directed register images of `edge_cases` reach
 ///   it, and that test asserts the hit;
 /// - `ill_conditioned`, and `passes` 1 and 2 (which only a refused step
-///   gives): no image has reached a refused step (0 in every campaign, 0 of
-///   85,215 hard model runs, cond 1e5..1e8): the SINGULAR tests come first.
-///   The guard itself is checked on its own by `core_x_update_tb`;
+///   gives) and 23 (the pass limit): a refused step or a run that does not
+///   converge needs cond(A') near 1e7, and is rare there (11 of 831 images
+///   of the 1e7 decade in `examples/adaptive_range`, 3000 per family); the
+///   guard and the convergence test are checked on their own by
+///   `core_x_update_tb`;
 /// - `quantized_full_rank`: a rank-deficient problem that quantization
 ///   made full rank, an accepted outcome rather than a target;
 /// - `not_run`, `failed`: a campaign does not aim at them.
@@ -158,11 +189,9 @@ pub fn problem_group() -> Covergroup {
             point("w", named(["diag", "full"], 50)),
             point("cond", decades(COND.0, COND.1, 20, 0)),
             point("outcome", outcomes),
-            // (1 and 2 only after a refused step: see UNAIMED_OUTCOMES)
-            point(
-                "passes",
-                [("0", 20), ("1", 0), ("2", 0), ("3", 20)].map(|(n, g)| (n.to_string(), g)),
-            ),
+            // (1 and 2 only after a refused step, 23 at the pass limit:
+            // see UNAIMED_OUTCOMES; 4 and up as the condition grows)
+            point("passes", PASS_BINS.map(|(n, g)| (n.to_string(), g))),
             point("spread", decades(SPREAD.0, SPREAD.1, 20, 0)),
             point("xmag", decades(XMAG.0, XMAG.1, 10, 10)),
         ],
@@ -298,8 +327,8 @@ impl ProblemSample {
 
     /// The sample's (point, bin) values. A condition number that is not
     /// finite (rank deficient) bins as `>=1e12`; an x without a reference
-    /// is left out of `xmag`; rows beyond 8 and passes beyond 3 are left
-    /// out of theirs (no bin: the tops under test have N <= 8, ITERS = 3); a
+    /// is left out of `xmag`; rows beyond 8 and passes beyond 23 are left
+    /// out of theirs (no bin: the tops under test have N <= 8, ITERS_MAX = 23); a
     /// NaN spread is left out of `spread`.
     pub fn values(&self) -> Vec<(&'static str, String)> {
         let mut v = vec![
@@ -319,8 +348,8 @@ impl ProblemSample {
         if let Some(o) = &self.outcome {
             v.push(("outcome", o.clone()));
         }
-        if let Some(p) = self.passes.filter(|p| *p <= 3) {
-            v.push(("passes", p.to_string()));
+        if let Some(b) = self.passes.and_then(pass_bin) {
+            v.push(("passes", b.to_string()));
         }
         v
     }

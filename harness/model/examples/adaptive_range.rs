@@ -1,0 +1,131 @@
+//! The in-core range of the shipped core (pivot threshold 2^-21, at least
+//! ITERS passes, then until the convergence test holds, at most ITERS_MAX;
+//! docs/numerics.md, "The core"), measured on the bit-true model: per
+//! family and decade of kappa = cond(A') of the register image, how many
+//! images are solved with no flag, refused or stopped at the pass limit
+//! (ILL_CONDITIONED), or SINGULAR; the largest and mean passes; the largest
+//! cycle count; and the worst normwise error of a clean run against two
+//! references: the float64 solution of the register image, and that of the
+//! core's own fixed-point normal equations (A, b as the core formed them:
+//! what the refinement converges to).
+//!
+//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES]`
+//! (default 2000 per family).
+
+use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::fpe;
+use ivisnav_model::quantize;
+use ivisnav_model::reference;
+use nalgebra::{Matrix6, Vector6};
+
+#[derive(Default, Clone, Copy)]
+struct Decade {
+    cases: u32,
+    solved: u32,
+    ill: u32,
+    singular: u32,
+    overflow: u32,
+    max_passes: usize,
+    sum_passes: usize,
+    max_cycles: u64,
+    worst_image: f64,
+    worst_own: f64,
+}
+
+/// max_j |x_j - r_j| / max_j |r_j|.
+fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
+    let den = r.amax();
+    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / den
+}
+
+fn main() {
+    let cases_n: u64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2000);
+    let p = CoreParams::default();
+    let inv_len = fpe::programs()
+        .ok()
+        .and_then(|v| v.iter().find(|s| s.name == "inv").map(|s| s.len()))
+        .unwrap_or(0);
+    println!(
+        "N = 6, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}",
+        p.iters,
+        p.max_iters,
+        f32::from_bits(fpe::PIVOT_REL)
+    );
+    for fam in [
+        CaseFamily::IllConditioned,
+        CaseFamily::PaperLike,
+        CaseFamily::WeightSpread,
+    ] {
+        let mut t = [Decade::default(); 14];
+        for k in 0..cases_n {
+            let g = cases::generate(cases::case_seed(31, k), fam, 6);
+            let Ok(s) = quantize::quantize(&g.problem, 6) else {
+                continue;
+            };
+            let qp = cases::quantized_problem(&s.input);
+            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
+            let d = if kappa.is_finite() {
+                (kappa.log10().floor() as i64).clamp(0, 13) as usize
+            } else {
+                13
+            };
+            let e = &mut t[d];
+            e.cases += 1;
+            let out = core_model::run(&p, &s.input);
+            let cycles = core_model::latency(&p, &s.input, &out, inv_len)
+                + u64::from(core_model::START_TO_PULSE);
+            e.max_cycles = e.max_cycles.max(cycles);
+            let f = out.flags;
+            if f.singular {
+                e.singular += 1;
+                continue;
+            }
+            if f.overflow {
+                e.overflow += 1;
+                continue;
+            }
+            if f.ill_conditioned {
+                e.ill += 1;
+                continue;
+            }
+            e.solved += 1;
+            e.max_passes = e.max_passes.max(out.passes);
+            e.sum_passes += out.passes;
+            let x = out.x.map(|b| f64::from(f32::from_bits(b)));
+            if let Ok(rq) = reference::solve(&qp) {
+                e.worst_image = e.worst_image.max(normwise(&x, &rq.x));
+            }
+            // the core's own normal equations, in register units (x' = x
+            // raw 2^-X_FRAC: A raw x_raw = b raw 2^X_FRAC)
+            let (a, b) = core_model::normal_equations(&p, &s.input);
+            let am = Matrix6::from_fn(|i, j| a[i][j] as f64);
+            let bv = Vector6::from_fn(|i, _| b[i] as f64);
+            if let Some(xs) = am.lu().solve(&bv) {
+                e.worst_own = e.worst_own.max(normwise(&x, &xs));
+            }
+        }
+        println!("{fam}: kappa  cases  solved  ill_cond  singular  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)");
+        for (d, e) in t.iter().enumerate() {
+            if e.cases == 0 {
+                continue;
+            }
+            println!(
+                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e}",
+                e.cases,
+                e.solved,
+                e.ill,
+                e.singular,
+                e.overflow,
+                e.max_passes,
+                e.sum_passes as f64 / f64::from(e.solved.max(1)),
+                e.max_cycles,
+                e.worst_image,
+                e.worst_own
+            );
+        }
+    }
+}
