@@ -148,18 +148,21 @@ pub fn pass_bin(p: usize) -> Option<&'static str> {
 ///   about 2^24 (the scaled y' is below 1, H' at full scale), where SINGULAR
 ///   comes first; only the directed register images of `edge_cases` reach
 ///   it, and that test asserts the hit;
-/// - `ill_conditioned`, and `passes` 1 and 2 (which only a refused step
-///   gives) and 23 (the pass limit): a refused step or a run that does not
-///   converge needs cond(A') near 1e7, and is rare there (11 of 831 images
-///   of the 1e7 decade in `examples/adaptive_range`, 3000 per family); the
-///   guard and the convergence test are checked on their own by
-///   `core_x_update_tb`;
+/// - `unbounded`: a clean run with kappa 2^-24 > 4, beyond the error
+///   bound's reach; the adaptive refinement flags nearly all of those (2 in
+///   a 100,000-case campaign; `edge_cases` asserts a flag on its own);
+/// - `passes` 1 and 2 (which only a refused step gives) and 23 (the pass
+///   limit): a refused step or a run that does not converge needs cond(A')
+///   near 1e7, and is rare there (`ill_conditioned`, their sum, is a goal:
+///   86 in a 100,000-case campaign, 35 and 23 of them at passes 1 and 2, 0
+///   at the limit); the guard and the convergence test are checked on
+///   their own by `core_x_update_tb`;
 /// - `quantized_full_rank`: a rank-deficient problem that quantization
 ///   made full rank, an accepted outcome rather than a target;
 /// - `not_run`, `failed`: a campaign does not aim at them.
 pub const UNAIMED_OUTCOMES: [&str; 5] = [
     "overflow",
-    "ill_conditioned",
+    "unbounded",
     "quantized_full_rank",
     "not_run",
     "failed",
