@@ -58,6 +58,16 @@ module core_sequencer #(
 );
 
     // ==================================================================
+    // Parameter checks (elaboration stops at a missing module): the pass
+    // counter and PASSES are 8 bits
+    // ==================================================================
+    generate
+        if (ITERS < 1 || ITERS_MAX < ITERS || ITERS_MAX > 255) begin : g_bad_iters
+            core_sequencer_needs_1_le_ITERS_le_ITERS_MAX_le_255 u_bad ();
+        end
+    endgenerate
+
+    // ==================================================================
     // Declarations (the names ivisnav_core.v's header uses)
     // ==================================================================
     `include "core_states.vh"
@@ -290,7 +300,9 @@ module core_sequencer #(
             end
             // ----------------------------------------------------------
             // OUT: x to binary32. After an applied last pass the conversions
-            // are already in flight (u_xout): wait for them (3 cycles).
+            // are already in flight (u_xout): wait for them (3 cycles after
+            // UPD: 3 in OUT after the final pass, 2 after a converged step,
+            // whose verdict took RES's first cycle).
             // Otherwise (SINGULAR, a i_refused step) 6 conversions of x, also
             // when SINGULAR (10 cycles). P was collected during INV; zeros
             // if SINGULAR

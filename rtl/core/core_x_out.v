@@ -2,9 +2,10 @@
 //
 // Purpose: converts the six channels of x (the x format, X_FRAC fraction
 // bits) on one fix2fp and writes o_x_flat as the results come back (+0.0
-// while i_zero: a SINGULAR run). Two sources: the last pass's speculative
-// conversions of x_new (i_spec_start: channels 0..5 on six consecutive
-// cycles, as DXS writes dx), and the six conversions of x that OUT issues
+// while i_zero: a SINGULAR run). Two sources: the speculative conversions
+// of x_new of every pass that may end the run (from pass ITERS - 1 on;
+// i_spec_start: channels 0..5 on six consecutive cycles, as DXS writes
+// dx; a later pass's overwrite an earlier's), and the six conversions of x that OUT issues
 // (i_issue, channel i_idx) after a refused step or SINGULAR; OUT's come
 // later and overwrite the speculative ones. o_last marks the result of
 // channel 5.

@@ -37,7 +37,7 @@
 
 module ivisnav_core #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
-    parameter integer ITERS = 3,   // solve passes always made (1 = plain binary32 solve)
+    parameter integer ITERS = 3,   // solve passes always made (1..ITERS_MAX)
     parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255)
     parameter integer X_INT = 12   // integer bits of the x format (sign excluded)
 ) (
@@ -49,6 +49,7 @@ module ivisnav_core #(
     input  wire [N*32-1:0]    i_y_flat,   // y[i] at [i*32 +: 32]
     output wire               o_busy,     // a run is in progress
     output wire               o_done,     // one-cycle pulse: results valid
+    output wire               o_inputs_free, // H, W, y read for this run: from P2's end to o_done
     output wire [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
     output wire [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
     output wire [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
@@ -314,6 +315,15 @@ module ivisnav_core #(
         .o_flags(o_flags), .o_passes(o_passes));
 
     assign o_state = state;
+
+    // ==================================================================
+    // The inputs are read only by P1 and P2 (u_terms): from the cycle the
+    // sequencer leaves P2 (A's last row captured, long after the last
+    // term was read) to the done pulse, the next run's image may be
+    // written. The done cycle is included (the sequencer is back in IDLE
+    // there), so the level holds until the register block sees done
+    // ==================================================================
+    assign o_inputs_free = (o_busy && state != S_P1 && state != S_P2) || o_done;
 
 endmodule
 

@@ -25,9 +25,10 @@
     localparam integer  CTRL_CLEAR_BIT             = 3;             // W1: DONE -> IDLE, clear sticky errors (reads 0)
     localparam integer  STATUS_STATE_LSB           = 0;             // [1:0] FSM state
     localparam integer  STATUS_SINGULAR_BIT        = 4;             // run flag: SINGULAR
+    localparam integer  STATUS_INPUTS_FREE_BIT     = 2;             // COMPUTE, inputs read: input writes accepted
     localparam integer  STATUS_OVERFLOW_BIT        = 5;             // run flag: OVERFLOW
     localparam integer  STATUS_ILL_COND_BIT        = 6;             // run flag: ILL_COND
-    localparam integer  STATUS_ERR_WRITE_BUSY_BIT  = 8;             // sticky: input write during COMPUTE
+    localparam integer  STATUS_ERR_WRITE_BUSY_BIT  = 8;             // sticky: input write refused during COMPUTE
     localparam integer  STATUS_ERR_START_BUSY_BIT  = 9;             // sticky: START during COMPUTE
     localparam [1:0]    ST_IDLE                    = 2'd0;          // state: reset, or CLEAR from DONE
     localparam [1:0]    ST_SEND_DATA               = 2'd1;          // state: inputs being written

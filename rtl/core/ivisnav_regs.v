@@ -90,6 +90,7 @@ module ivisnav_regs #(
     output reg                 o_core_start,   // one-cycle pulse: START accepted
     output wire                o_core_reset,   // datapath reset: ARESETN low, or the cycle after SOFT_RESET
     input  wire                i_core_done,    // one-cycle pulse: run finished, results valid
+    input  wire                i_inputs_free,  // the datapath has read H, W, y for this run (level, until done)
     input  wire [6*32-1:0]     i_x_flat,       // x[j] binary32 at [j*32 +: 32]
     input  wire [21*32-1:0]    i_p_flat,       // P upper triangle, row-major, k = 0..20
     input  wire [2:0]          i_flags,        // {ILL_COND, OVERFLOW, SINGULAR}
@@ -160,11 +161,16 @@ module ivisnav_regs #(
 
     reg  [1:0]  state;                    // FSM state (ST_*)
     wire        busy     = (state == ST_COMPUTE);
+    // the inputs are locked from START until the datapath says it has read
+    // them (i_inputs_free, from the cycle it leaves P2 until done); then
+    // the next run's image may be written while this one computes
+    wire        in_free  = busy && i_inputs_free;
+    wire        in_lock  = busy && !i_inputs_free;
 
     // a write aimed at a stored input (H, W upper triangle, y)
     wire        wr_input = (wr_kind == K_H) || (wr_kind == K_WU) || (wr_kind == K_Y);
     // ... and performed: the inputs change only here
-    wire        wr_store = wr_go && wr_input && !busy;
+    wire        wr_store = wr_go && wr_input && !in_lock;
     // CTRL acts only on bits whose byte lane is strobed (all in lane 0)
     wire        ctrl_wr  = wr_go && ({20'd0, wr_addr} == ADDR_CTRL) && wr_strb[0];
     wire        soft_go  = ctrl_wr && wr_data[CTRL_SOFT_RESET_BIT];
@@ -179,7 +185,7 @@ module ivisnav_regs #(
         case (wr_kind)
             K_HOLE:           wr_resp = RESP_DECERR;
             K_CSR:            wr_resp = ({20'd0, wr_addr} == ADDR_CTRL) ? RESP_OKAY : RESP_SLVERR;
-            K_H, K_WU, K_Y:   wr_resp = busy ? RESP_SLVERR : RESP_OKAY;
+            K_H, K_WU, K_Y:   wr_resp = in_lock ? RESP_SLVERR : RESP_OKAY;
             default:          wr_resp = RESP_SLVERR;   // W mirror, x, P
         endcase
     end
@@ -270,7 +276,7 @@ module ivisnav_regs #(
     always @(posedge S_AXI_ACLK)
         if (clr)
             err_wbusy <= 1'b0;
-        else if (wr_go && wr_input && busy)
+        else if (wr_go && wr_input && in_lock)
             err_wbusy <= 1'b1;
         else if (clear_go)
             err_wbusy <= 1'b0;
@@ -347,6 +353,7 @@ module ivisnav_regs #(
 
         status_word                            = 32'd0;
         status_word[STATUS_STATE_LSB +: 2]     = state;
+        status_word[STATUS_INPUTS_FREE_BIT]    = in_free;
         status_word[STATUS_SINGULAR_BIT]       = flags_q[0];
         status_word[STATUS_OVERFLOW_BIT]       = flags_q[1];
         status_word[STATUS_ILL_COND_BIT]       = flags_q[2];
@@ -538,8 +545,9 @@ module ivisnav_regs #(
                 assert($past(start_go));
             if (state == ST_DONE && $past(state) != ST_DONE)
                 assert($past(state) == ST_COMPUTE && $past(i_core_done));
-            // the datapath's inputs hold still while it runs
-            if ($past(busy) && busy) begin
+            // the datapath's inputs hold still while it runs, until it
+            // says it has read them (i_inputs_free)
+            if ($past(in_lock) && busy) begin
                 assert(o_h_flat == $past(o_h_flat));
                 assert(o_w_flat == $past(o_w_flat));
                 assert(o_y_flat == $past(o_y_flat));
@@ -554,6 +562,12 @@ module ivisnav_regs #(
 
     always @(*)
         if (f_past_valid && S_AXI_ARESETN) begin
+            // INPUTS_FREE only in COMPUTE; an input write in COMPUTE is
+            // stored only once the inputs are free
+            if (status_word[STATUS_INPUTS_FREE_BIT])
+                assert(state == ST_COMPUTE);
+            if (wr_store)
+                assert(!in_lock);
             // the start pulse comes with COMPUTE
             if (o_core_start)
                 assert(state == ST_COMPUTE);

@@ -17,7 +17,7 @@
 
 module ivisnav_top #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
-    parameter integer ITERS = 3,   // solve passes always made (1 = plain binary32)
+    parameter integer ITERS = 3,   // solve passes always made (1..ITERS_MAX)
     parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255; CONFIG1)
     parameter integer X_INT = 12   // integer bits of the internal x format
 ) (
@@ -57,8 +57,8 @@ module ivisnav_top #(
     // INV's length in slots (FPE_INV_LEN), generated with the ROM
     `include "fpe_layout.vh"
 
-    // The CYCLES count of a clean run (no refinement step refused, not
-    // singular) with a full W: the datapath's START-pulse-to-DONE-pulse
+    // The CYCLES count of a clean run that converges in ITERS passes (every
+    // cond(A') below 1e4 measured) with a full W: the datapath's START-pulse-to-DONE-pulse
     // latency (core_model::latency) plus the cycle from the accepted START
     // write to the START pulse. A diagonal W takes N^2 - N cycles less.
     // (the engine starts with A's first load, 35 cycles before its last,
@@ -73,7 +73,7 @@ module ivisnav_top #(
     wire [N*6*32-1:0] h_flat;
     wire [N*N*32-1:0] w_flat;
     wire [N*32-1:0]   y_flat;
-    wire              core_start, core_reset, core_done;
+    wire              core_start, core_reset, core_done, core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
     wire [2:0]        flags;
@@ -96,7 +96,7 @@ module ivisnav_top #(
         .S_AXI_RVALID(S_AXI_RVALID), .S_AXI_RREADY(S_AXI_RREADY),
         .o_h_flat(h_flat), .o_w_flat(w_flat), .o_y_flat(y_flat),
         .o_core_start(core_start), .o_core_reset(core_reset),
-        .i_core_done(core_done), .i_x_flat(x_flat), .i_p_flat(p_flat),
+        .i_core_done(core_done), .i_inputs_free(core_free), .i_x_flat(x_flat), .i_p_flat(p_flat),
         .i_flags(flags), .i_passes(passes), .o_irq(o_irq),
         .o_state(o_regs_state));
 
@@ -104,7 +104,7 @@ module ivisnav_top #(
     ivisnav_core #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .X_INT(X_INT)) u_core (
         .i_clk(S_AXI_ACLK), .i_reset(core_reset), .i_start(core_start),
         .i_h_flat(h_flat), .i_w_flat(w_flat), .i_y_flat(y_flat),
-        .o_busy(), .o_done(core_done), .o_x_flat(x_flat), .o_p_flat(p_flat),
+        .o_busy(), .o_done(core_done), .o_inputs_free(core_free), .o_x_flat(x_flat), .o_p_flat(p_flat),
         .o_flags(flags), .o_passes(passes), .o_state(o_state));
     /* verilator lint_on PINCONNECTEMPTY */
 

@@ -11,8 +11,11 @@
 //     fake_hold is low) pulses i_core_done for one cycle: without hold,
 //     i_core_done is sampled at edge S + fake_delay + 2, so ivisnav_regs
 //     reports CYCLES = fake_delay + 3 (its START edge is S - 1);
+//   * while it runs and fake_free is high, and in its done cycle, it says
+//     it has read its inputs (ivisnav_regs' i_inputs_free), so the next
+//     image may be written during the run;
 //   * in the done cycle it presents results that are a fixed function of
-//     the inputs it is reading:
+//     the inputs it read, those of the START edge (snapped then):
 //         x[j]   = H[0][j] ^ y[j]                       (j = 0..5)
 //         P[k]   = W[0][k % N] + k                      (k = 0..20, mod 2^32)
 //         flags  = y[0][2:0]                            ({ILL_COND, OVERFLOW, SINGULAR})
@@ -22,7 +25,8 @@
 //     register block that latched at the wrong time would be caught.
 //
 // Checkers (sticky in tb_errors, cleared only by ARESETN):
-//   [0] H, W or y changed while the fake datapath was running
+//   [0] H, W or y changed while the fake datapath was running and had
+//       not yet said it had read them
 //   [1] o_w_flat not symmetric (checked every cycle)
 //   [2] o_core_start while the fake datapath was running
 //   [3] o_core_start high for two cycles in a row
@@ -59,6 +63,7 @@ module regs_tb #(
     input  wire        S_AXI_RREADY,   // read data ready
     input  wire [15:0] fake_delay,     // edges the fake datapath waits before finishing
     input  wire        fake_hold,      // 1: the fake datapath does not finish yet
+    input  wire        fake_free,      // 1: the running fake datapath has read its inputs
     output wire        irq,            // ivisnav_regs' o_irq
     output wire        core_reset,     // ivisnav_regs' o_core_reset
     output wire [1:0]  regs_state,     // ivisnav_regs' o_state (FSM state)
@@ -79,6 +84,7 @@ module regs_tb #(
     wire [N*32-1:0]   y_flat;
     wire              core_start;
     wire              core_done;
+    wire              core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
     wire [2:0]        flags;
@@ -114,6 +120,7 @@ module regs_tb #(
         .o_core_start (core_start),
         .o_core_reset (core_reset),
         .i_core_done  (core_done),
+        .i_inputs_free(core_free),
         .i_x_flat     (x_flat),
         .i_p_flat     (p_flat),
         .i_flags      (flags),
@@ -128,18 +135,22 @@ module regs_tb #(
     reg        fk_busy;                   // running
     reg [15:0] fk_cnt;                    // edges left to wait
     reg        fk_done;                   // the done pulse
+    reg        fk_freed;                  // fake_free seen during this run
 
     always @(posedge S_AXI_ACLK)
         if (core_reset) begin
-            fk_busy <= 1'b0;
-            fk_cnt  <= 16'd0;
-            fk_done <= 1'b0;
+            fk_busy  <= 1'b0;
+            fk_cnt   <= 16'd0;
+            fk_done  <= 1'b0;
+            fk_freed <= 1'b0;
         end else begin
             fk_done <= 1'b0;
             if (core_start) begin
-                fk_busy <= 1'b1;
-                fk_cnt  <= fake_delay;
+                fk_busy  <= 1'b1;
+                fk_cnt   <= fake_delay;
+                fk_freed <= 1'b0;
             end else if (fk_busy) begin
+                if (fake_free) fk_freed <= 1'b1;
                 if (fk_cnt != 16'd0)
                     fk_cnt <= fk_cnt - 16'd1;
                 else if (!fake_hold) begin
@@ -151,21 +162,30 @@ module regs_tb #(
 
     assign core_busy = fk_busy;
     assign core_done = fk_done;
+    // once said, it holds until done (ivisnav_regs' contract)
+    assign core_free = (fk_busy && (fake_free || fk_freed)) || fk_done;
+
+    // the inputs of the START edge (snap, below)
+    reg  [NIN-1:0]    snap;
+    // (only what the results read: H's row 0, W's row 0, y_0 .. y_5)
+    wire [6*32-1:0]   h_s = snap[N*32 + N*N*32 +: 6*32];
+    wire [N*32-1:0]   w_s = snap[N*32 +: N*32];
+    wire [6*32-1:0]   y_s = snap[0 +: 6*32];
 
     genvar gj, gk;
     generate
         for (gj = 0; gj < 6; gj = gj + 1) begin : g_x
-            assign x_flat[gj*32 +: 32] = fk_done ? (h_flat[gj*32 +: 32] ^ y_flat[gj*32 +: 32])
+            assign x_flat[gj*32 +: 32] = fk_done ? (h_s[gj*32 +: 32] ^ y_s[gj*32 +: 32])
                                                  : (32'hBAD0_0000 + gj);
         end
         for (gk = 0; gk < 21; gk = gk + 1) begin : g_p
-            assign p_flat[gk*32 +: 32] = fk_done ? (w_flat[(gk % N)*32 +: 32] + gk)
+            assign p_flat[gk*32 +: 32] = fk_done ? (w_s[(gk % N)*32 +: 32] + gk)
                                                  : (32'hBAD1_0000 + gk);
         end
     endgenerate
 
-    assign flags  = fk_done ? y_flat[2:0] : 3'b111;
-    assign passes = fk_done ? (y_flat[39:32] ^ 8'h03) : 8'hEE;
+    assign flags  = fk_done ? y_s[2:0] : 3'b111;
+    assign passes = fk_done ? (y_s[39:32] ^ 8'h03) : 8'hEE;
 
     // ==================================================================
     // Observation counters
@@ -194,7 +214,6 @@ module regs_tb #(
     // ==================================================================
     // Checkers
     // ==================================================================
-    reg  [NIN-1:0] snap;                  // inputs when the run started
     reg            start_q;               // core_start one cycle ago
     wire [NIN-1:0] inputs = {h_flat, w_flat, y_flat};
 
@@ -218,7 +237,7 @@ module regs_tb #(
             start_q   <= 1'b0;
         end else begin
             start_q <= core_start;
-            if (fk_busy && !core_reset && inputs != snap)
+            if (fk_busy && !core_free && !core_reset && inputs != snap)
                 tb_errors[0] <= 1'b1;
             if (|asym)
                 tb_errors[1] <= 1'b1;

@@ -173,7 +173,7 @@ fn a_lost_write_response_is_caught() {
 #[test]
 fn an_input_write_while_busy_is_caught() {
     assert_caught(
-        "wire        wr_store = wr_go && wr_input && !busy;",
+        "wire        wr_store = wr_go && wr_input && !in_lock;",
         "wire        wr_store = wr_go && wr_input;",
     );
 }

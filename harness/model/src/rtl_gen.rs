@@ -315,6 +315,11 @@ pub fn regmap() -> String {
             "run flag: SINGULAR",
         ),
         (
+            "STATUS_INPUTS_FREE_BIT",
+            status::INPUTS_FREE_BIT,
+            "COMPUTE, inputs read: input writes accepted",
+        ),
+        (
             "STATUS_OVERFLOW_BIT",
             status::OVERFLOW_BIT,
             "run flag: OVERFLOW",
@@ -327,7 +332,7 @@ pub fn regmap() -> String {
         (
             "STATUS_ERR_WRITE_BUSY_BIT",
             status::ERR_WRITE_BUSY_BIT,
-            "sticky: input write during COMPUTE",
+            "sticky: input write refused during COMPUTE",
         ),
         (
             "STATUS_ERR_START_BUSY_BIT",

@@ -93,7 +93,9 @@ fn model_meets_error_bounds() {
             continue;
         };
         if c.kappa * 2f64.powi(-24) > 0.25 {
-            // beyond the refinement's reach: only the flag logic applies
+            // beyond the contraction analysis (the convergence test's
+            // regime is held to cases::error_bound by singular_threshold
+            // and the campaigns): only the flag logic applies
             continue;
         }
         if c.singular && c.kappa >= 2f64.powi(20) {

@@ -85,13 +85,15 @@ pub const TOPS: &[Top] = &[
         &[("N", "8")],
         &[],
     ),
-    // ITERS = 2 (one refinement step): the pass count is a parameter of
-    // the core, so a second value is built and tested (tests/core_iters.rs)
+    // ITERS = 2 (the convergence test from the second pass on) and
+    // ITERS_MAX = 4: the pass counts are parameters of the core, so second
+    // values are built and tested (tests/core_iters.rs), the small limit
+    // so that ill-conditioned images reach it
     top(
         "ivisnav_core_i2",
         "ivisnav_core",
         "rtl/core/ivisnav_core.v",
-        &[("ITERS", "2")],
+        &[("ITERS", "2"), ("ITERS_MAX", "4")],
         &[],
     ),
     top("regs_tb", "regs_tb", "rtl/tb/regs_tb.v", &[], &[]),

@@ -258,7 +258,15 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64, Coverage
                 assert_eq!(got, sh.write(regs::CTRL, d, s), "{}", ctx("CTRL"));
                 done += 1;
             }
-            890..=969 => {
+            890..=897 => {
+                // the datapath has read its inputs: the next image may
+                // be written during the run
+                if sh.state == State::Compute && !sh.freed {
+                    tb.free_inputs();
+                    sh.freed = true;
+                }
+            }
+            898..=969 => {
                 if sh.state == State::Compute {
                     tb.set_hold(false);
                     tb.wait_done(64);

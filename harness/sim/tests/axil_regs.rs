@@ -375,6 +375,76 @@ fn interrupt_is_a_level_of_done_and_irq_en() {
     assert_eq!(tb.errors(), 0);
 }
 
+/// INPUTS_FREE (docs/registers.md, "Control FSM"): once the datapath has
+/// read its inputs, the next run's image is written during COMPUTE; the
+/// running run's results are those of the image at its START, and the
+/// next START, from DONE, runs the new image.
+#[test]
+fn inputs_free_takes_the_next_image_during_compute() {
+    let mut tb = Tb::n6();
+    fill_inputs(&mut tb);
+    tb.set_delay(3);
+    tb.set_hold(true);
+    tb.wr(regs::CTRL, ctrl::START);
+    let st = tb.status();
+    assert_eq!(State::from_status(st), State::Compute);
+    assert_eq!(st & status::INPUTS_FREE, 0, "locked at START");
+    // locked: refused as before
+    match tb.m.write32(regs::y_addr(1), 0x1234_5678) {
+        Err(AxiError::WriteResponse {
+            resp: Resp::SlvErr, ..
+        }) => {}
+        other => panic!("locked write: {other:?}"),
+    }
+    tb.wr(regs::CTRL, ctrl::CLEAR);
+    // the datapath has read them: accepted, stored, still COMPUTE
+    tb.free_inputs();
+    let st = tb.status();
+    assert_eq!(State::from_status(st), State::Compute);
+    assert_ne!(
+        st & status::INPUTS_FREE,
+        0,
+        "free after the datapath's word"
+    );
+    let next: Vec<(u32, u32)> = (0..6)
+        .map(|j| (regs::h_addr(0, j), 0x0F0F_0000 + j as u32))
+        .chain((0..6).map(|i| (regs::y_addr(i), 0x00F0_0000 + i as u32)))
+        .collect();
+    for &(a, v) in &next {
+        tb.wr(a, v);
+    }
+    let st = tb.status();
+    assert_eq!(
+        State::from_status(st),
+        State::Compute,
+        "a free write keeps COMPUTE"
+    );
+    assert_eq!(st & status::ERR_WRITE_BUSY, 0);
+    for &(a, v) in &next {
+        assert_eq!(tb.rd(a), v, "0x{a:03X} read back");
+    }
+    tb.set_hold(false);
+    tb.wait_done(50);
+    let st = tb.status();
+    assert_eq!(State::from_status(st), State::Done);
+    assert_eq!(st & status::INPUTS_FREE, 0, "only in COMPUTE");
+    // this run's results: the image of its START
+    for j in 0..6 {
+        assert_eq!(tb.rd(regs::x_addr(j)), h_val(0, j) ^ y_val(j), "x[{j}]");
+    }
+    // the next run, from DONE: the new image
+    tb.wr(regs::CTRL, ctrl::START);
+    tb.wait_done(50);
+    for j in 0..6 {
+        assert_eq!(
+            tb.rd(regs::x_addr(j)),
+            (0x0F0F_0000 + j as u32) ^ (0x00F0_0000 + j as u32),
+            "x[{j}] of the second run"
+        );
+    }
+    assert_eq!(tb.errors(), 0, "no input change before the datapath's word");
+}
+
 #[test]
 fn busy_writes_and_start_while_busy_are_rejected() {
     let mut tb = Tb::n6();

@@ -1,9 +1,12 @@
-//! The pass count is a parameter: the datapath built with ITERS = 2 (one
-//! refinement step after x = P b; `ivisnav_core_i2`) against the bit-true
-//! model at `iters = 2`, bit for bit and cycle for cycle, with the error
-//! bound of docs/numerics.md for two passes, on bench-top samples and on
-//! every case family. The default build (ITERS = 3) is tested by
-//! `core_datapath.rs` and `core_proptest.rs`.
+//! The pass counts are parameters: the datapath built with ITERS = 2 (the
+//! convergence test from the second pass on) and ITERS_MAX = 4
+//! (`ivisnav_core_i2`) against the bit-true model at `iters = 2,
+//! max_iters = 4`, bit for bit and cycle for cycle, with the error bound of
+//! docs/numerics.md over the passes applied, on bench-top samples and on
+//! every case family; the small limit makes ill-conditioned images end at
+//! it (ILL_COND with the last iterate), a path the default build (ITERS =
+//! 3, ITERS_MAX = 23, tested by `core_datapath.rs` and `core_proptest.rs`)
+//! reaches only rarely.
 
 use ivisnav_model::benchtop;
 use ivisnav_model::cases::{self, CaseFamily};
@@ -24,6 +27,7 @@ fn inv_len() -> usize {
 fn two_pass_build_matches_the_model() {
     let two = CoreParams {
         iters: 2,
+        max_iters: 4,
         ..CoreParams::default()
     };
     let three = CoreParams::default();
@@ -80,6 +84,16 @@ fn two_pass_build_matches_the_model() {
         );
         // `check` fails a case above its bound (CheckFailure::Bound)
         *counts.entry(outcome.name()).or_insert(0) += 1;
+        if got.flags.ill_conditioned {
+            let at_limit = got.passes == two.max_iters;
+            *counts
+                .entry(if at_limit {
+                    "ill: pass limit"
+                } else {
+                    "ill: refused"
+                })
+                .or_insert(0) += 1;
+        }
     }
     eprintln!("core ITERS = 2: outcomes {counts:?}");
     // not vacuous: the bound was applied to a good share of the 300 cases
@@ -91,5 +105,9 @@ fn two_pass_build_matches_the_model() {
     assert!(
         counts.get("singular").copied().unwrap_or(0) > 0,
         "no singular case: {counts:?}"
+    );
+    assert!(
+        counts.get("ill: pass limit").copied().unwrap_or(0) > 0,
+        "no run reached the pass limit: {counts:?}"
     );
 }

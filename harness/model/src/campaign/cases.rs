@@ -179,13 +179,15 @@ pub const U32: f64 = 1.0 / 16_777_216.0;
 /// The normwise relative error bound of docs/numerics.md against the f64
 /// solution of the quantized register image, in the scaled coordinates,
 /// for a clean run that applied `passes` passes:
-/// - `2^-22 + 64 (kappa 2^-24)^passes + kappa 2^-32` while
-///   `kappa 2^-24 <= 1/4` (binary32 output rounding, the refinement's
-///   contraction, the fixed LSB of A and b);
-/// - `2^-22 + 2^-20 + kappa 2^-32` for `1/4 < kappa 2^-24 <= 4`, where
-///   the contraction is not assured and only the convergence test speaks:
-///   it stops when the last correction is below `2^-20 max|x|` or the next
-///   one, predicted from the last two, below `2^-24 max|x|`;
+/// `2^-22 + c + kappa 2^-32` (binary32 output rounding, the refinement's
+/// remaining error c, the fixed LSB of A and b), with
+/// - `c = min(64 (kappa 2^-24)^passes, 2^-20)` while `kappa 2^-24 <= 1/4`:
+///   the contraction over the passes applied, or the convergence test's
+///   reach, whichever is smaller (a clean run passed the test);
+/// - `c = 2^-20` for `1/4 < kappa 2^-24 <= 4`, where the contraction is
+///   not assured and only the convergence test speaks: it stops when the
+///   last correction is below `2^-20 max|x|` or the next one, predicted
+///   from the last two, below `2^-24 max|x|`;
 /// - `None` beyond (only the bits and flags are checked there; the
 ///   driver's precision test covers the estimate end to end).
 pub fn error_bound(kappa: f64, passes: usize) -> Option<f64> {
@@ -193,10 +195,11 @@ pub fn error_bound(kappa: f64, passes: usize) -> Option<f64> {
     if ku.is_nan() || ku > 4.0 {
         return None;
     }
+    let reach = 2f64.powi(-20);
     let contraction = if ku <= 0.25 {
-        64.0 * ku.powi(passes as i32)
+        (64.0 * ku.powi(passes as i32)).min(reach)
     } else {
-        2f64.powi(-20)
+        reach
     };
     Some(2f64.powi(-22) + contraction + kappa * 2f64.powi(-32))
 }
@@ -484,6 +487,9 @@ mod tests {
         let b = error_bound(1e3, 3).expect("in reach");
         let want = 2f64.powi(-22) + 64.0 * (1e3 * U32).powi(3) + 1e3 * 2f64.powi(-32);
         assert_eq!(b, want);
+        // the convergence test's reach caps the contraction term
+        let b = error_bound(3e6, 3).expect("in reach");
+        assert_eq!(b, 2f64.powi(-22) + 2f64.powi(-20) + 3e6 * 2f64.powi(-32));
         let b = error_bound(1e7, 9).expect("converged");
         assert_eq!(b, 2f64.powi(-22) + 2f64.powi(-20) + 1e7 * 2f64.powi(-32));
         assert!(error_bound(4.01 / U32, 30).is_none());

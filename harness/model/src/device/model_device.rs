@@ -99,7 +99,7 @@ impl RegisterBus for ModelDevice {
                 g_frac: p.g_fmt().frac as u8,
                 a_frac: p.a_fmt().frac as u8,
                 res_frac: p.r_fmt().frac as u8,
-                iters_max: p.max_iters as u8,
+                iters_max: p.max_iters.min(255) as u8,
             }
             .to_word(),
             Reg::Config2 => {

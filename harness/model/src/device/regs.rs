@@ -83,6 +83,10 @@ pub mod status {
     pub const STATE_LSB: u32 = 0;
     /// Mask of the state field.
     pub const STATE_MASK: u32 = 0x3 << STATE_LSB;
+    /// INPUTS_FREE: in COMPUTE, the datapath has read H, W and y (it left
+    /// P2), so input writes are accepted for the next run (0 in every
+    /// other state, where they are accepted anyway).
+    pub const INPUTS_FREE_BIT: u32 = 2;
     /// Run flag: SINGULAR (of the last run; cleared at START).
     pub const SINGULAR_BIT: u32 = 4;
     /// Run flag: OVERFLOW (of the last run; cleared at START).
@@ -93,6 +97,8 @@ pub mod status {
     pub const ERR_WRITE_BUSY_BIT: u32 = 8;
     /// Sticky: a START was ignored during COMPUTE.
     pub const ERR_START_BUSY_BIT: u32 = 9;
+    /// Mask of INPUTS_FREE.
+    pub const INPUTS_FREE: u32 = 1 << INPUTS_FREE_BIT;
     /// Mask of SINGULAR.
     pub const SINGULAR: u32 = 1 << SINGULAR_BIT;
     /// Mask of OVERFLOW.

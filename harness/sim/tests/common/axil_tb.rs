@@ -25,6 +25,7 @@ pub struct Tb {
     pub n: usize,
     pub fake_delay: Port,
     pub fake_hold: Port,
+    pub fake_free: Port,
     pub irq: Port,
     pub core_busy: Port,
     pub start_count: Port,
@@ -39,6 +40,7 @@ impl Tb {
         let md = m.model();
         let fake_delay = md.input("fake_delay").expect("fake_delay");
         let fake_hold = md.input("fake_hold").expect("fake_hold");
+        let fake_free = md.input("fake_free").expect("fake_free");
         let irq = md.port("irq").expect("irq");
         let core_busy = md.port("core_busy").expect("core_busy");
         let start_count = md.port("start_count").expect("start_count");
@@ -50,6 +52,7 @@ impl Tb {
             n,
             fake_delay,
             fake_hold,
+            fake_free,
             irq,
             core_busy,
             start_count,
@@ -72,6 +75,16 @@ impl Tb {
     pub fn set_delay(&mut self, d: u16) {
         let p = self.fake_delay;
         self.m.model_mut().set(p, u64::from(d));
+    }
+
+    /// The running fake datapath says it has read its inputs: fake_free
+    /// high for one edge (it holds that until done). The shadow's
+    /// [`Shadow::freed`] follows.
+    pub fn free_inputs(&mut self) {
+        let p = self.fake_free;
+        self.m.model_mut().set(p, 1);
+        self.m.idle(1).expect("idle");
+        self.m.model_mut().set(p, 0);
     }
 
     pub fn set_hold(&mut self, hold: bool) {
@@ -165,6 +178,12 @@ pub struct Shadow {
     pub err_s: bool,
     /// o_core_start pulses since ARESETN.
     pub starts: u16,
+    /// In COMPUTE, the fake datapath has said it read its inputs
+    /// (`Tb::free_inputs`): input writes are accepted for the next run.
+    pub freed: bool,
+    /// What the fake datapath's results read, as of the START edge: H's
+    /// row 0, W's row 0 and y_0..y_5.
+    pub snap: ([u32; regs::H_COLS], [u32; regs::NMAX], [u32; 6]),
 }
 
 pub fn merge(old: u32, data: u32, strb: u8) -> u32 {
@@ -195,6 +214,8 @@ impl Shadow {
             err_w: false,
             err_s: false,
             starts: 0,
+            freed: false,
+            snap: ([0; regs::H_COLS], [0; regs::NMAX], [0; 6]),
         }
     }
 
@@ -219,6 +240,7 @@ impl Shadow {
 
     pub fn status(&self) -> u32 {
         self.state.code() << status::STATE_LSB
+            | u32::from(self.state == State::Compute && self.freed) << status::INPUTS_FREE_BIT
             | self.flags << status::FLAGS_SHIFT
             | u32::from(self.err_w) << status::ERR_WRITE_BUSY_BIT
             | u32::from(self.err_s) << status::ERR_START_BUSY_BIT
@@ -275,7 +297,7 @@ impl Shadow {
         if !r.is_input() {
             return Resp::SlvErr;
         }
-        if self.state == State::Compute {
+        if self.state == State::Compute && !self.freed {
             self.err_w = true;
             return Resp::SlvErr;
         }
@@ -286,7 +308,9 @@ impl Shadow {
             _ => unreachable!("inputs are H, W upper, y"),
         };
         *slot = merge(*slot, data, strb);
-        self.state = State::SendData;
+        if self.state != State::Compute {
+            self.state = State::SendData;
+        }
         Resp::Okay
     }
 
@@ -310,6 +334,14 @@ impl Shadow {
                 self.state = State::Compute;
                 self.flags = 0;
                 self.starts = self.starts.wrapping_add(1);
+                self.freed = false;
+                let mut w0 = [0; regs::NMAX];
+                for (k, v) in w0.iter_mut().enumerate().take(self.n) {
+                    *v = self.w_full(0, k);
+                }
+                let mut y6 = [0; 6];
+                y6.copy_from_slice(&self.y[..6]);
+                self.snap = (self.h[0], w0, y6);
             }
         }
     }
@@ -317,14 +349,15 @@ impl Shadow {
     /// The fake datapath finished a run that took `cycles` (CYCLES).
     pub fn finish(&mut self, cycles: u32) {
         assert_eq!(self.state, State::Compute);
+        let (h0, w0, y6) = self.snap;
         for j in 0..regs::NX {
-            self.x[j] = self.h[0][j] ^ self.y[j];
+            self.x[j] = h0[j] ^ y6[j];
         }
         for k in 0..regs::NP {
-            self.p[k] = self.w_full(0, k % self.n).wrapping_add(k as u32);
+            self.p[k] = w0[k % self.n].wrapping_add(k as u32);
         }
-        self.flags = self.y[0] & 7;
-        self.passes = (self.y[1] & 0xFF) ^ 3;
+        self.flags = y6[0] & 7;
+        self.passes = (y6[1] & 0xFF) ^ 3;
         self.cycles = cycles;
         self.state = State::Done;
     }

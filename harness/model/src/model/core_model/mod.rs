@@ -63,10 +63,13 @@ pub const SEQUENCER_STATES: [&str; 10] = [
 pub struct CoreParams {
     /// Number of beacons (rows of H), 6..=16.
     pub n: usize,
-    /// Solve passes always made (CONFIG0's ITERS): 1 = plain binary32
-    /// solve, each further pass is one step of iterative refinement. From
-    /// pass `iters - 1` on, the run stops at the first pass that passes
-    /// the convergence test ([`converged`]).
+    /// Solve passes always made (CONFIG0's ITERS, 1..=`max_iters`): pass
+    /// 0 is the binary32 solve, each further pass one step of iterative
+    /// refinement. From pass `iters - 1` on, the run stops at the first
+    /// pass that passes the convergence test ([`converged`]); on pass 0
+    /// (x = 0 before it) that needs a correction of at most one LSB, so an
+    /// ITERS = 1 build refines too, and one with ITERS_MAX = 1 flags
+    /// nearly every run.
     pub iters: usize,
     /// The pass limit (CONFIG1's ITERS_MAX, >= `iters`): a run that has not
     /// converged after this many passes raises ILL_CONDITIONED.
