@@ -228,3 +228,77 @@ fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
         assert_eq!(raw.cycles, run_len, "d = {d}: its CYCLES");
     }
 }
+
+/// The next image during the run (docs/registers.md, STATUS INPUTS_FREE):
+/// `Estimator::run_images` writes image k + 1 while run k computes. Every
+/// run equals the bit-true model's (bits and CYCLES), on a mix of the
+/// bench-top images (diagonal W) and the case families (full W, SINGULAR,
+/// many passes, ILL_COND among them), and the same images run one at a
+/// time take more bus cycles per solve (the measured gain is printed).
+#[test]
+fn the_next_image_is_written_during_the_run() {
+    use ivisnav_model::cases::{self, CaseFamily};
+    use ivisnav_model::core_model::{self, CoreInput};
+    use ivisnav_model::quantize;
+    let mut images: Vec<CoreInput> = Vec::new();
+    for (_, m) in benchtop_samples().iter().take(200) {
+        let p = m.to_problem(DEFAULT_F0_HZ).expect("problem");
+        images.push(quantize::quantize(&p, 6).expect("quantize").input);
+    }
+    for i in 0..200 {
+        let family = CaseFamily::from_index((i % 6) as u8).expect("family");
+        let g = cases::generate(cases::case_seed(0x1A6E, i), family, 6);
+        if let Ok(s) = quantize::quantize(&g.problem, 6) {
+            images.push(s.input);
+        }
+    }
+    let open = || {
+        let mut m = AxiLiteMaster::open("ivisnav_top", AxiConfig::default()).expect("open top");
+        m.reset(4).expect("reset");
+        Estimator::new(m).expect("identify the core")
+    };
+    let inv_len = ivisnav_model::fpe::programs().expect("schedule")[0].len();
+    // pipelined
+    let mut est = open();
+    let params = est.params();
+    let c0 = est.bus().stats().cycles;
+    let runs = est.run_images(&images).expect("run_images");
+    let piped = est.bus().stats().cycles - c0;
+    assert_eq!(runs.len(), images.len());
+    let mut flagged = 0;
+    for (k, (inp, run)) in images.iter().zip(&runs).enumerate() {
+        let want = core_model::run(&params, inp);
+        assert_eq!(run.out, want, "image {k}: RTL and model differ");
+        let lat = core_model::latency(&params, inp, &want, inv_len) as u32;
+        assert_eq!(
+            run.cycles,
+            lat + core_model::START_TO_PULSE,
+            "image {k}: CYCLES"
+        );
+        flagged += usize::from(want.flags.any());
+    }
+    assert!(flagged > 0, "no flagged run among the images");
+    // one at a time, on a fresh top
+    let mut est = open();
+    let c0 = est.bus().stats().cycles;
+    for (k, inp) in images.iter().enumerate() {
+        let run = est.run_image(inp).expect("run_image");
+        assert_eq!(
+            run, runs[k],
+            "image {k}: pipelined and one at a time differ"
+        );
+    }
+    let single = est.bus().stats().cycles - c0;
+    let n = images.len() as f64;
+    eprintln!(
+        "run_images: {} images ({flagged} flagged), {:.1} bus cycles per solve pipelined, {:.1} one at a time ({:.2} x)",
+        images.len(),
+        piped as f64 / n,
+        single as f64 / n,
+        single as f64 / piped as f64
+    );
+    assert!(
+        piped < single,
+        "pipelined {piped} cycles, one at a time {single}"
+    );
+}

@@ -335,6 +335,60 @@ impl<B: RegisterBus> Estimator<B> {
         })
     }
 
+    /// Runs register images back to back, in order: image k + 1 is
+    /// written while run k computes, once STATUS says INPUTS_FREE (the
+    /// datapath has read its inputs, docs/registers.md), so a run after the
+    /// first costs its CYCLES plus the DONE poll, the result reads and the
+    /// START write. Run k's results are read before run k + 1 starts, so no
+    /// later DONE can replace them whatever the bus's delays. On a device
+    /// whose run ends before INPUTS_FREE is seen (the [`crate::model_device`]
+    /// completes at START), the write follows DONE.
+    pub fn run_images(
+        &mut self,
+        images: &[CoreInput],
+    ) -> Result<Vec<RawRun>, DriverError<B::Error>> {
+        let mut runs = Vec::with_capacity(images.len());
+        let Some(first) = images.first() else {
+            return Ok(runs);
+        };
+        self.write_image(first)?;
+        self.bus
+            .write32(regs::CTRL, ctrl::START)
+            .map_err(DriverError::Bus)?;
+        for k in 0..images.len() {
+            let next = images.get(k + 1);
+            if let Some(next) = next {
+                self.wait_inputs_free()?;
+                self.write_image(next)?;
+            }
+            runs.push(self.wait_and_read()?);
+            if next.is_some() {
+                self.bus
+                    .write32(regs::CTRL, ctrl::START)
+                    .map_err(DriverError::Bus)?;
+            }
+        }
+        Ok(runs)
+    }
+
+    /// Polls STATUS until INPUTS_FREE or DONE (at most `max_polls` reads).
+    fn wait_inputs_free(&mut self) -> Result<(), DriverError<B::Error>> {
+        let mut polls = 0;
+        loop {
+            let st = self.bus.read32(regs::STATUS).map_err(DriverError::Bus)?;
+            polls += 1;
+            if st & status::INPUTS_FREE != 0 || State::from_status(st) == State::Done {
+                return Ok(());
+            }
+            if polls >= self.max_polls {
+                return Err(DriverError::Timeout {
+                    polls,
+                    state: State::from_status(st),
+                });
+            }
+        }
+    }
+
     /// Runs one register image (write, start, wait, read).
     pub fn run_image(&mut self, inp: &CoreInput) -> Result<RawRun, DriverError<B::Error>> {
         self.write_image(inp)?;
