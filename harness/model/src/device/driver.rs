@@ -175,6 +175,11 @@ pub struct Estimate {
     pub raw: RawRun,
 }
 
+/// The covariance bound (`Estimate::p_bound`) above which the driver
+/// takes float64's Cholesky inverse instead of the core's refined P, when
+/// that one's bound is smaller (docs/numerics.md, "The covariance").
+pub const P_BOUND_TOL: f64 = 1e-6;
+
 /// Drives one iVisNav core.
 pub struct Estimator<B: RegisterBus> {
     bus: B,
@@ -436,6 +441,20 @@ impl<B: RegisterBus> Estimator<B> {
         // the bound is the SI matrix's: rho of register coordinates does
         // not carry over (I - A P is D^-1 (I - A' P') D)
         est.p_bound = covariance_residual(p, &est.p).map_or(f64::INFINITY, |r| r / (1.0 - r));
+        // a bound still above P_BOUND_TOL (the refinement converges in
+        // register coordinates, but I - A P in the problem's own units is
+        // D^-1 (I - A' P') D, which a wide spread of column scales
+        // amplifies): float64's Cholesky inverse when its bound is smaller
+        if est.p_bound > P_BOUND_TOL {
+            if let Ok(r) = reference::solve(p) {
+                let b = covariance_residual(p, &r.p).map_or(f64::INFINITY, |r| r / (1.0 - r));
+                if b < est.p_bound {
+                    est.p = r.p;
+                    est.p_bound = b;
+                    est.sigma = est.p.diagonal().map(f64::sqrt);
+                }
+            }
+        }
         let mut x_reg = Vector6::from_fn(|j, _| f64::from(f32::from_bits(est.raw.out.x[j])));
         // the covariance of x' is P' 2^(w + 2u) (docs/numerics.md,
         // "Refinement"): error_in_sigmas with P', then that factor's root
