@@ -35,9 +35,26 @@ module core_block_scale #(
             orv = orv | (r[j] ^ {RW{r[j][RW-1]}});
     end
     lzc #(.WIDTH(RW)) u_lzc (.i_data(orv), .o_count(lz));
-    wire [6:0] len  = RW[6:0] - lz;
-    wire [5:0] over = len[5:0] - 6'd46;        // L - 46 (< 64) when L > 46
-    assign o_q_next = (len <= 7'd46) ? 3'd0 : over[5:3] + {2'b00, |over[2:0]};
+    // q_r as a table of the leading-zero count, built at elaboration: with
+    // L = RW - lz, q = 0 when L <= 46, else ceil((L - 46) / 8). A function
+    // of 7 bits is two LUT levels; the subtractions it replaces were carry
+    // chains after the count, on the run's longest path into q_r
+    function [3*128-1:0] q_table(input integer rw);
+        integer z, l;
+        /* verilator lint_off UNUSEDSIGNAL */
+        integer q;                        // 0..7 for RW <= 100: bits 2..0 kept
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            q_table = {(3*128){1'b0}};
+            for (z = 0; z < 128; z = z + 1) begin
+                l = rw - z;
+                q = (l <= 46) ? 0 : (l - 46 + 7) / 8;
+                q_table[3*z +: 3] = q[2:0];
+            end
+        end
+    endfunction
+    localparam [3*128-1:0] QTAB = q_table(RW);
+    assign o_q_next = QTAB[3*lz +: 3];
 
     // ==================================================================
     // r_blk = round_half_up(v, 8 q): (v >>> (8 q - 1) + 1) >>> 1, q >= 1

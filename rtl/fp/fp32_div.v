@@ -255,11 +255,21 @@ module fp32_div #(
     wire        n_stk  = (hi & f_quo[0]) | (f_rem != {RW{1'b0}});
     wire [9:0]  n_exp  = hi ? f_exp : (f_exp - 10'd1);
     wire        rnd_up = n_grd & (n_stk | n_sig[0]);
-    wire [24:0] r_sig  = {1'b0, n_sig} + {24'd0, rnd_up};
-    wire [9:0]  r_exp  = r_sig[24] ? (n_exp + 10'd1) : n_exp;
-    wire [22:0] r_frac = r_sig[24] ? r_sig[23:1] : r_sig[22:0];
-    wire        r_tiny = r_exp[9] || (r_exp == 10'd0);
-    wire        r_huge = !r_exp[9] && (r_exp >= 10'd255);
+    // the rounding's carry out, r_cy = (n_sig + rnd_up)[24], without the
+    // increment's carry chain; the exponent's range tests for both values
+    // of r_cy are formed beside it, so that only a select follows r_cy on
+    // the result multiplexer's path (as fp32_mul does)
+    wire        r_cy   = rnd_up & (&n_sig);
+    wire [23:0] r_sig  = n_sig + {23'd0, rnd_up};       // mod 2^24: 0 when r_cy
+    wire [9:0]  n_exp1 = n_exp + 10'd1;
+    wire [7:0]  r_exp  = r_cy ? n_exp1[7:0] : n_exp[7:0];   // packed when in range
+    wire [22:0] r_frac = r_cy ? r_sig[23:1] : r_sig[22:0];
+    wire        tiny0  = n_exp[9] || (n_exp == 10'd0);
+    wire        tiny1  = n_exp1[9] || (n_exp1 == 10'd0);
+    wire        huge0  = !n_exp[9] && (n_exp >= 10'd255);
+    wire        huge1  = !n_exp1[9] && (n_exp1 >= 10'd255);
+    wire        r_tiny = r_cy ? tiny1 : tiny0;
+    wire        r_huge = r_cy ? huge1 : huge0;
 
     reg  [31:0] sr_result;
     reg  [3:0]  sr_flags;
@@ -281,7 +291,7 @@ module fp32_div #(
             sr_result <= {f_sign, 31'd0};
             sr_flags  <= FLAGS_UF;
         end else begin
-            sr_result <= {f_sign, r_exp[7:0], r_frac};
+            sr_result <= {f_sign, r_exp, r_frac};
             sr_flags  <= FLAGS_NONE;
         end
     end

@@ -175,15 +175,21 @@ pub fn parse_sta(top: &str, log: &str, budget_ps: u32) -> Result<TimingReport, S
         }
         let t = line.trim_start();
         let (num, tail) = t.split_once(' ').unwrap_or((t, ""));
-        match num.parse::<u32>() {
-            Ok(arrival_ps) if tail.ends_with(')') => {
-                let open = tail
-                    .rfind(" (")
-                    .ok_or_else(|| bad("a path line without its arc"))?;
+        // a cell step is "<arrival> <cell> (<arc>)", or "<arrival>
+        // (<unknown>)" for an endpoint the sta pass does not recognise (a
+        // LUT-RAM port); any other line names the net of the step before
+        let paren = if tail.starts_with('(') {
+            Some(0)
+        } else {
+            tail.rfind(" (").map(|i| i + 1)
+        };
+        let open = paren.filter(|_| tail.ends_with(')'));
+        match (num.parse::<u32>(), open) {
+            (Ok(arrival_ps), Some(open)) => {
                 path.push(Step {
                     arrival_ps,
                     cell: tail[..open].trim().to_string(),
-                    arc: tail[open + 2..tail.len() - 1].to_string(),
+                    arc: tail[open + 1..tail.len() - 1].to_string(),
                     net: String::new(),
                 });
             }
@@ -297,6 +303,29 @@ Latest arrival time in 'mac_pe' is 7055:\n\
 Arrival histogram:\n legend: * represents 1 endpoint(s)\n         + represents [1,1) endpoint(s)\n\
 (  7100,   6740] |**+\n(  6740,   5000] |***+\n(  5000,   4800] |*+\n(  4800,   4000] |*****\n\
 ==IVISNAV:END==\n";
+
+    /// Yosys 0.23 ends a path at an endpoint it has no timing for (a
+    /// LUT-RAM port) with "<arrival> (<unknown>)" and a warning line.
+    #[test]
+    fn an_unknown_endpoint_is_a_step() {
+        let log = "==IVISNAV:STA==\nLatest arrival time in 'top' is 5080:\n\
+    5080 (<unknown>)\n\
+Warning: Critical-path does not terminate in a recognised endpoint.\n\
+           $abc$1$aiger$27477\n\
+    5080 $auto$alumacc.cc:485:replace_alu$25371.carry4 (CARRY4.S->CO)\n\
+           $abc$1$aiger$27462\n\
+     399 $auto$ff.cc:266:slice$39553 (FDRE.C->Q)\n\
+           \\u_core.i_clk\n\n==IVISNAV:END==\n";
+        let r = parse_sta("top", log, 5000).expect("parsed");
+        assert_eq!(r.worst_ps, 5080);
+        assert_eq!(r.path.len(), 3);
+        assert_eq!(
+            (r.path[0].cell.as_str(), r.path[0].arc.as_str()),
+            ("", "<unknown>")
+        );
+        assert_eq!(r.path[1].arc, "CARRY4.S->CO");
+        assert_eq!(r.path[2].cell, "$auto$ff.cc:266:slice$39553");
+    }
 
     #[test]
     fn the_report_is_read() {
