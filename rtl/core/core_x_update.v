@@ -39,7 +39,7 @@ module core_x_update (
     reg  [47:0] dx [0:5];
     reg  [47:0] this_max, prev_max, x_max;
     reg  [5:0]  len_m, len_p, len_x;    // bit lengths, registered at i_apply
-    wire [5:0]  lz_m, lz_p, lz_x;       // leading zeros (48 for zero)
+    wire [5:0]  lz_m, lz_x;             // leading zeros (48 for zero)
 
     // ==================================================================
     // x + dx, saturating
@@ -68,7 +68,6 @@ module core_x_update (
     // 2 Lm + 2 <= Lp + LF with LF = max(Lx - 24, 2) (7-bit sums: no wrap)
     // ==================================================================
     lzc #(.WIDTH(48)) u_lz_m (.i_data(this_max), .o_count(lz_m));
-    lzc #(.WIDTH(48)) u_lz_p (.i_data(prev_max), .o_count(lz_p));
     lzc #(.WIDTH(48)) u_lz_x (.i_data(x_max),    .o_count(lz_x));
     wire [6:0] lm = {1'b0, len_m};
     wire [6:0] lp = {1'b0, len_p};
@@ -97,13 +96,14 @@ module core_x_update (
                 x[j] <= o_x_new_flat[j*48 +: 48];
             prev_max <= this_max;
             len_m    <= 6'd48 - lz_m;
-            len_p    <= 6'd48 - lz_p;
+            len_p    <= len_m;          // the length of prev_max: this_max's at the last apply
             len_x    <= 6'd48 - lz_x;
         end
         if (i_clear) begin
             for (j = 0; j < 6; j = j + 1)
                 x[j] <= 48'd0;
             prev_max <= 48'd0;
+            len_m    <= 6'd0;
         end
     end
 

@@ -440,14 +440,14 @@ impl<B: RegisterBus> Estimator<B> {
         est.sigma = est.p.diagonal().map(f64::sqrt);
         // the bound is the SI matrix's: rho of register coordinates does
         // not carry over (I - A P is D^-1 (I - A' P') D)
-        est.p_bound = covariance_residual(p, &est.p).map_or(f64::INFINITY, |r| r / (1.0 - r));
+        est.p_bound = covariance_bound(p, &est.p);
         // a bound still above P_BOUND_TOL (the refinement converges in
         // register coordinates, but I - A P in the problem's own units is
         // D^-1 (I - A' P') D, which a wide spread of column scales
         // amplifies): float64's Cholesky inverse when its bound is smaller
         if est.p_bound > P_BOUND_TOL {
             if let Ok(r) = reference::solve(p) {
-                let b = covariance_residual(p, &r.p).map_or(f64::INFINITY, |r| r / (1.0 - r));
+                let b = covariance_bound(p, &r.p);
                 if b < est.p_bound {
                     est.p = r.p;
                     est.p_bound = b;
@@ -538,8 +538,7 @@ impl<B: RegisterBus> Estimator<B> {
             Ok(r) => Ok(Estimate {
                 x: r.x,
                 sigma: r.sigma(),
-                p_bound: covariance_residual(p, &r.p)
-                    .map_or(f64::INFINITY, |rho| rho / (1.0 - rho)),
+                p_bound: covariance_bound(p, &r.p),
                 p: r.p,
                 cycles: raw.cycles,
                 passes: raw.out.passes,
@@ -627,6 +626,12 @@ pub fn error_in_sigmas(p: &Problem, x: &Vector6<f64>, pm: &Matrix6<f64>) -> f64 
 /// rho / (1 - rho) |P|_2` (the Frobenius norm bounds the spectral one).
 pub fn covariance_residual(p: &Problem, pm: &Matrix6<f64>) -> Option<f64> {
     residual_norm(&normal_matrix(p), pm)
+}
+
+/// `Estimate::p_bound` of `pm` for `p`: `rho / (1 - rho)` with rho of
+/// [`covariance_residual`], infinite when P is not contractive.
+fn covariance_bound(p: &Problem, pm: &Matrix6<f64>) -> f64 {
+    covariance_residual(p, pm).map_or(f64::INFINITY, |r| r / (1.0 - r))
 }
 
 /// `A = H^T W H` of `p` in f64, symmetrised.
