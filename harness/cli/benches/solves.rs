@@ -6,6 +6,7 @@
 //!    protocol monitor, driven by the ARM-side driver: the register writes,
 //!    START, the STATUS polls, the 27 result reads, CYCLES and PASSES, on
 //!    the register images of the first bench-top samples;
+//!    1b. the same images back to back (`Estimator::run_images`);
 //! 2. the same number of clock cycles of the same top with an idle bus, i.e.
 //!    Verilator's evaluation alone, and its share of (1);
 //! 3. the datapath-only top `ivisnav_core` driven on its wide ports (no
@@ -127,6 +128,25 @@ fn main() {
         per_solve_cycles,
         core_cycles as f64 / n,
         per_solve_cycles - core_cycles as f64 / n
+    );
+
+    // 1b. the same images back to back (Estimator::run_images: the next
+    // image written and the last results read while a run computes)
+    let mut est = open_top();
+    est.run_images(&imgs[..imgs.len().min(5)])
+        .expect("warm-up runs");
+    let c0 = est.bus().stats().cycles;
+    let t = Instant::now();
+    let runs = est.run_images(&imgs).expect("run_images");
+    let b2b = t.elapsed().as_secs_f64();
+    let b2b_cycles = est.bus().stats().cycles - c0;
+    let b2b_core: u64 = runs.iter().map(|r| u64::from(r.cycles)).sum();
+    println!(
+        "full top, back to back (run_images):     {:>9.1} solves/s ({:.3} ms/solve, {:.0} clock cycles/solve: {:.0} START..DONE)",
+        n / b2b,
+        1e3 * b2b / n,
+        b2b_cycles as f64 / n,
+        b2b_core as f64 / n
     );
 
     // 2. Verilator's evaluation of the same number of cycles, bus idle

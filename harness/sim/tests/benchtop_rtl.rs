@@ -229,6 +229,67 @@ fn soft_reset_in_any_cycle_of_a_run_then_start_at_once() {
     }
 }
 
+/// `Estimator::run_images` on slow buses (every channel paused at random):
+/// the runs whose results a DONE replaced during their reads are made again
+/// alone, the runs that end before INPUTS_FREE is seen are read in DONE,
+/// and every run is still the model's, in order. The pause levels are
+/// chosen so that the hidden and the repeated paths are both taken.
+#[test]
+fn run_images_survives_a_slow_bus() {
+    use ivisnav_model::cases::{self, CaseFamily};
+    use ivisnav_model::core_model::{self, CoreInput};
+    use ivisnav_model::quantize;
+    use ivisnav_sim::axil::Backpressure;
+    let images: Vec<CoreInput> = (0..24)
+        .filter_map(|i| {
+            let family = CaseFamily::from_index((i % 6) as u8)?;
+            let g = cases::generate(cases::case_seed(0x5B05, i), family, 6);
+            quantize::quantize(&g.problem, 6).ok().map(|s| s.input)
+        })
+        .collect();
+    let inv_len = ivisnav_model::fpe::programs().expect("schedule")[0].len();
+    let mut total = ivisnav_model::driver::BatchCounts::default();
+    for (pct, seed) in [(60u8, 1u64), (85, 2), (95, 3)] {
+        let cfg = AxiConfig {
+            seed,
+            backpressure: Backpressure::uniform(pct),
+            ..AxiConfig::default()
+        };
+        let mut m = AxiLiteMaster::open("ivisnav_top", cfg).expect("open top");
+        m.reset(4).expect("reset");
+        let mut est = Estimator::new(m).expect("identify the core");
+        let params = est.params();
+        let runs = est.run_images(&images).expect("run_images");
+        assert_eq!(runs.len(), images.len(), "{pct} %");
+        for (k, (inp, run)) in images.iter().zip(&runs).enumerate() {
+            let want = core_model::run(&params, inp);
+            assert_eq!(run.out, want, "{pct} %, image {k}: RTL and model differ");
+            let lat = core_model::latency(&params, inp, &want, inv_len) as u32;
+            assert_eq!(
+                run.cycles,
+                lat + core_model::START_TO_PULSE,
+                "{pct} %, image {k}"
+            );
+        }
+        let c = est.batch_counts();
+        eprintln!("run_images at {pct} % pauses: {c:?}");
+        assert_eq!(
+            c.hidden + c.in_done + c.repeated,
+            images.len() as u64,
+            "{pct} %: {c:?}"
+        );
+        total.hidden += c.hidden;
+        total.in_done += c.in_done;
+        total.repeated += c.repeated;
+    }
+    // (the path that reads in DONE a run that ended before INPUTS_FREE was
+    // seen is model_device's test: a device that completes at START)
+    assert!(
+        total.hidden > 0 && total.repeated > 0,
+        "a path was not taken: {total:?}"
+    );
+}
+
 /// The next image during the run (docs/registers.md, STATUS INPUTS_FREE):
 /// `Estimator::run_images` writes image k + 1 while run k computes. Every
 /// run equals the bit-true model's (bits and CYCLES), on a mix of the
@@ -265,6 +326,13 @@ fn the_next_image_is_written_during_the_run() {
     let runs = est.run_images(&images).expect("run_images");
     let piped = est.bus().stats().cycles - c0;
     assert_eq!(runs.len(), images.len());
+    // on a bus without pauses every run but the last is read during the next
+    let c = est.batch_counts();
+    assert_eq!(
+        (c.hidden, c.in_done, c.repeated),
+        (images.len() as u64 - 1, 1, 0),
+        "how the runs were read"
+    );
     let mut flagged = 0;
     for (k, (inp, run)) in images.iter().zip(&runs).enumerate() {
         let want = core_model::run(&params, inp);

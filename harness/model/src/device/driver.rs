@@ -144,6 +144,18 @@ pub struct RawRun {
     pub cycles: u32,
 }
 
+/// How [`Estimator::run_images`] read the runs it made (counted over the
+/// estimator's life): the three paths of its documentation.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BatchCounts {
+    /// Runs whose results were read during the next run (the fast path).
+    pub hidden: u64,
+    /// Runs whose results were read in DONE, before the next START.
+    pub in_done: u64,
+    /// Runs made again alone, their results replaced during the reads.
+    pub repeated: u64,
+}
+
 /// A rate estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
@@ -197,6 +209,7 @@ pub struct Estimator<B: RegisterBus> {
     /// while its a-posteriori bound is above it. `f64::INFINITY` takes the
     /// core's first answer as it is.
     pub sigma_tol: f64,
+    batch: BatchCounts,
 }
 
 impl<B: RegisterBus> Estimator<B> {
@@ -241,12 +254,18 @@ impl<B: RegisterBus> Estimator<B> {
             max_polls: 100_000,
             ps_fallback: true,
             sigma_tol: INPUT_SIGMA_TOL,
+            batch: BatchCounts::default(),
         })
     }
 
     /// The core's build parameters, as read back.
     pub fn params(&self) -> CoreParams {
         self.params
+    }
+
+    /// How the runs of [`Self::run_images`] were read so far.
+    pub fn batch_counts(&self) -> BatchCounts {
+        self.batch
     }
 
     /// The bus, for direct register access.
@@ -283,21 +302,38 @@ impl<B: RegisterBus> Estimator<B> {
 
     /// Starts a run and polls STATUS until DONE; reads the results back.
     pub fn start_and_wait(&mut self) -> Result<RawRun, DriverError<B::Error>> {
-        self.bus
-            .write32(regs::CTRL, ctrl::START)
-            .map_err(DriverError::Bus)?;
+        self.start()?;
         self.wait_and_read()
     }
 
     /// Polls STATUS until DONE and reads the results back, for a run that
     /// was started on the bus directly.
     pub fn wait_and_read(&mut self) -> Result<RawRun, DriverError<B::Error>> {
+        let st = self.poll_done()?;
+        self.read_run(st)
+    }
+
+    /// Writes CTRL = START (interrupt off).
+    fn start(&mut self) -> Result<(), DriverError<B::Error>> {
+        self.bus
+            .write32(regs::CTRL, ctrl::START)
+            .map_err(DriverError::Bus)
+    }
+
+    /// Reads STATUS.
+    fn status(&mut self) -> Result<u32, DriverError<B::Error>> {
+        self.bus.read32(regs::STATUS).map_err(DriverError::Bus)
+    }
+
+    /// Polls STATUS until `done(status)` holds, at most
+    /// [`Self::max_polls`] reads; returns the STATUS that ended it.
+    fn poll(&mut self, done: impl Fn(u32) -> bool) -> Result<u32, DriverError<B::Error>> {
         let mut polls = 0;
-        let st = loop {
-            let st = self.bus.read32(regs::STATUS).map_err(DriverError::Bus)?;
+        loop {
+            let st = self.status()?;
             polls += 1;
-            if State::from_status(st) == State::Done {
-                break st;
+            if done(st) {
+                return Ok(st);
             }
             if polls >= self.max_polls {
                 return Err(DriverError::Timeout {
@@ -305,8 +341,17 @@ impl<B: RegisterBus> Estimator<B> {
                     state: State::from_status(st),
                 });
             }
-        };
-        // the results as one RegisterBus::read_many: x, P, CYCLES, PASSES
+        }
+    }
+
+    /// Polls STATUS until DONE.
+    fn poll_done(&mut self) -> Result<u32, DriverError<B::Error>> {
+        self.poll(|st| State::from_status(st) == State::Done)
+    }
+
+    /// The result words of the last run as one [`RegisterBus::read_many`]:
+    /// x, P, CYCLES, PASSES.
+    fn read_results(&mut self) -> Result<Vec<u32>, DriverError<B::Error>> {
         let addrs: Vec<u32> = (0..6)
             .map(regs::x_addr)
             .chain((0..21).map(regs::p_addr))
@@ -319,79 +364,105 @@ impl<B: RegisterBus> Estimator<B> {
                 got: words.len(),
             });
         }
-        let mut x = [0u32; 6];
-        x.copy_from_slice(&words[..6]);
-        let mut p = [0u32; 21];
-        p.copy_from_slice(&words[6..27]);
-        let (cycles, passes) = (words[27], words[28] as usize);
-        let flags = CoreFlags {
-            singular: st & status::SINGULAR != 0,
-            overflow: st & status::OVERFLOW != 0,
-            ill_conditioned: st & status::ILL_COND != 0,
-        };
-        Ok(RawRun {
-            out: CoreOutput {
-                x,
-                p,
-                flags,
-                passes,
-            },
-            cycles,
-        })
+        Ok(words)
     }
 
-    /// Runs register images back to back, in order: image k + 1 is
-    /// written while run k computes, once STATUS says INPUTS_FREE (the
-    /// datapath has read its inputs, docs/registers.md), so a run after the
-    /// first costs its CYCLES plus the DONE poll, the result reads and the
-    /// START write. Run k's results are read before run k + 1 starts, so no
-    /// later DONE can replace them whatever the bus's delays. On a device
-    /// whose run ends before INPUTS_FREE is seen (the [`crate::model_device`]
-    /// completes at START), the write follows DONE.
+    /// Reads the results of the run whose DONE STATUS is `st`.
+    fn read_run(&mut self, st: u32) -> Result<RawRun, DriverError<B::Error>> {
+        let words = self.read_results()?;
+        Ok(raw_run(st, &words))
+    }
+
+    /// Runs register images back to back, in order, and returns their runs
+    /// (bit for bit what [`Self::run_image`] gives one at a time). The bus
+    /// traffic is hidden behind the runs (docs/registers.md, "Runs back to
+    /// back"):
+    /// 1. After START k, run k's predecessor's results are read (they stay
+    ///    until run k's DONE), then STATUS: while it still reads COMPUTE,
+    ///    every read came before that DONE, so they are run k - 1's.
+    /// 2. STATUS is polled until INPUTS_FREE and image k + 1 is written (its
+    ///    writes are stored for the next run).
+    /// 3. STATUS is polled until DONE (its flags are run k's; SEND_DATA
+    ///    when run k ended during the writes, which keeps them too), and
+    ///    START k + 1 is written at once.
+    ///
+    /// So a run after the first costs its CYCLES, the DONE poll and the
+    /// START write. Two cases leave the hidden path, and neither loses a
+    /// run:
+    /// - run k ends before INPUTS_FREE is seen (a slow bus, or a device
+    ///   that completes at START, such as [`crate::model_device`]): its
+    ///   results are read in DONE before image k + 1 is written;
+    /// - run k ends during step 1's reads (a slow bus): its DONE replaced
+    ///   run k - 1's results, so run k's are read, image k - 1 is run again
+    ///   alone, and the batch goes on from image k + 1 with the results
+    ///   read before each START.
     pub fn run_images(
         &mut self,
         images: &[CoreInput],
     ) -> Result<Vec<RawRun>, DriverError<B::Error>> {
         let mut runs = Vec::with_capacity(images.len());
-        let Some(first) = images.first() else {
-            return Ok(runs);
-        };
-        self.write_image(first)?;
-        self.bus
-            .write32(regs::CTRL, ctrl::START)
-            .map_err(DriverError::Bus)?;
-        for k in 0..images.len() {
-            let next = images.get(k + 1);
-            if let Some(next) = next {
-                self.wait_inputs_free()?;
+        let mut hide = true;
+        let mut k = 0;
+        'chain: while k < images.len() {
+            self.write_image(&images[k])?;
+            self.start()?;
+            // the DONE STATUS of run k - 1, whose results are still unread
+            let mut unread: Option<u32> = None;
+            loop {
+                // run k has been started
+                if let Some(st_prev) = unread.take() {
+                    let words = self.read_results()?;
+                    let st = self.status()?;
+                    if State::from_status(st) != State::Done {
+                        runs.push(raw_run(st_prev, &words));
+                        self.batch.hidden += 1;
+                    } else {
+                        // run k ended during the reads
+                        hide = false;
+                        self.batch.repeated += 1;
+                        self.batch.in_done += 1;
+                        let run_k = self.read_run(st)?;
+                        runs.push(self.run_image(&images[k - 1])?);
+                        runs.push(run_k);
+                        k += 1;
+                        continue 'chain;
+                    }
+                }
+                let Some(next) = images.get(k + 1) else {
+                    runs.push(self.wait_and_read()?);
+                    self.batch.in_done += 1;
+                    return Ok(runs);
+                };
+                let st = self.poll(|st| {
+                    st & status::INPUTS_FREE != 0 || State::from_status(st) == State::Done
+                })?;
+                if State::from_status(st) == State::Done {
+                    // run k ended before INPUTS_FREE was seen
+                    runs.push(self.read_run(st)?);
+                    self.batch.in_done += 1;
+                    self.write_image(next)?;
+                    self.start()?;
+                    k += 1;
+                    continue;
+                }
                 self.write_image(next)?;
-            }
-            runs.push(self.wait_and_read()?);
-            if next.is_some() {
-                self.bus
-                    .write32(regs::CTRL, ctrl::START)
-                    .map_err(DriverError::Bus)?;
+                // DONE, or SEND_DATA when run k ended during the writes (the
+                // later ones took DONE to SEND_DATA): either way its results
+                // and flags stay until the next START
+                let st = self
+                    .poll(|st| matches!(State::from_status(st), State::Done | State::SendData))?;
+                if hide {
+                    self.start()?;
+                    unread = Some(st);
+                } else {
+                    runs.push(self.read_run(st)?);
+                    self.batch.in_done += 1;
+                    self.start()?;
+                }
+                k += 1;
             }
         }
         Ok(runs)
-    }
-
-    /// Polls STATUS until INPUTS_FREE or DONE (at most `max_polls` reads).
-    fn wait_inputs_free(&mut self) -> Result<(), DriverError<B::Error>> {
-        let mut polls = 0;
-        loop {
-            let st = self.bus.read32(regs::STATUS).map_err(DriverError::Bus)?;
-            polls += 1;
-            if st & status::INPUTS_FREE != 0 || State::from_status(st) == State::Done {
-                return Ok(());
-            }
-            if polls >= self.max_polls {
-                return Err(DriverError::Timeout {
-                    polls,
-                    state: State::from_status(st),
-                });
-            }
-        }
     }
 
     /// Runs one register image (write, start, wait, read).
@@ -595,6 +666,29 @@ impl<B: RegisterBus> Estimator<B> {
     ) -> Result<Estimate, DriverError<B::Error>> {
         let p = m.to_problem(f0)?;
         self.estimate_problem(&p)
+    }
+}
+
+/// A run from its DONE STATUS `st` (the flags) and its result words
+/// (x, P, CYCLES, PASSES, in the order `read_results` reads them).
+fn raw_run(st: u32, words: &[u32]) -> RawRun {
+    let mut x = [0u32; 6];
+    x.copy_from_slice(&words[..6]);
+    let mut p = [0u32; 21];
+    p.copy_from_slice(&words[6..27]);
+    let flags = CoreFlags {
+        singular: st & status::SINGULAR != 0,
+        overflow: st & status::OVERFLOW != 0,
+        ill_conditioned: st & status::ILL_COND != 0,
+    };
+    RawRun {
+        out: CoreOutput {
+            x,
+            p,
+            flags,
+            passes: words[28] as usize,
+        },
+        cycles: words[27],
     }
 }
 

@@ -201,4 +201,36 @@ mod tests {
             Err(DriverError::Singular { .. })
         ));
     }
+
+    /// A device that completes at START never shows INPUTS_FREE: the
+    /// batch takes the path that reads each run's results in DONE before
+    /// the next image is written, and every run is the one-at-a-time run
+    /// of its image, in order.
+    #[test]
+    fn run_images_on_a_device_that_completes_at_start() {
+        use crate::cases::{self, CaseFamily};
+        let images: Vec<CoreInput> = (0..24)
+            .filter_map(|i| {
+                let family = CaseFamily::from_index((i % 6) as u8)?;
+                let g = cases::generate(cases::case_seed(0x5EED, i), family, 6);
+                crate::quantize::quantize(&g.problem, 6)
+                    .ok()
+                    .map(|s| s.input)
+            })
+            .collect();
+        assert!(images.len() > 12, "too few images: {}", images.len());
+        let mut e = Estimator::new(ModelDevice::new(CoreParams::default())).expect("driver");
+        let runs = e.run_images(&images).expect("run_images");
+        assert_eq!(runs.len(), images.len());
+        let mut single = Estimator::new(ModelDevice::new(CoreParams::default())).expect("driver");
+        for (k, img) in images.iter().enumerate() {
+            assert_eq!(runs[k], single.run_image(img).expect("run"), "image {k}");
+        }
+        let c = e.batch_counts();
+        assert_eq!(
+            (c.hidden, c.in_done, c.repeated),
+            (0, images.len() as u64, 0)
+        );
+        assert!(e.run_images(&[]).expect("no images").is_empty());
+    }
 }
