@@ -11,7 +11,10 @@
 # campaign), time-boxed by --time-limit so the job ends cleanly (checkpoint
 # written, summary printed) before the runner's limit. Each shard uploads
 # its failures/ (CSV + TXT + FST per failing case), cases.csv and checkpoint
-# as an artifact; the job fails (exit 3) when a case failed.
+# as an artifact; the job fails (exit 3) when a case failed. The shards run
+# their cases back to back (the default: batches through the driver's
+# run_images, as a processor runs problems) on the profile-guided builds
+# (`--pgo on`: about a minute per top to build, then faster for 5 hours).
 #
 # Replaying a failure from the artifact of shard K:
 #   ivisnav solve --input failures/case-<i>.csv           # same RTL path, same bits
@@ -88,7 +91,8 @@ jobs:
         run: |
           ./target/release/ivisnav fuzz \
             --cases "$CASES" --seed "$SEED" --shard ${{ matrix.shard }}/8 \
-            --top "$TOP" --jobs "$(nproc)" --out fuzz-out --time-limit 18000
+            --top "$TOP" --jobs "$(nproc)" --out fuzz-out --time-limit 18000 \
+            --pgo on
       - name: Upload failures, records and checkpoint
         if: always()
         uses: actions/upload-artifact@v4

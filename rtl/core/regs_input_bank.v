@@ -25,22 +25,25 @@ module regs_input_bank #(
     // ==================================================================
     // Register logic
     // ==================================================================
-    genvar gi, gb;
-    generate
-        for (gi = 0; gi < NWORDS; gi = gi + 1) begin : g_in
-            localparam integer SLOT = BASE + gi;             // read slot
-            reg  [31:0] r;
-            wire        we = i_we && (i_slot == SLOT[SLOT_BITS-1:0]);
-            for (gb = 0; gb < 4; gb = gb + 1) begin : g_lane
-                always @(posedge i_clk)
-                    if (i_clr)
-                        r[gb*8 +: 8] <= 8'd0;
-                    else if (we && i_strb[gb])
-                        r[gb*8 +: 8] <= i_data[gb*8 +: 8];
-            end
-            assign o_words[gi*32 +: 32] = r;
-        end
-    endgenerate
+    // One process over every word: the hardware is the same byte-enabled
+    // registers (word k's lane b loads when i_we, i_slot = BASE + k and
+    // i_strb[b]), but a simulator evaluates one test per cycle instead of
+    // one process per byte lane (4 NWORDS of them; docs/architecture.md,
+    // "Simulation speed").
+    reg [NWORDS*32-1:0] r_words;                         // word k at [k*32 +: 32]
+    integer k, b;
+
+    always @(posedge i_clk)
+        if (i_clr)
+            r_words <= {(NWORDS*32){1'b0}};
+        else if (i_we)
+            for (k = 0; k < NWORDS; k = k + 1)
+                if ({{(32-SLOT_BITS){1'b0}}, i_slot} == BASE + k)
+                    for (b = 0; b < 4; b = b + 1)
+                        if (i_strb[b])
+                            r_words[k*32 + b*8 +: 8] <= i_data[b*8 +: 8];
+
+    assign o_words = r_words;
 endmodule
 
 `default_nettype wire

@@ -6,7 +6,8 @@
 //!    protocol monitor, driven by the ARM-side driver: the register writes,
 //!    START, the STATUS polls, the 27 result reads, CYCLES and PASSES, on
 //!    the register images of the first bench-top samples;
-//!    1b. the same images back to back (`Estimator::run_images`);
+//!    1b. the same images back to back (`Estimator::run_images`), and 1c.
+//!    so on the profile-guided build (`ModelOptions::pgo`);
 //! 2. the same number of clock cycles of the same top with an idle bus, i.e.
 //!    Verilator's evaluation alone, and its share of (1);
 //! 3. the datapath-only top `ivisnav_core` driven on its wide ports (no
@@ -84,8 +85,13 @@ fn images(k: usize) -> Vec<CoreInput> {
 }
 
 fn open_top() -> Estimator<AxiLiteMaster> {
+    open_top_with(false)
+}
+
+fn open_top_with(pgo: bool) -> Estimator<AxiLiteMaster> {
     let opts = ModelOptions {
         clock: "S_AXI_ACLK".into(),
+        pgo,
         ..ModelOptions::default()
     };
     let model = Model::with_options("ivisnav_top", &opts).expect("ivisnav_top");
@@ -148,6 +154,28 @@ fn main() {
         b2b_cycles as f64 / n,
         b2b_core as f64 / n
     );
+
+    // 1c. back to back on the profile-guided build (ModelOptions::pgo;
+    // IVISNAV_BENCH_PGO=0 skips it)
+    let mut pgo_rate = f64::NAN;
+    if std::env::var("IVISNAV_BENCH_PGO").as_deref() != Ok("0") {
+        let mut est = open_top_with(true);
+        est.run_images(&imgs[..imgs.len().min(5)])
+            .expect("warm-up runs");
+        let t = Instant::now();
+        let runs_pgo = est.run_images(&imgs).expect("run_images");
+        let pgo = t.elapsed().as_secs_f64();
+        assert_eq!(
+            runs_pgo, runs,
+            "the PGO build's runs differ from the plain build's"
+        );
+        pgo_rate = n / pgo;
+        println!(
+            "full top, back to back, PGO build:       {:>9.1} solves/s ({:.3} ms/solve)",
+            n / pgo,
+            1e3 * pgo / n
+        );
+    }
 
     // 2. Verilator's evaluation of the same number of cycles, bus idle
     let mut idle = open_top();
@@ -214,4 +242,15 @@ fn main() {
         100.0 * nd / full
     );
     println!("target: 20000 solves/s per core");
+    // one line for ci/speed-table.sh
+    println!(
+        "speed: full={:.1} b2b={:.1} pgo={:.1} b2b_cycles={:.1} eval_ns={:.0} datapath={:.1} dp_cycles={:.1}",
+        n / full,
+        n / b2b,
+        pgo_rate,
+        b2b_cycles as f64 / n,
+        1e9 * eval / bus_cycles as f64,
+        n / dp,
+        dp_cycles as f64 / n
+    );
 }

@@ -201,6 +201,38 @@ fn same_seed_and_shard_give_the_same_cases_whatever_the_jobs() {
     assert_ne!(seeds(a.path()), seeds(c.path()));
 }
 
+/// By default the cases run back to back, in batches through
+/// `Estimator::run_images` (no reset between them, each image written
+/// during the run before, each run's results read during the next), on
+/// both tops (N = 6 and 8): every case line, digest and CYCLES included, is
+/// the one `--reset-each` (a reset and a lone run per case) records, with
+/// one job or two.
+#[test]
+fn back_to_back_batches_give_the_same_cases() {
+    let a = tempfile::tempdir().expect("tmp");
+    let b = tempfile::tempdir().expect("tmp");
+    let c = tempfile::tempdir().expect("tmp");
+    let args = ["--cases", "70", "--seed", "8", "--pgo", "off"];
+    let ra = run(&[&args[..], &["--reset-each"]].concat(), a.path());
+    let rb = run(&args, b.path());
+    let rc = run(
+        &[&args[..], &["--back-to-back", "--jobs", "2"]].concat(),
+        c.path(),
+    );
+    for r in [&ra, &rb, &rc] {
+        assert!(r.status.success(), "{}", text(&r.stderr));
+    }
+    let lines = case_lines(a.path());
+    assert_eq!(lines.len(), 70);
+    assert!(
+        lines.iter().any(|l| l.contains("ivisnav_top_n8"))
+            && lines.iter().any(|l| l.contains("ivisnav_top,")),
+        "both tops"
+    );
+    assert_eq!(case_lines(b.path()), lines);
+    assert_eq!(case_lines(c.path()), lines);
+}
+
 #[test]
 fn shards_are_disjoint_and_cover_the_campaign() {
     let full = tempfile::tempdir().expect("tmp");
@@ -569,6 +601,8 @@ fn help_documents_the_options_and_hides_the_self_test() {
         "--resume",
         "--time-limit",
         "--stop-after",
+        "--reset-each",
+        "--pgo",
     ] {
         assert!(h.contains(opt), "{opt} missing from\n{h}");
     }

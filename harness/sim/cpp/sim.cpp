@@ -113,6 +113,21 @@ void SimModel::write_coverage(rust::Str path) {
     if (api->write_coverage(inst, std::string(path).c_str()) != 0) raise();
 }
 
+void dump_profile(rust::Str lib) {
+    const std::string path(lib);
+    // the library is already open (RTLD_NOLOAD opens nothing new); the
+    // close balances this open's reference only
+    void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD);
+    if (!h) throw std::runtime_error(path + " is not loaded");
+    auto fn = reinterpret_cast<void (*)()>(dlsym(h, "ivisnav_profile_dump"));
+    if (!fn) {
+        dlclose(h);
+        throw std::runtime_error(path + " was not built for profile generation");
+    }
+    fn();
+    dlclose(h);
+}
+
 std::unique_ptr<SimModel> new_model(rust::Str lib, rust::Str name, int32_t rand_reset,
                                     uint32_t seed) {
     const ivm_api* api = open_api(std::string(lib));

@@ -56,6 +56,10 @@ class SimModel {
 
 // Opens the shared object at `lib` (once per process) and creates an
 // instance of the top `name` in it.
+// Writes the profile counters of the loaded library `lib`, built for
+// profile generation (its pgo_dump.cpp export), to its .gcda files.
+void dump_profile(rust::Str lib);
+
 std::unique_ptr<SimModel> new_model(rust::Str lib, rust::Str name, int32_t rand_reset,
                                     uint32_t seed);
 

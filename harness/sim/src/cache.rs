@@ -39,6 +39,17 @@ use crate::SimError;
 
 const SHIM: &str = include_str!("../cpp/model_shim.cpp");
 const ABI_H: &str = include_str!("../cpp/model_abi.h");
+const PGO_DUMP: &str = include_str!("../cpp/pgo_dump.cpp");
+
+/// The link flags of every model: a shared object that binds its own
+/// references to itself.
+const LD_SHARED: &str = "-shared -Wl,-Bsymbolic";
+
+/// Profile-guided optimization ([`ensure_pgo`]): the flags of the
+/// instrumented build (every C++ optimization variable gets them, and the
+/// link takes libgcov) and of the optimized one.
+const PGO_GENERATE: &str = "-fprofile-generate -fprofile-update=single";
+const PGO_USE: &str = "-fprofile-use -fprofile-correction -Wno-missing-profile";
 
 /// Verilator's own optimization and X policy, for every top (a top's
 /// flags come after these and override them).
@@ -304,7 +315,7 @@ fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
         return Ok(lib);
     }
     let t0 = Instant::now();
-    let lib = build(top, traced, &root, &dir, config)?;
+    let lib = build(top, traced, &root, &dir, config, Phase::Plain)?;
     eprintln!(
         "ivisnav-sim: built {}{} in {:.1} s ({})",
         top.name,
@@ -312,6 +323,125 @@ fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
         t0.elapsed().as_secs_f64(),
         lib.display()
     );
+    Ok(lib)
+}
+
+/// The key's configuration part and the folder of `top`'s PGO variant.
+fn pgo_variant(top: &Top, workload: &str, release: &Release) -> (Fnv, PathBuf) {
+    let mut config = config_hash(top, false, release);
+    config
+        .bytes(b"pgo")
+        .bytes(PGO_GENERATE.as_bytes())
+        .bytes(PGO_USE.as_bytes())
+        .bytes(PGO_DUMP.as_bytes())
+        .bytes(workload.as_bytes());
+    let variant = format!("{}+pgo", top.name);
+    let dir = if release.number == crate::release::MIN_VERSION {
+        cache_root().join(variant)
+    } else {
+        cache_root()
+            .join(format!("verilator-{}", release.tag()))
+            .join(variant)
+    };
+    (config, dir)
+}
+
+/// Whether the cache holds a fresh profile-guided build of `top` (trained
+/// on [`crate::pgo::WORKLOAD`]), so that asking for it builds nothing.
+pub fn pgo_is_fresh(top: &Top) -> bool {
+    let Ok(release) = Release::get() else {
+        return false;
+    };
+    let (config, dir) = pgo_variant(top, crate::pgo::WORKLOAD, release);
+    fresh(&dir, config, &repo_root()).is_some()
+}
+
+/// The profile-guided build of `top` (untraced), built if it is missing or
+/// stale: the variant `<name>+pgo`, in three steps under its lock:
+/// 1. an instrumented build (`-fprofile-generate` on every C++
+///    optimization variable, and `pgo_dump.cpp`), installed as
+///    `lib<name>-gen.so`;
+/// 2. `train(that library)`, which runs a workload on it in this process
+///    and writes its profiles into `obj/` ([`crate::dump_profile`]);
+/// 3. the optimized build from those profiles (`-fprofile-use`), installed
+///    and stamped like a plain build.
+///
+/// `workload` names the training (part of the key: a changed workload
+/// retrains). The same C++ is compiled in both builds, so a model's bits
+/// cannot depend on the profile; only its speed does.
+pub fn ensure_pgo(
+    top: &Top,
+    workload: &str,
+    train: &dyn Fn(&Path) -> Result<(), SimError>,
+) -> Result<PathBuf, SimError> {
+    type Slot = Arc<Mutex<Option<PathBuf>>>;
+    static MEMO: OnceLock<Mutex<HashMap<String, Slot>>> = OnceLock::new();
+    let slot = {
+        let mut memo = MEMO
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        memo.entry(top.name.to_string()).or_default().clone()
+    };
+    let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(lib) = slot.as_ref() {
+        return Ok(lib.clone());
+    }
+    let release = Release::get().map_err(|m| build_err(top.name, m))?;
+    let root = repo_root();
+    let (config, dir) = pgo_variant(top, workload, release);
+    if let Some(lib) = fresh(&dir, config, &root) {
+        *slot = Some(lib.clone());
+        return Ok(lib);
+    }
+    fs::create_dir_all(&dir)
+        .map_err(|e| build_err(top.name, format!("cannot create {}: {e}", dir.display())))?;
+    let lock = fs::File::create(dir.join("lock")).map_err(|e| {
+        build_err(
+            top.name,
+            format!("cannot create the lock in {}: {e}", dir.display()),
+        )
+    })?;
+    lock.lock()
+        .map_err(|e| build_err(top.name, format!("cannot lock {}: {e}", dir.display())))?;
+    if let Some(lib) = fresh(&dir, config, &root) {
+        *slot = Some(lib.clone());
+        return Ok(lib);
+    }
+    let t0 = Instant::now();
+    // no profile of an earlier build may reach this one
+    let obj = dir.join("obj");
+    for e in fs::read_dir(&obj).into_iter().flatten().flatten() {
+        if e.path().extension().is_some_and(|x| x == "gcda") {
+            let _ = fs::remove_file(e.path());
+        }
+    }
+    let gen = build(top, false, &root, &dir, config, Phase::Generate)?;
+    let t1 = Instant::now();
+    train(&gen).map_err(|e| build_err(top.name, format!("profile training failed: {e}")))?;
+    let t2 = Instant::now();
+    let profiles = fs::read_dir(&obj)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "gcda"))
+        .count();
+    if profiles == 0 {
+        return Err(build_err(
+            top.name,
+            format!("the training wrote no profile into {}", obj.display()),
+        ));
+    }
+    let lib = build(top, false, &root, &dir, config, Phase::Use)?;
+    eprintln!(
+        "ivisnav-sim: built {} with profile-guided optimization in {:.1} s (instrumented build {:.1} s, training {:.1} s on {workload}, {profiles} profiles; {})",
+        top.name,
+        t0.elapsed().as_secs_f64(),
+        (t1 - t0).as_secs_f64(),
+        (t2 - t1).as_secs_f64(),
+        lib.display()
+    );
+    *slot = Some(lib.clone());
     Ok(lib)
 }
 
@@ -347,12 +477,53 @@ fn run(top: &Top, what: &str, cmd: &mut Command, log: &Path) -> Result<(), SimEr
     ))
 }
 
+/// Which build of a variant: the plain one, or one of the two of a
+/// profile-guided build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Plain,
+    /// Instrumented (`-fprofile-generate`), with `pgo_dump.cpp`; installed
+    /// as `lib<name>-gen.so` and not stamped.
+    Generate,
+    /// Optimized from the profiles the training wrote into `obj/`.
+    Use,
+}
+
+/// The make variables of `phase`: the plain ones, with the phase's flags
+/// appended to every C++ optimization variable (and libgcov linked for
+/// the instrumented build).
+fn phase_make_vars(vars: Vec<String>, phase: Phase) -> Vec<String> {
+    let flags = match phase {
+        Phase::Plain => return vars,
+        Phase::Generate => PGO_GENERATE,
+        Phase::Use => PGO_USE,
+    };
+    let mut out: Vec<String> = vars
+        .into_iter()
+        .map(|v| {
+            if ["OPT_FAST=", "OPT_GLOBAL=", "OPT_SLOW="]
+                .iter()
+                .any(|p| v.starts_with(p))
+            {
+                format!("{v} {flags}")
+            } else {
+                v
+            }
+        })
+        .collect();
+    if phase == Phase::Generate {
+        out.push(format!("VM_USER_LDLIBS={LD_SHARED} -fprofile-generate"));
+    }
+    out
+}
+
 fn build(
     top: &Top,
     traced: bool,
     root: &Path,
     dir: &Path,
     config: Fnv,
+    phase: Phase,
 ) -> Result<PathBuf, SimError> {
     let io = |what: &str, p: &Path, e: std::io::Error| {
         build_err(top.name, format!("cannot {what} {}: {e}", p.display()))
@@ -365,6 +536,10 @@ fn build(
     write_if_changed(&shim, SHIM).map_err(|e| io("write", &shim, e))?;
     let abi = dir.join("model_abi.h");
     write_if_changed(&abi, ABI_H).map_err(|e| io("write", &abi, e))?;
+    let dump = dir.join("pgo_dump.cpp");
+    if phase == Phase::Generate {
+        write_if_changed(&dump, PGO_DUMP).map_err(|e| io("write", &dump, e))?;
+    }
     let prefix = format!("V{}", top.name);
     let so = format!("lib{}.so", top.name);
 
@@ -388,7 +563,7 @@ fn build(
         // every symbol hidden but the shim's one export; each model keeps
         // its own runtime (-Bsymbolic binds its references to itself)
         .args(["-CFLAGS", "-fPIC -fvisibility=hidden"])
-        .args(["-LDFLAGS", "-shared -Wl,-Bsymbolic"]);
+        .args(["-LDFLAGS", LD_SHARED]);
     if traced {
         cmd.arg("--trace-fst");
     }
@@ -402,6 +577,9 @@ fn build(
         .args(extra_verilator_flags())
         .arg(top.file)
         .arg(&shim);
+    if phase == Phase::Generate {
+        cmd.arg(&dump);
+    }
     run(top, "verilator", &mut cmd, &log)?;
     restore_times(&obj, &before);
 
@@ -433,7 +611,7 @@ fn build(
     // optimization, the release's overrides, IVISNAV_CXX_OPT), every object
     // is removed first, so that all of them are compiled with the new ones
     let release = Release::get().map_err(|m| build_err(top.name, m))?;
-    let make_vars = make_vars(top, release);
+    let make_vars = phase_make_vars(make_vars(top, release), phase);
     let vars_file = obj.join("make_vars");
     let vars_text = make_vars.join("\n");
     if fs::read_to_string(&vars_file).ok().as_deref() != Some(vars_text.as_str()) {
@@ -469,12 +647,19 @@ fn build(
     let deps = parse_deps(&deps_text, root);
     let key = key(config, root, &deps)
         .ok_or_else(|| build_err(top.name, "a file of the build vanished during it"))?;
-    let name = format!("lib{}-{key}.so", top.name);
+    let name = if phase == Phase::Generate {
+        format!("lib{}-gen.so", top.name)
+    } else {
+        format!("lib{}-{key}.so", top.name)
+    };
     let built = obj.join(&so);
     let tmp = dir.join(format!("{name}.tmp"));
     fs::copy(&built, &tmp).map_err(|e| io("copy", &built, e))?;
     let lib = dir.join(&name);
     fs::rename(&tmp, &lib).map_err(|e| io("install", &lib, e))?;
+    if phase == Phase::Generate {
+        return Ok(lib);
+    }
     if let Ok(entries) = fs::read_dir(dir) {
         for e in entries.flatten() {
             let n = e.file_name().to_string_lossy().into_owned();

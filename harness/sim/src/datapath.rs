@@ -45,7 +45,12 @@ impl Datapath {
             waves,
             ..ModelOptions::default()
         };
-        let m = Model::with_options(top, &opts)?;
+        Datapath::from_model(Model::with_options(top, &opts)?, n)
+    }
+
+    /// A reset instance on the model `m` of a datapath top (built for `n`
+    /// rows, clocked on `i_clk`).
+    pub fn from_model(m: Model, n: usize) -> Result<Datapath, SimError> {
         let p = |name: &str| m.port(name);
         let mut d = Datapath {
             start: m.input("i_start")?,

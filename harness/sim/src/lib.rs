@@ -31,6 +31,7 @@ pub mod axil;
 pub mod cache;
 pub mod datapath;
 pub mod fpcheck;
+pub mod pgo;
 pub mod release;
 pub mod tops;
 
@@ -40,6 +41,8 @@ mod ffi {
         include!("ivisnav-sim/cpp/sim.h");
 
         type SimModel;
+
+        fn dump_profile(lib: &str) -> Result<()>;
 
         fn new_model(
             lib: &str,
@@ -124,6 +127,9 @@ pub struct ModelOptions {
     pub seed: u32,
     /// Name of the clock port driven by [`Model::tick`].
     pub clock: String,
+    /// The profile-guided build of the top ([`pgo`]; untraced models of the
+    /// tops that have a training workload only, others ignore it).
+    pub pgo: bool,
 }
 
 impl Default for ModelOptions {
@@ -133,6 +139,7 @@ impl Default for ModelOptions {
             rand_reset: RandReset::Zeros,
             seed: 1,
             clock: "clk".to_string(),
+            pgo: false,
         }
     }
 }
@@ -161,6 +168,7 @@ pub struct Model {
     inner: cxx::UniquePtr<ffi::SimModel>,
     clk: Port,
     top: String,
+    lib: PathBuf,
 }
 
 static WAVE_COUNTER: AtomicUsize = AtomicUsize::new(0);
@@ -211,7 +219,16 @@ impl Model {
     pub fn with_options(top: &str, opts: &ModelOptions) -> Result<Model, SimError> {
         let spec = tops::Top::find(top)
             .ok_or_else(|| SimError::UnknownTop(top.to_string(), Model::tops().join(", ")))?;
-        let lib = cache::ensure(spec, opts.waves.is_some())?;
+        let lib = if opts.pgo && opts.waves.is_none() && pgo::has_workload(spec) {
+            cache::ensure_pgo(spec, pgo::WORKLOAD, &|lib| pgo::train(spec, lib))?
+        } else {
+            cache::ensure(spec, opts.waves.is_some())?
+        };
+        Model::open_lib(&lib, top, opts)
+    }
+
+    /// An instance of `top` from the shared object `lib` (a build of it).
+    pub(crate) fn open_lib(lib: &Path, top: &str, opts: &ModelOptions) -> Result<Model, SimError> {
         let rr = match opts.rand_reset {
             RandReset::Zeros => 0,
             RandReset::Ones => 1,
@@ -233,6 +250,7 @@ impl Model {
             inner,
             clk: placeholder,
             top: top.to_string(),
+            lib: lib.to_path_buf(),
         };
         m.clk = m.input(&opts.clock)?;
         // the clock starts low, so that the first tick is a rising edge: a
@@ -251,6 +269,12 @@ impl Model {
                 })?;
         }
         Ok(m)
+    }
+
+    /// The shared object this model was created from (a plain, traced or
+    /// profile-guided build: its folder in the cache says which).
+    pub fn library(&self) -> &Path {
+        &self.lib
     }
 
     /// The top's name.

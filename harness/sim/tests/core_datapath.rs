@@ -126,3 +126,53 @@ fn random_problems_match_model_n6_and_n8() {
         );
     }
 }
+
+/// The profile-guided build (`ModelOptions::pgo`: instrumented build,
+/// training run, optimized build; harness/sim/src/pgo.rs) is the same
+/// design: on images of every case family, bits and CYCLES equal the
+/// bit-true model's and the plain build's.
+#[test]
+fn pgo_build_matches_model() {
+    use ivisnav_model::cases::{self, CaseFamily};
+    use ivisnav_sim::datapath::Datapath;
+    use ivisnav_sim::{Model, ModelOptions};
+    let params = CoreParams::default();
+    let opts = ModelOptions {
+        clock: "i_clk".into(),
+        pgo: true,
+        ..ModelOptions::default()
+    };
+    let model = Model::with_options("ivisnav_core", &opts).expect("PGO build of ivisnav_core");
+    let folder = model.library().parent().and_then(|d| d.file_name());
+    assert_eq!(
+        folder.map(|f| f.to_string_lossy().into_owned()).as_deref(),
+        Some("ivisnav_core+pgo"),
+        "not the PGO build: {}",
+        model.library().display()
+    );
+    let mut pgo = Datapath::from_model(model, 6).expect("datapath");
+    let mut plain = Datapath::new("ivisnav_core", 6, None).expect("plain build");
+    let mut runs = 0;
+    for i in 0..120u64 {
+        let family = CaseFamily::from_index((i % 6) as u8).expect("family");
+        let g = cases::generate(cases::case_seed(0x1760, i), family, 6);
+        let Ok(s) = quantize::quantize(&g.problem, 6) else {
+            continue;
+        };
+        let (out, cycles) = pgo.run(&s.input).expect("PGO run");
+        let want = core_model::run(&params, &s.input);
+        assert_eq!(out, want, "case {i}: PGO build and model differ");
+        assert_eq!(
+            cycles,
+            core_model::latency(&params, &s.input, &want, inv_len()),
+            "case {i}: latency"
+        );
+        assert_eq!(
+            (out, cycles),
+            plain.run(&s.input).expect("plain run"),
+            "case {i}: PGO and plain builds differ"
+        );
+        runs += 1;
+    }
+    assert!(runs > 100, "only {runs} cases quantized");
+}

@@ -244,12 +244,27 @@ pub(super) enum Dut {
     Datapath(Box<Datapath>),
 }
 
-pub(super) fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Result<RtlCore, String> {
+/// Opens the top of `kind` for N = `n` (`pgo`: its profile-guided build,
+/// unless waves are asked for).
+pub(super) fn open_rtl(
+    kind: TopKind,
+    n: usize,
+    waves: Option<PathBuf>,
+    pgo: bool,
+) -> Result<RtlCore, String> {
     let top = kind.top(n);
     if kind == TopKind::Datapath {
         let dp = {
             let _guard = MODEL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
-            Datapath::new(top, n, waves).map_err(|e| format!("cannot open RTL top {top}: {e}"))?
+            let opts = ModelOptions {
+                waves,
+                clock: "i_clk".to_string(),
+                pgo,
+                ..ModelOptions::default()
+            };
+            Model::with_options(top, &opts)
+                .and_then(|m| Datapath::from_model(m, n))
+                .map_err(|e| format!("cannot open RTL top {top}: {e}"))?
         };
         return Ok(RtlCore {
             dut: Dut::Datapath(Box::new(dp)),
@@ -263,6 +278,7 @@ pub(super) fn open_rtl(kind: TopKind, n: usize, waves: Option<PathBuf>) -> Resul
     let opts = ModelOptions {
         waves,
         clock: "S_AXI_ACLK".to_string(),
+        pgo,
         ..ModelOptions::default()
     };
     let model = {
@@ -358,17 +374,23 @@ pub(super) struct Evidence {
     pub(super) want: Option<CoreOutput>,
 }
 
-/// Runs one case on `core` (the build of `spec`).
-pub(super) fn run_case(
-    core: &mut RtlCore,
-    spec: &CaseSpec,
-    progs: Programs,
-    inject: Option<u64>,
-) -> Result<(CaseRecord, Option<Evidence>), String> {
+/// A case ready to run: its problem, the model's answer, and its record
+/// so far.
+pub(super) struct Planned {
+    prep: Prepared,
+    record: CaseRecord,
+    /// The register image and the model's output (None: the problem does
+    /// not quantize, and the case ends without a run).
+    run: Option<(Scaled, CoreOutput)>,
+}
+
+/// Prepares case `spec` for `core`: its problem and the model's answer
+/// (with `inject`'s corruption of the expected bits).
+fn plan(core: &RtlCore, spec: &CaseSpec, inject: Option<u64>) -> Result<Planned, String> {
     let prep = prepare(spec)?;
     let mut sample = prep.sample.clone();
     sample.outcome = Some(Outcome::NotRun.name().to_string());
-    let mut record = CaseRecord {
+    let record = CaseRecord {
         spec: spec.clone(),
         rows: prep.rows,
         verdict: Ok(Outcome::NotRun),
@@ -380,15 +402,103 @@ pub(super) fn run_case(
         },
         sample,
     };
-    let Some(s) = prep.scaled.clone() else {
-        return Ok((record, None));
+    let run = prep.scaled.clone().map(|s| {
+        let mut want = core_model::run(&core.params, &s.input);
+        if inject == Some(spec.index) {
+            want.x[0] ^= 1;
+        }
+        (s, want)
+    });
+    Ok(Planned { prep, record, run })
+}
+
+/// Runs one case on `core` (the build of `spec`).
+pub(super) fn run_case(
+    core: &mut RtlCore,
+    spec: &CaseSpec,
+    progs: Programs,
+    inject: Option<u64>,
+) -> Result<(CaseRecord, Option<Evidence>), String> {
+    let planned = plan(core, spec, inject)?;
+    let rtl = planned.run.as_ref().map(|(s, _)| run_rtl(core, s));
+    Ok(finish(core, planned, rtl, progs))
+}
+
+/// Runs cases back to back on a full top, as the driver runs problems
+/// (`Estimator::run_images`: no reset between them, each image written
+/// while the run before it computes, each run's results read during the
+/// next). When the batch fails on the bus or in the model, its cases are
+/// run again one at a time, each after a reset, so that the failure is
+/// pinned to its case (and the others are checked alone). On the datapath
+/// top the cases simply run in turn.
+pub(super) fn run_batch(
+    core: &mut RtlCore,
+    specs: &[CaseSpec],
+    progs: Programs,
+    inject: Option<u64>,
+) -> Result<Vec<(CaseRecord, Option<Evidence>)>, String> {
+    let plans: Vec<Planned> = specs
+        .iter()
+        .map(|s| plan(core, s, inject))
+        .collect::<Result<_, _>>()?;
+    let images: Vec<CoreInput> = plans
+        .iter()
+        .filter_map(|p| p.run.as_ref().map(|(s, _)| s.input.clone()))
+        .collect();
+    let batch = match &mut core.dut {
+        Dut::Full(est) => est.run_images(&images).ok(),
+        Dut::Datapath(_) => None,
     };
+    let Some(runs) = batch else {
+        // one at a time, each after a reset
+        let chained = core.back_to_back;
+        core.back_to_back = false;
+        let out = plans
+            .into_iter()
+            .map(|p| {
+                let rtl = p.run.as_ref().map(|(s, _)| run_rtl(core, s));
+                finish(core, p, rtl, progs)
+            })
+            .collect();
+        core.back_to_back = chained;
+        return Ok(out);
+    };
+    let mut runs = runs.into_iter();
+    Ok(plans
+        .into_iter()
+        .map(|p| {
+            let rtl = p.run.as_ref().map(|_| {
+                runs.next()
+                    .map(|raw| RtlRun {
+                        out: raw.out,
+                        cycles: raw.cycles,
+                    })
+                    .ok_or_else(|| "run_images returned fewer runs than images".to_string())
+            });
+            finish(core, p, rtl, progs)
+        })
+        .collect())
+}
+
+/// Checks a case's RTL run (None: no run, the problem did not quantize)
+/// against the model, and completes its record.
+fn finish(
+    core: &RtlCore,
+    planned: Planned,
+    rtl: Option<Result<RtlRun, String>>,
+    progs: Programs,
+) -> (CaseRecord, Option<Evidence>) {
+    let Planned {
+        prep,
+        mut record,
+        run,
+    } = planned;
+    let (Some((s, want)), Some(rtl)) = (run, rtl) else {
+        return (record, None);
+    };
+    let spec = record.spec.clone();
     let params = core.params;
-    let mut want = core_model::run(&params, &s.input);
-    if inject == Some(spec.index) {
-        want.x[0] ^= 1;
-    }
-    let rtl = match run_rtl(core, &s) {
+    let rtl = match rtl {
         Ok(r) => r,
         Err(msg) => {
             record.verdict = Err(CaseFailure::Rtl(msg));
@@ -399,7 +509,7 @@ pub(super) fn run_case(
                 rtl: None,
                 want: Some(want),
             };
-            return Ok((record, Some(ev)));
+            return (record, Some(ev));
         }
     };
     record.cycles = Some(rtl.cycles);
@@ -434,7 +544,7 @@ pub(super) fn run_case(
         Err(_) => FAILED.to_string(),
     });
     if record.verdict.is_ok() {
-        return Ok((record, None));
+        return (record, None);
     }
     let ev = Evidence {
         csv: prep.csv,
@@ -442,5 +552,5 @@ pub(super) fn run_case(
         rtl: Some(rtl),
         want: Some(want),
     };
-    Ok((record, Some(ev)))
+    (record, Some(ev))
 }

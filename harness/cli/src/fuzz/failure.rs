@@ -53,7 +53,12 @@ pub(super) fn save_failure(
     let fst = store.path(&fst_name);
     let mut replay = String::from("not replayed (the driver refused the problem)");
     if let Some(s) = &ev.scaled {
-        match open_rtl(rec.kind, rec.spec.build_n, Some(store.staging(&fst_name))) {
+        match open_rtl(
+            rec.kind,
+            rec.spec.build_n,
+            Some(store.staging(&fst_name)),
+            false,
+        ) {
             Ok(mut core) => {
                 let r = run_rtl(&mut core, s);
                 core.close_waves();

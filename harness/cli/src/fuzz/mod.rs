@@ -169,17 +169,47 @@ pub struct FuzzArgs {
     /// answer and its files are not needed.
     #[arg(long, hide = true)]
     pub first_failure: bool,
-    /// Run the cases back to back on each core, as the driver runs
-    /// problems, without the reset the campaign puts before every case (so
-    /// that a state one run leaves behind shows in the next). For `ivisnav
-    /// mutate`'s fast selection; a failing case found so may not replay
-    /// alone, so use it with --first-failure.
-    #[arg(long, hide = true)]
+    /// Reset the core before every case and run it alone (register writes,
+    /// START, DONE, result reads), instead of the default: the cases back to
+    /// back on each core, as the driver runs problems, in batches of 16
+    /// through `Estimator::run_images` (each image written while the run
+    /// before it computes, each run's results read during the next, no
+    /// reset between them, so that a state one run leaves behind shows in
+    /// the next; about 1.3 times the cases per second of the full top). A
+    /// failing case is saved and replayed alone either way (its .txt says
+    /// whether it fails alone); a batch that fails on the bus is run again
+    /// one case at a time, each after a reset, to pin the failure down.
+    #[arg(long)]
+    pub reset_each: bool,
+    /// The default (the cases back to back); kept for scripts.
+    #[arg(long, hide = true, conflicts_with = "reset_each")]
     pub back_to_back: bool,
+    /// The profile-guided build of the tops (instrumented build, a training
+    /// run, optimized build: about 70 s per top the first time, cached
+    /// until the RTL changes; about 1.2 times the cases per second). `auto`
+    /// takes it when it is already built and fresh, `on` builds it if
+    /// needed, `off` never takes it. A failure's waveform replay always
+    /// uses the plain traced build.
+    #[arg(long, value_enum, default_value_t = PgoMode::Auto, value_name = "MODE")]
+    pub pgo: PgoMode,
     /// Self-test: corrupt the expected bits of case I (see the module docs).
     #[arg(long, hide = true, value_name = "I")]
     pub inject_failure: Option<u64>,
 }
+
+/// `--pgo`: when to take the profile-guided build of a top.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PgoMode {
+    /// When a fresh one is in the model cache.
+    Auto,
+    /// Always (built if needed).
+    On,
+    /// Never.
+    Off,
+}
+
+/// Cases per batch of `--back-to-back`.
+const BATCH: u64 = 16;
 
 mod case;
 mod checkpoint;
@@ -387,6 +417,15 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
         .open(&cases_path)
         .map_err(|e| io_err(&cases_path, e))?;
 
+    // the PGO builds, when asked for or already fresh: every top the
+    // campaign can open (N = 6 and 8) must have one for auto to take it
+    let pgo_on = match args.pgo {
+        PgoMode::On => true,
+        PgoMode::Off => false,
+        PgoMode::Auto => [6, 8]
+            .iter()
+            .all(|&n| tops::Top::find(id.top.top(n)).is_some_and(ivisnav_sim::cache::pgo_is_fresh)),
+    };
     let next = AtomicU64::new(start);
     let stop = AtomicBool::new(false);
     let t0 = Instant::now();
@@ -402,7 +441,8 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
             let tx = tx.clone();
             let (next, stop) = (&next, &stop);
             let first = args.first_failure;
-            let chained = args.back_to_back;
+            let chained = !args.reset_each;
+            let pgo = pgo_on;
             scope.spawn(move || {
                 worker(
                     id,
@@ -411,6 +451,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                     args.inject_failure,
                     first,
                     chained,
+                    pgo,
                     end,
                     next,
                     stop,
@@ -570,69 +611,93 @@ fn worker(
     inject: Option<u64>,
     first_failure: bool,
     back_to_back: bool,
+    pgo: bool,
     end: u64,
     next: &AtomicU64,
     stop: &AtomicBool,
     tx: mpsc::Sender<Msg>,
 ) {
     let mut cores: [Option<RtlCore>; 2] = [None, None];
+    // back to back, the cases go in batches through Estimator::run_images
+    let take = if back_to_back { BATCH } else { 1 };
     loop {
         if stop.load(Ordering::SeqCst) {
             return;
         }
-        let pos = next.fetch_add(1, Ordering::SeqCst);
-        if pos >= end {
+        let pos0 = next.fetch_add(take, Ordering::SeqCst);
+        if pos0 >= end {
             return;
         }
-        let spec = CaseSpec::new(id.seed, id.shard.index(pos));
-        let slot = usize::from(spec.build_n == 8);
-        if cores[slot].is_none() {
-            match open_rtl(id.top, spec.build_n, None) {
-                Ok(mut c) => {
-                    c.back_to_back = back_to_back;
-                    cores[slot] = Some(c)
-                }
-                Err(e) => {
-                    let _ = tx.send(Msg::Fatal(FuzzError::Harness(e)));
-                    return;
+        let all: Vec<(u64, CaseSpec)> = (pos0..(pos0 + take).min(end))
+            .map(|pos| (pos, CaseSpec::new(id.seed, id.shard.index(pos))))
+            .collect();
+        for (slot, core_slot) in cores.iter_mut().enumerate() {
+            let group: Vec<&(u64, CaseSpec)> = all
+                .iter()
+                .filter(|(_, s)| usize::from(s.build_n == 8) == slot)
+                .collect();
+            let Some((_, first)) = group.first() else {
+                continue;
+            };
+            if core_slot.is_none() {
+                match open_rtl(id.top, first.build_n, None, pgo) {
+                    Ok(mut c) => {
+                        c.back_to_back = back_to_back;
+                        *core_slot = Some(c)
+                    }
+                    Err(e) => {
+                        let _ = tx.send(Msg::Fatal(FuzzError::Harness(e)));
+                        return;
+                    }
                 }
             }
-        }
-        let Some(core) = cores[slot].as_mut() else {
-            return;
-        };
-        let (rec, ev) = match run_case(core, &spec, progs, inject) {
-            Ok(r) => r,
-            Err(e) => {
-                let _ = tx.send(Msg::Fatal(FuzzError::Harness(format!(
-                    "case {}: {e}",
-                    spec.index
-                ))));
+            let Some(core) = core_slot.as_mut() else {
                 return;
-            }
-        };
-        if matches!(rec.verdict, Err(CaseFailure::Rtl(_))) {
-            // the bus or the model is in an unknown state: a fresh one next
-            cores[slot] = None;
-        }
-        if first_failure && rec.verdict.is_err() {
-            stop.store(true, Ordering::SeqCst);
-            let _ = tx.send(Msg::Done(pos, rec));
-            return;
-        }
-        if let Some(ev) = ev {
-            match save_failure(dir, id, &rec, &ev, inject) {
-                Ok(p) => {
-                    let _ = tx.send(Msg::Saved(spec.index, p));
-                }
+            };
+            let specs: Vec<CaseSpec> = group.iter().map(|(_, s)| s.clone()).collect();
+            let results = if back_to_back {
+                run_batch(core, &specs, progs, inject)
+            } else {
+                run_case(core, &specs[0], progs, inject).map(|r| vec![r])
+            };
+            let results = match results {
+                Ok(r) => r,
                 Err(e) => {
-                    let _ = tx.send(Msg::Fatal(e));
+                    let _ = tx.send(Msg::Fatal(FuzzError::Harness(format!(
+                        "case {}: {e}",
+                        first.index
+                    ))));
+                    return;
+                }
+            };
+            if results
+                .iter()
+                .any(|(rec, _)| matches!(rec.verdict, Err(CaseFailure::Rtl(_))))
+            {
+                // the bus or the model is in an unknown state: a fresh one next
+                *core_slot = None;
+            }
+            for ((pos, spec), (rec, ev)) in group.into_iter().zip(results) {
+                if first_failure && rec.verdict.is_err() {
+                    stop.store(true, Ordering::SeqCst);
+                    let _ = tx.send(Msg::Done(*pos, rec));
+                    return;
+                }
+                if let Some(ev) = ev {
+                    match save_failure(dir, id, &rec, &ev, inject) {
+                        Ok(p) => {
+                            let _ = tx.send(Msg::Saved(spec.index, p));
+                        }
+                        Err(e) => {
+                            let _ = tx.send(Msg::Fatal(e));
+                            return;
+                        }
+                    }
+                }
+                if tx.send(Msg::Done(*pos, rec)).is_err() {
                     return;
                 }
             }
-        }
-        if tx.send(Msg::Done(pos, rec)).is_err() {
-            return;
         }
     }
 }
@@ -718,7 +783,8 @@ fn only(
         top: args.top.unwrap_or(TopKind::Full),
     };
     let spec = CaseSpec::new(seed, index);
-    let mut core = open_rtl(id.top, spec.build_n, None).map_err(FuzzError::Harness)?;
+    let mut core = open_rtl(id.top, spec.build_n, None, args.pgo == PgoMode::On)
+        .map_err(FuzzError::Harness)?;
     let (rec, ev) = run_case(&mut core, &spec, progs, args.inject_failure)
         .map_err(|e| FuzzError::Harness(format!("case {index}: {e}")))?;
     println!("{CASES_HEADER}");

@@ -7,7 +7,7 @@
 //! each one:
 //! 1. writes the mutated file into a copy of `rtl/` under `--out DIR/work`;
 //! 2. runs the fast selection against it, with `IVISNAV_ROOT` pointing at
-//!    that copy: `ivisnav fuzz --cases C --back-to-back` through the full
+//!    that copy: `ivisnav fuzz --cases C` (back to back, its default) through the full
 //!    top (the cases run one after the other with no reset between them,
 //!    as the driver runs problems, so a state one run leaves behind shows;
 //!    every case bit for bit against the bit-true model, its flags, CYCLES
@@ -345,7 +345,8 @@ fn run_mutant(args: &MutateArgs, work: &Path, m: &Mutant, id: usize) -> Result<V
         "--top",
         "full",
         "--first-failure",
-        "--back-to-back",
+        "--pgo",
+        "off",
     ])
     .arg("--out")
     .arg(scratch.join("fuzz"));

@@ -630,6 +630,24 @@ impl<B: RegisterBus> Estimator<B> {
         Self::from_core(s, raw)
     }
 
+    /// [`Self::estimate_scaled`] of every problem of `ss`, run back to back
+    /// ([`Self::run_images`]: each image written while the run before it
+    /// computes). The outer error is the bus's (no estimate then); the inner
+    /// ones are each run's flags, as [`Self::estimate_scaled`] gives them.
+    #[allow(clippy::type_complexity)]
+    pub fn estimate_scaled_many(
+        &mut self,
+        ss: &[Scaled],
+    ) -> Result<Vec<Result<Estimate, DriverError<B::Error>>>, DriverError<B::Error>> {
+        let images: Vec<CoreInput> = ss.iter().map(|s| s.input.clone()).collect();
+        let runs = self.run_images(&images)?;
+        Ok(ss
+            .iter()
+            .zip(runs)
+            .map(|(s, raw)| Self::from_core(s, raw))
+            .collect())
+    }
+
     /// The core's answer: its flags as errors or warnings, x and P unscaled.
     fn from_core(s: &Scaled, raw: RawRun) -> Result<Estimate, DriverError<B::Error>> {
         if raw.out.flags.singular {

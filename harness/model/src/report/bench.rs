@@ -14,7 +14,7 @@ use crate::core_model;
 use crate::csvio::TruthRow;
 use crate::driver::{DriverError, Estimator};
 use crate::evaluate::{self, Metrics, SampleResult, CHANNELS};
-use crate::quantize;
+use crate::quantize::{self, Scaled};
 use crate::reference;
 use crate::sensor::Measurements;
 
@@ -100,7 +100,10 @@ pub fn run_set<B: RegisterBus>(
     let mut mismatches = 0;
     let mut first_mismatch = None;
     let mut cycles = (u32::MAX, 0);
-    for ((id, meas), t) in samples.iter().zip(truth) {
+    // the problems, their float64 solutions and register images, then the
+    // runs back to back (Estimator::estimate_scaled_many)
+    let mut prepared = Vec::with_capacity(samples.len());
+    for (id, meas) in samples {
         let drv = |source| BenchError::Driver {
             sample: *id,
             source,
@@ -111,7 +114,23 @@ pub fn run_set<B: RegisterBus>(
             msg: e.to_string(),
         })?;
         let s = quantize::quantize(&prob, params.n).map_err(|e| drv(e.into()))?;
-        let est_out = est.estimate_scaled(&s).map_err(drv)?;
+        prepared.push((rs, s));
+    }
+    let scaled: Vec<Scaled> = prepared.iter().map(|(_, s)| s.clone()).collect();
+    let first = samples.first().map_or(0, |(id, _)| *id);
+    let estimates = est
+        .estimate_scaled_many(&scaled)
+        .map_err(|source| BenchError::Driver {
+            sample: first,
+            source,
+        })?;
+    for ((((id, _), t), (rs, s)), est_out) in
+        samples.iter().zip(truth).zip(&prepared).zip(estimates)
+    {
+        let est_out = est_out.map_err(|source| BenchError::Driver {
+            sample: *id,
+            source,
+        })?;
         let want = core_model::run(&params, &s.input);
         let bit_exact = est_out.raw.out == want;
         if !bit_exact {
