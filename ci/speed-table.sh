@@ -16,6 +16,9 @@
 # back to back (Estimator::run_images), back to back on the PGO build; the
 # simulated clock cycles/s back to back; Verilator's evaluation alone (ns per
 # cycle, bus idle); the datapath top (wide ports) in solves/s and cycles/s.
+#
+# Each setting rebuilds the two tops in their usual cache folders, so the
+# next plain run rebuilds them once more (about 20 s each).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 images="${1:-300}"

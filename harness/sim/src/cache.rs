@@ -254,53 +254,84 @@ fn write_if_changed(path: &Path, text: &str) -> std::io::Result<()> {
 /// The shared object of `top` (traced or not), built if it is missing or
 /// stale. Safe to call from many threads and processes at once.
 pub fn ensure(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
-    /// Per variant: its library, once this process has checked or built it.
-    type Slot = Arc<Mutex<Option<PathBuf>>>;
-    static MEMO: OnceLock<Mutex<HashMap<(String, bool), Slot>>> = OnceLock::new();
-    let slot = {
-        let mut memo = MEMO
-            .get_or_init(Default::default)
-            .lock()
-            .unwrap_or_else(|e| e.into_inner());
-        memo.entry((top.name.to_string(), traced))
-            .or_default()
-            .clone()
-    };
-    // one check per variant and process; other threads wait for it
-    let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(lib) = slot.as_ref() {
-        return Ok(lib.clone());
-    }
-    let lib = ensure_uncached(top, traced)?;
-    *slot = Some(lib.clone());
-    Ok(lib)
-}
-
-fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
-    let release = Release::get().map_err(|m| build_err(top.name, m))?;
-    if traced {
-        release.check_trace().map_err(|m| build_err(top.name, m))?;
-    }
-    let root = repo_root();
-    let config = config_hash(top, traced, release);
     let variant = if traced {
         format!("{}+trace", top.name)
     } else {
         top.name.to_string()
     };
-    // one folder per release, so that switching releases rebuilds nothing
-    // twice (Debian's 5.006 keeps the plain folder names)
-    let dir = if release.number == crate::release::MIN_VERSION {
+    memoized(&variant, || {
+        let release = Release::get().map_err(|m| build_err(top.name, m))?;
+        if traced {
+            release.check_trace().map_err(|m| build_err(top.name, m))?;
+        }
+        let config = config_hash(top, traced, release);
+        let dir = variant_dir(&variant, release);
+        locked_build(top, &dir, config, |root| {
+            let t0 = Instant::now();
+            let lib = build(top, traced, root, &dir, config, Phase::Plain)?;
+            eprintln!(
+                "ivisnav-sim: built {}{} in {:.1} s ({})",
+                top.name,
+                if traced { " (traced)" } else { "" },
+                t0.elapsed().as_secs_f64(),
+                lib.display()
+            );
+            Ok(lib)
+        })
+    })
+}
+
+/// `find()` once per variant and process: later calls get its library
+/// at once, and other threads wait for the first.
+fn memoized(
+    variant: &str,
+    find: impl FnOnce() -> Result<PathBuf, SimError>,
+) -> Result<PathBuf, SimError> {
+    /// Per variant: its library, once this process has checked or built it.
+    type Slot = Arc<Mutex<Option<PathBuf>>>;
+    static MEMO: OnceLock<Mutex<HashMap<String, Slot>>> = OnceLock::new();
+    let slot = {
+        let mut memo = MEMO
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        memo.entry(variant.to_string()).or_default().clone()
+    };
+    let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(lib) = slot.as_ref() {
+        return Ok(lib.clone());
+    }
+    let lib = find()?;
+    *slot = Some(lib.clone());
+    Ok(lib)
+}
+
+/// The folder of a variant: one per release, so that switching releases
+/// rebuilds nothing twice (Debian's 5.006 keeps the plain folder names).
+fn variant_dir(variant: &str, release: &Release) -> PathBuf {
+    if release.number == crate::release::MIN_VERSION {
         cache_root().join(variant)
     } else {
         cache_root()
             .join(format!("verilator-{}", release.tag()))
             .join(variant)
-    };
-    if let Some(lib) = fresh(&dir, config, &root) {
+    }
+}
+
+/// The fresh library in `dir`, or `build(root)`'s, run under the folder's
+/// lock file (and only if no other process built it while this one
+/// waited for the lock).
+fn locked_build(
+    top: &Top,
+    dir: &Path,
+    config: Fnv,
+    build: impl FnOnce(&Path) -> Result<PathBuf, SimError>,
+) -> Result<PathBuf, SimError> {
+    let root = repo_root();
+    if let Some(lib) = fresh(dir, config, &root) {
         return Ok(lib);
     }
-    fs::create_dir_all(&dir)
+    fs::create_dir_all(dir)
         .map_err(|e| build_err(top.name, format!("cannot create {}: {e}", dir.display())))?;
     let lock = fs::File::create(dir.join("lock")).map_err(|e| {
         build_err(
@@ -311,19 +342,10 @@ fn ensure_uncached(top: &Top, traced: bool) -> Result<PathBuf, SimError> {
     lock.lock()
         .map_err(|e| build_err(top.name, format!("cannot lock {}: {e}", dir.display())))?;
     // another process may have built it while this one waited
-    if let Some(lib) = fresh(&dir, config, &root) {
+    if let Some(lib) = fresh(dir, config, &root) {
         return Ok(lib);
     }
-    let t0 = Instant::now();
-    let lib = build(top, traced, &root, &dir, config, Phase::Plain)?;
-    eprintln!(
-        "ivisnav-sim: built {}{} in {:.1} s ({})",
-        top.name,
-        if traced { " (traced)" } else { "" },
-        t0.elapsed().as_secs_f64(),
-        lib.display()
-    );
-    Ok(lib)
+    build(&root)
 }
 
 /// The key's configuration part and the folder of `top`'s PGO variant.
@@ -335,15 +357,7 @@ fn pgo_variant(top: &Top, workload: &str, release: &Release) -> (Fnv, PathBuf) {
         .bytes(PGO_USE.as_bytes())
         .bytes(PGO_DUMP.as_bytes())
         .bytes(workload.as_bytes());
-    let variant = format!("{}+pgo", top.name);
-    let dir = if release.number == crate::release::MIN_VERSION {
-        cache_root().join(variant)
-    } else {
-        cache_root()
-            .join(format!("verilator-{}", release.tag()))
-            .join(variant)
-    };
-    (config, dir)
+    (config, variant_dir(&format!("{}+pgo", top.name), release))
 }
 
 /// Whether the cache holds a fresh profile-guided build of `top` (trained
@@ -362,7 +376,7 @@ pub fn pgo_is_fresh(top: &Top) -> bool {
 ///    optimization variable, and `pgo_dump.cpp`), installed as
 ///    `lib<name>-gen.so`;
 /// 2. `train(that library)`, which runs a workload on it in this process
-///    and writes its profiles into `obj/` ([`crate::dump_profile`]);
+///    and writes its profiles into `obj/` ([`crate::pgo`]);
 /// 3. the optimized build from those profiles (`-fprofile-use`), installed
 ///    and stamped like a plain build.
 ///
@@ -374,74 +388,59 @@ pub fn ensure_pgo(
     workload: &str,
     train: &dyn Fn(&Path) -> Result<(), SimError>,
 ) -> Result<PathBuf, SimError> {
-    type Slot = Arc<Mutex<Option<PathBuf>>>;
-    static MEMO: OnceLock<Mutex<HashMap<String, Slot>>> = OnceLock::new();
-    let slot = {
-        let mut memo = MEMO
-            .get_or_init(Default::default)
-            .lock()
-            .unwrap_or_else(|e| e.into_inner());
-        memo.entry(top.name.to_string()).or_default().clone()
-    };
-    let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(lib) = slot.as_ref() {
-        return Ok(lib.clone());
-    }
-    let release = Release::get().map_err(|m| build_err(top.name, m))?;
-    let root = repo_root();
-    let (config, dir) = pgo_variant(top, workload, release);
-    if let Some(lib) = fresh(&dir, config, &root) {
-        *slot = Some(lib.clone());
-        return Ok(lib);
-    }
-    fs::create_dir_all(&dir)
-        .map_err(|e| build_err(top.name, format!("cannot create {}: {e}", dir.display())))?;
-    let lock = fs::File::create(dir.join("lock")).map_err(|e| {
-        build_err(
-            top.name,
-            format!("cannot create the lock in {}: {e}", dir.display()),
-        )
-    })?;
-    lock.lock()
-        .map_err(|e| build_err(top.name, format!("cannot lock {}: {e}", dir.display())))?;
-    if let Some(lib) = fresh(&dir, config, &root) {
-        *slot = Some(lib.clone());
-        return Ok(lib);
-    }
+    memoized(&format!("{}+pgo", top.name), || {
+        let release = Release::get().map_err(|m| build_err(top.name, m))?;
+        let (config, dir) = pgo_variant(top, workload, release);
+        locked_build(top, &dir, config, |root| {
+            pgo_build(top, workload, train, root, &dir, config)
+        })
+    })
+}
+
+/// [`ensure_pgo`]'s three steps, under the variant's lock.
+fn pgo_build(
+    top: &Top,
+    workload: &str,
+    train: &dyn Fn(&Path) -> Result<(), SimError>,
+    root: &Path,
+    dir: &Path,
+    config: Fnv,
+) -> Result<PathBuf, SimError> {
     let t0 = Instant::now();
     // no profile of an earlier build may reach this one
     let obj = dir.join("obj");
-    for e in fs::read_dir(&obj).into_iter().flatten().flatten() {
-        if e.path().extension().is_some_and(|x| x == "gcda") {
-            let _ = fs::remove_file(e.path());
-        }
+    let profiles = || {
+        fs::read_dir(&obj)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "gcda"))
+            .map(|e| e.path())
+            .collect::<Vec<_>>()
+    };
+    for p in profiles() {
+        let _ = fs::remove_file(p);
     }
-    let gen = build(top, false, &root, &dir, config, Phase::Generate)?;
+    let gen = build(top, false, root, dir, config, Phase::Generate)?;
     let t1 = Instant::now();
     train(&gen).map_err(|e| build_err(top.name, format!("profile training failed: {e}")))?;
     let t2 = Instant::now();
-    let profiles = fs::read_dir(&obj)
-        .into_iter()
-        .flatten()
-        .flatten()
-        .filter(|e| e.path().extension().is_some_and(|x| x == "gcda"))
-        .count();
-    if profiles == 0 {
+    let written = profiles().len();
+    if written == 0 {
         return Err(build_err(
             top.name,
             format!("the training wrote no profile into {}", obj.display()),
         ));
     }
-    let lib = build(top, false, &root, &dir, config, Phase::Use)?;
+    let lib = build(top, false, root, dir, config, Phase::Use)?;
     eprintln!(
-        "ivisnav-sim: built {} with profile-guided optimization in {:.1} s (instrumented build {:.1} s, training {:.1} s on {workload}, {profiles} profiles; {})",
+        "ivisnav-sim: built {} with profile-guided optimization in {:.1} s (instrumented build {:.1} s, training {:.1} s on {workload}, {written} profiles; {})",
         top.name,
         t0.elapsed().as_secs_f64(),
         (t1 - t0).as_secs_f64(),
         (t2 - t1).as_secs_f64(),
         lib.display()
     );
-    *slot = Some(lib.clone());
     Ok(lib)
 }
 
