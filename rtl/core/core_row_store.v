@@ -43,34 +43,34 @@ module core_row_store #(
         end
     endfunction
 
-    genvar gr, gc;
-    generate
-        for (gc = 0; gc < NC; gc = gc + 1) begin : g_col
-            wire [47:0] g_val  = rhu(i_acc[gc*RW +: RW], G_SH);
-            wire [47:0] ab_val = rhu(i_acc[gc*RW +: RW], A_SH);
-            for (gr = 0; gr < N; gr = gr + 1) begin : g_g
-                localparam integer GW = gr * NC + gc;   // word index
-                localparam integer GS = GW / LANES;     // its PC step (GW < 21)
-                reg [47:0] q;
-                if (GW < 21) begin : g_pfx
-                    always @(posedge i_clk)
-                        if (i_g_we && i_row == gr) q <= g_val;
-                        else if (i_pfx_we && i_pfx_step == GS[2:0])
-                            q <= i_pfx[(GW % LANES)*48 +: 48];
-                end else begin : g_only
-                    always @(posedge i_clk)
-                        if (i_g_we && i_row == gr) q <= g_val;
-                end
-                assign o_g_flat[GW*48 +: 48] = q;
-            end
-            for (gr = 0; gr < 6; gr = gr + 1) begin : g_ab
-                reg [47:0] q;
-                always @(posedge i_clk)
-                    if (i_ab_we && i_row == gr) q <= ab_val;
-                assign o_ab_flat[(gr*NC + gc)*48 +: 48] = q;
-            end
-        end
-    endgenerate
+    // One process over every word: the hardware is the same registers,
+    // each with one source and a row enable (word NC i + c of G loads
+    // rhu(column c, G_SH) when i_g_we and i_row = i, or its P_fx lane when
+    // i_pfx_we and i_pfx_step is its PC step; [A | b]'s likewise with
+    // A_SH), and each column's rounding is one adder shared by its rows.
+    // Written so, a simulator forms the roundings only in the cycles that
+    // store them (docs/architecture.md, "Simulation speed").
+    reg [N*NC*48-1:0] g_q;    // G[i][c] (P_fx[k] for k < 21) at word NC i + c
+    reg [6*NC*48-1:0] ab_q;   // [A | b][j][l] at word NC j + l
+    integer r, c;
+
+    always @(posedge i_clk) begin
+        if (i_g_we || i_pfx_we)
+            for (r = 0; r < N; r = r + 1)
+                for (c = 0; c < NC; c = c + 1)
+                    if (i_g_we && {24'd0, i_row} == r)
+                        g_q[(r*NC + c)*48 +: 48] <= rhu(i_acc[c*RW +: RW], G_SH);
+                    else if (i_pfx_we && r*NC + c < 21 && {29'd0, i_pfx_step} == (r*NC + c) / LANES)
+                        g_q[(r*NC + c)*48 +: 48] <= i_pfx[((r*NC + c) % LANES)*48 +: 48];
+        if (i_ab_we)
+            for (r = 0; r < 6; r = r + 1)
+                for (c = 0; c < NC; c = c + 1)
+                    if ({24'd0, i_row} == r)
+                        ab_q[(r*NC + c)*48 +: 48] <= rhu(i_acc[c*RW +: RW], A_SH);
+    end
+
+    assign o_g_flat  = g_q;
+    assign o_ab_flat = ab_q;
 
 endmodule
 
