@@ -762,6 +762,30 @@ mod tests {
     use super::*;
 
     #[test]
+    fn pgo_phases_add_their_flags_to_every_optimization_variable() {
+        let vars = vec![
+            "OPT_FAST=-O3".to_string(),
+            "OPT_GLOBAL=-O2".to_string(),
+            "OPT_SLOW=-O1".to_string(),
+            "CFG_CXXFLAGS_PCH_I=-include".to_string(),
+        ];
+        assert_eq!(phase_make_vars(vars.clone(), Phase::Plain), vars);
+        let gen = phase_make_vars(vars.clone(), Phase::Generate);
+        assert_eq!(gen[0], format!("OPT_FAST=-O3 {PGO_GENERATE}"));
+        assert_eq!(gen[1], format!("OPT_GLOBAL=-O2 {PGO_GENERATE}"));
+        assert_eq!(gen[2], format!("OPT_SLOW=-O1 {PGO_GENERATE}"));
+        assert_eq!(gen[3], vars[3]);
+        // libgcov linked into the instrumented shared object
+        assert_eq!(
+            gen[4],
+            format!("VM_USER_LDLIBS={LD_SHARED} -fprofile-generate")
+        );
+        let used = phase_make_vars(vars.clone(), Phase::Use);
+        assert_eq!(used.len(), 4);
+        assert!(used[..3].iter().all(|v| v.ends_with(PGO_USE)));
+    }
+
+    #[test]
     fn a_relative_verilator_path_is_taken_from_the_root() {
         let root = Path::new("/repo");
         assert_eq!(

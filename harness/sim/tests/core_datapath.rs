@@ -130,8 +130,12 @@ fn random_problems_match_model_n6_and_n8() {
 /// The profile-guided build (`ModelOptions::pgo`: instrumented build,
 /// training run, optimized build; harness/sim/src/pgo.rs) is the same
 /// design: on images of every case family, bits and CYCLES equal the
-/// bit-true model's and the plain build's.
+/// bit-true model's and the plain build's. Nightly only (its two builds
+/// cost `cargo test` about 45 s): the nightly workflow runs it on the
+/// newest Verilator, and its fuzz shards run on the PGO builds of Debian's
+/// (`--pgo on`), every case checked against the model.
 #[test]
+#[ignore = "nightly: cargo test --release -p ivisnav-sim --test core_datapath -- --include-ignored"]
 fn pgo_build_matches_model() {
     use ivisnav_model::cases::{self, CaseFamily};
     use ivisnav_sim::datapath::Datapath;

@@ -235,7 +235,7 @@ pub(super) fn digest(out: &CoreOutput, cycles: u32) -> u64 {
 pub(super) struct RtlCore {
     pub(super) dut: Dut,
     pub(super) params: CoreParams,
-    /// No reset before a case (`--back-to-back`).
+    /// No reset before a case (the default; not with `--reset-each`).
     pub(super) back_to_back: bool,
 }
 

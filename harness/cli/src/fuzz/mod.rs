@@ -208,7 +208,7 @@ pub enum PgoMode {
     Off,
 }
 
-/// Cases per batch of `--back-to-back`.
+/// Cases per batch when the cases run back to back (the default).
 const BATCH: u64 = 16;
 
 mod case;
