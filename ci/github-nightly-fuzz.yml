@@ -14,7 +14,8 @@
 # as an artifact; the job fails (exit 3) when a case failed. The shards run
 # their cases back to back (the default: batches through the driver's
 # run_images, as a processor runs problems) on the profile-guided builds
-# (`--pgo on`: about a minute per top to build, then faster for 5 hours).
+# (`--pgo on`: about a minute per top to build; a few per cent on the
+# bench's full top, more on newer Verilator releases such as 5.032).
 #
 # Replaying a failure from the artifact of shard K:
 #   ivisnav solve --input failures/case-<i>.csv           # same RTL path, same bits

@@ -175,7 +175,8 @@ pub struct FuzzArgs {
     /// through `Estimator::run_images` (each image written while the run
     /// before it computes, each run's results read during the next, no
     /// reset between them, so that a state one run leaves behind shows in
-    /// the next; about 1.3 times the cases per second of the full top). A
+    /// the next; 1137 against 997 cases/s of the full tops in one
+    /// measurement, docs/architecture.md "Simulation speed"). A
     /// failing case is saved and replayed alone either way (its .txt says
     /// whether it fails alone); a batch that fails on the bus is run again
     /// one case at a time, each after a reset, to pin the failure down.
@@ -186,7 +187,9 @@ pub struct FuzzArgs {
     pub back_to_back: bool,
     /// The profile-guided build of the tops (instrumented build, a training
     /// run, optimized build: about 70 s per top the first time, cached
-    /// until the RTL changes; about 1.2 times the cases per second). `auto`
+    /// until the RTL changes; a few per cent on the full top's solves/s in
+    /// `cargo bench`, nothing measurable yet in a campaign, whose time is
+    /// half the harness's own). `auto`
     /// takes it when it is already built and fresh, `on` builds it if
     /// needed, `off` never takes it. A failure's waveform replay always
     /// uses the plain traced build.
