@@ -49,10 +49,13 @@ module mac_pe #(
     localparam integer PAW = EA + 1;        // a piece, as a signed word
     localparam integer PBW = EB + 1;        // b piece, as a signed word
     localparam integer PPW = PAW + PBW;     // a partial product (exact)
-    localparam integer WX  = PAW + BW + PBW + ACCW;  // wide enough for any sum below
     // a row sum a_i * b: exact at PAW + BW bits, modulo 2^ACCW if narrower
     localparam integer RW  = (PAW + BW < ACCW) ? PAW + BW : ACCW;
     localparam integer LO  = ACCW / 2;      // the accumulate's lower part (carry select)
+    // a term's sign extension, one bit wider than the sum it joins (or the
+    // term, if wider): a simulator then shifts 3 or 4 words, not WX's 6
+    localparam integer RX  = ((RW > PPW) ? RW : PPW) + 1;     // row_sum's terms
+    localparam integer AX  = ((ACCW > RW) ? ACCW : RW) + 1;   // accumulate's terms
 
     // ==================================================================
     // S0: operand registers
@@ -129,14 +132,14 @@ module mac_pe #(
     function automatic [RW-1:0] row_sum(input [NB*PPW-1:0] pps);
         integer k;
         reg signed [PPW-1:0] pp;
-        reg [WX-1:0]         x;
+        reg [RX-1:0]         x;
         reg [RW-1:0]         t, cs_s, cs_c, maj;
         begin
             cs_s = {RW{1'b0}};
             cs_c = {RW{1'b0}};
             for (k = 0; k < NB; k = k + 1) begin
                 pp   = pps[k*PPW +: PPW];
-                x    = {{(WX-PPW){pp[PPW-1]}}, pp} << (EB * k);
+                x    = {{(RX-PPW){pp[PPW-1]}}, pp} << (EB * k);
                 t    = x[RW-1:0];
                 maj  = (cs_s & cs_c) | (cs_s & t) | (cs_c & t);
                 cs_s = cs_s ^ cs_c ^ t;
@@ -166,7 +169,7 @@ module mac_pe #(
                                              input [NA*RW-1:0] rows);
         integer k;
         reg signed [RW-1:0] r;
-        reg [WX-1:0]        x;
+        reg [AX-1:0]        x;
         reg [ACCW-1:0]      t, cs_s, cs_c, maj;
         reg [LO:0]          lo;
         reg [ACCW-LO-1:0]   hi0, hi1;
@@ -175,7 +178,7 @@ module mac_pe #(
             cs_c = {ACCW{1'b0}};
             for (k = 0; k < NA; k = k + 1) begin
                 r    = rows[k*RW +: RW];
-                x    = {{(WX-RW){r[RW-1]}}, r} << (EA * k);
+                x    = {{(AX-RW){r[RW-1]}}, r} << (EA * k);
                 t    = x[ACCW-1:0];
                 maj  = (cs_s & cs_c) | (cs_s & t) | (cs_c & t);
                 cs_s = cs_s ^ cs_c ^ t;
@@ -238,6 +241,7 @@ module mac_pe #(
     // 1-inductive, which pdr finds at once (without them it has to learn
     // an invariant through the multiplier, and takes more than 10 minutes).
     localparam integer LAT = 4;           // edges from a term to its sum
+    localparam integer WX  = PAW + BW + PBW + ACCW;  // wide enough for any sum below
     localparam integer NS  = LAT - 1;     // stages in front of the accumulator
 
     reg f_past_valid;                     // not the first cycle

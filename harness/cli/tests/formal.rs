@@ -367,8 +367,8 @@ fn assert_mac_caught(old: &str, new: &str) {
 #[test]
 fn broken_mac_pes_are_caught() {
     assert_mac_caught(
-        "x    = {{(WX-PPW){pp[PPW-1]}}, pp} << (EB * k);",
-        "x    = {{(WX-PPW){1'b0}}, pp} << (EB * k);",
+        "x    = {{(RX-PPW){pp[PPW-1]}}, pp} << (EB * k);",
+        "x    = {{(RX-PPW){1'b0}}, pp} << (EB * k);",
     );
     assert_mac_caught(
         "{{(PAW-TA){s0_a[AW-1]}}, s0_a[AW-1 -: TA]}",
