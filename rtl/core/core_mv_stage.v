@@ -37,6 +37,16 @@ module core_mv_stage #(
 );
 
     // ==================================================================
+    // Parameter check (elaboration stops at a missing module): b << X_FRAC
+    // has a sign bit above it in RW bits
+    // ==================================================================
+    generate
+        if (X_FRAC < 1 || RW < 48 + X_FRAC + 1) begin : g_bad_width
+            core_mv_stage_needs_RW_gt_48_plus_X_FRAC u_bad ();
+        end
+    endgenerate
+
+    // ==================================================================
     // Operands
     // ==================================================================
     wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
@@ -54,8 +64,10 @@ module core_mv_stage #(
             end
             assign v_flat[sr*48 +: 48]    = i_corr ? i_r_blk_flat[sr*48 +: 48]
                                                    : i_x_new_flat[sr*48 +: 48];
-            assign base_flat[sr*RW +: RW] = i_corr ? {RW{1'b0}}
-                                                   : {{(RW-48){b_j[47]}}, b_j} << X_FRAC;
+            // (b_j's words placed by a concatenation: a simulator copies
+            // two words instead of shifting four)
+            wire [47:0] b_g = i_corr ? 48'd0 : b_j;
+            assign base_flat[sr*RW +: RW] = {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC{1'b0}}};
         end
     endgenerate
 

@@ -108,11 +108,14 @@ module core_p_collect #(
         if (i_reset) begin
             o_p_flat <= {21*32{1'b0}};
         end else begin
-            for (k = 0; k < 21; k = k + 1) begin
-                if (m_p && i_wm_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wm_data;
-                if (n_p && i_wn_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wn_data;
-                if (o_p && i_wo_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wo_data;
-            end
+            // (the outer test repeats the inner ones: a simulator skips
+            // the 63 address compares on the cycles with no write of P)
+            if (m_p || n_p || o_p)
+                for (k = 0; k < 21; k = k + 1) begin
+                    if (m_p && i_wm_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wm_data;
+                    if (n_p && i_wn_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wn_data;
+                    if (o_p && i_wo_addr == REG_P + k[5:0]) o_p_flat[k*32 +: 32] <= i_wo_data;
+                end
             if (i_zero)
                 o_p_flat <= {21*32{1'b0}};
         end

@@ -178,14 +178,23 @@ module fp32_div #(
             wire [QB-1:0] quo_in = quo_w[s*QB +: QB];
             wire [23:0]   div_in = div_w[s*24 +: 24];
 
-            reg  [RW-1:0] rem_c;
-            reg  [QB-1:0] quo_c;
+            reg  [RW-1:0] rem_q;
+            reg  [QB-1:0] quo_q;
+            reg  [23:0]   div_q;
+            reg  [SBW-1:0] side_q;
 
+            // The stage's digits are formed in the process that registers
+            // them (blocking temporaries, read only in it): the same logic
+            // in front of the same registers, and a simulator forms it
+            // only in the cycles that load them.
+            /* verilator lint_off BLKSEQ */
             if (OPT_RADIX4 != 0) begin : g_r4
                 wire    [25:0]   tri_in = tri_w[s*26 +: 26];
                 reg     [RW+1:0] st;
+                reg     [RW-1:0] rem_c;
+                reg     [QB-1:0] quo_c;
                 integer          k;
-                always @(*) begin
+                always @(posedge i_clk) if (vpipe[s]) begin
                     rem_c = rem_in;
                     quo_c = quo_in;
                     for (k = 0; k < ITER / 2; k = k + 1) begin
@@ -193,15 +202,19 @@ module fp32_div #(
                         rem_c = st[RW+1:2];
                         quo_c = {quo_c[QB-3:0], st[1:0]};
                     end
+                    rem_q <= rem_c;
+                    quo_q <= quo_c;
                 end
 
                 reg [25:0] tri_q;
                 always @(posedge i_clk) if (vpipe[s]) tri_q <= tri_in;
                 assign tri_w[(s+1)*26 +: 26] = tri_q;
             end else begin : g_r2
-                reg     [RW:0] st;
-                integer        k;
-                always @(*) begin
+                reg     [RW:0]   st;
+                reg     [RW-1:0] rem_c;
+                reg     [QB-1:0] quo_c;
+                integer          k;
+                always @(posedge i_clk) if (vpipe[s]) begin
                     rem_c = rem_in;
                     quo_c = quo_in;
                     for (k = 0; k < ITER; k = k + 1) begin
@@ -209,17 +222,14 @@ module fp32_div #(
                         rem_c = st[RW:1];
                         quo_c = {quo_c[QB-2:0], st[0]};
                     end
+                    rem_q <= rem_c;
+                    quo_q <= quo_c;
                 end
                 assign tri_w[(s+1)*26 +: 26] = 26'd0;  // no 3 x divisor at radix 2
             end
+            /* verilator lint_on BLKSEQ */
 
-            reg [RW-1:0]  rem_q;
-            reg [QB-1:0]  quo_q;
-            reg [23:0]    div_q;
-            reg [SBW-1:0] side_q;
             always @(posedge i_clk) if (vpipe[s]) begin
-                rem_q  <= rem_c;
-                quo_q  <= quo_c;
                 div_q  <= div_in;
                 side_q <= side_w[s*SBW +: SBW];
             end
