@@ -20,6 +20,10 @@ use ivisnav_model::sensor::DEFAULT_F0_HZ;
 use ivisnav_sim::axil::{AxiConfig, AxiLiteMaster};
 use ivisnav_sim::{cache, Model, ModelOptions};
 
+/// Images read and quantized in every back-to-back run (ci/sim-profile.sh
+/// counts 20 and 220).
+const PREPARED: usize = 220;
+
 fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().collect();
     let usage = "usage: sim_cost (b2b IMAGES | idle CYCLES)";
@@ -48,10 +52,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     let InputSet::Sensor(set) = csvio::read_input(Path::new(&path))? else {
         return Err(format!("{}: not a sensor CSV", path.display()).into());
     };
+    // the same PREPARED images are read and quantized whatever the count,
+    // so that this work cancels between two counts of one build
     let mut images = Vec::new();
-    for (_, m) in set.iter().take(count as usize) {
+    for (_, m) in set.iter().take(PREPARED.max(count as usize)) {
         images.push(quantize::quantize(&m.to_problem(DEFAULT_F0_HZ)?, 6)?.input);
     }
+    images.truncate(count as usize);
     let mut est = Estimator::new(bus)?;
     let c0 = est.bus().stats().cycles;
     let t = Instant::now();
