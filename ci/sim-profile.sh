@@ -10,25 +10,34 @@
 # Prints the instructions per simulated cycle of ivisnav_top back to back
 # (Estimator::run_images on bench-top images: 220 runs minus 20, so that
 # the set-up cancels) and idle (60000 cycles minus 10000). With --modules
-# it also builds the top with Verilator's --prof-cfuncs (one C++ function
-# per process, named after its module and line: IVISNAV_VERILATOR_FLAGS
-# and IVISNAV_CXX_OPT, a cache key of its own) and prints the per-module
-# and the 40 largest per-line counts of the back-to-back run. Those come
-# from a build without inlining, so they are larger than the plain
-# build's; compare them with each other. Needs valgrind (apt-get install
-# valgrind); each count takes a few seconds to a minute.
+# it also builds the top with Verilator's --prof-cfuncs (each C++ function
+# named after the file and line of a statement in it: IVISNAV_VERILATOR_FLAGS
+# and IVISNAV_CXX_OPT, a cache key of its own) and prints the per-file
+# ("module") and the 40 largest per-line counts of the back-to-back run.
+# Those come from a build without inlining, so they are larger than the
+# plain build's, and Verilator merges statements into functions, so a
+# line's count is a lead, not a measurement: the plain count before and
+# after a change decides. The counts include the harness's own work per
+# cycle (the AXI master, its monitor, the driver): the bench's cost, as a
+# campaign pays it. Needs valgrind (apt-get install valgrind); each count
+# takes a few seconds to a minute.
 set -euo pipefail
+shopt -s inherit_errexit
+export LC_ALL=C   # one collation for sort and join
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null 2>&1 || { echo "ci/sim-profile.sh: needs valgrind (apt-get install valgrind)" >&2; exit 1; }
 cargo build --release -p ivisnav-sim --example sim_cost >/dev/null 2>&1 \
     || cargo build --release -p ivisnav-sim --example sim_cost
-bin=target/release/examples/sim_cost
+bin="${CARGO_TARGET_DIR:-target}/release/examples/sim_cost"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+IDLE_A=10000 IDLE_B=60000   # idle cycles of the two idle counts
 
 # instructions of one run of the example (the model is built first, outside the count)
 count() {
-    valgrind --tool=callgrind --callgrind-out-file="$tmp/$1.out" "$bin" "$2" "$3" >/dev/null 2>"$tmp/$1.log"
+    valgrind --tool=callgrind --error-exitcode=3 --callgrind-out-file="$tmp/$1.out" \
+        "$bin" "$2" "$3" >/dev/null 2>"$tmp/$1.log" \
+        || { echo "ci/sim-profile.sh: $bin $2 $3 failed under valgrind:" >&2; cat "$tmp/$1.log" >&2; return 1; }
     grep "refs:" "$tmp/$1.log" | awk '{gsub(",", "", $NF); print $NF}'
 }
 # the simulated cycles of a back-to-back run
@@ -38,10 +47,10 @@ plain() {
     "$bin" idle 10 >/dev/null  # builds the model if it is not cached
     local a b i j ca cb
     a=$(count b20 b2b 20); b=$(count b220 b2b 220)
-    i=$(count i10 idle 10000); j=$(count i60 idle 60000)
+    i=$(count i10 idle $IDLE_A); j=$(count i60 idle $IDLE_B)
     ca=$(cycles 20); cb=$(cycles 220)
     echo "back to back: $(( (b - a) / (cb - ca) )) instructions per cycle ($((cb - ca)) cycles)"
-    echo "idle:         $(( (j - i) / 50000 )) instructions per cycle"
+    echo "idle:         $(( (j - i) / (IDLE_B - IDLE_A) )) instructions per cycle"
     echo "$ca $cb" > "$tmp/cycles"
 }
 
@@ -55,7 +64,7 @@ per() {  # per-module (mod) or per-line (line) counts: the 220-run minus the 20-
                 if (mode == "mod") sub(/__l[0-9]+$/, "", m)
                 tot[m] += n
             }
-            END { for (k in tot) print k, tot[k] }' | sort > "$tmp/$f.$mode"
+            END { for (k in tot) print k, tot[k] }' | sort -k1,1 > "$tmp/$f.$mode"
     done
     read -r ca cb < "$tmp/cycles"
     join -a 2 -e 0 -o 0,1.2,2.2 "$tmp/b20.$mode" "$tmp/b220.$mode" \
@@ -66,12 +75,13 @@ echo "== plain build (the default flags)"
 plain
 if [ "${1:-}" = "--modules" ]; then
     echo "== --prof-cfuncs build: per module, instructions per back-to-back cycle"
+    # whatever happens, leave the plain build in the model cache
+    trap 'rm -rf "$tmp"; env -u IVISNAV_VERILATOR_FLAGS -u IVISNAV_CXX_OPT "$bin" idle 10 >/dev/null 2>&1 || true' EXIT
     export IVISNAV_VERILATOR_FLAGS="--prof-cfuncs" IVISNAV_CXX_OPT="VM_PROFC=0"
     "$bin" idle 10 >/dev/null
     count b20 b2b 20 >/dev/null; count b220 b2b 220 >/dev/null
     per mod
     echo "== per line (module__lLINE), the 40 largest"
-    per line | head -40
-    unset IVISNAV_VERILATOR_FLAGS IVISNAV_CXX_OPT
-    "$bin" idle 10 >/dev/null  # leave the plain build in the cache
+    per line > "$tmp/lines"
+    head -40 "$tmp/lines"
 fi

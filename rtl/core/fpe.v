@@ -287,32 +287,33 @@ module fpe #(
     endfunction
     // (one test per issuing unit, each behind its enable and a bypass
     // field that is set: a simulator skips the compares on the cycles,
-    // most of them, that need none)
+    // most of them, that need none; !== so that a 4-state simulator still
+    // checks a field that is X, as byp_ok's default arm does)
     always @(posedge i_clk) begin
         if (!i_reset) begin
-            if (w_mul_en && (w_mul_fa != 3'd0 || w_mul_fb != 3'd0))
+            if (w_mul_en && (w_mul_fa !== 3'd0 || w_mul_fb !== 3'd0))
                 if (!(byp_ok(w_mul_fa, w_mul_a) && byp_ok(w_mul_fb, w_mul_b))) begin
                     $display("fpe: bypass from a unit with no matching result (multiplier)");
                     $stop;
                 end
-            if (w_fm2_en && (w_fm2_fa != 3'd0 || w_fm2_fb != 3'd0 || w_fm2_fc != 3'd0))
+            if (w_fm2_en && (w_fm2_fa !== 3'd0 || w_fm2_fb !== 3'd0 || w_fm2_fc !== 3'd0))
                 if (!(byp_ok(w_fm2_fa, w_fm2_a) && byp_ok(w_fm2_fb, w_fm2_b)
                       && byp_ok(w_fm2_fc, w_fm2_c))) begin
                     $display("fpe: bypass from a unit with no matching result (second fused multiply-add)");
                     $stop;
                 end
-            if (w_fma_en && (w_fma_fa != 3'd0 || w_fma_fb != 3'd0 || w_fma_fc != 3'd0))
+            if (w_fma_en && (w_fma_fa !== 3'd0 || w_fma_fb !== 3'd0 || w_fma_fc !== 3'd0))
                 if (!(byp_ok(w_fma_fa, w_fma_a) && byp_ok(w_fma_fb, w_fma_b)
                       && byp_ok(w_fma_fc, w_fma_c))) begin
                     $display("fpe: bypass from a unit with no matching result (fused multiply-add)");
                     $stop;
                 end
-            if (w_rcp_en && w_rcp_fb != 3'd0)
+            if (w_rcp_en && w_rcp_fb !== 3'd0)
                 if (!byp_ok(w_rcp_fb, w_rcp_b)) begin
                     $display("fpe: bypass from a unit with no matching result (reciprocal)");
                     $stop;
                 end
-            if (w_msc_en && (w_msc_fa != 3'd0 || w_msc_fb != 3'd0))
+            if (w_msc_en && (w_msc_fa !== 3'd0 || w_msc_fb !== 3'd0))
                 if (!(byp_ok(w_msc_fa, w_msc_a) && byp_ok(w_msc_fb, w_msc_b))) begin
                     $display("fpe: bypass from a unit with no matching result (misc)");
                     $stop;

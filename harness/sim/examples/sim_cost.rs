@@ -1,9 +1,12 @@
-//! The simulator's cost of the full top, for `ci/sim-profile.sh`: runs
-//! `ivisnav_top` either idle or on bench-top images back to back
-//! (`Estimator::run_images`), so that a count of executed instructions
-//! (valgrind) between two run lengths gives the instructions per
-//! simulated cycle, a figure that does not move with the machine's load
-//! as wall-clock time does.
+//! The bench's cost per simulated cycle of the full top (N = 6, the plain
+//! build, not PGO), for `ci/sim-profile.sh`: runs `ivisnav_top` either idle
+//! or on bench-top images back to back (`Estimator::run_images`), so that a
+//! count of executed instructions (valgrind) between two run lengths gives
+//! the instructions per simulated cycle, a figure that does not move with
+//! the machine's load as wall-clock time does. Back to back, the count
+//! holds the Verilated model's evaluation and the harness's own work per
+//! cycle (the AXI master, its protocol monitor, the driver), as a campaign
+//! pays them.
 //!
 //! `cargo run --release -p ivisnav-sim --example sim_cost -- b2b IMAGES`
 //! runs IMAGES bench-top images (vectors/benchtop.csv) back to back;
