@@ -33,22 +33,23 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 IDLE_A=10000 IDLE_B=60000   # idle cycles of the two idle counts
 
-# instructions of one run of the example (the model is built first, outside the count)
+# instructions of one run of the example (the model is built first, outside
+# the count); its own output is kept in $tmp/NAME.txt
 count() {
     valgrind --tool=callgrind --error-exitcode=3 --callgrind-out-file="$tmp/$1.out" \
-        "$bin" "$2" "$3" >/dev/null 2>"$tmp/$1.log" \
+        "$bin" "$2" "$3" >"$tmp/$1.txt" 2>"$tmp/$1.log" \
         || { echo "ci/sim-profile.sh: $bin $2 $3 failed under valgrind:" >&2; cat "$tmp/$1.log" >&2; return 1; }
     grep "refs:" "$tmp/$1.log" | awk '{gsub(",", "", $NF); print $NF}'
 }
-# the simulated cycles of a back-to-back run
-cycles() { "$bin" b2b "$1" | awk '{print $4}'; }
+# the simulated cycles of a counted back-to-back run ("b2b: R runs, C cycles, ...")
+cycles() { awk '{print $4}' "$tmp/$1.txt"; }
 
 plain() {
     "$bin" idle 10 >/dev/null  # builds the model if it is not cached
     local a b i j ca cb
     a=$(count b20 b2b 20); b=$(count b220 b2b 220)
     i=$(count i10 idle $IDLE_A); j=$(count i60 idle $IDLE_B)
-    ca=$(cycles 20); cb=$(cycles 220)
+    ca=$(cycles b20); cb=$(cycles b220)
     echo "back to back: $(( (b - a) / (cb - ca) )) instructions per cycle ($((cb - ca)) cycles)"
     echo "idle:         $(( (j - i) / (IDLE_B - IDLE_A) )) instructions per cycle"
     echo "$ca $cb" > "$tmp/cycles"

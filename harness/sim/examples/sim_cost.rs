@@ -13,7 +13,6 @@
 //! `... -- idle CYCLES` clocks the idle top. Both print the cycles run and
 //! the wall-clock rate.
 use std::error::Error;
-use std::path::Path;
 use std::time::Instant;
 
 use ivisnav_model::csvio::{self, InputSet};
@@ -52,7 +51,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Ok(());
     }
     let path = cache::repo_root().join("vectors/benchtop.csv");
-    let InputSet::Sensor(set) = csvio::read_input(Path::new(&path))? else {
+    let InputSet::Sensor(set) = csvio::read_input(&path)? else {
         return Err(format!("{}: not a sensor CSV", path.display()).into());
     };
     // the same PREPARED images are read and quantized whatever the count,
