@@ -14,7 +14,9 @@
 //!
 //! Cycle numbers: edge `k` is the k-th rising edge of `S_AXI_ACLK` since the
 //! model was created (0-based). In the trace, one clock period is 10 time
-//! units and edge `k` is at time `10 k + 5` (Verilator's default timescale,
+//! units: each cycle is a falling edge, where the master's new inputs
+//! appear, then the rising edge, so edge `k` is at time `10 k + 10` and the
+//! falling edge before it at `10 k + 5` (Verilator's default timescale,
 //! 1 ps, so viewers show picoseconds: read "10 ps" as one 100 MHz cycle).
 
 use std::path::PathBuf;
@@ -147,7 +149,7 @@ pub struct WaveReport {
 
 /// Trace time of edge `k` (see the module header).
 pub fn edge_time(k: u64) -> u64 {
-    10 * k + 5
+    10 * k + 10
 }
 
 /// Replays one sample with an FST trace; see the module header.

@@ -98,7 +98,7 @@ fn a_benchtop_sample_is_traced_whole() {
     let start = number_after(&stdout, "START accepted at edge ");
     let done = number_after(&stdout, "DONE at edge ");
     assert_eq!(done - start, lat);
-    assert_eq!(number_after(&stdout, "(t = "), 10 * start + 5);
+    assert_eq!(number_after(&stdout, "(t = "), 10 * start + 10);
     // the trace covers the whole session and was closed properly
     let end = fst_end_time(&out);
     assert_eq!(end, number_after(&stdout, "t = 0.."), "{stdout}");

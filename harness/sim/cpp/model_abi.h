@@ -17,7 +17,7 @@ extern "C" {
 #endif
 
 // Bumped whenever the table below changes; the loader refuses a mismatch.
-#define IVM_ABI_VERSION 1u
+#define IVM_ABI_VERSION 2u
 
 // One port of the top: `ptr` points into the model (CData/SData/IData/QData,
 // or an array of 32-bit EData words above 64 bits).
@@ -43,9 +43,15 @@ typedef struct ivm_api {
     const ivm_port* (*port)(const ivm*, size_t idx);
     // 0 on success; otherwise a message is left for `error`.
     int32_t (*eval)(ivm*);
-    // n cycles on port clk_idx: rising edge, then falling edge; a trace, if
-    // open, gets both edges.
+    // n cycles on port clk_idx, each a falling edge, then a rising edge
+    // (the clock rests high between cycles); a trace, if open, gets both.
     int32_t (*tick)(ivm*, size_t clk_idx, uint32_t n);
+    // Half a cycle: the clock set to `level` (0 or 1), one evaluation,
+    // half a period of time, a trace sample. A level of 1 after 0 is a
+    // rising edge and counts a cycle. Inputs set before a falling half
+    // settle in its evaluation, so a caller that samples outputs between
+    // the halves needs no evaluation of its own (the AXI master does).
+    int32_t (*edge)(ivm*, size_t clk_idx, int32_t level);
     uint64_t (*cycles)(const ivm*);
     int32_t (*open_trace)(ivm*, const char* path);
     void (*close_trace)(ivm*);

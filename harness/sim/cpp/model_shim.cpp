@@ -132,24 +132,39 @@ int32_t eval(ivm* m) {
     return check(m);
 }
 
-int32_t tick(ivm* m, size_t clk_idx, uint32_t n) {
+// half a cycle: the clock to `level`, an evaluation, half a period, a
+// sample; a rise from low counts a cycle
+inline int32_t half(ivm* m, const ivm_port& clk, uint8_t level) {
+    const bool rise = level != 0 && *static_cast<const CData*>(clk.ptr) == 0;
+    set_bit(clk, level);
+    m->top->eval();
+    m->ctx->timeInc(5);
+    dump(m);
+    if (rise) ++m->ncycles;
+    return check(m);
+}
+
+int32_t clock_port(ivm* m, size_t clk_idx) {
     if (clk_idx >= m->ports.size() || m->ports[clk_idx].bits > 8)
         return fail(m, "clock port index out of range or wider than 8 bits");
+    return 0;
+}
+
+int32_t tick(ivm* m, size_t clk_idx, uint32_t n) {
+    if (clock_port(m, clk_idx) != 0) return 1;
     bind(m);
     const ivm_port& clk = m->ports[clk_idx];
     for (uint32_t i = 0; i < n; ++i) {
-        set_bit(clk, 1);
-        m->top->eval();
-        m->ctx->timeInc(5);
-        dump(m);
-        set_bit(clk, 0);
-        m->top->eval();
-        m->ctx->timeInc(5);
-        dump(m);
-        ++m->ncycles;
-        if (check(m) != 0) return 1;
+        if (half(m, clk, 0) != 0) return 1;
+        if (half(m, clk, 1) != 0) return 1;
     }
     return 0;
+}
+
+int32_t edge(ivm* m, size_t clk_idx, int32_t level) {
+    if (clock_port(m, clk_idx) != 0) return 1;
+    bind(m);
+    return half(m, m->ports[clk_idx], level != 0 ? 1 : 0);
 }
 
 uint64_t cycles(const ivm* m) { return m->ncycles; }
@@ -213,7 +228,7 @@ const char* error(const ivm* m) { return m->err.c_str(); }
 
 const ivm_api API = {
     IVM_ABI_VERSION, IVM_NAME, VM_TRACE, VM_COVERAGE, create, destroy, port_count, port,
-    eval, tick, cycles, open_trace, close_trace, write_coverage, error,
+    eval, tick, edge, cycles, open_trace, close_trace, write_coverage, error,
 };
 
 }  // namespace

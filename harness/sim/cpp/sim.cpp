@@ -67,31 +67,7 @@ uint32_t SimModel::get_word(size_t idx, size_t w) const {
     return static_cast<const uint32_t*>(p.ptr)[w];
 }
 
-void SimModel::set(size_t idx, uint64_t value) {
-    const ivm_port& p = port(idx);
-    if (!p.input) throw std::runtime_error(std::string("port ") + p.name + " is an output");
-    if (p.bits > 64) throw std::runtime_error(std::string("port ") + p.name + " is wide: use set_word");
-    const uint64_t mask = p.bits >= 64 ? ~0ULL : ((1ULL << p.bits) - 1);
-    value &= mask;
-    // Verilator's CData/SData/IData/QData for widths up to 8/16/32/64
-    if (p.bits <= 8)
-        *static_cast<uint8_t*>(p.ptr) = static_cast<uint8_t>(value);
-    else if (p.bits <= 16)
-        *static_cast<uint16_t*>(p.ptr) = static_cast<uint16_t>(value);
-    else if (p.bits <= 32)
-        *static_cast<uint32_t*>(p.ptr) = static_cast<uint32_t>(value);
-    else
-        *static_cast<uint64_t*>(p.ptr) = value;
-}
-
-uint64_t SimModel::get(size_t idx) const {
-    const ivm_port& p = port(idx);
-    if (p.bits > 64) return static_cast<const uint32_t*>(p.ptr)[0];
-    if (p.bits <= 8) return *static_cast<const uint8_t*>(p.ptr);
-    if (p.bits <= 16) return *static_cast<const uint16_t*>(p.ptr);
-    if (p.bits <= 32) return *static_cast<const uint32_t*>(p.ptr);
-    return *static_cast<const uint64_t*>(p.ptr);
-}
+size_t SimModel::port_addr(size_t idx) const { return reinterpret_cast<size_t>(port(idx).ptr); }
 
 void SimModel::eval() {
     if (api->eval(inst) != 0) raise();
@@ -99,6 +75,10 @@ void SimModel::eval() {
 
 void SimModel::tick(size_t clk_idx, uint32_t n) {
     if (api->tick(inst, clk_idx, n) != 0) raise();
+}
+
+void SimModel::edge(size_t clk_idx, bool level) {
+    if (api->edge(inst, clk_idx, level ? 1 : 0) != 0) raise();
 }
 
 uint64_t SimModel::cycles() const { return api->cycles(inst); }

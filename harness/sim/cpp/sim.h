@@ -28,16 +28,19 @@ class SimModel {
     rust::String port_name(size_t idx) const;
     uint32_t port_bits(size_t idx) const;
     bool port_is_input(size_t idx) const;
-    void set(size_t idx, uint64_t value);
-    uint64_t get(size_t idx) const;
+    // the address of the port's value in the model (model_abi.h's `ptr`),
+    // valid as long as this instance lives
+    size_t port_addr(size_t idx) const;
     // 32-bit word w of a port (ports wider than 64 bits; word 0 = LSBs)
     void set_word(size_t idx, size_t w, uint32_t value);
     uint32_t get_word(size_t idx, size_t w) const;
 
     // Evaluate combinational settling; throws on $stop / assertion / error.
     void eval();
-    // n full clock cycles on port clk_idx: rising edge, then falling edge.
+    // n full clock cycles on port clk_idx: falling edge, then rising edge.
     void tick(size_t clk_idx, uint32_t n);
+    // Half a cycle: the clock to `level`, one evaluation (model_abi.h).
+    void edge(size_t clk_idx, bool level);
     uint64_t cycles() const;
     void open_trace(rust::Str path);
     void close_trace();

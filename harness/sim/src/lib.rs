@@ -6,8 +6,10 @@
 //! the Verilator release that [`release`] reads (any from 5.006); the
 //! cxx bridge's loader (`cpp/sim.cpp`) opens it. A [`Model`]
 //! owns one instance of one top; ports are looked up once by name into a
-//! [`Port`] handle, then set and read by handle. [`Model::tick`] runs whole
-//! clock cycles (rising edge, then falling edge) and counts them.
+//! [`Port`] handle, then set and read by handle (straight in the model's memory,
+//! no call into C++). [`Model::tick`] runs whole
+//! clock cycles (falling edge, then rising edge: the clock rests high) and
+//! counts them; [`Model::edge`] runs one half.
 //!
 //! Waveforms: when the environment variable `IVISNAV_WAVES` names a file,
 //! every model created with [`Model::new`] writes an FST trace. The first
@@ -55,12 +57,12 @@ mod ffi {
         fn port_name(self: &SimModel, idx: usize) -> String;
         fn port_bits(self: &SimModel, idx: usize) -> u32;
         fn port_is_input(self: &SimModel, idx: usize) -> bool;
-        fn set(self: Pin<&mut SimModel>, idx: usize, value: u64) -> Result<()>;
-        fn get(self: &SimModel, idx: usize) -> u64;
+        fn port_addr(self: &SimModel, idx: usize) -> Result<usize>;
         fn set_word(self: Pin<&mut SimModel>, idx: usize, w: usize, value: u32) -> Result<()>;
         fn get_word(self: &SimModel, idx: usize, w: usize) -> Result<u32>;
         fn eval(self: Pin<&mut SimModel>) -> Result<()>;
         fn tick(self: Pin<&mut SimModel>, clk_idx: usize, n: u32) -> Result<()>;
+        fn edge(self: Pin<&mut SimModel>, clk_idx: usize, level: bool) -> Result<()>;
         fn cycles(self: &SimModel) -> u64;
         fn open_trace(self: Pin<&mut SimModel>, path: &str) -> Result<()>;
         fn close_trace(self: Pin<&mut SimModel>);
@@ -166,9 +168,20 @@ impl Port {
 /// One instance of a Verilated top.
 pub struct Model {
     inner: cxx::UniquePtr<ffi::SimModel>,
+    /// Where each port's value lives in the model, by port index: `get`
+    /// and `set` read and write it there, with no call into C++.
+    cells: Vec<Cell>,
     clk: Port,
     top: String,
     lib: PathBuf,
+}
+
+/// A port's value in the Verilated model: Verilator's CData, SData, IData
+/// or QData (up to 8, 16, 32, 64 bits), or an array of 32-bit words above.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    addr: usize,
+    bits: u32,
 }
 
 static WAVE_COUNTER: AtomicUsize = AtomicUsize::new(0);
@@ -246,8 +259,22 @@ impl Model {
             bits: 1,
             input: true,
         };
+        let cells = (0..inner.port_count())
+            .map(|i| {
+                let addr = inner.port_addr(i).map_err(|e| SimError::Simulation {
+                    top: top.to_string(),
+                    cycles: 0,
+                    msg: e.what().to_string(),
+                })?;
+                Ok(Cell {
+                    addr,
+                    bits: inner.port_bits(i),
+                })
+            })
+            .collect::<Result<Vec<Cell>, SimError>>()?;
         let mut m = Model {
             inner,
+            cells,
             clk: placeholder,
             top: top.to_string(),
             lib: lib.to_path_buf(),
@@ -327,16 +354,49 @@ impl Model {
     /// [`Model::eval`] or [`Model::tick`].
     ///
     /// # Panics
-    /// If `port` is an output (a handle from [`Model::input`] never is).
+    /// If `port` is an output (a handle from [`Model::input`] never is), or
+    /// wider than 64 bits (drive those with [`Model::set_wide`]).
     pub fn set(&mut self, port: Port, value: u64) {
         assert!(port.input, "set() on an output port");
-        // cannot fail: the index came from this model and the port is an input
-        let _ = self.inner.pin_mut().set(port.idx, value);
+        let c = self.cells[port.idx];
+        assert!(
+            c.bits <= 64,
+            "set() on a port wider than 64 bits: use set_wide"
+        );
+        let v = if c.bits >= 64 {
+            value
+        } else {
+            value & ((1u64 << c.bits) - 1)
+        };
+        // SAFETY: `c.addr` is the address of this port's value inside the
+        // model that `self.inner` owns (the shim's port table), allocated
+        // once when the model was created and freed only when `inner` is
+        // dropped with `self`; its type is the one Verilator gives a port of
+        // `c.bits` bits (naturally aligned members). `&mut self` excludes any
+        // evaluation while it is written.
+        unsafe {
+            match c.bits {
+                0..=8 => *(c.addr as *mut u8) = v as u8,
+                9..=16 => *(c.addr as *mut u16) = v as u16,
+                17..=32 => *(c.addr as *mut u32) = v as u32,
+                _ => *(c.addr as *mut u64) = v,
+            }
+        }
     }
 
     /// Reads a port (the low 32 bits of a port wider than 64 bits).
     pub fn get(&self, port: Port) -> u64 {
-        self.inner.get(port.idx)
+        let c = self.cells[port.idx];
+        // SAFETY: as in `set`; `&self` excludes an evaluation meanwhile.
+        unsafe {
+            match c.bits {
+                0..=8 => u64::from(*(c.addr as *const u8)),
+                9..=16 => u64::from(*(c.addr as *const u16)),
+                17..=32 => u64::from(*(c.addr as *const u32)),
+                33..=64 => *(c.addr as *const u64),
+                _ => u64::from(*(c.addr as *const u32)),
+            }
+        }
     }
 
     /// Drives a port wider than 64 bits from 32-bit words, LSB word first.
@@ -381,9 +441,27 @@ impl Model {
         })
     }
 
-    /// One clock cycle: rising edge, then falling edge.
+    /// One clock cycle: falling edge, then rising edge. The clock rests
+    /// high between cycles, so the outputs read after a tick are those of
+    /// the rising edge, and inputs set after it are settled by
+    /// [`Model::eval`] (no edge) or seen at the next tick's rising edge.
     pub fn tick(&mut self) -> Result<(), SimError> {
         self.ticks(1)
+    }
+
+    /// Half a cycle: the clock set low (`false`) or high (`true`), one
+    /// evaluation. A falling half settles the inputs set before it, so a
+    /// caller that samples outputs just before the rising edge takes
+    /// `edge(false)`, reads, then `edge(true)`: two evaluations a cycle,
+    /// where `eval` and `tick` take three (the AXI master does this).
+    pub fn edge(&mut self, level: bool) -> Result<(), SimError> {
+        let clk = self.clk.idx;
+        let res = self.inner.pin_mut().edge(clk, level);
+        res.map_err(|e| SimError::Simulation {
+            top: self.top.clone(),
+            cycles: self.cycles(),
+            msg: e.what().to_string(),
+        })
     }
 
     /// `n` clock cycles.

@@ -240,11 +240,11 @@ impl AxiLiteMaster {
         let _ = self.model.eval();
     }
 
-    /// Applies what changed since the last cycle; true if anything did.
-    fn apply(&mut self) -> bool {
+    /// Applies what changed since the last cycle.
+    fn apply(&mut self) {
         let (p, d, a) = (self.p, self.staged, self.applied);
         if d == a {
-            return false;
+            return;
         }
         let m = &mut self.model;
         if d.aresetn != a.aresetn {
@@ -284,17 +284,16 @@ impl AxiLiteMaster {
             m.set(p.rready, u64::from(d.rready));
         }
         self.applied = d;
-        true
     }
 
     /// Drives the staged inputs, settles, samples, checks, clocks. Returns
     /// the sample (what the slave saw at the edge just taken).
     fn step(&mut self) -> Result<Sample, AxiError> {
-        // With unchanged inputs the outputs are already settled by the last
-        // edge's evaluation; only new inputs need a combinational settle.
-        if self.apply() {
-            self.model.eval()?;
-        }
+        // The falling half of the cycle settles the inputs applied here
+        // (outputs that depend on them combinationally included), and the
+        // sample is taken before the rising half: two evaluations a cycle.
+        self.apply();
+        self.model.edge(false)?;
         let (p, d) = (self.p, self.applied);
         let m = &self.model;
         let bvalid = m.get(p.bvalid) != 0;
@@ -327,7 +326,7 @@ impl AxiLiteMaster {
             let state = port.map(|p| self.model.get(p) as u8);
             rec.observe(&s, state);
         }
-        self.model.tick()?;
+        self.model.edge(true)?;
         self.stats.cycles += 1;
         if let Some(hook) = self.hook.as_mut() {
             hook(&self.model);
