@@ -242,11 +242,11 @@ impl AxiLiteMaster {
 
     /// Applies what changed since the last cycle.
     fn apply(&mut self) {
-        let (p, d, a) = (self.p, self.staged, self.applied);
+        // (by reference: the port table is 20 handles, a copy per cycle)
+        let (p, d, a, m) = (&self.p, &self.staged, &self.applied, &mut self.model);
         if d == a {
             return;
         }
-        let m = &mut self.model;
         if d.aresetn != a.aresetn {
             m.set(p.aresetn, u64::from(d.aresetn));
         }
@@ -283,7 +283,7 @@ impl AxiLiteMaster {
         if d.rready != a.rready {
             m.set(p.rready, u64::from(d.rready));
         }
-        self.applied = d;
+        self.applied = *d;
     }
 
     /// Drives the staged inputs, settles, samples, checks, clocks. Returns
@@ -294,8 +294,7 @@ impl AxiLiteMaster {
         // sample is taken before the rising half: two evaluations a cycle.
         self.apply();
         self.model.edge(false)?;
-        let (p, d) = (self.p, self.applied);
-        let m = &self.model;
+        let (p, d, m) = (&self.p, &self.applied, &self.model);
         let bvalid = m.get(p.bvalid) != 0;
         let rvalid = m.get(p.rvalid) != 0;
         let s = Sample {
