@@ -192,16 +192,14 @@ fn random_sigmas(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
     (0..n).map(|_| log_uniform(rng, 3e-4, 1e-2)).collect()
 }
 
-/// Assemble a [`Generated`] from `H`, sigmas and a state; draws the noise.
-fn finish(
+/// The problem of `H`, sigmas and a state, and its exact measurements
+/// `H x`; draws the noise.
+fn draw_problem(
     rng: &mut ChaCha8Rng,
-    family: Family,
     h: DMatrix<f64>,
     sigma: &[f64],
-    x_true: Vector6<f64>,
-    geometry: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
-    rank: usize,
-) -> Generated {
+    x_true: &Vector6<f64>,
+) -> (Problem, DVector<f64>) {
     let n = h.nrows();
     let y_exact = &h * DVector::from_column_slice(x_true.as_slice());
     let y = DVector::from_fn(n, |i, _| y_exact[i] + sigma[i] * normal(rng));
@@ -212,7 +210,33 @@ fn finish(
             0.0
         }
     });
-    let problem = Problem { h, y, w };
+    (Problem { h, y, w }, y_exact)
+}
+
+/// Assemble a [`Generated`] from `H`, sigmas and a state; draws the noise.
+fn finish(
+    rng: &mut ChaCha8Rng,
+    family: Family,
+    h: DMatrix<f64>,
+    sigma: &[f64],
+    x_true: Vector6<f64>,
+    geometry: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
+    rank: usize,
+) -> Generated {
+    let (problem, y_exact) = draw_problem(rng, h, sigma, &x_true);
+    labelled(family, problem, y_exact, x_true, geometry, rank)
+}
+
+/// A [`Generated`] of a drawn problem: its condition numbers (NaN when
+/// [`reference::condition`] fails).
+fn labelled(
+    family: Family,
+    problem: Problem,
+    y_exact: DVector<f64>,
+    x_true: Vector6<f64>,
+    geometry: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
+    rank: usize,
+) -> Generated {
     let (cond, cond_equilibrated) = match reference::condition(&problem) {
         Ok(c) => (c.raw, c.equilibrated),
         Err(_) => (f64::NAN, f64::NAN),
@@ -253,15 +277,17 @@ pub fn well_spread(rng: &mut ChaCha8Rng) -> Generated {
         let g = random_geometry(rng, n);
         let sigma = random_sigmas(rng, n);
         let x = random_rates(rng);
-        let out = finish(
-            rng,
-            Family::WellSpread,
-            sensor::h_matrix(&g),
-            &sigma,
-            x,
-            Some(g),
-            6,
-        );
+        let (problem, y_exact) = draw_problem(rng, sensor::h_matrix(&g), &sigma, &x);
+        // Most draws are redrawn: the equilibrated number alone decides,
+        // and only a draw it keeps pays for the raw one too. The same draws
+        // are kept as when both were formed for every draw: the two
+        // functions give the same equilibrated number, and a draw whose
+        // full condition fails (NaN) is redrawn below as it was then.
+        let eq = reference::condition_equilibrated(&problem).unwrap_or(f64::NAN);
+        if eq.is_nan() || eq > WELL_SPREAD_MAX_COND {
+            continue;
+        }
+        let out = labelled(Family::WellSpread, problem, y_exact, x, Some(g), 6);
         if out.cond_equilibrated <= WELL_SPREAD_MAX_COND {
             return out;
         }

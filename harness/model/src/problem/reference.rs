@@ -154,24 +154,25 @@ fn cond_from(s: &Vector6<f64>) -> f64 {
     }
 }
 
-fn condition_whitened(ht: &DMatrix<f64>) -> Result<Condition, RefError> {
-    let singular_values = sorted_singular_values(ht.clone())?;
-    let raw = cond_from(&singular_values);
+/// The equilibrated condition number from the whitened H: that of `Ht`
+/// with unit-norm columns (infinite for a zero column).
+fn equilibrated_whitened(ht: &DMatrix<f64>) -> Result<f64, RefError> {
     let mut scaled = ht.clone();
-    let mut zero_column = false;
     for j in 0..6 {
         let norm = scaled.column(j).norm();
         if norm > 0.0 {
             scaled.column_mut(j).scale_mut(1.0 / norm);
         } else {
-            zero_column = true;
+            return Ok(f64::INFINITY);
         }
     }
-    let equilibrated = if zero_column {
-        f64::INFINITY
-    } else {
-        cond_from(&sorted_singular_values(scaled)?)
-    };
+    Ok(cond_from(&sorted_singular_values(scaled)?))
+}
+
+fn condition_whitened(ht: &DMatrix<f64>) -> Result<Condition, RefError> {
+    let singular_values = sorted_singular_values(ht.clone())?;
+    let raw = cond_from(&singular_values);
+    let equilibrated = equilibrated_whitened(ht)?;
     let cut = singular_values[0] * MAX_COND.sqrt().recip();
     let rank = singular_values.iter().filter(|&&v| v > cut).count();
     Ok(Condition {
@@ -188,6 +189,14 @@ fn condition_whitened(ht: &DMatrix<f64>) -> Result<Condition, RefError> {
 pub fn condition(p: &Problem) -> Result<Condition, RefError> {
     let (ht, _) = whiten(p)?;
     condition_whitened(&ht)
+}
+
+/// [`condition`]'s equilibrated number alone (one decomposition instead of
+/// two), the same value bit for bit when [`condition`] succeeds: for a
+/// generator's rejection test, which needs only this one.
+pub fn condition_equilibrated(p: &Problem) -> Result<f64, RefError> {
+    let (ht, _) = whiten(p)?;
+    equilibrated_whitened(&ht)
 }
 
 /// `(A, b) = (H^T W H, H^T W y)`, formed from the whitened problem and
