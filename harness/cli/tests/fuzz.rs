@@ -105,6 +105,21 @@ fn small_campaign_passes_and_records_every_case() {
         .and_then(|v| v.parse().ok())
         .expect("a rate");
     assert!(rate > 1.0, "{rate}");
+    // the runs through the RTL alone: a part of the time, so a higher rate,
+    // and at most one run per case
+    let rtl = summary(&so, "rtl");
+    let rtl_rate: f64 = rtl
+        .split_whitespace()
+        .next()
+        .and_then(|v| v.parse().ok())
+        .expect("an RTL rate");
+    assert!(rtl_rate >= rate, "{rtl_rate} < {rate}: {so}");
+    let runs: u64 = rtl
+        .split_once('(')
+        .and_then(|(_, t)| t.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("a run count");
+    assert!((1..=40).contains(&runs), "{rtl}");
     let lines = case_lines(d.path());
     assert_eq!(
         lines.iter().map(|l| index_of(l)).collect::<Vec<_>>(),

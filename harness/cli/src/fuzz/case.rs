@@ -237,6 +237,24 @@ pub(super) struct RtlCore {
     pub(super) params: CoreParams,
     /// No reset before a case (the default; not with `--reset-each`).
     pub(super) back_to_back: bool,
+    /// Runs through the RTL and the wall-clock time spent in them (the
+    /// image writes, the runs and the result reads) since the last
+    /// [`RtlCore::take_rtl_time`].
+    pub(super) rtl_time: RtlTime,
+}
+
+/// Runs through the RTL and their wall-clock time.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct RtlTime {
+    pub(super) runs: u64,
+    pub(super) nanos: u64,
+}
+
+impl RtlTime {
+    fn add(&mut self, runs: usize, since: Instant) {
+        self.runs += runs as u64;
+        self.nanos += u64::try_from(since.elapsed().as_nanos()).unwrap_or(u64::MAX);
+    }
 }
 
 pub(super) enum Dut {
@@ -273,6 +291,7 @@ pub(super) fn open_rtl(
                 ..CoreParams::default()
             },
             back_to_back: false,
+            rtl_time: RtlTime::default(),
         });
     }
     let opts = ModelOptions {
@@ -297,10 +316,16 @@ pub(super) fn open_rtl(
         dut: Dut::Full(Box::new(est)),
         params,
         back_to_back: false,
+        rtl_time: RtlTime::default(),
     })
 }
 
 impl RtlCore {
+    /// The runs and time counted since the last call.
+    pub(super) fn take_rtl_time(&mut self) -> RtlTime {
+        std::mem::take(&mut self.rtl_time)
+    }
+
     pub(super) fn close_waves(&mut self) {
         match &mut self.dut {
             Dut::Full(est) => est.bus().model_mut().close_waves(),
@@ -342,6 +367,13 @@ pub(super) struct RtlRun {
 }
 
 pub(super) fn run_rtl(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> {
+    let t = Instant::now();
+    let run = run_rtl_untimed(core, s);
+    core.rtl_time.add(1, t);
+    run
+}
+
+fn run_rtl_untimed(core: &mut RtlCore, s: &Scaled) -> Result<RtlRun, String> {
     match &mut core.dut {
         Dut::Full(est) => {
             if !core.back_to_back {
@@ -445,10 +477,14 @@ pub(super) fn run_batch(
         .iter()
         .filter_map(|p| p.run.as_ref().map(|(s, _)| s.input.clone()))
         .collect();
+    let t = Instant::now();
     let batch = match &mut core.dut {
         Dut::Full(est) => est.run_images(&images).ok(),
         Dut::Datapath(_) => None,
     };
+    if batch.is_some() {
+        core.rtl_time.add(images.len(), t);
+    }
     let Some(runs) = batch else {
         // one at a time, each after a reset
         let chained = core.back_to_back;

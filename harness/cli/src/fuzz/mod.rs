@@ -431,6 +431,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     };
     let next = AtomicU64::new(start);
     let stop = AtomicBool::new(false);
+    let clock = RtlClock::default();
     let t0 = Instant::now();
     let elapsed_before = cp.elapsed_s;
     let solves_before = cp.solves;
@@ -442,7 +443,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
         let (tx, rx) = mpsc::channel::<Msg>();
         for _ in 0..args.jobs {
             let tx = tx.clone();
-            let (next, stop) = (&next, &stop);
+            let (next, stop, clock) = (&next, &stop, &clock);
             let first = args.first_failure;
             let chained = !args.reset_each;
             let pgo = pgo_on;
@@ -458,6 +459,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
                     end,
                     next,
                     stop,
+                    clock,
                     tx,
                 )
             });
@@ -538,6 +540,7 @@ fn campaign(args: &FuzzArgs) -> Result<ExitCode, FuzzError> {
     coverage::write_all(dir, &cov)?;
     let ran = cp.done - start;
     print_summary(&cp, slice, ran, wall, args.jobs, cp.solves - solves_before);
+    print_rtl_share(&clock, wall, args.jobs);
     if let Some(sum) = cov.group_summary(groups::PROBLEM) {
         println!("coverage: {sum}");
     }
@@ -600,6 +603,14 @@ fn checkpoint(
     write_atomic(ck_path, &cp.to_text())
 }
 
+/// What the workers spent in the RTL: runs, and their wall-clock time
+/// summed over the jobs (the image writes, the runs and the result reads).
+#[derive(Default)]
+struct RtlClock {
+    runs: AtomicU64,
+    nanos: AtomicU64,
+}
+
 enum Msg {
     Done(u64, CaseRecord),
     Saved(u64, PathBuf),
@@ -618,6 +629,7 @@ fn worker(
     end: u64,
     next: &AtomicU64,
     stop: &AtomicBool,
+    clock: &RtlClock,
     tx: mpsc::Sender<Msg>,
 ) {
     let mut cores: [Option<RtlCore>; 2] = [None, None];
@@ -663,6 +675,9 @@ fn worker(
             } else {
                 run_case(core, &specs[0], progs, inject).map(|r| vec![r])
             };
+            let spent = core.take_rtl_time();
+            clock.runs.fetch_add(spent.runs, Ordering::SeqCst);
+            clock.nanos.fetch_add(spent.nanos, Ordering::SeqCst);
             let results = match results {
                 Ok(r) => r,
                 Err(e) => {
@@ -755,6 +770,26 @@ fn print_summary(cp: &Checkpoint, slice: u64, ran: u64, wall: f64, jobs: usize, 
     println!(
         "solves/s: {rate:.1} ({ran} cases in {wall:.2} s this run, {jobs} job(s), {:.1} per job)",
         rate / jobs as f64
+    );
+}
+
+/// The line after `solves/s`: the rate of the runs through the RTL alone,
+/// per job, and the share of the jobs' time they took (the rest is the
+/// cases' generation, float64 reference, CSV round trip and checks).
+fn print_rtl_share(clock: &RtlClock, wall: f64, jobs: usize) {
+    let runs = clock.runs.load(Ordering::SeqCst);
+    let secs = clock.nanos.load(Ordering::SeqCst) as f64 * 1e-9;
+    if runs == 0 || secs <= 0.0 {
+        return;
+    }
+    let share = if wall > 0.0 {
+        100.0 * secs / (wall * jobs as f64)
+    } else {
+        0.0
+    };
+    println!(
+        "rtl: {:.1} solves/s per job in the runs through the RTL ({runs} runs, {secs:.2} s, {share:.0} % of the jobs' time)",
+        runs as f64 / secs
     );
 }
 
