@@ -105,15 +105,22 @@ fn small_campaign_passes_and_records_every_case() {
         .and_then(|v| v.parse().ok())
         .expect("a rate");
     assert!(rate > 1.0, "{rate}");
-    // the runs through the RTL alone: a part of the time, so a higher rate,
-    // and at most one run per case
+    // the runs through the RTL alone: a part of a job's time, so a higher
+    // rate per job, and at most one run per case
     let rtl = summary(&so, "rtl");
     let rtl_rate: f64 = rtl
         .split_whitespace()
         .next()
         .and_then(|v| v.parse().ok())
         .expect("an RTL rate");
-    assert!(rtl_rate >= rate, "{rtl_rate} < {rate}: {so}");
+    // (per job against per job: "..., N job(s), R per job)")
+    let per_job: f64 = summary(&so, "solves/s")
+        .rsplit(", ")
+        .next()
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("a rate per job");
+    assert!(rtl_rate >= per_job, "{rtl_rate} < {per_job}: {so}");
     let runs: u64 = rtl
         .split_once('(')
         .and_then(|(_, t)| t.split_whitespace().next())

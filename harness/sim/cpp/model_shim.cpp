@@ -33,6 +33,10 @@ struct ivm {
     std::unique_ptr<VerilatedFstC> tfp;
 #endif
     uint64_t ncycles = 0;
+    // the clock level of the last half cycle (the harness starts the clock
+    // low): a half to 1 after one to 0 is a rising edge, whatever else
+    // wrote the clock port in between
+    uint8_t level = 0;
     std::string err;
 };
 
@@ -135,7 +139,8 @@ int32_t eval(ivm* m) {
 // half a cycle: the clock to `level`, an evaluation, half a period, a
 // sample; a rise from low counts a cycle
 inline int32_t half(ivm* m, const ivm_port& clk, uint8_t level) {
-    const bool rise = level != 0 && *static_cast<const CData*>(clk.ptr) == 0;
+    const bool rise = level != 0 && m->level == 0;
+    m->level = level;
     set_bit(clk, level);
     m->top->eval();
     m->ctx->timeInc(5);

@@ -182,6 +182,7 @@ pub struct Model {
 struct Cell {
     addr: usize,
     bits: u32,
+    input: bool,
 }
 
 static WAVE_COUNTER: AtomicUsize = AtomicUsize::new(0);
@@ -269,6 +270,7 @@ impl Model {
                 Ok(Cell {
                     addr,
                     bits: inner.port_bits(i),
+                    input: inner.port_is_input(i),
                 })
             })
             .collect::<Result<Vec<Cell>, SimError>>()?;
@@ -280,10 +282,10 @@ impl Model {
             lib: lib.to_path_buf(),
         };
         m.clk = m.input(&opts.clock)?;
-        // the clock starts low, so that the first tick is a rising edge: a
-        // release that randomizes the inputs' initial values as well
-        // (5.048 under --x-initial unique) may start it high, and that
-        // tick's "rising edge" would then be none
+        // the clock starts low, as the shim's count of rising edges
+        // assumes, and the trace's first sample shows it low: a release that
+        // randomizes the inputs' initial values as well (5.048 under
+        // --x-initial unique) may start it high
         m.set(m.clk, 0);
         m.eval()?;
         if let Some(path) = &opts.waves {
@@ -351,14 +353,17 @@ impl Model {
     }
 
     /// Drives an input (masked to its width). Takes effect at the next
-    /// [`Model::eval`] or [`Model::tick`].
+    /// [`Model::eval`], [`Model::edge`] or [`Model::tick`].
     ///
     /// # Panics
     /// If `port` is an output (a handle from [`Model::input`] never is), or
-    /// wider than 64 bits (drive those with [`Model::set_wide`]).
+    /// wider than 64 bits (drive those with [`Model::set_wide`]), or not a
+    /// port of this model (an index beyond its port table).
     pub fn set(&mut self, port: Port, value: u64) {
-        assert!(port.input, "set() on an output port");
+        // (this model's own table decides: a handle from another model
+        // names one of this model's ports)
         let c = self.cells[port.idx];
+        assert!(port.input && c.input, "set() on an output port");
         assert!(
             c.bits <= 64,
             "set() on a port wider than 64 bits: use set_wide"

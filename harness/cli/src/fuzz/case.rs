@@ -482,6 +482,8 @@ pub(super) fn run_batch(
         Dut::Full(est) => est.run_images(&images).ok(),
         Dut::Datapath(_) => None,
     };
+    // (a batch that fails is not counted: its cases' runs one at a time
+    // below are)
     if batch.is_some() {
         core.rtl_time.add(images.len(), t);
     }

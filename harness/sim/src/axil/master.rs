@@ -65,7 +65,7 @@ const ORDER: usize = 5;
 const JUNK_ADDR: u32 = 0xFFFF_FFFC;
 const JUNK_DATA: u32 = 0xDEAD_BEEF;
 
-/// Called after every clock edge the master runs (transactions, idle and
+/// Called after every rising clock edge the master runs (transactions, idle and
 /// reset cycles alike) with the model, to observe ports other than the
 /// `S_AXI_*` ones cycle by cycle (`ivisnav wave` and `ivisnav coverage`
 /// record the FSM states this way). `model.cycles() - 1` is the index of
@@ -235,8 +235,9 @@ impl AxiLiteMaster {
         m.set(p.arprot, u64::from(d.arprot));
         m.set(p.rready, u64::from(d.rready));
         self.applied = d;
-        // settle now: the next step may see no change and skip its eval;
-        // an error here comes back from that step's clock edge
+        // settle now, so that the outputs read before the first cycle are
+        // those of these inputs; an error here comes back from the first
+        // cycle's evaluations
         let _ = self.model.eval();
     }
 
