@@ -439,11 +439,7 @@ impl Model {
     pub fn eval(&mut self) -> Result<(), SimError> {
         // no allocation on the success path: this runs every AXI cycle
         let res = self.inner.pin_mut().eval();
-        res.map_err(|e| SimError::Simulation {
-            top: self.top.clone(),
-            cycles: self.cycles(),
-            msg: e.what().to_string(),
-        })
+        res.map_err(|e| self.sim_error(&e))
     }
 
     /// One clock cycle: falling edge, then rising edge. The clock rests
@@ -462,22 +458,24 @@ impl Model {
     pub fn edge(&mut self, level: bool) -> Result<(), SimError> {
         let clk = self.clk.idx;
         let res = self.inner.pin_mut().edge(clk, level);
-        res.map_err(|e| SimError::Simulation {
-            top: self.top.clone(),
-            cycles: self.cycles(),
-            msg: e.what().to_string(),
-        })
+        res.map_err(|e| self.sim_error(&e))
     }
 
     /// `n` clock cycles.
     pub fn ticks(&mut self, n: u32) -> Result<(), SimError> {
         let clk = self.clk.idx;
         let res = self.inner.pin_mut().tick(clk, n);
-        res.map_err(|e| SimError::Simulation {
+        res.map_err(|e| self.sim_error(&e))
+    }
+
+    /// A run-time error of the model (`$stop`, an assertion, a fatal), at
+    /// the cycle it came in.
+    fn sim_error(&self, e: &cxx::Exception) -> SimError {
+        SimError::Simulation {
             top: self.top.clone(),
             cycles: self.cycles(),
             msg: e.what().to_string(),
-        })
+        }
     }
 
     /// Clock cycles run so far.
