@@ -224,11 +224,20 @@ fn finish(
     rank: usize,
 ) -> Generated {
     let (problem, y_exact) = draw_problem(rng, h, sigma, &x_true);
-    labelled(family, problem, y_exact, x_true, geometry, rank)
+    let cond = reference::condition(&problem).ok();
+    labelled(
+        family,
+        problem,
+        y_exact,
+        x_true,
+        geometry,
+        rank,
+        cond.as_ref(),
+    )
 }
 
-/// A [`Generated`] of a drawn problem: its condition numbers (NaN when
-/// [`reference::condition`] fails).
+/// A [`Generated`] of a drawn problem and its condition numbers (NaN when
+/// [`reference::condition`] failed: `None`).
 fn labelled(
     family: Family,
     problem: Problem,
@@ -236,11 +245,9 @@ fn labelled(
     x_true: Vector6<f64>,
     geometry: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
     rank: usize,
+    cond: Option<&reference::Condition>,
 ) -> Generated {
-    let (cond, cond_equilibrated) = match reference::condition(&problem) {
-        Ok(c) => (c.raw, c.equilibrated),
-        Err(_) => (f64::NAN, f64::NAN),
-    };
+    let (cond, cond_equilibrated) = cond.map_or((f64::NAN, f64::NAN), |c| (c.raw, c.equilibrated));
     Generated {
         family,
         problem,
@@ -278,18 +285,20 @@ pub fn well_spread(rng: &mut ChaCha8Rng) -> Generated {
         let sigma = random_sigmas(rng, n);
         let x = random_rates(rng);
         let (problem, y_exact) = draw_problem(rng, sensor::h_matrix(&g), &sigma, &x);
-        // Most draws are redrawn: the equilibrated number alone decides,
-        // and only a draw it keeps pays for the raw one too. The same draws
-        // are kept as when both were formed for every draw: the two
-        // functions give the same equilibrated number, and a draw whose
-        // full condition fails (NaN) is redrawn below as it was then.
-        let eq = reference::condition_equilibrated(&problem).unwrap_or(f64::NAN);
-        if eq.is_nan() || eq > WELL_SPREAD_MAX_COND {
-            continue;
-        }
-        let out = labelled(Family::WellSpread, problem, y_exact, x, Some(g), 6);
-        if out.cond_equilibrated <= WELL_SPREAD_MAX_COND {
-            return out;
+        // Most draws are redrawn, on the equilibrated number alone: only a
+        // draw it keeps pays for the raw one too. The draws kept are those
+        // of forming both for every draw and keeping an equilibrated number
+        // at most the limit (a failed condition, NaN, never was).
+        if let Ok(Some(c)) = reference::condition_within(&problem, WELL_SPREAD_MAX_COND) {
+            return labelled(
+                Family::WellSpread,
+                problem,
+                y_exact,
+                x,
+                Some(g),
+                6,
+                Some(&c),
+            );
         }
     }
 }

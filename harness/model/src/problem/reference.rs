@@ -170,9 +170,14 @@ fn equilibrated_whitened(ht: &DMatrix<f64>) -> Result<f64, RefError> {
 }
 
 fn condition_whitened(ht: &DMatrix<f64>) -> Result<Condition, RefError> {
+    condition_from(ht, equilibrated_whitened(ht)?)
+}
+
+/// [`Condition`] of `Ht` whose equilibrated number is known: the raw
+/// number and the rank from `Ht`'s own singular values.
+fn condition_from(ht: &DMatrix<f64>, equilibrated: f64) -> Result<Condition, RefError> {
     let singular_values = sorted_singular_values(ht.clone())?;
     let raw = cond_from(&singular_values);
-    let equilibrated = equilibrated_whitened(ht)?;
     let cut = singular_values[0] * MAX_COND.sqrt().recip();
     let rank = singular_values.iter().filter(|&&v| v > cut).count();
     Ok(Condition {
@@ -191,12 +196,17 @@ pub fn condition(p: &Problem) -> Result<Condition, RefError> {
     condition_whitened(&ht)
 }
 
-/// [`condition`]'s equilibrated number alone (one decomposition instead of
-/// two), the same value bit for bit when [`condition`] succeeds: for a
-/// generator's rejection test, which needs only this one.
-pub fn condition_equilibrated(p: &Problem) -> Result<f64, RefError> {
+/// [`condition`], when its equilibrated number is at most `max_equilibrated`
+/// (`None` otherwise, NaN included), the same values bit for bit; the raw
+/// number's decomposition is made only then. For a generator's rejection
+/// test on the equilibrated number.
+pub fn condition_within(p: &Problem, max_equilibrated: f64) -> Result<Option<Condition>, RefError> {
     let (ht, _) = whiten(p)?;
-    equilibrated_whitened(&ht)
+    let equilibrated = equilibrated_whitened(&ht)?;
+    if equilibrated.is_nan() || equilibrated > max_equilibrated {
+        return Ok(None);
+    }
+    condition_from(&ht, equilibrated).map(Some)
 }
 
 /// `(A, b) = (H^T W H, H^T W y)`, formed from the whitened problem and
