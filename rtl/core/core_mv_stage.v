@@ -6,8 +6,10 @@
 // X_FRAC in one cycle). MV (i_corr): acc = P_fx r_blk, with P_fx kept in G's
 // first 21 words (P is symmetric: entry (j, l) is word tri(min, max) of
 // the upper triangle), r_blk the residual in block fixed point and base 0,
-// the sign flipped. Both run on matvec_mac, whose sums stay on o_r_flat
-// until the next product replaces them.
+// the sign flipped. CERT (i_cert): column c = i_cert_col of P_fx A - 2^S I,
+// with A's column c (its row c: A is symmetric) as the vector and the base
+// 2^S = 2^i_cert_s on lane c, the sign flipped. All run on matvec_mac,
+// whose sums stay on o_r_flat until the next product replaces them.
 `default_nettype none
 
 module core_mv_stage #(
@@ -18,6 +20,9 @@ module core_mv_stage #(
     input  wire               i_clk,         // clock
     input  wire               i_reset,       // synchronous, active high
     input  wire               i_corr,        // MV (P_fx r_blk) rather than RES
+    input  wire               i_cert,        // CERT (P_fx A_c - 2^S e_c) rather than RES
+    input  wire [2:0]         i_cert_col,    // CERT's column c
+    input  wire [6:0]         i_cert_s,      // CERT's S (< RW - 1)
     input  wire               i_start,       // start the product's terms
     input  wire               i_load,        // RES of pass 0: r = b << X_FRAC now
     input  wire [21*48-1:0]   i_pfx_flat,    // P_fx, upper triangle row-major
@@ -51,23 +56,39 @@ module core_mv_stage #(
     // ==================================================================
     wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
     wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
-    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES) or 0 (MV)
+    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES), 0 (MV), 2^S on lane c (CERT)
+    wire              use_p = i_corr || i_cert;
+    // CERT's vector: A's row c (a word multiplexer per term)
+    wire [6*48-1:0]   a_row [0:7];
+    wire [RW-1:0]     one_s = {{(RW-1){1'b0}}, 1'b1} << i_cert_s;
     genvar sr, sc;
     generate
+        for (sr = 0; sr < 8; sr = sr + 1) begin : g_arow
+            if (sr < 6) begin : g_v
+                for (sc = 0; sc < 6; sc = sc + 1) begin : g_w
+                    assign a_row[sr][sc*48 +: 48] = i_ab_flat[(sr*NC + sc)*48 +: 48];
+                end
+            end else begin : g_z
+                assign a_row[sr] = {6*48{1'b0}};
+            end
+        end
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_row
             wire [47:0] b_j = i_ab_flat[(sr*NC + 6)*48 +: 48];
             for (sc = 0; sc < 6; sc = sc + 1) begin : g_m
                 localparam integer TI = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
                                                    : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
-                assign m_flat[(6*sr+sc)*48 +: 48] = i_corr ? i_pfx_flat[TI*48 +: 48]
-                                                           : i_ab_flat[(sr*NC + sc)*48 +: 48];
+                assign m_flat[(6*sr+sc)*48 +: 48] = use_p ? i_pfx_flat[TI*48 +: 48]
+                                                          : i_ab_flat[(sr*NC + sc)*48 +: 48];
             end
             assign v_flat[sr*48 +: 48]    = i_corr ? i_r_blk_flat[sr*48 +: 48]
+                                          : i_cert ? a_row[i_cert_col][sr*48 +: 48]
                                                    : i_x_new_flat[sr*48 +: 48];
             // (b_j's words placed by a concatenation: a simulator copies
             // two words instead of shifting four)
-            wire [47:0] b_g = i_corr ? 48'd0 : b_j;
-            assign base_flat[sr*RW +: RW] = {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC{1'b0}}};
+            localparam [2:0] LANE = sr;
+            wire [47:0] b_g = use_p ? 48'd0 : b_j;
+            assign base_flat[sr*RW +: RW] = (i_cert && i_cert_col == LANE) ? one_s
+                : {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC{1'b0}}};
         end
     endgenerate
 
@@ -75,7 +96,7 @@ module core_mv_stage #(
     // The products
     // ==================================================================
     matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
-        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_load(i_load), .i_neg(i_corr),
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_load(i_load), .i_neg(use_p),
         .i_m_flat(m_flat), .i_v_flat(v_flat), .i_base_flat(base_flat),
         .o_arr_valid(o_arr_valid), .o_arr_first(o_arr_first), .o_arr_last(o_arr_last),
         .o_arr_a(o_arr_a), .o_arr_b(o_arr_b), .i_arr_valid(i_arr_valid), .i_arr_acc(i_arr_acc),

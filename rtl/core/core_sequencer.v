@@ -1,9 +1,10 @@
 // core_sequencer.v: the datapath's sequencer: its state, its row, term
 // and result counters, the pass count and the run flags.
 //
-// Purpose: steps the core through IDLE, P1, P2, INV, then passes of RES,
-// BLK, MV, DXS, UPD (at least ITERS; from pass ITERS - 1 on, until one
-// passes the convergence test, at most ITERS_MAX), and OUT (ivisnav_core.v's
+// Purpose: steps the core through IDLE, P1, P2, INV, CERT when INV's
+// pivot or variance tests failed, then passes of RES, BLK, MV, DXS, UPD
+// (at least ITERS; from pass ITERS - 1 on, until one passes the
+// convergence test, at most ITERS_MAX), and OUT (ivisnav_core.v's
 // header; the state codes
 // are generated into core_states.vh), from the stages' handshakes. Every
 // datapath stage is a module of its own; this one only decides when each
@@ -13,7 +14,7 @@
 module core_sequencer #(
     parameter integer N      = 6,    // beacons (rows of H)
     parameter integer ITERS  = 3,    // solve passes always made (>= 1)
-    parameter integer ITERS_MAX = 23, // the pass limit (>= ITERS, <= 255)
+    parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A (DXS's shift)
     parameter integer CW     = 8     // counter width
 ) (
@@ -24,6 +25,9 @@ module core_sequencer #(
     input  wire              i_w_is_diag,    // W is diagonal now
     input  wire              i_e_done,       // the engine's INV finished
     input  wire              i_e_sing,       // ... with a failed pivot or variance test
+    input  wire              i_e_nonpos,     // ... with a pivot or q_j not above +0
+    input  wire              i_cert_done,    // the certificate's verdict is in (CERT)
+    input  wire              i_cert_fail,    // ... not certified
     input  wire              i_p_nonfinite,  // P has a non-finite entry
     input  wire              i_pc_ready,     // P_fx's first steps are written
     input  wire signed [9:0] i_q_p,          // q_P
@@ -53,7 +57,7 @@ module core_sequencer #(
     output wire              o_mv_start,     // start RES's or MV's terms
     output reg               o_busy,         // a run is in progress
     output reg               o_done,         // one-cycle pulse: results valid
-    output reg  [2:0]        o_flags,        // {ILL_COND, OVERFLOW, SINGULAR}
+    output reg  [3:0]        o_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR}
     output reg  [7:0]        o_passes        // passes of the last run
 );
 
@@ -84,7 +88,7 @@ module core_sequencer #(
     reg           g_phase;         // the first N sums of a run are G's rows
     reg  [2:0]    q_r;
     reg  signed [11:0] dxs_u;      // sh + 48
-    reg           flag_sing, flag_ovf, flag_ill;
+    reg           flag_sing, flag_ovf, flag_ill, flag_cert;
     reg           conv_check;      // RES's first cycle: stop if the step converged
     reg           lim_check;       // OUT's first cycle: the pass limit, flag unless converged
     assign o_state    = state;
@@ -120,7 +124,7 @@ module core_sequencer #(
             o_busy  <= 1'b0;
             o_done  <= 1'b0;
             running <= 1'b0;
-            o_flags  <= 3'd0;
+            o_flags  <= 4'd0;
             o_passes <= 8'd0;
             g_phase  <= 1'b0;
             conv_check <= 1'b0;
@@ -151,6 +155,7 @@ module core_sequencer #(
                 flag_sing <= 1'b0;
                 flag_ovf  <= 1'b0;
                 flag_ill  <= 1'b0;
+                flag_cert <= 1'b0;
                 conv_check <= 1'b0;
                 lim_check  <= 1'b0;
             end
@@ -198,17 +203,48 @@ module core_sequencer #(
             // INV: the engine has run since the first load (during P2);
             // the loads of the last rows go on meanwhile (u_aload)
             S_INV: if (i_e_done) begin
-                // a non-finite P entry (E_max = 255) cannot be scaled: SINGULAR
-                if (i_e_sing || i_p_nonfinite) begin
+                // a pivot or q_j not positive, or a non-finite P entry
+                // (E_max = 255, which cannot be scaled): SINGULAR
+                if (i_e_nonpos || i_p_nonfinite) begin
                     flag_sing <= 1'b1;
                     state     <= S_OUT;
                     running   <= 1'b1;
                     ci <= 0; cr <= 0;
+                end else if (i_e_sing) begin
+                    // a failed pivot or variance test: the certificate
+                    // decides (u_pcol takes q_P and issues PC's step 0 now)
+                    flag_cert <= 1'b1;
+                    state     <= S_CERT;
+                    running   <= 1'b1;
+                    ci <= 0;
                 end else begin
                     state   <= S_RES;
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
                     // (u_pcol takes q_P and issues PC's step 0 now)
+                end
+            end
+            // ----------------------------------------------------------
+            // CERT: column ci of P_fx A - 2^S I on the array (u_mv; column
+            // 0 once PC has written the columns of P_fx it reads first, as
+            // MV), each started in the cycle after the last one's sums
+            // came; u_cert reads each column's sums in the next 6 cycles
+            // and gives its verdict after the sixth: SINGULAR, or pass 0
+            S_CERT: begin
+                if (running && (ci != 0 || i_pc_ready)) running <= 1'b0;
+                if (i_mv_done && ci != C5) begin
+                    ci      <= ci + 1;
+                    running <= 1'b1;
+                end
+                if (i_cert_done) begin
+                    running <= 1'b1;
+                    ci <= 0; ck <= 0; cr <= 0;
+                    if (i_cert_fail) begin
+                        flag_sing <= 1'b1;
+                        state     <= S_OUT;
+                    end else begin
+                        state     <= S_RES;
+                    end
                 end
             end
             // ----------------------------------------------------------
@@ -318,7 +354,7 @@ module core_sequencer #(
                 // DONE with the edge that writes the last x (every path
                 // into OUT has its six conversions in flight or to issue)
                 if (!running && ci >= C6 && i_x_last) begin
-                    o_flags  <= {flag_ill, flag_ovf, flag_sing};
+                    o_flags  <= {flag_cert, flag_ill, flag_ovf, flag_sing};
                     o_passes <= pass;
                     o_done   <= 1'b1;
                     o_busy   <= 1'b0;
@@ -356,10 +392,12 @@ module core_sequencer #(
     // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
     // takes it from DXS's last stage),
     // unless this is the final pass; MV starts the correction once PC has
-    // written the columns of P_fx it reads first (pc_ready)
+    // written the columns of P_fx it reads first (pc_ready), and so does
+    // CERT its first column
     assign o_mv_load  = (state == S_RES) && (pass == 8'd0);
     assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !final_pass)
-                   || ((state == S_MV) && running && i_pc_ready);
+                   || ((state == S_MV) && running && i_pc_ready)
+                   || ((state == S_CERT) && running && (ci != 8'd0 || i_pc_ready));
 
 endmodule
 

@@ -32,7 +32,9 @@
 // the shared bank on the edge it happens, so that a caller can collect a
 // program's pinned outputs as they are produced. o_singular is the sticky
 // result of the compares of the last run (a pivot d with !(d > t), or a
-// variance check with !(q > P_jj)).
+// variance check with !(q > P_jj)); o_nonpos that of the same compares'
+// first operands against +0 (a pivot d, or a q, that is zero, negative or
+// NaN).
 `default_nettype none
 
 module fpe #(
@@ -45,6 +47,7 @@ module fpe #(
     output reg         o_busy,        // a program is running
     output reg         o_done,        // one-cycle pulse: program finished
     output reg         o_singular,    // sticky over the run: a pivot test failed
+    output reg         o_nonpos,      // sticky over the run: a compare's first operand not above +0
     input  wire        i_wr_en,       // external register write (second fused multiply-add's bank)
     input  wire [5:0]  i_wr_addr,     // external write address
     input  wire [31:0] i_wr_data,     // external write data
@@ -417,17 +420,22 @@ module fpe #(
     wire signed [32:0] ka = ca[31] ? -$signed({2'b00, ca[30:0]}) : $signed({2'b00, ca[30:0]});
     wire signed [32:0] kb = cb[31] ? -$signed({2'b00, cb[30:0]}) : $signed({2'b00, cb[30:0]});
     wire        gt  = !ca_nan && !cb_nan && (ka > kb);
+    wire        pos = !ca_nan && (ka > 33'sd0);   // a > +0 (FTZ: a subnormal is a zero)
 
     always @(posedge i_clk) begin
         if (i_reset) begin
             msc_ov     <= 1'b0;
             o_singular <= 1'b0;
+            o_nonpos   <= 1'b0;
         end else begin
             msc_ov <= op_msc_en && !op_msc_cmp;
-            if (i_start && !o_busy)
+            if (i_start && !o_busy) begin
                 o_singular <= 1'b0;
-            else if (op_msc_en && op_msc_cmp && !gt)
-                o_singular <= 1'b1;
+                o_nonpos   <= 1'b0;
+            end else if (op_msc_en && op_msc_cmp) begin
+                if (!gt)  o_singular <= 1'b1;
+                if (!pos) o_nonpos   <= 1'b1;
+            end
         end
         msc_res <= op_msc_a ^ 32'h8000_0000;
         msc_dq  <= op_msc_d;

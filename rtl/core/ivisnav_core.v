@@ -11,10 +11,16 @@
 //        A -> binary32              fix2fp, loaded into the engine row by
 //                                   row at a fixed cadence, while INV runs
 //   INV  P = A^-1 (LDL^T)           fpe, program INV (started with the first
-//                                   load, during P2); pivot test ->
-//                                   SINGULAR; P collected as it is written
+//                                   load, during P2); a pivot or q_j not
+//                                   positive -> SINGULAR; P collected as it
+//                                   is written
 //   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
-//                                   behind pass 0's RES and BLK)
+//                                   behind pass 0's RES and BLK, or CERT)
+//   CERT |I - P~ A_img|_1 < 1       only when a pivot or variance test
+//                                   failed: P_fx A - 2^S I column by column
+//                                   (matvec_mac on mac_array, exact), each
+//                                   column's bounded sum (core_cert_check);
+//                                   not certified -> SINGULAR
 //   then passes (ITERS at least, then until one converges, ITERS_MAX at
 //   most) of
 //   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
@@ -38,7 +44,7 @@
 module ivisnav_core #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
     parameter integer ITERS = 3,   // solve passes always made (1..ITERS_MAX)
-    parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255)
+    parameter integer ITERS_MAX = 20, // the pass limit (ITERS..255)
     parameter integer X_INT = 12   // integer bits of the x format (sign excluded)
 ) (
     input  wire               i_clk,      // clock
@@ -52,7 +58,7 @@ module ivisnav_core #(
     output wire               o_inputs_free, // H, W, y read for this run: from P2's end to o_done
     output wire [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
     output wire [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
-    output wire [2:0]         o_flags,    // {ILL_COND, OVERFLOW, SINGULAR}
+    output wire [3:0]         o_flags,    // {CERT, ILL_COND, OVERFLOW, SINGULAR}
     output wire [7:0]         o_passes,   // solve passes applied
     output wire [3:0]         o_state     // sequencer state (debug, coverage)
 );
@@ -78,6 +84,10 @@ module ivisnav_core #(
     // the sequencer's state codes (S_IDLE .. S_OUT), generated from
     // core_model::SEQUENCER_STATES
     `include "core_states.vh"
+
+    // the certificate's granularity and range (CERT_LSB, CERT_S_MAX),
+    // generated from core_model
+    `include "core_cert.vh"
 
     // the sequencer's state and counters (core_sequencer)
     wire [3:0]    state;
@@ -182,8 +192,10 @@ module ivisnav_core #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire              mv_busy;     // only the simulation checks read it
     /* verilator lint_on UNUSEDSIGNAL */
+    wire [6:0]        cert_s;      // CERT's S = 8 q_P + A_FRAC (u_cert)
     core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
-        .i_reset(i_reset), .i_corr(state == S_MV), .i_start(mv_start), .i_load(mv_load),
+        .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
+        .i_cert_col(ci[2:0]), .i_cert_s(cert_s), .i_start(mv_start), .i_load(mv_load),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
         .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
         .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
@@ -216,7 +228,7 @@ module ivisnav_core #(
     wire         e_busy;     // INV is running (P is collected meanwhile)
     wire         e_start;    // A's loads (u_aload) start and feed the engine
     wire [8:0]   e_prog;
-    wire         e_done, e_sing;
+    wire         e_done, e_sing, e_nonpos;
     wire         e_wr;
     wire [5:0]   e_wa;
     wire [31:0]  e_wd;
@@ -228,7 +240,7 @@ module ivisnav_core #(
     /* verilator lint_on UNUSEDSIGNAL */
 
     fpe u_fpe (.i_clk(i_clk), .i_reset(i_reset), .i_start(e_start), .i_prog(e_prog),
-        .o_busy(e_busy), .o_done(e_done), .o_singular(e_sing),
+        .o_busy(e_busy), .o_done(e_done), .o_singular(e_sing), .o_nonpos(e_nonpos),
         .i_wr_en(e_wr), .i_wr_addr(e_wa), .i_wr_data(e_wd),
         .i_rd_addr(6'd0), .o_rd_data(e_rd),
         .o_wm_en(e_wm_en), .o_wm_addr(e_wm_addr), .o_wm_data(e_wm_data),
@@ -245,6 +257,7 @@ module ivisnav_core #(
         if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
     wire              p_nonfinite;   // E_max = 255: SINGULAR
     wire signed [9:0] q_p;
+    wire [2:0]        e_max_lo;      // E_max's low bits (CERT's margin)
     wire              pc_ready;      // MV may start (pass 0: the first steps of P_fx in)
     core_p_collect #(.LANES(PC_LANES), .REG_P(FPE_REG_P), .X_FRAC(X_FRAC)) u_pcol (
         .i_clk(i_clk), .i_reset(i_reset), .i_start((state == S_IDLE) && i_start),
@@ -252,10 +265,24 @@ module ivisnav_core #(
         .i_wm_en(e_wm_en), .i_wm_addr(e_wm_addr), .i_wm_data(e_wm_data),
         .i_wn_en(e_wn_en), .i_wn_addr(e_wn_addr), .i_wn_data(e_wn_data),
         .i_wo_en(e_wo_en), .i_wo_addr(e_wo_addr), .i_wo_data(e_wo_data),
-        .i_inv_done((state == S_INV) && e_done && !e_sing), .i_zero((state == S_OUT) && flag_sing),
-        .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_wb(pc_wb),
+        .i_inv_done((state == S_INV) && e_done && !e_nonpos), .i_zero((state == S_OUT) && flag_sing),
+        .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_e_max_lo(e_max_lo), .o_wb(pc_wb),
         .o_wb_step(pc_wb_step), .o_wb_flat(pc_wb_flat), .o_ready(pc_ready),
-        .i_mv_read((state == S_MV) && mv_av), .i_mv_term(mv_term));
+        .i_mv_read((state == S_MV || state == S_CERT) && mv_av), .i_mv_term(mv_term));
+
+    // ==================================================================
+    // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
+    // ==================================================================
+    // the margin's factor ceil(36 delta), delta = 1/2 + N 2^(A_FRAC -
+    // G_FRAC - 1) LSB of A (docs/numerics.md, step 4b)
+    localparam integer CERT_SH = A_INT - G_INT + 1;
+    localparam integer CERT_K  = 18 + (36 * N + (1 << CERT_SH) - 1) / (1 << CERT_SH);
+    wire cert_done, cert_fail;
+    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(CERT_S_MAX),
+        .CERT_K(CERT_K)) u_cert (.i_clk(i_clk), .i_reset(i_reset),
+        .i_clear((state == S_IDLE) && i_start), .i_col_done((state == S_CERT) && mv_done),
+        .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .o_s(cert_s),
+        .o_fail(cert_fail), .o_done(cert_done));
 
     // ==================================================================
     // BLK: the residual as block fixed point (q_r, and r_blk at q_r)
@@ -304,7 +331,8 @@ module ivisnav_core #(
     // ==================================================================
     core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
-        .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing),
+        .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
+        .i_cert_done(cert_done), .i_cert_fail(cert_fail),
         .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_mv_done(mv_done),
         .i_mv_busy(mv_busy), .i_q_r_next(q_r_next), .i_dx_valid(dxs_v2), .i_dx_sat(dxs_ovf),
         .i_refused(refused), .i_converged(converged), .i_x_new_sat(x_new_sat), .i_x_last(x_last),

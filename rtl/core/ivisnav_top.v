@@ -18,7 +18,7 @@
 module ivisnav_top #(
     parameter integer N     = 6,   // beacons (rows of H), 6..16
     parameter integer ITERS = 3,   // solve passes always made (1..ITERS_MAX)
-    parameter integer ITERS_MAX = 23, // the pass limit (ITERS..255; CONFIG1)
+    parameter integer ITERS_MAX = 20, // the pass limit (ITERS..255; CONFIG1)
     parameter integer X_INT = 12   // integer bits of the internal x format
 ) (
     input  wire        S_AXI_ACLK,     // clock
@@ -76,7 +76,7 @@ module ivisnav_top #(
     wire              core_start, core_reset, core_done, core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
-    wire [2:0]        flags;
+    wire [3:0]        flags;
     wire [7:0]        passes;
 
     ivisnav_regs #(

@@ -58,7 +58,8 @@ const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
     Arc { from, to, cause }
 }
 
-/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 9).
+/// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 9,
+/// `S_CERT` = 10).
 pub const SEQUENCER: Fsm = Fsm {
     name: "datapath sequencer",
     rtl: "rtl/core/core_sequencer.v",
@@ -72,8 +73,19 @@ pub const SEQUENCER: Fsm = Fsm {
             3,
             "last row of [A | b] captured (INV running since A's first load)",
         ),
-        arc(3, 9, "INV done, pivot or variance test: SINGULAR"),
-        arc(3, 4, "INV done, not singular"),
+        arc(
+            3,
+            9,
+            "INV done, a pivot or q_j not positive, or P not finite: SINGULAR",
+        ),
+        arc(3, 4, "INV done, every pivot and variance test passed"),
+        arc(
+            3,
+            10,
+            "INV done, a pivot or variance test failed: the certificate",
+        ),
+        arc(10, 4, "certified: pass 0"),
+        arc(10, 9, "not certified: SINGULAR"),
         arc(4, 5, "residual formed"),
         arc(
             4,
@@ -105,6 +117,7 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(6, 0, "reset"),
         arc(7, 0, "reset"),
         arc(8, 0, "reset"),
+        arc(10, 0, "reset"),
     ],
 };
 
@@ -286,8 +299,9 @@ mod tests {
     fn encodings_match_the_rtl() {
         // the sequencer's S_* codes are generated from the same list
         // (rtl/core/core_states.vh)
-        assert_eq!(SEQUENCER.states.len(), 10);
+        assert_eq!(SEQUENCER.states.len(), 11);
         assert_eq!(SEQUENCER.state_name(9), "OUT");
+        assert_eq!(SEQUENCER.state_name(10), "CERT");
         // the register block's ST_* codes are generated from regs::State
         // (rtl/core/ivisnav_regmap.vh)
         use ivisnav_model::regs::State;

@@ -81,7 +81,7 @@ fn run(p: &CoreParams, inp: &CoreInput, image: bool) -> Option<([f64; 6], usize)
     let (a, b) = core_model::normal_equations(p, inp);
     let (xfmt, afmt) = (p.x_fmt(), p.a_fmt());
     let (pm, sing) = core_model::ldl_inverse(&core_model::a_binary32(&a, afmt));
-    if sing {
+    if sing.singular {
         return None;
     }
     let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;

@@ -36,11 +36,11 @@ fn certificate(p: &CoreParams, inp: &CoreInput) -> Option<f64> {
     let (a, _) = core_model::normal_equations(p, inp);
     let af = core_model::a_binary32(&a, p.a_fmt());
     let f = core_model::ldl_factors(&af, (2f32).powi(-40).to_bits());
-    if f.singular {
+    if f.verdict.singular {
         return None;
     }
     let (pm, sing) = core_model::inverse_from_factors(&f);
-    if sing {
+    if sing.singular {
         return None;
     }
     let (q_p, pfx) = core_model::p_fixed(&pm, p.x_fmt())?;

@@ -113,7 +113,7 @@ fn main() {
         let af = core_model::a_binary32(&a, params.a_fmt());
         let (pf, sf) = core_model::ldl_inverse(&af);
         let (ps, ss) = separate_inverse(&af);
-        if sf || ss {
+        if sf.singular || ss {
             continue;
         }
         let (cf, cs) = (contraction(&af, &pf), contraction(&af, &ps));

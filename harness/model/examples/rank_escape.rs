@@ -20,7 +20,7 @@ fn run(p: &CoreParams, inp: &core_model::CoreInput, piv: i32, var: i32) -> (Core
     let f = core_model::ldl_factors(&af, (2f32).powi(-piv).to_bits());
     let (pm, sing) = core_model::inverse_from_factors(&f);
     let mut flags = CoreFlags {
-        singular: sing,
+        singular: sing.singular,
         ..Default::default()
     };
     // variance test at its own threshold: P_jj a0_jj >= 2^var

@@ -33,7 +33,7 @@ fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<(
     let (afmt, xfmt) = (params.a_fmt(), params.x_fmt());
     let f = core_model::ldl_factors(&core_model::a_binary32(&a, afmt), PIVOT_REL);
     let (pm, singular) = core_model::inverse_from_factors(&f);
-    if singular {
+    if singular.singular {
         return None;
     }
     let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;

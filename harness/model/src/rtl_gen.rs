@@ -12,6 +12,9 @@
 //!   and `ivisnav_top.v`;
 //! - `rtl/core/core_states.vh`: the datapath sequencer's state codes
 //!   ([`crate::core_model::SEQUENCER_STATES`]), included by `ivisnav_core.v`;
+//! - `rtl/core/core_cert.vh`: the certificate's granularity and range
+//!   ([`crate::core_model::CERT_LSB`], [`crate::core_model::CERT_S_MAX`]),
+//!   included by `ivisnav_core.v`;
 //! - `rtl/core/ivisnav_regmap.vh`: the register map ([`crate::regs`]),
 //!   included by `ivisnav_regs.v`;
 //! - `rtl/fp/fp32_defs.vh`: the binary32 units' shared vocabulary: the
@@ -68,6 +71,10 @@ pub fn all() -> Result<Vec<Generated>, SchedError> {
         Generated {
             path: "rtl/core/core_states.vh",
             text: core_states(),
+        },
+        Generated {
+            path: "rtl/core/core_cert.vh",
+            text: core_cert(),
         },
         Generated {
             path: "rtl/core/ivisnav_regmap.vh",
@@ -232,6 +239,27 @@ pub fn core_states() -> String {
     vh(header, out)
 }
 
+/// `core_cert.vh`: the certificate's constants (docs/numerics.md, step 4b).
+pub fn core_cert() -> String {
+    let header = format!("// core_cert.vh: {HEADER}.\n");
+    let mut out = String::new();
+    param(
+        &mut out,
+        "integer",
+        "CERT_LSB",
+        &crate::core_model::CERT_LSB.to_string(),
+        "granularity of the bounds of |r_jc| (bits)",
+    );
+    param(
+        &mut out,
+        "integer",
+        "CERT_S_MAX",
+        &crate::core_model::CERT_S_MAX.to_string(),
+        "the largest S = 8 q_P + A_FRAC certified",
+    );
+    vh(header, out)
+}
+
 /// `ivisnav_regmap.vh`: addresses, the identification word, the CTRL and
 /// STATUS bits and the control FSM's state codes.
 pub fn regmap() -> String {
@@ -330,6 +358,11 @@ pub fn regmap() -> String {
             "run flag: ILL_COND",
         ),
         (
+            "STATUS_CERT_BIT",
+            status::CERT_BIT,
+            "run information: the certificate step ran",
+        ),
+        (
             "STATUS_ERR_WRITE_BUSY_BIT",
             status::ERR_WRITE_BUSY_BIT,
             "sticky: input write refused during COMPUTE",
@@ -426,7 +459,7 @@ mod tests {
     #[test]
     fn every_file_is_generated_with_its_header() {
         let files = all().expect("programs schedule");
-        assert_eq!(files.len(), 6);
+        assert_eq!(files.len(), 7);
         for f in &files {
             assert!(f.text.contains("gen-rtl"), "{}", f.path);
             assert!(f.text.ends_with('\n'), "{}", f.path);

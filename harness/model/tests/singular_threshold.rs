@@ -9,7 +9,8 @@
 //!   register image's) is solved, with no flag, within the error bound;
 //! - between 1e6 and 2^26 either outcome, an unflagged one within the
 //!   bound (`cases::check`);
-//! - every one with kappa > 2^26 (kappa 2^-24 > 4) raises a flag.
+//! - every one with kappa > 2^26 (kappa 2^-24 > 4) raises a flag, unless
+//!   the certificate proved its inverse contractive (CERT, no flag).
 //!
 //! `PROPTEST_CASES` is not used; `IVISNAV_THRESHOLD_CASES` raises the count
 //! (default 3000 per family).
@@ -54,7 +55,7 @@ fn rank_deficient_problems_are_all_flagged() {
 
 #[test]
 fn kappa_below_1e6_is_solved_and_above_2_26_is_flagged() {
-    let (mut solved, mut flagged, mut between) = (0, 0, 0);
+    let (mut solved, mut flagged, mut between, mut certified) = (0, 0, 0, 0);
     for k in 0..count() {
         let g = cases::generate(cases::case_seed(22, k), CaseFamily::IllConditioned, 8);
         let params = params_for(g.problem.h.nrows());
@@ -75,21 +76,29 @@ fn kappa_below_1e6_is_solved_and_above_2_26_is_flagged() {
             );
             solved += 1;
         } else if c.raw > 2f64.powi(26) {
+            // no binary32 inverse is assured to contract there: a run
+            // with no flag is one whose inverse the certificate proved
+            // contractive (|I - P~ A|_1 < 1), so its refinement converges
+            let flag = matches!(
+                res,
+                Outcome::Singular | Outcome::IllConditioned | Outcome::Overflow
+            );
             assert!(
-                matches!(
-                    res,
-                    Outcome::Singular | Outcome::IllConditioned | Outcome::Overflow
-                ),
-                "case {k}: kappa {:.3e} > 2^26 gave {res:?}",
+                flag || out.flags.cert,
+                "case {k}: kappa {:.3e} > 2^26 gave {res:?} without the certificate",
                 c.raw
             );
-            flagged += 1;
+            if flag {
+                flagged += 1;
+            } else {
+                certified += 1;
+            }
         } else {
             between += 1;
         }
     }
     eprintln!(
-        "singular_threshold: kappa < 1e6: {solved} solved; 1e6..2^26: {between} (either); > 2^26: {flagged} flagged"
+        "singular_threshold: kappa < 1e6: {solved} solved; 1e6..2^26: {between} (either); > 2^26: {flagged} flagged, {certified} certified and solved"
     );
     assert!(solved > 0 && flagged > 0);
 }

@@ -150,6 +150,7 @@ impl Datapath {
                 singular: f & 1 != 0,
                 overflow: f & 2 != 0,
                 ill_conditioned: f & 4 != 0,
+                cert: f & 8 != 0,
             },
             passes: self.m.get(self.passes) as usize,
         };

@@ -53,7 +53,7 @@ fn id_and_config_read_back() {
                 g_frac: 44,
                 a_frac: 41,
                 res_frac: 76,
-                iters_max: 23
+                iters_max: ivisnav_model::core_model::MAX_ITERS as u8
             }
         );
         assert_eq!(tb.rd(regs::CONFIG2), 0, "LAT_NOMINAL default");
@@ -679,7 +679,7 @@ fn documentation_lists_every_register() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     // the two-bit state field and the flag order of the STATUS word
     assert_eq!(status::STATE_MASK, 0x3);
-    assert_eq!(status::FLAGS_MASK, 0x70);
+    assert_eq!(status::FLAGS_MASK, 0xF0);
     // the documentation lists every register at its address
     let doc = std::fs::read_to_string(root.join("docs/registers.md")).expect("read docs");
     for (name, addr) in [

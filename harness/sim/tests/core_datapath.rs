@@ -106,7 +106,8 @@ fn random_problems_match_model_n6_and_n8() {
             assert_eq!(
                 cycles,
                 core_model::latency(&params, &s.input, &want, inv_len()),
-                "{top} case {case}: latency model"
+                "{top} case {case}: latency model ({:?})",
+                want.flags
             );
             if core_model::w_is_diagonal(&s.input) {
                 diag += 1;

@@ -8,8 +8,10 @@
 //! - by the condition number kappa = cond(A') of the register image (the
 //!   matrix the core actually sees, after the driver's equilibration):
 //!   kappa <= 2^16 must be solved, unflagged, within the error bound of
-//!   docs/numerics.md; kappa > 2^26 (kappa u > 4: no binary32 inverse
-//!   contracts) must carry a flag; in between any flag may be raised, and
+//!   docs/numerics.md; kappa > 2^26 (kappa u > 4: no binary32 inverse is
+//!   assured to contract) must carry a flag, unless the certificate proved
+//!   this one's inverse contractive (CERT); in between any flag may be
+//!   raised, and
 //!   an unflagged result must still be within the bound
 //!   (`cases::error_bound`: the contraction over the passes applied while
 //!   kappa u <= 1/4, the convergence test's reach up to kappa u = 4);
@@ -160,11 +162,13 @@ fn check_by_kappa(est: &mut Est, inp: &CoreInput, what: &str) -> (Outcome, f64) 
             "{what}: kappa {kappa:.3e} must be solved"
         );
     }
+    // beyond 2^26 no binary32 inverse is assured to contract: a run with
+    // no flag there is one whose inverse the certificate proved
+    // contractive (CERT)
     if kappa > 4.0 * 2f64.powi(24) {
-        assert_ne!(
-            o,
-            Outcome::Solved,
-            "{what}: kappa {kappa:.3e} returned without a flag"
+        assert!(
+            o != Outcome::Solved || out.flags.cert,
+            "{what}: kappa {kappa:.3e} returned without a flag or the certificate"
         );
     }
     if let (Outcome::Solved, Some(bound)) = (o, error_bound(kappa, out.passes)) {
@@ -541,7 +545,11 @@ fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
 fn some_dx_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
     let (a, b) = core_model::normal_equations(p, inp);
     let (pm, singular) = core_model::ldl_inverse(&core_model::a_binary32(&a, p.a_fmt()));
-    assert!(!singular, "a diagonal image with nonzero pivots");
+    assert_eq!(
+        singular,
+        core_model::Verdict::default(),
+        "a diagonal image with nonzero pivots"
+    );
     let (q_p, pfx) = core_model::p_fixed(&pm, p.x_fmt()).expect("finite P");
     let xf = p.x_fmt();
     let (mut x, mut prev) = ([0i128; 6], 0u128);

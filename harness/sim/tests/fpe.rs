@@ -20,6 +20,7 @@ struct Fpe {
     busy: Port,
     done: Port,
     singular: Port,
+    nonpos: Port,
     wr_en: Port,
     wr_addr: Port,
     wr_data: Port,
@@ -42,6 +43,7 @@ impl Fpe {
             busy: p("o_busy"),
             done: p("o_done"),
             singular: p("o_singular"),
+            nonpos: p("o_nonpos"),
             wr_en: p("i_wr_en"),
             wr_addr: p("i_wr_addr"),
             wr_data: p("i_wr_data"),
@@ -70,8 +72,9 @@ impl Fpe {
         self.m.get(self.rd_data) as u32
     }
 
-    /// Runs the program at `start`; returns (cycles from start to done, singular).
-    fn run(&mut self, start: usize) -> (u64, bool) {
+    /// Runs the program at `start`; returns (cycles from start to done,
+    /// the compares' verdict: o_singular, o_nonpos).
+    fn run(&mut self, start: usize) -> (u64, core_model::Verdict) {
         self.m.set(self.prog, start as u64);
         self.m.set(self.start, 1);
         self.m.tick().expect("tick");
@@ -83,7 +86,11 @@ impl Fpe {
             assert!(n < 10_000, "engine never finished");
         }
         assert_eq!(self.m.get(self.busy), 0);
-        (n, self.m.get(self.singular) != 0)
+        let verdict = core_model::Verdict {
+            singular: self.m.get(self.singular) != 0,
+            nonpositive: self.m.get(self.nonpos) != 0,
+        };
+        (n, verdict)
     }
 }
 
@@ -131,7 +138,7 @@ fn engine_matches_model() {
     let mut f = Fpe::new();
     let mut rng = ChaCha8Rng::seed_from_u64(0x0F9E);
     let cases = 300;
-    let mut singulars = 0;
+    let (mut singulars, mut nonpos) = (0, 0);
     for case in 0..cases {
         let a = random_symmetric(&mut rng, case % 5);
         for i in 0..6 {
@@ -146,8 +153,9 @@ fn engine_matches_model() {
             "INV run length (start edge to done, inclusive)"
         );
         let (pm, sing_model) = core_model::ldl_inverse(&a);
-        assert_eq!(sing, sing_model, "case {case}: singular flag");
-        singulars += usize::from(sing);
+        assert_eq!(sing, sing_model, "case {case}: the compares' flags");
+        singulars += usize::from(sing.singular);
+        nonpos += usize::from(sing.nonpositive);
         for (k, want) in pm.iter().enumerate() {
             let got = f.read(layout::P + k);
             assert_eq!(
@@ -157,8 +165,9 @@ fn engine_matches_model() {
         }
     }
     eprintln!(
-        "fpe: {cases} matrices ({singulars} flagged singular), INV {} cycles",
+        "fpe: {cases} matrices ({singulars} flagged singular, {nonpos} with a pivot not positive), INV {} cycles",
         inv_len + 2
     );
     assert!(singulars > 0 && singulars < cases, "flag coverage");
+    assert!(nonpos > 0 && nonpos < singulars, "o_nonpos coverage");
 }

@@ -261,6 +261,7 @@ impl Bench {
                     singular: st & status::SINGULAR != 0,
                     overflow: st & status::OVERFLOW != 0,
                     ill_conditioned: st & status::ILL_COND != 0,
+                    cert: st & status::CERT != 0,
                 },
                 passes,
             },
@@ -459,6 +460,20 @@ pub(super) fn run_regression(
             None => Err("no raw image with a refused step in 2000 draws".into()),
         }
     });
+    // an image whose inverse the certificate proves (CERT, then pass 0):
+    // the first ill-conditioned one the model certifies
+    let certified = (0..4000u64).find_map(|k| {
+        let inp = case_image(case_seed(0xCE27, k), 1)?;
+        let f = core_model::run(&params, &inp).flags;
+        (f.cert && !f.singular).then_some(inp)
+    });
+    b.check(
+        "directed certified image (CERT, no flag)",
+        |b| match &certified {
+            Some(inp) => b.run_image("certified", inp),
+            None => Err("no certified ill-conditioned image in 4000 draws".into()),
+        },
+    );
 
     // 3. AXI and control corner cases
     b.check("address map: reads", map_reads);
@@ -472,7 +487,7 @@ pub(super) fn run_regression(
     });
     b.check("SOFT_RESET mid-run", |b| soft_resets(b, &clean));
     b.check("ARESETN in each datapath state", |b| {
-        aresetn_in_each_state(b, &clean)
+        aresetn_in_each_state(b, &clean, certified.as_ref())
     });
 
     let seconds = t0.elapsed().as_secs_f64();

@@ -698,6 +698,7 @@ fn raw_run(st: u32, words: &[u32]) -> RawRun {
         singular: st & status::SINGULAR != 0,
         overflow: st & status::OVERFLOW != 0,
         ill_conditioned: st & status::ILL_COND != 0,
+        cert: st & status::CERT != 0,
     };
     RawRun {
         out: CoreOutput {

@@ -72,6 +72,7 @@ impl ModelDevice {
             } else {
                 0
             }
+            | if f.cert { status::CERT } else { 0 }
     }
 
     /// The interrupt line: DONE and IRQ_EN.

@@ -93,6 +93,10 @@ pub mod status {
     pub const OVERFLOW_BIT: u32 = 5;
     /// Run flag: ILL_COND (of the last run; cleared at START).
     pub const ILL_COND_BIT: u32 = 6;
+    /// Run information, not an error: CERT, the certificate step ran (the
+    /// pivot or variance tests flagged A; with SINGULAR it failed, without
+    /// it proved the image full rank). Of the last run; cleared at START.
+    pub const CERT_BIT: u32 = 7;
     /// Sticky: an input write was refused during COMPUTE.
     pub const ERR_WRITE_BUSY_BIT: u32 = 8;
     /// Sticky: a START was ignored during COMPUTE.
@@ -105,15 +109,17 @@ pub mod status {
     pub const OVERFLOW: u32 = 1 << OVERFLOW_BIT;
     /// Mask of ILL_COND.
     pub const ILL_COND: u32 = 1 << ILL_COND_BIT;
+    /// Mask of CERT.
+    pub const CERT: u32 = 1 << CERT_BIT;
     /// Mask of ERR_WRITE_BUSY.
     pub const ERR_WRITE_BUSY: u32 = 1 << ERR_WRITE_BUSY_BIT;
     /// Mask of ERR_START_BUSY.
     pub const ERR_START_BUSY: u32 = 1 << ERR_START_BUSY_BIT;
-    /// The datapath's 3-bit flag word `{ILL_COND, OVERFLOW, SINGULAR}` sits
-    /// at this shift.
+    /// The datapath's 4-bit flag word `{CERT, ILL_COND, OVERFLOW,
+    /// SINGULAR}` sits at this shift.
     pub const FLAGS_SHIFT: u32 = SINGULAR_BIT;
-    /// Mask of the three run flags.
-    pub const FLAGS_MASK: u32 = 0x7 << FLAGS_SHIFT;
+    /// Mask of the four run flags.
+    pub const FLAGS_MASK: u32 = 0xF << FLAGS_SHIFT;
 }
 
 /// The control FSM's state, as reported in STATUS[1:0].

@@ -267,7 +267,7 @@ impl Shadow {
                 g_frac: 44,
                 a_frac: 41,
                 res_frac: 76,
-                iters_max: 23,
+                iters_max: ivisnav_model::core_model::MAX_ITERS as u8,
             }
             .to_word(),
             Reg::Config2 => 0,
@@ -356,7 +356,7 @@ impl Shadow {
         for k in 0..regs::NP {
             self.p[k] = w0[k % self.n].wrapping_add(k as u32);
         }
-        self.flags = y6[0] & 7;
+        self.flags = y6[0] & 0xF;
         self.passes = (y6[1] & 0xFF) ^ 3;
         self.cycles = cycles;
         self.state = State::Done;

@@ -316,6 +316,7 @@ pub(super) fn backpressure(b: &mut Bench, images: &[CoreInput]) -> Check {
                     singular: st & status::SINGULAR != 0,
                     overflow: st & status::OVERFLOW != 0,
                     ill_conditioned: st & status::ILL_COND != 0,
+                    cert: st & status::CERT != 0,
                 },
                 passes: w[28] as usize,
             },
@@ -368,11 +369,23 @@ pub(super) fn soft_resets(b: &mut Bench, inp: &CoreInput) -> Check {
     Ok(())
 }
 
-pub(super) fn aresetn_in_each_state(b: &mut Bench, inp: &CoreInput) -> Check {
-    // every state from P1 up to (not including) OUT, the last one
-    let out = (SEQUENCER.states.len() - 1) as u8;
-    for target in 1u8..out {
+pub(super) fn aresetn_in_each_state(
+    b: &mut Bench,
+    inp: &CoreInput,
+    certified: Option<&CoreInput>,
+) -> Check {
+    // every state but IDLE and OUT (a clean run's, and CERT on an image
+    // whose run takes it)
+    for target in 1..SEQUENCER.states.len() as u8 {
         let name = SEQUENCER.state_name(target);
+        if name == "OUT" {
+            continue;
+        }
+        let inp = if name == "CERT" {
+            certified.ok_or("no image that takes CERT")?
+        } else {
+            inp
+        };
         if !b.start_until(inp, target)? {
             return Err(format!("the run never reached {name}"));
         }

@@ -72,7 +72,7 @@ pub enum Kind {
     Rcp,
     /// -a (exact sign flip)
     Neg,
-    /// singular |= !(a > b); no result
+    /// singular |= !(a > b), nonpositive |= !(a > +0); no result
     CmpGt,
 }
 
@@ -358,15 +358,39 @@ pub fn inv_program() -> Program {
     p
 }
 
+/// The verdict of a program's compares: the engine's two sticky flags
+/// (`o_singular`, `o_nonpos` of `rtl/core/fpe.v`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Verdict {
+    /// A compare `a > b` failed: a pivot at or below its threshold
+    /// (`d_k <= a0_kk 2^-21`), or a variance inflation (`q_j <= P_jj`).
+    pub singular: bool,
+    /// A compare's first operand was not above +0 (zero, negative or
+    /// NaN): a pivot `d_k`, or a `q_j` (negative when `a0_jj` is).
+    pub nonpositive: bool,
+}
+
+impl Verdict {
+    /// The verdict of one compare `a > b`, added to this one.
+    pub fn compare(&mut self, a: u32, b: u32) {
+        if !fp32::gt(a, b) {
+            self.singular = true;
+        }
+        if !fp32::gt(a, 0) {
+            self.nonpositive = true;
+        }
+    }
+}
+
 /// Executes a program on the fp32 model: `regs` holds the register file
 /// (inputs and constants); pinned results are written back into it.
-/// Returns the singular flag.
-pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
+/// Returns the compares' verdict.
+pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> Verdict {
     regs[layout::ZERO] = 0;
     regs[layout::ONE] = ONE;
     regs[layout::TINY] = PIVOT_REL;
     let mut vals = vec![0u32; p.ops.len()];
-    let mut singular = false;
+    let mut verdict = Verdict::default();
     for (i, op) in p.ops.iter().enumerate() {
         let get = |s: Src| match s {
             Src::Reg(r) => regs[r],
@@ -379,9 +403,7 @@ pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
             Kind::Rcp => fp32::div(ONE, b).0,
             Kind::Neg => a ^ 0x8000_0000,
             Kind::CmpGt => {
-                if !fp32::gt(a, b) {
-                    singular = true;
-                }
+                verdict.compare(a, b);
                 0
             }
         };
@@ -389,7 +411,7 @@ pub fn execute(p: &Program, regs: &mut [u32; layout::NREG]) -> bool {
             regs[r] = vals[i];
         }
     }
-    singular
+    verdict
 }
 
 /// The fused multiply-add unit's operation: the signs applied to `a` and

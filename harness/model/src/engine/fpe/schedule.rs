@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use crate::fp32;
 use crate::fp32::ONE;
 
-use super::program::{fma_signed, layout, Kind, Op, Program, Src, Unit, PIVOT_REL};
+use super::program::{fma_signed, layout, Kind, Op, Program, Src, Unit, Verdict, PIVOT_REL};
 
 /// Why a program could not be scheduled.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -325,13 +325,14 @@ pub fn schedule(p: &Program) -> Result<Schedule, SchedError> {
 
 /// Runs a schedule cycle by cycle with the RTL's timing contract (reads at
 /// edge t+2, writes at edge t+L+3, a bypassed operand is the value its unit
-/// writes on the read edge) on a register file. Returns the singular flag.
+/// writes on the read edge) on a register file. Returns the compares'
+/// verdict.
 /// This checks the allocation independently of [`execute`](super::execute).
 ///
 /// # Panics
 /// If a bypassed operand names a unit that writes nothing to that register
 /// on the read edge (a scheduler bug).
-pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
+pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> Verdict {
     regs[layout::ZERO] = 0;
     regs[layout::ONE] = ONE;
     regs[layout::TINY] = PIVOT_REL;
@@ -343,7 +344,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
     }
     // pending writes: edge -> list of (unit, reg, value)
     let mut pending: BTreeMap<usize, Vec<(Unit, usize, u32)>> = BTreeMap::new();
-    let mut singular = false;
+    let mut verdict = Verdict::default();
     let horizon = s.slots.len() + 32;
     for edge in 0..horizon {
         // reads of slot edge-2 see the file before this edge's writes, or
@@ -382,9 +383,7 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
                         (Unit::Rcp, _) => fp32::div(ONE, vb).0,
                         (Unit::Misc, false) => va ^ 0x8000_0000,
                         (Unit::Misc, true) => {
-                            if !fp32::gt(va, vb) {
-                                singular = true;
-                            }
+                            verdict.compare(va, vb);
                             continue;
                         }
                     };
@@ -412,5 +411,5 @@ pub fn run_schedule(s: &Schedule, regs: &mut [u32; layout::NREG]) -> bool {
             regs[r] = v;
         }
     }
-    singular
+    verdict
 }

@@ -168,7 +168,7 @@ fn schedules_are_correct_cycle_by_cycle() {
         let a = spd_input(seed);
         let (p_model, _) = core_model::ldl_inverse(&a);
         let mut regs = load(&a);
-        assert!(!run_schedule(&progs[0], &mut regs));
+        assert_eq!(run_schedule(&progs[0], &mut regs), Verdict::default());
         for k in 0..21 {
             assert_eq!(regs[layout::P + k], p_model[k], "P[{k}] seed {seed}");
         }
@@ -263,5 +263,6 @@ fn singular_pivot_is_flagged() {
     a[3][3] = 0;
     let progs = programs().expect("schedulable");
     let mut regs = load(&a);
-    assert!(run_schedule(&progs[0], &mut regs));
+    let v = run_schedule(&progs[0], &mut regs);
+    assert!(v.singular && v.nonpositive, "{v:?}");
 }

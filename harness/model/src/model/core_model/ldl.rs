@@ -2,11 +2,14 @@
 //! in the engine's operation order ([`ldl_inverse`], [`ldl_factors`],
 //! [`inverse_from_factors`]), with the pivot and variance-inflation tests.
 
-use super::{fp32_gt, tri_index, ONE, PIVOT_REL};
+use super::{tri_index, ONE, PIVOT_REL};
 use crate::fp32;
+use crate::fpe::Verdict;
 
 /// The binary32 LDL^T inverse of a symmetric 6x6 (lower triangle of `a`
-/// read). Returns P's upper triangle and whether a pivot failed.
+/// read). Returns P's upper triangle and the compares' verdict: a failed
+/// pivot or variance test (`singular`), and a pivot or `q_j` that is not
+/// positive (`nonpositive`, every compare's first operand against +0).
 ///
 /// Operation order (each line is one rounded binary32 operation; `fma(x,
 /// y, z)` is `x y + z` rounded once, `fp32::fma`):
@@ -35,14 +38,14 @@ use crate::fp32;
 ///   compare follows P). A pivot test alone misses rank deficiency whose
 ///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^21
 ///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
-pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], bool) {
+pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], Verdict) {
     ldl_inverse_with(a_in, PIVOT_REL)
 }
 
 /// The factors of [`ldl_inverse_with`]'s order: L (strictly lower, `l[i][k]`
 /// for i > k), M = L^-1 (strictly lower, unit diagonal implied), the pivots'
-/// reciprocals, the pivot thresholds `t_k = a0_kk tiny` and the pivot test's
-/// verdict (the variance-inflation test, which needs P, is not included).
+/// reciprocals, the pivot thresholds `t_k = a0_kk tiny` and the pivot tests'
+/// verdict (the variance-inflation tests, which need P, are not included).
 #[derive(Clone, Copy, Debug)]
 pub struct LdlFactors {
     /// `l[i][k] = a_ik inv_k`, i > k.
@@ -53,8 +56,9 @@ pub struct LdlFactors {
     pub inv: [u32; 6],
     /// `t[k] = a0_kk tiny`.
     pub t: [u32; 6],
-    /// A pivot failed `d_k > t_k`.
-    pub singular: bool,
+    /// The pivot compares `d_k > t_k`: a failed one (`singular`), a `d_k`
+    /// not above +0 (`nonpositive`).
+    pub verdict: Verdict,
 }
 
 /// The factorization and M = L^-1 of [`ldl_inverse_with`] (the first two
@@ -65,17 +69,14 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
     // one rounding: x * y + z, and z - x * y
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
     let fms = |x: u32, y: u32, z: u32| fp32::fma(x ^ 0x8000_0000, y, z).0;
-    let gt = |x: u32, y: u32| fp32_gt(x, y);
     let mut a = *a_in;
     let mut l = [[0u32; 6]; 6];
     let mut inv = [0u32; 6];
     let mut t = [0u32; 6];
-    let mut singular = false;
+    let mut verdict = Verdict::default();
     for k in 0..6 {
         t[k] = mul(a_in[k][k], tiny);
-        if !gt(a[k][k], t[k]) {
-            singular = true;
-        }
+        verdict.compare(a[k][k], t[k]);
         inv[k] = fp32::div(ONE, a[k][k]).0;
         for i in k + 1..6 {
             l[i][k] = mul(a[i][k], inv[k]);
@@ -117,7 +118,7 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
         m,
         inv,
         t,
-        singular,
+        verdict,
     }
 }
 
@@ -125,22 +126,21 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
 /// [`PIVOT_REL`]: what a core built with another threshold computes. For
 /// studying the threshold (`examples/threshold_sweep.rs`); the RTL's is
 /// fixed.
-pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], bool) {
+pub fn ldl_inverse_with(a_in: &[[u32; 6]; 6], tiny: u32) -> ([u32; 21], Verdict) {
     inverse_from_factors(&ldl_factors(a_in, tiny))
 }
 
 /// The rest of [`ldl_inverse_with`]'s order on its factors: w, P and the
-/// variance-inflation test. Returns P's upper triangle and SINGULAR (the
-/// pivot test's verdict or the variance test's).
-pub fn inverse_from_factors(f: &LdlFactors) -> ([u32; 21], bool) {
+/// variance-inflation tests. Returns P's upper triangle and the verdict of
+/// every compare (the pivot tests' and the variance tests').
+pub fn inverse_from_factors(f: &LdlFactors) -> ([u32; 21], Verdict) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
-    let gt = |x: u32, y: u32| fp32_gt(x, y);
     let LdlFactors {
         m,
         inv,
         t,
-        mut singular,
+        mut verdict,
         ..
     } = *f;
     let mut w = [[0u32; 6]; 6];
@@ -167,9 +167,7 @@ pub fn inverse_from_factors(f: &LdlFactors) -> ([u32; 21], bool) {
     }
     for j in 0..6 {
         let q = fp32::div(ONE, t[j]).0;
-        if !gt(q, p[tri_index(j, j)]) {
-            singular = true;
-        }
+        verdict.compare(q, p[tri_index(j, j)]);
     }
-    (p, singular)
+    (p, verdict)
 }

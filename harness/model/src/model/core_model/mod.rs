@@ -35,11 +35,14 @@
 
 use crate::fixed::{self, FixFormat};
 
+mod cert;
 mod ldl;
 mod timing;
 
+pub use crate::fpe::Verdict;
+pub use cert::{cert_k, certified, CERT_LSB, CERT_S_MAX};
 pub use ldl::{inverse_from_factors, ldl_factors, ldl_inverse, ldl_inverse_with, LdlFactors};
-pub use timing::{latency, nominal_latency, w_is_diagonal, START_TO_PULSE};
+pub use timing::{latency, nominal_latency, w_is_diagonal, CERT_CYCLES, START_TO_PULSE};
 
 /// Width of the input registers (H, W, y): Q1.31.
 pub const IN_FRAC: i32 = 31;
@@ -54,8 +57,8 @@ pub use crate::tri::tri_index;
 /// The datapath sequencer's states in code order: `S_<name>` of
 /// `ivisnav_core.v` (generated into `rtl/core/core_states.vh`), the value of
 /// the top's debug port `o_state`.
-pub const SEQUENCER_STATES: [&str; 10] = [
-    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
+pub const SEQUENCER_STATES: [&str; 11] = [
+    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT", "CERT",
 ];
 
 /// Build-time parameters of the core (Verilog parameters of the top).
@@ -90,10 +93,10 @@ impl Default for CoreParams {
 }
 
 /// The default pass limit: a pass after the first costs 23 cycles, so at
-/// N = 6 the longest run (a full W, a step refused on the last of 23
-/// passes) is CONFIG2 + 20 x 23 + 7 = 704 cycles, within the paper's 710
-/// (docs/architecture.md, "Latency").
-pub const MAX_ITERS: usize = 23;
+/// N = 6 the longest run (a full W, the certificate step, a step refused
+/// on the last of 20 passes) is CONFIG2 + 17 x 23 + 7 + (CERT_CYCLES - 4)
+/// = 706 cycles, within the paper's 710 (docs/architecture.md, "Latency").
+pub const MAX_ITERS: usize = 20;
 
 /// ceil(log2(v + 1)): bits needed for magnitudes up to v.
 fn bits_for(v: u64) -> u32 {
@@ -131,8 +134,9 @@ impl CoreParams {
 /// Status flags of a run (the STATUS register's error bits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
-    /// A pivot failed `d_k > 2^-21 a_kk`, or the variance-inflation test
-    /// `P_jj a_jj >= 2^21`, or P has a non-finite entry; x and P are zero.
+    /// The register image's normal matrix is not shown to be of full
+    /// rank: a pivot or `q_j` that is not positive, a non-finite P entry,
+    /// or a failed certificate (with [`CoreFlags::cert`]); x and P are zero.
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
@@ -141,6 +145,12 @@ pub struct CoreFlags {
     /// the convergence test. x is the last iterate and P the binary32
     /// inverse: the core's best answer, outside its error bound.
     pub ill_conditioned: bool,
+    /// The certificate step ran: a pivot failed `d_k > 2^-21 a_kk` or a
+    /// variance test `P_jj a_jj < 2^21` (A is near rank deficiency at
+    /// binary32's resolution). With SINGULAR the certificate failed;
+    /// without, it proved the image's normal matrix nonsingular and the
+    /// run refined as any other ([`certified`]). Not an error flag.
+    pub cert: bool,
 }
 
 impl CoreFlags {
@@ -269,11 +279,7 @@ pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixForma
 /// gives) has `2^38 <= max |P_fx| < 2^46`. `None` when an entry is not
 /// finite (`E_max = 255`): the core then reports SINGULAR.
 pub fn p_fixed(p: &[u32; 21], xfmt: FixFormat) -> Option<(i32, [i128; 21])> {
-    let e_max = p
-        .iter()
-        .map(|&v| ((v >> 23) & 0xFF) as i32)
-        .max()
-        .unwrap_or(0);
+    let e_max = p_e_max(p);
     if e_max == 0xFF {
         return None;
     }
@@ -289,6 +295,14 @@ pub fn p_fixed(p: &[u32; 21], xfmt: FixFormat) -> Option<(i32, [i128; 21])> {
         *o = fixed::f32_to_fix(bits, xfmt).0;
     }
     Some((q_p, out))
+}
+
+/// `E_max`, the largest biased exponent of P's 21 binary32 entries.
+pub fn p_e_max(p: &[u32; 21]) -> i32 {
+    p.iter()
+        .map(|&v| ((v >> 23) & 0xFF) as i32)
+        .max()
+        .unwrap_or(0)
 }
 
 /// Step 5b: the residual as block fixed point. `L` is the largest bit
@@ -396,28 +410,31 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let (a, b) = normal_equations(p, inp);
     let xfmt = p.x_fmt();
     let af = a_binary32(&a, p.a_fmt());
-    let (pm, singular) = ldl_inverse_with(&af, tiny);
-    let mut flags = CoreFlags {
-        singular,
-        ..CoreFlags::default()
+    let (pm, verdict) = ldl_inverse_with(&af, tiny);
+    let mut flags = CoreFlags::default();
+    let singular = |flags: CoreFlags| CoreOutput {
+        x: [0; 6],
+        p: [0; 21],
+        flags: CoreFlags {
+            singular: true,
+            ..flags
+        },
+        passes: 0,
     };
-    if singular {
-        return CoreOutput {
-            x: [0; 6],
-            p: [0; 21],
-            flags,
-            passes: 0,
-        };
+    // a pivot or q_j not positive, or P not finite: no certificate
+    if verdict.nonpositive {
+        return singular(flags);
     }
     let Some((q_p, pfx)) = p_fixed(&pm, xfmt) else {
-        flags.singular = true;
-        return CoreOutput {
-            x: [0; 6],
-            p: [0; 21],
-            flags,
-            passes: 0,
-        };
+        return singular(flags);
     };
+    // a failed pivot or variance test: the certificate decides
+    if verdict.singular {
+        flags.cert = true;
+        if !certified(p, &a, q_p, &pfx, p_e_max(&pm)) {
+            return singular(flags);
+        }
+    }
     let mut x = [0i128; 6];
     let passes = refine(p, (&a, &b), (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];

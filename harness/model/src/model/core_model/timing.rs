@@ -47,15 +47,23 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// after SINGULAR or a refused step (6 conversions + 3 + 1); DONE comes
 /// with the edge that writes the last x. INV is the
 /// engine program length of [`crate::fpe::programs`].
+///
+/// A run with CERT ([`CoreFlags::cert`]) takes [`CERT_CYCLES`] from INV's
+/// end to the certificate's verdict; then SINGULAR's output stage, or
+/// pass 0 with `2 + 10 + 8 + 1` (RES, BLK, then MV at once: PC is done).
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
     let inv = inv_len as u64;
     let p1 = if w_is_diagonal(inp) { n } else { n * n };
     let last_load = crate::fpe::load_edge(5, 5) as u64;
     let mut c = 1 + p1 + (6 * n + 4) + 10 + (inv + 3) - last_load;
+    if out.flags.cert {
+        c += CERT_CYCLES;
+    }
     if !out.flags.singular {
         let passes = out.passes as u64;
-        c += 6 + 10 + 8 + 1; // pass 0 is always applied
+        // pass 0 is always applied; after CERT, P_fx is written
+        c += if out.flags.cert { 2 } else { 6 } + 10 + 8 + 1;
         c += passes.saturating_sub(1) * (3 + 1 + 10 + 8 + 1);
         if refused(p, out) {
             c += 3 + 1 + 10 + 8 + 1;
@@ -64,6 +72,14 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let applied_last = !out.flags.singular && !refused(p, out);
     c + if applied_last { 3 } else { 10 }
 }
+
+/// Cycles from INV's end to the certificate's verdict (CERT): column 0's
+/// product starts 7 cycles on (when PC has written the first columns of
+/// P_fx, as pass 0's MV would), each column takes 10 (`matvec_mac`: 6
+/// terms, the sums 3 cycles after the last; the next starts in the cycle
+/// after), and the verdict comes 9 cycles after the last column's sums
+/// (`core_cert_check`: 6 lanes, the sum, the compare, the pulse).
+pub const CERT_CYCLES: u64 = 7 + 5 * 10 + 9 + 9;
 
 /// The run ended on a refused step: ILL_CONDITIONED with fewer than
 /// `max_iters` passes applied (a run that reached the pass limit without

@@ -1,0 +1,84 @@
+//! Step 4b of the core: the inverse's certificate ([`certified`]), the
+//! rank test of a run whose pivot or variance tests flagged A.
+//!
+//! The test is `|I - P~ A_img|_1 < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
+//! block fixed-point inverse the refinement uses and `A_img = H^T W H` the
+//! exact normal matrix of the register image. When it holds, `P~ A_img` is
+//! invertible, so `A_img` is: the register image has full rank, whatever
+//! binary32 did. For a singular `A_img` no matrix passes (`P~ A_img` has
+//! the eigenvalue 0, so `I - P~ A_img` has the eigenvalue 1, and every
+//! induced norm is at least 1).
+//!
+//! What the core forms (docs/numerics.md, "The core", step 4b): with `A`
+//! its 48-bit normal matrix (within `delta` LSB of `A_img` per entry, from
+//! the roundings of G and A), `S = 8 q_P + A_FRAC` and, per column c, the
+//! exact `C_jc = sum_l P_fx[j][l] A[l][c]` (the correction's
+//! matrix-vector product on the array with A's column c as the vector) and
+//! `r_jc = C_jc - (j == c ? 2^S : 0)` (`-(I - P~ A)_jc 2^S`):
+//! - each `|r_jc|` bounded from above at a granularity of `2^CERT_LSB`:
+//!   `h = r_jc >> CERT_LSB` (arithmetic), `e_jc = (h ^ sign) + 1` (h + 1
+//!   for r >= 0, -h for r < 0), so `|r_jc| <= e_jc 2^CERT_LSB`;
+//! - the margin for `A_img - A`: `|P~ (A_img - A)|_1 <= |P~|_1 6 delta`,
+//!   with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <= 2^u`, `u =
+//!   E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB)`, `CERT_K
+//!   = ceil(36 delta)` ([`cert_k`]);
+//! - certified when `CERT_LSB <= S <= 96` and every column has `m + sum_j
+//!   e_jc < 2^(S - CERT_LSB)`.
+//!
+//! Every step rounds towards a larger norm, so the test is sound: a pass
+//! implies `|I - P~ A_img|_1 < 1`.
+
+use super::{tri_index, CoreParams};
+
+/// The granularity of the certificate's column sums: each `|r_jc|` is
+/// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1).
+/// `S` is at least 51 for every image with cond(A') up to 1e8 (`max|P|`
+/// below 2^27), so the bound adds at most `6 2^-15` to the norm there.
+pub const CERT_LSB: u32 = 36;
+
+/// The largest `S` the certificate accepts: `2^S` and every `C_jc`
+/// (`|C_jc| < 6 2^46 2^47`) fit the 100-bit sums with their sign.
+pub const CERT_S_MAX: i32 = 96;
+
+/// `CERT_K = ceil(36 delta)`, the margin's factor: `delta = 1/2 + N
+/// 2^(A_FRAC - G_FRAC - 1)` LSB of A bounds `|A_ij - (H^T W H)_ij|` (A's own
+/// rounding, half an LSB, and H^T times G's, N terms of `|H| <= 1` times
+/// half an LSB of G), and `|P~ (A_img - A)|_1 <= (6 max|P_fx| 2^(-8 q_P))
+/// (6 delta 2^-A_FRAC)`. N = 6: 32; N = 8: 36.
+pub fn cert_k(p: &CoreParams) -> u64 {
+    let n = p.n as u64;
+    // A_FRAC - G_FRAC - 1 = G_INT - A_INT - 1 < 0: 36 N 2^-(A_INT - G_INT + 1)
+    let sh = p.a_int() - p.g_int() + 1;
+    18 + (36 * n).div_ceil(1 << sh)
+}
+
+/// The certificate of step 4b: true when `|I - P~ A_img|_1 < 1` is shown
+/// by the core's bound (above). `a` is A in the A format, `q_p` and `pfx`
+/// P's block fixed point ([`super::p_fixed`]) and `e_max` the largest
+/// biased exponent of P's 21 binary32 entries.
+pub fn certified(
+    p: &CoreParams,
+    a: &[[i128; 6]; 6],
+    q_p: i32,
+    pfx: &[i128; 21],
+    e_max: i32,
+) -> bool {
+    let s = 8 * q_p + p.a_fmt().frac;
+    if s < CERT_LSB as i32 || s > CERT_S_MAX {
+        return false;
+    }
+    let u = e_max - 126 + 8 * q_p;
+    debug_assert!((39..=46).contains(&u), "u = {u}");
+    let margin = u128::from(cert_k(p)) << (u - CERT_LSB as i32);
+    let limit = 1u128 << (s - CERT_LSB as i32);
+    (0..6).all(|c| {
+        let mut acc = margin;
+        for j in 0..6 {
+            let cjc: i128 = (0..6).map(|l| pfx[tri_index(j, l)] * a[l][c]).sum();
+            let r = if j == c { cjc - (1i128 << s) } else { cjc };
+            let h = r >> CERT_LSB;
+            acc += ((h ^ (h >> 127)) + 1) as u128;
+        }
+        acc < limit
+    })
+}

@@ -1,0 +1,156 @@
+// core_cert_check.v: the inverse's certificate, the rank test of a run
+// whose pivot or variance tests flagged A (CERT; docs/numerics.md, "The
+// core", step 4b).
+//
+// Purpose: from the six columns of r = P_fx A - 2^S I (matvec_mac's sums,
+// one column c at a time, lane j holding r_jc), decides whether
+// |I - P~ A_img|_1 < 1: per column, m + sum_j e_jc < 2^(S - CERT_LSB),
+// with e_jc = (h ^ sign(h)) + 1, h = r_jc >>> CERT_LSB (a bound of
+// |r_jc| / 2^CERT_LSB from above), the margin m = CERT_K 2^(u - CERT_LSB),
+// u = E_max - 126 + 8 q_P = 46 - ((172 - E_max) mod 8), and S = 8 q_P +
+// A_FRAC, which must lie in [CERT_LSB, S_MAX]. o_fail is the verdict:
+// set when a column's sum is 1 or more, or S is out of range.
+//
+// Timing: i_col_done is matvec_mac's o_done cycle of column c (its sums
+// are on i_r_flat from the next cycle until the next column's replace
+// them, at least 10 cycles on). Lane j is read in cycle j + 1 after it
+// (stage A: the bound's operand), added in cycle j + 2 (stage B), and the
+// column's sum compared in cycle 8 (stage C), whose edge writes o_fail;
+// after the sixth column o_done pulses in the cycle after that edge.
+`default_nettype none
+
+module core_cert_check #(
+    parameter integer RW       = 100,  // width of the sums r_jc (signed)
+    parameter integer A_FRAC   = 41,   // fraction bits of A (S = 8 q_P + A_FRAC)
+    parameter integer CERT_LSB = 36,   // granularity of the bounds e_jc
+    parameter integer S_MAX    = 96,   // the largest S accepted (2^S and r fit RW bits)
+    parameter integer CERT_K   = 32    // the margin's factor, ceil(36 delta)
+) (
+    input  wire               i_clk,       // clock
+    input  wire               i_reset,     // synchronous, active high
+    input  wire               i_clear,     // CERT starts: column count and verdict cleared
+    input  wire               i_col_done,  // a column's sums are on i_r_flat from the next cycle
+    input  wire [6*RW-1:0]    i_r_flat,    // r_jc at [j*RW +: RW]
+    input  wire signed [9:0]  i_q_p,       // q_P (stable from before the first column)
+    input  wire [2:0]         i_e_max_lo,  // E_max's low 3 bits (E_max of P's entries; likewise)
+    output wire [6:0]         o_s,         // S (the base's bit, matvec_mac; valid when S is in range)
+    output reg                o_fail,      // the verdict: not certified
+    output reg                o_done       // one-cycle pulse: the sixth column's verdict is in o_fail
+);
+
+    // ==================================================================
+    // Parameter check (elaboration stops at a missing module): the bounds
+    // and their sum fit the stages' widths
+    // ==================================================================
+    localparam integer HW = RW - CERT_LSB;          // width of h (signed)
+    localparam integer AW = HW + 3;                 // six bounds and the margin
+    generate
+        if (HW < 8 || S_MAX >= RW - 1 || CERT_K >= 256) begin : g_bad
+            core_cert_check_needs_consistent_widths u_bad ();
+        end
+    endgenerate
+
+    // ==================================================================
+    // S and the margin, registered from q_P and E_max (stable long before
+    // the first column's sums)
+    // ==================================================================
+    wire signed [12:0] q8     = {i_q_p, 3'b000};
+    wire signed [12:0] s_full = q8 + $signed(A_FRAC[12:0]);
+    reg  [6:0]         st_q;        // S - CERT_LSB (when in range)
+    reg                s_ok_q;      // CERT_LSB <= S <= S_MAX
+    reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
+    wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
+    wire [3:0]         m_sh  = 4'd10 - {1'b0, rem};  // u - CERT_LSB = 46 - rem - 36
+    assign o_s = s_full[6:0];
+    always @(posedge i_clk) begin
+        st_q     <= s_full[6:0] - CERT_LSB[6:0];      // (used when in range)
+        s_ok_q   <= (s_full >= $signed(CERT_LSB[12:0])) && (s_full <= $signed(S_MAX[12:0]));
+        margin_q <= {{(AW-8){1'b0}}, CERT_K[7:0]} << m_sh;
+    end
+
+    // ==================================================================
+    // Stage A: lane j's operand h ^ sign(h) (the bound without its + 1)
+    // ==================================================================
+    reg  [2:0] lane;                // the lane read this cycle
+    reg        rd;                  // reading lanes 0..5
+    reg  [2:0] col;                 // columns whose sums came
+    wire [RW-1:0] r_w [0:5];
+    genvar gi;
+    generate
+        for (gi = 0; gi < 6; gi = gi + 1) begin : g_rw
+            assign r_w[gi] = i_r_flat[gi*RW +: RW];
+        end
+    endgenerate
+    wire [RW-1:0] r_sel = r_w[lane];
+    wire [HW-1:0] h     = r_sel[RW-1:CERT_LSB];
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [CERT_LSB-1:0] r_low = r_sel[CERT_LSB-1:0];   // below the bounds' granularity
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    reg  [HW-1:0] x_a;              // h ^ sign(h): h >= 0 gives h, h < 0 gives -h - 1
+    reg           v_a, first_a, last_a;
+
+    // ==================================================================
+    // Stage B: the column's sum, m + sum_j (x_j + 1)
+    // ==================================================================
+    reg  [AW-1:0] acc;
+    reg           v_b;              // acc holds a whole column's sum
+    reg           col_last_b;       // ... of the sixth column
+
+    // ==================================================================
+    // Stage C: acc >= 2^(S - CERT_LSB): a bit at or above S - CERT_LSB
+    // ==================================================================
+    wire [AW-1:0] at_or_above;
+    generate
+        for (gi = 0; gi < AW; gi = gi + 1) begin : g_mask
+            localparam [6:0] BIT = gi;
+            assign at_or_above[gi] = acc[gi] && (BIT >= st_q);
+        end
+    endgenerate
+    wire over = |at_or_above;
+
+    always @(posedge i_clk) begin
+        if (i_reset) begin
+            rd     <= 1'b0;
+            v_a    <= 1'b0;
+            v_b    <= 1'b0;
+            o_done <= 1'b0;
+            o_fail <= 1'b0;
+            col    <= 3'd0;
+        end else begin
+            o_done <= 1'b0;
+            // stage A
+            v_a     <= rd;
+            first_a <= (lane == 3'd0);
+            last_a  <= (lane == 3'd5);
+            x_a     <= h ^ {HW{h[HW-1]}};
+            if (i_col_done) begin
+                rd   <= 1'b1;
+                lane <= 3'd0;
+            end else if (rd) begin
+                lane <= lane + 3'd1;
+                if (lane == 3'd5) rd <= 1'b0;
+            end
+            // stage B
+            v_b <= v_a && last_a;
+            if (v_a)
+                acc <= (first_a ? margin_q : acc) + {3'b000, x_a} + {{(AW-1){1'b0}}, 1'b1};
+            if (v_a && last_a) begin
+                col_last_b <= (col == 3'd5);
+                col        <= col + 3'd1;
+            end
+            // stage C
+            if (v_b) begin
+                if (over || !s_ok_q) o_fail <= 1'b1;
+                o_done <= col_last_b;
+            end
+            if (i_clear) begin
+                o_fail <= 1'b0;
+                col    <= 3'd0;
+            end
+        end
+    end
+
+endmodule
+
+`default_nettype wire
