@@ -1,6 +1,6 @@
 // core_cert_check.v: the inverse's certificate, the rank test of a run
 // whose pivot or variance tests flagged A (CERT; docs/numerics.md, "The
-// core", step 4b).
+// certificate (CERT)").
 //
 // Purpose: from the six columns of r = P_fx A - 2^S I (matvec_mac's sums,
 // one column c at a time, lane j holding r_jc), decides whether
@@ -33,7 +33,7 @@ module core_cert_check #(
     input  wire [6*RW-1:0]    i_r_flat,    // r_jc at [j*RW +: RW]
     input  wire signed [9:0]  i_q_p,       // q_P (stable from before the first column)
     input  wire [2:0]         i_e_max_lo,  // E_max's low 3 bits (E_max of P's entries; likewise)
-    output wire [6:0]         o_s,         // S (the base's bit, matvec_mac; valid when S is in range)
+    output wire [6:0]         o_s,         // S, registered (the base's bit, matvec_mac; valid when S is in range)
     output reg                o_fail,      // the verdict: not certified
     output reg                o_done       // one-cycle pulse: the sixth column's verdict is in o_fail
 );
@@ -61,8 +61,10 @@ module core_cert_check #(
     reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
     wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
     wire [3:0]         m_sh  = 4'd10 - {1'b0, rem};  // u - CERT_LSB = 46 - rem - 36
-    assign o_s = s_full[6:0];
+    reg  [6:0]         s_q;         // S (when in range)
+    assign o_s = s_q;
     always @(posedge i_clk) begin
+        s_q      <= s_full[6:0];
         st_q     <= s_full[6:0] - CERT_LSB[6:0];      // (used when in range)
         s_ok_q   <= (s_full >= $signed(CERT_LSB[12:0])) && (s_full <= $signed(S_MAX[12:0]));
         margin_q <= {{(AW-8){1'b0}}, CERT_K[7:0]} << m_sh;

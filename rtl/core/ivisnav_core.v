@@ -274,7 +274,7 @@ module ivisnav_core #(
     // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
     // ==================================================================
     // the margin's factor ceil(36 delta), delta = 1/2 + N 2^(A_FRAC -
-    // G_FRAC - 1) LSB of A (docs/numerics.md, step 4b)
+    // G_FRAC - 1) LSB of A (docs/numerics.md, "The certificate (CERT)")
     localparam integer CERT_SH = A_INT - G_INT + 1;
     localparam integer CERT_K  = 18 + (36 * N + (1 << CERT_SH) - 1) / (1 << CERT_SH);
     wire cert_done, cert_fail;

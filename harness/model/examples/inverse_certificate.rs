@@ -1,7 +1,10 @@
-//! A sound rank test for the core, studied on the bit-true model (issue 18,
-//! not built): `|I - P A|_F < 1`, with A the core's own fixed-point normal
-//! matrix and P its binary32 inverse as the refinement uses it (`P_fx`),
-//! the product formed exactly as the MAC array would.
+//! The core's rank test, the inverse's certificate (CERT; docs/numerics.md,
+//! "The core", step 4b), on the bit-true model: the shipped test
+//! (`core_model::certified`, the 1-norm bound of `|I - P~ A_img|_1`)
+//! beside the Frobenius norm `|I - P A|_F` it was first studied with (A
+//! the core's own fixed-point normal matrix and P its binary32 inverse as
+//! the refinement uses it, `P_fx`, the product formed exactly as the MAC
+//! array would).
 //!
 //! Why it is sound: when `|I - P A| < 1`, `P A = I - (I - P A)` is
 //! invertible, so A is; and for a singular A every P gives
@@ -13,12 +16,15 @@
 //!
 //! Printed per family and decade of kappa = cond(A') of the register image
 //! (the ill-conditioned, paper-like and weight-spread families, N = 6):
-//! the cases, the core's outcome today (solved / ILL_COND / SINGULAR), and
-//! how many have `|I - P A|_F` below 1, 1/2 and 1/4 (with P from a
-//! factorization whose pivot threshold is lowered to 2^-40, so that the
-//! binary32 factorization runs wherever its pivots stay positive); then the
-//! rank-deficient family (N = 6 and 8 builds): how many would pass the
-//! certificate (the soundness check: it must be 0).
+//! the cases, the shipped core's outcome (solved / ILL_COND / SINGULAR),
+//! how many took the certificate step and passed it, and how many have
+//! `|I - P A|_F` below 1, 1/2 and 1/4 (with P from a factorization whose
+//! pivot threshold is lowered to 2^-40, so that the binary32
+//! factorization runs wherever its pivots stay positive); then the
+//! rank-deficient family (N = 6 and 8 builds): how many runs took the
+//! certificate step, how many passed it (the soundness check: 0 on images
+//! that float64 finds rank deficient), and how many left no flag without
+//! it; and the smallest S = 8 q_P + A_FRAC of a certified run.
 //!
 //! `cargo run --release -p ivisnav-model --example inverse_certificate [-- CASES [RANKDEF]]`
 //! (defaults 3000 per family and 30000 rank-deficient).
@@ -72,12 +78,20 @@ struct Decade {
     solved: u32,
     ill: u32,
     singular: u32,
+    cert: u32,
+    certified: u32,
     failed: u32,
     below1: u32,
     below_half: u32,
     below_quarter: u32,
-    /// SINGULAR today, but certified (|I - P A|_F < 1).
-    singular_certified: u32,
+}
+
+/// S = 8 q_P + A_FRAC of the core's P (None when P is not finite).
+fn s_of(p: &CoreParams, inp: &CoreInput) -> Option<i32> {
+    let (a, _) = core_model::normal_equations(p, inp);
+    let (pm, _) = core_model::ldl_inverse(&core_model::a_binary32(&a, p.a_fmt()));
+    let (q_p, _) = core_model::p_fixed(&pm, p.x_fmt())?;
+    Some(8 * q_p + p.a_fmt().frac)
 }
 
 fn main() {
@@ -85,6 +99,7 @@ fn main() {
     let per_family: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(3000);
     let rankdef: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(30000);
     let p = CoreParams::default();
+    let mut min_s = i32::MAX;
     for fam in [
         CaseFamily::IllConditioned,
         CaseFamily::PaperLike,
@@ -113,42 +128,50 @@ fn main() {
             } else {
                 e.solved += 1;
             }
+            e.cert += u32::from(out.flags.cert);
+            if out.flags.cert && !out.flags.singular {
+                e.certified += 1;
+                if let Some(sv) = s_of(&p, &s.input) {
+                    min_s = min_s.min(sv);
+                }
+            }
             match certificate(&p, &s.input) {
                 None => e.failed += 1,
                 Some(r) => {
                     e.below1 += u32::from(r < 1.0);
                     e.below_half += u32::from(r < 0.5);
                     e.below_quarter += u32::from(r < 0.25);
-                    e.singular_certified += u32::from(out.flags.singular && r < 1.0);
                 }
             }
         }
-        println!("{fam}: kappa  cases  solved/ILL_COND/SINGULAR today  binary32 fails  |I-PA|_F < 1  < 1/2  < 1/4  SINGULAR today but < 1");
+        println!("{fam}: kappa  cases  solved/ILL_COND/SINGULAR  CERT run/passed  binary32 fails  |I-PA|_F < 1  < 1/2  < 1/4");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;
             }
             println!(
-                "  1e{d:<3} {:>6} {:>10}/{}/{} {:>15} {:>14} {:>6} {:>6} {:>8}",
+                "  1e{d:<3} {:>6} {:>10}/{}/{} {:>10}/{} {:>15} {:>14} {:>6} {:>6}",
                 e.cases,
                 e.solved,
                 e.ill,
                 e.singular,
+                e.cert,
+                e.certified,
                 e.failed,
                 e.below1,
                 e.below_half,
                 e.below_quarter,
-                e.singular_certified
             );
         }
     }
+    println!("smallest S of a certified run: {min_s}");
     // soundness: rank-deficient images
     let p8 = CoreParams {
         n: 8,
         ..CoreParams::default()
     };
-    let (mut total, mut certified, mut failed) = (0u64, 0u64, 0u64);
-    let mut min_r = f64::INFINITY;
+    let (mut total, mut cert, mut passed, mut passed_deficient, mut unflagged) =
+        (0u64, 0u64, 0u64, 0u64, 0u64);
     for k in 0..rankdef {
         let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, 8);
         let pp = if g.problem.h.nrows() > 6 { p8 } else { p };
@@ -156,15 +179,20 @@ fn main() {
             continue;
         };
         total += 1;
-        match certificate(&pp, &s.input) {
-            None => failed += 1,
-            Some(r) => {
-                min_r = min_r.min(r);
-                certified += u64::from(r < 1.0);
+        let out = core_model::run(&pp, &s.input);
+        if out.flags.cert {
+            cert += 1;
+            if !out.flags.singular {
+                passed += 1;
+                let c = reference::condition(&cases::quantized_problem(&s.input))
+                    .map_or(f64::INFINITY, |c| c.raw);
+                passed_deficient += u64::from(c.is_nan() || c >= reference::MAX_COND);
             }
+        } else if !out.flags.any() {
+            unflagged += 1;
         }
     }
     println!(
-        "rank_deficient: {total} images, binary32 fails on {failed}, certified (|I-PA|_F < 1): {certified}, smallest |I-PA|_F of the others: {min_r:.3e}"
+        "rank_deficient: {total} images, CERT on {cert}, passed {passed} (of them rank deficient in float64: {passed_deficient}), no flag without CERT: {unflagged}"
     );
 }

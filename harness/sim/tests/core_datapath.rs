@@ -46,10 +46,7 @@ fn benchtop_samples_match_model() {
         );
         max_cycles = max_cycles.max(c);
     }
-    const NAMES: [&str; 10] = [
-        "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT",
-    ];
-    let breakdown: Vec<String> = NAMES
+    let breakdown: Vec<String> = core_model::SEQUENCER_STATES
         .iter()
         .enumerate()
         .map(|(i, n)| format!("{n} {}", core.phase_cycles[i]))

@@ -1,5 +1,6 @@
-//! Step 4b of the core: the inverse's certificate ([`certified`]), the
-//! rank test of a run whose pivot or variance tests flagged A.
+//! Between steps 4 and 5 of the core: the inverse's certificate
+//! ([`certified`]), the rank test of a run whose pivot or variance tests
+//! flagged A.
 //!
 //! The test is `|I - P~ A_img|_1 < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
 //! block fixed-point inverse the refinement uses and `A_img = H^T W H` the
@@ -9,7 +10,7 @@
 //! the eigenvalue 0, so `I - P~ A_img` has the eigenvalue 1, and every
 //! induced norm is at least 1).
 //!
-//! What the core forms (docs/numerics.md, "The core", step 4b): with `A`
+//! What the core forms (docs/numerics.md, "The certificate (CERT)"): with `A`
 //! its 48-bit normal matrix (within `delta` LSB of `A_img` per entry, from
 //! the roundings of G and A), `S = 8 q_P + A_FRAC` and, per column c, the
 //! exact `C_jc = sum_l P_fx[j][l] A[l][c]` (the correction's
@@ -31,9 +32,9 @@
 use super::{tri_index, CoreParams};
 
 /// The granularity of the certificate's column sums: each `|r_jc|` is
-/// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1).
-/// `S` is at least 51 for every image with cond(A') up to 1e8 (`max|P|`
-/// below 2^27), so the bound adds at most `6 2^-15` to the norm there.
+/// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1),
+/// which adds at most `6 2^(CERT_LSB - S)` to the norm: below 3e-6 for
+/// every certified run measured (S >= 57, `examples/inverse_certificate`).
 pub const CERT_LSB: u32 = 36;
 
 /// The largest `S` the certificate accepts: `2^S` and every `C_jc`
@@ -52,7 +53,7 @@ pub fn cert_k(p: &CoreParams) -> u64 {
     18 + (36 * n).div_ceil(1 << sh)
 }
 
-/// The certificate of step 4b: true when `|I - P~ A_img|_1 < 1` is shown
+/// The certificate: true when `|I - P~ A_img|_1 < 1` is shown
 /// by the core's bound (above). `a` is A in the A format, `q_p` and `pfx`
 /// P's block fixed point ([`super::p_fixed`]) and `e_max` the largest
 /// biased exponent of P's 21 binary32 entries.
