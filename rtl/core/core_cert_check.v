@@ -44,8 +44,11 @@ module core_cert_check #(
     // ==================================================================
     localparam integer HW = RW - CERT_LSB;          // width of h (signed)
     localparam integer AW = HW + 3;                 // six bounds and the margin
+    // u - CERT_LSB = U_TOP - rem: max|P_fx| < 2^46 (q_P's choice), so u <= 46
+    localparam integer U_TOP = 46 - CERT_LSB;
     generate
-        if (HW < 8 || S_MAX >= RW - 1 || CERT_K >= 256) begin : g_bad
+        if (HW < 8 || S_MAX >= RW - 1 || CERT_K >= 256 || U_TOP < 7 || U_TOP + 8 > AW
+            || S_MAX - CERT_LSB >= AW || AW > 128) begin : g_bad
             core_cert_check_needs_consistent_widths u_bad ();
         end
     endgenerate
@@ -60,7 +63,7 @@ module core_cert_check #(
     reg                s_ok_q;      // CERT_LSB <= S <= S_MAX
     reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
     wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
-    wire [3:0]         m_sh  = 4'd10 - {1'b0, rem};  // u - CERT_LSB = 46 - rem - 36
+    wire [6:0]         m_sh  = U_TOP[6:0] - {4'd0, rem};  // u - CERT_LSB
     reg  [6:0]         s_q;         // S (when in range)
     assign o_s = s_q;
     always @(posedge i_clk) begin

@@ -7,8 +7,9 @@
 // first 21 words (P is symmetric: entry (j, l) is word tri(min, max) of
 // the upper triangle), r_blk the residual in block fixed point and base 0,
 // the sign flipped. CERT (i_cert): column c = i_cert_col of P_fx A - 2^S I,
-// with A's column c (its row c: A is symmetric) as the vector and the base
-// 2^S = 2^i_cert_s on lane c, the sign flipped. All run on matvec_mac,
+// with A's column c as the vector (word NC l + c for term l: A is
+// symmetric only up to G's rounding, so its column, not its row) and the
+// base 2^S = 2^i_cert_s on lane c, the sign flipped. All run on matvec_mac,
 // whose sums stay on o_r_flat until the next product replaces them.
 `default_nettype none
 
@@ -58,18 +59,18 @@ module core_mv_stage #(
     wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
     wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES), 0 (MV), 2^S on lane c (CERT)
     wire              use_p = i_corr || i_cert;
-    // CERT's vector: A's row c (a word multiplexer per term)
-    wire [6*48-1:0]   a_row [0:7];
+    // CERT's vector: A's column c (a word multiplexer per term)
+    wire [6*48-1:0]   a_col [0:7];
     wire [RW-1:0]     one_s = {{(RW-1){1'b0}}, 1'b1} << i_cert_s;
     genvar sr, sc;
     generate
-        for (sr = 0; sr < 8; sr = sr + 1) begin : g_arow
-            if (sr < 6) begin : g_v
-                for (sc = 0; sc < 6; sc = sc + 1) begin : g_w
-                    assign a_row[sr][sc*48 +: 48] = i_ab_flat[(sr*NC + sc)*48 +: 48];
+        for (sc = 0; sc < 8; sc = sc + 1) begin : g_acol
+            if (sc < 6) begin : g_v
+                for (sr = 0; sr < 6; sr = sr + 1) begin : g_w
+                    assign a_col[sc][sr*48 +: 48] = i_ab_flat[(sr*NC + sc)*48 +: 48];
                 end
             end else begin : g_z
-                assign a_row[sr] = {6*48{1'b0}};
+                assign a_col[sc] = {6*48{1'b0}};
             end
         end
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_row
@@ -81,7 +82,7 @@ module core_mv_stage #(
                                                           : i_ab_flat[(sr*NC + sc)*48 +: 48];
             end
             assign v_flat[sr*48 +: 48]    = i_corr ? i_r_blk_flat[sr*48 +: 48]
-                                          : i_cert ? a_row[i_cert_col][sr*48 +: 48]
+                                          : i_cert ? a_col[i_cert_col][sr*48 +: 48]
                                                    : i_x_new_flat[sr*48 +: 48];
             // (b_j's words placed by a concatenation: a simulator copies
             // two words instead of shifting four)

@@ -1,4 +1,4 @@
-//! The certificate step (CERT; docs/numerics.md, "The core", step 4b)
+//! The certificate step (CERT; docs/numerics.md, "The certificate (CERT)")
 //! through the core datapath (`ivisnav_core`, N = 6, and `ivisnav_core_n8`)
 //! against the bit-true model: every register-image bit and the cycle
 //! count, on the images that reach it, with each of its outcomes counted
@@ -9,18 +9,17 @@
 //!   (CERT and SINGULAR); a passed one's answer is checked by
 //!   `cases::check` (within `cases::error_bound` where it applies);
 //! - rank-deficient geometries: the certificate never passes on an image
-//!   that float64 finds rank deficient (`cases::check`'s
-//!   `QuantizedFullRank` is the only unflagged outcome, and only for an
-//!   image with cond below `reference::MAX_COND`);
+//!   that float64 finds rank deficient (cond of the register image at or
+//!   above `reference::MAX_COND`), whatever the run's later flags;
 //! - both outcomes, and CERT on the rank-deficient family, occur on both
 //!   builds (the test fails if a generator change stops exercising them).
 //!
 //! `IVISNAV_CERT_CASES` sets the count per family and build (default 600).
 
-use ivisnav_model::cases::{self, CaseFamily, Outcome};
+use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreParams};
 use ivisnav_model::generators::{self, rng};
-use ivisnav_model::quantize;
+use ivisnav_model::{quantize, reference};
 
 mod common;
 use common::Core;
@@ -96,14 +95,13 @@ fn certificate_outcomes_match_the_model_and_its_claims() {
             } else {
                 t.passed += 1;
                 if family == CaseFamily::RankDeficient {
+                    // a pass proves the image's normal matrix nonsingular:
+                    // float64 must find the image of full rank
+                    let cond = reference::condition(&cases::quantized_problem(&s.input))
+                        .map_or(f64::INFINITY, |c| c.raw);
                     assert!(
-                        matches!(
-                            outcome,
-                            Outcome::QuantizedFullRank
-                                | Outcome::IllConditioned
-                                | Outcome::Overflow
-                        ),
-                        "{what}: a rank-deficient image certified: {outcome:?}"
+                        cond < reference::MAX_COND,
+                        "{what}: a rank-deficient image certified (cond {cond:.3e}, {outcome:?})"
                     );
                 }
             }
@@ -113,10 +111,10 @@ fn certificate_outcomes_match_the_model_and_its_claims() {
             t.passed >= 10 && t.failed >= 10 && t.rank_deficient_failed >= 5,
             "{top}: the certificate's outcomes are not all exercised: {t:?}"
         );
-        // the longest certificate run: within the paper's 710 cycles
-        // (docs/architecture.md, "Latency": at most 706 at N = 6)
+        // the longest run at N = 6 (docs/registers.md, "CYCLES and PASSES
+        // of a run"): 706, within the paper's 710
         if n == 6 {
-            assert!(t.max_cycles <= 710, "{top}: {} cycles", t.max_cycles);
+            assert!(t.max_cycles <= 706, "{top}: {} cycles", t.max_cycles);
         }
     }
 }

@@ -3,7 +3,8 @@
 //! for the datapath stages that are not covered on their own by a Verilated
 //! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
 //! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
-//! step guard `core_x_update`) and the
+//! step guard `core_x_update`, the certificate's check `core_cert_check`)
+//! and the
 //! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
 //! test with the bench's log. Skipped (with a message) when iverilog is not
@@ -237,5 +238,27 @@ fn core_x_update_against_the_documented_guard() {
             log.contains("PASS "),
             "core_x_update_tb SEED={seed}:\n{log}"
         );
+    }
+}
+
+#[test]
+fn core_cert_check_against_the_documented_test() {
+    if !have_iverilog() {
+        return;
+    }
+    // the N = 6 and N = 8 builds' parameters, and a narrower datapath with
+    // another granularity (the bench fails itself when its stimulus misses
+    // a certified trial, a failed one, the boundary or S out of range)
+    for (set, params) in [
+        ("N = 6", vec![("A_FRAC", 41), ("CERT_K", 32), ("SEED", 1)]),
+        ("N = 8", vec![("A_FRAC", 40), ("CERT_K", 36), ("SEED", 2)]),
+        (
+            "RW = 80",
+            vec![("RW", 80), ("CERT_LSB", 30), ("S_MAX", 76), ("SEED", 3)],
+        ),
+    ] {
+        let log = run_bench("core_cert_check_tb", &params);
+        eprintln!("core_cert_check {set}: {}", log.trim());
+        assert!(log.contains("PASS "), "core_cert_check_tb {set}:\n{log}");
     }
 }

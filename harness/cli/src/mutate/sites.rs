@@ -483,6 +483,27 @@ endmodule
         assert_eq!(t.len(), SRC.len());
     }
 
+    /// Every module file under rtl/ is mutated, but the generated ROM and
+    /// `mac_array.v` (instances and wiring only), so a new module cannot be
+    /// left out of the campaign.
+    #[test]
+    fn every_module_file_is_in_the_default_list() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        for dir in ["rtl/common", "rtl/core", "rtl/fp"] {
+            for e in std::fs::read_dir(root.join(dir)).unwrap() {
+                let name = e.unwrap().file_name().to_string_lossy().into_owned();
+                if !name.ends_with(".v") || name == "fpe_rom.v" || name == "mac_array.v" {
+                    continue;
+                }
+                let path = format!("{dir}/{name}");
+                assert!(
+                    super::super::DEFAULT_FILES.contains(&path.as_str()),
+                    "{path} is not in mutate::DEFAULT_FILES"
+                );
+            }
+        }
+    }
+
     #[test]
     fn every_rtl_file_has_sites_and_they_are_stable() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");

@@ -343,7 +343,7 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // variance-inflation test: SINGULAR if P_jj >= 1 / (a0_jj 2^-21), i.e.
+    // variance-inflation test: it fails if P_jj >= 1 / (a0_jj 2^-21), i.e.
     // the binary32 inverse amplifies coordinate j by 2^21 or more (t_j is
     // the pivot test's threshold; its reciprocal is formed off the chain, so
     // that only a compare follows P_jj)

@@ -53,10 +53,10 @@ pub fn cert_k(p: &CoreParams) -> u64 {
     18 + (36 * n).div_ceil(1 << sh)
 }
 
-/// The certificate: true when `|I - P~ A_img|_1 < 1` is shown
-/// by the core's bound (above). `a` is A in the A format, `q_p` and `pfx`
-/// P's block fixed point ([`super::p_fixed`]) and `e_max` the largest
-/// biased exponent of P's 21 binary32 entries.
+/// The certificate: true when `|I - P~ A_img|_1 < 1` is shown by the
+/// core's bound (above). `a` is A in the A format, `q_p` and `pfx` P's
+/// block fixed point ([`super::p_fixed`]) and `e_max` the largest biased
+/// exponent of P's 21 binary32 entries.
 pub fn certified(
     p: &CoreParams,
     a: &[[i128; 6]; 6],
@@ -64,22 +64,122 @@ pub fn certified(
     pfx: &[i128; 21],
     e_max: i32,
 ) -> bool {
+    column_bounds(p, a, q_p, pfx, e_max)
+        .is_some_and(|(sums, limit)| sums.iter().all(|&v| v < limit))
+}
+
+/// The certificate's six column sums `m + sum_j e_jc` and their limit
+/// `2^(S - CERT_LSB)` (so `sums[c] / limit` bounds the norm of column c of
+/// `I - P~ A_img` from above), or None when S is out of range.
+pub fn column_bounds(
+    p: &CoreParams,
+    a: &[[i128; 6]; 6],
+    q_p: i32,
+    pfx: &[i128; 21],
+    e_max: i32,
+) -> Option<([u128; 6], u128)> {
     let s = 8 * q_p + p.a_fmt().frac;
     if s < CERT_LSB as i32 || s > CERT_S_MAX {
-        return false;
+        return None;
     }
     let u = e_max - 126 + 8 * q_p;
     debug_assert!((39..=46).contains(&u), "u = {u}");
     let margin = u128::from(cert_k(p)) << (u - CERT_LSB as i32);
-    let limit = 1u128 << (s - CERT_LSB as i32);
-    (0..6).all(|c| {
-        let mut acc = margin;
+    let mut sums = [margin; 6];
+    for (c, acc) in sums.iter_mut().enumerate() {
         for j in 0..6 {
             let cjc: i128 = (0..6).map(|l| pfx[tri_index(j, l)] * a[l][c]).sum();
             let r = if j == c { cjc - (1i128 << s) } else { cjc };
             let h = r >> CERT_LSB;
-            acc += ((h ^ (h >> 127)) + 1) as u128;
+            *acc += ((h ^ (h >> 127)) + 1) as u128;
         }
-        acc < limit
-    })
+    }
+    Some((sums, 1u128 << (s - CERT_LSB as i32)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::{self, CaseFamily};
+    use crate::core_model::{a_binary32, ldl_inverse, normal_equations, p_e_max, p_fixed};
+    use crate::quantize;
+
+    /// `|I - P~ A_img|_1` in f64, with `A_img = H^T W H` of the register
+    /// words formed exactly (i128, in units of 2^-93) and `P~` exact, and
+    /// the evaluation's error bound (64 eps times the largest column sum
+    /// of `|P~| |A_img|`).
+    fn image_norm(inp: &super::super::CoreInput, q_p: i32, pfx: &[i128; 21]) -> (f64, f64) {
+        let n = inp.y.len();
+        let w = |i: usize, k: usize| i128::from(if i <= k { inp.w[i][k] } else { inp.w[k][i] });
+        let mut a = [[0i128; 6]; 6];
+        for (j, row) in a.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                for i in 0..n {
+                    for k in 0..n {
+                        *v += i128::from(inp.h[i][j]) * w(i, k) * i128::from(inp.h[k][c]);
+                    }
+                }
+            }
+        }
+        let scale = 2f64.powi(-8 * q_p - 93);
+        let (mut norm, mut mag) = (0f64, 0f64);
+        for c in 0..6 {
+            let (mut col, mut col_mag) = (0f64, 0f64);
+            for j in 0..6 {
+                let terms = (0..6).map(|l| pfx[tri_index(j, l)] as f64 * a[l][c] as f64);
+                let pa: f64 = terms.clone().sum::<f64>() * scale;
+                col += (f64::from(u8::from(j == c)) - pa).abs();
+                col_mag += terms.map(f64::abs).sum::<f64>() * scale;
+            }
+            norm = norm.max(col);
+            mag = mag.max(col_mag);
+        }
+        (norm, 64.0 * f64::EPSILON * (mag + 6.0))
+    }
+
+    /// The bound is conservative: on every image whose inverse the core
+    /// could scale, the certificate's bounded norm is at least the
+    /// image's own `|I - P~ A_img|_1` (up to the f64 evaluation's error),
+    /// so a pass means a norm below 1; and the test passes on many.
+    #[test]
+    fn the_bound_is_above_the_images_norm() {
+        let p = CoreParams::default();
+        let (mut checked, mut passed, mut tightest) = (0, 0, f64::INFINITY);
+        for k in 0..3000 {
+            let g = cases::generate(cases::case_seed(41, k), CaseFamily::IllConditioned, 6);
+            let Ok(s) = quantize::quantize(&g.problem, 6) else {
+                continue;
+            };
+            let (a, _) = normal_equations(&p, &s.input);
+            let (pm, v) = ldl_inverse(&a_binary32(&a, p.a_fmt()));
+            if v.nonpositive {
+                continue;
+            }
+            let Some((q_p, pfx)) = p_fixed(&pm, p.x_fmt()) else {
+                continue;
+            };
+            let Some((sums, limit)) = column_bounds(&p, &a, q_p, &pfx, p_e_max(&pm)) else {
+                continue;
+            };
+            let bound = sums
+                .iter()
+                .map(|&v| v as f64 / limit as f64)
+                .fold(0f64, f64::max);
+            let (norm, tol) = image_norm(&s.input, q_p, &pfx);
+            assert!(
+                bound >= norm - tol,
+                "case {k}: bound {bound:.12e} below the image's norm {norm:.12e} (tolerance {tol:.3e})"
+            );
+            checked += 1;
+            passed += usize::from(certified(&p, &a, q_p, &pfx, p_e_max(&pm)));
+            tightest = tightest.min(bound - norm);
+        }
+        eprintln!(
+            "cert: {checked} bounds checked, {passed} certified, tightest slack {tightest:.3e}"
+        );
+        assert!(
+            checked > 2000 && passed > 2000,
+            "{checked} checked, {passed} certified"
+        );
+    }
 }

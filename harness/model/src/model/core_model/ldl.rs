@@ -32,7 +32,7 @@ use crate::fpe::Verdict;
 ///   k = 5: `s = fma(m_5i * m_5j, inv_5, s)` (the product formed before
 ///   `inv_5` is ready); `P_ij = s`;
 /// - for j = 0..6 (variance inflation): `q_j = 1 / t_j` (the pivot test's
-///   `t_j = a0_jj 2^-21`); SINGULAR if `!(q_j > P_jj)`. The scaling by
+///   `t_j = a0_jj 2^-21`); the variance test `q_j > P_jj`. The scaling by
 ///   2^-21 is exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^21`
 ///   with one rounding (of q_j, formed long before P_jj, so that only the
 ///   compare follows P). A pivot test alone misses rank deficiency whose

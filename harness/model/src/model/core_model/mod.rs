@@ -13,7 +13,10 @@
 //!    format;
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
-//!    `d_k > 2^-21 * a_kk` and the variance-inflation test (else SINGULAR);
+//!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
+//!    `q_j` not positive, or P not finite, is SINGULAR; a failed test
+//!    alone takes the certificate ([`certified`], `cert.rs`), which gives
+//!    SINGULAR or the passes below;
 //! 4. passes of `r = b - A x` (exact, wide fixed point), `r` to block fixed
 //!    point, `dx = P r` exact on the array, `dx` to the 48-bit x format, and
 //!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
@@ -25,7 +28,8 @@
 //!
 //! The parts: this file (the parameters and formats, the register images,
 //! the normal equations, the fixed-point refinement and [`run`]), `ldl.rs`
-//! (the binary32 inverse: [`ldl_inverse`] and its factors), `timing.rs`
+//! (the binary32 inverse: [`ldl_inverse`] and its factors), `cert.rs` (the
+//! certificate: [`certified`]), `timing.rs`
 //! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
 //! unit tests).
 

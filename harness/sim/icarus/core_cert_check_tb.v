@@ -1,0 +1,188 @@
+// core_cert_check_tb.v: self-checking Icarus Verilog testbench of
+// core_cert_check.v (the inverse's certificate, CERT).
+//
+// Purpose: checks o_fail, o_done and o_s against the bench's own reading
+// of the documented test (docs/numerics.md, "The certificate (CERT)"),
+// in exact 256-bit arithmetic: S = 8 q_P + A_FRAC; not certified unless
+// CERT_LSB <= S <= S_MAX; per column c, m + sum_j e_jc < 2^(S - CERT_LSB)
+// with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0) or -h (h < 0), m =
+// CERT_K 2^(46 - CERT_LSB - rem), rem = (172 - E_max) mod 8. Each trial
+// draws q_P (S in range, and on both sides of it), E_max's low bits and
+// six columns of six lanes; in most columns the last lane is chosen so
+// that the column's sum lands exactly on 2^(S - CERT_LSB) - 1 (certified)
+// or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
+// sign with random low bits. The columns come as the core presents them:
+// i_col_done, then the sums held on i_r_flat for 10 cycles. o_done must
+// pulse 9 cycles after the sixth column's i_col_done, and only then. Run
+// across parameter sets by harness/sim/tests/module_benches.rs. Prints
+// "PASS <checks>" or "FAIL ..." and finishes.
+`timescale 1ns / 1ps
+`default_nettype none
+
+module core_cert_check_tb;
+    parameter integer RW       = 100;   // width of the sums
+    parameter integer A_FRAC   = 41;    // S = 8 q_P + A_FRAC
+    parameter integer CERT_LSB = 36;    // the bounds' granularity
+    parameter integer S_MAX    = 96;    // the largest S accepted
+    parameter integer CERT_K   = 32;    // the margin's factor
+    parameter integer SEED     = 1;     // $random seed
+    parameter integer TRIALS   = 400;   // certificates
+
+    localparam integer HW = RW - CERT_LSB;
+
+    reg                clk = 1'b0;
+    reg                reset = 1'b1;
+    reg                clear = 1'b0;
+    reg                col_done = 1'b0;
+    reg  [6*RW-1:0]    r_flat = {6*RW{1'b0}};
+    reg  signed [9:0]  q_p = 10'sd0;
+    reg  [2:0]         e_lo = 3'd0;
+    wire [6:0]         o_s;
+    wire               o_fail, o_done;
+
+    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(S_MAX),
+        .CERT_K(CERT_K)) dut (.i_clk(clk), .i_reset(reset), .i_clear(clear),
+        .i_col_done(col_done), .i_r_flat(r_flat), .i_q_p(q_p), .i_e_max_lo(e_lo),
+        .o_s(o_s), .o_fail(o_fail), .o_done(o_done));
+
+    always #5 clk = ~clk;
+
+    integer seed, t, c, j, b, s, st, rem, errors, checks, fails, passes, edges, dones;
+    integer out_lo, out_hi, kind, fail_col;
+    reg signed [255:0] lim, m, sum, e, h, r, low, rnd;
+    reg want_fail;
+
+    // the bound e of one lane's r (the bench's reading of the module's)
+    task bound_of;
+        input signed [255:0] rv;
+        output signed [255:0] ev;
+        reg signed [255:0] hv;
+        begin
+            hv = rv >>> CERT_LSB;
+            ev = (hv >= 0) ? hv + 1 : -hv;
+        end
+    endtask
+
+    // an r whose bound is ev (>= 1), of sign neg, with random low bits
+    task r_of;
+        input signed [255:0] ev;
+        input                neg;
+        output signed [255:0] rv;
+        begin
+            low = {$random(seed)} ;
+            low = (low << 32) | {$random(seed)};
+            low = low & ((256'sd1 <<< CERT_LSB) - 1);
+            if (neg)
+                rv = ((-ev) <<< CERT_LSB) + low;     // h = -e
+            else
+                rv = ((ev - 1) <<< CERT_LSB) + low;  // h = e - 1
+        end
+    endtask
+
+    // o_done only when expected
+    always @(posedge clk)
+        if (!reset && o_done) dones = dones + 1;
+
+    initial begin
+        seed = SEED;
+        errors = 0; checks = 0; fails = 0; passes = 0; edges = 0; dones = 0;
+        out_lo = 0; out_hi = 0;
+        repeat (3) @(posedge clk);
+        #1 reset = 1'b0;
+        for (t = 0; t < TRIALS; t = t + 1) begin
+            // q_P: S mostly in range, sometimes just outside either end
+            kind = {$random(seed)} % 8;
+            if (kind == 0)
+                s = CERT_LSB - 1 - ({$random(seed)} % 16);
+            else if (kind == 1)
+                s = S_MAX + 1 + ({$random(seed)} % 16);
+            else
+                s = CERT_LSB + ({$random(seed)} % (S_MAX - CERT_LSB + 1));
+            // S = 8 q_P + A_FRAC: the nearest q_P, and S from it
+            q_p = (s - A_FRAC) / 8;
+            s = 8 * q_p + A_FRAC;
+            // kind 2: one column on 2^(S - CERT_LSB) exactly; 3: random
+            // sums; else every column just below it
+            kind = {$random(seed)} % 6;
+            fail_col = {$random(seed)} % 6;
+            e_lo = $random(seed);
+            rem = (4 - e_lo) & 7;
+            st = s - CERT_LSB;
+            lim = 256'sd1 <<< (st < 0 ? 0 : st);
+            m = CERT_K * (256'sd1 <<< (46 - CERT_LSB - rem));
+            want_fail = (s < CERT_LSB) || (s > S_MAX);
+            if (want_fail) out_lo = out_lo + (s < CERT_LSB);
+            if (want_fail) out_hi = out_hi + (s > S_MAX);
+            // a START: clear, then the columns
+            @(negedge clk) clear = 1'b1;
+            @(negedge clk) clear = 1'b0;
+            repeat (2) @(negedge clk);
+            for (c = 0; c < 6; c = c + 1) begin
+                sum = m;
+                for (j = 0; j < 6; j = j + 1) begin
+                    // random magnitudes up to about lim / 8 (or tiny)
+                    rnd = {$random(seed)};
+                    rnd = (rnd << 32) | {$random(seed)};
+                    rnd = (rnd << 32) | {$random(seed)};
+                    e = 1 + (rnd % ((lim >>> 3) + 1));
+                    if (({$random(seed)} % 4) == 0) e = 1 + ({$random(seed)} % 4);
+                    // the last lane: the column's sum on the boundary, just
+                    // below it except in the failing column of a failing
+                    // trial (kind 2), and random in kind 3
+                    if (j == 5 && kind != 3 && !want_fail) begin
+                        e = lim - sum - ((kind == 2 && c == fail_col) ? 0 : 1);
+                        if (e < 1) e = 1;
+                    end
+                    // keep r within RW bits: |h| < 2^(HW - 2)
+                    if (e >= (256'sd1 <<< (HW - 2))) e = (256'sd1 <<< (HW - 2)) - 1;
+                    r_of(e, {$random(seed)} % 2, r);
+                    bound_of(r, h);
+                    if (h != e) begin
+                        errors = errors + 1;
+                        $display("FAIL the bench's own bound: %0d for %0d", h, e);
+                    end
+                    sum = sum + e;
+                    r_flat[j*RW +: RW] = r[RW-1:0];
+                end
+                if (sum >= lim) want_fail = 1'b1;
+                edges = edges + (sum == lim || sum == lim - 1);
+                col_done = 1'b1;
+                @(negedge clk) col_done = 1'b0;
+                // the sums stay 10 cycles, as the next column's product takes
+                repeat (9) @(negedge clk);
+            end
+            // o_done 9 cycles after the sixth column's col_done: 10 negedges
+            // have passed since (the loop's), so it came one cycle ago
+            checks = checks + 1;
+            if (o_fail !== want_fail) begin
+                errors = errors + 1;
+                if (errors < 8)
+                    $display("FAIL trial %0d: S %0d rem %0d: o_fail %b, want %b", t, s, rem,
+                             o_fail, want_fail);
+            end
+            if (dones != t + 1) begin
+                errors = errors + 1;
+                if (errors < 8)
+                    $display("FAIL trial %0d: %0d done pulses, want %0d", t, dones, t + 1);
+            end
+            if (!want_fail && o_s !== s[6:0]) begin
+                errors = errors + 1;
+                $display("FAIL trial %0d: o_s %0d, want %0d", t, o_s, s);
+            end
+            fails = fails + want_fail;
+            passes = passes + !want_fail;
+        end
+        if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0) begin
+            errors = errors + 1;
+            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above",
+                     passes, fails, edges, out_lo, out_hi);
+        end
+        if (errors == 0)
+            $display("PASS %0d (%0d certified, %0d not, %0d columns on the boundary)", checks,
+                     passes, fails, edges);
+        $finish;
+    end
+
+endmodule
+
+`default_nettype wire
