@@ -13,7 +13,8 @@
 // or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
 // sign with random low bits. The columns come as the core presents them:
 // i_col_done, then the sums held on i_r_flat for 10 cycles. o_done must
-// pulse 9 cycles after the sixth column's i_col_done, and only then. Run
+// pulse 9 cycles after the sixth column's i_col_done, and only then; a
+// reset while a failing column is read leaves no verdict behind. Run
 // across parameter sets by harness/sim/tests/module_benches.rs. Prints
 // "PASS <checks>" or "FAIL ..." and finishes.
 `timescale 1ns / 1ps
@@ -171,6 +172,25 @@ module core_cert_check_tb;
             end
             fails = fails + want_fail;
             passes = passes + !want_fail;
+        end
+        // a reset while a failing column is being read: no verdict after it
+        // (o_fail stays 0, no o_done)
+        q_p = (CERT_LSB + 8 - A_FRAC) / 8 + 1;
+        @(negedge clk) clear = 1'b1;
+        @(negedge clk) clear = 1'b0;
+        for (j = 0; j < 6; j = j + 1)
+            r_flat[j*RW +: RW] = {2'b01, {(RW-2){1'b0}}};   // far above 1
+        col_done = 1'b1;
+        @(negedge clk) col_done = 1'b0;
+        repeat (3) @(negedge clk);
+        reset = 1'b1;
+        @(negedge clk) reset = 1'b0;
+        t = dones;
+        repeat (12) @(negedge clk);
+        checks = checks + 1;
+        if (o_fail !== 1'b0 || dones != t) begin
+            errors = errors + 1;
+            $display("FAIL after a reset mid-column: o_fail %b, %0d done pulses", o_fail, dones - t);
         end
         if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0) begin
             errors = errors + 1;
