@@ -118,7 +118,8 @@ pub mod status {
     /// The datapath's 4-bit flag word `{CERT, ILL_COND, OVERFLOW,
     /// SINGULAR}` sits at this shift.
     pub const FLAGS_SHIFT: u32 = SINGULAR_BIT;
-    /// Mask of the four run flags.
+    /// Mask of the four run bits: the three run flags and CERT (run
+    /// information, not a flag: a certified clean run has it set).
     pub const FLAGS_MASK: u32 = 0xF << FLAGS_SHIFT;
 }
 

@@ -1,4 +1,5 @@
-//! Between steps 4 and 5 of the core: the inverse's certificate
+//! Between the binary32 inverse and the refinement (docs/numerics.md,
+//! "Operation order", steps 4 and 5): the inverse's certificate
 //! ([`certified`]), the rank test of a run whose pivot or variance tests
 //! flagged A.
 //!
@@ -19,7 +20,8 @@
 //! - each `|r_jc|` bounded from above at a granularity of `2^CERT_LSB`:
 //!   `h = r_jc >> CERT_LSB` (arithmetic), `e_jc = (h ^ sign) + 1` (h + 1
 //!   for r >= 0, -h for r < 0), so `|r_jc| <= e_jc 2^CERT_LSB`;
-//! - the margin for `A_img - A`: `|P~ (A_img - A)|_1 <= |P~|_1 6 delta`,
+//! - the margin for `A_img - A`: `|P~ (A_img - A)|_1 <= |P~|_1 6 delta
+//!   2^-A_FRAC`,
 //!   with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <= 2^u`, `u =
 //!   E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB)`, `CERT_K
 //!   = ceil(36 delta)` ([`cert_k`]);

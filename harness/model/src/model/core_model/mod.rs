@@ -135,7 +135,8 @@ impl CoreParams {
     }
 }
 
-/// Status flags of a run (the STATUS register's error bits).
+/// Status flags of a run (the STATUS register's run bits: three error
+/// flags and CERT, which is information).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
     /// The register image's normal matrix is not shown to be of full

@@ -114,7 +114,8 @@ fn cross(name: &str, a: &str, b: &str, goal: u64) -> Cross {
 
 /// The `passes` bins and their goals: 0 (SINGULAR), 1 and 2 (a refused
 /// step), 3 (ITERS: every well-conditioned problem), then the adaptive
-/// passes of ill-conditioned ones, and 23 (ITERS_MAX, the limit).
+/// passes of ill-conditioned ones, and 20 (ITERS_MAX, the limit:
+/// `core_model::MAX_ITERS`, which a unit test holds them to).
 pub const PASS_BINS: [(&str, u64); 8] = [
     ("0", 20),
     ("1", 0),
@@ -122,8 +123,8 @@ pub const PASS_BINS: [(&str, u64); 8] = [
     ("3", 20),
     ("4-6", 20),
     ("7-12", 20),
-    ("13-22", 5),
-    ("23", 0),
+    ("13-19", 5),
+    ("20", 0),
 ];
 
 /// The `passes` bin of a pass count (None beyond the default ITERS_MAX).
@@ -135,8 +136,8 @@ pub fn pass_bin(p: usize) -> Option<&'static str> {
         3 => "3",
         4..=6 => "4-6",
         7..=12 => "7-12",
-        13..=22 => "13-22",
-        23 => "23",
+        13..=19 => "13-19",
+        20 => "20",
         _ => return None,
     })
 }
@@ -145,18 +146,18 @@ pub fn pass_bin(p: usize) -> Option<&'static str> {
 /// each for a reason of the design (docs/verification.md, "Functional
 /// coverage"):
 /// - `overflow`: through the driver, x' beyond 2^X_INT needs cond(A') above
-///   about 2^24 (the scaled y' is below 1, H' at full scale), where SINGULAR
-///   comes first; only the directed register images of `edge_cases` reach
+///   about 2^24 (the scaled y' is below 1, H' at full scale), where a flag
+///   (SINGULAR, or ILL_COND after the certificate) nearly always comes
+///   first; only the directed register images of `edge_cases` reach
 ///   it, and that test asserts the hit;
 /// - `unbounded`: a clean run with kappa 2^-24 > 4, beyond the error
-///   bound's reach; the adaptive refinement flags nearly all of those (2 in
-///   a 100,000-case campaign; `edge_cases` asserts a flag on its own);
-/// - `passes` 1 and 2 (which only a refused step gives) and 23 (the pass
+///   bound's reach, which only a certified inverse gives (CERT; 325 in a
+///   100,000-case campaign; `edge_cases` asserts a flag or CERT on its own);
+/// - `passes` 1 and 2 (which only a refused step gives) and 20 (the pass
 ///   limit): a refused step or a run that does not converge needs cond(A')
-///   near 1e7, and is rare there (`ill_conditioned`, their sum, is a goal:
-///   86 in a 100,000-case campaign, 35 and 23 of them at passes 1 and 2, 0
-///   at the limit); the guard and the convergence test are checked on
-///   their own by `core_x_update_tb`;
+///   near 1e7, and is rare there (`ill_conditioned`, their sum, is a goal);
+///   the guard and the convergence test are checked on their own by
+///   `core_x_update_tb`;
 /// - `quantized_full_rank`: a rank-deficient problem that quantization
 ///   made full rank, an accepted outcome rather than a target;
 /// - `not_run`, `failed`: a campaign does not aim at them.
@@ -556,6 +557,19 @@ mod group_tests {
     #[test]
     fn the_model_is_valid() {
         Coverage::new(model()).expect("valid model");
+    }
+
+    /// The last bin is the default pass limit, the one before ends below it.
+    #[test]
+    fn the_pass_bins_follow_the_pass_limit() {
+        let limit = crate::core_model::MAX_ITERS;
+        assert_eq!(pass_bin(limit), Some(PASS_BINS[7].0));
+        assert_eq!(pass_bin(limit - 1), Some(PASS_BINS[6].0));
+        assert_eq!(pass_bin(limit + 1), None);
+        for p in 0..=limit {
+            let b = pass_bin(p).expect("a bin");
+            assert!(PASS_BINS.iter().any(|(n, _)| *n == b), "{b}");
+        }
     }
 
     #[test]
