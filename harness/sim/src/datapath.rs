@@ -10,7 +10,8 @@
 
 use std::path::PathBuf;
 
-use ivisnav_model::core_model::{CoreFlags, CoreInput, CoreOutput};
+use ivisnav_model::core_model::{CoreInput, CoreOutput};
+use ivisnav_model::regs::status;
 
 use crate::{Model, ModelOptions, Port, SimError};
 
@@ -146,12 +147,7 @@ impl Datapath {
         let out = CoreOutput {
             x: core::array::from_fn(|j| word(&xw, j)),
             p: core::array::from_fn(|k| word(&pw, k)),
-            flags: CoreFlags {
-                singular: f & 1 != 0,
-                overflow: f & 2 != 0,
-                ill_conditioned: f & 4 != 0,
-                cert: f & 8 != 0,
-            },
+            flags: status::flags((f as u32) << status::FLAGS_SHIFT),
             passes: self.m.get(self.passes) as usize,
         };
         Ok((out, cycles))

@@ -249,9 +249,21 @@ fn core_cert_check_against_the_documented_test() {
     // the N = 6 and N = 8 builds' parameters, and a narrower datapath with
     // another granularity (the bench fails itself when its stimulus misses
     // a certified trial, a failed one, the boundary or S out of range)
+    // (A_FRAC and CERT_K of a build from the model: core_model::cert_k)
+    let build = |n: usize| {
+        let p = ivisnav_model::core_model::CoreParams {
+            n,
+            ..Default::default()
+        };
+        (
+            i64::from(p.a_fmt().frac),
+            ivisnav_model::core_model::cert_k(&p) as i64,
+        )
+    };
+    let ((af6, k6), (af8, k8)) = (build(6), build(8));
     for (set, params) in [
-        ("N = 6", vec![("A_FRAC", 41), ("CERT_K", 32), ("SEED", 1)]),
-        ("N = 8", vec![("A_FRAC", 40), ("CERT_K", 36), ("SEED", 2)]),
+        ("N = 6", vec![("A_FRAC", af6), ("CERT_K", k6), ("SEED", 1)]),
+        ("N = 8", vec![("A_FRAC", af8), ("CERT_K", k8), ("SEED", 2)]),
         (
             "RW = 80",
             vec![("RW", 80), ("CERT_LSB", 30), ("S_MAX", 76), ("SEED", 3)],

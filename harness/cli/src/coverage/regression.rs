@@ -257,12 +257,7 @@ impl Bench {
             out: CoreOutput {
                 x,
                 p,
-                flags: core_model::CoreFlags {
-                    singular: st & status::SINGULAR != 0,
-                    overflow: st & status::OVERFLOW != 0,
-                    ill_conditioned: st & status::ILL_COND != 0,
-                    cert: st & status::CERT != 0,
-                },
+                flags: status::flags(st),
                 passes,
             },
             cycles,

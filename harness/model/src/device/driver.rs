@@ -32,7 +32,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 use crate::bus::RegisterBus;
-use crate::core_model::{CoreFlags, CoreInput, CoreOutput, CoreParams};
+use crate::core_model::{CoreInput, CoreOutput, CoreParams};
 use crate::quantize::{self, QuantizeError, Scaled};
 use crate::reference;
 use crate::regs::{self, ctrl, status, Config0, Config1, State};
@@ -694,12 +694,7 @@ fn raw_run(st: u32, words: &[u32]) -> RawRun {
     x.copy_from_slice(&words[..6]);
     let mut p = [0u32; 21];
     p.copy_from_slice(&words[6..27]);
-    let flags = CoreFlags {
-        singular: st & status::SINGULAR != 0,
-        overflow: st & status::OVERFLOW != 0,
-        ill_conditioned: st & status::ILL_COND != 0,
-        cert: st & status::CERT != 0,
-    };
+    let flags = status::flags(st);
     RawRun {
         out: CoreOutput {
             x,

@@ -63,16 +63,7 @@ impl ModelDevice {
     }
 
     fn status(&self) -> u32 {
-        let f = &self.out.flags;
-        self.state as u32
-            | if f.singular { status::SINGULAR } else { 0 }
-            | if f.overflow { status::OVERFLOW } else { 0 }
-            | if f.ill_conditioned {
-                status::ILL_COND
-            } else {
-                0
-            }
-            | if f.cert { status::CERT } else { 0 }
+        self.state as u32 | status::run_bits(&self.out.flags)
     }
 
     /// The interrupt line: DONE and IRQ_EN.

@@ -121,6 +121,26 @@ pub mod status {
     /// Mask of the four run bits: the three run flags and CERT (run
     /// information, not a flag: a certified clean run has it set).
     pub const FLAGS_MASK: u32 = 0xF << FLAGS_SHIFT;
+
+    /// A run's flags from a STATUS word (its run bits; the others ignored).
+    /// The datapath's 4-bit word `f` reads as `flags(f << FLAGS_SHIFT)`.
+    pub fn flags(st: u32) -> crate::core_model::CoreFlags {
+        crate::core_model::CoreFlags {
+            singular: st & SINGULAR != 0,
+            overflow: st & OVERFLOW != 0,
+            ill_conditioned: st & ILL_COND != 0,
+            cert: st & CERT != 0,
+        }
+    }
+
+    /// The run bits of STATUS for a run's flags (the inverse of [`flags`]).
+    pub fn run_bits(f: &crate::core_model::CoreFlags) -> u32 {
+        let bit = |on: bool, mask: u32| if on { mask } else { 0 };
+        bit(f.singular, SINGULAR)
+            | bit(f.overflow, OVERFLOW)
+            | bit(f.ill_conditioned, ILL_COND)
+            | bit(f.cert, CERT)
+    }
 }
 
 /// The control FSM's state, as reported in STATUS[1:0].
@@ -409,6 +429,15 @@ pub fn all(n: usize) -> Vec<Reg> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn run_bits_and_flags_round_trip() {
+        for v in 0u32..16 {
+            let f = status::flags(v << status::FLAGS_SHIFT);
+            assert_eq!(status::run_bits(&f), v << status::FLAGS_SHIFT);
+            assert_eq!(status::flags(status::run_bits(&f) | !status::FLAGS_MASK), f);
+        }
+    }
 
     #[test]
     fn address_functions_and_decode_agree() {

@@ -5,7 +5,7 @@
 //! SOFT_RESET mid-run and ARESETN in each datapath state. Each is a check
 //! on the [`Bench`], run by [`Bench::check`].
 
-use ivisnav_model::core_model::{self, CoreInput, CoreOutput};
+use ivisnav_model::core_model::{CoreInput, CoreOutput};
 use ivisnav_model::driver::RawRun;
 use ivisnav_model::regs::{self, ctrl, status, Access, State};
 use ivisnav_sim::axil::{Backpressure, Resp, WriteOrder};
@@ -312,12 +312,7 @@ pub(super) fn backpressure(b: &mut Bench, images: &[CoreInput]) -> Check {
             out: CoreOutput {
                 x: core::array::from_fn(|j| w[j]),
                 p: core::array::from_fn(|k| w[6 + k]),
-                flags: core_model::CoreFlags {
-                    singular: st & status::SINGULAR != 0,
-                    overflow: st & status::OVERFLOW != 0,
-                    ill_conditioned: st & status::ILL_COND != 0,
-                    cert: st & status::CERT != 0,
-                },
+                flags: status::flags(st),
                 passes: w[28] as usize,
             },
             cycles: w[27],

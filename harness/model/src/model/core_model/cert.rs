@@ -103,14 +103,16 @@ pub fn column_bounds(
 mod tests {
     use super::*;
     use crate::cases::{self, CaseFamily};
-    use crate::core_model::{a_binary32, ldl_inverse, normal_equations, p_e_max, p_fixed};
+    use crate::core_model::{
+        a_binary32, ldl_inverse, normal_equations, p_e_max, p_fixed, CoreInput,
+    };
     use crate::quantize;
 
     /// `|I - P~ A_img|_1` in f64, with `A_img = H^T W H` of the register
     /// words formed exactly (i128, in units of 2^-93) and `P~` exact, and
     /// the evaluation's error bound (64 eps times the largest column sum
     /// of `|P~| |A_img|`).
-    fn image_norm(inp: &super::super::CoreInput, q_p: i32, pfx: &[i128; 21]) -> (f64, f64) {
+    fn image_norm(inp: &CoreInput, q_p: i32, pfx: &[i128; 21]) -> (f64, f64) {
         let n = inp.y.len();
         let w = |i: usize, k: usize| i128::from(if i <= k { inp.w[i][k] } else { inp.w[k][i] });
         let mut a = [[0i128; 6]; 6];
@@ -137,6 +139,20 @@ mod tests {
             mag = mag.max(col_mag);
         }
         (norm, 64.0 * f64::EPSILON * (mag + 6.0))
+    }
+
+    /// The margin's factor at the two builds, as docs/numerics.md states it
+    /// (`ceil(36 delta)`, delta = 0.875 and 1 LSB).
+    #[test]
+    fn the_margin_factor_is_ceil_36_delta() {
+        for (n, delta, k) in [(6, 0.875, 32), (8, 1.0, 36)] {
+            let p = CoreParams {
+                n,
+                ..CoreParams::default()
+            };
+            assert_eq!(cert_k(&p), k, "N = {n}");
+            assert_eq!(cert_k(&p), (36.0f64 * delta).ceil() as u64, "N = {n}");
+        }
     }
 
     /// The bound is conservative: on every image whose inverse the core
