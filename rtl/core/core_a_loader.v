@@ -29,6 +29,7 @@ module core_a_loader #(
     output reg         o_e_wr,       // engine write
     output reg  [5:0]  o_e_wa,       // its register
     output reg  [31:0] o_e_wd,       // its value (binary32)
+    output reg         o_walk_done,  // one-cycle pulse: the last word (A[5][5]) was read the cycle before
     // simulation check only: P2's state and the rows it has captured
     input  wire        i_in_p2,      // the sequencer is in P2
     input  wire [7:0]  i_rows        // rows of [A | b] captured so far
@@ -77,10 +78,12 @@ module core_a_loader #(
             cv_v      <= 1'b0;
             o_e_start <= 1'b0;
             o_e_wr    <= 1'b0;
+            o_walk_done <= 1'b0;
         end else begin
             cv_v      <= 1'b0;
             o_e_start <= 1'b0;
             o_e_wr    <= 1'b0;
+            o_walk_done <= go && (qi == 3'd5) && (qj == 3'd5);
             if (i_row0) begin
                 armed <= 1'b1;
                 t     <= 8'd0;

@@ -8,8 +8,12 @@
 // with e_jc = (h ^ sign(h)) + 1, h = r_jc >>> CERT_LSB (a bound of
 // |r_jc| / 2^CERT_LSB from above), the margin m = CERT_K 2^(u - CERT_LSB),
 // u = E_max - 126 + 8 q_P = 46 - ((172 - E_max) mod 8), and S = 8 q_P +
-// A_FRAC, which must lie in [CERT_LSB, S_MAX]. o_fail is the verdict:
-// set when a column's sum is 1 or more, or S is out of range.
+// A_FRAC + s (s the run's A shift: A's fraction is A_FRAC + s), which
+// must lie in [CERT_LSB, S_MAX]. CERT_K = CERT_KA + ceil(CERT_KG 2^s /
+// 2^CERT_KG_SH) = ceil(36 delta), delta the LSBs of A's error (its own
+// rounding, and G's, which counts 2^s times more LSBs at a finer A).
+// o_fail is the verdict: set when a column's sum is 1 or more, or S is
+// out of range.
 //
 // Timing: i_col_done is matvec_mac's o_done cycle of column c (its sums
 // are on i_r_flat from the next cycle until the next column's replace
@@ -21,10 +25,12 @@
 
 module core_cert_check #(
     parameter integer RW       = 100,  // width of the sums r_jc (signed)
-    parameter integer A_FRAC   = 41,   // fraction bits of A (S = 8 q_P + A_FRAC)
+    parameter integer A_FRAC   = 41,   // fraction bits of A at s = 0 (S = 8 q_P + A_FRAC + s)
     parameter integer CERT_LSB = 36,   // granularity of the bounds e_jc
     parameter integer S_MAX    = 96,   // the largest S accepted (2^S and r fit RW bits)
-    parameter integer CERT_K   = 32    // the margin's factor, ceil(36 delta)
+    parameter integer CERT_KA  = 18,   // the margin's factor: A's own rounding, 36 x 1/2
+    parameter integer CERT_KG  = 216,  // ... G's, 36 N, times 2^(s - CERT_KG_SH), rounded up
+    parameter integer CERT_KG_SH = 4   // A_INT - G_INT + 1
 ) (
     input  wire               i_clk,       // clock
     input  wire               i_reset,     // synchronous, active high
@@ -33,6 +39,7 @@ module core_cert_check #(
     input  wire [6*RW-1:0]    i_r_flat,    // r_jc at [j*RW +: RW]
     input  wire signed [9:0]  i_q_p,       // q_P (stable from before the first column)
     input  wire [2:0]         i_e_max_lo,  // E_max's low 3 bits (E_max of P's entries; likewise)
+    input  wire [2:0]         i_shift,     // s, the run's A shift (likewise)
     output wire [6:0]         o_s,         // S, registered (the base's bit, matvec_mac; valid when S is in range)
     output reg                o_fail,      // the verdict: not certified
     output reg                o_done       // one-cycle pulse: the sixth column's verdict is in o_fail
@@ -46,8 +53,9 @@ module core_cert_check #(
     localparam integer AW = HW + 3;                 // six bounds and the margin
     // u - CERT_LSB = U_TOP - rem: max|P_fx| < 2^46 (q_P's choice), so u <= 46
     localparam integer U_TOP = 46 - CERT_LSB;
+    localparam integer K_TOP = CERT_KA + ((CERT_KG << 7) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
     generate
-        if (HW < 8 || S_MAX >= RW - 1 || CERT_K >= 256 || U_TOP < 7 || U_TOP + 8 > AW
+        if (HW < 8 || S_MAX >= RW - 1 || K_TOP >= 4096 || U_TOP < 7 || U_TOP + 12 > AW
             || S_MAX - CERT_LSB >= AW || AW > 128) begin : g_bad
             core_cert_check_needs_consistent_widths u_bad ();
         end
@@ -58,10 +66,23 @@ module core_cert_check #(
     // the first column's sums)
     // ==================================================================
     wire signed [12:0] q8     = {i_q_p, 3'b000};
-    wire signed [12:0] s_full = q8 + $signed(A_FRAC[12:0]);
+    wire signed [12:0] s_full = q8 + $signed(A_FRAC[12:0]) + $signed({10'd0, i_shift});
     reg  [6:0]         st_q;        // S - CERT_LSB (when in range)
     reg                s_ok_q;      // CERT_LSB <= S <= S_MAX
     reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
+    // CERT_K at s: constants, one per s
+    reg  [11:0]        cert_k;
+    integer ks;
+    /* verilator lint_off UNUSEDSIGNAL */
+    integer kv;                     // the factor at s = ks (below 4096: the check above)
+    /* verilator lint_on UNUSEDSIGNAL */
+    always @(*) begin
+        cert_k = 12'd0;
+        for (ks = 0; ks < 8; ks = ks + 1) begin
+            kv = CERT_KA + ((CERT_KG << ks) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
+            if (i_shift == ks[2:0]) cert_k = kv[11:0];
+        end
+    end
     wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
     wire [6:0]         m_sh  = U_TOP[6:0] - {4'd0, rem};  // u - CERT_LSB
     reg  [6:0]         s_q;         // S (when in range)
@@ -70,7 +91,7 @@ module core_cert_check #(
         s_q      <= s_full[6:0];
         st_q     <= s_full[6:0] - CERT_LSB[6:0];      // (used when in range)
         s_ok_q   <= (s_full >= $signed(CERT_LSB[12:0])) && (s_full <= $signed(S_MAX[12:0]));
-        margin_q <= {{(AW-8){1'b0}}, CERT_K[7:0]} << m_sh;
+        margin_q <= {{(AW-12){1'b0}}, cert_k} << m_sh;
     end
 
     // ==================================================================

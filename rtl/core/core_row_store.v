@@ -1,13 +1,21 @@
 // core_row_store.v: the rows of G (P1) and [A | b] (P2) as the MAC array
-// finishes them, rounded half up to 48-bit words; G's first 21 words
-// double as P_fx once G is dead.
+// finishes them, rounded half up to 48-bit words; [A | b] rounded again,
+// finer, at the run's A shift (NORM); G's first 21 words double as P_fx
+// once G is dead.
 //
 // Purpose: sums of a run come out of the array a row at a time, one word
 // per column: G[i][c] = rhu(sum, G_SH) for the first N rows (i_g_we), then
-// [A | b][j][c] = rhu(sum, A_SH) for the next 6 (i_ab_we), row i_row.
-// After P2, PC writes P in block fixed point (P_fx) into G's words 0..20,
-// LANES words a step (step m: words LANES m .. LANES m + LANES - 1).
-// Every word has one source and a row enable: plain registers.
+// [A | b][j][c] = rhu(sum, A_SH) for the next 6 (i_ab_we), row i_row,
+// each with the sum's next SH_MAX + 1 bits below it (d). From i_norm on
+// (after the engine's loads have read the A-format words), NORM rewrites
+// [A | b] a row a cycle as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
+// L)) with L the largest bit length of the A-format words (docs/numerics.md,
+// "Operation order", step 2): from the word {R, d} alone, since {R, d} -
+// 2^SH_MAX is floor(sum / 2^(A_SH - SH_MAX - 1)) and rounding half up that
+// floor at a coarser position rounds the sum itself. After P2, PC writes P
+// in block fixed point (P_fx) into G's words 0..20, LANES words a step
+// (step m: words LANES m .. LANES m + LANES - 1). Every word has one
+// source and a row enable: plain registers.
 `default_nettype none
 
 module core_row_store #(
@@ -15,7 +23,8 @@ module core_row_store #(
     parameter integer NC    = 7,    // words per row (array columns: [H | y])
     parameter integer RW    = 100,  // width of the array's sums
     parameter integer G_SH  = 18,   // rounding shift of G's sums
-    parameter integer A_SH  = 34,   // rounding shift of A's and b's sums
+    parameter integer A_SH  = 34,   // rounding shift of A's and b's sums (A format)
+    parameter integer SH_MAX = 7,   // the largest A shift s (o_shift's range)
     parameter integer LANES = 3     // P_fx words written per PC step
 ) (
     input  wire                  i_clk,      // clock
@@ -26,9 +35,24 @@ module core_row_store #(
     input  wire                  i_pfx_we,   // a PC step is written back
     input  wire [2:0]            i_pfx_step, // which step
     input  wire [LANES*48-1:0]   i_pfx,      // its words, lane l at [l*48 +: 48]
+    input  wire                  i_reset,    // synchronous, active high (NORM's walk)
+    input  wire                  i_norm,     // NORM starts: s is taken, rows 0..5 follow
     output wire [N*NC*48-1:0]    o_g_flat,   // G[i][c] (P_fx[k] for k < 21) at word NC i + c
-    output wire [6*NC*48-1:0]    o_ab_flat   // [A | b][j][l] at word NC j + l (l = 6 is b)
+    output wire [6*NC*48-1:0]    o_ab_flat,  // [A | b][j][l] at word NC j + l (l = 6 is b)
+    output wire [2:0]            o_shift,    // s (valid from NORM's first row to the next run's)
+    output wire                  o_norm_busy // NORM is rewriting [A | b]
 );
+
+    // ==================================================================
+    // Parameter check (elaboration stops at a missing module)
+    // ==================================================================
+    localparam integer D   = SH_MAX + 1;     // bits kept below A's LSB
+    localparam integer ABW = 48 + D;         // [A | b]'s stored word {R, d}
+    generate
+        if (SH_MAX < 0 || SH_MAX > 7 || A_SH < D + 1 || A_SH + 48 > RW) begin : g_bad
+            core_row_store_needs_consistent_widths u_bad ();
+        end
+    endgenerate
 
     // round half up and keep 48 bits: floor(v / 2^s + 1/2)
     // (only the low 48 bits of the shifted sum are kept: the caller's bound
@@ -51,8 +75,72 @@ module core_row_store #(
     // Written so, a simulator forms the roundings only in the cycles that
     // store them (docs/architecture.md, "Simulation speed").
     reg [N*NC*48-1:0] g_q;    // G[i][c] (P_fx[k] for k < 21) at word NC i + c
-    reg [6*NC*48-1:0] ab_q;   // [A | b][j][l] at word NC j + l
+    reg [6*NC*ABW-1:0] ab_q;  // [A | b][j][l] = {R, d} at word NC j + l
     integer r, c;
+
+    // ==================================================================
+    // NORM's walk and the shift: s from the A-format words R (bits 46 down
+    // to 46 - SH_MAX of R ^ sign: the highest one set is L - 1)
+    // ==================================================================
+    reg        nb;            // NORM busy
+    reg  [2:0] nr;            // the row NORM rewrites this cycle
+    reg  [2:0] s_q;           // s
+    reg  [2:0] s_new;         // s of the words now stored
+    reg  [SH_MAX:0] lead;     // OR over words of (R ^ sign)[46 -: SH_MAX + 1]
+    reg  [SH_MAX+1:0] rw;     // a word's bits 47 (sign) down to 46 - SH_MAX
+    integer k;
+    always @(*) begin
+        lead = {(SH_MAX+1){1'b0}};
+        for (k = 0; k < 6 * NC; k = k + 1) begin
+            rw   = ab_q[k*ABW + D + 46 - SH_MAX +: SH_MAX + 2];
+            lead = lead | (rw[SH_MAX:0] ^ {(SH_MAX+1){rw[SH_MAX+1]}});
+        end
+        s_new = SH_MAX[2:0];
+        for (k = 0; k <= SH_MAX; k = k + 1)
+            // bit 46 - SH_MAX + k set: L = 47 - SH_MAX + k, s = max(0, SH_MAX - 1 - k)
+            if (lead[k]) s_new = (k >= SH_MAX - 1) ? 3'd0 : (SH_MAX[2:0] - 3'd1 - k[2:0]);
+    end
+    always @(posedge i_clk) begin
+        if (i_reset) begin
+            nb <= 1'b0;
+            nr <= 3'd0;
+        end else if (i_norm) begin
+            nb  <= 1'b1;
+            nr  <= 3'd0;
+            s_q <= s_new;
+        end else if (nb) begin
+            if (nr == 3'd5) nb <= 1'b0;
+            else            nr <= nr + 3'd1;
+        end
+    end
+    assign o_shift     = s_q;
+    assign o_norm_busy = nb;
+
+    // ==================================================================
+    // A word's sources: P2's capture {rhu(sum, A_SH), d} (d the sum's next
+    // D bits, its top bit flipped: {R, d} = floor(sum / 2^(A_SH - D)) +
+    // 2^(D-1)), or NORM's {rhu({R, d} - 2^(D-1), D - s), 0} of itself
+    // (row nr). In hardware one source bus per column (the column's sum,
+    // or NORM's rounding of row nr's word: one adder and one shifter per
+    // column) and a row enable per word; written as one process so that a
+    // simulator forms the roundings only in the cycles that store them.
+    // ==================================================================
+    // k = D - s in [1, D]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1)
+    wire [3:0]     k_sh  = D[3:0] - {1'b0, s_q};
+    wire [3:0]     k_m1  = k_sh - 4'd1;
+    wire [ABW-1:0] n_add = ({{(ABW-1){1'b0}}, 1'b1} << k_m1) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
+    function [ABW-1:0] captured(input [RW-1:0] v);
+        captured = {rhu(v, A_SH), ~v[A_SH-1], v[A_SH-2 -: D-1]};
+    endfunction
+    function [ABW-1:0] renormed(input [ABW-1:0] w, input [ABW-1:0] add, input [3:0] sh);
+        /* verilator lint_off UNUSEDSIGNAL */
+        reg [ABW-1:0] t;          // its top D bits are the sign after the shift
+        /* verilator lint_on UNUSEDSIGNAL */
+        begin
+            t        = $signed(w + add) >>> sh;
+            renormed = {t[47:0], {D{1'b0}}};
+        end
+    endfunction
 
     always @(posedge i_clk) begin
         if (i_g_we || i_pfx_we)
@@ -62,15 +150,38 @@ module core_row_store #(
                         g_q[(r*NC + c)*48 +: 48] <= rhu(i_acc[c*RW +: RW], G_SH);
                     else if (i_pfx_we && r*NC + c < 21 && {29'd0, i_pfx_step} == (r*NC + c) / LANES)
                         g_q[(r*NC + c)*48 +: 48] <= i_pfx[((r*NC + c) % LANES)*48 +: 48];
-        if (i_ab_we)
+        if (nb) begin
+            for (r = 0; r < 6; r = r + 1)
+                for (c = 0; c < NC; c = c + 1)
+                    if ({29'd0, nr} == r)
+                        ab_q[(r*NC + c)*ABW +: ABW] <= renormed(ab_q[(r*NC + c)*ABW +: ABW], n_add, k_sh);
+        end else if (i_ab_we) begin
             for (r = 0; r < 6; r = r + 1)
                 for (c = 0; c < NC; c = c + 1)
                     if ({24'd0, i_row} == r)
-                        ab_q[(r*NC + c)*48 +: 48] <= rhu(i_acc[c*RW +: RW], A_SH);
+                        ab_q[(r*NC + c)*ABW +: ABW] <= captured(i_acc[c*RW +: RW]);
+        end
     end
 
-    assign o_g_flat  = g_q;
-    assign o_ab_flat = ab_q;
+    assign o_g_flat = g_q;
+    genvar gc;
+    generate
+        for (gc = 0; gc < 6 * NC; gc = gc + 1) begin : g_ab
+            assign o_ab_flat[gc*48 +: 48] = ab_q[gc*ABW + D +: 48];
+        end
+    endgenerate
+
+`ifndef SYNTHESIS
+    // ==================================================================
+    // Simulation check: P2 captures no row while NORM rewrites them
+    // ==================================================================
+    always @(posedge i_clk) begin
+        if (!i_reset && nb && i_ab_we) begin
+            $display("core_row_store: a row of [A | b] captured during NORM");
+            $stop;
+        end
+    end
+`endif
 
 endmodule
 

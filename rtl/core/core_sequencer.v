@@ -31,6 +31,7 @@ module core_sequencer #(
     input  wire              i_p_nonfinite,  // P has a non-finite entry
     input  wire              i_pc_ready,     // P_fx's first steps are written
     input  wire signed [9:0] i_q_p,          // q_P
+    input  wire [2:0]        i_a_shift,      // s, the run's A shift (A's fraction is A_FRAC + s)
     input  wire              i_mv_done,      // RES's or MV's sums are in
     input  wire              i_mv_busy,      // the matrix-vector stage runs (checks only)
     input  wire [2:0]        i_q_r_next,     // the residual's block exponent
@@ -278,8 +279,9 @@ module core_sequencer #(
             // steps in: the rest of P_fx is written while MV reads it)
             S_MV: begin
                 if (i_pc_ready) running <= 1'b0;
-                // DXS's shift: sh + 48 = A_FRAC + 8 (q_P - q_r) + 48
+                // DXS's shift: sh + 48 = A_FRAC + s + 8 (q_P - q_r) + 48
                 dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
+                       + $signed({9'd0, i_a_shift})
                        + $signed({{2{i_q_p[9]}}, i_q_p} <<< 3)
                        - $signed({6'd0, q_r, 3'b000});
                 if (i_mv_done) begin       // (u_xupd restarts its maxima)

@@ -155,10 +155,19 @@ module ivisnav_core #(
     wire        pc_wb;                  // PC results this cycle (step pc_wb_step)
     wire [2:0]  pc_wb_step;
     wire [PC_LANES*48-1:0] pc_wb_flat;
-    core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .LANES(PC_LANES))
-        u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we), .i_row(cr),
-        .i_pfx_we(pc_wb), .i_pfx_step(pc_wb_step), .i_pfx(pc_wb_flat),
-        .o_g_flat(g_flat), .o_ab_flat(ab_flat));
+    // NORM: once the engine's loads have read A's words (a_walk_done),
+    // [A | b] is rounded again at the run's A shift a_shift (6 cycles, in
+    // INV's shadow: RES and CERT read it long after)
+    wire       a_walk_done;
+    wire [2:0] a_shift;
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire       norm_busy;          // only the simulation checks read it
+    /* verilator lint_on UNUSEDSIGNAL */
+    core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(7),
+        .LANES(PC_LANES)) u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we),
+        .i_row(cr), .i_pfx_we(pc_wb), .i_pfx_step(pc_wb_step), .i_pfx(pc_wb_flat),
+        .i_reset(i_reset), .i_norm(a_walk_done), .o_g_flat(g_flat), .o_ab_flat(ab_flat),
+        .o_shift(a_shift), .o_norm_busy(norm_busy));
     generate
         for (gi = 0; gi < 6 * NC; gi = gi + 1) begin : g_abw
             assign ab_w[gi] = ab_flat[gi*48 +: 48];
@@ -273,15 +282,16 @@ module ivisnav_core #(
     // ==================================================================
     // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
     // ==================================================================
-    // the margin's factor ceil(36 delta), delta = 1/2 + N 2^(A_FRAC -
-    // G_FRAC - 1) LSB of A (docs/numerics.md, "The certificate (CERT)")
+    // the margin's factor ceil(36 delta), delta = 1/2 + N 2^(A_FRAC + s -
+    // G_FRAC - 1) LSB of A at the run's A shift s (docs/numerics.md, "The
+    // certificate (CERT)"): 18 + ceil(36 N 2^s / 2^CERT_SH)
     localparam integer CERT_SH = A_INT - G_INT + 1;
-    localparam integer CERT_K  = 18 + (36 * N + (1 << CERT_SH) - 1) / (1 << CERT_SH);
     wire cert_done, cert_fail;
     core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(CERT_S_MAX),
-        .CERT_K(CERT_K)) u_cert (.i_clk(i_clk), .i_reset(i_reset),
+        .CERT_KA(18), .CERT_KG(36 * N), .CERT_KG_SH(CERT_SH)) u_cert (.i_clk(i_clk),
+        .i_reset(i_reset),
         .i_clear((state == S_IDLE) && i_start), .i_col_done((state == S_CERT) && mv_done),
-        .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .o_s(cert_s),
+        .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_shift(a_shift), .o_s(cert_s),
         .o_fail(cert_fail), .o_done(cert_done));
 
     // ==================================================================
@@ -293,7 +303,7 @@ module ivisnav_core #(
         .o_blk_flat(r_blk_flat));
 
     // ==================================================================
-    // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + 8 (q_P - q_r)
+    // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + s + 8 (q_P - q_r)
     // ==================================================================
     // the sequencer issues acc_j (held by matvec_mac) in DXS cycle j; the
     // result (dxs_v2, dxs_tag2, dxs_r) comes LATENCY = 2 cycles later
@@ -324,7 +334,8 @@ module ivisnav_core #(
         .PERIOD(FPE_LOAD_ROW_PERIOD)) u_aload (.i_clk(i_clk), .i_reset(i_reset),
         .i_start((state == S_IDLE) && i_start), .i_row0(ab_we && cr == 8'd0),
         .o_word_idx(qa_idx), .i_word(ab_w[qa_idx]), .o_e_start(e_start), .o_e_prog(e_prog),
-        .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .i_in_p2(state == S_P2), .i_rows(cr));
+        .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .o_walk_done(a_walk_done),
+        .i_in_p2(state == S_P2), .i_rows(cr));
 
     // ==================================================================
     // Sequencer: the state, the counters and the run flags
@@ -333,7 +344,8 @@ module ivisnav_core #(
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
         .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
         .i_cert_done(cert_done), .i_cert_fail(cert_fail),
-        .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_mv_done(mv_done),
+        .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_a_shift(a_shift),
+        .i_mv_done(mv_done),
         .i_mv_busy(mv_busy), .i_q_r_next(q_r_next), .i_dx_valid(dxs_v2), .i_dx_sat(dxs_ovf),
         .i_refused(refused), .i_converged(converged), .i_x_new_sat(x_new_sat), .i_x_last(x_last),
         .o_state(state), .o_row(ci), .o_term(ck), .o_result(cr), .o_pass(pass),

@@ -7,10 +7,11 @@
 //! cycle count; and the worst normwise error of a clean run against two
 //! references: the float64 solution of the register image, and that of the
 //! core's own fixed-point normal equations (A, b as the core formed them:
-//! what the refinement converges to).
+//! what the refinement converges to); then how often each A shift s
+//! (docs/numerics.md, "Operation order", step 2) was taken.
 //!
-//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES]`
-//! (default 2000 per family).
+//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N]]`
+//! (default 2000 per family, N = 6).
 
 use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreParams};
@@ -44,13 +45,20 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(2000);
-    let p = CoreParams::default();
+    let n: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(6);
+    let p = CoreParams {
+        n,
+        ..CoreParams::default()
+    };
     let inv_len = fpe::programs()
         .ok()
         .and_then(|v| v.iter().find(|s| s.name == "inv").map(|s| s.len()))
         .unwrap_or(0);
     println!(
-        "N = 6, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}",
+        "N = {n}, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}",
         p.iters,
         p.max_iters,
         f32::from_bits(fpe::PIVOT_REL)
@@ -61,9 +69,10 @@ fn main() {
         CaseFamily::WeightSpread,
     ] {
         let mut t = [Decade::default(); 14];
+        let mut shifts = [0u32; core_model::A_SHIFT_MAX as usize + 1];
         for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, 6);
-            let Ok(s) = quantize::quantize(&g.problem, 6) else {
+            let g = cases::generate(cases::case_seed(31, k), fam, n);
+            let Ok(s) = quantize::quantize(&g.problem, n) else {
                 continue;
             };
             let qp = cases::quantized_problem(&s.input);
@@ -75,6 +84,7 @@ fn main() {
             };
             let e = &mut t[d];
             e.cases += 1;
+            shifts[core_model::normal_equations(&p, &s.input).shift as usize] += 1;
             let out = core_model::run(&p, &s.input);
             let cycles = core_model::latency(&p, &s.input, &out, inv_len)
                 + u64::from(core_model::START_TO_PULSE);
@@ -101,7 +111,8 @@ fn main() {
             }
             // the core's own normal equations, in register units (x' = x
             // raw 2^-X_FRAC: A raw x_raw = b raw 2^X_FRAC)
-            let (a, b) = core_model::normal_equations(&p, &s.input);
+            let ne = core_model::normal_equations(&p, &s.input);
+            let (a, b) = (ne.a, ne.b);
             let am = Matrix6::from_fn(|i, j| a[i][j] as f64);
             let bv = Vector6::from_fn(|i, _| b[i] as f64);
             if let Some(xs) = am.lu().solve(&bv) {
@@ -127,5 +138,6 @@ fn main() {
                 e.worst_own
             );
         }
+        println!("  A shift s = 0..{}: {shifts:?}", core_model::A_SHIFT_MAX);
     }
 }

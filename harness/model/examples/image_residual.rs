@@ -40,7 +40,7 @@ fn block(v: &[i128], bits: i32) -> (u32, Vec<i128>) {
 }
 
 /// The image residual in the A residual's format (fraction A_FRAC + X_FRAC).
-fn image_residual(p: &CoreParams, inp: &CoreInput, x: &[i128; 6]) -> [i128; 6] {
+fn image_residual(p: &CoreParams, inp: &CoreInput, x: &[i128; 6], a_frac: i32) -> [i128; 6] {
     let n = p.n;
     let xf = p.x_fmt().frac as u32;
     let wij = |i: usize, k: usize| i128::from(if i <= k { inp.w[i][k] } else { inp.w[k][i] });
@@ -62,7 +62,7 @@ fn image_residual(p: &CoreParams, inp: &CoreInput, x: &[i128; 6]) -> [i128; 6] {
     let (s2, fb) = block(&f, 48);
     // r: fraction 93 + X_FRAC - s1 - s2
     let frac = 93 + xf as i32 - s1 as i32 - s2 as i32;
-    let want = p.a_fmt().frac + p.x_fmt().frac;
+    let want = a_frac + p.x_fmt().frac;
     let mut r = [0i128; 6];
     for (j, rj) in r.iter_mut().enumerate() {
         let acc: i128 = (0..n).map(|i| i128::from(inp.h[i][j]) * fb[i]).sum();
@@ -78,9 +78,10 @@ fn image_residual(p: &CoreParams, inp: &CoreInput, x: &[i128; 6]) -> [i128; 6] {
 
 /// The shipped refinement with the residual from `image` or from A and b.
 fn run(p: &CoreParams, inp: &CoreInput, image: bool) -> Option<([f64; 6], usize)> {
-    let (a, b) = core_model::normal_equations(p, inp);
-    let (xfmt, afmt) = (p.x_fmt(), p.a_fmt());
-    let (pm, sing) = core_model::ldl_inverse(&core_model::a_binary32(&a, afmt));
+    let ne = core_model::normal_equations(p, inp);
+    let (a, b) = (&ne.a, &ne.b);
+    let (xfmt, afmt) = (p.x_fmt(), ne.fmt(p));
+    let (pm, sing) = core_model::ldl_inverse(&core_model::a_binary32(&ne.a_eng, p.a_fmt()));
     if sing.singular {
         return None;
     }
@@ -90,9 +91,9 @@ fn run(p: &CoreParams, inp: &CoreInput, image: bool) -> Option<([f64; 6], usize)
     let mut passes = 0;
     for pass in 0..p.max_iters {
         let r = if image {
-            image_residual(p, inp, &x)
+            image_residual(p, inp, &x, afmt.frac)
         } else {
-            core_model::residual(&a, &b, &x, xfmt)
+            core_model::residual(a, b, &x, xfmt)
         };
         let (q_r, rb) = core_model::residual_block(&r);
         let (dx, ovf) = core_model::correction(&pfx, q_p, &rb, q_r, afmt, xfmt);

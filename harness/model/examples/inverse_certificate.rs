@@ -39,8 +39,9 @@ use ivisnav_model::reference;
 /// 2^-40 a_kk) or P is not finite.
 #[allow(clippy::needless_range_loop)] // (i, j, l) index P, A and I alike
 fn certificate(p: &CoreParams, inp: &CoreInput) -> Option<f64> {
-    let (a, _) = core_model::normal_equations(p, inp);
-    let af = core_model::a_binary32(&a, p.a_fmt());
+    let ne = core_model::normal_equations(p, inp);
+    let a = ne.a;
+    let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
     let f = core_model::ldl_factors(&af, (2f32).powi(-40).to_bits());
     if f.verdict.singular {
         return None;
@@ -50,9 +51,9 @@ fn certificate(p: &CoreParams, inp: &CoreInput) -> Option<f64> {
         return None;
     }
     let (q_p, pfx) = core_model::p_fixed(&pm, p.x_fmt())?;
-    // P = P_fx 2^(-8 q_P), A = A_raw 2^-A_FRAC: (P A) 2^(8 q_P + A_FRAC) is
-    // an exact integer, and so is I at that scale
-    let shift = 8 * q_p + p.a_fmt().frac;
+    // P = P_fx 2^(-8 q_P), A = A_raw 2^-(A_FRAC + s): (P A) 2^(8 q_P +
+    // A_FRAC + s) is an exact integer, and so is I at that scale
+    let shift = 8 * q_p + ne.fmt(p).frac;
     if !(0..=120).contains(&shift) {
         return None;
     }
@@ -86,12 +87,12 @@ struct Decade {
     below_quarter: u32,
 }
 
-/// S = 8 q_P + A_FRAC of the core's P (None when P is not finite).
+/// S = 8 q_P + A_FRAC + s of the core's P (None when P is not finite).
 fn s_of(p: &CoreParams, inp: &CoreInput) -> Option<i32> {
-    let (a, _) = core_model::normal_equations(p, inp);
-    let (pm, _) = core_model::ldl_inverse(&core_model::a_binary32(&a, p.a_fmt()));
+    let ne = core_model::normal_equations(p, inp);
+    let (pm, _) = core_model::ldl_inverse(&core_model::a_binary32(&ne.a_eng, p.a_fmt()));
     let (q_p, _) = core_model::p_fixed(&pm, p.x_fmt())?;
-    Some(8 * q_p + p.a_fmt().frac)
+    Some(8 * q_p + ne.fmt(p).frac)
 }
 
 fn main() {

@@ -109,8 +109,8 @@ fn main() {
         let Ok(s) = quantize::quantize(&g.noise_free(), params.n) else {
             continue;
         };
-        let (a, _) = core_model::normal_equations(&params, &s.input);
-        let af = core_model::a_binary32(&a, params.a_fmt());
+        let ne = core_model::normal_equations(&params, &s.input);
+        let af = core_model::a_binary32(&ne.a_eng, params.a_fmt());
         let (pf, sf) = core_model::ldl_inverse(&af);
         let (ps, ss) = separate_inverse(&af);
         if sf.singular || ss {

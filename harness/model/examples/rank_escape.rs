@@ -15,8 +15,8 @@ use ivisnav_model::core_model::{self, CoreFlags, CoreParams};
 use ivisnav_model::quantize;
 
 fn run(p: &CoreParams, inp: &core_model::CoreInput, piv: i32, var: i32) -> (CoreFlags, usize) {
-    let (a, b) = core_model::normal_equations(p, inp);
-    let af = core_model::a_binary32(&a, p.a_fmt());
+    let ne = core_model::normal_equations(p, inp);
+    let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
     let f = core_model::ldl_factors(&af, (2f32).powi(-piv).to_bits());
     let (pm, sing) = core_model::inverse_from_factors(&f);
     let mut flags = CoreFlags {
@@ -39,7 +39,7 @@ fn run(p: &CoreParams, inp: &core_model::CoreInput, piv: i32, var: i32) -> (Core
         return (flags, 0);
     };
     let mut x = [0i128; 6];
-    let n = core_model::refine(p, (&a, &b), (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let n = core_model::refine(p, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     (flags, n)
 }
 

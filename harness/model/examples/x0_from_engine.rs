@@ -29,9 +29,12 @@ use rand::SeedableRng;
 /// x with pass 0 formed in binary32 from the factors, and whether a flag
 /// was raised (None if singular).
 fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<([u32; 6], bool)> {
-    let (a, b) = core_model::normal_equations(params, input);
-    let (afmt, xfmt) = (params.a_fmt(), params.x_fmt());
-    let f = core_model::ldl_factors(&core_model::a_binary32(&a, afmt), PIVOT_REL);
+    let ne = core_model::normal_equations(params, input);
+    let (afmt, xfmt) = (ne.fmt(params), params.x_fmt());
+    let f = core_model::ldl_factors(
+        &core_model::a_binary32(&ne.a_eng, params.a_fmt()),
+        PIVOT_REL,
+    );
     let (pm, singular) = core_model::inverse_from_factors(&f);
     if singular.singular {
         return None;
@@ -39,7 +42,7 @@ fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<(
     let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
-    let bf: Vec<u32> = b.iter().map(|&v| fixed::fix_to_f32(v, afmt).0).collect();
+    let bf: Vec<u32> = ne.b.iter().map(|&v| fixed::fix_to_f32(v, afmt).0).collect();
     let mut z = [0u32; 6];
     for k in 0..6 {
         let mut s = bf[k];
@@ -66,7 +69,7 @@ fn run_x0_engine(params: &CoreParams, input: &core_model::CoreInput) -> Option<(
     }
     // x0 is pass 0's correction: the guard of pass 1 compares against it
     let x0_max = x.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0);
-    core_model::refine(params, (&a, &b), (q_p, &pfx), &mut x, 1, x0_max, &mut flags);
+    core_model::refine(params, &ne, (q_p, &pfx), &mut x, 1, x0_max, &mut flags);
     let xo = x.map(|v| fixed::fix_to_f32(v, xfmt).0);
     Some((xo, flags.overflow || flags.ill_conditioned))
 }

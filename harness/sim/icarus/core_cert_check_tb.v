@@ -3,11 +3,12 @@
 //
 // Purpose: checks o_fail, o_done and o_s against the bench's own reading
 // of the documented test (docs/numerics.md, "The certificate (CERT)"),
-// in exact 256-bit arithmetic: S = 8 q_P + A_FRAC; not certified unless
-// CERT_LSB <= S <= S_MAX; per column c, m + sum_j e_jc < 2^(S - CERT_LSB)
-// with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0) or -h (h < 0), m =
-// CERT_K 2^(46 - CERT_LSB - rem), rem = (172 - E_max) mod 8. Each trial
-// draws q_P (S in range, and on both sides of it), E_max's low bits and
+// in exact 256-bit arithmetic: S = 8 q_P + A_FRAC + s (s the A shift);
+// not certified unless CERT_LSB <= S <= S_MAX; per column c, m + sum_j
+// e_jc < 2^(S - CERT_LSB) with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0)
+// or -h (h < 0), m = K 2^(46 - CERT_LSB - rem), rem = (172 - E_max) mod 8,
+// K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH). Each trial draws s, q_P
+// (S in range, and on both sides of it), E_max's low bits and
 // six columns of six lanes; in most columns the last lane is chosen so
 // that the column's sum lands exactly on 2^(S - CERT_LSB) - 1 (certified)
 // or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
@@ -25,7 +26,9 @@ module core_cert_check_tb;
     parameter integer A_FRAC   = 41;    // S = 8 q_P + A_FRAC
     parameter integer CERT_LSB = 36;    // the bounds' granularity
     parameter integer S_MAX    = 96;    // the largest S accepted
-    parameter integer CERT_K   = 32;    // the margin's factor
+    parameter integer CERT_KA  = 18;    // the margin's factor: A's part
+    parameter integer CERT_KG  = 216;   // ... G's, times 2^(s - CERT_KG_SH) rounded up
+    parameter integer CERT_KG_SH = 4;
     parameter integer SEED     = 1;     // $random seed
     parameter integer TRIALS   = 400;   // certificates
 
@@ -38,18 +41,20 @@ module core_cert_check_tb;
     reg  [6*RW-1:0]    r_flat = {6*RW{1'b0}};
     reg  signed [9:0]  q_p = 10'sd0;
     reg  [2:0]         e_lo = 3'd0;
+    reg  [2:0]         a_sh = 3'd0;
     wire [6:0]         o_s;
     wire               o_fail, o_done;
 
     core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(S_MAX),
-        .CERT_K(CERT_K)) dut (.i_clk(clk), .i_reset(reset), .i_clear(clear),
+        .CERT_KA(CERT_KA), .CERT_KG(CERT_KG), .CERT_KG_SH(CERT_KG_SH)) dut (.i_clk(clk),
+        .i_reset(reset), .i_clear(clear), .i_shift(a_sh),
         .i_col_done(col_done), .i_r_flat(r_flat), .i_q_p(q_p), .i_e_max_lo(e_lo),
         .o_s(o_s), .o_fail(o_fail), .o_done(o_done));
 
     always #5 clk = ~clk;
 
     integer seed, t, c, j, b, s, st, rem, errors, checks, fails, passes, edges, dones;
-    integer out_lo, out_hi, kind, fail_col;
+    integer out_lo, out_hi, kind, fail_col, kf, shifts, sh;
     reg signed [255:0] lim, m, sum, e, h, r, low, rnd;
     reg want_fail;
 
@@ -87,7 +92,7 @@ module core_cert_check_tb;
     initial begin
         seed = SEED;
         errors = 0; checks = 0; fails = 0; passes = 0; edges = 0; dones = 0;
-        out_lo = 0; out_hi = 0;
+        out_lo = 0; out_hi = 0; shifts = 0;
         repeat (3) @(posedge clk);
         #1 reset = 1'b0;
         for (t = 0; t < TRIALS; t = t + 1) begin
@@ -99,9 +104,14 @@ module core_cert_check_tb;
                 s = S_MAX + 1 + ({$random(seed)} % 16);
             else
                 s = CERT_LSB + ({$random(seed)} % (S_MAX - CERT_LSB + 1));
-            // S = 8 q_P + A_FRAC: the nearest q_P, and S from it
-            q_p = (s - A_FRAC) / 8;
-            s = 8 * q_p + A_FRAC;
+            // the A shift, then S = 8 q_P + A_FRAC + s: the nearest q_P,
+            // and S from it
+            // (sh, an integer: the arithmetic below is signed)
+            sh = {$random(seed)} % 8;
+            a_sh = sh[2:0];
+            shifts = shifts | (1 << sh);
+            q_p = (s - A_FRAC - sh) / 8;
+            s = 8 * q_p + A_FRAC + sh;
             // kind 2: one column on 2^(S - CERT_LSB) exactly; 3: random
             // sums; else every column just below it
             kind = {$random(seed)} % 6;
@@ -110,7 +120,8 @@ module core_cert_check_tb;
             rem = (4 - e_lo) & 7;
             st = s - CERT_LSB;
             lim = 256'sd1 <<< (st < 0 ? 0 : st);
-            m = CERT_K * (256'sd1 <<< (46 - CERT_LSB - rem));
+            kf = CERT_KA + ((CERT_KG << sh) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
+            m = kf * (256'sd1 <<< (46 - CERT_LSB - rem));
             want_fail = (s < CERT_LSB) || (s > S_MAX);
             if (want_fail) out_lo = out_lo + (s < CERT_LSB);
             if (want_fail) out_hi = out_hi + (s > S_MAX);
@@ -192,10 +203,11 @@ module core_cert_check_tb;
             errors = errors + 1;
             $display("FAIL after a reset mid-column: o_fail %b, %0d done pulses", o_fail, dones - t);
         end
-        if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0) begin
+        if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0
+            || shifts != 255) begin
             errors = errors + 1;
-            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above",
-                     passes, fails, edges, out_lo, out_hi);
+            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above, shifts %b",
+                     passes, fails, edges, out_lo, out_hi, shifts);
         end
         if (errors == 0)
             $display("PASS %0d (%0d certified, %0d not, %0d columns on the boundary)", checks,

@@ -442,7 +442,12 @@ fn full_scale_register_images() {
         w: vec![vec![i32::MIN; 6]; 6],
         y: vec![i32::MIN; 6],
     };
-    let (a, b) = core_model::normal_equations(&p, &all);
+    let ne = core_model::normal_equations(&p, &all);
+    let (a, b) = (ne.a, ne.b);
+    assert_eq!(
+        ne.shift, 0,
+        "full-scale words leave no room for the A shift"
+    );
     let n2 = 36i128 << p.a_fmt().frac;
     assert!(a.iter().flatten().all(|v| *v == -n2), "A = -N^2 exactly");
     assert!(b.iter().all(|v| *v == -n2), "b = -N^2 exactly");
@@ -453,7 +458,7 @@ fn full_scale_register_images() {
         w: vec![vec![i32::MAX; 6]; 6],
         ..all.clone()
     };
-    let (a, _) = core_model::normal_equations(&p, &pos);
+    let a = core_model::normal_equations(&p, &pos).a;
     let top = a[0][0];
     assert!(top > 0 && a.iter().flatten().all(|v| *v == top));
     assert!(
@@ -543,8 +548,9 @@ fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
 /// docs/numerics.md, pass by pass): whether the correction `dx = P_fx r`
 /// of any pass saturated in the x format.
 fn some_dx_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
-    let (a, b) = core_model::normal_equations(p, inp);
-    let (pm, singular) = core_model::ldl_inverse(&core_model::a_binary32(&a, p.a_fmt()));
+    let ne = core_model::normal_equations(p, inp);
+    let (a, b) = (&ne.a, &ne.b);
+    let (pm, singular) = core_model::ldl_inverse(&core_model::a_binary32(&ne.a_eng, p.a_fmt()));
     assert_eq!(
         singular,
         core_model::Verdict::default(),
@@ -554,9 +560,9 @@ fn some_dx_saturates(p: &CoreParams, inp: &CoreInput) -> bool {
     let xf = p.x_fmt();
     let (mut x, mut prev) = ([0i128; 6], 0u128);
     for pass in 0..p.iters {
-        let r = core_model::residual(&a, &b, &x, xf);
+        let r = core_model::residual(a, b, &x, xf);
         let (q_r, rblk) = core_model::residual_block(&r);
-        let (dx, ovf) = core_model::correction(&pfx, q_p, &rblk, q_r, p.a_fmt(), xf);
+        let (dx, ovf) = core_model::correction(&pfx, q_p, &rblk, q_r, ne.fmt(p), xf);
         if ovf {
             return true;
         }

@@ -249,21 +249,36 @@ fn core_cert_check_against_the_documented_test() {
     // the N = 6 and N = 8 builds' parameters, and a narrower datapath with
     // another granularity (the bench fails itself when its stimulus misses
     // a certified trial, a failed one, the boundary or S out of range)
-    // (A_FRAC and CERT_K of a build from the model: core_model::cert_k)
+    // (A_FRAC and the margin's factor of a build from the model: the
+    // bench's CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH), as the core sets
+    // them, is core_model::cert_k at every A shift s)
     let build = |n: usize| {
         let p = ivisnav_model::core_model::CoreParams {
             n,
             ..Default::default()
         };
-        (
-            i64::from(p.a_fmt().frac),
-            ivisnav_model::core_model::cert_k(&p) as i64,
-        )
+        let (ka, kg, sh) = (18u64, 36 * n as u64, p.a_int() - p.g_int() + 1);
+        for s in 0..=ivisnav_model::core_model::A_SHIFT_MAX {
+            assert_eq!(
+                ka + (kg << s).div_ceil(1 << sh),
+                ivisnav_model::core_model::cert_k(&p, s),
+                "N = {n}, s = {s}"
+            );
+        }
+        vec![
+            ("A_FRAC", i64::from(p.a_fmt().frac)),
+            ("CERT_KA", ka as i64),
+            ("CERT_KG", kg as i64),
+            ("CERT_KG_SH", i64::from(sh)),
+        ]
     };
-    let ((af6, k6), (af8, k8)) = (build(6), build(8));
+    let with_seed = |mut v: Vec<(&'static str, i64)>, seed| {
+        v.push(("SEED", seed));
+        v
+    };
     for (set, params) in [
-        ("N = 6", vec![("A_FRAC", af6), ("CERT_K", k6), ("SEED", 1)]),
-        ("N = 8", vec![("A_FRAC", af8), ("CERT_K", k8), ("SEED", 2)]),
+        ("N = 6", with_seed(build(6), 1)),
+        ("N = 8", with_seed(build(8), 2)),
         (
             "RW = 80",
             vec![("RW", 80), ("CERT_LSB", 30), ("S_MAX", 76), ("SEED", 3)],

@@ -12,8 +12,9 @@
 //! induced norm is at least 1).
 //!
 //! What the core forms (docs/numerics.md, "The certificate (CERT)"): with `A`
-//! its 48-bit normal matrix (within `delta` LSB of `A_img` per entry, from
-//! the roundings of G and A), `S = 8 q_P + A_FRAC` and, per column c, the
+//! its 48-bit normal matrix at the run's A shift s (fraction A_FRAC + s,
+//! within `delta` LSB of `A_img` per entry, from the roundings of G and
+//! A), `S = 8 q_P + A_FRAC + s` and, per column c, the
 //! exact `C_jc = sum_l P_fx[j][l] A[l][c]` (the correction's
 //! matrix-vector product on the array with A's column c as the vector) and
 //! `r_jc = C_jc - (j == c ? 2^S : 0)` (`-(I - P~ A)_jc 2^S`):
@@ -21,7 +22,7 @@
 //!   `h = r_jc >> CERT_LSB` (arithmetic), `e_jc = (h ^ sign) + 1` (h + 1
 //!   for r >= 0, -h for r < 0), so `|r_jc| <= e_jc 2^CERT_LSB`;
 //! - the margin for `A_img - A`: `|P~ (A_img - A)|_1 <= |P~|_1 6 delta
-//!   2^-A_FRAC`,
+//!   2^-(A_FRAC + s)`,
 //!   with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <= 2^u`, `u =
 //!   E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB)`, `CERT_K
 //!   = ceil(36 delta)` ([`cert_k`]);
@@ -31,7 +32,7 @@
 //! Every step rounds towards a larger norm, so the test is sound: a pass
 //! implies `|I - P~ A_img|_1 < 1`.
 
-use super::{tri_index, CoreParams};
+use super::{tri_index, CoreParams, NormalEquations, A_SHIFT_MAX};
 
 /// The granularity of the certificate's column sums: each `|r_jc|` is
 /// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1),
@@ -43,30 +44,34 @@ pub const CERT_LSB: u32 = 36;
 /// (`|C_jc| < 6 2^46 2^47`) fit the 100-bit sums with their sign.
 pub const CERT_S_MAX: i32 = 96;
 
-/// `CERT_K = ceil(36 delta)`, the margin's factor: `delta = 1/2 + N
-/// 2^(A_FRAC - G_FRAC - 1)` LSB of A bounds `|A_ij - (H^T W H)_ij|` (A's own
-/// rounding, half an LSB, and H^T times G's, N terms of `|H| <= 1` times
-/// half an LSB of G), and `|P~ (A_img - A)|_1 <= (6 max|P_fx| 2^(-8 q_P))
-/// (6 delta 2^-A_FRAC)`. N = 6: 32; N = 8: 36.
-pub fn cert_k(p: &CoreParams) -> u64 {
+/// `CERT_K = ceil(36 delta)`, the margin's factor at A shift `shift`:
+/// `delta = 1/2 + N 2^(A_FRAC + s - G_FRAC - 1)` LSB of A (of fraction
+/// `A_FRAC + s`) bounds `|A_ij - (H^T W H)_ij|` (A's own rounding, half an
+/// LSB, and H^T times G's, N terms of `|H| <= 1` times half an LSB of G),
+/// and `|P~ (A_img - A)|_1 <= (6 max|P_fx| 2^(-8 q_P)) (6 delta 2^-F)`
+/// with `F = A_FRAC + s`. At s = 0: 32 at N = 6, 36 at N = 8. G's term
+/// doubles with each step of s (the same absolute error in a finer LSB);
+/// A's own stays 18.
+pub fn cert_k(p: &CoreParams, shift: u32) -> u64 {
+    assert!(shift <= A_SHIFT_MAX, "A shift {shift} above {A_SHIFT_MAX}");
     let n = p.n as u64;
-    // A_FRAC - G_FRAC - 1 = G_INT - A_INT - 1 < 0: 36 N 2^-(A_INT - G_INT + 1)
+    // A_FRAC - G_FRAC - 1 = G_INT - A_INT - 1 < 0: 36 N 2^s 2^-(A_INT - G_INT + 1)
     let sh = p.a_int() - p.g_int() + 1;
-    18 + (36 * n).div_ceil(1 << sh)
+    18 + ((36 * n) << shift).div_ceil(1 << sh)
 }
 
 /// The certificate: true when `|I - P~ A_img|_1 < 1` is shown by the
-/// core's bound (above). `a` is A in the A format, `q_p` and `pfx` P's
-/// block fixed point ([`super::p_fixed`]) and `e_max` the largest biased
-/// exponent of P's 21 binary32 entries.
+/// core's bound (above). `ne` gives A at the run's A shift, `q_p` and
+/// `pfx` P's block fixed point ([`super::p_fixed`]) and `e_max` the
+/// largest biased exponent of P's 21 binary32 entries.
 pub fn certified(
     p: &CoreParams,
-    a: &[[i128; 6]; 6],
+    ne: &NormalEquations,
     q_p: i32,
     pfx: &[i128; 21],
     e_max: i32,
 ) -> bool {
-    column_bounds(p, a, q_p, pfx, e_max)
+    column_bounds(p, ne, q_p, pfx, e_max)
         .is_some_and(|(sums, limit)| sums.iter().all(|&v| v < limit))
 }
 
@@ -75,18 +80,19 @@ pub fn certified(
 /// `I - P~ A_img` from above), or None when S is out of range.
 pub fn column_bounds(
     p: &CoreParams,
-    a: &[[i128; 6]; 6],
+    ne: &NormalEquations,
     q_p: i32,
     pfx: &[i128; 21],
     e_max: i32,
 ) -> Option<([u128; 6], u128)> {
-    let s = 8 * q_p + p.a_fmt().frac;
+    let a = &ne.a;
+    let s = 8 * q_p + ne.fmt(p).frac;
     if s < CERT_LSB as i32 || s > CERT_S_MAX {
         return None;
     }
     let u = e_max - 126 + 8 * q_p;
     debug_assert!((39..=46).contains(&u), "u = {u}");
-    let margin = u128::from(cert_k(p)) << (u - CERT_LSB as i32);
+    let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32);
     let mut sums = [margin; 6];
     for (c, acc) in sums.iter_mut().enumerate() {
         for j in 0..6 {
@@ -142,16 +148,24 @@ mod tests {
     }
 
     /// The margin's factor at the two builds, as docs/numerics.md states it
-    /// (`ceil(36 delta)`, delta = 0.875 and 1 LSB).
+    /// (`ceil(36 delta)`, delta = 0.875 and 1 LSB at s = 0, G's part
+    /// doubling with each step of the A shift s).
     #[test]
     fn the_margin_factor_is_ceil_36_delta() {
-        for (n, delta, k) in [(6, 0.875, 32), (8, 1.0, 36)] {
+        for (n, delta_a, delta_g, k0) in [(6, 0.5, 0.375, 32), (8, 0.5, 0.5, 36)] {
             let p = CoreParams {
                 n,
                 ..CoreParams::default()
             };
-            assert_eq!(cert_k(&p), k, "N = {n}");
-            assert_eq!(cert_k(&p), (36.0f64 * delta).ceil() as u64, "N = {n}");
+            assert_eq!(cert_k(&p, 0), k0, "N = {n}");
+            for s in 0..=A_SHIFT_MAX {
+                let delta = delta_a + delta_g * f64::from(1u32 << s);
+                assert_eq!(
+                    cert_k(&p, s),
+                    (36.0 * delta).ceil() as u64,
+                    "N = {n}, s = {s}"
+                );
+            }
         }
     }
 
@@ -168,15 +182,15 @@ mod tests {
             let Ok(s) = quantize::quantize(&g.problem, 6) else {
                 continue;
             };
-            let (a, _) = normal_equations(&p, &s.input);
-            let (pm, v) = ldl_inverse(&a_binary32(&a, p.a_fmt()));
+            let ne = normal_equations(&p, &s.input);
+            let (pm, v) = ldl_inverse(&a_binary32(&ne.a_eng, p.a_fmt()));
             if v.nonpositive {
                 continue;
             }
             let Some((q_p, pfx)) = p_fixed(&pm, p.x_fmt()) else {
                 continue;
             };
-            let Some((sums, limit)) = column_bounds(&p, &a, q_p, &pfx, p_e_max(&pm)) else {
+            let Some((sums, limit)) = column_bounds(&p, &ne, q_p, &pfx, p_e_max(&pm)) else {
                 continue;
             };
             let bound = sums
@@ -189,7 +203,7 @@ mod tests {
                 "case {k}: bound {bound:.12e} below the image's norm {norm:.12e} (tolerance {tol:.3e})"
             );
             checked += 1;
-            passed += usize::from(certified(&p, &a, q_p, &pfx, p_e_max(&pm)));
+            passed += usize::from(certified(&p, &ne, q_p, &pfx, p_e_max(&pm)));
             tightest = tightest.min(bound - norm);
         }
         eprintln!(

@@ -212,9 +212,46 @@ pub fn round_half_up(v: i128, s: u32) -> i128 {
     }
 }
 
+/// The largest A shift s ([`NormalEquations::shift`]): A and b keep up to
+/// 7 more fraction bits than the A format when their words leave room.
+pub const A_SHIFT_MAX: u32 = 7;
+
+/// Step 2's results: A and b at two roundings of the same exact sums
+/// (docs/numerics.md, "Operation order", step 2).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NormalEquations {
+    /// A rounded half up to the A format (fraction A_FRAC): the engine's
+    /// input (step 3), 6x6 raw words.
+    pub a_eng: [[i128; 6]; 6],
+    /// The run's A shift `s = min(A_SHIFT_MAX, max(0, 46 - L))`, with L
+    /// the largest bit length of the A-format words of A and b (`L(v)` of
+    /// `!v` for v < 0): the most fraction bits that still leave every word
+    /// within 48 bits with a bit to spare.
+    pub shift: u32,
+    /// A rounded half up at fraction A_FRAC + s: the residual's and the
+    /// certificate's A.
+    pub a: [[i128; 6]; 6],
+    /// b rounded half up at fraction A_FRAC + s.
+    pub b: [i128; 6],
+}
+
+impl NormalEquations {
+    /// The format of [`Self::a`] and [`Self::b`]: 48 bits, fraction
+    /// A_FRAC + s.
+    pub fn fmt(&self, p: &CoreParams) -> FixFormat {
+        FixFormat::new(WORD48, p.a_fmt().frac + self.shift as i32)
+    }
+}
+
+/// Bit length of a two's complement value: that of v, or of !v for v < 0.
+fn signed_len(v: i128) -> u32 {
+    128 - (v ^ (v >> 127)).leading_zeros()
+}
+
 /// Stage 1 and 2: G = W [H | y], then A = H^T G_H and b = H^T g_y, exact
-/// and rounded half-up. Returns (A as 6x6 symmetric raw words, b raw).
-pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i128; 6]) {
+/// and rounded half-up: G to the G format, A for the engine to the A
+/// format, and A and b for the refinement at the run's A shift.
+pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> NormalEquations {
     let n = p.n;
     let wij = |i: usize, j: usize| -> i128 {
         if i <= j {
@@ -240,25 +277,40 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> ([[i128; 6]; 6], [i1
             *gic = round_half_up(acc, g_shift);
         }
     }
-    // products H (31) x G (g_frac)
+    // products H (31) x G (g_frac): the exact sums of [A | b]
     let a_shift = (IN_FRAC + p.g_fmt().frac - p.a_fmt().frac) as u32;
-    let mut a = [[0i128; 6]; 6];
-    let mut b = [0i128; 6];
-    for j in 0..6 {
-        for c in 0..7 {
-            let mut acc: i128 = 0;
-            for (hi, gi) in inp.h.iter().zip(&g) {
-                acc += i128::from(hi[j]) * gi[c];
-            }
-            let v = round_half_up(acc, a_shift);
-            if c < 6 {
-                a[j][c] = v;
-            } else {
-                b[j] = v;
-            }
+    let mut sums = [[0i128; 7]; 6];
+    for (j, row) in sums.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = inp
+                .h
+                .iter()
+                .zip(&g)
+                .map(|(hi, gi)| i128::from(hi[j]) * gi[c])
+                .sum();
         }
     }
-    (a, b)
+    let len = sums
+        .iter()
+        .flatten()
+        .map(|&v| signed_len(round_half_up(v, a_shift)))
+        .max()
+        .unwrap_or(0);
+    let shift = 46u32.saturating_sub(len).min(A_SHIFT_MAX);
+    let mut ne = NormalEquations {
+        a_eng: [[0; 6]; 6],
+        shift,
+        a: [[0; 6]; 6],
+        b: [0; 6],
+    };
+    for j in 0..6 {
+        for c in 0..6 {
+            ne.a_eng[j][c] = round_half_up(sums[j][c], a_shift);
+            ne.a[j][c] = round_half_up(sums[j][c], a_shift - shift);
+        }
+        ne.b[j] = round_half_up(sums[j][6], a_shift - shift);
+    }
+    ne
 }
 
 /// The exact residual of a refinement pass, `r_j = b_j 2^X_FRAC - sum_l
@@ -326,7 +378,8 @@ pub fn residual_block(r: &[i128; 6]) -> (i32, [i128; 6]) {
 /// Step 5c: the correction `dx = P r` on the array, in the x format:
 /// `acc_j = sum_l P_fx[j][l] r_blk_l` (exact), then
 /// `dx_j = sat(round_half_up(acc_j 2^-sh))` with
-/// `sh = A_FRAC + 8 (q_P - q_r)` (a left shift, exact, when `sh <= 0`).
+/// `sh = F + 8 (q_P - q_r)`, F the fraction of A and b (`afmt`: A_FRAC + s,
+/// [`NormalEquations::fmt`]); a left shift, exact, when `sh <= 0`.
 /// Returns dx and whether any channel saturated.
 pub fn correction(
     pfx: &[i128; 21],
@@ -412,9 +465,9 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
 /// [`run`] with the relative pivot threshold `tiny` in place of
 /// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
 pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
-    let (a, b) = normal_equations(p, inp);
+    let ne = normal_equations(p, inp);
     let xfmt = p.x_fmt();
-    let af = a_binary32(&a, p.a_fmt());
+    let af = a_binary32(&ne.a_eng, p.a_fmt());
     let (pm, verdict) = ldl_inverse_with(&af, tiny);
     let mut flags = CoreFlags::default();
     let singular = |flags: CoreFlags| CoreOutput {
@@ -436,12 +489,12 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     // a failed pivot or variance test: the certificate decides
     if verdict.singular {
         flags.cert = true;
-        if !certified(p, &a, q_p, &pfx, p_e_max(&pm)) {
+        if !certified(p, &ne, q_p, &pfx, p_e_max(&pm)) {
             return singular(flags);
         }
     }
     let mut x = [0i128; 6];
-    let passes = refine(p, (&a, &b), (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let passes = refine(p, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {
         xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
@@ -471,22 +524,22 @@ pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
 /// pass 1 on, against `prev_max`, the largest |dx| of the pass before; for
 /// pass 0, x = 0 and nothing is compared), the saturating update and, from
 /// pass `p.iters - 1` on, the convergence test ([`converged`]), which ends
-/// the run; pass `p.max_iters - 1` is the last. `ab` is (A, b) in the A
-/// format and `pq` is (q_P, P_fx). Raises OVERFLOW and ILL_CONDITIONED (a
+/// the run; pass `p.max_iters - 1` is the last. `ne` gives A and b at the
+/// run's A shift and `pq` is (q_P, P_fx). Raises OVERFLOW and ILL_CONDITIONED (a
 /// refused step, or the last pass applied without convergence) in
 /// `flags`; returns the passes applied.
 pub fn refine(
     p: &CoreParams,
-    ab: (&[[i128; 6]; 6], &[i128; 6]),
+    ne: &NormalEquations,
     pq: (i32, &[i128; 21]),
     x: &mut [i128; 6],
     first: usize,
     mut prev_max: u128,
     flags: &mut CoreFlags,
 ) -> usize {
-    let (a, b) = ab;
+    let (a, b) = (&ne.a, &ne.b);
     let (q_p, pfx) = pq;
-    let (afmt, xfmt) = (p.a_fmt(), p.x_fmt());
+    let (afmt, xfmt) = (ne.fmt(p), p.x_fmt());
     let mut passes = 0;
     for pass in first..p.max_iters.max(p.iters) {
         let r = residual(a, b, x, xfmt);
