@@ -8,7 +8,7 @@
 // [A | b][j][c] = rhu(sum, A_SH) for the next 6 (i_ab_we), row i_row,
 // each with the sum's next SH_MAX + 1 bits below it (d). From i_norm on
 // (after the engine's loads have read the A-format words), NORM rewrites
-// [A | b] a row a cycle as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
+// [A | b] a word a cycle (6 NC cycles) as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
 // L)) with L the largest bit length of the A-format words (docs/numerics.md,
 // "Operation order", step 2): from the word {R, d} alone, since {R, d} -
 // 2^SH_MAX is floor(sum / 2^(A_SH - SH_MAX - 1)) and rounding half up that
@@ -36,9 +36,12 @@ module core_row_store #(
     input  wire [2:0]            i_pfx_step, // which step
     input  wire [LANES*48-1:0]   i_pfx,      // its words, lane l at [l*48 +: 48]
     input  wire                  i_reset,    // synchronous, active high (NORM's walk)
-    input  wire                  i_norm,     // NORM starts: s is taken, rows 0..5 follow
+    input  wire                  i_norm,     // NORM starts: s is taken, words 0..6 NC - 1 follow
+    output wire [5:0]            o_norm_idx, // the word NORM reads (while o_norm_busy) ...
+    input  wire [48+SH_MAX:0]    i_norm_word,// ... that word of o_ab_wide, selected outside
     output wire [N*NC*48-1:0]    o_g_flat,   // G[i][c] (P_fx[k] for k < 21) at word NC i + c
     output wire [6*NC*48-1:0]    o_ab_flat,  // [A | b][j][l] at word NC j + l (l = 6 is b)
+    output wire [6*NC*(49+SH_MAX)-1:0] o_ab_wide, // the stored words {R, d} (R the A format until NORM)
     output wire [2:0]            o_shift,    // s (valid from NORM's first row to the next run's)
     output wire                  o_norm_busy // NORM is rewriting [A | b]
 );
@@ -82,35 +85,41 @@ module core_row_store #(
     // NORM's walk and the shift: s from the A-format words R (bits 46 down
     // to 46 - SH_MAX of R ^ sign: the highest one set is L - 1)
     // ==================================================================
+    localparam integer NW = 6 * NC;    // words of [A | b]
     reg        nb;            // NORM busy
-    reg  [2:0] nr;            // the row NORM rewrites this cycle
+    reg  [5:0] nw;            // the word NORM rewrites this cycle
     reg  [2:0] s_q;           // s
     reg  [2:0] s_new;         // s of the words now stored
-    reg  [SH_MAX:0] lead;     // OR over words of (R ^ sign)[46 -: SH_MAX + 1]
+    reg  [SH_MAX:0] lead;     // OR over the captured words of (R ^ sign)[46 -: SH_MAX + 1]
+    reg  [SH_MAX:0] row_lead; // ... over the words of the row P2 captures now
     reg  [SH_MAX+1:0] rw;     // a word's bits 47 (sign) down to 46 - SH_MAX
     integer k;
     always @(*) begin
-        lead = {(SH_MAX+1){1'b0}};
-        for (k = 0; k < 6 * NC; k = k + 1) begin
-            rw   = ab_q[k*ABW + D + 46 - SH_MAX +: SH_MAX + 2];
-            lead = lead | (rw[SH_MAX:0] ^ {(SH_MAX+1){rw[SH_MAX+1]}});
+        row_lead = {(SH_MAX+1){1'b0}};
+        for (k = 0; k < NC; k = k + 1) begin
+            rw       = col_bus[k*ABW + D + 46 - SH_MAX +: SH_MAX + 2];
+            row_lead = row_lead | (rw[SH_MAX:0] ^ {(SH_MAX+1){rw[SH_MAX+1]}});
         end
         s_new = SH_MAX[2:0];
         for (k = 0; k <= SH_MAX; k = k + 1)
             // bit 46 - SH_MAX + k set: L = 47 - SH_MAX + k, s = max(0, SH_MAX - 1 - k)
             if (lead[k]) s_new = (k >= SH_MAX - 1) ? 3'd0 : (SH_MAX[2:0] - 3'd1 - k[2:0]);
     end
+    localparam integer NW_LAST_I = NW - 1;
+    localparam [5:0]   NW_LAST   = NW_LAST_I[5:0];
     always @(posedge i_clk) begin
+        // (row 0 restarts the OR: every run captures rows 0..5 before NORM)
+        if (i_ab_we) lead <= ((i_row == 8'd0) ? {(SH_MAX+1){1'b0}} : lead) | row_lead;
         if (i_reset) begin
             nb <= 1'b0;
-            nr <= 3'd0;
+            nw <= 6'd0;
         end else if (i_norm) begin
             nb  <= 1'b1;
-            nr  <= 3'd0;
+            nw  <= 6'd0;
             s_q <= s_new;
         end else if (nb) begin
-            if (nr == 3'd5) nb <= 1'b0;
-            else            nr <= nr + 3'd1;
+            if (nw == NW_LAST) nb <= 1'b0;
+            else               nw <= nw + 6'd1;
         end
     end
     assign o_shift     = s_q;
@@ -120,27 +129,33 @@ module core_row_store #(
     // A word's sources: P2's capture {rhu(sum, A_SH), d} (d the sum's next
     // D bits, its top bit flipped: {R, d} = floor(sum / 2^(A_SH - D)) +
     // 2^(D-1)), or NORM's {rhu({R, d} - 2^(D-1), D - s), 0} of itself
-    // (row nr). In hardware one source bus per column (the column's sum,
-    // or NORM's rounding of row nr's word: one adder and one shifter per
-    // column) and a row enable per word; written as one process so that a
-    // simulator forms the roundings only in the cycles that store them.
+    // (word nw). In hardware one source bus per column (the column's sum,
+    // or NORM's one rounding unit: an adder and a shifter behind a word
+    // multiplexer) and a word enable.
     // ==================================================================
     // k = D - s in [1, D]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1)
     wire [3:0]     k_sh  = D[3:0] - {1'b0, s_q};
     wire [3:0]     k_m1  = k_sh - 4'd1;
     wire [ABW-1:0] n_add = ({{(ABW-1){1'b0}}, 1'b1} << k_m1) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
+    // word nw of [A | b] comes from outside (the multiplexer the engine's
+    // loads read through, idle by then)
+    wire [ABW-1:0] n_word = i_norm_word;
+    assign o_norm_idx = nw;
     function [ABW-1:0] captured(input [RW-1:0] v);
         captured = {rhu(v, A_SH), ~v[A_SH-1], v[A_SH-2 -: D-1]};
     endfunction
-    function [ABW-1:0] renormed(input [ABW-1:0] w, input [ABW-1:0] add, input [3:0] sh);
-        /* verilator lint_off UNUSEDSIGNAL */
-        reg [ABW-1:0] t;          // its top D bits are the sign after the shift
-        /* verilator lint_on UNUSEDSIGNAL */
-        begin
-            t        = $signed(w + add) >>> sh;
-            renormed = {t[47:0], {D{1'b0}}};
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [ABW-1:0] n_t = $signed(n_word + n_add) >>> k_sh;   // its top D bits are the sign
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [ABW-1:0] n_ren = {n_t[47:0], {D{1'b0}}};
+    // the column buses (structural, so that every row shares them)
+    wire [NC*ABW-1:0] col_bus;
+    genvar gb;
+    generate
+        for (gb = 0; gb < NC; gb = gb + 1) begin : g_bus
+            assign col_bus[gb*ABW +: ABW] = nb ? n_ren : captured(i_acc[gb*RW +: RW]);
         end
-    endfunction
+    endgenerate
 
     always @(posedge i_clk) begin
         if (i_g_we || i_pfx_we)
@@ -150,20 +165,17 @@ module core_row_store #(
                         g_q[(r*NC + c)*48 +: 48] <= rhu(i_acc[c*RW +: RW], G_SH);
                     else if (i_pfx_we && r*NC + c < 21 && {29'd0, i_pfx_step} == (r*NC + c) / LANES)
                         g_q[(r*NC + c)*48 +: 48] <= i_pfx[((r*NC + c) % LANES)*48 +: 48];
-        if (nb) begin
+        // one source per column, col_bus (NORM's rounding of word nw, or
+        // the column's sum), loaded by the word NORM walks or by P2's row
+        if (nb || i_ab_we)
             for (r = 0; r < 6; r = r + 1)
                 for (c = 0; c < NC; c = c + 1)
-                    if ({29'd0, nr} == r)
-                        ab_q[(r*NC + c)*ABW +: ABW] <= renormed(ab_q[(r*NC + c)*ABW +: ABW], n_add, k_sh);
-        end else if (i_ab_we) begin
-            for (r = 0; r < 6; r = r + 1)
-                for (c = 0; c < NC; c = c + 1)
-                    if ({24'd0, i_row} == r)
-                        ab_q[(r*NC + c)*ABW +: ABW] <= captured(i_acc[c*RW +: RW]);
-        end
+                    if (nb ? ({26'd0, nw} == r*NC + c) : ({24'd0, i_row} == r))
+                        ab_q[(r*NC + c)*ABW +: ABW] <= col_bus[c*ABW +: ABW];
     end
 
-    assign o_g_flat = g_q;
+    assign o_g_flat  = g_q;
+    assign o_ab_wide = ab_q;
     genvar gc;
     generate
         for (gc = 0; gc < 6 * NC; gc = gc + 1) begin : g_ab

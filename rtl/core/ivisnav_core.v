@@ -104,7 +104,6 @@ module ivisnav_core #(
     // ------------------------------------------------------------------
     wire [N*NC*48-1:0] g_flat;     // G[i][c] at word NC i + c; P_fx in words 0..20
     wire [6*NC*48-1:0] ab_flat;    // [A | b][j][l] at word NC j + l (l = 6 is b)
-    wire [47:0]     ab_w [0:6*NC-1];  // its word view (a word multiplexer per read)
     wire [6*48-1:0] x_flat;        // x (core_x_update)
     wire [6*48-1:0] x_new_flat;    // x + dx, saturated
     wire [5:0]      x_new_sat;
@@ -158,19 +157,29 @@ module ivisnav_core #(
     // NORM: once the engine's loads have read A's words (a_walk_done),
     // [A | b] is rounded again at the run's A shift a_shift (6 cycles, in
     // INV's shadow: RES and CERT read it long after)
+    // (the engine's loads and NORM read [A | b]'s stored words through one
+    // word multiplexer, ab_x[ab_idx]: the loads until their last read, NORM
+    // from the cycle after)
+    localparam integer SH_MAX = 7;             // the largest A shift
+    localparam integer ABW    = 49 + SH_MAX;   // a stored word {R, d}
     wire       a_walk_done;
     wire [2:0] a_shift;
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire       norm_busy;          // only the simulation checks read it
-    /* verilator lint_on UNUSEDSIGNAL */
-    core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(7),
+    wire       norm_busy;
+    wire [5:0] norm_idx;
+    wire [6*NC*ABW-1:0] ab_wide;
+    wire [ABW-1:0]      ab_x [0:6*NC-1];
+    wire [5:0]          qa_idx;
+    wire [5:0]          ab_idx = norm_busy ? norm_idx : qa_idx;
+    wire [ABW-1:0]      ab_sel = ab_x[ab_idx];
+    core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(SH_MAX),
         .LANES(PC_LANES)) u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we),
         .i_row(cr), .i_pfx_we(pc_wb), .i_pfx_step(pc_wb_step), .i_pfx(pc_wb_flat),
-        .i_reset(i_reset), .i_norm(a_walk_done), .o_g_flat(g_flat), .o_ab_flat(ab_flat),
-        .o_shift(a_shift), .o_norm_busy(norm_busy));
+        .i_reset(i_reset), .i_norm(a_walk_done), .o_norm_idx(norm_idx),
+        .i_norm_word(ab_sel), .o_g_flat(g_flat), .o_ab_flat(ab_flat),
+        .o_ab_wide(ab_wide), .o_shift(a_shift), .o_norm_busy(norm_busy));
     generate
         for (gi = 0; gi < 6 * NC; gi = gi + 1) begin : g_abw
-            assign ab_w[gi] = ab_flat[gi*48 +: 48];
+            assign ab_x[gi] = ab_wide[gi*ABW +: ABW];
         end
     endgenerate
 
@@ -329,11 +338,10 @@ module ivisnav_core #(
     // A's conversions and loads into the engine (P2 and INV); the engine
     // starts with the first write
     // ==================================================================
-    wire [5:0] qa_idx;
     core_a_loader #(.N(N), .NC(NC), .A_FRAC(A_FRAC), .REG_A(FPE_REG_A), .PROG(FPE_INV_START),
         .PERIOD(FPE_LOAD_ROW_PERIOD)) u_aload (.i_clk(i_clk), .i_reset(i_reset),
         .i_start((state == S_IDLE) && i_start), .i_row0(ab_we && cr == 8'd0),
-        .o_word_idx(qa_idx), .i_word(ab_w[qa_idx]), .o_e_start(e_start), .o_e_prog(e_prog),
+        .o_word_idx(qa_idx), .i_word(ab_sel[ABW-1 -: 48]), .o_e_start(e_start), .o_e_prog(e_prog),
         .o_e_wr(e_wr), .o_e_wa(e_wa), .o_e_wd(e_wd), .o_walk_done(a_walk_done),
         .i_in_p2(state == S_P2), .i_rows(cr));
 
@@ -364,6 +372,19 @@ module ivisnav_core #(
     // there), so the level holds until the register block sees done
     // ==================================================================
     assign o_inputs_free = (o_busy && state != S_P1 && state != S_P2) || o_done;
+
+`ifndef SYNTHESIS
+    // ==================================================================
+    // Simulation check: NORM has rewritten [A | b] before INV ends (RES,
+    // CERT and pass 0's b read it from then on)
+    // ==================================================================
+    always @(posedge i_clk) begin
+        if (!i_reset && norm_busy && state != S_P2 && state != S_INV) begin
+            $display("ivisnav_core: NORM still rewriting [A | b] in state %0d", state);
+            $stop;
+        end
+    end
+`endif
 
 endmodule
 

@@ -501,6 +501,72 @@ fn full_scale_register_images() {
     println!("random full-scale images: solved/ill/overflow/singular {outcomes:?}");
 }
 
+/// Every A shift s (docs/numerics.md, "Operation order", step 2: the
+/// refinement's A and b at fraction A_FRAC + s, s = min(7, max(0, 46 - L)))
+/// through both tops: random register images whose W is scaled down by 0
+/// to 9 bits (A is linear in W, so each bit is one step of s), diagonal
+/// or with correlated off-diagonal weights, and, for the smallest shifts
+/// (|A| near N^2), columns of H near the all -1 vector under weights near
+/// the all-ones matrix (ill-conditioned: any documented outcome), until
+/// each of s = 0..7 has a run; each run bit-exact against the model and
+/// checked by its condition number (`check_by_kappa`).
+#[test]
+fn every_a_shift_through_the_rtl() {
+    for top in ["ivisnav_top", "ivisnav_top_n8"] {
+        let mut est = open(top);
+        let p = params(&est);
+        let n = p.n;
+        let mut r = rng(609);
+        let mut seen = [0u32; core_model::A_SHIFT_MAX as usize + 1];
+        for t in 0..4000 {
+            if seen.iter().all(|&c| c > 0) {
+                break;
+            }
+            let aligned = r.gen_bool(0.25);
+            let h: Vec<[i32; 6]> = (0..n)
+                .map(|_| {
+                    [(); 6].map(|_| {
+                        if aligned {
+                            i32::MIN + r.gen_range(0..1 << 28)
+                        } else {
+                            r.gen::<i32>()
+                        }
+                    })
+                })
+                .collect();
+            let y: Vec<i32> = (0..n).map(|_| r.gen::<i32>() >> 2).collect();
+            let down: u32 = if aligned { 0 } else { r.gen_range(0..10) };
+            let rho: f64 = if aligned {
+                r.gen_range(0.9..0.999)
+            } else if r.gen_bool(0.5) {
+                0.0
+            } else {
+                r.gen_range(0.3..0.95)
+            };
+            let diag = (r.gen_range(0.5..1.0) * 2f64.powi(31)) as i64 >> down;
+            let off = (rho * diag as f64) as i64;
+            let w: Vec<Vec<i32>> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|k| if i == k { diag } else { off } as i32)
+                        .collect()
+                })
+                .collect();
+            let inp = CoreInput { h, w, y };
+            let sh = core_model::normal_equations(&p, &inp).shift as usize;
+            if seen[sh] > 0 {
+                continue;
+            }
+            seen[sh] += 1;
+            check_by_kappa(&mut est, &inp, &format!("{top}: A shift {sh} (trial {t})"));
+        }
+        assert!(
+            seen.iter().all(|&c| c > 0),
+            "{top}: A shifts reached {seen:?}"
+        );
+    }
+}
+
 #[test]
 fn an_estimate_beyond_the_x_format_saturates_with_overflow() {
     let mut est = open("ivisnav_top");
