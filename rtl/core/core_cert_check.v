@@ -40,7 +40,9 @@ module core_cert_check #(
     input  wire signed [9:0]  i_q_p,       // q_P (stable from before the first column)
     input  wire [2:0]         i_e_max_lo,  // E_max's low 3 bits (E_max of P's entries; likewise)
     input  wire [2:0]         i_shift,     // s, the run's A shift (likewise)
-    output wire [6:0]         o_s,         // S, registered (the base's bit, matvec_mac; valid when S is in range)
+    output wire [6:0]         o_s,         // S, registered (valid when S is in range)
+    output reg  [(RW+7)/8-1:0] o_s_hi,     // one-hot of S >> 3, registered: the base 2^S's byte ...
+    output reg  [7:0]         o_s_lo,      // ... and one-hot of S & 7, its bit (matvec_mac's base)
     output reg                o_fail,      // the verdict: not certified
     output reg                o_done       // one-cycle pulse: the sixth column's verdict is in o_fail
 );
@@ -56,7 +58,7 @@ module core_cert_check #(
     localparam integer K_TOP = CERT_KA + ((CERT_KG << 7) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
     generate
         if (HW < 8 || S_MAX >= RW - 1 || K_TOP >= 4096 || U_TOP < 7 || U_TOP + 12 > AW
-            || S_MAX - CERT_LSB >= AW || AW > 128) begin : g_bad
+            || S_MAX - CERT_LSB >= AW || AW > 128 || AW + CERT_LSB > 128) begin : g_bad
             core_cert_check_needs_consistent_widths u_bad ();
         end
     endgenerate
@@ -67,7 +69,6 @@ module core_cert_check #(
     // ==================================================================
     wire signed [12:0] q8     = {i_q_p, 3'b000};
     wire signed [12:0] s_full = q8 + $signed(A_FRAC[12:0]) + $signed({10'd0, i_shift});
-    reg  [6:0]         st_q;        // S - CERT_LSB (when in range)
     reg                s_ok_q;      // CERT_LSB <= S <= S_MAX
     reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
     // CERT_K at s: constants, one per s
@@ -89,7 +90,8 @@ module core_cert_check #(
     assign o_s = s_q;
     always @(posedge i_clk) begin
         s_q      <= s_full[6:0];
-        st_q     <= s_full[6:0] - CERT_LSB[6:0];      // (used when in range)
+        o_s_hi   <= {{((RW+7)/8-1){1'b0}}, 1'b1} << s_full[6:3];
+        o_s_lo   <= 8'd1 << s_full[2:0];
         s_ok_q   <= (s_full >= $signed(CERT_LSB[12:0])) && (s_full <= $signed(S_MAX[12:0]));
         margin_q <= {{(AW-12){1'b0}}, cert_k} << m_sh;
     end
@@ -129,8 +131,9 @@ module core_cert_check #(
     wire [AW-1:0] at_or_above;
     generate
         for (gi = 0; gi < AW; gi = gi + 1) begin : g_mask
-            localparam [6:0] BIT = gi;
-            assign at_or_above[gi] = acc[gi] && (BIT >= st_q);
+            localparam integer BIT_I = gi + CERT_LSB; // the bit's weight, as an exponent like S
+            localparam [6:0]   BIT_S = BIT_I[6:0];
+            assign at_or_above[gi] = acc[gi] && (BIT_S >= s_q);
         end
     endgenerate
     wire over = |at_or_above;

@@ -9,7 +9,7 @@
 // the sign flipped. CERT (i_cert): column c = i_cert_col of P_fx A - 2^S I,
 // with A's column c as the vector (word NC l + c for term l: A is
 // symmetric only up to G's rounding, so its column, not its row) and the
-// base 2^S = 2^i_cert_s on lane c, the sign flipped. All run on matvec_mac,
+// base 2^S on lane c (S from the one-hots i_cert_s_hi, i_cert_s_lo), the sign flipped. All run on matvec_mac,
 // whose sums stay on o_r_flat until the next product replaces them.
 `default_nettype none
 
@@ -23,7 +23,8 @@ module core_mv_stage #(
     input  wire               i_corr,        // MV (P_fx r_blk) rather than RES
     input  wire               i_cert,        // CERT (P_fx A_c - 2^S e_c) rather than RES
     input  wire [2:0]         i_cert_col,    // CERT's column c
-    input  wire [6:0]         i_cert_s,      // CERT's S (< RW - 1)
+    input  wire [(RW+7)/8-1:0] i_cert_s_hi,  // CERT's S (< RW - 1): one-hot of S >> 3 ...
+    input  wire [7:0]         i_cert_s_lo,   // ... and of S & 7
     input  wire               i_start,       // start the product's terms
     input  wire               i_load,        // RES of pass 0: r = b << X_FRAC now
     input  wire [21*48-1:0]   i_pfx_flat,    // P_fx, upper triangle row-major
@@ -61,9 +62,14 @@ module core_mv_stage #(
     wire              use_p = i_corr || i_cert;
     // CERT's vector: A's column c (a word multiplexer per term)
     wire [6*48-1:0]   a_col [0:7];
-    wire [RW-1:0]     one_s = {{(RW-1){1'b0}}, 1'b1} << i_cert_s;
+    // 2^S from the one-hots of its byte and bit (one AND a bit: S's
+    // decode is registered in core_cert_check)
+    wire [RW-1:0]     one_s;
     genvar sr, sc;
     generate
+        for (sr = 0; sr < RW; sr = sr + 1) begin : g_one
+            assign one_s[sr] = i_cert_s_hi[sr / 8] && i_cert_s_lo[sr % 8];
+        end
         for (sc = 0; sc < 8; sc = sc + 1) begin : g_acol
             if (sc < 6) begin : g_v
                 for (sr = 0; sr < 6; sr = sr + 1) begin : g_w

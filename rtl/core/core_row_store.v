@@ -8,7 +8,8 @@
 // [A | b][j][c] = rhu(sum, A_SH) for the next 6 (i_ab_we), row i_row,
 // each with the sum's next SH_MAX + 1 bits below it (d). From i_norm on
 // (after the engine's loads have read the A-format words), NORM rewrites
-// [A | b] a word a cycle (6 NC cycles) as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
+// [A | b] a word a cycle (6 NC + 1 cycles: each word is read, registered,
+// then rounded and written) as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
 // L)) with L the largest bit length of the A-format words (docs/numerics.md,
 // "Operation order", step 2): from the word {R, d} alone, since {R, d} -
 // 2^SH_MAX is floor(sum / 2^(A_SH - SH_MAX - 1)) and rounding half up that
@@ -86,8 +87,10 @@ module core_row_store #(
     // to 46 - SH_MAX of R ^ sign: the highest one set is L - 1)
     // ==================================================================
     localparam integer NW = 6 * NC;    // words of [A | b]
-    reg        nb;            // NORM busy
-    reg  [5:0] nw;            // the word NORM rewrites this cycle
+    reg        n_rd;          // NORM reads word nw (stage A)
+    reg        nb;            // NORM writes word nw - 1, read the cycle before (stage B)
+    reg  [5:0] nw;            // the word NORM reads
+    reg  [ABW-1:0] n_word_q;  // the word it read the cycle before
     reg  [2:0] s_q;           // s
     reg  [2:0] s_new;         // s of the words now stored
     reg  [SH_MAX:0] lead;     // OR over the captured words of (R ^ sign)[46 -: SH_MAX + 1]
@@ -110,20 +113,26 @@ module core_row_store #(
     always @(posedge i_clk) begin
         // (row 0 restarts the OR: every run captures rows 0..5 before NORM)
         if (i_ab_we) lead <= ((i_row == 8'd0) ? {(SH_MAX+1){1'b0}} : lead) | row_lead;
+        if (n_rd) n_word_q <= i_norm_word;
         if (i_reset) begin
-            nb <= 1'b0;
-            nw <= 6'd0;
-        end else if (i_norm) begin
-            nb  <= 1'b1;
-            nw  <= 6'd0;
-            s_q <= s_new;
-        end else if (nb) begin
-            if (nw == NW_LAST) nb <= 1'b0;
-            else               nw <= nw + 6'd1;
+            n_rd <= 1'b0;
+            nb   <= 1'b0;
+            nw   <= 6'd0;
+        end else begin
+            nb <= n_rd;
+            if (i_norm) begin
+                n_rd <= 1'b1;
+                nw   <= 6'd0;
+                s_q  <= s_new;
+            end else if (n_rd) begin
+                // (nw ends at NW: stage B writes word nw - 1)
+                if (nw == NW_LAST) n_rd <= 1'b0;
+                nw <= nw + 6'd1;
+            end
         end
     end
     assign o_shift     = s_q;
-    assign o_norm_busy = nb;
+    assign o_norm_busy = n_rd || nb;
 
     // ==================================================================
     // A word's sources: P2's capture {rhu(sum, A_SH), d} (d the sum's next
@@ -133,20 +142,34 @@ module core_row_store #(
     // or NORM's one rounding unit: an adder and a shifter behind a word
     // multiplexer) and a word enable.
     // ==================================================================
-    // k = D - s in [1, D]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1)
-    wire [3:0]     k_sh  = D[3:0] - {1'b0, s_q};
-    wire [3:0]     k_m1  = k_sh - 4'd1;
-    wire [ABW-1:0] n_add = ({{(ABW-1){1'b0}}, 1'b1} << k_m1) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
+    // k = D - s in [1, D]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1).
+    // The addend and the shift are tables of s_q (constants per s: no
+    // arithmetic on s_q in front of the adder and the shifter)
+    reg  [ABW-1:0] n_add;
+    integer ka;
+    always @(*) begin
+        n_add = {ABW{1'b0}};
+        for (ka = 0; ka <= SH_MAX; ka = ka + 1)
+            if ({29'd0, s_q} == ka)
+                n_add = ({{(ABW-1){1'b0}}, 1'b1} << (D - 1 - ka)) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
+    end
     // word nw of [A | b] comes from outside (the multiplexer the engine's
-    // loads read through, idle by then)
-    wire [ABW-1:0] n_word = i_norm_word;
+    // loads read through, idle by then), registered (stage A)
+    wire [ABW-1:0] n_word = n_word_q;
+    wire [5:0]     nw_w   = nw - 6'd1;   // the word stage B writes
     assign o_norm_idx = nw;
     function [ABW-1:0] captured(input [RW-1:0] v);
         captured = {rhu(v, A_SH), ~v[A_SH-1], v[A_SH-2 -: D-1]};
     endfunction
+    wire [ABW-1:0] n_sum = n_word + n_add;
     /* verilator lint_off UNUSEDSIGNAL */
-    wire [ABW-1:0] n_t = $signed(n_word + n_add) >>> k_sh;   // its top D bits are the sign
+    reg  [ABW-1:0] n_t;          // n_sum >>> (D - s): its top D bits are the sign
     /* verilator lint_on UNUSEDSIGNAL */
+    always @(*) begin
+        n_t = n_sum;
+        for (ka = 0; ka <= SH_MAX; ka = ka + 1)
+            if ({29'd0, s_q} == ka) n_t = $signed(n_sum) >>> (D - ka);
+    end
     wire [ABW-1:0] n_ren = {n_t[47:0], {D{1'b0}}};
     // the column buses (structural, so that every row shares them)
     wire [NC*ABW-1:0] col_bus;
@@ -170,7 +193,7 @@ module core_row_store #(
         if (nb || i_ab_we)
             for (r = 0; r < 6; r = r + 1)
                 for (c = 0; c < NC; c = c + 1)
-                    if (nb ? ({26'd0, nw} == r*NC + c) : ({24'd0, i_row} == r))
+                    if (nb ? ({26'd0, nw_w} == r*NC + c) : ({24'd0, i_row} == r))
                         ab_q[(r*NC + c)*ABW +: ABW] <= col_bus[c*ABW +: ABW];
     end
 

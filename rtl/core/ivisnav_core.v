@@ -160,7 +160,7 @@ module ivisnav_core #(
     // (the engine's loads and NORM read [A | b]'s stored words through one
     // word multiplexer, ab_x[ab_idx]: the loads until their last read, NORM
     // from the cycle after)
-    localparam integer SH_MAX = 7;             // the largest A shift
+    localparam integer SH_MAX = 6;             // the largest A shift (core_model::A_SHIFT_MAX)
     localparam integer ABW    = 49 + SH_MAX;   // a stored word {R, d}
     wire       a_walk_done;
     wire [2:0] a_shift;
@@ -210,10 +210,14 @@ module ivisnav_core #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire              mv_busy;     // only the simulation checks read it
     /* verilator lint_on UNUSEDSIGNAL */
-    wire [6:0]        cert_s;      // CERT's S = 8 q_P + A_FRAC (u_cert)
+    wire [(RW+7)/8-1:0] cert_s_hi; // CERT's S = 8 q_P + A_FRAC + s as one-hots of
+    wire [7:0]        cert_s_lo;   // S >> 3 and S & 7 (u_cert)
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [6:0]        cert_s;      // S itself (the module bench reads it)
+    /* verilator lint_on UNUSEDSIGNAL */
     core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
         .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
-        .i_cert_col(ci[2:0]), .i_cert_s(cert_s), .i_start(mv_start), .i_load(mv_load),
+        .i_cert_col(ci[2:0]), .i_cert_s_hi(cert_s_hi), .i_cert_s_lo(cert_s_lo), .i_start(mv_start), .i_load(mv_load),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
         .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
         .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
@@ -301,6 +305,7 @@ module ivisnav_core #(
         .i_reset(i_reset),
         .i_clear((state == S_IDLE) && i_start), .i_col_done((state == S_CERT) && mv_done),
         .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_shift(a_shift), .o_s(cert_s),
+        .o_s_hi(cert_s_hi), .o_s_lo(cert_s_lo),
         .o_fail(cert_fail), .o_done(cert_done));
 
     // ==================================================================

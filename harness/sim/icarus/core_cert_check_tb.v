@@ -43,13 +43,15 @@ module core_cert_check_tb;
     reg  [2:0]         e_lo = 3'd0;
     reg  [2:0]         a_sh = 3'd0;
     wire [6:0]         o_s;
+    wire [(RW+7)/8-1:0] o_s_hi;
+    wire [7:0]         o_s_lo;
     wire               o_fail, o_done;
 
     core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(S_MAX),
         .CERT_KA(CERT_KA), .CERT_KG(CERT_KG), .CERT_KG_SH(CERT_KG_SH)) dut (.i_clk(clk),
         .i_reset(reset), .i_clear(clear), .i_shift(a_sh),
         .i_col_done(col_done), .i_r_flat(r_flat), .i_q_p(q_p), .i_e_max_lo(e_lo),
-        .o_s(o_s), .o_fail(o_fail), .o_done(o_done));
+        .o_s(o_s), .o_s_hi(o_s_hi), .o_s_lo(o_s_lo), .o_fail(o_fail), .o_done(o_done));
 
     always #5 clk = ~clk;
 
@@ -177,9 +179,10 @@ module core_cert_check_tb;
                 if (errors < 8)
                     $display("FAIL trial %0d: %0d done pulses, want %0d", t, dones, t + 1);
             end
-            if (!want_fail && o_s !== s[6:0]) begin
+            if (!want_fail && (o_s !== s[6:0] || o_s_hi !== ({{((RW+7)/8-1){1'b0}}, 1'b1} << (s / 8))
+                               || o_s_lo !== (8'd1 << (s % 8)))) begin
                 errors = errors + 1;
-                $display("FAIL trial %0d: o_s %0d, want %0d", t, o_s, s);
+                $display("FAIL trial %0d: o_s %0d (one-hots %b %b), want %0d", t, o_s, o_s_hi, o_s_lo, s);
             end
             fails = fails + want_fail;
             passes = passes + !want_fail;

@@ -502,13 +502,13 @@ fn full_scale_register_images() {
 }
 
 /// Every A shift s (docs/numerics.md, "Operation order", step 2: the
-/// refinement's A and b at fraction A_FRAC + s, s = min(7, max(0, 46 - L)))
+/// refinement's A and b at fraction A_FRAC + s, s = min(6, max(0, 46 - L)))
 /// through both tops: random register images whose W is scaled down by 0
 /// to 9 bits (A is linear in W, so each bit is one step of s), diagonal
 /// or with correlated off-diagonal weights, and, for the smallest shifts
 /// (|A| near N^2), columns of H near the all -1 vector under weights near
 /// the all-ones matrix (ill-conditioned: any documented outcome), until
-/// each of s = 0..7 has a run; each run bit-exact against the model and
+/// each of s = 0..6 has a run; each run bit-exact against the model and
 /// checked by its condition number (`check_by_kappa`).
 #[test]
 fn every_a_shift_through_the_rtl() {

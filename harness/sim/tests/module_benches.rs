@@ -3,7 +3,8 @@
 //! for the datapath stages that are not covered on their own by a Verilated
 //! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
 //! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
-//! step guard `core_x_update`, the certificate's check `core_cert_check`)
+//! step guard `core_x_update`, the certificate's check `core_cert_check`,
+//! [A | b]'s roundings and the A shift `core_row_store`)
 //! and the
 //! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
@@ -287,5 +288,43 @@ fn core_cert_check_against_the_documented_test() {
         let log = run_bench("core_cert_check_tb", &params);
         eprintln!("core_cert_check {set}: {}", log.trim());
         assert!(log.contains("PASS "), "core_cert_check_tb {set}:\n{log}");
+    }
+}
+
+#[test]
+fn core_row_store_against_the_documented_roundings() {
+    if !have_iverilog() {
+        return;
+    }
+    // the N = 6 and N = 8 builds' shifts (G_SH = 62 - G_FRAC, A_SH = 31 +
+    // G_FRAC - A_FRAC, from the model's formats), and a narrower datapath
+    // with a smaller largest shift (the bench fails itself when its
+    // trials miss a value of s)
+    let build = |n: usize| {
+        let p = ivisnav_model::core_model::CoreParams {
+            n,
+            ..Default::default()
+        };
+        let (g, a) = (p.g_fmt().frac, p.a_fmt().frac);
+        vec![
+            ("N", n as i64),
+            ("G_SH", i64::from(62 - g)),
+            ("A_SH", i64::from(31 + g - a)),
+            ("SH_MAX", i64::from(ivisnav_model::core_model::A_SHIFT_MAX)),
+        ]
+    };
+    for (set, mut params, seed) in [
+        ("N = 6", build(6), 1),
+        ("N = 8", build(8), 2),
+        (
+            "RW = 80, SH_MAX = 3",
+            vec![("RW", 80), ("G_SH", 12), ("A_SH", 24), ("SH_MAX", 3)],
+            3,
+        ),
+    ] {
+        params.push(("SEED", seed));
+        let log = run_bench("core_row_store_tb", &params);
+        eprintln!("core_row_store {set}: {}", log.trim());
+        assert!(log.contains("PASS "), "core_row_store_tb {set}:\n{log}");
     }
 }

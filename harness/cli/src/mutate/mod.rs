@@ -221,6 +221,7 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_dx_scale", "module_benches", "core_dx_scale"),
     ("core_x_update", "module_benches", "core_x_update"),
     ("core_cert_check", "module_benches", "core_cert_check"),
+    ("core_row_store", "module_benches", "core_row_store"),
     ("lzc", "module_benches", "lzc"),
     ("mac_pe", "module_benches", "mac_pe"),
     ("matvec_mac", "module_benches", "matvec_mac"),
@@ -255,6 +256,9 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("fpe", "core_cert", ""),
     ("core_p_collect", "core_cert", ""),
     ("ivisnav_core", "core_cert", ""),
+    // (the A shift: every value of s through both tops)
+    ("core_row_store", "edge_cases", "every_a_shift"),
+    ("core_a_loader", "edge_cases", "every_a_shift"),
     ("ivisnav_regs", "axil_regs", ""),
     ("ivisnav_regs", "axil_random", ""),
     ("regs_addr_decode", "axil_regs", ""),

@@ -213,8 +213,10 @@ pub fn round_half_up(v: i128, s: u32) -> i128 {
 }
 
 /// The largest A shift s ([`NormalEquations::shift`]): A and b keep up to
-/// 7 more fraction bits than the A format when their words leave room.
-pub const A_SHIFT_MAX: u32 = 7;
+/// 6 more fraction bits than the A format when their words leave room (a
+/// limit of 7 measured the same worst errors, docs/numerics.md; the RTL
+/// stores SH_MAX + 1 bits below each word for it).
+pub const A_SHIFT_MAX: u32 = 6;
 
 /// Step 2's results: A and b at two roundings of the same exact sums
 /// (docs/numerics.md, "Operation order", step 2).
@@ -223,7 +225,7 @@ pub struct NormalEquations {
     /// A rounded half up to the A format (fraction A_FRAC): the engine's
     /// input (step 3), 6x6 raw words.
     pub a_eng: [[i128; 6]; 6],
-    /// The run's A shift `s = min(A_SHIFT_MAX, max(0, 46 - L))`, with L
+    /// The run's A shift `s = min(A_SHIFT_MAX, max(0, 46 - L))` (A_SHIFT_MAX = 6), with L
     /// the largest bit length of the A-format words of A and b (`L(v)` of
     /// `!v` for v < 0): the most fraction bits that still leave every word
     /// within 48 bits with a bit to spare.
