@@ -2,5 +2,5 @@
     // (each includer reads some of these: unused ones are not a finding)
     /* verilator lint_off UNUSEDPARAM */
     localparam integer  CERT_LSB                   = 36;            // granularity of the bounds of |r_jc| (bits)
-    localparam integer  CERT_S_MAX                 = 96;            // the largest S = 8 q_P + A_FRAC certified
+    localparam integer  CERT_S_MAX                 = 96;            // the largest S = 8 q_P + A_FRAC + s certified
     /* verilator lint_on UNUSEDPARAM */

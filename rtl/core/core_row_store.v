@@ -25,7 +25,7 @@ module core_row_store #(
     parameter integer RW    = 100,  // width of the array's sums
     parameter integer G_SH  = 18,   // rounding shift of G's sums
     parameter integer A_SH  = 34,   // rounding shift of A's and b's sums (A format)
-    parameter integer SH_MAX = 7,   // the largest A shift s (o_shift's range)
+    parameter integer SH_MAX = 6,   // the largest A shift s (o_shift's range, 1..7)
     parameter integer LANES = 3     // P_fx words written per PC step
 ) (
     input  wire                  i_clk,      // clock
@@ -53,7 +53,7 @@ module core_row_store #(
     localparam integer D   = SH_MAX + 1;     // bits kept below A's LSB
     localparam integer ABW = 48 + D;         // [A | b]'s stored word {R, d}
     generate
-        if (SH_MAX < 0 || SH_MAX > 7 || A_SH < D + 1 || A_SH + 48 > RW) begin : g_bad
+        if (SH_MAX < 1 || SH_MAX > 7 || A_SH < D + 1 || A_SH + 48 > RW) begin : g_bad
             core_row_store_needs_consistent_widths u_bad ();
         end
     endgenerate
@@ -91,6 +91,7 @@ module core_row_store #(
     reg        nb;            // NORM writes word nw - 1, read the cycle before (stage B)
     reg  [5:0] nw;            // the word NORM reads
     reg  [ABW-1:0] n_word_q;  // the word it read the cycle before
+    wire [NC*ABW-1:0] col_bus;   // the column buses (below)
     reg  [2:0] s_q;           // s
     reg  [2:0] s_new;         // s of the words now stored
     reg  [SH_MAX:0] lead;     // OR over the captured words of (R ^ sign)[46 -: SH_MAX + 1]
@@ -146,7 +147,7 @@ module core_row_store #(
     // The addend and the shift are tables of s_q (constants per s: no
     // arithmetic on s_q in front of the adder and the shifter)
     reg  [ABW-1:0] n_add;
-    integer ka;
+    integer ka, kb;               // (one loop variable per process)
     always @(*) begin
         n_add = {ABW{1'b0}};
         for (ka = 0; ka <= SH_MAX; ka = ka + 1)
@@ -167,12 +168,11 @@ module core_row_store #(
     /* verilator lint_on UNUSEDSIGNAL */
     always @(*) begin
         n_t = n_sum;
-        for (ka = 0; ka <= SH_MAX; ka = ka + 1)
-            if ({29'd0, s_q} == ka) n_t = $signed(n_sum) >>> (D - ka);
+        for (kb = 0; kb <= SH_MAX; kb = kb + 1)
+            if ({29'd0, s_q} == kb) n_t = $signed(n_sum) >>> (D - kb);
     end
     wire [ABW-1:0] n_ren = {n_t[47:0], {D{1'b0}}};
     // the column buses (structural, so that every row shares them)
-    wire [NC*ABW-1:0] col_bus;
     genvar gb;
     generate
         for (gb = 0; gb < NC; gb = gb + 1) begin : g_bus

@@ -15,7 +15,7 @@ module core_sequencer #(
     parameter integer N      = 6,    // beacons (rows of H)
     parameter integer ITERS  = 3,    // solve passes always made (>= 1)
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
-    parameter integer A_FRAC = 41,   // fraction bits of A (DXS's shift)
+    parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
     parameter integer CW     = 8     // counter width
 ) (
     input  wire              i_clk,          // clock

@@ -155,8 +155,8 @@ module ivisnav_core #(
     wire [2:0]  pc_wb_step;
     wire [PC_LANES*48-1:0] pc_wb_flat;
     // NORM: once the engine's loads have read A's words (a_walk_done),
-    // [A | b] is rounded again at the run's A shift a_shift (6 cycles, in
-    // INV's shadow: RES and CERT read it long after)
+    // [A | b] is rounded again at the run's A shift a_shift (43 cycles, in
+    // INV's shadow: RES and CERT read it after INV)
     // (the engine's loads and NORM read [A | b]'s stored words through one
     // word multiplexer, ab_x[ab_idx]: the loads until their last read, NORM
     // from the cycle after)

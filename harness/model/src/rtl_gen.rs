@@ -255,7 +255,7 @@ pub fn core_cert() -> String {
         "integer",
         "CERT_S_MAX",
         &crate::core_model::CERT_S_MAX.to_string(),
-        "the largest S = 8 q_P + A_FRAC certified",
+        "the largest S = 8 q_P + A_FRAC + s certified",
     );
     vh(header, out)
 }

@@ -506,10 +506,12 @@ fn full_scale_register_images() {
 /// through both tops: random register images whose W is scaled down by 0
 /// to 9 bits (A is linear in W, so each bit is one step of s), diagonal
 /// or with correlated off-diagonal weights, and, for the smallest shifts
-/// (|A| near N^2), columns of H near the all -1 vector under weights near
-/// the all-ones matrix (ill-conditioned: any documented outcome), until
-/// each of s = 0..6 has a run; each run bit-exact against the model and
-/// checked by its condition number (`check_by_kappa`).
+/// (|A| near N^2), one column of H near the all -1 vector under weights
+/// near the all-ones matrix (the other columns random), until each of s =
+/// 0..6 has a run that refines (not SINGULAR: the engine and P do not
+/// depend on s, the passes and the certificate do); each run bit-exact
+/// against the model and checked by its condition number
+/// (`check_by_kappa`).
 #[test]
 fn every_a_shift_through_the_rtl() {
     for top in ["ivisnav_top", "ivisnav_top_n8"] {
@@ -523,15 +525,14 @@ fn every_a_shift_through_the_rtl() {
                 break;
             }
             let aligned = r.gen_bool(0.25);
+            let col: usize = r.gen_range(0..6);
             let h: Vec<[i32; 6]> = (0..n)
                 .map(|_| {
-                    [(); 6].map(|_| {
-                        if aligned {
-                            i32::MIN + r.gen_range(0..1 << 28)
-                        } else {
-                            r.gen::<i32>()
-                        }
-                    })
+                    let mut row = [(); 6].map(|_| r.gen::<i32>());
+                    if aligned {
+                        row[col] = i32::MIN + r.gen_range(0..1 << 28);
+                    }
+                    row
                 })
                 .collect();
             let y: Vec<i32> = (0..n).map(|_| r.gen::<i32>() >> 2).collect();
@@ -557,8 +558,11 @@ fn every_a_shift_through_the_rtl() {
             if seen[sh] > 0 {
                 continue;
             }
-            seen[sh] += 1;
-            check_by_kappa(&mut est, &inp, &format!("{top}: A shift {sh} (trial {t})"));
+            let (o, _) =
+                check_by_kappa(&mut est, &inp, &format!("{top}: A shift {sh} (trial {t})"));
+            if o != Outcome::Singular {
+                seen[sh] += 1;
+            }
         }
         assert!(
             seen.iter().all(|&c| c > 0),

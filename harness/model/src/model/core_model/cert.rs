@@ -37,7 +37,7 @@ use super::{tri_index, CoreParams, NormalEquations, A_SHIFT_MAX};
 /// The granularity of the certificate's column sums: each `|r_jc|` is
 /// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1),
 /// which adds at most `6 2^(CERT_LSB - S)` to the norm: below 3e-6 for
-/// every certified run measured (S >= 57, `examples/inverse_certificate`).
+/// every certified run measured (S >= 60, `examples/inverse_certificate`).
 pub const CERT_LSB: u32 = 36;
 
 /// The largest `S` the certificate accepts: `2^S` and every `C_jc`

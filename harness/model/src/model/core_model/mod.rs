@@ -10,7 +10,9 @@
 //! 1. `G = W [H | y]`, exact products and sums, rounded half-up to the
 //!    48-bit G format;
 //! 2. `A = H^T G_H`, `b = H^T g_y`, exact, rounded half-up to the 48-bit A
-//!    format;
+//!    format (the engine's A) and, at the run's A shift s, to fraction
+//!    A_FRAC + s (the refinement's and the certificate's A and b:
+//!    [`NormalEquations`]);
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
 //!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
@@ -120,7 +122,9 @@ impl CoreParams {
     pub fn a_int(&self) -> u32 {
         bits_for((self.n * self.n) as u64)
     }
-    /// A and b format: 48 bits, fraction 47 - a_int.
+    /// A and b format: 48 bits, fraction 47 - a_int (the engine's A; the
+    /// refinement's A and b have s more fraction bits,
+    /// [`NormalEquations::fmt`]).
     pub fn a_fmt(&self) -> FixFormat {
         FixFormat::new(WORD48, 47 - self.a_int() as i32)
     }
@@ -128,7 +132,8 @@ impl CoreParams {
     pub fn x_fmt(&self) -> FixFormat {
         FixFormat::new(WORD48, 47 - self.x_int as i32)
     }
-    /// Residual format: exact `b - A x`, fraction a_frac + x_frac.
+    /// Residual format at A shift 0: exact `b - A x`, fraction a_frac +
+    /// x_frac (a run's is s more: CONFIG1's RES_FRAC is this one).
     pub fn r_fmt(&self) -> FixFormat {
         // |A x| <= 6 * 2^47 * 2^47, plus |b| << x_frac: 96 + 3 + 1 bits
         FixFormat::new(2 * WORD48 + 4, self.a_fmt().frac + self.x_fmt().frac)
@@ -316,7 +321,8 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> NormalEquations {
 }
 
 /// The exact residual of a refinement pass, `r_j = b_j 2^X_FRAC - sum_l
-/// A_jl x_l` (A and b in the A format, x in `xfmt`; step 5).
+/// A_jl x_l` (A and b at the run's A shift, [`NormalEquations`], x in
+/// `xfmt`; step 5).
 pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixFormat) -> [i128; 6] {
     let mut r = [0i128; 6];
     for j in 0..6 {
