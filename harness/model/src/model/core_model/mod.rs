@@ -297,27 +297,22 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> NormalEquations {
                 .sum();
         }
     }
-    let len = sums
+    // [A | b] in the A format, whose words set the shift
+    let words = sums.map(|row| row.map(|v| round_half_up(v, a_shift)));
+    let len = words
         .iter()
         .flatten()
-        .map(|&v| signed_len(round_half_up(v, a_shift)))
+        .map(|&v| signed_len(v))
         .max()
         .unwrap_or(0);
     let shift = 46u32.saturating_sub(len).min(A_SHIFT_MAX);
-    let mut ne = NormalEquations {
-        a_eng: [[0; 6]; 6],
+    let fine = |v: i128| round_half_up(v, a_shift - shift);
+    NormalEquations {
+        a_eng: words.map(|row| [row[0], row[1], row[2], row[3], row[4], row[5]]),
         shift,
-        a: [[0; 6]; 6],
-        b: [0; 6],
-    };
-    for j in 0..6 {
-        for c in 0..6 {
-            ne.a_eng[j][c] = round_half_up(sums[j][c], a_shift);
-            ne.a[j][c] = round_half_up(sums[j][c], a_shift - shift);
-        }
-        ne.b[j] = round_half_up(sums[j][6], a_shift - shift);
+        a: sums.map(|row| [0, 1, 2, 3, 4, 5].map(|c| fine(row[c]))),
+        b: sums.map(|row| fine(row[6])),
     }
-    ne
 }
 
 /// The exact residual of a refinement pass, `r_j = b_j 2^X_FRAC - sum_l
@@ -374,11 +369,7 @@ pub fn p_e_max(p: &[u32; 21]) -> i32 {
 /// length of `r_j` (of `!r_j` when negative); `q_r = max(0, ceil((L - 46)
 /// / 8))` and `r_blk_j = round_half_up(r_j, 8 q_r)`, so `|r_blk| <= 2^46`.
 pub fn residual_block(r: &[i128; 6]) -> (i32, [i128; 6]) {
-    let len = r
-        .iter()
-        .map(|&v| 128 - (v ^ (v >> 127)).leading_zeros() as i32)
-        .max()
-        .unwrap_or(0);
+    let len = r.iter().map(|&v| signed_len(v) as i32).max().unwrap_or(0);
     let q_r = if len <= 46 { 0 } else { (len - 46 + 7) / 8 };
     (q_r, r.map(|v| round_half_up(v, 8 * q_r as u32)))
 }
