@@ -1,0 +1,225 @@
+//! A sound in-core proof of numerical rank deficiency, studied on the
+//! bit-true model before it is built (issue 18, item 1; docs/design-log.md,
+//! "A rank proof from P's column"). Not yet in the RTL: today a failed
+//! certificate is SINGULAR.
+//!
+//! The proof. Take the seed z = column c of P_fx (c: the row of the first
+//! entry, in P's row-major upper-triangle order, whose biased exponent is
+//! E_max), as raw words of the x format. One residual pass with b = 0
+//! gives r = -A z exactly (A at the run's A shift), its block r_blk at q_r,
+//! and the correction's product `acc = P_fx r_blk`, whose lane c is
+//! `z . r_blk` (P_fx is symmetric). The Rayleigh quotient bounds the
+//! smallest eigenvalue of the exact, symmetric, positive semidefinite image
+//! `A_exact = H^T W H` (in the same LSB):
+//!
+//!   lambda_min(A_exact) <= z^T A_exact z / z^T z
+//!                       <= (Q_up / 2^(2 Lz - 2)) + 6 delta,
+//!
+//! with `Q_up = (max(-acc_c, 0) + 3 2^Lz) 2^(8 q_r)` (r's rounding to
+//! r_blk moves `z . r` by at most `sum |z_l| 2^(8 q_r - 1)`, which is at
+//! most `3 2^(Lz + 8 q_r)`), `Lz` the bit length of max |z| (so that
+//! `z^T z >= 2^(2 Lz - 2)`), and `delta` the certificate's per-entry bound
+//! on `|A - A_exact|` (so `|A - A_exact|_2 <= 6 delta`). The run is proved
+//! numerically rank deficient at tolerance 2^-T when that bound is at most
+//! `2^(LA - 1 - T) - delta 2^-T`, with LA the bit length of max |A| (A's
+//! words only): that is at most `2^-T max |A_exact|`. A sufficient test in
+//! small integers, with `E = LA - 1 - T`, is the three conditions
+//! `L(max(-acc_c, 0)) <= E + 2 Lz - 4 - 8 q_r`, `6 + 8 q_r <= E + Lz` and
+//! `7 delta <= 2^(E - 1)`.
+//!
+//! Because the Rayleigh quotient is an upper bound on lambda_min whatever
+//! z is, no image with `lambda_min(A_exact) > 2^-T max|A_exact|` (so none
+//! with cond_2(A_exact) < 2^T) can ever be proved rank deficient. Its
+//! strength comes from z's quality: the quotient's error is quadratic in
+//! z's angle to the null vector, so binary32's P is enough. On most
+//! rank-deficient images the bound is 2^-37 to 2^-40 of max|A|, where its
+//! floor is the image's own rounding (the 6 delta term), while the
+//! residual ratio `|A z| / |z|` of the same seeds reaches 2^-28 at best
+//! (both printed).
+//!
+//! Printed: per family and decade of kappa (cond(A') of the register
+//! image), the runs with a failed compare and a finite P, and the smallest
+//! `log2(bound / max|A|)`; then, over rank-deficient images on both
+//! builds, how many the seed proves at T = 30, 33, 36 and 40, and a check
+//! of every proof against float64's lambda_min of the register image.
+//!
+//! `cargo run --release -p ivisnav-model --example rank_proof [-- CASES [RANKDEF]]`
+//! (defaults 3000 per family and 30000 rank-deficient).
+use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::core_model::{self, CoreInput, CoreParams};
+use ivisnav_model::{quantize, reference};
+
+fn slen(v: i128) -> i32 {
+    (128 - (v ^ (v >> 127)).leading_zeros()) as i32
+}
+
+struct Seed {
+    /// log2 of the proved bound on lambda_min over max|A| (real, for the table)
+    rel: f64,
+    /// log2 of |A z| / (|z| max|A|), the residual ratio's bound
+    ratio: f64,
+    /// the integer test's verdict per T in TS
+    proved: [bool; 4],
+    /// lambda_min / max|A| of the register image in float64
+    f64_rel: f64,
+}
+
+const TS: [i32; 4] = [30, 33, 36, 40];
+
+/// The seed's proof on a run whose compares failed and whose P is finite
+/// (None otherwise).
+#[allow(clippy::needless_range_loop)]
+fn seed(p: &CoreParams, inp: &CoreInput) -> Option<Seed> {
+    let ne = core_model::normal_equations(p, inp);
+    let xfmt = p.x_fmt();
+    let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
+    let (pm, verdict) = core_model::ldl_inverse(&af);
+    if verdict.nonpositive || !verdict.singular {
+        return None;
+    }
+    let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;
+    let _ = q_p;
+    let e_max = core_model::p_e_max(&pm);
+    let mut c = 0;
+    let mut k = 0;
+    'o: for i in 0..6 {
+        for _ in i..6 {
+            if ((pm[k] >> 23) & 0xff) as i32 == e_max {
+                c = i;
+                break 'o;
+            }
+            k += 1;
+        }
+    }
+    let z: [i128; 6] = std::array::from_fn(|j| pfx[core_model::tri_index(j.min(c), j.max(c))]);
+    let r = core_model::residual(&ne.a, &[0; 6], &z, xfmt);
+    let (q_r, rblk) = core_model::residual_block(&r);
+    let acc_c: i128 = (0..6)
+        .map(|l| pfx[core_model::tri_index(c.min(l), c.max(l))] * rblk[l])
+        .sum();
+    let lz = core_model::bit_len(z.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0)) as i32;
+    let la = ne.a.iter().flatten().map(|&v| slen(v)).max().unwrap_or(0);
+    let amax =
+        ne.a.iter()
+            .flatten()
+            .map(|v| v.unsigned_abs())
+            .max()
+            .unwrap_or(0) as f64;
+    let s = ne.shift as i32;
+    let delta = 0.5 + (p.n as f64) * (2f64).powi(p.a_fmt().frac + s - p.g_fmt().frac - 1);
+    // real-valued bound, for the table
+    let q_up = ((-acc_c).max(0) as f64 + 3.0 * (2f64).powi(lz)) * (2f64).powi(8 * q_r);
+    let bound = q_up / (2f64).powi(2 * lz - 2) + 6.0 * delta;
+    let lq = slen((-acc_c).max(0));
+    let mut proved = [false; 4];
+    for (pi, &t) in TS.iter().enumerate() {
+        let e = la - 1 - t;
+        proved[pi] = lq <= e + 2 * lz - 4 - 8 * q_r
+            && 6 + 8 * q_r <= e + lz
+            && 7.0 * delta <= (2f64).powi(e - 1);
+    }
+    // |A z| in A's LSB times z's raw units: r's raw words (r = -A z exactly)
+    let az = r.iter().map(|&v| (v as f64).powi(2)).sum::<f64>().sqrt();
+    let zn = z.iter().map(|&v| (v as f64).powi(2)).sum::<f64>().sqrt();
+    // float64: lambda_min of the register image's normal matrix over max|A|
+    let qp = cases::quantized_problem(inp);
+    let cond = reference::condition(&qp).ok()?;
+    let sv = cond.singular_values;
+    let f64_rel = (sv[5] * sv[5]) / (sv[0] * sv[0]);
+    Some(Seed {
+        rel: (bound / amax).log2(),
+        ratio: (az / zn / amax).log2(),
+        proved,
+        f64_rel,
+    })
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let per_family: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(3000);
+    let rankdef: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(30000);
+    let p6 = CoreParams::default();
+    let p8 = CoreParams {
+        n: 8,
+        ..CoreParams::default()
+    };
+    for fam in [
+        CaseFamily::IllConditioned,
+        CaseFamily::PaperLike,
+        CaseFamily::WeightSpread,
+    ] {
+        let mut t: std::collections::BTreeMap<usize, (u32, f64, f64, [u32; 4])> =
+            Default::default();
+        for k in 0..per_family {
+            let g = cases::generate(cases::case_seed(31, k), fam, 6);
+            let Ok(s) = quantize::quantize(&g.problem, 6) else {
+                continue;
+            };
+            let qp = cases::quantized_problem(&s.input);
+            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
+            let d = if kappa.is_finite() {
+                (kappa.log10().floor() as i64).clamp(0, 19) as usize
+            } else {
+                19
+            };
+            if let Some(sd) = seed(&p6, &s.input) {
+                let e = t
+                    .entry(d)
+                    .or_insert((0, f64::INFINITY, f64::INFINITY, [0; 4]));
+                e.0 += 1;
+                e.1 = e.1.min(sd.rel);
+                e.2 = e.2.min(sd.ratio);
+                for i in 0..4 {
+                    e.3[i] += u32::from(sd.proved[i]);
+                }
+            }
+        }
+        println!("{fam}: kappa  failed-compare runs  min log2(RQ bound / max|A|)  min log2(|Az|/|z|/max|A|)  proved at T = 30/33/36/40");
+        for (d, (n, rel, ratio, pr)) in t {
+            println!("  1e{d:<3} {n:>6} {rel:>8.1} {ratio:>8.1}   {pr:?}");
+        }
+    }
+    for (n, p) in [(6usize, p6), (8, p8)] {
+        let (mut images, mut runs, mut proved, mut bad) = (0u32, 0u32, [0u32; 4], 0u32);
+        let mut worst: f64 = f64::NEG_INFINITY;
+        // runs by floor(-log2(bound / max|A|)), 20 .. 49
+        let mut hist = [0u32; 60];
+        let mut best_ratio: f64 = f64::INFINITY;
+        for k in 0..rankdef {
+            let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, n);
+            if g.problem.h.nrows() != n {
+                continue;
+            }
+            let Ok(s) = quantize::quantize(&g.problem, n) else {
+                continue;
+            };
+            images += 1;
+            let Some(sd) = seed(&p, &s.input) else {
+                continue;
+            };
+            runs += 1;
+            hist[((-sd.rel).floor().clamp(0.0, 59.0)) as usize] += 1;
+            best_ratio = best_ratio.min(sd.ratio);
+            worst = worst.max(sd.rel);
+            for i in 0..4 {
+                if sd.proved[i] {
+                    proved[i] += 1;
+                    // float64's lambda_min of the image is at its own
+                    // rounding level here; a proof above 2^-T of it would
+                    // contradict the theorem
+                    if sd.f64_rel > (2f64).powi(-TS[i]) {
+                        bad += 1;
+                    }
+                }
+            }
+        }
+        println!(
+            "rank_deficient, N = {n}: {images} images, {runs} runs with a failed compare and a finite P; proved at T = 30/33/36/40: {proved:?}; largest log2(bound / max|A|) {worst:.1}; proofs above float64's lambda_min: {bad}"
+        );
+        println!(
+            "  runs by floor(-log2(bound / max|A|)) from 20 to 49: {:?}",
+            &hist[20..50]
+        );
+        println!("  the residual ratio |A z| / (|z| max|A|) of the same seeds: at least 2^{best_ratio:.1}");
+    }
+}
