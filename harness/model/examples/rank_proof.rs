@@ -42,12 +42,15 @@
 //! `log2(bound / max|A|)`; then, over rank-deficient images on both
 //! builds, how many the seed proves at T = 30, 33, 36 and 40, and a check
 //! of every proof against float64's lambda_min of the register image.
+//! For the runs with a pivot or q_j not above +0 (no P today), the same
+//! with a boosted factorization (`boosted_inverse`): how many get a finite
+//! P, how many of those are certified, and how many proved at T = 33.
 //!
 //! `cargo run --release -p ivisnav-model --example rank_proof [-- CASES [RANKDEF]]`
 //! (defaults 3000 per family and 30000 rank-deficient).
 use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreInput, CoreParams};
-use ivisnav_model::{quantize, reference};
+use ivisnav_model::{fp32, fpe, quantize, reference};
 
 fn slen(v: i128) -> i32 {
     (128 - (v ^ (v >> 127)).leading_zeros()) as i32
@@ -68,18 +71,27 @@ const TS: [i32; 4] = [30, 33, 36, 40];
 
 /// The seed's proof on a run whose compares failed and whose P is finite
 /// (None otherwise).
-#[allow(clippy::needless_range_loop)]
 fn seed(p: &CoreParams, inp: &CoreInput) -> Option<Seed> {
     let ne = core_model::normal_equations(p, inp);
-    let xfmt = p.x_fmt();
     let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
     let (pm, verdict) = core_model::ldl_inverse(&af);
     if verdict.nonpositive || !verdict.singular {
         return None;
     }
-    let (q_p, pfx) = core_model::p_fixed(&pm, xfmt)?;
-    let _ = q_p;
-    let e_max = core_model::p_e_max(&pm);
+    seed_from(p, inp, &ne, &pm)
+}
+
+/// The seed's proof with P given (the engine's, or a boosted one).
+#[allow(clippy::needless_range_loop)]
+fn seed_from(
+    p: &CoreParams,
+    inp: &CoreInput,
+    ne: &core_model::NormalEquations,
+    pm: &[u32; 21],
+) -> Option<Seed> {
+    let xfmt = p.x_fmt();
+    let (_, pfx) = core_model::p_fixed(pm, xfmt)?;
+    let e_max = core_model::p_e_max(pm);
     let mut c = 0;
     let mut k = 0;
     'o: for i in 0..6 {
@@ -134,6 +146,99 @@ fn seed(p: &CoreParams, inp: &CoreInput) -> Option<Seed> {
     })
 }
 
+/// The engine's factorization (`core_model::ldl_factors`' order) with
+/// boosted pivots: a pivot that is not above +0 is replaced by its
+/// threshold `t_k = a0_kk 2^-21` before its reciprocal (None when that
+/// threshold is not above +0 either: a diagonal entry of A is zero).
+/// Runs whose pivots are all positive get today's factors bit for bit.
+fn boosted_inverse(af: &[[u32; 6]; 6]) -> Option<([u32; 21], bool)> {
+    let mul = |x: u32, y: u32| fp32::mul(x, y).0;
+    let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
+    let fms = |x: u32, y: u32, z: u32| fp32::fma(x ^ 0x8000_0000, y, z).0;
+    let tiny = (2f32).powi(-21).to_bits();
+    let one = 1f32.to_bits();
+    let mut a = *af;
+    let mut l = [[0u32; 6]; 6];
+    let mut inv = [0u32; 6];
+    let mut t = [0u32; 6];
+    let mut verdict = fpe::Verdict::default();
+    let mut boosted = false;
+    for k in 0..6 {
+        t[k] = mul(af[k][k], tiny);
+        verdict.compare(a[k][k], t[k]);
+        if !fp32::gt(a[k][k], 0) {
+            if !fp32::gt(t[k], 0) {
+                return None;
+            }
+            a[k][k] = t[k];
+            boosted = true;
+        }
+        inv[k] = fp32::div(one, a[k][k]).0;
+        for i in k + 1..6 {
+            l[i][k] = mul(a[i][k], inv[k]);
+        }
+        for j in k + 1..6 {
+            for i in j..6 {
+                a[i][j] = if i == k + 1 && j == k + 1 {
+                    fms(mul(a[i][k], a[i][k]), inv[k], a[i][j])
+                } else {
+                    fms(l[i][k], a[j][k], a[i][j])
+                };
+            }
+        }
+    }
+    let mut m = [[0u32; 6]; 6];
+    for j in 0..6 {
+        for i in j + 1..6 {
+            m[i][j] = if i == 5 {
+                let mut s = l[5][j] ^ 0x8000_0000;
+                for k in j + 1..5 {
+                    s = fms(l[5][k], m[k][j], s);
+                }
+                s
+            } else {
+                let mut s = l[i][j];
+                for k in j + 1..i {
+                    s = fma(l[i][k], m[k][j], s);
+                }
+                s ^ 0x8000_0000
+            };
+        }
+    }
+    let f = core_model::LdlFactors {
+        l,
+        m,
+        inv,
+        t,
+        verdict,
+    };
+    let (pm, _) = core_model::inverse_from_factors(&f);
+    Some((pm, boosted))
+}
+
+/// What a boosted factorization gives a run whose pivot is not positive
+/// today: None when it is not such a run; else (P finite, certified,
+/// the seed's proof at T = 33, that proof above float64's lambda_min).
+fn boosted_run(p: &CoreParams, inp: &CoreInput) -> Option<(bool, bool, bool, bool)> {
+    let ne = core_model::normal_equations(p, inp);
+    let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
+    let (_, verdict) = core_model::ldl_inverse(&af);
+    if !verdict.nonpositive {
+        return None;
+    }
+    let Some((pm, _)) = boosted_inverse(&af) else {
+        return Some((false, false, false, false));
+    };
+    let Some((q_p, pfx)) = core_model::p_fixed(&pm, p.x_fmt()) else {
+        return Some((false, false, false, false));
+    };
+    let cert = core_model::certified(p, &ne, q_p, &pfx, core_model::p_e_max(&pm));
+    let sd = seed_from(p, inp, &ne, &pm);
+    let proved = sd.as_ref().is_some_and(|sd| sd.proved[1]);
+    let bad = sd.is_some_and(|sd| sd.proved[1] && sd.f64_rel > (2f64).powi(-33));
+    Some((true, cert, proved, bad))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let per_family: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(3000);
@@ -150,6 +255,8 @@ fn main() {
     ] {
         let mut t: std::collections::BTreeMap<usize, (u32, f64, f64, [u32; 4])> =
             Default::default();
+        // runs with a pivot not above +0: [runs, boosted P finite, certified, proved at 2^-33]
+        let mut nb: std::collections::BTreeMap<usize, [u32; 4]> = Default::default();
         for k in 0..per_family {
             let g = cases::generate(cases::case_seed(31, k), fam, 6);
             let Ok(s) = quantize::quantize(&g.problem, 6) else {
@@ -162,6 +269,13 @@ fn main() {
             } else {
                 19
             };
+            if let Some((fin, cert, proved, _)) = boosted_run(&p6, &s.input) {
+                let e = nb.entry(d).or_insert([0; 4]);
+                e[0] += 1;
+                e[1] += u32::from(fin);
+                e[2] += u32::from(cert);
+                e[3] += u32::from(proved);
+            }
             if let Some(sd) = seed(&p6, &s.input) {
                 let e = t
                     .entry(d)
@@ -178,9 +292,15 @@ fn main() {
         for (d, (n, rel, ratio, pr)) in t {
             println!("  1e{d:<3} {n:>6} {rel:>8.1} {ratio:>8.1}   {pr:?}");
         }
+        println!("  boosted pivots (runs with a pivot not above +0 today): kappa  runs  P finite  certified  proved at T = 33");
+        for (d, e) in nb {
+            println!("  1e{d:<3} {:>6} {:>6} {:>6} {:>6}", e[0], e[1], e[2], e[3]);
+        }
     }
     for (n, p) in [(6usize, p6), (8, p8)] {
         let (mut images, mut runs, mut proved, mut bad) = (0u32, 0u32, [0u32; 4], 0u32);
+        let mut bst = [0u32; 4];
+        // (bad counts the proofs above float64 of both the seeds and the boosted runs)
         let mut worst: f64 = f64::NEG_INFINITY;
         // runs by floor(-log2(bound / max|A|)), 20 .. 49
         let mut hist = [0u32; 60];
@@ -194,6 +314,13 @@ fn main() {
                 continue;
             };
             images += 1;
+            if let Some((fin, cert, pr, wrong)) = boosted_run(&p, &s.input) {
+                bad += u32::from(wrong);
+                bst[0] += 1;
+                bst[1] += u32::from(fin);
+                bst[2] += u32::from(cert);
+                bst[3] += u32::from(pr);
+            }
             let Some(sd) = seed(&p, &s.input) else {
                 continue;
             };
@@ -219,6 +346,10 @@ fn main() {
         println!(
             "  runs by floor(-log2(bound / max|A|)) from 20 to 49: {:?}",
             &hist[20..50]
+        );
+        println!(
+            "  boosted pivots: {} images with a pivot not above +0, P finite for {}, certified {}, proved at T = 33 {}",
+            bst[0], bst[1], bst[2], bst[3]
         );
         println!("  the residual ratio |A z| / (|z| max|A|) of the same seeds: at least 2^{best_ratio:.1}");
     }
