@@ -3,4 +3,5 @@
     /* verilator lint_off UNUSEDPARAM */
     localparam integer  CERT_LSB                   = 36;            // granularity of the bounds of |r_jc| (bits)
     localparam integer  CERT_S_MAX                 = 96;            // the largest S = 8 q_P + A_FRAC + s certified
+    localparam integer  RANK_T                     = 33;            // the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc
     /* verilator lint_on UNUSEDPARAM */

@@ -9,8 +9,11 @@
 // the sign flipped. CERT (i_cert): column c = i_cert_col of P_fx A - 2^S I,
 // with A's column c as the vector (word NC l + c for term l: A is
 // symmetric only up to G's rounding, so its column, not its row) and the
-// base 2^S on lane c (S from the one-hots i_cert_s_hi, i_cert_s_lo), the sign flipped. All run on matvec_mac,
-// whose sums stay on o_r_flat until the next product replaces them.
+// base 2^S on lane c (S from the one-hots i_cert_s_hi, i_cert_s_lo), the sign flipped. The rank proof's
+// passes after a failed certificate (i_null): RES with b = 0, and its seed
+// pass's load (i_seed) r = e_c (1 on lane i_seed_col). All run on
+// matvec_mac, whose sums stay on o_r_flat until the next product replaces
+// them.
 `default_nettype none
 
 module core_mv_stage #(
@@ -27,6 +30,9 @@ module core_mv_stage #(
     input  wire [7:0]         i_cert_s_lo,   // ... and of S & 7
     input  wire               i_start,       // start the product's terms
     input  wire               i_load,        // RES of pass 0: r = b << X_FRAC now
+    input  wire               i_null,        // the rank proof's passes: b = 0 (RES: r = -A x_new)
+    input  wire               i_seed,        // ... its seed pass's load: r = e_c instead
+    input  wire [2:0]         i_seed_col,    // ... c
     input  wire [21*48-1:0]   i_pfx_flat,    // P_fx, upper triangle row-major
     input  wire [6*NC*48-1:0] i_ab_flat,     // [A | b][j][l] at word NC j + l
     input  wire [6*48-1:0]    i_r_blk_flat,  // r_blk_j at [j*48 +: 48]
@@ -58,7 +64,7 @@ module core_mv_stage #(
     // ==================================================================
     wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
     wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
-    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES), 0 (MV), 2^S on lane c (CERT)
+    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES), 0 (MV, the rank proof's RES), 2^S on lane c (CERT), e_c (the seed)
     wire              use_p = i_corr || i_cert;
     // CERT's vector: A's column c (a word multiplexer per term)
     wire [6*48-1:0]   a_col [0:7];
@@ -93,9 +99,12 @@ module core_mv_stage #(
             // (b_j's words placed by a concatenation: a simulator copies
             // two words instead of shifting four)
             localparam [2:0] LANE = sr;
-            wire [47:0] b_g = use_p ? 48'd0 : b_j;
+            wire [47:0] b_g = (use_p || i_null) ? 48'd0 : b_j;
+            // (the seed's 1 on lane c is bit 0, where b << X_FRAC has a
+            // zero: one OR, not a word multiplexer; b is 0 then)
+            wire        seed_1 = i_seed && (i_seed_col == LANE);
             assign base_flat[sr*RW +: RW] = (i_cert && i_cert_col == LANE) ? one_s
-                : {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC{1'b0}}};
+                : {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC-1{1'b0}}, seed_1};
         end
     endgenerate
 

@@ -39,6 +39,7 @@ module core_p_collect #(
     output wire               o_nonfinite, // E_max = 255: P cannot be scaled
     output reg  signed [9:0]  o_q_p,       // q_P (valid from the cycle after i_inv_done)
     output wire [2:0]         o_e_max_lo,  // E_max's low 3 bits (likewise; CERT's margin)
+    output wire [7:0]         o_e_max,     // E_max itself (likewise; the rank proof's seed)
     output wire               o_wb,        // a step of P_fx is written back
     output wire [2:0]         o_wb_step,   // which step
     output wire [LANES*48-1:0] o_wb_flat,  // its entries, lane l at [l*48 +: 48]
@@ -95,6 +96,7 @@ module core_p_collect #(
     reg  [7:0] emax;
     assign o_nonfinite = (emax == 8'hFF);
     assign o_e_max_lo  = emax[2:0];
+    assign o_e_max     = emax;
 
     // E_max <= max(E_max, this edge's exponents): each port's exponent
     // compared with E_max and with the other ports' at once, then one

@@ -2,7 +2,9 @@
 // and result counters, the pass count and the run flags.
 //
 // Purpose: steps the core through IDLE, P1, P2, INV, CERT when INV's
-// pivot or variance tests failed, then passes of RES, BLK, MV, DXS, UPD
+// pivot or variance tests failed (and, when the certificate fails, the
+// rank proof's two passes: SINGULAR, or UNCERT and the passes below), then
+// passes of RES, BLK, MV, DXS, UPD
 // (at least ITERS; from pass ITERS - 1 on, until one passes the
 // convergence test, at most ITERS_MAX), and OUT (ivisnav_core.v's
 // header; the state codes
@@ -16,6 +18,8 @@ module core_sequencer #(
     parameter integer ITERS  = 3,    // solve passes always made (>= 1)
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
+    parameter integer RANK_T = 33,   // the rank proof's tolerance (core_cert.vh)
+    parameter integer RANK_SH = 4,   // A_INT - G_INT + 1 (the rank proof's delta: 1/2 + N 2^(s - RANK_SH))
     parameter integer CW     = 8     // counter width
 ) (
     input  wire              i_clk,          // clock
@@ -41,6 +45,11 @@ module core_sequencer #(
     input  wire              i_converged,    // the step applied last converged (valid after UPD)
     input  wire [5:0]        i_x_new_sat,    // x + dx saturated, per channel
     input  wire              i_x_last,       // x_5's binary32 result is written
+    input  wire [2:0]        i_dx_tag,       // the channel of DXS's result (i_dx_valid)
+    input  wire              i_dx_neg,       // ... its sign
+    input  wire [2:0]        i_seed_col,     // the rank proof's c (from the cycle after CERT's verdict)
+    input  wire [5:0]        i_diag_len,     // ... the bit length of A[c][c] (a cycle later)
+    input  wire [5:0]        i_len_m,        // the bit length of the last applied step's max |dx|
     output wire [3:0]        o_state,        // S_* (core_states.vh)
     output wire [CW-1:0]     o_row,          // issue counter: row
     output wire [CW-1:0]     o_term,         // issue counter: term
@@ -56,9 +65,13 @@ module core_sequencer #(
     output wire              o_singular,     // SINGULAR (this run)
     output wire              o_mv_load,      // RES of pass 0: r = b << X_FRAC
     output wire              o_mv_start,     // start RES's or MV's terms
+    output wire              o_null,         // the rank proof's passes: b = 0
+    output wire              o_seed,         // ... the seed's load: r = e_c
+    output wire              o_rank_test,    // ... the test pass (its step is not applied)
+    output wire              o_x_clear,      // x = 0 after the rank proof (UNCERT)
     output reg               o_busy,         // a run is in progress
     output reg               o_done,         // one-cycle pulse: results valid
-    output reg  [3:0]        o_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR}
+    output reg  [4:0]        o_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
     output reg  [7:0]        o_passes        // passes of the last run
 );
 
@@ -89,7 +102,11 @@ module core_sequencer #(
     reg           g_phase;         // the first N sums of a run are G's rows
     reg  [2:0]    q_r;
     reg  signed [11:0] dxs_u;      // sh + 48
-    reg           flag_sing, flag_ovf, flag_ill, flag_cert;
+    reg           flag_sing, flag_ovf, flag_ill, flag_cert, flag_uncert;
+    reg           null_q;          // the rank proof's passes (pass 0: the seed, 1: the test)
+    reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
+    reg           null_bad;        // the test pass's lane c saturated negative
+    reg           x_clear;         // x = 0 (the rank proof's end, UNCERT)
     reg           conv_check;      // RES's first cycle: stop if the step converged
     reg           lim_check;       // OUT's first cycle: the pass limit, flag unless converged
     assign o_state    = state;
@@ -110,11 +127,67 @@ module core_sequencer #(
     assign o_ab_we     = (state == S_P2) && i_arr_valid && !g_phase;
     // from pass ITERS - 1 on a pass may end the run (its x + dx is
     // converted speculatively in DXS); pass ITERS_MAX - 1 ends it
-    assign o_spec_out = (pass + 8'd1 >= ITERS[7:0]);
+    assign o_spec_out = !null_q && (pass + 8'd1 >= ITERS[7:0]);
     wire g_we       = o_g_we;
     wire ab_we      = o_ab_we;
     wire may_stop   = o_spec_out;
-    wire final_pass = (pass + 8'd1 == ITERS_MAX[7:0]);
+    // (after UNCERT the rank proof's two passes count against the limit:
+    // max(ITERS, ITERS_MAX - 2) passes, so no run is longer than a
+    // certified one at the pass limit)
+    localparam integer UMAX_I = (ITERS_MAX - 2 > ITERS) ? ITERS_MAX - 2 : ITERS;
+    localparam [7:0]   UMAX   = UMAX_I[7:0];
+    wire final_pass = flag_uncert ? (pass + 8'd1 == UMAX) : (pass + 8'd1 == ITERS_MAX[7:0]);
+
+    // ==================================================================
+    // The rank proof (docs/numerics.md, "The rank proof"; core_model::
+    // rank_deficient): with E = L(A_cc) - 1 - RANK_T and Lz the bit length
+    // of the seed's max |z| (the seed pass's len_m), the test pass's DXS
+    // scales its sums at sh + 48 = K = E + 2 Lz - 4 - 8 q_r, and the run is
+    // proved rank deficient when lane c did not saturate negative, 6 + 8
+    // q_r <= E + Lz and E >= E_MIN(s) (7 delta <= 2^(E - 1))
+    // ==================================================================
+    wire null_seed = null_q && !null_t;
+    wire null_test = null_q && null_t;
+    // E_MIN(s): the smallest E with 7 (2^RANK_SH + 2 N 2^s) <= 2^(E + RANK_SH)
+    // (elaboration only: the table below)
+    function integer e_min(input integer s);
+        integer e, need;
+        begin
+            need  = 7 * ((1 << RANK_SH) + ((2 * N) << s));
+            // (E <= 20: 2^(E + RANK_SH) stays within 32 bits; E_MIN is 9
+            // at most for N <= 16, s <= 6)
+            e_min = 21;
+            for (e = 20; e >= 0; e = e - 1)
+                if ((1 << (e + RANK_SH)) >= need) e_min = e;
+        end
+    endfunction
+    localparam integer EM0 = e_min(0), EM1 = e_min(1), EM2 = e_min(2), EM3 = e_min(3);
+    localparam integer EM4 = e_min(4), EM5 = e_min(5), EM6 = e_min(6), EM7 = e_min(7);
+    reg signed [11:0] emin_s;
+    always @(*) begin
+        case (i_a_shift)
+        3'd0: emin_s = EM0[11:0];
+        3'd1: emin_s = EM1[11:0];
+        3'd2: emin_s = EM2[11:0];
+        3'd3: emin_s = EM3[11:0];
+        3'd4: emin_s = EM4[11:0];
+        3'd5: emin_s = EM5[11:0];
+        3'd6: emin_s = EM6[11:0];
+        default: emin_s = EM7[11:0];
+        endcase
+    end
+    localparam integer RT1_I = RANK_T + 1;
+    localparam [11:0]  RT1   = RT1_I[11:0];
+    wire signed [11:0] rank_e  = $signed({6'd0, i_diag_len}) - $signed(RT1);
+    wire signed [11:0] rank_lz = $signed({6'd0, i_len_m});
+    wire signed [11:0] rank_k  = rank_e + (rank_lz <<< 1) - 12'sd4 - $signed({6'd0, q_r, 3'b000});
+    wire rank_proved = !null_bad
+                    && ($signed({6'd0, q_r, 3'b000}) + 12'sd6 <= rank_e + rank_lz)
+                    && (rank_e >= emin_s);
+    assign o_null      = null_q;
+    assign o_seed      = null_seed && (state == S_RES);
+    assign o_rank_test = null_test;
+    assign o_x_clear   = x_clear;
 
     // ==================================================================
     // Register logic
@@ -125,13 +198,16 @@ module core_sequencer #(
             o_busy  <= 1'b0;
             o_done  <= 1'b0;
             running <= 1'b0;
-            o_flags  <= 4'd0;
+            o_flags  <= 5'd0;
             o_passes <= 8'd0;
+            null_q   <= 1'b0;
+            x_clear  <= 1'b0;
             g_phase  <= 1'b0;
             conv_check <= 1'b0;
             lim_check  <= 1'b0;
         end else begin
             o_done  <= 1'b0;
+            x_clear <= 1'b0;
 
             // G's rows, captured in P1 and (the last 5) in P2
             if (g_we) begin
@@ -157,6 +233,8 @@ module core_sequencer #(
                 flag_ovf  <= 1'b0;
                 flag_ill  <= 1'b0;
                 flag_cert <= 1'b0;
+                flag_uncert <= 1'b0;
+                null_q    <= 1'b0;
                 conv_check <= 1'b0;
                 lim_check  <= 1'b0;
             end
@@ -238,13 +316,15 @@ module core_sequencer #(
                     running <= 1'b1;
                 end
                 if (i_cert_done) begin
+                    // passed: pass 0; failed: the rank proof's seed pass
+                    // (u_rank takes c now), then its test pass
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
+                    state   <= S_RES;
                     if (i_cert_fail) begin
-                        flag_sing <= 1'b1;
-                        state     <= S_OUT;
-                    end else begin
-                        state     <= S_RES;
+                        null_q   <= 1'b1;
+                        null_t   <= 1'b0;
+                        null_bad <= 1'b0;
                     end
                 end
             end
@@ -279,11 +359,17 @@ module core_sequencer #(
             // steps in: the rest of P_fx is written while MV reads it)
             S_MV: begin
                 if (i_pc_ready) running <= 1'b0;
-                // DXS's shift: sh + 48 = A_FRAC + s + 8 (q_P - q_r) + 48
-                dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
-                       + $signed({9'd0, i_a_shift})
-                       + $signed({{2{i_q_p[9]}}, i_q_p} <<< 3)
-                       - $signed({6'd0, q_r, 3'b000});
+                // DXS's shift: sh + 48 = A_FRAC + s + 8 (q_P - q_r) + 48;
+                // the rank proof's seed 48 (sh = 0), its test K
+                if (null_seed)
+                    dxs_u <= 12'sd48;
+                else if (null_test)
+                    dxs_u <= rank_k;
+                else
+                    dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
+                           + $signed({9'd0, i_a_shift})
+                           + $signed({{2{i_q_p[9]}}, i_q_p} <<< 3)
+                           - $signed({6'd0, q_r, 3'b000});
                 if (i_mv_done) begin       // (u_xupd restarts its maxima)
                     state    <= S_DXS;
                     running  <= 1'b1;
@@ -299,7 +385,11 @@ module core_sequencer #(
                     if (ci == C5) running <= 1'b0;
                 end
                 if (i_dx_valid) begin        // (u_xupd writes dx and its maxima)
-                    if (i_dx_sat) flag_ovf <= 1'b1;
+                    // (the rank proof's passes raise no OVERFLOW: their
+                    // test reads lane c's saturation)
+                    if (i_dx_sat && !null_q) flag_ovf <= 1'b1;
+                    if (null_test && i_dx_tag == i_seed_col && i_dx_sat && i_dx_neg)
+                        null_bad <= 1'b1;
                     if (cr == C5) begin
                         cr <= 0;
                         state <= S_UPD;
@@ -318,14 +408,32 @@ module core_sequencer #(
             S_UPD: begin
                 running <= 1'b1;
                 ci <= 0; ck <= 0; cr <= 0;
-                if (i_refused) begin
+                // (the rank proof's seed pass takes the applied branch: pass
+                // 0 is never refused; null_t, a register, tells the test
+                // pass, so that the guard's verdict meets one select more
+                // in front of pass, not a compare)
+                if (null_test) begin
+                    // the step is not applied (u_xupd); the verdict
+                    null_q <= 1'b0;
+                    pass   <= 8'd0;
+                    if (rank_proved) begin
+                        flag_sing <= 1'b1;
+                        state     <= S_OUT;
+                    end else begin
+                        flag_uncert <= 1'b1;
+                        x_clear     <= 1'b1;
+                        state       <= S_RES;
+                    end
+                end else if (i_refused) begin
                     flag_ill <= 1'b1;
                     state    <= S_OUT;
                 end else begin
-                    // (u_xupd takes x = x_new)
+                    // (u_xupd takes x = x_new; the seed pass: x = z, and the
+                    // test pass's residual is already on the array)
                     if (|i_x_new_sat) flag_ovf <= 1'b1;
                     pass     <= pass + 8'd1;
-                    if (final_pass) begin
+                    if (null_seed) null_t <= 1'b1;
+                    if (final_pass && !null_q) begin
                         running   <= 1'b0;     // x is being converted (u_xout)
                         ci        <= C6;
                         state     <= S_OUT;
@@ -356,7 +464,7 @@ module core_sequencer #(
                 // DONE with the edge that writes the last x (every path
                 // into OUT has its six conversions in flight or to issue)
                 if (!running && ci >= C6 && i_x_last) begin
-                    o_flags  <= {flag_cert, flag_ill, flag_ovf, flag_sing};
+                    o_flags  <= {flag_cert, flag_ill, flag_ovf, flag_sing, flag_uncert};
                     o_passes <= pass;
                     o_done   <= 1'b1;
                     o_busy   <= 1'b0;
@@ -397,7 +505,8 @@ module core_sequencer #(
     // written the columns of P_fx it reads first (pc_ready), and so does
     // CERT its first column
     assign o_mv_load  = (state == S_RES) && (pass == 8'd0);
-    assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2) && !final_pass)
+    assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2)
+                         && (null_q ? null_seed : !final_pass))
                    || ((state == S_MV) && running && i_pc_ready)
                    || ((state == S_CERT) && running && (ci != 8'd0 || i_pc_ready));
 

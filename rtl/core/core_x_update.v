@@ -28,6 +28,7 @@ module core_x_update (
     output wire [6*48-1:0] o_x_flat,     // x_j at [j*48 +: 48]
     output wire [6*48-1:0] o_x_new_flat, // x_j + dx_j, saturated
     output wire [5:0]     o_x_new_sat,   // channel j saturated
+    output wire [5:0]     o_len_m,       // the bit length of the last applied step's max |dx|
     output wire           o_refused,     // the guard refuses this step
     output wire           o_converged    // the step applied last passes the convergence test
 );
@@ -69,6 +70,7 @@ module core_x_update (
     // ==================================================================
     lzc #(.WIDTH(48)) u_lz_m (.i_data(this_max), .o_count(lz_m));
     lzc #(.WIDTH(48)) u_lz_x (.i_data(x_max),    .o_count(lz_x));
+    assign o_len_m = len_m;
     wire [6:0] lm = {1'b0, len_m};
     wire [6:0] lp = {1'b0, len_p};
     wire [6:0] lx = {1'b0, len_x};

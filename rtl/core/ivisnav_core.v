@@ -58,7 +58,7 @@ module ivisnav_core #(
     output wire               o_inputs_free, // H, W, y read for this run: from P2's end to o_done
     output wire [6*32-1:0]    o_x_flat,   // x[j] (binary32) at [j*32 +: 32]
     output wire [21*32-1:0]   o_p_flat,   // P upper triangle, row-major
-    output wire [3:0]         o_flags,    // {CERT, ILL_COND, OVERFLOW, SINGULAR}
+    output wire [4:0]         o_flags,    // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
     output wire [7:0]         o_passes,   // solve passes applied
     output wire [3:0]         o_state     // sequencer state (debug, coverage)
 );
@@ -98,6 +98,13 @@ module ivisnav_core #(
     wire          g_we, ab_we;     // the array's sums are G's / [A | b]'s row cr
     wire          spec_out;
     wire          flag_sing;       // SINGULAR (this run)
+    wire          rank_null;       // the rank proof's passes (b = 0)
+    wire          rank_seed;       // ... its seed's load (r = e_c)
+    wire          rank_test;       // ... its test pass
+    wire          x_clear;         // x = 0 after the rank proof
+    wire [2:0]    rank_c;          // ... its seed's coordinate
+    wire [5:0]    rank_len;        // ... the bit length of A[c][c]
+    wire [5:0]    len_m;           // the last applied step's max |dx|, bit length
 
     // ------------------------------------------------------------------
     // Words shared by the stages
@@ -218,6 +225,7 @@ module ivisnav_core #(
     core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
         .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
         .i_cert_col(ci[2:0]), .i_cert_s_hi(cert_s_hi), .i_cert_s_lo(cert_s_lo), .i_start(mv_start), .i_load(mv_load),
+        .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(rank_c),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
         .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
         .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
@@ -280,6 +288,7 @@ module ivisnav_core #(
     wire              p_nonfinite;   // E_max = 255: SINGULAR
     wire signed [9:0] q_p;
     wire [2:0]        e_max_lo;      // E_max's low bits (CERT's margin)
+    wire [7:0]        e_max;         // E_max (the rank proof's seed)
     wire              pc_ready;      // MV may start (pass 0: the first steps of P_fx in)
     core_p_collect #(.LANES(PC_LANES), .REG_P(FPE_REG_P), .X_FRAC(X_FRAC)) u_pcol (
         .i_clk(i_clk), .i_reset(i_reset), .i_start((state == S_IDLE) && i_start),
@@ -288,7 +297,8 @@ module ivisnav_core #(
         .i_wn_en(e_wn_en), .i_wn_addr(e_wn_addr), .i_wn_data(e_wn_data),
         .i_wo_en(e_wo_en), .i_wo_addr(e_wo_addr), .i_wo_data(e_wo_data),
         .i_inv_done((state == S_INV) && e_done && !e_nonpos), .i_zero((state == S_OUT) && flag_sing),
-        .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_e_max_lo(e_max_lo), .o_wb(pc_wb),
+        .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_e_max_lo(e_max_lo),
+        .o_e_max(e_max), .o_wb(pc_wb),
         .o_wb_step(pc_wb_step), .o_wb_flat(pc_wb_flat), .o_ready(pc_ready),
         .i_mv_read((state == S_MV || state == S_CERT) && mv_av), .i_mv_term(mv_term));
 
@@ -307,6 +317,20 @@ module ivisnav_core #(
         .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_shift(a_shift), .o_s(cert_s),
         .o_s_hi(cert_s_hi), .o_s_lo(cert_s_lo),
         .o_fail(cert_fail), .o_done(cert_done));
+
+    // ==================================================================
+    // The rank proof after a failed certificate: its seed's coordinate c
+    // and A[c][c]'s bit length, taken at the certificate's verdict
+    // ==================================================================
+    wire [6*48-1:0] a_diag;        // A[j][j] at the run's A shift
+    generate
+        for (gi = 0; gi < 6; gi = gi + 1) begin : g_adiag
+            assign a_diag[gi*48 +: 48] = ab_flat[(gi*NC + gi)*48 +: 48];
+        end
+    endgenerate
+    core_rank_seed u_rank (.i_clk(i_clk),
+        .i_take((state == S_CERT) && cert_done), .i_p_flat(o_p_flat), .i_e_max(e_max),
+        .i_diag_flat(a_diag), .o_c(rank_c), .o_len(rank_len));
 
     // ==================================================================
     // BLK: the residual as block fixed point (q_r, and r_blk at q_r)
@@ -333,11 +357,11 @@ module ivisnav_core #(
     // x, dx and the step guard
     // ==================================================================
     wire refused, converged;
-    core_x_update u_xupd (.i_clk(i_clk), .i_clear((state == S_IDLE) && i_start),
+    core_x_update u_xupd (.i_clk(i_clk), .i_clear(((state == S_IDLE) && i_start) || x_clear),
         .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
-        .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused),
+        .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused && !rank_test),
         .i_first_pass(pass == 8'd0), .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
-        .o_x_new_sat(x_new_sat), .o_refused(refused), .o_converged(converged));
+        .o_x_new_sat(x_new_sat), .o_len_m(len_m), .o_refused(refused), .o_converged(converged));
 
     // ==================================================================
     // A's conversions and loads into the engine (P2 and INV); the engine
@@ -353,7 +377,8 @@ module ivisnav_core #(
     // ==================================================================
     // Sequencer: the state, the counters and the run flags
     // ==================================================================
-    core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC), .CW(CW)) u_seq (
+    core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC),
+        .RANK_T(RANK_T), .RANK_SH(A_INT - G_INT + 1), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
         .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
         .i_cert_done(cert_done), .i_cert_fail(cert_fail),
@@ -361,10 +386,13 @@ module ivisnav_core #(
         .i_mv_done(mv_done),
         .i_mv_busy(mv_busy), .i_q_r_next(q_r_next), .i_dx_valid(dxs_v2), .i_dx_sat(dxs_ovf),
         .i_refused(refused), .i_converged(converged), .i_x_new_sat(x_new_sat), .i_x_last(x_last),
+        .i_dx_tag(dxs_tag2), .i_dx_neg(dxs_r[47]), .i_seed_col(rank_c), .i_diag_len(rank_len),
+        .i_len_m(len_m),
         .o_state(state), .o_row(ci), .o_term(ck), .o_result(cr), .o_pass(pass),
         .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
         .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
-        .o_mv_load(mv_load), .o_mv_start(mv_start), .o_busy(o_busy), .o_done(o_done),
+        .o_mv_load(mv_load), .o_mv_start(mv_start), .o_null(rank_null), .o_seed(rank_seed),
+        .o_rank_test(rank_test), .o_x_clear(x_clear), .o_busy(o_busy), .o_done(o_done),
         .o_flags(o_flags), .o_passes(o_passes));
 
     assign o_state = state;

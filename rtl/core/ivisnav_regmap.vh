@@ -29,6 +29,7 @@
     localparam integer  STATUS_OVERFLOW_BIT        = 5;             // run flag: OVERFLOW
     localparam integer  STATUS_ILL_COND_BIT        = 6;             // run flag: ILL_COND
     localparam integer  STATUS_CERT_BIT            = 7;             // run information: the certificate step ran
+    localparam integer  STATUS_UNCERT_BIT          = 3;             // run flag: UNCERT (certificate failed, no rank proof)
     localparam integer  STATUS_ERR_WRITE_BUSY_BIT  = 8;             // sticky: input write refused during COMPUTE
     localparam integer  STATUS_ERR_START_BUSY_BIT  = 9;             // sticky: START during COMPUTE
     localparam [1:0]    ST_IDLE                    = 2'd0;          // state: reset, or CLEAR from DONE

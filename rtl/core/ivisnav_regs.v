@@ -93,7 +93,7 @@ module ivisnav_regs #(
     input  wire                i_inputs_free,  // the datapath has read H, W, y for this run (level, until done)
     input  wire [6*32-1:0]     i_x_flat,       // x[j] binary32 at [j*32 +: 32]
     input  wire [21*32-1:0]    i_p_flat,       // P upper triangle, row-major, k = 0..20
-    input  wire [3:0]          i_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR}
+    input  wire [4:0]          i_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
     input  wire [7:0]          i_passes,       // solve passes completed
     output wire                o_irq,          // level interrupt: DONE && IRQ_EN
     output wire [1:0]          o_state         // FSM state (debug, coverage): ST_* below
@@ -292,7 +292,7 @@ module ivisnav_regs #(
     // ==================================================================
     // Results: latched at i_core_done; CYCLES counted here
     // ==================================================================
-    reg [3:0]        flags_q;             // {CERT, ILL_COND, OVERFLOW, SINGULAR}
+    reg [4:0]        flags_q;             // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
     reg [7:0]        passes_q;
     reg [31:0]       cyc_cnt;             // edges since the START edge, +1
     reg [31:0]       cycles_q;
@@ -301,9 +301,9 @@ module ivisnav_regs #(
 
     always @(posedge S_AXI_ACLK)
         if (clr)
-            flags_q <= 4'd0;
+            flags_q <= 5'd0;
         else if (start_go)
-            flags_q <= 4'd0;
+            flags_q <= 5'd0;
         else if (done_go)
             flags_q <= i_flags;
 
@@ -354,10 +354,11 @@ module ivisnav_regs #(
         status_word                            = 32'd0;
         status_word[STATUS_STATE_LSB +: 2]     = state;
         status_word[STATUS_INPUTS_FREE_BIT]    = in_free;
-        status_word[STATUS_SINGULAR_BIT]       = flags_q[0];
-        status_word[STATUS_OVERFLOW_BIT]       = flags_q[1];
-        status_word[STATUS_ILL_COND_BIT]       = flags_q[2];
-        status_word[STATUS_CERT_BIT]           = flags_q[3];
+        status_word[STATUS_UNCERT_BIT]         = flags_q[0];
+        status_word[STATUS_SINGULAR_BIT]       = flags_q[1];
+        status_word[STATUS_OVERFLOW_BIT]       = flags_q[2];
+        status_word[STATUS_ILL_COND_BIT]       = flags_q[3];
+        status_word[STATUS_CERT_BIT]           = flags_q[4];
         status_word[STATUS_ERR_WRITE_BUSY_BIT] = err_wbusy;
         status_word[STATUS_ERR_START_BUSY_BIT] = err_sbusy;
     end

@@ -76,7 +76,7 @@ module ivisnav_top #(
     wire              core_start, core_reset, core_done, core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
-    wire [3:0]        flags;
+    wire [4:0]        flags;
     wire [7:0]        passes;
 
     ivisnav_regs #(

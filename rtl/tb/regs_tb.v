@@ -18,10 +18,10 @@
 //     the inputs it read, those of the START edge (snapped then):
 //         x[j]   = H[0][j] ^ y[j]                       (j = 0..5)
 //         P[k]   = W[0][k % N] + k                      (k = 0..20, mod 2^32)
-//         flags  = y[0][3:0]                            ({CERT, ILL_COND, OVERFLOW, SINGULAR})
+//         flags  = y[0][4:0]                            ({CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT})
 //         passes = y[1][7:0] ^ 8'h03
 //     and, in every other cycle, garbage (x[j] = 32'hBAD0_0000 + j,
-//     P[k] = 32'hBAD1_0000 + k, flags = 4'b1111, passes = 8'hEE), so a
+//     P[k] = 32'hBAD1_0000 + k, flags = 5'b11111, passes = 8'hEE), so a
 //     register block that latched at the wrong time would be caught.
 //
 // Checkers (sticky in tb_errors, cleared only by ARESETN):
@@ -87,7 +87,7 @@ module regs_tb #(
     wire              core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
-    wire [3:0]        flags;
+    wire [4:0]        flags;
     wire [7:0]        passes;
 
     ivisnav_regs #(
@@ -184,7 +184,7 @@ module regs_tb #(
         end
     endgenerate
 
-    assign flags  = fk_done ? y_s[3:0] : 4'b1111;
+    assign flags  = fk_done ? y_s[4:0] : 5'b11111;
     assign passes = fk_done ? (y_s[39:32] ^ 8'h03) : 8'hEE;
 
     // ==================================================================

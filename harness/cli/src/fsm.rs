@@ -84,8 +84,11 @@ pub const SEQUENCER: Fsm = Fsm {
             10,
             "INV done, a pivot or variance test failed: the certificate",
         ),
-        arc(10, 4, "certified: pass 0"),
-        arc(10, 9, "not certified: SINGULAR"),
+        arc(
+            10,
+            4,
+            "certified: pass 0; not certified: the rank proof's seed pass",
+        ),
         arc(4, 5, "residual formed"),
         arc(
             4,
@@ -98,12 +101,12 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(
             8,
             9,
-            "step refused (ILL_COND), or the pass limit's pass (ITERS_MAX) applied",
+            "step refused (ILL_COND), the pass limit's pass applied, or the rank proof's test pass proved rank deficiency (SINGULAR)",
         ),
         arc(
             8,
             4,
-            "step applied, next pass (its residual already started)",
+            "step applied, next pass (its residual already started); the rank proof's test pass, or UNCERT and pass 0",
         ),
         arc(9, 0, "x converted: done pulse"),
     ],

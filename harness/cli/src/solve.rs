@@ -87,6 +87,8 @@ pub fn command(opts: &SolveOptions) -> ExitCode {
             Ok(e) => {
                 let status = if e.warnings.contains(&Warning::IllConditioned) {
                     "ill_conditioned"
+                } else if e.warnings.contains(&Warning::Uncertified) {
+                    "uncertified"
                 } else if e
                     .warnings
                     .iter()

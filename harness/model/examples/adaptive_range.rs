@@ -27,6 +27,8 @@ struct Decade {
     ill: u32,
     singular: u32,
     overflow: u32,
+    uncert: u32,
+    worst_uncert: f64,
     max_passes: usize,
     sum_passes: usize,
     max_cycles: u64,
@@ -102,6 +104,15 @@ fn main() {
                 e.ill += 1;
                 continue;
             }
+            if f.uncertified {
+                // the core's best estimate, held to no bound: how far it is
+                e.uncert += 1;
+                let x = out.x.map(|b| f64::from(f32::from_bits(b)));
+                if let Ok(rq) = reference::solve(&qp) {
+                    e.worst_uncert = e.worst_uncert.max(normwise(&x, &rq.x));
+                }
+                continue;
+            }
             e.solved += 1;
             e.max_passes = e.max_passes.max(out.passes);
             e.sum_passes += out.passes;
@@ -119,13 +130,13 @@ fn main() {
                 e.worst_own = e.worst_own.max(normwise(&x, &xs));
             }
         }
-        println!("{fam}: kappa  cases  solved  ill_cond  singular  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)");
+        println!("{fam}: kappa  cases  solved  ill_cond  singular  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;
             }
             println!(
-                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e}",
+                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e}",
                 e.cases,
                 e.solved,
                 e.ill,
@@ -135,7 +146,9 @@ fn main() {
                 e.sum_passes as f64 / f64::from(e.solved.max(1)),
                 e.max_cycles,
                 e.worst_image,
-                e.worst_own
+                e.worst_own,
+                e.uncert,
+                e.worst_uncert
             );
         }
         println!("  A shift s = 0..{}: {shifts:?}", core_model::A_SHIFT_MAX);

@@ -124,13 +124,13 @@ fn main() {
             let out = core_model::run(&p, &s.input);
             if out.flags.singular {
                 e.singular += 1;
-            } else if out.flags.ill_conditioned || out.flags.overflow {
+            } else if out.flags.ill_conditioned || out.flags.overflow || out.flags.uncertified {
                 e.ill += 1;
             } else {
                 e.solved += 1;
             }
             e.cert += u32::from(out.flags.cert);
-            if out.flags.cert && !out.flags.singular {
+            if out.flags.cert && !out.flags.singular && !out.flags.uncertified {
                 e.certified += 1;
                 if let Some(sv) = s_of(&p, &s.input) {
                     min_s = min_s.min(sv);
@@ -173,6 +173,8 @@ fn main() {
     };
     let (mut total, mut cert, mut passed, mut passed_deficient, mut unflagged) =
         (0u64, 0u64, 0u64, 0u64, 0u64);
+    // failed certificates: proved rank deficient (SINGULAR), or UNCERT
+    let (mut proved, mut uncert) = (0u64, 0u64);
     for k in 0..rankdef {
         let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, 8);
         let pp = if g.problem.h.nrows() > 6 { p8 } else { p };
@@ -183,7 +185,11 @@ fn main() {
         let out = core_model::run(&pp, &s.input);
         if out.flags.cert {
             cert += 1;
-            if !out.flags.singular {
+            if out.flags.singular {
+                proved += 1;
+            } else if out.flags.uncertified {
+                uncert += 1;
+            } else {
                 passed += 1;
                 let c = reference::condition(&cases::quantized_problem(&s.input))
                     .map_or(f64::INFINITY, |c| c.raw);
@@ -194,6 +200,6 @@ fn main() {
         }
     }
     println!(
-        "rank_deficient: {total} images, CERT on {cert}, passed {passed} (of them rank deficient in float64: {passed_deficient}), no flag without CERT: {unflagged}"
+        "rank_deficient: {total} images, CERT on {cert}, passed {passed} (of them rank deficient in float64: {passed_deficient}), failed and proved rank deficient (SINGULAR) {proved}, failed and UNCERT {uncert}, no flag without CERT: {unflagged}"
     );
 }

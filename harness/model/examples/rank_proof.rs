@@ -1,7 +1,10 @@
-//! A sound in-core proof of numerical rank deficiency, studied on the
-//! bit-true model before it is built (issue 18, item 1; docs/design-log.md,
-//! "A rank proof from P's column"). Not yet in the RTL: today a failed
-//! certificate is SINGULAR.
+//! A sound in-core proof of numerical rank deficiency, as studied on the
+//! bit-true model before it was built (issue 18, item 1; docs/design-log.md,
+//! "A rank proof from P's column"). The core's proof
+//! (`core_model::rank_deficient`, docs/numerics.md, "The rank proof") is
+//! this one at T = 33 with A's diagonal word c in place of max|A|; this
+//! example keeps the study's form, at four tolerances, and the boosted
+//! pivots that are not built.
 //!
 //! The proof. Take the seed z = column c of P_fx (c: the row of the first
 //! entry, in P's row-major upper-triangle order, whose biased exponent is

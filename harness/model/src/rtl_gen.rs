@@ -13,7 +13,8 @@
 //! - `rtl/core/core_states.vh`: the datapath sequencer's state codes
 //!   ([`crate::core_model::SEQUENCER_STATES`]), included by `ivisnav_core.v`;
 //! - `rtl/core/core_cert.vh`: the certificate's granularity and range
-//!   ([`crate::core_model::CERT_LSB`], [`crate::core_model::CERT_S_MAX`]),
+//!   ([`crate::core_model::CERT_LSB`], [`crate::core_model::CERT_S_MAX`])
+//!   and the rank proof's tolerance ([`crate::core_model::RANK_T`]),
 //!   included by `ivisnav_core.v`;
 //! - `rtl/core/ivisnav_regmap.vh`: the register map ([`crate::regs`]),
 //!   included by `ivisnav_regs.v`;
@@ -257,6 +258,13 @@ pub fn core_cert() -> String {
         &crate::core_model::CERT_S_MAX.to_string(),
         "the largest S = 8 q_P + A_FRAC + s certified",
     );
+    param(
+        &mut out,
+        "integer",
+        "RANK_T",
+        &crate::core_model::RANK_T.to_string(),
+        "the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc",
+    );
     vh(header, out)
 }
 
@@ -361,6 +369,11 @@ pub fn regmap() -> String {
             "STATUS_CERT_BIT",
             status::CERT_BIT,
             "run information: the certificate step ran",
+        ),
+        (
+            "STATUS_UNCERT_BIT",
+            status::UNCERT_BIT,
+            "run flag: UNCERT (certificate failed, no rank proof)",
         ),
         (
             "STATUS_ERR_WRITE_BUSY_BIT",

@@ -679,7 +679,7 @@ fn documentation_lists_every_register() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     // the two-bit state field and the flag order of the STATUS word
     assert_eq!(status::STATE_MASK, 0x3);
-    assert_eq!(status::FLAGS_MASK, 0xF0);
+    assert_eq!(status::FLAGS_MASK, 0xF8);
     // the documentation lists every register at its address
     let doc = std::fs::read_to_string(root.join("docs/registers.md")).expect("read docs");
     for (name, addr) in [

@@ -5,14 +5,19 @@
 //! and held to what it claims:
 //! - near rank deficiency at binary32's resolution (ill-conditioned,
 //!   paper-like and spread-weight problems from cond_eq 1e6 to 1e9): the
-//!   certificate passes (CERT, then refinement as any run) or fails
-//!   (CERT and SINGULAR); a passed one's answer is checked by
-//!   `cases::check` (within `cases::error_bound` where it applies);
+//!   certificate passes (CERT, then refinement as any run) or fails, and
+//!   then the rank proof decides (docs/numerics.md, "The rank proof"):
+//!   proved (CERT and SINGULAR) or not (CERT and UNCERT, then refinement
+//!   as any run); a passed one's answer is checked by `cases::check`
+//!   (within `cases::error_bound` where it applies);
 //! - rank-deficient geometries: the certificate never passes on an image
 //!   that float64 finds rank deficient (cond of the register image at or
 //!   above `reference::MAX_COND`), whatever the run's later flags;
-//! - both outcomes, and CERT on the rank-deficient family, occur on both
-//!   builds (the test fails if a generator change stops exercising them).
+//! - a proof of rank deficiency holds: float64's cond_2 of the register
+//!   image is at least 2^RANK_T (less 1 %, for float64's own error);
+//! - every outcome (passed, proved, UNCERT), and proofs on the
+//!   rank-deficient family, occur on both builds (the test fails if a
+//!   generator change stops exercising them).
 //!
 //! `IVISNAV_CERT_CASES` sets the count per family and build (default 600).
 
@@ -35,8 +40,10 @@ fn count() -> u64 {
 struct Tally {
     runs: u32,
     passed: u32,
-    failed: u32,
-    rank_deficient_failed: u32,
+    proved: u32,
+    uncert: u32,
+    rank_deficient_proved: u32,
+    rank_deficient_uncert: u32,
     max_cycles: u64,
 }
 
@@ -87,18 +94,32 @@ fn certificate_outcomes_match_the_model_and_its_claims() {
                 .unwrap_or_else(|e| panic!("{what}: {e}"));
             t.runs += 1;
             t.max_cycles = t.max_cycles.max(cycles);
+            let cond = || {
+                reference::condition(&cases::quantized_problem(&s.input))
+                    .map_or(f64::INFINITY, |c| c.raw)
+            };
             if got.flags.singular {
-                t.failed += 1;
+                t.proved += 1;
                 if family == CaseFamily::RankDeficient {
-                    t.rank_deficient_failed += 1;
+                    t.rank_deficient_proved += 1;
+                }
+                // the proof: lambda_min <= 2^-RANK_T A_cc <= 2^-RANK_T lambda_max
+                let c = cond();
+                assert!(
+                    c.is_nan() || c >= 0.99 * (2f64).powi(core_model::RANK_T),
+                    "{what}: proved rank deficient at cond {c:.3e}"
+                );
+            } else if got.flags.uncertified {
+                t.uncert += 1;
+                if family == CaseFamily::RankDeficient {
+                    t.rank_deficient_uncert += 1;
                 }
             } else {
                 t.passed += 1;
                 if family == CaseFamily::RankDeficient {
                     // a pass proves the image's normal matrix nonsingular:
                     // float64 must find the image of full rank
-                    let cond = reference::condition(&cases::quantized_problem(&s.input))
-                        .map_or(f64::INFINITY, |c| c.raw);
+                    let cond = cond();
                     assert!(
                         cond < reference::MAX_COND,
                         "{what}: a rank-deficient image certified (cond {cond:.3e}, {outcome:?})"
@@ -108,7 +129,7 @@ fn certificate_outcomes_match_the_model_and_its_claims() {
         }
         eprintln!("core_cert: {top}: {t:?}");
         assert!(
-            t.passed >= 10 && t.failed >= 10 && t.rank_deficient_failed >= 5,
+            t.passed >= 10 && t.proved >= 10 && t.uncert >= 5 && t.rank_deficient_proved >= 5,
             "{top}: the certificate's outcomes are not all exercised: {t:?}"
         );
         // the longest run at N = 6 (docs/registers.md, "CYCLES and PASSES

@@ -181,6 +181,7 @@ fn rank_deficient_detection() {
         "singular",
         "overflow",
         "ill_conditioned",
+        "uncertified",
         "quantized_full_rank",
     ]
     .iter()

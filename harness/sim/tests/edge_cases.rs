@@ -31,7 +31,7 @@
 //! run.
 
 use ivisnav_model::core_model::{self, CoreFlags, CoreInput, CoreOutput, CoreParams};
-use ivisnav_model::driver::{DriverError, Estimate, Estimator, Solver};
+use ivisnav_model::driver::{DriverError, Estimate, Estimator, Solver, Warning};
 use ivisnav_model::fp32::is_nan;
 use ivisnav_model::funcov::groups::{self, ProblemSample, PROBLEM};
 use ivisnav_model::funcov::Coverage;
@@ -61,6 +61,7 @@ fn record(inp: &CoreInput, out: &CoreOutput) -> u64 {
     let name = match outcome(&out.flags) {
         Outcome::Solved => "solved",
         Outcome::IllConditioned => "ill_conditioned",
+        Outcome::Uncertified => "uncertified",
         Outcome::Overflow => "overflow",
         Outcome::Singular => "singular",
     };
@@ -119,6 +120,7 @@ fn error_bound(kappa: f64, iters: usize) -> Option<f64> {
 enum Outcome {
     Solved,
     IllConditioned,
+    Uncertified,
     Overflow,
     Singular,
 }
@@ -130,6 +132,8 @@ fn outcome(f: &CoreFlags) -> Outcome {
         Outcome::Overflow
     } else if f.ill_conditioned {
         Outcome::IllConditioned
+    } else if f.uncertified {
+        Outcome::Uncertified
     } else {
         Outcome::Solved
     }
@@ -342,7 +346,7 @@ fn near_singular_sweep_around_the_threshold() {
     let mut r = rng(603);
     // target raw conditions from 1e3 to 1e10 in half decades; kappa is
     // measured on the register image, which the driver has equilibrated
-    let mut bins: std::collections::BTreeMap<i32, [u32; 5]> = Default::default();
+    let mut bins: std::collections::BTreeMap<i32, [u32; 6]> = Default::default();
     for step in 6..=20 {
         let target = 10f64.powf(0.5 * step as f64);
         let mut done = 0;
@@ -364,6 +368,9 @@ fn near_singular_sweep_around_the_threshold() {
                 (Outcome::Singular, Err(DriverError::Singular { .. })) => {}
                 (Outcome::Overflow, Err(DriverError::Overflow { .. })) => {}
                 (Outcome::IllConditioned, Ok(e)) => assert!(!e.warnings.is_empty()),
+                (Outcome::Uncertified, Ok(e)) => {
+                    assert!(e.warnings.contains(&Warning::Uncertified))
+                }
                 (Outcome::Solved, Ok(e)) => assert!(e.warnings.is_empty()),
                 (o, e) => panic!("outcome {o:?} but the driver returned {e:?}"),
             }
@@ -381,7 +388,7 @@ fn near_singular_sweep_around_the_threshold() {
                     assert_eq!(e.solver, Solver::Ps);
                     assert_eq!((e.x, e.p), (r.x, r.p));
                     assert!(e.warnings.is_empty());
-                    bins.entry(decade).or_default()[4] += 1;
+                    bins.entry(decade).or_default()[5] += 1;
                 }
                 (true, Err(_), Err(DriverError::Singular { .. })) => {}
                 (_, r, e) => panic!("outcome {o:?}, reference {r:?}, driver {e:?}"),
@@ -389,7 +396,9 @@ fn near_singular_sweep_around_the_threshold() {
             done += 1;
         }
     }
-    println!("kappa decade: solved / ill-conditioned / overflow / singular / solved on the PS");
+    println!(
+        "kappa decade: solved / ill-conditioned / uncertified / overflow / singular / solved on the PS"
+    );
     for (d, c) in &bins {
         println!("1e{d}: {c:?}");
     }
@@ -474,7 +483,7 @@ fn full_scale_register_images() {
         1 => i32::MAX,
         _ => r.gen(),
     };
-    let mut outcomes = [0u32; 4];
+    let mut outcomes = [0u32; 5];
     for t in 0..60 {
         let inp = CoreInput {
             h: (0..6)
@@ -498,7 +507,7 @@ fn full_scale_register_images() {
         let (o, _) = check_by_kappa(&mut est, &inp, &format!("random full scale #{t}"));
         outcomes[o as usize] += 1;
     }
-    println!("random full-scale images: solved/ill/overflow/singular {outcomes:?}");
+    println!("random full-scale images: solved/ill/uncert/overflow/singular {outcomes:?}");
 }
 
 /// Every A shift s (docs/numerics.md, "Operation order", step 2: the

@@ -14,6 +14,8 @@ pub(super) fn solve_view(s: &Scaled, out: &CoreOutput) -> (String, [String; 6]) 
         "overflow"
     } else if out.flags.ill_conditioned {
         "ill_conditioned"
+    } else if out.flags.uncertified {
+        "uncertified"
     } else {
         "ok"
     };

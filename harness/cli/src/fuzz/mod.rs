@@ -609,6 +609,7 @@ fn checkpoint(
 fn short(outcome: &str) -> &str {
     match outcome {
         "ill_conditioned" => "ill_cond",
+        "uncertified" => "uncert",
         "quantized_full_rank" => "full_rank",
         o => o,
     }

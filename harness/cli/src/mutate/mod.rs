@@ -72,6 +72,7 @@ pub const DEFAULT_FILES: &[&str] = &[
     "rtl/core/core_mv_stage.v",
     "rtl/core/core_p1p2_terms.v",
     "rtl/core/core_p_collect.v",
+    "rtl/core/core_rank_seed.v",
     "rtl/core/core_row_store.v",
     "rtl/core/core_sequencer.v",
     "rtl/core/core_x_out.v",
@@ -222,6 +223,7 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_x_update", "module_benches", "core_x_update"),
     ("core_cert_check", "module_benches", "core_cert_check"),
     ("core_row_store", "module_benches", "core_row_store"),
+    ("core_rank_seed", "module_benches", "core_rank_seed"),
     ("lzc", "module_benches", "lzc"),
     ("mac_pe", "module_benches", "mac_pe"),
     ("matvec_mac", "module_benches", "matvec_mac"),
@@ -256,6 +258,11 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("fpe", "core_cert", ""),
     ("core_p_collect", "core_cert", ""),
     ("ivisnav_core", "core_cert", ""),
+    // (the rank proof after a failed certificate: its outcomes through
+    // both builds)
+    ("core_rank_seed", "core_cert", ""),
+    ("core_x_update", "core_cert", ""),
+    ("core_dx_scale", "core_cert", ""),
     // (the A shift: every value of s through both tops)
     ("core_row_store", "edge_cases", "every_a_shift"),
     ("core_a_loader", "edge_cases", "every_a_shift"),

@@ -227,6 +227,8 @@ pub enum Outcome {
     Overflow,
     /// ILL_CONDITIONED raised (a refinement step refused).
     IllConditioned,
+    /// UNCERT raised (the certificate failed, rank deficiency not proved).
+    Uncertified,
     /// A rank-deficient case whose quantized image is numerically full rank
     /// in f64 (cond < 1e14), solved without a flag.
     QuantizedFullRank,
@@ -242,6 +244,7 @@ impl Outcome {
             Outcome::Singular => "singular",
             Outcome::Overflow => "overflow",
             Outcome::IllConditioned => "ill_conditioned",
+            Outcome::Uncertified => "uncertified",
             Outcome::QuantizedFullRank => "quantized_full_rank",
         }
     }
@@ -406,6 +409,9 @@ pub fn check(
         if got.flags.ill_conditioned {
             return Ok(Outcome::IllConditioned);
         }
+        if got.flags.uncertified {
+            return Ok(Outcome::Uncertified);
+        }
         if cond < reference::MAX_COND {
             return Ok(Outcome::QuantizedFullRank);
         }
@@ -416,6 +422,9 @@ pub fn check(
     }
     if got.flags.ill_conditioned {
         return Ok(Outcome::IllConditioned);
+    }
+    if got.flags.uncertified {
+        return Ok(Outcome::Uncertified);
     }
     let Ok(rq) = reference::solve(&quantized_problem(input)) else {
         return Ok(Outcome::Unbounded);

@@ -95,6 +95,11 @@ pub enum Warning {
     /// A refinement step failed to contract and was not applied: the
     /// estimate is the last accepted one, with roughly cond * 2^-24 accuracy.
     IllConditioned,
+    /// UNCERT: the certificate failed and the rank proof did not show rank
+    /// deficiency; the estimate is the core's best, held to no bound
+    /// (only with the fallback off; with it on, such a problem is solved
+    /// on the processor side).
+    Uncertified,
     /// x may be more than [`INPUT_SIGMA_TOL`] standard deviations from the
     /// least-squares solution ([`error_in_sigmas`]) after
     /// [`MAX_CORE_RUNS`] core runs (only with the fallback off; with it on,
@@ -476,7 +481,7 @@ impl<B: RegisterBus> Estimator<B> {
     /// while [`error_in_sigmas`] (in register coordinates) is above it, the
     /// residual is solved on the core and added, in at most
     /// [`MAX_CORE_RUNS`] runs. When the core raises a run flag (SINGULAR,
-    /// ILL_COND, OVERFLOW), or the runs fall short, and
+    /// ILL_COND, OVERFLOW, UNCERT), or the runs fall short, and
     /// [`Self::ps_fallback`] is on, the problem is solved in float64 on the
     /// processor side ([`Solver::Ps`]). Fails with
     /// [`DriverError::Singular`] only when float64 finds the problem rank
@@ -660,6 +665,9 @@ impl<B: RegisterBus> Estimator<B> {
         let mut warnings = Vec::new();
         if raw.out.flags.ill_conditioned {
             warnings.push(Warning::IllConditioned);
+        }
+        if raw.out.flags.uncertified {
+            warnings.push(Warning::Uncertified);
         }
         Ok(Estimate {
             x,

@@ -87,6 +87,10 @@ pub mod status {
     /// P2), so input writes are accepted for the next run (0 in every
     /// other state, where they are accepted anyway).
     pub const INPUTS_FREE_BIT: u32 = 2;
+    /// Run flag: UNCERT (of the last run; cleared at START): the
+    /// certificate failed and the rank proof did not show rank deficiency;
+    /// x and P are the core's best, held to no bound.
+    pub const UNCERT_BIT: u32 = 3;
     /// Run flag: SINGULAR (of the last run; cleared at START).
     pub const SINGULAR_BIT: u32 = 4;
     /// Run flag: OVERFLOW (of the last run; cleared at START).
@@ -103,6 +107,8 @@ pub mod status {
     pub const ERR_START_BUSY_BIT: u32 = 9;
     /// Mask of INPUTS_FREE.
     pub const INPUTS_FREE: u32 = 1 << INPUTS_FREE_BIT;
+    /// Mask of UNCERT.
+    pub const UNCERT: u32 = 1 << UNCERT_BIT;
     /// Mask of SINGULAR.
     pub const SINGULAR: u32 = 1 << SINGULAR_BIT;
     /// Mask of OVERFLOW.
@@ -115,21 +121,22 @@ pub mod status {
     pub const ERR_WRITE_BUSY: u32 = 1 << ERR_WRITE_BUSY_BIT;
     /// Mask of ERR_START_BUSY.
     pub const ERR_START_BUSY: u32 = 1 << ERR_START_BUSY_BIT;
-    /// The datapath's 4-bit flag word `{CERT, ILL_COND, OVERFLOW,
-    /// SINGULAR}` sits at this shift.
-    pub const FLAGS_SHIFT: u32 = SINGULAR_BIT;
-    /// Mask of the four run bits: the three run flags and CERT (run
+    /// The datapath's 5-bit flag word `{CERT, ILL_COND, OVERFLOW,
+    /// SINGULAR, UNCERT}` sits at this shift.
+    pub const FLAGS_SHIFT: u32 = UNCERT_BIT;
+    /// Mask of the five run bits: the four run flags and CERT (run
     /// information, not a flag: a certified clean run has it set).
-    pub const FLAGS_MASK: u32 = 0xF << FLAGS_SHIFT;
+    pub const FLAGS_MASK: u32 = 0x1F << FLAGS_SHIFT;
 
     /// A run's flags from a STATUS word (its run bits; the others ignored).
-    /// The datapath's 4-bit word `f` reads as `flags(f << FLAGS_SHIFT)`.
+    /// The datapath's 5-bit word `f` reads as `flags(f << FLAGS_SHIFT)`.
     pub fn flags(st: u32) -> crate::core_model::CoreFlags {
         crate::core_model::CoreFlags {
             singular: st & SINGULAR != 0,
             overflow: st & OVERFLOW != 0,
             ill_conditioned: st & ILL_COND != 0,
             cert: st & CERT != 0,
+            uncertified: st & UNCERT != 0,
         }
     }
 
@@ -140,6 +147,7 @@ pub mod status {
             | bit(f.overflow, OVERFLOW)
             | bit(f.ill_conditioned, ILL_COND)
             | bit(f.cert, CERT)
+            | bit(f.uncertified, UNCERT)
     }
 }
 
@@ -432,7 +440,7 @@ mod tests {
 
     #[test]
     fn run_bits_and_flags_round_trip() {
-        for v in 0u32..16 {
+        for v in 0u32..32 {
             let f = status::flags(v << status::FLAGS_SHIFT);
             assert_eq!(status::run_bits(&f), v << status::FLAGS_SHIFT);
             assert_eq!(status::flags(status::run_bits(&f) | !status::FLAGS_MASK), f);

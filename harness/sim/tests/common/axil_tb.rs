@@ -356,7 +356,7 @@ impl Shadow {
         for k in 0..regs::NP {
             self.p[k] = w0[k % self.n].wrapping_add(k as u32);
         }
-        self.flags = y6[0] & 0xF;
+        self.flags = y6[0] & 0x1F;
         self.passes = (y6[1] & 0xFF) ^ 3;
         self.cycles = cycles;
         self.state = State::Done;

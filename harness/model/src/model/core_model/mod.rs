@@ -43,12 +43,16 @@ use crate::fixed::{self, FixFormat};
 
 mod cert;
 mod ldl;
+mod rank;
 mod timing;
 
 pub use crate::fpe::Verdict;
 pub use cert::{cert_k, certified, CERT_LSB, CERT_S_MAX};
 pub use ldl::{inverse_from_factors, ldl_factors, ldl_inverse, ldl_inverse_with, LdlFactors};
-pub use timing::{latency, nominal_latency, w_is_diagonal, CERT_CYCLES, START_TO_PULSE};
+pub use rank::{diag_len, rank_deficient, rank_e_min, seed_row, RANK_T};
+pub use timing::{
+    latency, nominal_latency, w_is_diagonal, CERT_CYCLES, RANK_CYCLES, START_TO_PULSE,
+};
 
 /// Width of the input registers (H, W, y): Q1.31.
 pub const IN_FRAC: i32 = 31;
@@ -144,9 +148,11 @@ impl CoreParams {
 /// flags and CERT, which is information).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
-    /// The register image's normal matrix is not shown to be of full
-    /// rank: a pivot or `q_j` that is not positive, a non-finite P entry,
-    /// or a failed certificate (with [`CoreFlags::cert`]); x and P are zero.
+    /// The register image's normal matrix is numerically rank deficient,
+    /// proved after a failed certificate (with [`CoreFlags::cert`]:
+    /// `lambda_min(A_img) <= 2^-RANK_T A_img,cc`, [`rank_deficient`]), or
+    /// binary32's factorization broke down (without CERT: a pivot or `q_j`
+    /// that is not positive, or a non-finite P entry); x and P are zero.
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
@@ -157,20 +163,25 @@ pub struct CoreFlags {
     pub ill_conditioned: bool,
     /// The certificate step ran: a pivot failed `d_k > 2^-21 a_kk` or a
     /// variance test `P_jj a_jj < 2^21` (A is near rank deficiency at
-    /// binary32's resolution). With SINGULAR the certificate failed;
-    /// without, it proved the image's normal matrix nonsingular and the
-    /// run refined as any other ([`certified`]). Not an error flag.
+    /// binary32's resolution). Without SINGULAR or UNCERT, it proved the
+    /// image's normal matrix nonsingular and the run refined as any other
+    /// ([`certified`]). Not an error flag.
     pub cert: bool,
+    /// UNCERT, beyond the core's precision: the certificate failed and the
+    /// rank proof did not show rank deficiency. The run refined as any
+    /// other, from P; x and P are the core's best answer, held to no bound.
+    pub uncertified: bool,
 }
 
 impl CoreFlags {
     /// Any run flag raised.
     pub fn any(&self) -> bool {
-        self.singular || self.overflow || self.ill_conditioned
+        self.singular || self.overflow || self.ill_conditioned || self.uncertified
     }
 
     /// The run's outcome as the lower-case status name of `ivisnav solve`
-    /// (`ok`, `ill_conditioned`, `overflow`, `singular`; SINGULAR first).
+    /// (`ok`, `uncertified`, `ill_conditioned`, `overflow`, `singular`;
+    /// SINGULAR first, UNCERT after ILL_COND).
     pub fn status(&self) -> &'static str {
         if self.singular {
             "singular"
@@ -178,6 +189,8 @@ impl CoreFlags {
             "overflow"
         } else if self.ill_conditioned {
             "ill_conditioned"
+        } else if self.uncertified {
+            "uncertified"
         } else {
             "ok"
         }
@@ -395,39 +408,45 @@ pub fn correction(
         let acc: i128 = (0..6)
             .map(|l| pfx[tri_index(j.min(l), j.max(l))] * rblk[l])
             .sum();
-        // |acc| < 2^95: a right shift of 97 or more rounds to 0
-        let v = if sh >= 1 {
-            if sh >= 100 {
-                0
-            } else {
-                round_half_up(acc, sh as u32)
-            }
-        } else if acc == 0 {
-            0
-        } else {
-            let bits = 128 - acc.unsigned_abs().leading_zeros() as i32;
-            if bits - sh > 100 {
-                // far beyond the 48-bit x format
-                if acc > 0 {
-                    i128::MAX
-                } else {
-                    i128::MIN
-                }
-            } else {
-                acc << (-sh)
-            }
-        };
-        *d = if v > xfmt.max_raw() {
-            ovf = true;
-            xfmt.max_raw()
-        } else if v < xfmt.min_raw() {
-            ovf = true;
-            xfmt.min_raw()
-        } else {
-            v
-        };
+        let (v, sat) = scale_dx(acc, sh, xfmt);
+        ovf |= sat;
+        *d = v;
     }
     (dx, ovf)
+}
+
+/// DXS's scaling of one sum: `sat(round_half_up(acc 2^-sh))` in the x
+/// format (an exact left shift when `sh <= 0`), and whether it saturated.
+pub fn scale_dx(acc: i128, sh: i32, xfmt: FixFormat) -> (i128, bool) {
+    // |acc| < 2^95: a right shift of 97 or more rounds to 0
+    let v = if sh >= 1 {
+        if sh >= 100 {
+            0
+        } else {
+            round_half_up(acc, sh as u32)
+        }
+    } else if acc == 0 {
+        0
+    } else {
+        let bits = 128 - acc.unsigned_abs().leading_zeros() as i32;
+        if bits - sh > 100 {
+            // far beyond the 48-bit x format
+            if acc > 0 {
+                i128::MAX
+            } else {
+                i128::MIN
+            }
+        } else {
+            acc << (-sh)
+        }
+    };
+    if v > xfmt.max_raw() {
+        (xfmt.max_raw(), true)
+    } else if v < xfmt.min_raw() {
+        (xfmt.min_raw(), true)
+    } else {
+        (v, false)
+    }
 }
 
 /// The refinement guard: a step is refused when it did not halve the
@@ -485,15 +504,24 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     let Some((q_p, pfx)) = p_fixed(&pm, xfmt) else {
         return singular(flags);
     };
-    // a failed pivot or variance test: the certificate decides
+    // a failed pivot or variance test: the certificate decides; if it
+    // fails, the rank proof: SINGULAR, or UNCERT and the passes as any run
     if verdict.singular {
         flags.cert = true;
         if !certified(p, &ne, q_p, &pfx, p_e_max(&pm)) {
-            return singular(flags);
+            if rank_deficient(p, &ne, &pm, (q_p, &pfx)) {
+                return singular(flags);
+            }
+            flags.uncertified = true;
         }
     }
     let mut x = [0i128; 6];
-    let passes = refine(p, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    // after UNCERT the rank proof's two passes count against the limit
+    let limits = CoreParams {
+        max_iters: pass_limit(p, &flags),
+        ..*p
+    };
+    let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {
         xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
@@ -503,6 +531,18 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
         p: pm,
         flags,
         passes,
+    }
+}
+
+/// The pass limit of a run with these flags: `max(ITERS, ITERS_MAX)`, or
+/// after UNCERT `max(ITERS, ITERS_MAX - 2)` (the rank proof's two passes
+/// count against it, so that no run is longer than a certified one at the
+/// pass limit).
+pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
+    if flags.uncertified {
+        p.max_iters.saturating_sub(2).max(p.iters)
+    } else {
+        p.max_iters.max(p.iters)
     }
 }
 

@@ -49,8 +49,10 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// engine program length of [`crate::fpe::programs`].
 ///
 /// A run with CERT ([`CoreFlags::cert`]) takes [`CERT_CYCLES`] from INV's
-/// end to the certificate's verdict; then SINGULAR's output stage, or
-/// pass 0 with `2 + 10 + 8 + 1` (RES, BLK, then MV at once: PC is done).
+/// end to the certificate's verdict; a failed one (SINGULAR or UNCERT with
+/// CERT) then the rank proof's two passes ([`RANK_CYCLES`]); then
+/// SINGULAR's output stage, or pass 0 with `2 + 10 + 8 + 1` (RES, BLK,
+/// then MV at once: PC is done).
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
     let inv = inv_len as u64;
@@ -59,6 +61,9 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let mut c = 1 + p1 + (6 * n + 4) + 10 + (inv + 3) - last_load;
     if out.flags.cert {
         c += CERT_CYCLES;
+        if out.flags.singular || out.flags.uncertified {
+            c += RANK_CYCLES;
+        }
     }
     if !out.flags.singular {
         let passes = out.passes as u64;
@@ -81,11 +86,17 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
 /// (`core_cert_check`: 6 lanes, the sum, the compare, the pulse).
 pub const CERT_CYCLES: u64 = 7 + 5 * 10 + 9 + 9;
 
+/// Cycles of the rank proof after a failed certificate (its verdict to the
+/// proof's): the seed pass `2 + 10 + 8 + 1` (RES loads r = e_c, BLK, MV at
+/// once, DXS, UPD) and the test pass `3 + 1 + 10 + 8 + 1` (its residual
+/// started in the seed's DXS, as any later pass's).
+pub const RANK_CYCLES: u64 = (2 + 10 + 8 + 1) + (3 + 1 + 10 + 8 + 1);
+
 /// The run ended on a refused step: ILL_CONDITIONED with fewer than
 /// `max_iters` passes applied (a run that reached the pass limit without
 /// converging applied its last pass, and raises the same flag).
 fn refused(p: &CoreParams, out: &CoreOutput) -> bool {
-    out.flags.ill_conditioned && out.passes < p.max_iters.max(p.iters)
+    out.flags.ill_conditioned && out.passes < super::pass_limit(p, &out.flags)
 }
 
 /// The latency of a clean run (no flag) with a full (non-diagonal) W: the

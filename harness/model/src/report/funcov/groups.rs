@@ -51,12 +51,13 @@ pub const EDGE_FAMILY: &str = "edge_case";
 
 /// Outcomes, as `cases::Outcome::name` spells them, and `failed` for a case
 /// that failed a check (informational: a campaign does not aim at it).
-pub const OUTCOMES: [&str; 8] = [
+pub const OUTCOMES: [&str; 9] = [
     "solved",
     "unbounded",
     "singular",
     "overflow",
     "ill_conditioned",
+    "uncertified",
     "quantized_full_rank",
     "not_run",
     "failed",
