@@ -126,14 +126,15 @@ module core_sequencer #(
     assign o_g_we      = g_phase && i_arr_valid;
     assign o_ab_we     = (state == S_P2) && i_arr_valid && !g_phase;
     // from pass ITERS - 1 on a pass may end the run (its x + dx is
-    // converted speculatively in DXS); pass ITERS_MAX - 1 ends it
+    // converted speculatively in DXS); pass ITERS_MAX - 1 ends it (UMAX -
+    // 1 after UNCERT: final_pass)
     assign o_spec_out = !null_q && (pass + 8'd1 >= ITERS[7:0]);
     wire g_we       = o_g_we;
     wire ab_we      = o_ab_we;
     wire may_stop   = o_spec_out;
     // (after UNCERT the rank proof's two passes count against the limit:
-    // max(ITERS, ITERS_MAX - 2) passes, so no run is longer than a
-    // certified one at the pass limit)
+    // max(ITERS, ITERS_MAX - 2) passes, so that with ITERS <= ITERS_MAX -
+    // 2 no run is longer than a certified one at the pass limit)
     localparam integer UMAX_I = (ITERS_MAX - 2 > ITERS) ? ITERS_MAX - 2 : ITERS;
     localparam [7:0]   UMAX   = UMAX_I[7:0];
     wire final_pass = flag_uncert ? (pass + 8'd1 == UMAX) : (pass + 8'd1 == ITERS_MAX[7:0]);
@@ -308,7 +309,8 @@ module core_sequencer #(
             // 0 once PC has written the columns of P_fx it reads first, as
             // MV), each started in the cycle after the last one's sums
             // came; u_cert reads each column's sums in the next 6 cycles
-            // and gives its verdict after the sixth: SINGULAR, or pass 0
+            // and gives its verdict after the sixth: pass 0, or (failed)
+            // the rank proof's seed pass
             S_CERT: begin
                 if (running && (ci != 0 || i_pc_ready)) running <= 1'b0;
                 if (i_mv_done && ci != C5) begin

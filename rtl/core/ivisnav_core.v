@@ -20,7 +20,13 @@
 //                                   failed: P_fx A - 2^S I column by column
 //                                   (matvec_mac on mac_array, exact), each
 //                                   column's bounded sum (core_cert_check);
-//                                   not certified -> SINGULAR
+//                                   not certified -> the rank proof:
+//                                   two passes below (a seed x = P_fx
+//                                   e_c, then r = -A x and lane c of
+//                                   P_fx r_blk: a Rayleigh quotient,
+//                                   core_rank_seed and the sequencer);
+//                                   proved -> SINGULAR, else UNCERT and
+//                                   the passes below from x = 0
 //   then passes (ITERS at least, then until one converges, ITERS_MAX at
 //   most) of
 //   RES  r = (b << XF) - A x        matvec_mac on mac_array, exact
@@ -29,6 +35,7 @@
 //                                   as MV reads it
 //   MV   acc = P r                  matvec_mac on mac_array, exact
 //   DXS  dx = acc 2^-sh             rounded half up; saturation -> OVERFLOW
+//                                   (not in the rank proof's passes)
 //   UPD  guard, x += dx             refused step -> ILL_CONDITIONED (the
 //                                   next pass's RES starts during DXS);
 //                                   from pass ITERS - 1 on, the convergence

@@ -53,7 +53,7 @@
 //! (defaults 3000 per family and 30000 rank-deficient).
 use ivisnav_model::cases::{self, CaseFamily};
 use ivisnav_model::core_model::{self, CoreInput, CoreParams};
-use ivisnav_model::{fp32, fpe, quantize, reference};
+use ivisnav_model::{quantize, reference};
 
 fn slen(v: i128) -> i32 {
     (128 - (v ^ (v >> 127)).leading_zeros()) as i32
@@ -149,72 +149,10 @@ fn seed_from(
     })
 }
 
-/// The engine's factorization (`core_model::ldl_factors`' order) with
-/// boosted pivots: a pivot that is not above +0 is replaced by its
-/// threshold `t_k = a0_kk 2^-21` before its reciprocal (None when that
-/// threshold is not above +0 either: a diagonal entry of A is zero).
-/// Runs whose pivots are all positive get today's factors bit for bit.
+/// The engine's factorization with boosted pivots
+/// (`core_model::ldl_factors_boosted`), and its inverse.
 fn boosted_inverse(af: &[[u32; 6]; 6]) -> Option<([u32; 21], bool)> {
-    let mul = |x: u32, y: u32| fp32::mul(x, y).0;
-    let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
-    let fms = |x: u32, y: u32, z: u32| fp32::fma(x ^ 0x8000_0000, y, z).0;
-    let tiny = (2f32).powi(-21).to_bits();
-    let one = 1f32.to_bits();
-    let mut a = *af;
-    let mut l = [[0u32; 6]; 6];
-    let mut inv = [0u32; 6];
-    let mut t = [0u32; 6];
-    let mut verdict = fpe::Verdict::default();
-    let mut boosted = false;
-    for k in 0..6 {
-        t[k] = mul(af[k][k], tiny);
-        verdict.compare(a[k][k], t[k]);
-        if !fp32::gt(a[k][k], 0) {
-            if !fp32::gt(t[k], 0) {
-                return None;
-            }
-            a[k][k] = t[k];
-            boosted = true;
-        }
-        inv[k] = fp32::div(one, a[k][k]).0;
-        for i in k + 1..6 {
-            l[i][k] = mul(a[i][k], inv[k]);
-        }
-        for j in k + 1..6 {
-            for i in j..6 {
-                a[i][j] = if i == k + 1 && j == k + 1 {
-                    fms(mul(a[i][k], a[i][k]), inv[k], a[i][j])
-                } else {
-                    fms(l[i][k], a[j][k], a[i][j])
-                };
-            }
-        }
-    }
-    let mut m = [[0u32; 6]; 6];
-    for j in 0..6 {
-        for i in j + 1..6 {
-            m[i][j] = if i == 5 {
-                let mut s = l[5][j] ^ 0x8000_0000;
-                for k in j + 1..5 {
-                    s = fms(l[5][k], m[k][j], s);
-                }
-                s
-            } else {
-                let mut s = l[i][j];
-                for k in j + 1..i {
-                    s = fma(l[i][k], m[k][j], s);
-                }
-                s ^ 0x8000_0000
-            };
-        }
-    }
-    let f = core_model::LdlFactors {
-        l,
-        m,
-        inv,
-        t,
-        verdict,
-    };
+    let (f, boosted) = core_model::ldl_factors_boosted(af, (2f32).powi(-21).to_bits())?;
     let (pm, _) = core_model::inverse_from_factors(&f);
     Some((pm, boosted))
 }

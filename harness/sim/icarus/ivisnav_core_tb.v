@@ -23,7 +23,7 @@ module ivisnav_core_tb;
     wire                busy, done;
     wire [6*32-1:0]     x;
     wire [21*32-1:0]    p;
-    wire [2:0]          flags;
+    wire [4:0]          flags;          // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
     wire [7:0]          passes;
     wire [3:0]          state;
     reg  [31:0]         vec [0:CASES*PER-1];
@@ -67,7 +67,7 @@ module ivisnav_core_tb;
                     $display("FAIL case %0d P[%0d] rtl %h model %h", c, k, p[k*32 +: 32], vec[base + 6 + k]);
                     errors = errors + 1;
                 end
-            if ({29'd0, flags} !== vec[base + 27] || {24'd0, passes} !== vec[base + 28]) begin
+            if ({27'd0, flags} !== vec[base + 27] || {24'd0, passes} !== vec[base + 28]) begin
                 $display("FAIL case %0d flags %h passes %0d, model %h %0d", c, flags, passes,
                          vec[base + 27], vec[base + 28]);
                 errors = errors + 1;

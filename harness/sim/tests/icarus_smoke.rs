@@ -10,8 +10,8 @@ use std::process::Command;
 
 use ivisnav_model::benchtop;
 use ivisnav_model::core_model::{self, CoreParams};
-use ivisnav_model::quantize;
 use ivisnav_model::sensor::DEFAULT_F0_HZ;
+use ivisnav_model::{quantize, regs};
 
 #[test]
 fn benchtop_samples_under_icarus() {
@@ -46,10 +46,9 @@ fn benchtop_samples_under_icarus() {
         words.extend(s.input.y.iter().map(|&v| v as u32));
         words.extend(out.x);
         words.extend(out.p);
-        let f = &out.flags;
-        words.push(
-            u32::from(f.singular) | u32::from(f.overflow) << 1 | u32::from(f.ill_conditioned) << 2,
-        );
+        // the datapath's 5-bit flag word {CERT, ILL_COND, OVERFLOW,
+        // SINGULAR, UNCERT}
+        words.push(regs::status::run_bits(&out.flags) >> regs::status::FLAGS_SHIFT);
         words.push(out.passes as u32);
         for w in words {
             let _ = writeln!(hex, "{w:08x}");

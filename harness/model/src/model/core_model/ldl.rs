@@ -65,6 +65,24 @@ pub struct LdlFactors {
 /// steps of its documented order), for callers that use the factors
 /// themselves (`examples/x0_from_engine.rs`).
 pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
+    factors(a_in, tiny, false).0
+}
+
+/// [`ldl_factors`] with boosted pivots, for study (`examples/rank_proof`;
+/// not in the RTL): a pivot that is not above +0 is replaced by its
+/// threshold `t_k` before its reciprocal, as a modified Cholesky does.
+/// Returns the factors and whether a pivot was boosted, or None when a
+/// threshold is not above +0 either (a diagonal entry of A is zero).
+/// Runs whose pivots are all positive get [`ldl_factors`]' bit for bit.
+pub fn ldl_factors_boosted(a_in: &[[u32; 6]; 6], tiny: u32) -> Option<(LdlFactors, bool)> {
+    let (f, boosted, ok) = factors(a_in, tiny, true);
+    ok.then_some((f, boosted))
+}
+
+/// The factorization of [`ldl_factors`], its pivots boosted when `boost`
+/// is set; returns the factors, whether a pivot was boosted, and false
+/// when a pivot to boost had a threshold not above +0.
+fn factors(a_in: &[[u32; 6]; 6], tiny: u32, boost: bool) -> (LdlFactors, bool, bool) {
     let mul = |x: u32, y: u32| fp32::mul(x, y).0;
     // one rounding: x * y + z, and z - x * y
     let fma = |x: u32, y: u32, z: u32| fp32::fma(x, y, z).0;
@@ -74,9 +92,15 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
     let mut inv = [0u32; 6];
     let mut t = [0u32; 6];
     let mut verdict = Verdict::default();
+    let (mut boosted, mut ok) = (false, true);
     for k in 0..6 {
         t[k] = mul(a_in[k][k], tiny);
         verdict.compare(a[k][k], t[k]);
+        if boost && !fp32::gt(a[k][k], 0) {
+            ok &= fp32::gt(t[k], 0);
+            a[k][k] = t[k];
+            boosted = true;
+        }
         inv[k] = fp32::div(ONE, a[k][k]).0;
         for i in k + 1..6 {
             l[i][k] = mul(a[i][k], inv[k]);
@@ -113,13 +137,17 @@ pub fn ldl_factors(a_in: &[[u32; 6]; 6], tiny: u32) -> LdlFactors {
             };
         }
     }
-    LdlFactors {
-        l,
-        m,
-        inv,
-        t,
-        verdict,
-    }
+    (
+        LdlFactors {
+            l,
+            m,
+            inv,
+            t,
+            verdict,
+        },
+        boosted,
+        ok,
+    )
 }
 
 /// [`ldl_inverse`] with the relative threshold `tiny` (binary32) in place of

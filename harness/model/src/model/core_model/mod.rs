@@ -18,7 +18,8 @@
 //!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
 //!    `q_j` not positive, or P not finite, is SINGULAR; a failed test
 //!    alone takes the certificate ([`certified`], `cert.rs`), which gives
-//!    SINGULAR or the passes below;
+//!    the passes below or, failed, the rank proof ([`rank_deficient`],
+//!    `rank.rs`): SINGULAR, or UNCERT and the passes below;
 //! 4. passes of `r = b - A x` (exact, wide fixed point), `r` to block fixed
 //!    point, `dx = P r` exact on the array, `dx` to the 48-bit x format, and
 //!    `x += dx` (saturating); the first pass starts from x = 0, so it is the
@@ -31,7 +32,8 @@
 //! The parts: this file (the parameters and formats, the register images,
 //! the normal equations, the fixed-point refinement and [`run`]), `ldl.rs`
 //! (the binary32 inverse: [`ldl_inverse`] and its factors), `cert.rs` (the
-//! certificate: [`certified`]), `timing.rs`
+//! certificate: [`certified`]), `rank.rs` (the rank proof after a failed
+//! certificate: [`rank_deficient`]), `timing.rs`
 //! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
 //! unit tests).
 
@@ -48,7 +50,10 @@ mod timing;
 
 pub use crate::fpe::Verdict;
 pub use cert::{cert_k, certified, CERT_LSB, CERT_S_MAX};
-pub use ldl::{inverse_from_factors, ldl_factors, ldl_inverse, ldl_inverse_with, LdlFactors};
+pub use ldl::{
+    inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
+    LdlFactors,
+};
 pub use rank::{diag_len, rank_deficient, rank_e_min, seed_row, RANK_T};
 pub use timing::{
     latency, nominal_latency, w_is_diagonal, CERT_CYCLES, RANK_CYCLES, START_TO_PULSE,
@@ -144,7 +149,7 @@ impl CoreParams {
     }
 }
 
-/// Status flags of a run (the STATUS register's run bits: three error
+/// Status flags of a run (the STATUS register's run bits: four error
 /// flags and CERT, which is information).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
@@ -536,8 +541,8 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
 
 /// The pass limit of a run with these flags: `max(ITERS, ITERS_MAX)`, or
 /// after UNCERT `max(ITERS, ITERS_MAX - 2)` (the rank proof's two passes
-/// count against it, so that no run is longer than a certified one at the
-/// pass limit).
+/// count against it, so that with ITERS <= ITERS_MAX - 2 no run is longer
+/// than a certified one at the pass limit).
 pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
     if flags.uncertified {
         p.max_iters.saturating_sub(2).max(p.iters)

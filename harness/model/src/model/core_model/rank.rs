@@ -2,10 +2,9 @@
 //! proof that the register image is numerically rank deficient
 //! ([`rank_deficient`]), which decides between SINGULAR and UNCERT.
 //!
-//! For the exact image `A_img = H^T W H` (symmetric, positive
-//! semidefinite) and any z, `lambda_min(A_img) <= z^T A_img z / z^T z`
-//! (the Rayleigh quotient), with an error quadratic in z's angle to the
-//! null vector, so binary32's inverse is a good enough source of z. What
+//! For the exact image `A_img = H^T W H` (symmetric) and any z,
+//! `lambda_min(A_img) <= z^T A_img z / z^T z` (the Rayleigh quotient),
+//! with an error quadratic in z's angle to the null vector, so binary32's inverse is a good enough source of z. What
 //! the core forms, with A and b at the run's A shift s:
 //! - the seed z = column c of P_fx ([`seed_row`]), by a pass whose
 //!   residual is e_c (the value 1 in lane c, so q_r = 0 and r_blk = e_c)
@@ -27,17 +26,20 @@
 //!      scaling of `acc_c` at `sh = K - 48` (DXS) does not saturate
 //!      negative (a result that fits means `-acc_c <= 2^(sh + 47) +
 //!      2^(sh - 1) < 2^K`),
-//!   2. `6 + 8 q_r <= E + Lz` (the rounding term is at most `2^(K - 1)`
-//!      too), and
+//!   2. `6 + 8 q_r <= E + Lz`, that is `Lz + 2 <= K`: the rounding term
+//!      `3 2^Lz` is below `2^K` too, so `Q / z^T z < 2^(K + 1 + 8 q_r) /
+//!      2^(2 Lz - 2) = 2^(E - 1)`, and
 //!   3. `E >= rank_e_min(p, s)`: `7 delta <= 2^(E - 1)`.
 //!
 //!   Then `lambda_min(A_img) <= 2^(E - 1) + 2^(E - 1) - 2^-T delta <=
-//!   2^-T (A_cc - delta) <= 2^-T A_img,cc <= 2^-T lambda_max(A_img)`, so
+//!   2^-T (A_cc - delta) <= 2^-T A_img,cc <= 2^-T lambda_max(A_img)`, so,
+//!   for a positive semidefinite W (then `A_img` is too),
 //!   `cond_2(A_img) >= 2^RANK_T`.
 //!
-//! No image with `cond_2(A_img) < 2^RANK_T` can pass, whatever binary32
-//! did. Measured (`examples/rank_proof`) on 300,000 rank-deficient images
-//! per build: most runs that take the certificate step are proved.
+//! The statement holds whatever binary32 did: no image with a positive
+//! semidefinite W and `cond_2(A_img) < 2^RANK_T` can pass. Measured
+//! (`examples/inverse_certificate`) on 300,000 rank-deficient images:
+//! 51,940 of the 59,437 that fail the certificate are proved.
 
 use super::{residual, residual_block, scale_dx, tri_index, CoreParams, NormalEquations};
 
