@@ -13,7 +13,8 @@
 //   6..10, ...) whose exponent field equals E_max;
 // - o_len, a cycle later, is the bit length of A[c][c] when it is
 //   positive, 0 when it is zero or negative;
-// - both hold while i_take stays low.
+// - both hold while i_take stays low, also when P, E_max and the diagonal
+//   change after it (they are taken once, not followed).
 // Run across seeds by harness/sim/tests/module_benches.rs. Prints
 // "PASS <checks> ..." or "FAIL ..." and finishes; it fails as well when
 // its draws missed every seed row, or a zero or negative diagonal.
@@ -130,6 +131,13 @@ module core_rank_seed_tb;
             check(c, want_c, "c");
             @(negedge clk);
             check(len, want_len, "len");
+            // new inputs after the take: c and the length must not follow
+            for (k = 0; k < 21; k = k + 1) p_flat[k*32 +: 32] = $random(seed_v);
+            e_max     = p_flat[20*32 + 23 +: 8];   // (another entry matches now)
+            diag_flat = ~diag_flat;
+            @(negedge clk);
+            check(c, want_c, "c held");
+            check(len, want_len, "len held");
             @(negedge clk);
             check(c, want_c, "c held");
             check(len, want_len, "len held");
