@@ -149,12 +149,42 @@ module core_sequencer #(
     // ==================================================================
     wire null_seed = null_q && !null_t;
     wire null_test = null_q && null_t;
-    // (core_rank_test: K and the verdict from these small integers)
-    wire signed [11:0] rank_k;
-    wire               rank_proved;
-    core_rank_test #(.N(N), .RANK_T(RANK_T), .RANK_SH(RANK_SH)) u_rank_test (
-        .i_diag_len(i_diag_len), .i_len_z(i_len_m), .i_q_r(q_r), .i_shift(i_a_shift),
-        .i_bad(null_bad), .o_k(rank_k), .o_proved(rank_proved));
+    // E_MIN(s): the smallest E with 7 (2^RANK_SH + 2 N 2^s) <= 2^(E + RANK_SH)
+    // (elaboration only: the table below)
+    function integer e_min(input integer s);
+        integer e, need;
+        begin
+            need  = 7 * ((1 << RANK_SH) + ((2 * N) << s));
+            // (E <= 20: 2^(E + RANK_SH) stays within 32 bits; E_MIN is 9
+            // at most for N <= 16, s <= 6)
+            e_min = 21;
+            for (e = 20; e >= 0; e = e - 1)
+                if ((1 << (e + RANK_SH)) >= need) e_min = e;
+        end
+    endfunction
+    localparam integer EM0 = e_min(0), EM1 = e_min(1), EM2 = e_min(2), EM3 = e_min(3);
+    localparam integer EM4 = e_min(4), EM5 = e_min(5), EM6 = e_min(6), EM7 = e_min(7);
+    reg signed [11:0] emin_s;
+    always @(*) begin
+        case (i_a_shift)
+        3'd0: emin_s = EM0[11:0];
+        3'd1: emin_s = EM1[11:0];
+        3'd2: emin_s = EM2[11:0];
+        3'd3: emin_s = EM3[11:0];
+        3'd4: emin_s = EM4[11:0];
+        3'd5: emin_s = EM5[11:0];
+        3'd6: emin_s = EM6[11:0];
+        default: emin_s = EM7[11:0];
+        endcase
+    end
+    localparam integer RT1_I = RANK_T + 1;
+    localparam [11:0]  RT1   = RT1_I[11:0];
+    wire signed [11:0] rank_e  = $signed({6'd0, i_diag_len}) - $signed(RT1);
+    wire signed [11:0] rank_lz = $signed({6'd0, i_len_m});
+    wire signed [11:0] rank_k  = rank_e + (rank_lz <<< 1) - 12'sd4 - $signed({6'd0, q_r, 3'b000});
+    wire rank_proved = !null_bad
+                    && ($signed({6'd0, q_r, 3'b000}) + 12'sd6 <= rank_e + rank_lz)
+                    && (rank_e >= emin_s);
     assign o_null      = null_q;
     assign o_seed      = null_seed && (state == S_RES);
     assign o_rank_test = null_test;

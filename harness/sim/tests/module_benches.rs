@@ -5,7 +5,7 @@
 //! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
 //! step guard `core_x_update`, the certificate's check `core_cert_check`,
 //! [A | b]'s roundings and the A shift `core_row_store`, the rank proof's
-//! seed `core_rank_seed` and its verdict `core_rank_test`)
+//! seed `core_rank_seed`)
 //! and the
 //! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
@@ -306,44 +306,6 @@ fn core_rank_seed_against_the_documented_rule() {
             log.contains("PASS "),
             "core_rank_seed_tb SEED={seed}:\n{log}"
         );
-    }
-}
-
-#[test]
-fn core_rank_test_against_the_documented_conditions() {
-    if !have_iverilog() {
-        return;
-    }
-    // the N = 6 and N = 8 builds' parameters (RANK_SH = A_INT - G_INT + 1
-    // from the model's formats); every input combination, and the bench's
-    // E_MIN table against core_model::rank_e_min
-    for n in [6usize, 8] {
-        let p = ivisnav_model::core_model::CoreParams {
-            n,
-            ..Default::default()
-        };
-        let params = [
-            ("N", n as i64),
-            ("RANK_T", i64::from(ivisnav_model::core_model::RANK_T)),
-            ("RANK_SH", i64::from(p.a_int() - p.g_int() + 1)),
-        ];
-        let log = run_bench("core_rank_test_tb", &params);
-        eprintln!("core_rank_test N = {n}: {}", log.trim());
-        assert!(log.contains("PASS "), "core_rank_test_tb N = {n}:\n{log}");
-        let emin: Vec<i32> = log
-            .lines()
-            .find_map(|l| l.strip_prefix("EMIN "))
-            .expect("the bench's EMIN line")
-            .split_whitespace()
-            .map(|v| v.parse().expect("a number"))
-            .collect();
-        for (s, &e) in emin.iter().enumerate().take(7) {
-            assert_eq!(
-                e,
-                ivisnav_model::core_model::rank_e_min(&p, s as u32),
-                "N = {n}, s = {s}"
-            );
-        }
     }
 }
 

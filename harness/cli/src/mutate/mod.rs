@@ -73,7 +73,6 @@ pub const DEFAULT_FILES: &[&str] = &[
     "rtl/core/core_p1p2_terms.v",
     "rtl/core/core_p_collect.v",
     "rtl/core/core_rank_seed.v",
-    "rtl/core/core_rank_test.v",
     "rtl/core/core_row_store.v",
     "rtl/core/core_sequencer.v",
     "rtl/core/core_x_out.v",
@@ -225,7 +224,6 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_cert_check", "module_benches", "core_cert_check"),
     ("core_row_store", "module_benches", "core_row_store"),
     ("core_rank_seed", "module_benches", "core_rank_seed"),
-    ("core_rank_test", "module_benches", "core_rank_test"),
     ("lzc", "module_benches", "lzc"),
     ("mac_pe", "module_benches", "mac_pe"),
     ("matvec_mac", "module_benches", "matvec_mac"),
@@ -263,7 +261,6 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     // (the rank proof after a failed certificate: its outcomes through
     // both builds)
     ("core_rank_seed", "core_cert", ""),
-    ("core_rank_test", "core_cert", ""),
     ("core_x_update", "core_cert", ""),
     ("core_dx_scale", "core_cert", ""),
     // (the A shift: every value of s through both tops)
