@@ -103,7 +103,7 @@ module core_sequencer #(
     reg  [2:0]    q_r;
     reg  signed [11:0] dxs_u;      // sh + 48
     reg           flag_sing, flag_ovf, flag_ill, flag_cert, flag_uncert;
-    reg           null_q;          // the rank proof's passes (pass 0: the seed, 1: the test)
+    reg           null_q;          // the rank proof's passes (the seed, then the test: null_t)
     reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
     reg           null_bad;        // the test pass's lane c saturated negative
     reg           x_clear;         // x = 0 (the rank proof's end, UNCERT)

@@ -94,25 +94,15 @@ fn seed_from(
 ) -> Option<Seed> {
     let xfmt = p.x_fmt();
     let (_, pfx) = core_model::p_fixed(pm, xfmt)?;
-    let e_max = core_model::p_e_max(pm);
-    let mut c = 0;
-    let mut k = 0;
-    'o: for i in 0..6 {
-        for _ in i..6 {
-            if ((pm[k] >> 23) & 0xff) as i32 == e_max {
-                c = i;
-                break 'o;
-            }
-            k += 1;
-        }
-    }
-    let z: [i128; 6] = std::array::from_fn(|j| pfx[core_model::tri_index(j.min(c), j.max(c))]);
-    let r = core_model::residual(&ne.a, &[0; 6], &z, xfmt);
-    let (q_r, rblk) = core_model::residual_block(&r);
-    let acc_c: i128 = (0..6)
-        .map(|l| pfx[core_model::tri_index(c.min(l), c.max(l))] * rblk[l])
-        .sum();
-    let lz = core_model::bit_len(z.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0)) as i32;
+    // the shipped proof's seed and test pass; only the bound differs
+    let core_model::RankTerms {
+        z,
+        lz,
+        r,
+        q_r,
+        acc_c,
+        ..
+    } = core_model::rank_terms(p, ne, pm, &pfx);
     let la = ne.a.iter().flatten().map(|&v| slen(v)).max().unwrap_or(0);
     let amax =
         ne.a.iter()

@@ -54,7 +54,7 @@ pub use ldl::{
     inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
     LdlFactors,
 };
-pub use rank::{diag_len, rank_deficient, rank_e_min, seed_row, RANK_T};
+pub use rank::{diag_len, rank_deficient, rank_e_min, rank_terms, seed_row, RankTerms, RANK_T};
 pub use timing::{
     latency, nominal_latency, w_is_diagonal, CERT_CYCLES, RANK_CYCLES, START_TO_PULSE,
 };
@@ -514,7 +514,7 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     if verdict.singular {
         flags.cert = true;
         if !certified(p, &ne, q_p, &pfx, p_e_max(&pm)) {
-            if rank_deficient(p, &ne, &pm, (q_p, &pfx)) {
+            if rank_deficient(p, &ne, &pm, &pfx) {
                 return singular(flags);
             }
             flags.uncertified = true;

@@ -4,8 +4,9 @@
 //!
 //! For the exact image `A_img = H^T W H` (symmetric) and any z,
 //! `lambda_min(A_img) <= z^T A_img z / z^T z` (the Rayleigh quotient),
-//! with an error quadratic in z's angle to the null vector, so binary32's inverse is a good enough source of z. What
-//! the core forms, with A and b at the run's A shift s:
+//! with an error quadratic in z's angle to the null vector, so binary32's
+//! inverse is a good enough source of z. What the core forms, with A and b
+//! at the run's A shift s ([`rank_terms`]):
 //! - the seed z = column c of P_fx ([`seed_row`]), by a pass whose
 //!   residual is e_c (the value 1 in lane c, so q_r = 0 and r_blk = e_c)
 //!   and whose correction has the shift sh = 0: dx = P_fx e_c exactly
@@ -85,23 +86,37 @@ pub fn rank_e_min(p: &CoreParams, shift: u32) -> i32 {
 pub fn diag_len(ne: &NormalEquations, c: usize) -> i32 {
     let v = ne.a[c][c];
     if v > 0 {
-        (128 - v.leading_zeros()) as i32
+        super::bit_len(v as u128) as i32
     } else {
         0
     }
 }
 
-/// The rank proof of a run whose certificate failed: true when it shows
-/// `lambda_min(A_img) <= 2^-RANK_T A_img,cc` (SINGULAR), false when it
-/// does not (UNCERT). `pm` is P (binary32) and `(q_p, pfx)` its block
-/// fixed point.
-pub fn rank_deficient(
+/// What the rank proof's two passes form (the module's header).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RankTerms {
+    /// The seed's coordinate ([`seed_row`]).
+    pub c: usize,
+    /// The seed z = column c of P_fx, as x-format words.
+    pub z: [i128; 6],
+    /// `Lz`, the bit length of `max |z|`.
+    pub lz: i32,
+    /// The test pass's exact residual `r = -A z`.
+    pub r: [i128; 6],
+    /// Its block exponent.
+    pub q_r: i32,
+    /// Lane c of `P_fx r_blk`: `z . r_blk`.
+    pub acc_c: i128,
+}
+
+/// The seed pass and the test pass: `pm` is P (binary32) and `pfx` its
+/// block fixed point.
+pub fn rank_terms(
     p: &CoreParams,
     ne: &NormalEquations,
     pm: &[u32; 21],
-    pq: (i32, &[i128; 21]),
-) -> bool {
-    let (_, pfx) = pq;
+    pfx: &[i128; 21],
+) -> RankTerms {
     let xfmt = p.x_fmt();
     let c = seed_row(pm);
     // the seed pass: r = e_c, so q_r = 0 and r_blk = e_c, and DXS at sh =
@@ -112,16 +127,37 @@ pub fn rank_deficient(
     // the test pass: r = -A z (b = 0), its block, and lane c of P_fx r_blk
     let r = residual(&ne.a, &[0; 6], &z, xfmt);
     let (q_r, rblk) = residual_block(&r);
-    let acc_c: i128 = (0..6)
+    let acc_c = (0..6)
         .map(|l| pfx[tri_index(c.min(l), c.max(l))] * rblk[l])
         .sum();
-    let e = diag_len(ne, c) - 1 - RANK_T;
-    let k = e + 2 * lz - 4 - 8 * q_r;
+    RankTerms {
+        c,
+        z,
+        lz,
+        r,
+        q_r,
+        acc_c,
+    }
+}
+
+/// The rank proof of a run whose certificate failed: true when it shows
+/// `lambda_min(A_img) <= 2^-RANK_T A_img,cc` (SINGULAR), false when it
+/// does not (UNCERT). `pm` is P (binary32) and `pfx` its block fixed
+/// point.
+pub fn rank_deficient(
+    p: &CoreParams,
+    ne: &NormalEquations,
+    pm: &[u32; 21],
+    pfx: &[i128; 21],
+) -> bool {
+    let t = rank_terms(p, ne, pm, pfx);
+    let e = diag_len(ne, t.c) - 1 - RANK_T;
+    let k = e + 2 * t.lz - 4 - 8 * t.q_r;
     // condition 1: DXS's scaling of acc_c at sh = K - 48 does not saturate
     // negative
-    let (_, sat) = scale_dx(acc_c, k - 48, xfmt);
-    let neg_sat = sat && acc_c < 0;
-    !neg_sat && 6 + 8 * q_r <= e + lz && e >= rank_e_min(p, ne.shift)
+    let (_, sat) = scale_dx(t.acc_c, k - 48, p.x_fmt());
+    let neg_sat = sat && t.acc_c < 0;
+    !neg_sat && 6 + 8 * t.q_r <= e + t.lz && e >= rank_e_min(p, ne.shift)
 }
 
 #[cfg(test)]
