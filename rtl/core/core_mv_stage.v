@@ -14,6 +14,17 @@
 // pass's load (i_seed) r = e_c (1 on lane i_seed_col). All run on
 // matvec_mac, whose sums stay on o_r_flat until the next product replaces
 // them.
+//
+// Timing: the subtract's base and sign (base_sub, neg_q) come from
+// controls registered a cycle before the sums' edge (use_p, CERT, the b
+// gate), so that the sequencer's state decode does not lie in front of the
+// 100-bit subtract. That is exact because every product's sums arrive at
+// least one cycle after its state was entered and before it is left: MV's
+// and CERT's products run inside their states (10 cycles each), and RES's
+// product, started in DXS, ends in RES, with i_corr and i_cert low in
+// DXS, UPD and RES alike (i_null is a register of the sequencer's,
+// constant over a pass). A load (i_load, RES of pass 0) takes its value,
+// base_load, from the controls of its own cycle.
 `default_nettype none
 
 module core_mv_stage #(
@@ -64,8 +75,18 @@ module core_mv_stage #(
     // ==================================================================
     wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
     wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
-    wire [6*RW-1:0]   base_flat;  // b_j << X_FRAC (RES), 0 (MV, the rank proof's RES), 2^S on lane c (CERT), e_c (the seed)
+    wire [6*RW-1:0]   base_sub;   // the subtract's: b_j << X_FRAC (RES), 0 (MV, the rank proof's RES), 2^S on lane c (CERT)
+    wire [6*RW-1:0]   base_load;  // a load's: b_j << X_FRAC (pass 0), e_c (the rank proof's seed)
     wire              use_p = i_corr || i_cert;
+    reg               use_p_q;    // use_p, i_cert and the b gate a cycle before
+    reg               cert_q;
+    reg               gate_q;
+
+    always @(posedge i_clk) begin
+        use_p_q <= use_p;
+        cert_q  <= i_cert;
+        gate_q  <= use_p || i_null;
+    end
     // CERT's vector: A's column c (a word multiplexer per term)
     wire [6*48-1:0]   a_col [0:7];
     // 2^S from the one-hots of its byte and bit (one AND a bit: S's
@@ -99,12 +120,14 @@ module core_mv_stage #(
             // (b_j's words placed by a concatenation: a simulator copies
             // two words instead of shifting four)
             localparam [2:0] LANE = sr;
-            wire [47:0] b_g = (use_p || i_null) ? 48'd0 : b_j;
+            wire [47:0] b_q = gate_q ? 48'd0 : b_j;
+            assign base_sub[sr*RW +: RW] = (cert_q && i_cert_col == LANE) ? one_s
+                : {{(RW-48-X_FRAC){b_q[47]}}, b_q, {X_FRAC{1'b0}}};
             // (the seed's 1 on lane c is bit 0, where b << X_FRAC has a
             // zero: one OR, not a word multiplexer; b is 0 then)
+            wire [47:0] b_l = i_null ? 48'd0 : b_j;
             wire        seed_1 = i_seed && (i_seed_col == LANE);
-            assign base_flat[sr*RW +: RW] = (i_cert && i_cert_col == LANE) ? one_s
-                : {{(RW-48-X_FRAC){b_g[47]}}, b_g, {X_FRAC-1{1'b0}}, seed_1};
+            assign base_load[sr*RW +: RW] = {{(RW-48-X_FRAC){b_l[47]}}, b_l, {X_FRAC-1{1'b0}}, seed_1};
         end
     endgenerate
 
@@ -112,8 +135,8 @@ module core_mv_stage #(
     // The products
     // ==================================================================
     matvec_mac #(.ROWS(6), .TERMS(6), .LANES(NC), .MW(48), .VW(48), .ACCW(RW)) u_matvec (
-        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_load(i_load), .i_neg(use_p),
-        .i_m_flat(m_flat), .i_v_flat(v_flat), .i_base_flat(base_flat),
+        .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_load(i_load), .i_neg(use_p_q),
+        .i_m_flat(m_flat), .i_v_flat(v_flat), .i_base_flat(base_sub), .i_load_flat(base_load),
         .o_arr_valid(o_arr_valid), .o_arr_first(o_arr_first), .o_arr_last(o_arr_last),
         .o_arr_a(o_arr_a), .o_arr_b(o_arr_b), .i_arr_valid(i_arr_valid), .i_arr_acc(i_arr_acc),
         .o_busy(o_busy), .o_done(o_done), .o_r_flat(o_r_flat));

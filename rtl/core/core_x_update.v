@@ -5,14 +5,17 @@
 // to the format's bounds (o_x_new_sat per channel); it takes dx_j straight
 // from DXS in the cycle dx_j is written, so the next pass's residual can
 // read x_new while DXS still runs. While DXS writes dx, the largest |dx|
-// and |x| are tracked; a step is refused (o_refused) when it did not halve
-// the largest correction of the step before and is still above the noise
+// and |x| are tracked; a step is refused (o_refused) when its largest
+// correction grew against the step before's and is still above the noise
 // floor (x_max >> 22) + 2 (harness/model/src/model/core_model/,
-// `step_refused`). Pass 0 is never refused. The convergence test
-// (`converged`) reads the bit lengths of this step's, the step before's
-// and x's maxima: they are registered on the edge that applies the step,
-// so o_converged is valid from the cycle after UPD (the sequencer decides
-// there, while the speculative x conversions are still in flight).
+// `step_refused`), and it is slow (`step_slow`) when it did not halve it
+// and is above the floor: a slow step is applied, but it cannot end the
+// run. Pass 0 is neither. The convergence test (`converged`) reads the bit
+// lengths of this step's, the step before's and x's maxima and whether
+// the step was slow: they are registered on the edge that applies the
+// step, so o_converged is valid from the cycle after UPD (the sequencer
+// decides there, while the speculative x conversions are still in
+// flight).
 `default_nettype none
 
 module core_x_update (
@@ -40,6 +43,9 @@ module core_x_update (
     reg  [47:0] dx [0:5];
     reg  [47:0] this_max, prev_max, x_max;
     reg  [5:0]  len_m, len_p, len_x;    // bit lengths, registered at i_apply
+    reg         slow_r;                 // the applied step was slow, registered at i_apply
+    wire        above_floor;            // this_max above the noise floor
+    wire        slow;                   // this step did not halve the last one's max
     wire [5:0]  lz_m, lz_x;             // leading zeros (48 for zero)
 
     // ==================================================================
@@ -60,13 +66,14 @@ module core_x_update (
     // ==================================================================
     // The guard
     // ==================================================================
-    assign o_refused = !i_first_pass &&
-                       ({this_max, 1'b0} > {1'b0, prev_max}) &&
-                       ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
+    assign above_floor = ({1'b0, this_max} > ({23'd0, x_max[47:22]} + 49'd2));
+    assign o_refused   = !i_first_pass && (this_max > prev_max) && above_floor;
+    assign slow        = !i_first_pass && ({this_max, 1'b0} > {1'b0, prev_max}) && above_floor;
 
     // ==================================================================
-    // The convergence test: Lm + 21 <= Lx, or Lm <= 1, or
-    // 2 Lm + 2 <= Lp + LF with LF = max(Lx - 24, 2) (7-bit sums: no wrap)
+    // The convergence test, after a step that was not slow: Lm + 21 <= Lx,
+    // or Lm <= 1, or 2 Lm + 2 <= Lp + LF with LF = max(Lx - 24, 2) (7-bit
+    // sums: no wrap)
     // ==================================================================
     lzc #(.WIDTH(48)) u_lz_m (.i_data(this_max), .o_count(lz_m));
     lzc #(.WIDTH(48)) u_lz_x (.i_data(x_max),    .o_count(lz_x));
@@ -75,8 +82,9 @@ module core_x_update (
     wire [6:0] lp = {1'b0, len_p};
     wire [6:0] lx = {1'b0, len_x};
     wire [6:0] lf = (lx > 7'd26) ? (lx - 7'd24) : 7'd2;
-    assign o_converged = (lm + 7'd21 <= lx) || (lm <= 7'd1) ||
-                         ({lm[5:0], 1'b0} + 7'd2 <= lp + lf);
+    assign o_converged = !slow_r &&
+                         ((lm + 7'd21 <= lx) || (lm <= 7'd1) ||
+                          ({lm[5:0], 1'b0} + 7'd2 <= lp + lf));
 
     // ==================================================================
     // Register logic
@@ -100,12 +108,14 @@ module core_x_update (
             len_m    <= 6'd48 - lz_m;
             len_p    <= len_m;          // the length of prev_max: this_max's at the last apply
             len_x    <= 6'd48 - lz_x;
+            slow_r   <= slow;
         end
         if (i_clear) begin
             for (j = 0; j < 6; j = j + 1)
                 x[j] <= 48'd0;
             prev_max <= 48'd0;
             len_m    <= 6'd0;
+            slow_r   <= 1'b0;
         end
     end
 

@@ -7,8 +7,11 @@
 // r_j = (b_j << X_FRAC) - sum_l A_jl x_l, and the correction
 // sum_l P_jl r_l (i_neg, base 0). The sums are exact (ACCW is sized by the
 // caller's bound); the result is registered here and held until the next
-// pass. i_load instead sets r = base in one cycle (v = 0: the first pass of
-// the refinement, x = 0).
+// pass. i_load instead sets r = i_load_flat in one cycle (v = 0: the first
+// pass of the refinement, x = 0). The load value has a port of its own, so
+// that the caller can form the subtract's base from registered controls
+// (the sums' edge is many cycles after i_start) while a load takes its
+// value in the cycle it is asked for.
 //
 // Array port: o_arr_* drive the array's inputs while this stage owns it
 // (the caller multiplexes them with its other users; o_arr_valid is high
@@ -41,11 +44,12 @@ module matvec_mac #(
     input  wire                  i_clk,        // clock
     input  wire                  i_reset,      // synchronous, active high
     input  wire                  i_start,      // one-cycle pulse: r = base - M v
-    input  wire                  i_load,       // one-cycle pulse: r = base
+    input  wire                  i_load,       // one-cycle pulse: r = i_load_flat
     input  wire                  i_neg,        // at the result: r = M v - base instead
     input  wire [ROWS*TERMS*MW-1:0] i_m_flat,  // M[j][l] at [(TERMS*j+l)*MW +: MW]
     input  wire [TERMS*VW-1:0]   i_v_flat,     // v[l] at [l*VW +: VW]
-    input  wire [ROWS*ACCW-1:0]  i_base_flat,  // base[j] at [j*ACCW +: ACCW]
+    input  wire [ROWS*ACCW-1:0]  i_base_flat,  // base[j] at [j*ACCW +: ACCW], read at the sums' edge
+    input  wire [ROWS*ACCW-1:0]  i_load_flat,  // r[j] on i_load, at [j*ACCW +: ACCW]
     output wire                  o_arr_valid,  // array: a term is presented
     output wire                  o_arr_first,  // array: first term
     output wire                  o_arr_last,   // array: last term
@@ -158,7 +162,7 @@ module matvec_mac #(
     endgenerate
 
     // ==================================================================
-    // Result: r = base - sums (or base on i_load)
+    // Result: r = base - sums (or i_load_flat on i_load)
     // ==================================================================
     assign o_done = (waiting && i_arr_valid) || i_load;
     assign o_busy = issuing || waiting || i_start;
@@ -175,7 +179,7 @@ module matvec_mac #(
     always @(posedge i_clk) begin
         for (j = 0; j < ROWS; j = j + 1) begin
             if (i_load)
-                o_r_flat[j*ACCW +: ACCW] <= i_base_flat[j*ACCW +: ACCW];
+                o_r_flat[j*ACCW +: ACCW] <= i_load_flat[j*ACCW +: ACCW];
             else if (waiting && i_arr_valid)
                 o_r_flat[j*ACCW +: ACCW] <= i_neg
                     ? i_arr_acc[j*ACCW +: ACCW] - i_base_flat[j*ACCW +: ACCW]

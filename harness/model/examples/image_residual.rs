@@ -109,7 +109,8 @@ fn run(p: &CoreParams, inp: &CoreInput, image: bool) -> Option<([f64; 6], usize)
             x[j] = (x[j] + dx[j]).clamp(xfmt.min_raw(), xfmt.max_raw());
         }
         passes += 1;
-        if pass + 1 >= p.iters && core_model::converged(prev, m, xm) {
+        let slow = pass > 0 && core_model::step_slow(prev, m, xm);
+        if pass + 1 >= p.iters && !slow && core_model::converged(prev, m, xm) {
             let xo = x.map(|v| f64::from(f32::from_bits(fixed::fix_to_f32(v, xfmt).0)));
             return Some((xo, passes));
         }

@@ -75,10 +75,8 @@ fn no_full_rank_problem_is_refused() {
             let reference = reference::solve(p);
             match (est.estimate_problem(p), &reference) {
                 (Ok(e), Ok(r)) => {
-                    let flagged = {
-                        let f = e.raw.out.flags;
-                        f.singular || f.ill_conditioned || f.overflow
-                    };
+                    // SINGULAR, OVERFLOW, ILL_COND or UNCERT
+                    let flagged = e.raw.out.flags.any();
                     match e.solver {
                         Solver::Core => {
                             assert!(!flagged, "{what}: a core estimate after a flag");

@@ -10,27 +10,33 @@
 // - x_new_j = sat48(x_j + dx_j) and its saturation bit, both from the dx
 //   register and, in the cycle dx_j is written, from i_dx (the bypass the
 //   next pass's residual reads);
-// - o_refused = !first && 2 max|dx| > max|dx_prev| && max|dx| > (max|x| >>
+// - o_refused = !first && max|dx| > max|dx_prev| && max|dx| > (max|x| >>
 //   22) + 2, with max|x| over x before the step and max|dx_prev| the
 //   largest |dx| of the step last applied (0 after i_clear);
 // - x after i_apply and after i_clear;
-// - o_converged in the cycle after i_apply: with Lm, Lp, Lx the bit
-//   lengths of max|dx|, max|dx_prev| and max|x| (x before the step) and
-//   LF = max(Lx - 24, 2), Lm + 21 <= Lx or Lm <= 1 or 2 Lm + 2 <= Lp + LF
+// - o_converged in the cycle after i_apply: false after a slow step
+//   (`step_slow`: !first && 2 max|dx| > max|dx_prev| && max|dx| above the
+//   floor); otherwise, with Lm, Lp, Lx the bit lengths of max|dx|,
+//   max|dx_prev| and max|x| (x before the step) and LF = max(Lx - 24, 2),
+//   Lm + 21 <= Lx or Lm <= 1 or 2 Lm + 2 <= Lp + LF
 //   (`core_model::converged`).
 // The corrections are drawn to sit on the guard's edges: the largest |dx|
 // at the noise floor (floor - 1 .. floor + 2, and at random up to 2^27
-// above it), at half the step before (-1 .. +1), at random sizes, and
+// above it), at half the step before (-1 .. +2), at the step before
+// (-1 .. +2), at half the step before where the convergence test's first
+// clause holds (the slow edge under the test), at random sizes, and
 // pushing x past the format's bounds. Run across seeds by
 // harness/sim/tests/module_benches.rs. Prints "PASS <checks> ..." or
 // "FAIL ..." and finishes; it fails as well when its runs together missed
 // one side of an edge of the guard: max|dx| at the floor (kept) and one
-// above it (refused), each with 2 max|dx| > max|dx_prev|; 2 max|dx| equal
-// to max|dx_prev| (kept) and one above it (refused), each above the
-// floor; or a saturation; or a verdict of the convergence test either way
-// on each of its three clauses' edges (Lm + 21 = Lx kept and Lx + 1 not,
-// each with the other clauses false; likewise 2 Lm + 2 = Lp + LF and one
-// more).
+// above it (refused), each with max|dx| > max|dx_prev|; max|dx| equal to
+// max|dx_prev| (kept) and one above it (refused), each above the floor;
+// 2 max|dx| equal to max|dx_prev| (converged) and one above it (slow:
+// not converged), each above the floor and with the test's clauses true;
+// or a saturation; or a verdict of the convergence test either way on
+// each of its three clauses' edges (Lm + 21 = Lx kept and Lx + 1 not,
+// each with the other clauses false and the step not slow; likewise
+// 2 Lm + 2 = Lp + LF and one more).
 `timescale 1ns / 1ps
 `default_nettype none
 
@@ -75,9 +81,10 @@ module core_x_update_tb;
     reg  [47:0] m_this;      // largest |dx| of this step
     reg  [47:0] m_xmax;      // largest |x| before this step
     integer seed, errors, checks, refusals, sats, run, pass, j, mode, big, len;
-    // the guard's edges hit, each side: at the floor, one above it; twice
-    // max|dx| equal to max|dx_prev|, one above it
-    integer e_floor_kept, e_floor_ref, e_half_kept, e_half_ref;
+    // the guard's edges hit, each side: at the floor, one above it;
+    // max|dx| equal to max|dx_prev|, one above it (refused); twice max|dx|
+    // equal to max|dx_prev|, one above it (slow), under a true test
+    integer e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref;
     // the convergence test's edges: clause 1 (Lm + 21 vs Lx) on and just
     // off, clause 3 (2 Lm + 2 vs Lp + LF) on and just off, others false
     integer e_c1_on, e_c1_off, e_c3_on, e_c3_off;
@@ -85,7 +92,7 @@ module core_x_update_tb;
     reg         want_conv;
     reg  [63:0] rnd;
     reg  [47:0] mag, target, flr, v;
-    reg         want_ref;
+    reg         want_ref, want_slow, test_true;
 
     // ==================================================================
     // The documented arithmetic
@@ -172,7 +179,7 @@ module core_x_update_tb;
                 if (abs48(mx[k]) > m_xmax) m_xmax = abs48(mx[k]);
             flr = (m_xmax >> 22) + 48'd2;
             rnd = {$random(seed), $random(seed)};
-            case ((first && mode != 2) ? 3 : mode)
+            case (first ? ((mode == 2 || mode == 6) ? 2 : 3) : mode)
                 0: begin  // at the noise floor
                     case (rnd[2:0])
                         3'd0: target = flr - 48'd1;
@@ -184,6 +191,15 @@ module core_x_update_tb;
                 end
                 1: begin  // at half the step before
                     target = (m_prev >> 1) + {46'd0, rnd[1:0]} - 48'd1;
+                end
+                5: begin  // at the step before
+                    target = m_prev + {46'd0, rnd[1:0]} - 48'd1;
+                end
+                6: begin  // the slow edge under the test's first clause
+                    if (pass == 1)   // about 1.25 2^-21 max|x|
+                        target = (m_xmax >> 21) + (m_xmax >> 23);
+                    else             // then half of it, -1 .. +2
+                        target = (m_prev >> 1) + {46'd0, rnd[1:0]} - 48'd1;
                 end
                 4: begin  // on the convergence test's edges
                     lx = bitlen(m_xmax);
@@ -245,17 +261,19 @@ module core_x_update_tb;
             dx_valid = 1'b0;
             #1;
             // UPD: the guard and x + dx from the dx registers
-            want_ref = !first && ({m_this, 1'b0} > {1'b0, m_prev}) &&
+            want_ref = !first && (m_this > m_prev) &&
                        (m_this > (m_xmax >> 22) + 48'd2);
+            want_slow = !first && ({m_this, 1'b0} > {1'b0, m_prev}) &&
+                        (m_this > (m_xmax >> 22) + 48'd2);
             checks = checks + 1;
             if (refused !== want_ref) fail("the guard");
-            if (!first && {m_this, 1'b0} > {1'b0, m_prev}) begin
+            if (!first && m_this > m_prev) begin
                 if (m_this == (m_xmax >> 22) + 48'd2) e_floor_kept = e_floor_kept + 1;
                 if (m_this == (m_xmax >> 22) + 48'd3) e_floor_ref = e_floor_ref + 1;
             end
             if (!first && m_this > (m_xmax >> 22) + 48'd2) begin
-                if ({m_this, 1'b0} == {1'b0, m_prev}) e_half_kept = e_half_kept + 1;
-                if ({m_this, 1'b0} == {1'b0, m_prev} + 49'd1) e_half_ref = e_half_ref + 1;
+                if (m_this == m_prev) e_grow_kept = e_grow_kept + 1;
+                if (m_this == m_prev + 48'd1) e_grow_ref = e_grow_ref + 1;
             end
             // the convergence test's verdict on this step (valid the
             // cycle after i_apply)
@@ -263,12 +281,17 @@ module core_x_update_tb;
             lp = bitlen(m_prev);
             lx = bitlen(m_xmax);
             lf = (lx > 26) ? lx - 24 : 2;
-            want_conv = (lm + 21 <= lx) || (lm <= 1) || (2 * lm + 2 <= lp + lf);
-            if (lm > 1 && !(2 * lm + 2 <= lp + lf)) begin
+            test_true = (lm + 21 <= lx) || (lm <= 1) || (2 * lm + 2 <= lp + lf);
+            want_conv = !want_slow && test_true;
+            if (test_true && !first && m_this > (m_xmax >> 22) + 48'd2) begin
+                if ({m_this, 1'b0} == {1'b0, m_prev}) e_half_kept = e_half_kept + 1;
+                if ({m_this, 1'b0} == {1'b0, m_prev} + 49'd1) e_half_ref = e_half_ref + 1;
+            end
+            if (!want_slow && lm > 1 && !(2 * lm + 2 <= lp + lf)) begin
                 if (lm + 21 == lx) e_c1_on = e_c1_on + 1;
                 if (lm + 21 == lx + 1) e_c1_off = e_c1_off + 1;
             end
-            if (lm > 1 && !(lm + 21 <= lx)) begin
+            if (!want_slow && lm > 1 && !(lm + 21 <= lx)) begin
                 if (2 * lm + 2 == lp + lf) e_c3_on = e_c3_on + 1;
                 if (2 * lm + 2 == lp + lf + 1 || 2 * lm + 2 == lp + lf + 2) e_c3_off = e_c3_off + 1;
             end
@@ -309,7 +332,8 @@ module core_x_update_tb;
     initial begin
         seed = SEED;
         errors = 0; checks = 0; refusals = 0; sats = 0; pass = 0;
-        e_floor_kept = 0; e_floor_ref = 0; e_half_kept = 0; e_half_ref = 0;
+        e_floor_kept = 0; e_floor_ref = 0; e_grow_kept = 0; e_grow_ref = 0;
+        e_half_kept = 0; e_half_ref = 0;
         e_c1_on = 0; e_c1_off = 0; e_c3_on = 0; e_c3_off = 0;
         for (run = 0; run < RUNS; run = run + 1) begin
             // a run starts: x = 0, no step before
@@ -325,16 +349,17 @@ module core_x_update_tb;
                 checks = checks + 1;
                 if (x_flat[j*48 +: 48] !== 48'd0) fail("x after i_clear");
             end
-            mode = $unsigned($random(seed)) % 5;
-            passes_in_run = 1 + $unsigned($random(seed)) % 6;
+            mode = $unsigned($random(seed)) % 7;
+            passes_in_run = (mode == 6) ? 3 + $unsigned($random(seed)) % 2
+                                        : 1 + $unsigned($random(seed)) % 6;
             applied = 1;
             for (pass = 0; pass < passes_in_run && applied; pass = pass + 1)
                 one_pass(pass == 0, applied);
         end
-        if (errors == 0 && (e_floor_kept == 0 || e_floor_ref == 0 || e_half_kept == 0 ||
-                            e_half_ref == 0 || sats == 0)) begin
-            $display("FAIL the guard's edges not reached: floor %0d kept / %0d refused, halving %0d kept / %0d refused, %0d saturations",
-                     e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats);
+        if (errors == 0 && (e_floor_kept == 0 || e_floor_ref == 0 || e_grow_kept == 0 ||
+                            e_grow_ref == 0 || e_half_kept == 0 || e_half_ref == 0 || sats == 0)) begin
+            $display("FAIL the guard's edges not reached: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow, %0d saturations",
+                     e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref, sats);
             errors = 1;
         end
         if (errors == 0 && (e_c1_on == 0 || e_c1_off == 0 || e_c3_on == 0 || e_c3_off == 0)) begin
@@ -343,8 +368,8 @@ module core_x_update_tb;
             errors = 1;
         end
         if (errors == 0)
-            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, halving %0d kept / %0d refused; %0d saturations; convergence edges %0d/%0d, %0d/%0d)",
-                     checks, refusals, e_floor_kept, e_floor_ref, e_half_kept, e_half_ref, sats,
+            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow; %0d saturations; convergence edges %0d/%0d, %0d/%0d)",
+                     checks, refusals, e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref, sats,
                      e_c1_on, e_c1_off, e_c3_on, e_c3_off);
         else
             $display("FAIL %0d errors", errors);

@@ -5,7 +5,7 @@
 // r = M v - base) with seeded random
 // full-range operands (and some at the extremes: all words the most
 // negative value), back to back and with idle gaps, plus i_load passes
-// (r = base), and checks every r_j against wide signed arithmetic in the
+// (r = i_load_flat, driven as ~base, so that a load of base fails), and checks every r_j against wide signed arithmetic in the
 // bench, and o_done's cycle: TERMS + 3 cycles after i_start, TERMS + 4
 // with OPT_ARR_REG (i_load: the same cycle). Run across parameter sets by
 // harness/sim/tests/module_benches.rs. Prints "PASS <passes>" or
@@ -41,7 +41,7 @@ module matvec_mac_tb;
     matvec_mac #(.ROWS(ROWS), .TERMS(TERMS), .LANES(LANES), .MW(MW), .VW(VW),
                  .ACCW(ACCW), .OPT_ARR_REG(OPT_ARR_REG)) dut (
         .i_clk(clk), .i_reset(rst), .i_start(start), .i_load(load), .i_neg(neg),
-        .i_m_flat(m), .i_v_flat(v), .i_base_flat(base),
+        .i_m_flat(m), .i_v_flat(v), .i_base_flat(base), .i_load_flat(~base),
         .o_arr_valid(av), .o_arr_first(af), .o_arr_last(al), .o_arr_a(aa), .o_arr_b(ab),
         .i_arr_valid(ov), .i_arr_acc(acc), .o_busy(busy), .o_done(done), .o_r_flat(r));
 
@@ -96,7 +96,7 @@ module matvec_mac_tb;
             end
             neg = (p % 3 == 1);
             if (p % 5 == 4) begin
-                // r = base in the load cycle
+                // r = i_load_flat (~base) in the load cycle
                 load <= 1'b1;
                 #1;
                 if (!done) begin
@@ -107,7 +107,7 @@ module matvec_mac_tb;
                 load <= 1'b0;
                 #1;
                 for (j = 0; j < ROWS; j = j + 1)
-                    if (r[j*ACCW +: ACCW] !== base[j*ACCW +: ACCW]) begin
+                    if (r[j*ACCW +: ACCW] !== ~base[j*ACCW +: ACCW]) begin
                         errors = errors + 1;
                         if (errors < 8) $display("FAIL pass %0d load r[%0d]", p, j);
                     end

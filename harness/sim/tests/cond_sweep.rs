@@ -103,7 +103,8 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
         // the latency limits of docs/architecture.md ("Latency"): a
         // problem with cond_eq <= 1e4 stops after the ITERS passes (the
         // nominal CONFIG2 figure, less N^2 - N for a diagonal W), and no
-        // run takes more than CONFIG2 + (ITERS_MAX - ITERS) 23 + 7 cycles
+        // run takes more than CONFIG2 + (ITERS_MAX - ITERS) 23 + 7 cycles,
+        // and 71 more with CERT
         let full = u64::from(rtl.nominal_cycles);
         let diag = full - (n * n - n) as u64;
         let w_diag = core_model::w_is_diagonal(&s.input);
@@ -115,7 +116,16 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
                 "{what}: CYCLES"
             );
         }
-        let limit = full + 23 * (params.max_iters - params.iters) as u64 + 7;
+        // a run with CERT is CERT_CYCLES - 4 longer (pass 0 after the
+        // certificate starts MV at once, 4 cycles sooner; docs/registers.md,
+        // "CYCLES and PASSES of a run": 71); after UNCERT the rank proof's
+        // two passes count against the pass limit, so that bound holds too
+        let cert = if got.flags.cert {
+            core_model::CERT_CYCLES - 4
+        } else {
+            0
+        };
+        let limit = full + 23 * (params.max_iters - params.iters) as u64 + 7 + cert;
         assert!(
             u64::from(raw.cycles) <= limit,
             "{what}: {} cycles, above {limit}",

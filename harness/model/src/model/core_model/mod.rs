@@ -161,9 +161,10 @@ pub struct CoreFlags {
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
-    /// The refinement did not converge: a step failed to halve the
-    /// correction (it was not applied), or `max_iters` passes did not reach
-    /// the convergence test. x is the last iterate and P the binary32
+    /// The refinement did not converge: a step's correction grew (it was
+    /// not applied), or `max_iters` passes did not pass the convergence
+    /// test (read only after a step that halved the correction). x is the
+    /// last iterate and P the binary32
     /// inverse: the core's best answer, outside its error bound.
     pub ill_conditioned: bool,
     /// The certificate step ran: a pivot failed `d_k > 2^-21 a_kk` or a
@@ -454,11 +455,26 @@ pub fn scale_dx(acc: i128, sh: i32, xfmt: FixFormat) -> (i128, bool) {
     }
 }
 
-/// The refinement guard: a step is refused when it did not halve the
-/// largest correction and is still above the noise floor
-/// `(max |x| >> 22) + 2` LSBs of the x format.
+/// The refinement guard: a step is refused when its largest correction
+/// grew against the step before's and is still above the noise floor
+/// `(max |x| >> 22) + 2` LSBs of the x format (the iteration diverges).
 pub fn step_refused(prev_max: u128, this_max: u128, x_max: u128) -> bool {
-    2 * this_max > prev_max && this_max > (x_max >> 22) + 2
+    this_max > prev_max && this_max > noise_floor(x_max)
+}
+
+/// A slow step: it did not halve the largest correction of the step
+/// before and is above the noise floor. It is applied, but it cannot end
+/// the run: the convergence test ([`converged`]) is read only after a step
+/// that is not slow, so the run stops only on a step whose correction
+/// halved (or is at the noise floor), as the bound of docs/numerics.md
+/// ("Error bounds") takes it.
+pub fn step_slow(prev_max: u128, this_max: u128, x_max: u128) -> bool {
+    2 * this_max > prev_max && this_max > noise_floor(x_max)
+}
+
+/// The guard's noise floor, `(max |x| >> 22) + 2` LSBs of the x format.
+fn noise_floor(x_max: u128) -> u128 {
+    (x_max >> 22) + 2
 }
 
 /// Bit length of a magnitude: `floor(log2 v) + 1`, 0 for 0.
@@ -566,9 +582,11 @@ pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
 /// Step 5's refinement passes from `first` on x (the x format): per pass
 /// the exact residual, its block, the correction `P_fx r`, the guard (from
 /// pass 1 on, against `prev_max`, the largest |dx| of the pass before; for
-/// pass 0, x = 0 and nothing is compared), the saturating update and, from
-/// pass `p.iters - 1` on, the convergence test ([`converged`]), which ends
-/// the run; pass `p.max_iters - 1` is the last. `ne` gives A and b at the
+/// pass 0, x = 0 and nothing is compared: [`step_refused`] stops the run,
+/// [`step_slow`] lets the step through but not the test), the saturating
+/// update and, from pass `p.iters - 1` on, the convergence test
+/// ([`converged`]) after a step that is not slow, which ends the run; pass
+/// `p.max_iters - 1` is the last. `ne` gives A and b at the
 /// run's A shift and `pq` is (q_P, P_fx). Raises OVERFLOW and ILL_CONDITIONED (a
 /// refused step, or the last pass applied without convergence) in
 /// `flags`; returns the passes applied.
@@ -611,7 +629,8 @@ pub fn refine(
             };
         }
         passes += 1;
-        if pass + 1 >= p.iters && converged(prev_max, this_max, x_max) {
+        let slow = pass > 0 && step_slow(prev_max, this_max, x_max);
+        if pass + 1 >= p.iters && !slow && converged(prev_max, this_max, x_max) {
             break;
         }
         if pass + 1 >= p.max_iters {
