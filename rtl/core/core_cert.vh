@@ -4,4 +4,19 @@
     localparam integer  CERT_LSB                   = 36;            // granularity of the bounds of |r_jc| (bits)
     localparam integer  CERT_S_MAX                 = 96;            // the largest S = 8 q_P + A_FRAC + s certified
     localparam integer  RANK_T                     = 33;            // the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc
+    // the rank proof's E_MIN(s) (core_model::rank_e_min), for N = 6..16 and
+    // A shift s = 0..7, 5 bits each: entry (N, s) at [((N - 6) * 8 + s) * 5 +: 5]
+    localparam [439:0] RANK_E_MIN = {
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd6, 5'd5, 5'd4, // N = 16, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd6, 5'd5, 5'd4, // N = 15, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4, // N = 14, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4, // N = 13, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4, // N = 12, s = 7..0
+        5'd11, 5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, // N = 11, s = 7..0
+        5'd11, 5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd4, // N = 10, s = 7..0
+        5'd10, 5'd9, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd4, // N = 9, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd6, 5'd5, 5'd4, // N = 8, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4, // N = 7, s = 7..0
+        5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4 // N = 6, s = 7..0
+    };
     /* verilator lint_on UNUSEDPARAM */

@@ -19,7 +19,7 @@ module core_sequencer #(
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
     parameter integer RANK_T = 33,   // the rank proof's tolerance (core_cert.vh)
-    parameter integer RANK_SH = 4,   // A_INT - G_INT + 1 (the rank proof's delta: 1/2 + N 2^(s - RANK_SH))
+    parameter [39:0]  RANK_EMIN = {5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4}, // E_MIN(s) at [5 s +: 5], s = 0..7 (core_cert.vh's RANK_E_MIN for this N)
     parameter integer CW     = 8     // counter width
 ) (
     input  wire              i_clk,          // clock
@@ -149,32 +149,24 @@ module core_sequencer #(
     // ==================================================================
     wire null_seed = null_q && !null_t;
     wire null_test = null_q && null_t;
-    // E_MIN(s): the smallest E with 7 (2^RANK_SH + 2 N 2^s) <= 2^(E + RANK_SH)
-    // (elaboration only: the table below)
-    function integer e_min(input integer s);
-        integer e, need;
-        begin
-            need  = 7 * ((1 << RANK_SH) + ((2 * N) << s));
-            // (E <= 20: 2^(E + RANK_SH) stays within 32 bits; E_MIN is 9
-            // at most for N <= 16, s <= 6)
-            e_min = 21;
-            for (e = 20; e >= 0; e = e - 1)
-                if ((1 << (e + RANK_SH)) >= need) e_min = e;
-        end
-    endfunction
-    localparam integer EM0 = e_min(0), EM1 = e_min(1), EM2 = e_min(2), EM3 = e_min(3);
-    localparam integer EM4 = e_min(4), EM5 = e_min(5), EM6 = e_min(6), EM7 = e_min(7);
+    // E_MIN(s): the smallest E with 7 delta <= 2^(E - 1), generated from
+    // core_model::rank_e_min into core_cert.vh (RANK_E_MIN) and passed in
+    // for this N (RANK_EMIN)
+    localparam [4:0] EM0 = RANK_EMIN[0*5 +: 5], EM1 = RANK_EMIN[1*5 +: 5];
+    localparam [4:0] EM2 = RANK_EMIN[2*5 +: 5], EM3 = RANK_EMIN[3*5 +: 5];
+    localparam [4:0] EM4 = RANK_EMIN[4*5 +: 5], EM5 = RANK_EMIN[5*5 +: 5];
+    localparam [4:0] EM6 = RANK_EMIN[6*5 +: 5], EM7 = RANK_EMIN[7*5 +: 5];
     reg signed [11:0] emin_s;
     always @(*) begin
         case (i_a_shift)
-        3'd0: emin_s = EM0[11:0];
-        3'd1: emin_s = EM1[11:0];
-        3'd2: emin_s = EM2[11:0];
-        3'd3: emin_s = EM3[11:0];
-        3'd4: emin_s = EM4[11:0];
-        3'd5: emin_s = EM5[11:0];
-        3'd6: emin_s = EM6[11:0];
-        default: emin_s = EM7[11:0];
+        3'd0: emin_s = {7'd0, EM0};
+        3'd1: emin_s = {7'd0, EM1};
+        3'd2: emin_s = {7'd0, EM2};
+        3'd3: emin_s = {7'd0, EM3};
+        3'd4: emin_s = {7'd0, EM4};
+        3'd5: emin_s = {7'd0, EM5};
+        3'd6: emin_s = {7'd0, EM6};
+        default: emin_s = {7'd0, EM7};
         endcase
     end
     localparam integer RT1_I = RANK_T + 1;

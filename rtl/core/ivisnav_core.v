@@ -385,7 +385,7 @@ module ivisnav_core #(
     // Sequencer: the state, the counters and the run flags
     // ==================================================================
     core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC),
-        .RANK_T(RANK_T), .RANK_SH(A_INT - G_INT + 1), .CW(CW)) u_seq (
+        .RANK_T(RANK_T), .RANK_EMIN(RANK_E_MIN[(N - 6) * 40 +: 40]), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
         .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
         .i_cert_done(cert_done), .i_cert_fail(cert_fail),

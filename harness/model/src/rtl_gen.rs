@@ -265,8 +265,46 @@ pub fn core_cert() -> String {
         &crate::core_model::RANK_T.to_string(),
         "the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc",
     );
+    let (bits, n_lo, n_hi) = (RANK_E_MIN_BITS, RANK_E_MIN_N.0, RANK_E_MIN_N.1);
+    let _ = writeln!(
+        out,
+        "    // the rank proof's E_MIN(s) (core_model::rank_e_min), for N = {n_lo}..{n_hi} and\n    \
+         // A shift s = 0..7, {bits} bits each: entry (N, s) at [((N - {n_lo}) * 8 + s) * {bits} +: {bits}]"
+    );
+    let mut words = Vec::new();
+    for n in (n_lo..=n_hi).rev() {
+        let p = crate::core_model::CoreParams {
+            n,
+            ..crate::core_model::CoreParams::default()
+        };
+        for s in (0..8).rev() {
+            let e = crate::core_model::rank_e_min(&p, s);
+            assert!(
+                (0..1 << bits).contains(&e),
+                "E_MIN {e} (N {n}, s {s}) does not fit {bits} bits"
+            );
+            words.push(format!("{bits}'d{e}"));
+        }
+    }
+    let width = bits * 8 * (n_hi - n_lo + 1) as u32;
+    let _ = writeln!(out, "    localparam [{}:0] RANK_E_MIN = {{", width - 1);
+    for (k, chunk) in words.chunks(8).enumerate() {
+        let n = n_hi - k;
+        let sep = if k + 1 == words.len() / 8 { "" } else { "," };
+        let _ = writeln!(
+            out,
+            "        {}{sep} // N = {n}, s = 7..0",
+            chunk.join(", ")
+        );
+    }
+    let _ = writeln!(out, "    }};");
     vh(header, out)
 }
+
+/// Bits per entry of `core_cert.vh`'s `RANK_E_MIN` table.
+pub const RANK_E_MIN_BITS: u32 = 5;
+/// The beacon counts `RANK_E_MIN` covers (the core's N range, 6..16).
+pub const RANK_E_MIN_N: (usize, usize) = (6, 16);
 
 /// `ivisnav_regmap.vh`: addresses, the identification word, the CTRL and
 /// STATUS bits and the control FSM's state codes.

@@ -201,8 +201,15 @@ fn random_problems_n8_with_n_6_to_8() {
 }
 
 /// The automatic waveform of a failing case really is written (exercised
-/// here on a passing case, since no case fails).
+/// here on a passing case, since no case fails). It needs the datapath
+/// top's traced build, which no other test in `cargo test` uses (about 45 s
+/// of a fresh clone's CI), so it runs in the nightly workflow
+/// (`ci/github-nightly-fuzz.yml`, `-p ivisnav-sim -- --include-ignored`);
+/// the full top's traced build and its waveforms are tested in every
+/// `cargo test` (`harness/cli/tests/wave.rs`, and the fuzz campaign's
+/// failure replay in `tests/fuzz.rs`).
 #[test]
+#[ignore = "nightly: cargo test --release -p ivisnav-sim --test core_proptest -- --include-ignored"]
 fn failure_waveforms_are_written() {
     let core = Core::new("ivisnav_core", 6, None);
     let g = cases::generate(42, CaseFamily::WellSpread, 6);
