@@ -1,0 +1,103 @@
+//! Study for the certificate (docs/numerics.md, "The certificate (CERT)"):
+//! on the full-rank runs whose pivot or variance compare failed, how many
+//! other sufficient conditions for `P~ A` to be invertible would hold where
+//! the core's 1-norm test does not. With `E = I - P~ A` (P~ = P_fx
+//! 2^(-8 q_P), A the core's own A at the run's A shift, in float64 from
+//! the exact integers; the core's margin for `A_img - A` is left out, so
+//! these are upper counts):
+//! - `|E|_1 < 1`, the built test's norm (column sums);
+//! - `|E|_inf < 1` (row sums);
+//! - `|E^2|_1 < 1` (so rho(E) < 1);
+//! - `rho(|E|) < 1`, the best any diagonal scaling `|D^-1 E D|_1` can show
+//!   (Perron-Frobenius: the infimum over positive diagonal D is rho(|E|));
+//! - `rho(E) < 1`, what a test on E alone can show at best.
+//! The core's certificate itself (`core_model::certified`) is printed
+//! beside them.
+//!
+//! `cargo run --release -p ivisnav-model --example cert_norms [-- CASES [N]]`
+//! (default 3000 per family, N = 6).
+use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::{quantize, reference};
+use nalgebra::Matrix6;
+use std::collections::BTreeMap;
+
+fn norm1(m: &Matrix6<f64>) -> f64 {
+    (0..6)
+        .map(|c| (0..6).map(|r| m[(r, c)].abs()).sum::<f64>())
+        .fold(0f64, f64::max)
+}
+
+fn rho(m: &Matrix6<f64>) -> f64 {
+    m.complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0f64, f64::max)
+}
+
+fn main() {
+    let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
+    let cases_n = arg(1).unwrap_or(3000);
+    let n = arg(2).unwrap_or(6) as usize;
+    let p = CoreParams {
+        n,
+        ..CoreParams::default()
+    };
+    // decade -> [failed compares with a finite P, certified, |E|_1, |E|_inf, |E^2|_1, rho(|E|), rho(E)]
+    let mut t: BTreeMap<usize, [u32; 7]> = BTreeMap::new();
+    for fam in [
+        CaseFamily::IllConditioned,
+        CaseFamily::PaperLike,
+        CaseFamily::WeightSpread,
+    ] {
+        for k in 0..cases_n {
+            let g = cases::generate(cases::case_seed(31, k), fam, n);
+            let Ok(s) = quantize::quantize(&g.problem, n) else {
+                continue;
+            };
+            let qp = cases::quantized_problem(&s.input);
+            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
+            if !kappa.is_finite() || kappa < 1e6 || reference::solve(&qp).is_err() {
+                continue;
+            }
+            let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
+            let ne = core_model::normal_equations(&p, &s.input);
+            let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
+            let (pm, verdict) = core_model::ldl_inverse(&af);
+            if verdict.nonpositive || !verdict.singular {
+                continue;
+            }
+            let Some((q_p, pfx)) = core_model::p_fixed(&pm, p.x_fmt()) else {
+                continue;
+            };
+            let sh = 8 * q_p + ne.fmt(&p).frac;
+            let pmat =
+                Matrix6::from_fn(|i, j| pfx[core_model::tri_index(i.min(j), i.max(j))] as f64);
+            let amat = Matrix6::from_fn(|i, j| ne.a[i][j] as f64);
+            let e = Matrix6::identity() - pmat * amat * (2f64).powi(-sh);
+            let row = t.entry(d).or_default();
+            row[0] += 1;
+            let tests = [
+                core_model::certified(&p, &ne, q_p, &pfx, core_model::p_e_max(&pm)),
+                norm1(&e) < 1.0,
+                norm1(&e.transpose()) < 1.0,
+                norm1(&(e * e)) < 1.0,
+                rho(&e.abs()) < 1.0,
+                rho(&e) < 1.0,
+            ];
+            for (i, ok) in tests.into_iter().enumerate() {
+                row[1 + i] += u32::from(ok);
+            }
+        }
+    }
+    println!(
+        "N = {n}, the three families' sums: full-rank runs with a failed compare and a finite P"
+    );
+    println!("decade  runs  certified  |E|_1<1  |E|_inf<1  |E^2|_1<1  rho(|E|)<1  rho(E)<1");
+    for (d, r) in &t {
+        println!(
+            "  1e{d:<3} {:>5} {:>10} {:>8} {:>10} {:>10} {:>11} {:>9}",
+            r[0], r[1], r[2], r[3], r[4], r[5], r[6]
+        );
+    }
+}
