@@ -15,7 +15,7 @@
 // matvec_mac, whose sums stay on o_r_flat until the next product replaces
 // them.
 //
-// Timing: the subtract's base and sign (base_sub, neg_q) come from
+// Timing: the subtract's base and sign (base_sub, use_p_q) come from
 // controls registered a cycle before the sums' edge (use_p, CERT, the b
 // gate), so that the sequencer's state decode does not lie in front of the
 // 100-bit subtract. That is exact because every product's sums arrive at

@@ -96,6 +96,16 @@ module ivisnav_core #(
     // generated from core_model
     `include "core_cert.vh"
 
+    // ==================================================================
+    // Parameter check (elaboration stops at a missing module): N within
+    // the rows of core_cert.vh's RANK_E_MIN table (and the register map's)
+    // ==================================================================
+    generate
+        if (N < 6 || N > 16) begin : g_bad_n
+            ivisnav_core_parameter_N_must_be_6_to_16 u_bad ();
+        end
+    endgenerate
+
     // the sequencer's state and counters (core_sequencer)
     wire [3:0]    state;
     wire [CW-1:0] ci, ck;          // issue counters (row, term)

@@ -108,8 +108,8 @@ fn a_benchtop_sample_is_traced_whole() {
 
 /// It needs the N = 8 top's traced build, which no other test in `cargo
 /// test` uses (about 50 s of a fresh clone's CI), so it runs in the nightly
-/// workflow (`ci/github-nightly-fuzz.yml`, `--test wave --
-/// --include-ignored`); the N = 6 waveform tests above run in every `cargo
+/// workflow (`ci/github-nightly-fuzz.yml`, the verilator-latest job, with
+/// the newest Verilator: `--test wave -- --include-ignored`); the N = 6 waveform tests above run in every `cargo
 /// test`, and the choice of the N = 8 top for 7 or 8 rows
 /// (`ivisnav_sim::tops::full_top`) has a unit test of its own there.
 #[test]

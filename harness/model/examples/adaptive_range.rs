@@ -13,10 +13,9 @@
 //! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N]]`
 //! (default 2000 per family, N = 6).
 
-use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreParams};
 use ivisnav_model::fpe;
-use ivisnav_model::quantize;
 use ivisnav_model::reference;
 use nalgebra::{Matrix6, Vector6};
 
@@ -65,20 +64,11 @@ fn main() {
         p.max_iters,
         f32::from_bits(fpe::PIVOT_REL)
     );
-    for fam in [
-        CaseFamily::IllConditioned,
-        CaseFamily::PaperLike,
-        CaseFamily::WeightSpread,
-    ] {
+    for fam in cases::STUDY_FAMILIES {
         let mut t = [Decade::default(); 14];
         let mut shifts = [0u32; core_model::A_SHIFT_MAX as usize + 1];
-        for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, n);
-            let Ok(s) = quantize::quantize(&g.problem, n) else {
-                continue;
-            };
-            let qp = cases::quantized_problem(&s.input);
-            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
+        for im in cases::study_images(fam, n, cases_n) {
+            let (s, qp, kappa) = (&im, &im.image, im.kappa);
             let d = if kappa.is_finite() {
                 (kappa.log10().floor() as i64).clamp(0, 13) as usize
             } else {
@@ -108,7 +98,7 @@ fn main() {
                 // the core's best estimate, held to no bound: how far it is
                 e.uncert += 1;
                 let x = out.x.map(|b| f64::from(f32::from_bits(b)));
-                if let Ok(rq) = reference::solve(&qp) {
+                if let Ok(rq) = reference::solve(qp) {
                     e.worst_uncert = e.worst_uncert.max(normwise(&x, &rq.x));
                 }
                 continue;
@@ -117,7 +107,7 @@ fn main() {
             e.max_passes = e.max_passes.max(out.passes);
             e.sum_passes += out.passes;
             let x = out.x.map(|b| f64::from(f32::from_bits(b)));
-            if let Ok(rq) = reference::solve(&qp) {
+            if let Ok(rq) = reference::solve(qp) {
                 e.worst_image = e.worst_image.max(normwise(&x, &rq.x));
             }
             // the core's own normal equations, in register units (x' = x

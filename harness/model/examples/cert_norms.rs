@@ -11,14 +11,15 @@
 //! - `rho(|E|) < 1`, the best any diagonal scaling `|D^-1 E D|_1` can show
 //!   (Perron-Frobenius: the infimum over positive diagonal D is rho(|E|));
 //! - `rho(E) < 1`, what a test on E alone can show at best.
+//!
 //! The core's certificate itself (`core_model::certified`) is printed
 //! beside them.
 //!
 //! `cargo run --release -p ivisnav-model --example cert_norms [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
-use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreParams};
-use ivisnav_model::{quantize, reference};
+use ivisnav_model::reference;
 use nalgebra::Matrix6;
 use std::collections::BTreeMap;
 
@@ -45,19 +46,10 @@ fn main() {
     };
     // decade -> [failed compares with a finite P, certified, |E|_1, |E|_inf, |E^2|_1, rho(|E|), rho(E)]
     let mut t: BTreeMap<usize, [u32; 7]> = BTreeMap::new();
-    for fam in [
-        CaseFamily::IllConditioned,
-        CaseFamily::PaperLike,
-        CaseFamily::WeightSpread,
-    ] {
-        for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, n);
-            let Ok(s) = quantize::quantize(&g.problem, n) else {
-                continue;
-            };
-            let qp = cases::quantized_problem(&s.input);
-            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
-            if !kappa.is_finite() || kappa < 1e6 || reference::solve(&qp).is_err() {
+    for fam in cases::STUDY_FAMILIES {
+        for im in cases::study_images(fam, n, cases_n) {
+            let (s, qp, kappa) = (&im, &im.image, im.kappa);
+            if !kappa.is_finite() || kappa < 1e6 || reference::solve(qp).is_err() {
                 continue;
             }
             let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;

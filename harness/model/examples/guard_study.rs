@@ -20,9 +20,9 @@
 //!
 //! `cargo run --release -p ivisnav-model --example guard_study [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
-use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreParams, NormalEquations};
-use ivisnav_model::{fixed, quantize, reference};
+use ivisnav_model::{fixed, reference};
 use std::collections::BTreeMap;
 
 #[derive(Clone, Copy)]
@@ -98,20 +98,11 @@ fn main() {
         ..CoreParams::default()
     };
     let mut sums: BTreeMap<usize, [Cell; 3]> = BTreeMap::new();
-    for fam in [
-        CaseFamily::IllConditioned,
-        CaseFamily::PaperLike,
-        CaseFamily::WeightSpread,
-    ] {
+    for fam in cases::STUDY_FAMILIES {
         let mut t: BTreeMap<usize, [Cell; 3]> = BTreeMap::new();
-        for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, n);
-            let Ok(s) = quantize::quantize(&g.problem, n) else {
-                continue;
-            };
-            let qp = cases::quantized_problem(&s.input);
-            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
-            let Ok(rq) = reference::solve(&qp) else {
+        for im in cases::study_images(fam, n, cases_n) {
+            let (s, qp, kappa) = (&im, &im.image, im.kappa);
+            let Ok(rq) = reference::solve(qp) else {
                 continue;
             };
             if !kappa.is_finite() {

@@ -6,28 +6,29 @@
 //! every image whose binary32 factorization gives a finite P (the core's
 //! pivot and variance compares are not applied: this is the method alone):
 //! - `classical`: the refinement as built, at most ITERS_MAX passes
-//!   (`core_model::refine`), converged with no ILL_COND;
+//!   (`core_model::refine`), converged with no ILL_COND or OVERFLOW;
 //! - `gmres64 k`: k outer steps of GMRES-IR: the exact residual r = b - A x
 //!   (`core_model::residual`, as RES forms it), then left-preconditioned
 //!   GMRES on `P~ A z = P~ r` with 6 Arnoldi steps (the whole space: exact
 //!   in exact arithmetic) in float64 (modified Gram-Schmidt, Givens
 //!   rotations), `x += z` rounded to the x format;
 //! - `gmres32 k`: the same with the Krylov scalars in binary32 (every
-//!   product `P~ (A v)` and inner product formed exactly, as the MAC array
-//!   would, then rounded to binary32; the updates, norms and rotations in
-//!   binary32, as the engine would).
+//!   product `P~ (A v)` and inner product formed in float64 and rounded to
+//!   binary32, where the MAC array would form it exactly and round once;
+//!   the updates, norms and rotations in binary32, as the engine would).
 //!
 //! A run counts as solved when x is within 1e-6 normwise of the float64
 //! solution of the register image (the in-core target). The cost
 //! of one GMRES-IR outer step is about 7 products `A v` and 7 `P~ w` (one
-//! residual, six Arnoldi steps) and 21 inner products, against one of each
-//! per classical pass.
+//! residual, six Arnoldi steps) and 28 inner products (21 for the
+//! orthogonalization, 7 norms), against one product of each per classical
+//! pass.
 //!
 //! `cargo run --release -p ivisnav-model --example krylov_study [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
-use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreFlags, CoreParams, NormalEquations};
-use ivisnav_model::{quantize, reference};
+use ivisnav_model::reference;
 use nalgebra::{Matrix6, Vector6};
 use std::collections::BTreeMap;
 
@@ -152,19 +153,10 @@ fn main() {
     };
     // decade -> [cases, no P, classical, gmres64 1..OUTER, gmres32 1..OUTER]
     let mut sums: BTreeMap<usize, Vec<u32>> = BTreeMap::new();
-    for fam in [
-        CaseFamily::IllConditioned,
-        CaseFamily::PaperLike,
-        CaseFamily::WeightSpread,
-    ] {
-        for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, n);
-            let Ok(s) = quantize::quantize(&g.problem, n) else {
-                continue;
-            };
-            let qp = cases::quantized_problem(&s.input);
-            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
-            let Ok(rq) = reference::solve(&qp) else {
+    for fam in cases::STUDY_FAMILIES {
+        for im in cases::study_images(fam, n, cases_n) {
+            let (s, qp, kappa) = (&im, &im.image, im.kappa);
+            let Ok(rq) = reference::solve(qp) else {
                 continue;
             };
             if !kappa.is_finite() || kappa < 1e6 {

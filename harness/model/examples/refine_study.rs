@@ -1,6 +1,7 @@
 //! The full-rank runs of the model's families from kappa 1e5 on, per
 //! decade of kappa = cond(A') of the register image and outcome (solved,
-//! ILL_COND, UNCERT alone, SINGULAR), classified by the spectral radius
+//! ILL_COND or OVERFLOW, UNCERT alone, SINGULAR; images the float64
+//! reference finds rank deficient are left out), classified by the spectral radius
 //! rho of the refinement's iteration matrix `I - P~ A` (P~ = P_fx
 //! 2^(-8 q_P) the block fixed-point inverse, A the core's own A at the run's
 //! A shift; in float64, from the exact integers): rho < 0.5, < 0.9, < 1,
@@ -10,9 +11,8 @@
 //!
 //! `cargo run --release -p ivisnav-model --example refine_study [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
-use ivisnav_model::cases::{self, CaseFamily};
+use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreParams};
-use ivisnav_model::quantize;
 use ivisnav_model::reference;
 use nalgebra::Matrix6;
 
@@ -29,20 +29,15 @@ fn main() {
         n,
         ..CoreParams::default()
     };
-    for fam in [
-        CaseFamily::IllConditioned,
-        CaseFamily::PaperLike,
-        CaseFamily::WeightSpread,
-    ] {
+    for fam in cases::STUDY_FAMILIES {
         // per decade: [rho<0.5, <0.9, <1, >=1, no P] x outcome class
         let mut t = vec![[[0u32; 5]; 4]; 14];
-        for k in 0..cases_n {
-            let g = cases::generate(cases::case_seed(31, k), fam, n);
-            let Ok(s) = quantize::quantize(&g.problem, n) else {
+        for im in cases::study_images(fam, n, cases_n) {
+            let (k, s, qp, kappa) = (im.index, &im, &im.image, im.kappa);
+            // full rank: the reference solves the image
+            if reference::solve(qp).is_err() {
                 continue;
-            };
-            let qp = cases::quantized_problem(&s.input);
-            let kappa = reference::condition(&qp).map_or(f64::INFINITY, |c| c.raw);
+            }
             if !kappa.is_finite() {
                 continue;
             }
@@ -54,7 +49,7 @@ fn main() {
             let f = out.flags;
             let class = if f.singular {
                 3
-            } else if f.ill_conditioned {
+            } else if f.ill_conditioned || f.overflow {
                 1
             } else if f.uncertified {
                 2
@@ -120,7 +115,7 @@ fn main() {
             }
         }
         println!(
-            "{fam}: rows solved/ill/uncert/singular; cols rho<0.5, <0.9, <1, >=1, no finite P"
+            "{fam}: rows solved/ill (or overflow)/uncert/singular; cols rho<0.5, <0.9, <1, >=1, no finite P"
         );
         for (d, e) in t.iter().enumerate() {
             if e.iter().all(|r| r.iter().all(|&v| v == 0)) {

@@ -24,7 +24,8 @@
 // at the noise floor (floor - 1 .. floor + 2, and at random up to 2^27
 // above it), at half the step before (-1 .. +2), at the step before
 // (-1 .. +2), at half the step before where the convergence test's first
-// clause holds (the slow edge under the test), at random sizes, and
+// clause holds (the slow edge under the test), at the floor after a step
+// of about 1.5 floors (the slow verdict's floor edge), at random sizes, and
 // pushing x past the format's bounds. Run across seeds by
 // harness/sim/tests/module_benches.rs. Prints "PASS <checks> ..." or
 // "FAIL ..." and finishes; it fails as well when its runs together missed
@@ -33,6 +34,8 @@
 // max|dx_prev| (kept) and one above it (refused), each above the floor;
 // 2 max|dx| equal to max|dx_prev| (converged) and one above it (slow:
 // not converged), each above the floor and with the test's clauses true;
+// max|dx| at the floor (converged) and one above it (slow), each with
+// max|dx_prev| / 2 < max|dx| <= max|dx_prev| and the test's clauses true;
 // or a saturation; or a verdict of the convergence test either way on
 // each of its three clauses' edges (Lm + 21 = Lx kept and Lx + 1 not,
 // each with the other clauses false and the step not slow; likewise
@@ -85,6 +88,9 @@ module core_x_update_tb;
     // max|dx| equal to max|dx_prev|, one above it (refused); twice max|dx|
     // equal to max|dx_prev|, one above it (slow), under a true test
     integer e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref;
+    // the slow verdict's floor edge under a true test: at the floor
+    // (converged), one above it (slow)
+    integer e_sfloor_conv, e_sfloor_slow;
     // the convergence test's edges: clause 1 (Lm + 21 vs Lx) on and just
     // off, clause 3 (2 Lm + 2 vs Lp + LF) on and just off, others false
     integer e_c1_on, e_c1_off, e_c3_on, e_c3_off;
@@ -179,7 +185,7 @@ module core_x_update_tb;
                 if (abs48(mx[k]) > m_xmax) m_xmax = abs48(mx[k]);
             flr = (m_xmax >> 22) + 48'd2;
             rnd = {$random(seed), $random(seed)};
-            case (first ? ((mode == 2 || mode == 6) ? 2 : 3) : mode)
+            case (first ? ((mode == 2 || mode == 6 || mode == 7) ? 2 : 3) : mode)
                 0: begin  // at the noise floor
                     case (rnd[2:0])
                         3'd0: target = flr - 48'd1;
@@ -194,6 +200,12 @@ module core_x_update_tb;
                 end
                 5: begin  // at the step before
                     target = m_prev + {46'd0, rnd[1:0]} - 48'd1;
+                end
+                7: begin  // the slow verdict's floor edge
+                    if (pass == 1)   // about 1.5 floors
+                        target = flr + (flr >> 1);
+                    else             // the floor, or one above it
+                        target = flr + {47'd0, rnd[0]};
                 end
                 6: begin  // the slow edge under the test's first clause
                     if (pass == 1)   // about 1.25 2^-21 max|x|
@@ -283,6 +295,10 @@ module core_x_update_tb;
             lf = (lx > 26) ? lx - 24 : 2;
             test_true = (lm + 21 <= lx) || (lm <= 1) || (2 * lm + 2 <= lp + lf);
             want_conv = !want_slow && test_true;
+            if (test_true && !first && {m_this, 1'b0} > {1'b0, m_prev} && m_this <= m_prev) begin
+                if (m_this == (m_xmax >> 22) + 48'd2) e_sfloor_conv = e_sfloor_conv + 1;
+                if (m_this == (m_xmax >> 22) + 48'd3) e_sfloor_slow = e_sfloor_slow + 1;
+            end
             if (test_true && !first && m_this > (m_xmax >> 22) + 48'd2) begin
                 if ({m_this, 1'b0} == {1'b0, m_prev}) e_half_kept = e_half_kept + 1;
                 if ({m_this, 1'b0} == {1'b0, m_prev} + 49'd1) e_half_ref = e_half_ref + 1;
@@ -333,7 +349,7 @@ module core_x_update_tb;
         seed = SEED;
         errors = 0; checks = 0; refusals = 0; sats = 0; pass = 0;
         e_floor_kept = 0; e_floor_ref = 0; e_grow_kept = 0; e_grow_ref = 0;
-        e_half_kept = 0; e_half_ref = 0;
+        e_half_kept = 0; e_half_ref = 0; e_sfloor_conv = 0; e_sfloor_slow = 0;
         e_c1_on = 0; e_c1_off = 0; e_c3_on = 0; e_c3_off = 0;
         for (run = 0; run < RUNS; run = run + 1) begin
             // a run starts: x = 0, no step before
@@ -349,17 +365,22 @@ module core_x_update_tb;
                 checks = checks + 1;
                 if (x_flat[j*48 +: 48] !== 48'd0) fail("x after i_clear");
             end
-            mode = $unsigned($random(seed)) % 7;
-            passes_in_run = (mode == 6) ? 3 + $unsigned($random(seed)) % 2
+            // (mode 4, the convergence test's edges, twice as often: its
+            // off-edge of clause 1 needs a step that halved as well)
+            mode = $unsigned($random(seed)) % 9;
+            if (mode == 8) mode = 4;
+            passes_in_run = (mode == 6 || mode == 7) ? 3 + $unsigned($random(seed)) % 2
                                         : 1 + $unsigned($random(seed)) % 6;
             applied = 1;
             for (pass = 0; pass < passes_in_run && applied; pass = pass + 1)
                 one_pass(pass == 0, applied);
         end
         if (errors == 0 && (e_floor_kept == 0 || e_floor_ref == 0 || e_grow_kept == 0 ||
-                            e_grow_ref == 0 || e_half_kept == 0 || e_half_ref == 0 || sats == 0)) begin
-            $display("FAIL the guard's edges not reached: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow, %0d saturations",
-                     e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref, sats);
+                            e_grow_ref == 0 || e_half_kept == 0 || e_half_ref == 0 ||
+                            e_sfloor_conv == 0 || e_sfloor_slow == 0 || sats == 0)) begin
+            $display("FAIL the guard's edges not reached: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow, floor %0d converged / %0d slow, %0d saturations",
+                     e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref,
+                     e_sfloor_conv, e_sfloor_slow, sats);
             errors = 1;
         end
         if (errors == 0 && (e_c1_on == 0 || e_c1_off == 0 || e_c3_on == 0 || e_c3_off == 0)) begin
@@ -368,8 +389,9 @@ module core_x_update_tb;
             errors = 1;
         end
         if (errors == 0)
-            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow; %0d saturations; convergence edges %0d/%0d, %0d/%0d)",
-                     checks, refusals, e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref, sats,
+            $display("PASS %0d checks (%0d refusals; edges hit: floor %0d kept / %0d refused, growth %0d kept / %0d refused, halving %0d converged / %0d slow, floor %0d converged / %0d slow; %0d saturations; convergence edges %0d/%0d, %0d/%0d)",
+                     checks, refusals, e_floor_kept, e_floor_ref, e_grow_kept, e_grow_ref, e_half_kept, e_half_ref,
+                     e_sfloor_conv, e_sfloor_slow, sats,
                      e_c1_on, e_c1_off, e_c3_on, e_c3_off);
         else
             $display("FAIL %0d errors", errors);

@@ -204,7 +204,8 @@ fn random_problems_n8_with_n_6_to_8() {
 /// here on a passing case, since no case fails). It needs the datapath
 /// top's traced build, which no other test in `cargo test` uses (about 45 s
 /// of a fresh clone's CI), so it runs in the nightly workflow
-/// (`ci/github-nightly-fuzz.yml`, `-p ivisnav-sim -- --include-ignored`);
+/// (`ci/github-nightly-fuzz.yml`, the verilator-latest job, with the newest
+/// Verilator: `-p ivisnav-sim -- --include-ignored`);
 /// the full top's traced build and its waveforms are tested in every
 /// `cargo test` (`harness/cli/tests/wave.rs`, and the fuzz campaign's
 /// failure replay in `tests/fuzz.rs`).

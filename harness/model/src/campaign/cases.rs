@@ -173,6 +173,63 @@ pub fn quantized_problem(inp: &CoreInput) -> Problem {
     crate::quantize::weighted_register_problem(inp)
 }
 
+/// The three full-rank families of the range studies (`examples/`:
+/// adaptive_range, guard_study, refine_study, krylov_study, cert_norms),
+/// in the order they print them.
+pub const STUDY_FAMILIES: [CaseFamily; 3] = [
+    CaseFamily::IllConditioned,
+    CaseFamily::PaperLike,
+    CaseFamily::WeightSpread,
+];
+
+/// The campaign seed of the range studies' draws.
+pub const STUDY_SEED: u64 = 31;
+
+/// One register image of a range study: the k-th draw of a family, as the
+/// driver quantizes it for an `n`-beacon build.
+#[derive(Clone, Debug)]
+pub struct StudyImage {
+    /// The draw's index k.
+    pub index: u64,
+    /// The register contents.
+    pub input: CoreInput,
+    /// The register image as a problem (the reference's input).
+    pub image: Problem,
+    /// kappa = cond(A') of the register image (infinite when the
+    /// reference finds none).
+    pub kappa: f64,
+}
+
+impl StudyImage {
+    /// The decade of kappa, `floor(log10 kappa)` clamped to 0..=13 (13 also
+    /// for an infinite kappa).
+    pub fn decade(&self) -> usize {
+        if self.kappa.is_finite() {
+            (self.kappa.log10().floor() as i64).clamp(0, 13) as usize
+        } else {
+            13
+        }
+    }
+}
+
+/// The first `count` draws of `family` (seeds `case_seed(STUDY_SEED, k)`)
+/// that the driver quantizes for an `n`-beacon build; the draws it refuses
+/// are skipped.
+pub fn study_images(family: CaseFamily, n: usize, count: u64) -> impl Iterator<Item = StudyImage> {
+    (0..count).filter_map(move |k| {
+        let g = generate(case_seed(STUDY_SEED, k), family, n);
+        let s = crate::quantize::quantize(&g.problem, n).ok()?;
+        let image = quantized_problem(&s.input);
+        let kappa = reference::condition(&image).map_or(f64::INFINITY, |c| c.raw);
+        Some(StudyImage {
+            index: k,
+            input: s.input,
+            image,
+            kappa,
+        })
+    })
+}
+
 /// binary32's unit roundoff 2^-24.
 pub const U32: f64 = 1.0 / 16_777_216.0;
 

@@ -163,7 +163,8 @@ pub struct CoreFlags {
     pub overflow: bool,
     /// The refinement did not converge: a step's correction grew (it was
     /// not applied), or `max_iters` passes did not pass the convergence
-    /// test (read only after a step that halved the correction). x is the
+    /// test (read only after a step that halved the correction or lies at
+    /// the noise floor). x is the
     /// last iterate and P the binary32
     /// inverse: the core's best answer, outside its error bound.
     pub ill_conditioned: bool,
@@ -581,9 +582,9 @@ pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
 
 /// Step 5's refinement passes from `first` on x (the x format): per pass
 /// the exact residual, its block, the correction `P_fx r`, the guard (from
-/// pass 1 on, against `prev_max`, the largest |dx| of the pass before; for
-/// pass 0, x = 0 and nothing is compared: [`step_refused`] stops the run,
-/// [`step_slow`] lets the step through but not the test), the saturating
+/// pass 1 on, against `prev_max`, the largest |dx| of the pass before:
+/// [`step_refused`] stops the run, [`step_slow`] lets the step through but
+/// not the test; for pass 0, x = 0 and nothing is compared), the saturating
 /// update and, from pass `p.iters - 1` on, the convergence test
 /// ([`converged`]) after a step that is not slow, which ends the run; pass
 /// `p.max_iters - 1` is the last. `ne` gives A and b at the

@@ -151,3 +151,21 @@ fn zero_column_is_singular_with_zero_outputs() {
     assert_eq!(out.x, [0; 6]);
     assert_eq!(out.p, [0; 21]);
 }
+
+#[test]
+fn the_guard_refuses_growth_and_slows_a_step_that_did_not_halve() {
+    // x_max = 2^40: the noise floor is 2^18 + 2
+    let (x, floor) = (1u128 << 40, (1u128 << 18) + 2);
+    let prev = 1u128 << 30;
+    // growth above the floor: refused (and slow)
+    assert!(step_refused(prev, prev + 1, x) && step_slow(prev, prev + 1, x));
+    // equal: kept, but slow
+    assert!(!step_refused(prev, prev, x) && step_slow(prev, prev, x));
+    // exactly half: neither; one more: slow
+    assert!(!step_slow(prev, prev / 2, x));
+    assert!(step_slow(prev, prev / 2 + 1, x) && !step_refused(prev, prev / 2 + 1, x));
+    // at the floor nothing is refused or slow, one above it is
+    let p2 = floor + 1;
+    assert!(!step_refused(floor - 1, floor, x) && !step_slow(p2, floor, x));
+    assert!(step_refused(floor, floor + 1, x) && step_slow(p2, floor + 1, x));
+}
