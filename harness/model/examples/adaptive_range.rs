@@ -14,7 +14,7 @@
 //! (default 2000 per family, N = 6).
 
 use ivisnav_model::cases;
-use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::core_model;
 use ivisnav_model::fpe;
 use ivisnav_model::reference;
 use nalgebra::{Matrix6, Vector6};
@@ -42,18 +42,8 @@ fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
 }
 
 fn main() {
-    let cases_n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(2000);
-    let n: usize = std::env::args()
-        .nth(2)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(6);
-    let p = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let (cases_n, p) = cases::study_args(2000);
+    let n = p.n;
     let inv_len = fpe::programs()
         .ok()
         .and_then(|v| v.iter().find(|s| s.name == "inv").map(|s| s.len()))

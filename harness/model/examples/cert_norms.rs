@@ -18,7 +18,7 @@
 //! `cargo run --release -p ivisnav-model --example cert_norms [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
 use ivisnav_model::cases;
-use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::core_model;
 use ivisnav_model::reference;
 use nalgebra::Matrix6;
 use std::collections::BTreeMap;
@@ -37,13 +37,8 @@ fn rho(m: &Matrix6<f64>) -> f64 {
 }
 
 fn main() {
-    let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
-    let cases_n = arg(1).unwrap_or(3000);
-    let n = arg(2).unwrap_or(6) as usize;
-    let p = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let (cases_n, p) = cases::study_args(3000);
+    let n = p.n;
     // decade -> [failed compares with a finite P, certified, |E|_1, |E|_inf, |E^2|_1, rho(|E|), rho(E)]
     let mut t: BTreeMap<usize, [u32; 7]> = BTreeMap::new();
     for fam in cases::STUDY_FAMILIES {

@@ -90,13 +90,8 @@ struct Cell {
 }
 
 fn main() {
-    let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
-    let cases_n = arg(1).unwrap_or(3000);
-    let n = arg(2).unwrap_or(6) as usize;
-    let p = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let (cases_n, p) = cases::study_args(3000);
+    let n = p.n;
     let mut sums: BTreeMap<usize, [Cell; 3]> = BTreeMap::new();
     for fam in cases::STUDY_FAMILIES {
         let mut t: BTreeMap<usize, [Cell; 3]> = BTreeMap::new();
@@ -110,11 +105,7 @@ fn main() {
             }
             let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
             let ne = core_model::normal_equations(&p, &s.input);
-            let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
-            let (pm, verdict) = core_model::ldl_inverse(&af);
-            let pf = (!verdict.nonpositive)
-                .then(|| core_model::p_fixed(&pm, p.x_fmt()))
-                .flatten();
+            let pf = core_model::block_inverse(&p, &ne);
             let row = t.entry(d).or_default();
             for (vi, &(v, _)) in VARIANTS.iter().enumerate() {
                 let c = &mut row[vi];

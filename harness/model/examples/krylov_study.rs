@@ -144,13 +144,8 @@ fn gmres_ir(
 const OUTER: usize = 3;
 
 fn main() {
-    let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
-    let cases_n = arg(1).unwrap_or(3000);
-    let n = arg(2).unwrap_or(6) as usize;
-    let p = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let (cases_n, p) = cases::study_args(3000);
+    let n = p.n;
     // decade -> [cases, no P, classical, gmres64 1..OUTER, gmres32 1..OUTER]
     let mut sums: BTreeMap<usize, Vec<u32>> = BTreeMap::new();
     for fam in cases::STUDY_FAMILIES {
@@ -166,11 +161,7 @@ fn main() {
             let row = sums.entry(d).or_insert_with(|| vec![0; 3 + 2 * OUTER]);
             row[0] += 1;
             let ne = core_model::normal_equations(&p, &s.input);
-            let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
-            let (pm, verdict) = core_model::ldl_inverse(&af);
-            let pf = (!verdict.nonpositive)
-                .then(|| core_model::p_fixed(&pm, p.x_fmt()))
-                .flatten();
+            let pf = core_model::block_inverse(&p, &ne);
             let Some((q_p, pfx)) = pf else {
                 row[1] += 1;
                 continue;

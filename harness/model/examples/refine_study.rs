@@ -12,23 +12,13 @@
 //! `cargo run --release -p ivisnav-model --example refine_study [-- CASES [N]]`
 //! (default 3000 per family, N = 6).
 use ivisnav_model::cases;
-use ivisnav_model::core_model::{self, CoreParams};
+use ivisnav_model::core_model;
 use ivisnav_model::reference;
 use nalgebra::Matrix6;
 
 fn main() {
-    let cases_n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(3000);
-    let n: usize = std::env::args()
-        .nth(2)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(6);
-    let p = CoreParams {
-        n,
-        ..CoreParams::default()
-    };
+    let (cases_n, p) = cases::study_args(3000);
+    let n = p.n;
     for fam in cases::STUDY_FAMILIES {
         // per decade: [rho<0.5, <0.9, <1, >=1, no P] x outcome class
         let mut t = vec![[[0u32; 5]; 4]; 14];

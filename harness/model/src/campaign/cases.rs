@@ -212,6 +212,19 @@ impl StudyImage {
     }
 }
 
+/// The range studies' command line, `[CASES [N]]`: the draws per family
+/// (`default_cases` when absent or not a number) and the core's parameters
+/// for an N-beacon build (N = 6 when absent).
+pub fn study_args(default_cases: u64) -> (u64, CoreParams) {
+    let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
+    let n = arg(2).map_or(6, |v| v as usize);
+    let p = CoreParams {
+        n,
+        ..CoreParams::default()
+    };
+    (arg(1).unwrap_or(default_cases), p)
+}
+
 /// The first `count` draws of `family` (seeds `case_seed(STUDY_SEED, k)`)
 /// that the driver quantizes for an `n`-beacon build; the draws it refuses
 /// are skipped.

@@ -568,6 +568,18 @@ pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
     }
 }
 
+/// Steps 3 to 5's inverse for the refinement: binary32's LDL^T inverse of
+/// the engine's A and its block fixed point (q_P, P_fx), or None when a
+/// pivot or q_j is not above +0 or P is not finite (SINGULAR without CERT).
+/// The pivot and variance compares' verdict is not applied.
+pub fn block_inverse(p: &CoreParams, ne: &NormalEquations) -> Option<(i32, [i128; 21])> {
+    let (pm, verdict) = ldl_inverse(&a_binary32(&ne.a_eng, p.a_fmt()));
+    if verdict.nonpositive {
+        return None;
+    }
+    p_fixed(&pm, p.x_fmt())
+}
+
 /// Step 3: A's lower triangle in binary32 (`fix2fp` of each word, `afmt`
 /// the A format), the engine's input.
 pub fn a_binary32(a: &[[i128; 6]; 6], afmt: FixFormat) -> [[u32; 6]; 6] {
