@@ -107,11 +107,13 @@ fn a_benchtop_sample_is_traced_whole() {
 }
 
 /// It needs the N = 8 top's traced build, which no other test in `cargo
-/// test` uses (about 50 s of a fresh clone's CI), so it runs in the nightly
-/// workflow (`ci/github-nightly-fuzz.yml`, the verilator-latest job, with
-/// the newest Verilator: `--test wave -- --include-ignored`); the N = 6 waveform tests above run in every `cargo
-/// test`, and the choice of the N = 8 top for 7 or 8 rows
-/// (`ivisnav_sim::tops::full_top`) has a unit test of its own there.
+/// test` uses (its C++ took 43 s to compile in a fresh clone's CI, after
+/// Verilator's own run), so it runs in the nightly workflow
+/// (`ci/github-nightly-fuzz.yml`, the verilator-latest job, with the newest
+/// Verilator: `--test wave -- --include-ignored`); the N = 6 waveform tests
+/// above run in every `cargo test`, and the choice of the N = 8 top for 7
+/// or 8 rows (`ivisnav_sim::tops::full_top`) has a unit test of its own
+/// there.
 #[test]
 #[ignore = "nightly: cargo test --release -p ivisnav --test wave -- --include-ignored"]
 fn an_n8_problem_level_sample_runs_on_the_n8_top() {

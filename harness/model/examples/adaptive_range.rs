@@ -58,12 +58,7 @@ fn main() {
         let mut t = [Decade::default(); 14];
         let mut shifts = [0u32; core_model::A_SHIFT_MAX as usize + 1];
         for im in cases::study_images(fam, n, cases_n) {
-            let (s, qp, kappa) = (&im, &im.image, im.kappa);
-            let d = if kappa.is_finite() {
-                (kappa.log10().floor() as i64).clamp(0, 13) as usize
-            } else {
-                13
-            };
+            let (s, qp, d) = (&im, &im.image, im.decade());
             let e = &mut t[d];
             e.cases += 1;
             shifts[core_model::normal_equations(&p, &s.input).shift as usize] += 1;

@@ -47,7 +47,7 @@ fn main() {
             if !kappa.is_finite() || kappa < 1e6 || reference::solve(qp).is_err() {
                 continue;
             }
-            let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
+            let d = s.decade();
             let ne = core_model::normal_equations(&p, &s.input);
             let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
             let (pm, verdict) = core_model::ldl_inverse(&af);

@@ -103,7 +103,7 @@ fn main() {
             if !kappa.is_finite() {
                 continue;
             }
-            let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
+            let d = s.decade();
             let ne = core_model::normal_equations(&p, &s.input);
             let pf = core_model::block_inverse(&p, &ne);
             let row = t.entry(d).or_default();

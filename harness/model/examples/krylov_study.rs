@@ -157,7 +157,7 @@ fn main() {
             if !kappa.is_finite() || kappa < 1e6 {
                 continue;
             }
-            let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
+            let d = s.decade();
             let row = sums.entry(d).or_insert_with(|| vec![0; 3 + 2 * OUTER]);
             row[0] += 1;
             let ne = core_model::normal_equations(&p, &s.input);

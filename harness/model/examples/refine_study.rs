@@ -31,7 +31,7 @@ fn main() {
             if !kappa.is_finite() {
                 continue;
             }
-            let d = (kappa.log10().floor() as i64).clamp(0, 13) as usize;
+            let d = s.decade();
             if d < 5 {
                 continue;
             }

@@ -202,8 +202,9 @@ fn random_problems_n8_with_n_6_to_8() {
 
 /// The automatic waveform of a failing case really is written (exercised
 /// here on a passing case, since no case fails). It needs the datapath
-/// top's traced build, which no other test in `cargo test` uses (about 45 s
-/// of a fresh clone's CI), so it runs in the nightly workflow
+/// top's traced build, which no other test in `cargo test` uses (its C++
+/// took 37 s to compile in a fresh clone's CI, after Verilator's own run),
+/// so it runs in the nightly workflow
 /// (`ci/github-nightly-fuzz.yml`, the verilator-latest job, with the newest
 /// Verilator: `-p ivisnav-sim -- --include-ignored`);
 /// the full top's traced build and its waveforms are tested in every
