@@ -24,7 +24,9 @@
 //! rank-deficient family (N = 6 and 8 builds): how many runs took the
 //! certificate step, how many passed it (the soundness check: 0 on images
 //! that float64 finds rank deficient), and how many left no flag without
-//! it; and the smallest S = 8 q_P + A_FRAC of a certified run.
+//! it; and the smallest S = 8 q_P + A_FRAC of a certified run; and, for
+//! the studied Newton step (`core_model::run_newton`), how many
+//! rank-deficient runs took it and how many of them left no flag (0).
 //!
 //! `cargo run --release -p ivisnav-model --example inverse_certificate [-- CASES [RANKDEF]]`
 //! (defaults 3000 per family and 30000 rank-deficient).
@@ -175,6 +177,9 @@ fn main() {
         (0u64, 0u64, 0u64, 0u64, 0u64);
     // failed certificates: proved rank deficient (SINGULAR), or UNCERT
     let (mut proved, mut uncert) = (0u64, 0u64);
+    // the studied Newton step (core_model::run_newton): runs that took it,
+    // and how many of them left no flag (the soundness check: 0)
+    let (mut stepped, mut stepped_clean, mut stepped_sing) = (0u64, 0u64, 0u64);
     for k in 0..rankdef {
         let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, 8);
         let pp = if g.problem.h.nrows() > 6 { p8 } else { p };
@@ -182,6 +187,10 @@ fn main() {
             continue;
         };
         total += 1;
+        let (nout, used) = core_model::run_newton(&pp, &s.input);
+        stepped += u64::from(used);
+        stepped_clean += u64::from(used && !nout.flags.any());
+        stepped_sing += u64::from(used && nout.flags.singular);
         let out = core_model::run(&pp, &s.input);
         if out.flags.cert {
             cert += 1;
@@ -202,4 +211,5 @@ fn main() {
     println!(
         "rank_deficient: {total} images, CERT on {cert}, passed {passed} (of them rank deficient in float64: {passed_deficient}), failed and proved rank deficient (SINGULAR) {proved}, failed and UNCERT {uncert}, no flag without CERT: {unflagged}"
     );
+    println!("  with the studied Newton step: {stepped} runs took it, {stepped_sing} of them SINGULAR (the rank proof with P'), {stepped_clean} left no flag");
 }

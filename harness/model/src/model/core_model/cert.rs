@@ -91,7 +91,8 @@ pub fn column_bounds(
         return None;
     }
     let u = e_max - 126 + 8 * q_p;
-    debug_assert!((39..=46).contains(&u), "u = {u}");
+    // 39..46 for the binary32 P, one more for a Newton step's P
+    debug_assert!((39..=47).contains(&u), "u = {u}");
     let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32);
     let mut sums = [margin; 6];
     for (c, acc) in sums.iter_mut().enumerate() {

@@ -33,7 +33,8 @@
 //! the normal equations, the fixed-point refinement and [`run`]), `ldl.rs`
 //! (the binary32 inverse: [`ldl_inverse`] and its factors), `cert.rs` (the
 //! certificate: [`certified`]), `rank.rs` (the rank proof after a failed
-//! certificate: [`rank_deficient`]), `timing.rs`
+//! certificate: [`rank_deficient`]), `newton.rs` (a Newton-Schulz step on
+//! P, studied and not built: [`run_newton`]), `timing.rs`
 //! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
 //! unit tests).
 
@@ -45,6 +46,7 @@ use crate::fixed::{self, FixFormat};
 
 mod cert;
 mod ldl;
+mod newton;
 mod rank;
 mod timing;
 
@@ -54,6 +56,7 @@ pub use ldl::{
     inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
     LdlFactors,
 };
+pub use newton::{newton_inverse, run_newton, NEWTON_CYCLES, NEWTON_PASSES};
 pub use rank::{diag_len, rank_deficient, rank_e_min, rank_terms, seed_row, RankTerms, RANK_T};
 pub use timing::{
     latency, nominal_latency, w_is_diagonal, CERT_CYCLES, RANK_CYCLES, START_TO_PULSE,

@@ -1,0 +1,234 @@
+//! A Newton-Schulz step on the block fixed-point inverse (studied, not
+//! built in the RTL: docs/design-log.md, "The inverse refined on the
+//! array"). [`run_newton`] is [`super::run`] with this step between the
+//! binary32 inverse and the certificate, on the runs whose pivot or
+//! variance compares failed; [`super::run`] stays the RTL's model.
+//!
+//! The step: `P' = 2 P~ - P~ A P~`, formed column by column on the
+//! refinement's own arithmetic, so that the array, BLK and DXS can form it
+//! as they are:
+//! - the seed `v = P_fx e_c` (P~'s column c, exact: the rank proof's seed
+//!   pass, [`super::rank_terms`]) as x;
+//! - a pass with b = 0: `r = -A v` exact ([`super::residual`]), its block
+//!   ([`super::residual_block`]), `dx = sat(rhu(P_fx r_blk 2^-sh))` at the
+//!   correction's shift `sh = F + 8 (q_P - q_r)` ([`super::correction`]):
+//!   dx is `-P~ A v` in P_fx's units (x's units are v's);
+//! - `P'_fx[j][c] = 2 v_j + dx_j` for the rows `j >= c` (the triangle that
+//!   P_fx stores; P' is symmetric in exact arithmetic, and the stored
+//!   triangle is a symmetric matrix whatever the roundings did).
+//!
+//! In exact arithmetic `I - P' A = (I - P~ A)^2`, so the certificate (any
+//! P works for it: it is sound for the matrix it is given) can show
+//! `|E^2|_1 < 1` where it showed `|E|_1 < 1`, and the refinement contracts
+//! by `rho(E)^2` a pass. The step is used only when every `|P'_fx|` is
+//! below `2^(u + 1)` (u: `max|P_fx| < 2^u`, the certificate's bound, so
+//! that its margin holds for P' at `u + 1`) and no dx saturated; otherwise
+//! the run goes on with P~, as [`super::run`] does.
+
+use super::{
+    cert::certified, correction, p_e_max, p_fixed, pass_limit, rank_deficient, refine, residual,
+    residual_block, tri_index, CoreFlags, CoreInput, CoreOutput, CoreParams, NormalEquations,
+};
+use crate::fixed;
+
+/// Cycles of the step as designed (not built; docs/design-log.md, "The
+/// inverse refined on the array"): per column a load of P~'s column into x
+/// (2 cycles, a multiplexer on x's input) and a pass with b = 0 (`3 + 1 +
+/// 10 + 8 + 1`, as a later pass), then 7 cycles to bring P' to where MV
+/// reads P_fx (3 words a cycle, as PC writes P_fx). With the rank proof's
+/// seed pass as the load (`2 + 10 + 8 + 1`, no new datapath) it would be
+/// `6 * RANK_CYCLES + 7 = 271`.
+pub const NEWTON_CYCLES: u64 = 6 * (2 + 23) + 7;
+
+/// The passes a run with the step gives back to stay within the longest
+/// run without it: `ceil(NEWTON_CYCLES / 23)`, 23 cycles a later pass.
+pub const NEWTON_PASSES: usize = NEWTON_CYCLES.div_ceil(23) as usize;
+
+/// The step on P~ = `(q_p, pfx)` with `u` its bound (`max|P_fx| < 2^u`):
+/// `Some(P'_fx)` (the same q_P) when it is usable, as above, else `None`.
+pub fn newton_inverse(
+    p: &CoreParams,
+    ne: &NormalEquations,
+    q_p: i32,
+    pfx: &[i128; 21],
+    u: i32,
+) -> Option<[i128; 21]> {
+    let (afmt, xfmt) = (ne.fmt(p), p.x_fmt());
+    let lim = 1i128 << (u + 1);
+    let mut out = [0i128; 21];
+    for c in 0..6 {
+        let v: [i128; 6] = std::array::from_fn(|j| pfx[tri_index(j.min(c), j.max(c))]);
+        let r = residual(&ne.a, &[0; 6], &v, xfmt);
+        let (q_r, rblk) = residual_block(&r);
+        let (dx, sat) = correction(pfx, q_p, &rblk, q_r, afmt, xfmt);
+        if sat {
+            return None;
+        }
+        for j in c..6 {
+            let w = 2 * v[j] + dx[j];
+            if w >= lim || w <= -lim {
+                return None;
+            }
+            out[tri_index(c, j)] = w;
+        }
+    }
+    Some(out)
+}
+
+/// [`super::run`] with the step: after a failed pivot or variance compare
+/// and a finite P, P' replaces P~ for the certificate, the rank proof and
+/// the refinement when it is usable, and the pass limit gives back
+/// [`NEWTON_PASSES`]. Returns the output and whether P' was used.
+pub fn run_newton(p: &CoreParams, inp: &CoreInput) -> (CoreOutput, bool) {
+    let ne = super::normal_equations(p, inp);
+    let xfmt = p.x_fmt();
+    let af = super::a_binary32(&ne.a_eng, p.a_fmt());
+    let (pm, verdict) = super::ldl_inverse(&af);
+    let mut flags = CoreFlags::default();
+    let singular = |flags: CoreFlags| CoreOutput {
+        x: [0; 6],
+        p: [0; 21],
+        flags: CoreFlags {
+            singular: true,
+            ..flags
+        },
+        passes: 0,
+    };
+    if verdict.nonpositive {
+        return (singular(flags), false);
+    }
+    let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
+        return (singular(flags), false);
+    };
+    let mut used = false;
+    let mut limits = *p;
+    if verdict.singular {
+        flags.cert = true;
+        let mut e_max = p_e_max(&pm);
+        let u = e_max - 126 + 8 * q_p;
+        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
+            (pfx, e_max, used) = (p2, e_max + 1, true);
+        }
+        limits.max_iters = if used {
+            p.max_iters.saturating_sub(NEWTON_PASSES)
+        } else {
+            p.max_iters
+        };
+        if !certified(p, &ne, q_p, &pfx, e_max) {
+            if rank_deficient(p, &ne, &pm, &pfx) {
+                return (singular(flags), used);
+            }
+            flags.uncertified = true;
+        }
+    }
+    limits.max_iters = pass_limit(&limits, &flags);
+    let mut x = [0i128; 6];
+    let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let out = CoreOutput {
+        x: x.map(|v| fixed::fix_to_f32(v, xfmt).0),
+        p: pm,
+        flags,
+        passes,
+    };
+    (out, used)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases;
+
+    /// The step squares E: on images whose compares fail, with A made
+    /// symmetric (its lower triangle mirrored), `|I - P' A|_1 <= |I - P~
+    /// A|_1^2 + t`. In exact arithmetic `I - P' A = E^2` for a symmetric A
+    /// and `|E^2|_1 <= |E|_1^2`. (The core's A is not symmetric: `H^T
+    /// round(W H)` differs from its transpose by a few LSB, G's rounding,
+    /// and `P~ A P~` then is not symmetric either, so the stored triangle
+    /// is not `2 P~ - P~ A P~`; docs/design-log.md measures what that costs.)
+    /// The roundings make `P' = P'_exact + D` with, in P_fx's
+    /// units, `|D_jc| <= 1/2 + 3 max|P_fx| 2^-sh_c` (DXS's rounding, and
+    /// P_fx times r's rounding to its block, half a unit of `2^(8 q_r)` in
+    /// each of 6 terms, scaled by DXS's `2^-sh`), so `t = 6 max|D|
+    /// 2^(-8 q_P) |A|_1` bounds `|D A|_1`. And a rank-deficient image is never
+    /// clean with the step (the certificate is sound for any P it is given).
+    #[test]
+    fn the_step_squares_the_error_and_certifies_no_rank_deficient_image() {
+        let p = CoreParams::default();
+        let norm = |ne: &NormalEquations, q: i32, pf: &[i128; 21]| {
+            let s = 8 * q + ne.fmt(&p).frac;
+            (0..6)
+                .map(|c| {
+                    (0..6)
+                        .map(|j| {
+                            let cjc: i128 = (0..6)
+                                .map(|l| pf[tri_index(j.min(l), j.max(l))] * ne.a[l][c])
+                                .sum();
+                            let e = if j == c { cjc - (1i128 << s) } else { cjc };
+                            (e as f64 * (2f64).powi(-s)).abs()
+                        })
+                        .sum::<f64>()
+                })
+                .fold(0f64, f64::max)
+        };
+        let mut squared = 0;
+        for fam in [
+            cases::CaseFamily::IllConditioned,
+            cases::CaseFamily::WeightSpread,
+        ] {
+            for im in cases::study_images(fam, 6, 400) {
+                let mut ne = super::super::normal_equations(&p, &im.input);
+                for i in 0..6 {
+                    for j in i + 1..6 {
+                        ne.a[i][j] = ne.a[j][i];
+                    }
+                }
+                let af = super::super::a_binary32(&ne.a_eng, p.a_fmt());
+                let (pm, verdict) = super::super::ldl_inverse(&af);
+                if verdict.nonpositive || !verdict.singular {
+                    continue;
+                }
+                let Some((q, pf)) = p_fixed(&pm, p.x_fmt()) else {
+                    continue;
+                };
+                let u = p_e_max(&pm) - 126 + 8 * q;
+                let Some(p2) = newton_inverse(&p, &ne, q, &pf, u) else {
+                    continue;
+                };
+                let (e1, e2) = (norm(&ne, q, &pf), norm(&ne, q, &p2));
+                let f = ne.fmt(&p).frac;
+                let pmax = pf.iter().map(|v| v.unsigned_abs()).max().unwrap_or(0) as f64;
+                let d = (0..6)
+                    .map(|c| {
+                        let v: [i128; 6] =
+                            std::array::from_fn(|j| pf[tri_index(j.min(c), j.max(c))]);
+                        let (q_r, _) = residual_block(&residual(&ne.a, &[0; 6], &v, p.x_fmt()));
+                        0.5 + 3.0 * pmax * (2f64).powi(-(f + 8 * (q - q_r)))
+                    })
+                    .fold(0f64, f64::max);
+                let a1 = (0..6)
+                    .map(|c| (0..6).map(|l| (ne.a[l][c] as f64).abs()).sum::<f64>())
+                    .fold(0f64, f64::max)
+                    * (2f64).powi(-f);
+                let t = 6.0 * d * (2f64).powi(-8 * q) * a1;
+                assert!(e2 <= e1 * e1 + t, "k {}: {e1} -> {e2} (t {t:e})", im.index);
+                squared += 1;
+            }
+        }
+        assert!(squared >= 20, "only {squared} runs compared");
+        let mut stepped = 0;
+        for im in cases::study_images(cases::CaseFamily::RankDeficient, 6, 2000) {
+            let (out, used) = run_newton(&p, &im.input);
+            assert!(
+                out.flags.singular || out.flags.uncertified,
+                "rank-deficient image {} clean with the step",
+                im.index
+            );
+            stepped += usize::from(used);
+        }
+        eprintln!("{squared} runs squared, {stepped} rank-deficient runs with the step");
+        assert!(
+            stepped >= 100,
+            "only {stepped} rank-deficient runs took the step"
+        );
+    }
+}
