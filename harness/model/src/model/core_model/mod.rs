@@ -508,6 +508,12 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
 /// [`run`] with the relative pivot threshold `tiny` in place of
 /// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
 pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
+    run_steps(p, inp, tiny, false).0
+}
+
+/// The run, with or without the studied Newton step ([`run_newton`]; the
+/// RTL has none): returns the output and whether the step's P' was used.
+fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32, newton: bool) -> (CoreOutput, bool) {
     let ne = normal_equations(p, inp);
     let xfmt = p.x_fmt();
     let af = a_binary32(&ne.a_eng, p.a_fmt());
@@ -524,39 +530,49 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
     };
     // a pivot or q_j not positive, or P not finite: no certificate
     if verdict.nonpositive {
-        return singular(flags);
+        return (singular(flags), false);
     }
-    let Some((q_p, pfx)) = p_fixed(&pm, xfmt) else {
-        return singular(flags);
+    let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
+        return (singular(flags), false);
     };
-    // a failed pivot or variance test: the certificate decides; if it
-    // fails, the rank proof: SINGULAR, or UNCERT and the passes as any run
+    let mut limits = *p;
+    let mut used = false;
+    // a failed pivot or variance test: (with the Newton step, P' replaces
+    // P~ when usable, and the pass limit gives its cycles back) the
+    // certificate decides; if it fails, the rank proof: SINGULAR, or
+    // UNCERT and the passes as any run
     if verdict.singular {
         flags.cert = true;
-        if !certified(p, &ne, q_p, &pfx, p_e_max(&pm)) {
+        let mut e_max = p_e_max(&pm);
+        if newton {
+            let u = e_max - 126 + 8 * q_p;
+            if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
+                (pfx, e_max, used) = (p2, e_max + 1, true);
+                limits.max_iters = p.max_iters.saturating_sub(NEWTON_PASSES);
+            }
+        }
+        if !certified(p, &ne, q_p, &pfx, e_max) {
             if rank_deficient(p, &ne, &pm, &pfx) {
-                return singular(flags);
+                return (singular(flags), used);
             }
             flags.uncertified = true;
         }
     }
     let mut x = [0i128; 6];
     // after UNCERT the rank proof's two passes count against the limit
-    let limits = CoreParams {
-        max_iters: pass_limit(p, &flags),
-        ..*p
-    };
+    limits.max_iters = pass_limit(&limits, &flags);
     let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {
         xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
     }
-    CoreOutput {
+    let out = CoreOutput {
         x: xo,
         p: pm,
         flags,
         passes,
-    }
+    };
+    (out, used)
 }
 
 /// The pass limit of a run with these flags: `max(ITERS, ITERS_MAX)`, or

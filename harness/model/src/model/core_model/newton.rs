@@ -26,10 +26,9 @@
 //! the run goes on with P~, as [`super::run`] does.
 
 use super::{
-    cert::certified, correction, p_e_max, p_fixed, pass_limit, rank_deficient, refine, residual,
-    residual_block, tri_index, CoreFlags, CoreInput, CoreOutput, CoreParams, NormalEquations,
+    correction, residual, residual_block, tri_index, CoreInput, CoreOutput, CoreParams,
+    NormalEquations,
 };
-use crate::fixed;
 
 /// Cycles of the step as designed (not built; docs/design-log.md, "The
 /// inverse refined on the array"): per column a load of P~'s column into x
@@ -80,61 +79,12 @@ pub fn newton_inverse(
 /// the refinement when it is usable, and the pass limit gives back
 /// [`NEWTON_PASSES`]. Returns the output and whether P' was used.
 pub fn run_newton(p: &CoreParams, inp: &CoreInput) -> (CoreOutput, bool) {
-    let ne = super::normal_equations(p, inp);
-    let xfmt = p.x_fmt();
-    let af = super::a_binary32(&ne.a_eng, p.a_fmt());
-    let (pm, verdict) = super::ldl_inverse(&af);
-    let mut flags = CoreFlags::default();
-    let singular = |flags: CoreFlags| CoreOutput {
-        x: [0; 6],
-        p: [0; 21],
-        flags: CoreFlags {
-            singular: true,
-            ..flags
-        },
-        passes: 0,
-    };
-    if verdict.nonpositive {
-        return (singular(flags), false);
-    }
-    let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
-        return (singular(flags), false);
-    };
-    let mut used = false;
-    let mut limits = *p;
-    if verdict.singular {
-        flags.cert = true;
-        let mut e_max = p_e_max(&pm);
-        let u = e_max - 126 + 8 * q_p;
-        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
-            (pfx, e_max, used) = (p2, e_max + 1, true);
-        }
-        limits.max_iters = if used {
-            p.max_iters.saturating_sub(NEWTON_PASSES)
-        } else {
-            p.max_iters
-        };
-        if !certified(p, &ne, q_p, &pfx, e_max) {
-            if rank_deficient(p, &ne, &pm, &pfx) {
-                return (singular(flags), used);
-            }
-            flags.uncertified = true;
-        }
-    }
-    limits.max_iters = pass_limit(&limits, &flags);
-    let mut x = [0i128; 6];
-    let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
-    let out = CoreOutput {
-        x: x.map(|v| fixed::fix_to_f32(v, xfmt).0),
-        p: pm,
-        flags,
-        passes,
-    };
-    (out, used)
+    super::run_steps(p, inp, super::PIVOT_REL, true)
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::{p_e_max, p_fixed};
     use super::*;
     use crate::cases;
 
