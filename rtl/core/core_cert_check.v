@@ -39,6 +39,7 @@ module core_cert_check #(
     input  wire [6*RW-1:0]    i_r_flat,    // r_jc at [j*RW +: RW]
     input  wire signed [9:0]  i_q_p,       // q_P (stable from before the first column)
     input  wire [2:0]         i_e_max_lo,  // E_max's low 3 bits (E_max of P's entries; likewise)
+    input  wire               i_u_inc,     // P_fx holds the Newton step's P': the margin at u + 1 (likewise)
     input  wire [2:0]         i_shift,     // s, the run's A shift (likewise)
     output wire [6:0]         o_s,         // S, registered (valid when S is in range)
     output reg  [(RW+7)/8-1:0] o_s_hi,     // one-hot of S >> 3, registered: the base 2^S's byte ...
@@ -54,10 +55,12 @@ module core_cert_check #(
     localparam integer HW = RW - CERT_LSB;          // width of h (signed)
     localparam integer AW = HW + 3;                 // six bounds and the margin
     // u - CERT_LSB = U_TOP - rem: max|P_fx| < 2^46 (q_P's choice), so u <= 46
+    // (one more for the Newton step's P': i_u_inc)
     localparam integer U_TOP = 46 - CERT_LSB;
+    localparam integer MSW   = $clog2(U_TOP + 2);   // m_sh's width
     localparam integer K_TOP = CERT_KA + ((CERT_KG << 7) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
     generate
-        if (HW < 8 || S_MAX >= RW - 1 || K_TOP >= 4096 || U_TOP < 7 || U_TOP + 12 > AW
+        if (HW < 8 || S_MAX >= RW - 1 || K_TOP >= 4096 || U_TOP < 7 || U_TOP + 13 > AW
             || S_MAX - CERT_LSB >= AW || AW > 128 || AW + CERT_LSB > 128) begin : g_bad
             core_cert_check_needs_consistent_widths u_bad ();
         end
@@ -85,7 +88,11 @@ module core_cert_check #(
         end
     end
     wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
-    wire [6:0]         m_sh  = U_TOP[6:0] - {4'd0, rem};  // u - CERT_LSB
+    // u - CERT_LSB, U_TOP - 7 .. U_TOP + 1, in as few bits as hold it (4
+    // at CERT_LSB = 36: the shifted margin's top bits are then constant
+    // zeros, and synthesis drops their flip-flops)
+    wire [MSW-1:0]     m_sh  = U_TOP[MSW-1:0] - {{(MSW-3){1'b0}}, rem}
+                             + {{(MSW-1){1'b0}}, i_u_inc};
     reg  [6:0]         s_q;         // S (when in range)
     assign o_s = s_q;
     always @(posedge i_clk) begin

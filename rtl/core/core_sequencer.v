@@ -1,9 +1,11 @@
 // core_sequencer.v: the datapath's sequencer: its state, its row, term
 // and result counters, the pass count and the run flags.
 //
-// Purpose: steps the core through IDLE, P1, P2, INV, CERT when INV's
-// pivot or variance tests failed (and, when the certificate fails, the
-// rank proof's two passes: SINGULAR, or UNCERT and the passes below), then
+// Purpose: steps the core through IDLE, P1, P2, INV, when INV's pivot or
+// variance tests failed the Newton step on P (six columns of a seed pass
+// and a pass with b = 0, then NCP, which writes P' over P_fx when it is
+// usable) and CERT (and, when the certificate fails, the rank proof's two
+// passes: SINGULAR, or UNCERT and the passes below), then
 // passes of RES, BLK, MV, DXS, UPD
 // (at least ITERS; from pass ITERS - 1 on, until one passes the
 // convergence test, at most ITERS_MAX), and OUT (ivisnav_core.v's
@@ -19,6 +21,7 @@ module core_sequencer #(
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
     parameter integer RANK_T = 33,   // the rank proof's tolerance (core_cert.vh)
+    parameter integer NEWTON_PASSES = 12, // passes a run with the Newton step gives back (core_cert.vh)
     parameter [39:0]  RANK_EMIN = {5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4}, // E_MIN(s) at [5 s +: 5], s = 0..7 (core_cert.vh's RANK_E_MIN for this N)
     parameter integer CW     = 8     // counter width
 ) (
@@ -68,7 +71,10 @@ module core_sequencer #(
     output wire              o_null,         // the rank proof's passes: b = 0
     output wire              o_seed,         // ... the seed's load: r = e_c
     output wire              o_rank_test,    // ... the test pass (its step is not applied)
-    output wire              o_x_clear,      // x = 0 after the rank proof (UNCERT)
+    output wire              o_x_clear,      // x = 0 after the rank proof (UNCERT) or a Newton column
+    output wire              o_newt,         // the Newton step's passes (column o_term[2:0])
+    output wire              o_newt_ok,      // the Newton step is usable (from its passes to CERT's verdict)
+    input  wire              i_newt_bad,     // this cycle's dx makes the Newton step unusable
     output reg               o_busy,         // a run is in progress
     output reg               o_done,         // one-cycle pulse: results valid
     output reg  [4:0]        o_flags,        // {CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT}
@@ -105,7 +111,8 @@ module core_sequencer #(
     reg           flag_sing, flag_ovf, flag_ill, flag_cert, flag_uncert;
     reg           null_q;          // the rank proof's passes (the seed, then the test: null_t)
     reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
-    reg           null_bad;        // the test pass's lane c saturated negative
+    reg           null_bad;        // the test pass's lane c saturated negative; before CERT: the Newton step is unusable
+    reg           newt;            // the Newton step's passes (its column: ck)
     reg           x_clear;         // x = 0 (the rank proof's end, UNCERT)
     reg           conv_check;      // RES's first cycle: stop if the step converged
     reg           lim_check;       // OUT's first cycle: the pass limit, flag unless converged
@@ -135,9 +142,15 @@ module core_sequencer #(
     // (after UNCERT the rank proof's two passes count against the limit:
     // max(ITERS, ITERS_MAX - 2) passes, so that with ITERS <= ITERS_MAX -
     // 2 no run is longer than a certified one at the pass limit)
-    localparam integer UMAX_I = (ITERS_MAX - 2 > ITERS) ? ITERS_MAX - 2 : ITERS;
-    localparam [7:0]   UMAX   = UMAX_I[7:0];
-    wire final_pass = flag_uncert ? (pass + 8'd1 == UMAX) : (pass + 8'd1 == ITERS_MAX[7:0]);
+    // after the Newton step (every run with CERT) its passes count against
+    // the limit too: max(ITERS, ITERS_MAX - NEWTON_PASSES), and after
+    // UNCERT two fewer (UNCERT comes only with CERT)
+    localparam integer NMAX_I  = (ITERS_MAX - NEWTON_PASSES > ITERS) ? ITERS_MAX - NEWTON_PASSES : ITERS;
+    localparam integer NUMAX_I = (ITERS_MAX - NEWTON_PASSES - 2 > ITERS) ? ITERS_MAX - NEWTON_PASSES - 2 : ITERS;
+    localparam [7:0]   NMAX    = NMAX_I[7:0];
+    localparam [7:0]   NUMAX   = NUMAX_I[7:0];
+    wire final_pass = flag_uncert ? (pass + 8'd1 == NUMAX)
+                    : flag_cert   ? (pass + 8'd1 == NMAX) : (pass + 8'd1 == ITERS_MAX[7:0]);
 
     // ==================================================================
     // The rank proof (docs/numerics.md, "The rank proof"; core_model::
@@ -181,6 +194,8 @@ module core_sequencer #(
     assign o_seed      = null_seed && (state == S_RES);
     assign o_rank_test = null_test;
     assign o_x_clear   = x_clear;
+    assign o_newt      = newt;
+    assign o_newt_ok   = !null_bad;
 
     // ==================================================================
     // Register logic
@@ -194,6 +209,7 @@ module core_sequencer #(
             o_flags  <= 5'd0;
             o_passes <= 8'd0;
             null_q   <= 1'b0;
+            newt     <= 1'b0;
             x_clear  <= 1'b0;
             g_phase  <= 1'b0;
             conv_check <= 1'b0;
@@ -228,6 +244,7 @@ module core_sequencer #(
                 flag_cert <= 1'b0;
                 flag_uncert <= 1'b0;
                 null_q    <= 1'b0;
+                newt      <= 1'b0;
                 conv_check <= 1'b0;
                 lim_check  <= 1'b0;
             end
@@ -283,17 +300,35 @@ module core_sequencer #(
                     running   <= 1'b1;
                     ci <= 0; cr <= 0;
                 end else if (i_e_sing) begin
-                    // a failed pivot or variance test: the certificate
-                    // decides (u_pcol takes q_P and issues PC's step 0 now)
+                    // a failed pivot or variance test: the Newton step,
+                    // column 0's seed pass (u_pcol takes q_P and issues
+                    // PC's step 0 now; MV waits for it), then CERT
                     flag_cert <= 1'b1;
-                    state     <= S_CERT;
+                    state     <= S_RES;
                     running   <= 1'b1;
-                    ci <= 0;
+                    ci <= 0; ck <= 0; cr <= 0;
+                    newt      <= 1'b1;
+                    null_q    <= 1'b1;
+                    null_t    <= 1'b0;
+                    null_bad  <= 1'b0;
                 end else begin
                     state   <= S_RES;
                     running <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
                     // (u_pcol takes q_P and issues PC's step 0 now)
+                end
+            end
+            // ----------------------------------------------------------
+            // NCP: the Newton step's P' over P_fx, step ci (words 3 ci ..
+            // 3 ci + 2) a cycle, when it is usable (u_newt's reads, PC's
+            // write port); then CERT, whose first column starts at once
+            S_NCP: begin
+                if (ci == C6) begin
+                    state   <= S_CERT;
+                    running <= 1'b1;
+                    ci      <= 0;
+                end else begin
+                    ci <= ci + 1;
                 end
             end
             // ----------------------------------------------------------
@@ -357,7 +392,7 @@ module core_sequencer #(
                 // the rank proof's seed 48 (sh = 0), its test K
                 if (null_seed)
                     dxs_u <= 12'sd48;
-                else if (null_test)
+                else if (null_test && !newt)
                     dxs_u <= rank_k;
                 else
                     dxs_u <= $signed(A_FRAC[11:0] + 12'd48)
@@ -382,7 +417,10 @@ module core_sequencer #(
                     // (the rank proof's passes raise no OVERFLOW: their
                     // test reads lane c's saturation)
                     if (i_dx_sat && !null_q) flag_ovf <= 1'b1;
-                    if (null_test && i_dx_tag == i_seed_col && i_dx_sat && i_dx_neg)
+                    if (null_test && !newt && i_dx_tag == i_seed_col && i_dx_sat && i_dx_neg)
+                        null_bad <= 1'b1;
+                    // (the Newton step's verdict: u_newt's test of this dx)
+                    if (i_newt_bad)
                         null_bad <= 1'b1;
                     if (cr == C5) begin
                         cr <= 0;
@@ -401,12 +439,30 @@ module core_sequencer #(
             // or OUT's first after the final pass)
             S_UPD: begin
                 running <= 1'b1;
-                ci <= 0; ck <= 0; cr <= 0;
+                ci <= 0; cr <= 0;
+                if (!newt) ck <= 0;            // (the Newton step's column)
                 // (the rank proof's seed pass takes the applied branch: pass
                 // 0 is never refused; null_t, a register, tells the test
                 // pass, so that the guard's verdict meets one select more
                 // in front of pass, not a compare)
-                if (null_test) begin
+                if (null_test && newt) begin
+                    // a Newton column's b = 0 pass: its P' words are
+                    // written (u_newt), its step is not applied; x = 0
+                    // and the next column's seed pass, or after the last
+                    // NCP
+                    pass    <= 8'd0;
+                    null_t  <= 1'b0;
+                    x_clear <= 1'b1;
+                    if (ck == C5) begin
+                        newt    <= 1'b0;
+                        null_q  <= 1'b0;
+                        state   <= S_NCP;
+                        running <= 1'b0;
+                    end else begin
+                        ck    <= ck + 1;
+                        state <= S_RES;
+                    end
+                end else if (null_test) begin
                     // the step is not applied (u_xupd); the verdict
                     null_q <= 1'b0;
                     pass   <= 8'd0;

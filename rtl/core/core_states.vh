@@ -12,4 +12,5 @@
     localparam [3:0]    S_UPD                      = 4'd8;          // sequencer state (o_state)
     localparam [3:0]    S_OUT                      = 4'd9;          // sequencer state (o_state)
     localparam [3:0]    S_CERT                     = 4'd10;         // sequencer state (o_state)
+    localparam [3:0]    S_NCP                      = 4'd11;         // sequencer state (o_state)
     /* verilator lint_on UNUSEDPARAM */

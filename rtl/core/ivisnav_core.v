@@ -118,7 +118,11 @@ module ivisnav_core #(
     wire          rank_null;       // the rank proof's passes (b = 0)
     wire          rank_seed;       // ... its seed's load (r = e_c)
     wire          rank_test;       // ... its test pass
-    wire          x_clear;         // x = 0 after the rank proof
+    wire          x_clear;         // x = 0 after the rank proof or a Newton column
+    wire          newt;            // the Newton step's passes (column ck[2:0])
+    wire          newt_ok;         // ... its P' is usable
+    wire          newt_bad;        // ... this cycle's dx makes it unusable
+    wire [3*48-1:0] newt_step_flat;// ... P' words 3 ci .. 3 ci + 2 (NCP)
     wire [2:0]    rank_c;          // ... its seed's coordinate
     wire [5:0]    rank_len;        // ... the bit length of A[c][c]
     wire [5:0]    len_m;           // the last applied step's max |dx|, bit length
@@ -197,7 +201,9 @@ module ivisnav_core #(
     wire [ABW-1:0]      ab_sel = ab_x[ab_idx];
     core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(SH_MAX),
         .LANES(PC_LANES)) u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we),
-        .i_row(cr), .i_pfx_we(pc_wb), .i_pfx_step(pc_wb_step), .i_pfx(pc_wb_flat),
+        .i_row(cr), .i_pfx_we(pc_wb || ((state == S_NCP) && newt_ok)),
+        .i_pfx_step((state == S_NCP) ? ci[2:0] : pc_wb_step),
+        .i_pfx((state == S_NCP) ? newt_step_flat : pc_wb_flat),
         .i_reset(i_reset), .i_norm(a_walk_done), .o_norm_idx(norm_idx),
         .i_norm_word(ab_sel), .o_g_flat(g_flat), .o_ab_flat(ab_flat),
         .o_ab_wide(ab_wide), .o_shift(a_shift), .o_norm_busy(norm_busy));
@@ -242,7 +248,7 @@ module ivisnav_core #(
     core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
         .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
         .i_cert_col(ci[2:0]), .i_cert_s_hi(cert_s_hi), .i_cert_s_lo(cert_s_lo), .i_start(mv_start), .i_load(mv_load),
-        .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(rank_c),
+        .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(newt ? ck[2:0] : rank_c),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
         .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
         .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
@@ -331,7 +337,8 @@ module ivisnav_core #(
         .CERT_KA(18), .CERT_KG(36 * N), .CERT_KG_SH(CERT_SH)) u_cert (.i_clk(i_clk),
         .i_reset(i_reset),
         .i_clear((state == S_IDLE) && i_start), .i_col_done((state == S_CERT) && mv_done),
-        .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_shift(a_shift), .o_s(cert_s),
+        .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_u_inc(newt_ok), .i_shift(a_shift),
+        .o_s(cert_s),
         .o_s_hi(cert_s_hi), .o_s_lo(cert_s_lo),
         .o_fail(cert_fail), .o_done(cert_done));
 
@@ -348,6 +355,17 @@ module ivisnav_core #(
     core_rank_seed u_rank (.i_clk(i_clk),
         .i_take((state == S_CERT) && cert_done), .i_p_flat(o_p_flat), .i_e_max(e_max),
         .i_diag_flat(a_diag), .o_c(rank_c), .o_len(rank_len));
+
+    // ==================================================================
+    // The Newton step (after a failed pivot or variance test, before
+    // CERT): P' = 2 P~ - P~ A P~, column ck of it from each b = 0 pass's
+    // DXS (w_j = 2 x_j + dx_j, x = P~'s column from the seed pass),
+    // written over P_fx in NCP when usable
+    // ==================================================================
+    core_newton_store u_newt (.i_clk(i_clk), .i_test(newt && rank_test), .i_col(ck[2:0]),
+        .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2), .i_dx(dxs_r), .i_dx_sat(dxs_ovf),
+        .i_x_flat(x_flat), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),
+        .o_step_flat(newt_step_flat));
 
     // ==================================================================
     // BLK: the residual as block fixed point (q_r, and r_blk at q_r)
@@ -395,7 +413,8 @@ module ivisnav_core #(
     // Sequencer: the state, the counters and the run flags
     // ==================================================================
     core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC),
-        .RANK_T(RANK_T), .RANK_EMIN(RANK_E_MIN[(N - 6) * 40 +: 40]), .CW(CW)) u_seq (
+        .RANK_T(RANK_T), .RANK_EMIN(RANK_E_MIN[(N - 6) * 40 +: 40]),
+        .NEWTON_PASSES(NEWTON_PASSES), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
         .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
         .i_cert_done(cert_done), .i_cert_fail(cert_fail),
@@ -409,7 +428,8 @@ module ivisnav_core #(
         .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
         .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
         .o_mv_load(mv_load), .o_mv_start(mv_start), .o_null(rank_null), .o_seed(rank_seed),
-        .o_rank_test(rank_test), .o_x_clear(x_clear), .o_busy(o_busy), .o_done(o_done),
+        .o_rank_test(rank_test), .o_x_clear(x_clear), .o_newt(newt), .o_newt_ok(newt_ok),
+        .i_newt_bad(newt_bad), .o_busy(o_busy), .o_done(o_done),
         .o_flags(o_flags), .o_passes(o_passes));
 
     assign o_state = state;

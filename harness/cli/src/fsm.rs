@@ -59,7 +59,7 @@ const fn arc(from: u8, to: u8, cause: &'static str) -> Arc {
 }
 
 /// The datapath sequencer of `ivisnav_core` (`S_IDLE` = 0 ... `S_OUT` = 9,
-/// `S_CERT` = 10).
+/// `S_CERT` = 10, `S_NCP` = 11).
 pub const SEQUENCER: Fsm = Fsm {
     name: "datapath sequencer",
     rtl: "rtl/core/core_sequencer.v",
@@ -78,11 +78,10 @@ pub const SEQUENCER: Fsm = Fsm {
             9,
             "INV done, a pivot or q_j not positive, or P not finite: SINGULAR",
         ),
-        arc(3, 4, "INV done, every pivot and variance test passed"),
         arc(
             3,
-            10,
-            "INV done, a pivot or variance test failed: the certificate",
+            4,
+            "INV done, every pivot and variance test passed: pass 0; or one failed: the Newton step's first seed pass",
         ),
         arc(
             10,
@@ -106,8 +105,10 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(
             8,
             4,
-            "step applied, next pass (its residual already started); the rank proof's test pass, or UNCERT and pass 0",
+            "step applied, next pass (its residual already started); the rank proof's test pass, or UNCERT and pass 0; a Newton column's b = 0 pass, the next column's seed pass",
         ),
+        arc(8, 11, "the Newton step's last column: P' to P_fx"),
+        arc(11, 10, "P' written (when usable): the certificate"),
         arc(9, 0, "x converted: done pulse"),
     ],
     // i_reset (ARESETN low, or the cycle after SOFT_RESET) from any state
@@ -121,6 +122,7 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(7, 0, "reset"),
         arc(8, 0, "reset"),
         arc(10, 0, "reset"),
+        arc(11, 0, "reset"),
     ],
 };
 
@@ -302,9 +304,10 @@ mod tests {
     fn encodings_match_the_rtl() {
         // the sequencer's S_* codes are generated from the same list
         // (rtl/core/core_states.vh)
-        assert_eq!(SEQUENCER.states.len(), 11);
+        assert_eq!(SEQUENCER.states.len(), 12);
         assert_eq!(SEQUENCER.state_name(9), "OUT");
         assert_eq!(SEQUENCER.state_name(10), "CERT");
+        assert_eq!(SEQUENCER.state_name(11), "NCP");
         // the register block's ST_* codes are generated from regs::State
         // (rtl/core/ivisnav_regmap.vh)
         use ivisnav_model::regs::State;

@@ -11,9 +11,7 @@
 //! (docs/numerics.md, "Operation order", step 2) was taken.
 //!
 //! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N]]`
-//! (default 2000 per family, N = 6). With `NEWTON=1` in the environment it
-//! measures the studied Newton-Schulz step instead (`core_model::run_newton`,
-//! not built in the RTL), its cycles counted as `NEWTON_CYCLES` more.
+//! (default 2000 per family, N = 6).
 
 use ivisnav_model::cases;
 use ivisnav_model::core_model;
@@ -45,26 +43,16 @@ fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
 
 fn main() {
     let (cases_n, p) = cases::study_args(2000);
-    let newton = std::env::var_os("NEWTON").is_some();
     let n = p.n;
     let inv_len = fpe::programs()
         .ok()
         .and_then(|v| v.iter().find(|s| s.name == "inv").map(|s| s.len()))
         .unwrap_or(0);
     println!(
-        "N = {n}, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}{}",
+        "N = {n}, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}",
         p.iters,
         p.max_iters,
-        f32::from_bits(fpe::PIVOT_REL),
-        if newton {
-            format!(
-                ", with the Newton step ({} cycles, {} passes given back)",
-                core_model::NEWTON_CYCLES,
-                core_model::NEWTON_PASSES
-            )
-        } else {
-            String::new()
-        }
+        f32::from_bits(fpe::PIVOT_REL)
     );
     for fam in cases::STUDY_FAMILIES {
         let mut t = [Decade::default(); 14];
@@ -74,14 +62,9 @@ fn main() {
             let e = &mut t[d];
             e.cases += 1;
             shifts[core_model::normal_equations(&p, &s.input).shift as usize] += 1;
-            let (out, used) = if newton {
-                core_model::run_newton(&p, &s.input)
-            } else {
-                (core_model::run(&p, &s.input), false)
-            };
+            let out = core_model::run(&p, &s.input);
             let cycles = core_model::latency(&p, &s.input, &out, inv_len)
-                + u64::from(core_model::START_TO_PULSE)
-                + if used { core_model::NEWTON_CYCLES } else { 0 };
+                + u64::from(core_model::START_TO_PULSE);
             e.max_cycles = e.max_cycles.max(cycles);
             let f = out.flags;
             if f.singular {

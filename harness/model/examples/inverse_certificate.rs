@@ -177,8 +177,8 @@ fn main() {
         (0u64, 0u64, 0u64, 0u64, 0u64);
     // failed certificates: proved rank deficient (SINGULAR), or UNCERT
     let (mut proved, mut uncert) = (0u64, 0u64);
-    // the studied Newton step (core_model::run_newton): runs that took it,
-    // and how many of them left no flag (the soundness check: 0)
+    // runs whose Newton step was usable (P' used), and how many of them
+    // left no flag (the soundness check: 0)
     let (mut stepped, mut stepped_clean, mut stepped_sing) = (0u64, 0u64, 0u64);
     for k in 0..rankdef {
         let g = cases::generate(cases::case_seed(21, k), CaseFamily::RankDeficient, 8);
@@ -187,11 +187,10 @@ fn main() {
             continue;
         };
         total += 1;
-        let (nout, used) = core_model::run_newton(&pp, &s.input);
+        let (out, used) = core_model::run_steps(&pp, &s.input, core_model::PIVOT_REL);
         stepped += u64::from(used);
-        stepped_clean += u64::from(used && !nout.flags.any());
-        stepped_sing += u64::from(used && nout.flags.singular);
-        let out = core_model::run(&pp, &s.input);
+        stepped_clean += u64::from(used && !out.flags.any());
+        stepped_sing += u64::from(used && out.flags.singular);
         if out.flags.cert {
             cert += 1;
             if out.flags.singular {
@@ -211,5 +210,5 @@ fn main() {
     println!(
         "rank_deficient: {total} images, CERT on {cert}, passed {passed} (of them rank deficient in float64: {passed_deficient}), failed and proved rank deficient (SINGULAR) {proved}, failed and UNCERT {uncert}, no flag without CERT: {unflagged}"
     );
-    println!("  with the studied Newton step: {stepped} runs took it, {stepped_sing} of them SINGULAR (the rank proof with P'), {stepped_clean} left no flag");
+    println!("  the Newton step's P' used on {stepped} runs: {stepped_sing} of them SINGULAR (the rank proof with P'), {stepped_clean} left no flag");
 }

@@ -265,6 +265,13 @@ pub fn core_cert() -> String {
         &crate::core_model::RANK_T.to_string(),
         "the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc",
     );
+    param(
+        &mut out,
+        "integer",
+        "NEWTON_PASSES",
+        &crate::core_model::NEWTON_PASSES.to_string(),
+        "passes a run with the Newton step gives back (its cycles)",
+    );
     let (bits, n_lo, n_hi) = (RANK_E_MIN_BITS, RANK_E_MIN_N.0, RANK_E_MIN_N.1);
     let _ = writeln!(
         out,

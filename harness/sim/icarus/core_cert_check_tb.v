@@ -6,9 +6,10 @@
 // in exact 256-bit arithmetic: S = 8 q_P + A_FRAC + s (s the A shift);
 // not certified unless CERT_LSB <= S <= S_MAX; per column c, m + sum_j
 // e_jc < 2^(S - CERT_LSB) with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0)
-// or -h (h < 0), m = K 2^(46 - CERT_LSB - rem), rem = (172 - E_max) mod 8,
+// or -h (h < 0), m = K 2^(46 - CERT_LSB - rem + i_u_inc), rem = (172 -
+// E_max) mod 8 (i_u_inc: P_fx holds the Newton step's P', u one more),
 // K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH). Each trial draws s, q_P
-// (S in range, and on both sides of it), E_max's low bits and
+// (S in range, and on both sides of it), E_max's low bits, i_u_inc and
 // six columns of six lanes; in most columns the last lane is chosen so
 // that the column's sum lands exactly on 2^(S - CERT_LSB) - 1 (certified)
 // or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
@@ -42,6 +43,7 @@ module core_cert_check_tb;
     reg  signed [9:0]  q_p = 10'sd0;
     reg  [2:0]         e_lo = 3'd0;
     reg  [2:0]         a_sh = 3'd0;
+    reg                u_inc = 1'b0;
     wire [6:0]         o_s;
     wire [(RW+7)/8-1:0] o_s_hi;
     wire [7:0]         o_s_lo;
@@ -51,12 +53,12 @@ module core_cert_check_tb;
         .CERT_KA(CERT_KA), .CERT_KG(CERT_KG), .CERT_KG_SH(CERT_KG_SH)) dut (.i_clk(clk),
         .i_reset(reset), .i_clear(clear), .i_shift(a_sh),
         .i_col_done(col_done), .i_r_flat(r_flat), .i_q_p(q_p), .i_e_max_lo(e_lo),
-        .o_s(o_s), .o_s_hi(o_s_hi), .o_s_lo(o_s_lo), .o_fail(o_fail), .o_done(o_done));
+        .i_u_inc(u_inc), .o_s(o_s), .o_s_hi(o_s_hi), .o_s_lo(o_s_lo), .o_fail(o_fail), .o_done(o_done));
 
     always #5 clk = ~clk;
 
     integer seed, t, c, j, b, s, st, rem, errors, checks, fails, passes, edges, dones;
-    integer out_lo, out_hi, kind, fail_col, kf, shifts, sh;
+    integer out_lo, out_hi, kind, fail_col, kf, shifts, sh, incs;
     reg signed [255:0] lim, m, sum, e, h, r, low, rnd;
     reg want_fail;
 
@@ -94,7 +96,7 @@ module core_cert_check_tb;
     initial begin
         seed = SEED;
         errors = 0; checks = 0; fails = 0; passes = 0; edges = 0; dones = 0;
-        out_lo = 0; out_hi = 0; shifts = 0;
+        out_lo = 0; out_hi = 0; shifts = 0; incs = 0;
         repeat (3) @(posedge clk);
         #1 reset = 1'b0;
         for (t = 0; t < TRIALS; t = t + 1) begin
@@ -119,11 +121,13 @@ module core_cert_check_tb;
             kind = {$random(seed)} % 6;
             fail_col = {$random(seed)} % 6;
             e_lo = $random(seed);
+            u_inc = $random(seed);
+            incs = incs + u_inc;
             rem = (4 - e_lo) & 7;
             st = s - CERT_LSB;
             lim = 256'sd1 <<< (st < 0 ? 0 : st);
             kf = CERT_KA + ((CERT_KG << sh) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
-            m = kf * (256'sd1 <<< (46 - CERT_LSB - rem));
+            m = kf * (256'sd1 <<< (46 - CERT_LSB - rem + u_inc));
             want_fail = (s < CERT_LSB) || (s > S_MAX);
             if (want_fail) out_lo = out_lo + (s < CERT_LSB);
             if (want_fail) out_hi = out_hi + (s > S_MAX);
@@ -207,10 +211,10 @@ module core_cert_check_tb;
             $display("FAIL after a reset mid-column: o_fail %b, %0d done pulses", o_fail, dones - t);
         end
         if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0
-            || shifts != 255) begin
+            || shifts != 255 || incs == 0 || incs == TRIALS) begin
             errors = errors + 1;
-            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above, shifts %b",
-                     passes, fails, edges, out_lo, out_hi, shifts);
+            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above, shifts %b, u + 1 in %0d",
+                     passes, fails, edges, out_lo, out_hi, shifts, incs);
         end
         if (errors == 0)
             $display("PASS %0d (%0d certified, %0d not, %0d columns on the boundary)", checks,

@@ -116,16 +116,10 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
                 "{what}: CYCLES"
             );
         }
-        // a run with CERT is CERT_CYCLES - 4 longer (pass 0 after the
-        // certificate starts MV at once, 4 cycles sooner; docs/registers.md,
-        // "CYCLES and PASSES of a run": 71); after UNCERT the rank proof's
-        // two passes count against the pass limit, so that bound holds too
-        let cert = if got.flags.cert {
-            core_model::CERT_CYCLES - 4
-        } else {
-            0
-        };
-        let limit = full + 23 * (params.max_iters - params.iters) as u64 + 7 + cert;
+        // the longest run of the build (core_model::max_latency: every
+        // pass to the limit, the last refused; with CERT the Newton step
+        // and the certificate, and the pass limit given back for them)
+        let limit = full + core_model::worst_over_nominal(&params, got.flags.cert);
         assert!(
             u64::from(raw.cycles) <= limit,
             "{what}: {} cycles, above {limit}",

@@ -88,7 +88,9 @@ fn certificate_outcomes_match_the_model_and_its_claims() {
             assert_eq!(
                 cycles,
                 core_model::latency(&params, &s.input, &want, inv_len),
-                "{what}: latency model"
+                "{what}: latency model ({:?}, {} passes)",
+                want.flags,
+                want.passes
             );
             let outcome = cases::check(&params, family, &s.input, &got, &want)
                 .unwrap_or_else(|e| panic!("{what}: {e}"));

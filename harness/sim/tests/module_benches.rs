@@ -5,7 +5,7 @@
 //! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
 //! step guard `core_x_update`, the certificate's check `core_cert_check`,
 //! [A | b]'s roundings and the A shift `core_row_store`, the rank proof's
-//! seed `core_rank_seed`)
+//! seed `core_rank_seed`, the Newton step's words `core_newton_store`)
 //! and the
 //! leading-zero counter `lzc`. Each bench prints
 //! "PASS <count>" or "FAIL ..."; a set that does not print PASS fails the
@@ -289,6 +289,23 @@ fn core_cert_check_against_the_documented_test() {
         let log = run_bench("core_cert_check_tb", &params);
         eprintln!("core_cert_check {set}: {}", log.trim());
         assert!(log.contains("PASS "), "core_cert_check_tb {set}:\n{log}");
+    }
+}
+
+#[test]
+fn core_newton_store_against_the_documented_step() {
+    if !have_iverilog() {
+        return;
+    }
+    // the module has no parameters: two seeds (the bench fails itself when
+    // its stimulus misses a bound, one past it, or a saturated dx)
+    for seed in [1i64, 2] {
+        let log = run_bench("core_newton_store_tb", &[("SEED", seed)]);
+        eprintln!("core_newton_store SEED={seed}: {}", log.trim());
+        assert!(
+            log.contains("PASS "),
+            "core_newton_store_tb SEED={seed}:\n{log}"
+        );
     }
 }
 

@@ -70,6 +70,7 @@ pub const DEFAULT_FILES: &[&str] = &[
     "rtl/core/core_cert_check.v",
     "rtl/core/core_dx_scale.v",
     "rtl/core/core_mv_stage.v",
+    "rtl/core/core_newton_store.v",
     "rtl/core/core_p1p2_terms.v",
     "rtl/core/core_p_collect.v",
     "rtl/core/core_rank_seed.v",
@@ -222,6 +223,7 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("core_dx_scale", "module_benches", "core_dx_scale"),
     ("core_x_update", "module_benches", "core_x_update"),
     ("core_cert_check", "module_benches", "core_cert_check"),
+    ("core_newton_store", "module_benches", "core_newton_store"),
     ("core_row_store", "module_benches", "core_row_store"),
     ("core_rank_seed", "module_benches", "core_rank_seed"),
     ("lzc", "module_benches", "lzc"),
@@ -253,6 +255,7 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("ivisnav_core", "edge_cases", "beyond_the_x_format"),
     // (the certificate step: its outcomes through both builds)
     ("core_cert_check", "core_cert", ""),
+    ("core_newton_store", "core_cert", ""),
     ("core_mv_stage", "core_cert", ""),
     ("core_sequencer", "core_cert", ""),
     ("fpe", "core_cert", ""),

@@ -369,14 +369,14 @@ pub(super) fn aresetn_in_each_state(
     inp: &CoreInput,
     certified: Option<&CoreInput>,
 ) -> Check {
-    // every state but IDLE and OUT (a clean run's, and CERT on an image
-    // whose run takes it)
+    // every state but IDLE and OUT (a clean run's, and CERT and NCP, the
+    // Newton step's, on an image whose run takes them)
     for target in 1..SEQUENCER.states.len() as u8 {
         let name = SEQUENCER.state_name(target);
         if name == "OUT" {
             continue;
         }
-        let inp = if name == "CERT" {
+        let inp = if name == "CERT" || name == "NCP" {
             certified.ok_or("no image that takes CERT")?
         } else {
             inp

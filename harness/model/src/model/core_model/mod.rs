@@ -56,10 +56,11 @@ pub use ldl::{
     inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
     LdlFactors,
 };
-pub use newton::{newton_inverse, run_newton, NEWTON_CYCLES, NEWTON_PASSES};
+pub use newton::{newton_inverse, NEWTON_CYCLES, NEWTON_PASSES};
 pub use rank::{diag_len, rank_deficient, rank_e_min, rank_terms, seed_row, RankTerms, RANK_T};
 pub use timing::{
-    latency, nominal_latency, w_is_diagonal, CERT_CYCLES, RANK_CYCLES, START_TO_PULSE,
+    latency, nominal_latency, w_is_diagonal, worst_over_nominal, CERT_CYCLES, PC_WAIT, RANK_CYCLES,
+    START_TO_PULSE,
 };
 
 /// Width of the input registers (H, W, y): Q1.31.
@@ -75,8 +76,8 @@ pub use crate::tri::tri_index;
 /// The datapath sequencer's states in code order: `S_<name>` of
 /// `ivisnav_core.v` (generated into `rtl/core/core_states.vh`), the value of
 /// the top's debug port `o_state`.
-pub const SEQUENCER_STATES: [&str; 11] = [
-    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT", "CERT",
+pub const SEQUENCER_STATES: [&str; 12] = [
+    "IDLE", "P1", "P2", "INV", "RES", "BLK", "MV", "DXS", "UPD", "OUT", "CERT", "NCP",
 ];
 
 /// Build-time parameters of the core (Verilog parameters of the top).
@@ -111,9 +112,11 @@ impl Default for CoreParams {
 }
 
 /// The default pass limit: a pass after the first costs 23 cycles, so at
-/// N = 6 the longest run (a full W, the certificate step, a step refused
-/// on the last of 20 passes) is CONFIG2 + 17 x 23 + 7 + (CERT_CYCLES - 4)
-/// = 706 cycles, within the paper's 710 (docs/architecture.md, "Latency").
+/// N = 6 the longest run without CERT (a full W, a step refused on the last
+/// of 20 passes) is CONFIG2 + 17 x 23 + 7 = 635 cycles, and with CERT (the
+/// Newton step and the certificate, the limit 20 - NEWTON_PASSES = 8)
+/// CONFIG2 + 5 x 23 + 7 + (NEWTON_CYCLES + CERT_CYCLES - 4) = 699, within
+/// the paper's 710 ([`worst_over_nominal`]; docs/architecture.md, "Latency").
 pub const MAX_ITERS: usize = 20;
 
 /// ceil(log2(v + 1)): bits needed for magnitudes up to v.
@@ -508,12 +511,12 @@ pub fn run(p: &CoreParams, inp: &CoreInput) -> CoreOutput {
 /// [`run`] with the relative pivot threshold `tiny` in place of
 /// [`PIVOT_REL`] (see [`ldl_inverse_with`]).
 pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
-    run_steps(p, inp, tiny, false).0
+    run_steps(p, inp, tiny).0
 }
 
-/// The run, with or without the studied Newton step ([`run_newton`]; the
-/// RTL has none): returns the output and whether the step's P' was used.
-fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32, newton: bool) -> (CoreOutput, bool) {
+/// The run: returns the output and whether the Newton step's P' was used
+/// ([`newton_inverse`]).
+pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, bool) {
     let ne = normal_equations(p, inp);
     let xfmt = p.x_fmt();
     let af = a_binary32(&ne.a_eng, p.a_fmt());
@@ -537,19 +540,16 @@ fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32, newton: bool) -> (CoreO
     };
     let mut limits = *p;
     let mut used = false;
-    // a failed pivot or variance test: (with the Newton step, P' replaces
-    // P~ when usable, and the pass limit gives its cycles back) the
-    // certificate decides; if it fails, the rank proof: SINGULAR, or
+    // a failed pivot or variance test: the Newton step (P' replaces P~
+    // when usable; the pass limit gives its cycles back either way), then
+    // the certificate decides; if it fails, the rank proof: SINGULAR, or
     // UNCERT and the passes as any run
     if verdict.singular {
         flags.cert = true;
         let mut e_max = p_e_max(&pm);
-        if newton {
-            let u = e_max - 126 + 8 * q_p;
-            if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
-                (pfx, e_max, used) = (p2, e_max + 1, true);
-                limits.max_iters = p.max_iters.saturating_sub(NEWTON_PASSES);
-            }
+        let u = e_max - 126 + 8 * q_p;
+        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
+            (pfx, e_max, used) = (p2, e_max + 1, true);
         }
         if !certified(p, &ne, q_p, &pfx, e_max) {
             if rank_deficient(p, &ne, &pm, &pfx) {
@@ -559,8 +559,9 @@ fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32, newton: bool) -> (CoreO
         }
     }
     let mut x = [0i128; 6];
-    // after UNCERT the rank proof's two passes count against the limit
-    limits.max_iters = pass_limit(&limits, &flags);
+    // the Newton step's cycles, and after UNCERT the rank proof's two
+    // passes, count against the limit
+    limits.max_iters = pass_limit(p, &flags);
     let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {
@@ -575,15 +576,21 @@ fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32, newton: bool) -> (CoreO
     (out, used)
 }
 
-/// The pass limit of a run with these flags: `max(ITERS, ITERS_MAX)`, or
-/// after UNCERT `max(ITERS, ITERS_MAX - 2)` (the rank proof's two passes
-/// count against it, so that with ITERS <= ITERS_MAX - 2 no run is longer
-/// than a certified one at the pass limit).
+/// The pass limit of a run with these flags: `max(ITERS, L)` with L =
+/// ITERS_MAX, or with CERT (the Newton step ran) `ITERS_MAX -
+/// NEWTON_PASSES`, and after UNCERT two fewer again (the rank proof's two
+/// passes count against it), so that with ITERS <= L - 2 no run is longer
+/// than a certified one at the pass limit ([`worst_over_nominal`]).
 pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
-    if flags.uncertified {
-        p.max_iters.saturating_sub(2).max(p.iters)
+    let l = if flags.cert {
+        p.max_iters.saturating_sub(NEWTON_PASSES)
     } else {
-        p.max_iters.max(p.iters)
+        p.max_iters
+    };
+    if flags.uncertified {
+        l.saturating_sub(2).max(p.iters)
+    } else {
+        l.max(p.iters)
     }
 }
 

@@ -25,19 +25,14 @@
 //! that its margin holds for P' at `u + 1`) and no dx saturated; otherwise
 //! the run goes on with P~, as [`super::run`] does.
 
-use super::{
-    correction, residual, residual_block, tri_index, CoreInput, CoreOutput, CoreParams,
-    NormalEquations,
-};
+use super::{correction, residual, residual_block, tri_index, CoreParams, NormalEquations};
 
-/// Cycles of the step as designed (not built; docs/design-log.md, "The
-/// inverse refined on the array"): per column a load of P~'s column into x
-/// (2 cycles, a multiplexer on x's input) and a pass with b = 0 (`3 + 1 +
-/// 10 + 8 + 1`, as a later pass), then 7 cycles to bring P' to where MV
-/// reads P_fx (3 words a cycle, as PC writes P_fx). With the rank proof's
-/// seed pass as the load (`2 + 10 + 8 + 1`, no new datapath) it would be
-/// `6 * RANK_CYCLES + 7 = 271`.
-pub const NEWTON_CYCLES: u64 = 6 * (2 + 23) + 7;
+/// Cycles of the step, from INV's end to CERT's first cycle: column 0's
+/// seed pass waits for PC's first columns of P_fx (`PC_WAIT`, less its RES
+/// and BLK cycles, which run meanwhile), each column is the rank proof's
+/// two passes ([`super::RANK_CYCLES`]: the seed pass and the b = 0 pass),
+/// and NCP writes P' over P_fx in 7 (3 words a cycle).
+pub const NEWTON_CYCLES: u64 = (super::PC_WAIT - 2) + 6 * super::RANK_CYCLES + 7;
 
 /// The passes a run with the step gives back to stay within the longest
 /// run without it: `ceil(NEWTON_CYCLES / 23)`, 23 cycles a later pass.
@@ -65,21 +60,13 @@ pub fn newton_inverse(
         }
         for j in c..6 {
             let w = 2 * v[j] + dx[j];
-            if w >= lim || w <= -lim {
+            if w >= lim || w < -lim {
                 return None;
             }
             out[tri_index(c, j)] = w;
         }
     }
     Some(out)
-}
-
-/// [`super::run`] with the step: after a failed pivot or variance compare
-/// and a finite P, P' replaces P~ for the certificate, the rank proof and
-/// the refinement when it is usable, and the pass limit gives back
-/// [`NEWTON_PASSES`]. Returns the output and whether P' was used.
-pub fn run_newton(p: &CoreParams, inp: &CoreInput) -> (CoreOutput, bool) {
-    super::run_steps(p, inp, super::PIVOT_REL, true)
 }
 
 #[cfg(test)]
@@ -167,7 +154,7 @@ mod tests {
         assert!(squared >= 20, "only {squared} runs compared");
         let mut stepped = 0;
         for im in cases::study_images(cases::CaseFamily::RankDeficient, 6, 2000) {
-            let (out, used) = run_newton(&p, &im.input);
+            let (out, used) = super::super::run_steps(&p, &im.input, super::super::PIVOT_REL);
             assert!(
                 out.flags.singular || out.flags.uncertified,
                 "rank-deficient image {} clean with the step",

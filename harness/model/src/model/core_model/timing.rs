@@ -48,11 +48,12 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// with the edge that writes the last x. INV is the
 /// engine program length of [`crate::fpe::programs`].
 ///
-/// A run with CERT ([`CoreFlags::cert`]) takes [`CERT_CYCLES`] from INV's
-/// end to the certificate's verdict; a failed one (SINGULAR or UNCERT with
-/// CERT) then the rank proof's two passes ([`RANK_CYCLES`]); then
-/// SINGULAR's output stage, or pass 0 with `2 + 10 + 8 + 1` (RES, BLK,
-/// then MV at once: PC is done).
+/// A run with CERT ([`CoreFlags::cert`]) takes the Newton step
+/// ([`super::NEWTON_CYCLES`], from INV's end to CERT's first cycle), then
+/// [`CERT_CYCLES`] to the certificate's verdict; a failed one (SINGULAR or
+/// UNCERT with CERT) then the rank proof's two passes ([`RANK_CYCLES`]);
+/// then SINGULAR's output stage, or pass 0 with `2 + 10 + 8 + 1` (RES,
+/// BLK, then MV at once: PC is done).
 pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize) -> u64 {
     let n = p.n as u64;
     let inv = inv_len as u64;
@@ -60,7 +61,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     let last_load = crate::fpe::load_edge(5, 5) as u64;
     let mut c = 1 + p1 + (6 * n + 4) + 10 + (inv + 3) - last_load;
     if out.flags.cert {
-        c += CERT_CYCLES;
+        c += super::NEWTON_CYCLES + CERT_CYCLES;
         if out.flags.singular || out.flags.uncertified {
             c += RANK_CYCLES;
         }
@@ -78,18 +79,48 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
     c + if applied_last { 3 } else { 10 }
 }
 
-/// Cycles from INV's end to the certificate's verdict (CERT): column 0's
-/// product starts 7 cycles on (when PC has written the first columns of
-/// P_fx, as pass 0's MV would), each column takes 10 (`matvec_mac`: 6
-/// terms, the sums 3 cycles after the last; the next starts in the cycle
-/// after), and the verdict comes 9 cycles after the last column's sums
-/// (`core_cert_check`: 6 lanes, the sum, the compare, the pulse).
-pub const CERT_CYCLES: u64 = 7 + 5 * 10 + 9 + 9;
+/// Cycles from CERT's first cycle to the certificate's verdict: column 0's
+/// product starts at once (P_fx is written: the Newton step came first),
+/// each column takes 10 (`matvec_mac`: 6 terms, the sums 3 cycles after
+/// the last; the next starts in the cycle after), and the verdict comes 9
+/// cycles after the last column's sums (`core_cert_check`: 6 lanes, the
+/// sum, the compare, the pulse).
+pub const CERT_CYCLES: u64 = 5 * 10 + 9 + 9;
+
+/// Cycles from INV's end until PC has written the first columns of P_fx
+/// that MV reads (`core_p_collect`'s o_ready: 3 + 3, and the cycle MV's
+/// first term is issued in).
+pub const PC_WAIT: u64 = 7;
+
+/// How much longer than the nominal run (CONFIG2, a full W) a build's
+/// longest run is: `(limit - ITERS) 23 + 7` (every pass to the limit, the
+/// last one refused: its residual and DXS, then OUT's ten cycles against
+/// three), and with CERT the Newton step and the certificate, less the 4
+/// cycles pass 0 saves after CERT (MV at once). The limit is ITERS_MAX, or
+/// with CERT `max(ITERS, ITERS_MAX - NEWTON_PASSES)` (after UNCERT two
+/// passes fewer: the rank proof's two passes take their place, 44 cycles
+/// against 46).
+pub fn worst_over_nominal(p: &CoreParams, cert: bool) -> u64 {
+    let limit = if cert {
+        p.max_iters
+            .saturating_sub(super::NEWTON_PASSES)
+            .max(p.iters)
+    } else {
+        p.max_iters.max(p.iters)
+    };
+    let extra = if cert {
+        super::NEWTON_CYCLES + CERT_CYCLES - 4
+    } else {
+        0
+    };
+    23 * (limit - p.iters) as u64 + 7 + extra
+}
 
 /// Cycles of the rank proof after a failed certificate (its verdict to the
 /// proof's): the seed pass `2 + 10 + 8 + 1` (RES loads r = e_c, BLK, MV at
 /// once, DXS, UPD) and the test pass `3 + 1 + 10 + 8 + 1` (its residual
-/// started in the seed's DXS, as any later pass's).
+/// started in the seed's DXS, as any later pass's). A Newton column is the
+/// same two passes.
 pub const RANK_CYCLES: u64 = (2 + 10 + 8 + 1) + (3 + 1 + 10 + 8 + 1);
 
 /// The run ended on a refused step: ILL_CONDITIONED with fewer than
