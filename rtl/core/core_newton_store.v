@@ -27,7 +27,7 @@ module core_newton_store (
     input  wire [2:0]        i_dx_tag,     // j
     input  wire [47:0]       i_dx,         // dx_j
     input  wire              i_dx_sat,     // ... saturated
-    input  wire [6*48-1:0]   i_x_flat,     // x = v, v_j at [j*48 +: 48]
+    input  wire [47:0]       i_x_tag,      // x_j = v_j for j = i_dx_tag (core_x_update's)
     input  wire [2:0]        i_e_max_lo,   // E_max's low 3 bits: u = 46 - ((4 - E_max) mod 8)
     output wire              o_bad,        // this cycle's dx makes the step unusable
     input  wire [2:0]        i_step,       // the read step m (0..6)
@@ -38,18 +38,8 @@ module core_newton_store (
     // Declarations
     // ==================================================================
     reg  [47:0] mem [0:31];                // words 0..20 used
-    wire [47:0] x_w [0:7];                 // x's words (6, 7: unused tags)
     genvar gi;
-    generate
-        for (gi = 0; gi < 8; gi = gi + 1) begin : g_xw
-            if (gi < 6) begin : g_v
-                assign x_w[gi] = i_x_flat[gi*48 +: 48];
-            end else begin : g_z
-                assign x_w[gi] = 48'd0;
-            end
-        end
-    endgenerate
-    wire [47:0] v_j = x_w[i_dx_tag];
+    wire [47:0] v_j = i_x_tag;
     // w = 2 v + dx, 50 bits (no wrap: |2 v| < 2^48, |dx| < 2^47)
     wire [49:0] w = {v_j[47], v_j, 1'b0} + {{2{i_dx[47]}}, i_dx};
     wire        keep = (i_dx_tag >= i_col);  // rows j >= c: word tri(c, j)

@@ -135,6 +135,7 @@ module ivisnav_core #(
     wire [6*48-1:0] x_flat;        // x (core_x_update)
     wire [6*48-1:0] x_new_flat;    // x + dx, saturated
     wire [5:0]      x_new_sat;
+    wire [47:0]     x_tag;         // x_j for DXS's tag j (core_x_update)
     wire [RW-1:0]   r [0:5];       // the residual, held by matvec_mac
 
     genvar gi;
@@ -364,7 +365,7 @@ module ivisnav_core #(
     // ==================================================================
     core_newton_store u_newt (.i_clk(i_clk), .i_test(newt && rank_test), .i_col(ck[2:0]),
         .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2), .i_dx(dxs_r), .i_dx_sat(dxs_ovf),
-        .i_x_flat(x_flat), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),
+        .i_x_tag(x_tag), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),
         .o_step_flat(newt_step_flat));
 
     // ==================================================================
@@ -396,7 +397,8 @@ module ivisnav_core #(
         .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
         .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused && !rank_test),
         .i_first_pass(pass == 8'd0), .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
-        .o_x_new_sat(x_new_sat), .o_len_m(len_m), .o_refused(refused), .o_converged(converged));
+        .o_x_new_sat(x_new_sat), .o_x_tag(x_tag), .o_len_m(len_m), .o_refused(refused),
+        .o_converged(converged));
 
     // ==================================================================
     // A's conversions and loads into the engine (P2 and INV); the engine

@@ -114,7 +114,7 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
     // FSMs: every state, transition and reset transition, none unexpected
     assert!(
         stdout.contains(
-            "FSM datapath sequencer (rtl/core/core_sequencer.v, port o_state): states 11/11, transitions 15/15, reset transitions 9/9"
+            "FSM datapath sequencer (rtl/core/core_sequencer.v, port o_state): states 12/12, transitions 16/16, reset transitions 10/10"
         ),
         "{stdout}"
     );

@@ -24,9 +24,9 @@
 //! rank-deficient family (N = 6 and 8 builds): how many runs took the
 //! certificate step, how many passed it (the soundness check: 0 on images
 //! that float64 finds rank deficient), and how many left no flag without
-//! it; and the smallest S = 8 q_P + A_FRAC of a certified run; and, for
-//! the studied Newton step (`core_model::run_newton`), how many
-//! rank-deficient runs took it and how many of them left no flag (0).
+//! it; and the smallest S = 8 q_P + A_FRAC of a certified run; and on how
+//! many rank-deficient runs the Newton step's P' was used
+//! (`core_model::run_steps`), and how many of them left no flag (0).
 //!
 //! `cargo run --release -p ivisnav-model --example inverse_certificate [-- CASES [RANKDEF]]`
 //! (defaults 3000 per family and 30000 rank-deficient).

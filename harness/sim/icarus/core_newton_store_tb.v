@@ -4,7 +4,8 @@
 // Purpose: checks the stored words and the usability verdict against the
 // bench's own reading of the documented step (docs/numerics.md, "The
 // Newton step"): for column c and each dx_j written with i_test high, w_j
-// = 2 x_j + dx_j (exact, 50 bits); for j >= c, word tri(c, j) = 6 c - c (c
+// = 2 x_j + dx_j (exact, 50 bits; x_j comes with the write, i_x_tag, as
+// core_x_update gives it); for j >= c, word tri(c, j) = 6 c - c (c
 // - 1) / 2 + (j - c) holds w_j's low 48 bits; o_bad is high in that cycle
 // when dx_j saturated, or j >= c and w_j lies outside [-2^(u + 1), 2^(u +
 // 1)) with u + 1 = 47 - ((4 - E_max) mod 8); with i_test low nothing is
@@ -28,14 +29,15 @@ module core_newton_store_tb;
     reg  [2:0]       dx_tag = 3'd0;
     reg  [47:0]      dx = 48'd0;
     reg              dx_sat = 1'b0;
-    reg  [6*48-1:0]  x_flat = {6*48{1'b0}};
+    reg  [6*48-1:0]  x_flat = {6*48{1'b0}};   // the column's x (the bench's)
+    reg  [47:0]      x_tag = 48'd0;           // x_j for the lane written
     reg  [2:0]       e_lo = 3'd0;
     reg  [2:0]       step = 3'd0;
     wire             o_bad;
     wire [3*48-1:0]  o_step_flat;
 
     core_newton_store dut (.i_clk(clk), .i_test(test), .i_col(col), .i_dx_valid(dx_valid),
-        .i_dx_tag(dx_tag), .i_dx(dx), .i_dx_sat(dx_sat), .i_x_flat(x_flat),
+        .i_dx_tag(dx_tag), .i_dx(dx), .i_dx_sat(dx_sat), .i_x_tag(x_tag),
         .i_e_max_lo(e_lo), .o_bad(o_bad), .i_step(step), .o_step_flat(o_step_flat));
 
     always #5 clk = ~clk;
@@ -101,6 +103,7 @@ module core_newton_store_tb;
                     // (dx fits 48 bits signed: |2 x| < 2^u1 and lim <= 2^47)
                     @(negedge clk);
                     test = 1'b1; col = c; dx_valid = 1'b1; dx_tag = j; dx = dv[47:0];
+                    x_tag = x_flat[j*48 +: 48];
                     dx_sat = ({$random(seed)} % 16 == 0);
                     w = 2 * xv + $signed(dx);
                     want_bad = dx_sat || (j >= c && (w >= lim || w < -lim));

@@ -17,7 +17,8 @@
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
 //!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
 //!    `q_j` not positive, or P not finite, is SINGULAR; a failed test
-//!    alone takes the certificate ([`certified`], `cert.rs`), which gives
+//!    alone takes the Newton step on P ([`newton_inverse`], `newton.rs`),
+//!    then the certificate ([`certified`], `cert.rs`), which gives
 //!    the passes below or, failed, the rank proof ([`rank_deficient`],
 //!    `rank.rs`): SINGULAR, or UNCERT and the passes below;
 //! 4. passes of `r = b - A x` (exact, wide fixed point), `r` to block fixed
@@ -33,8 +34,8 @@
 //! the normal equations, the fixed-point refinement and [`run`]), `ldl.rs`
 //! (the binary32 inverse: [`ldl_inverse`] and its factors), `cert.rs` (the
 //! certificate: [`certified`]), `rank.rs` (the rank proof after a failed
-//! certificate: [`rank_deficient`]), `newton.rs` (a Newton-Schulz step on
-//! P, studied and not built: [`run_newton`]), `timing.rs`
+//! certificate: [`rank_deficient`]), `newton.rs` (the Newton step on P
+//! after a failed compare: [`newton_inverse`]), `timing.rs`
 //! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
 //! unit tests).
 

@@ -1,12 +1,9 @@
-//! A Newton-Schulz step on the block fixed-point inverse (studied, not
-//! built in the RTL: docs/design-log.md, "The inverse refined on the
-//! array"). [`run_newton`] is [`super::run`] with this step between the
-//! binary32 inverse and the certificate, on the runs whose pivot or
-//! variance compares failed; [`super::run`] stays the RTL's model.
+//! The Newton step on the block fixed-point inverse (docs/numerics.md,
+//! "The Newton step"), which the core takes after a failed pivot or
+//! variance compare, before the certificate ([`super::run_steps`]).
 //!
 //! The step: `P' = 2 P~ - P~ A P~`, formed column by column on the
-//! refinement's own arithmetic, so that the array, BLK and DXS can form it
-//! as they are:
+//! refinement's own arithmetic, as the array, BLK and DXS form it:
 //! - the seed `v = P_fx e_c` (P~'s column c, exact: the rank proof's seed
 //!   pass, [`super::rank_terms`]) as x;
 //! - a pass with b = 0: `r = -A v` exact ([`super::residual`]), its block
@@ -14,16 +11,18 @@
 //!   correction's shift `sh = F + 8 (q_P - q_r)` ([`super::correction`]):
 //!   dx is `-P~ A v` in P_fx's units (x's units are v's);
 //! - `P'_fx[j][c] = 2 v_j + dx_j` for the rows `j >= c` (the triangle that
-//!   P_fx stores; P' is symmetric in exact arithmetic, and the stored
-//!   triangle is a symmetric matrix whatever the roundings did).
+//!   P_fx stores; the stored triangle is a symmetric matrix whatever the
+//!   roundings did).
 //!
-//! In exact arithmetic `I - P' A = (I - P~ A)^2`, so the certificate (any
-//! P works for it: it is sound for the matrix it is given) can show
-//! `|E^2|_1 < 1` where it showed `|E|_1 < 1`, and the refinement contracts
-//! by `rho(E)^2` a pass. The step is used only when every `|P'_fx|` is
-//! below `2^(u + 1)` (u: `max|P_fx| < 2^u`, the certificate's bound, so
-//! that its margin holds for P' at `u + 1`) and no dx saturated; otherwise
-//! the run goes on with P~, as [`super::run`] does.
+//! For a symmetric A, `I - P' A = (I - P~ A)^2` in exact arithmetic, so the
+//! certificate (sound for any P it is given) can show `|E^2|_1 < 1` where
+//! it showed `|E|_1 < 1`, and the refinement contracts by `rho(E)^2` a
+//! pass. (The core's A is symmetric only up to G's rounding, a few LSB;
+//! docs/design-log.md, "The inverse refined on the array", measures what
+//! that costs.) The step is used when no dx saturated and every `P'_fx`
+//! word lies in `[-2^(u + 1), 2^(u + 1))` (u: `max|P_fx| < 2^u`, the
+//! certificate's bound, so that its margin holds for P' at `u + 1`);
+//! otherwise the run goes on with P~.
 
 use super::{correction, residual, residual_block, tri_index, CoreParams, NormalEquations};
 
