@@ -29,7 +29,10 @@
 //!
 //! With `SYM=1` in the environment, A's upper triangle is replaced by its
 //! mirrored lower one first (the core's A is not symmetric by a few LSB:
-//! G's rounding), for every column.
+//! G's rounding), for every column; with `SYM=avg`, both triangles by the
+//! average of the two, rounded half up (within half an LSB more of
+//! `A_img` than A is: the certificate's margin would need that half LSB,
+//! which this study leaves out).
 //!
 //! A run counts as solved when x is within 1e-6 normwise of the float64
 //! solution of the register image (the in-core target). The cost
@@ -299,10 +302,17 @@ fn main() {
             let nrow = newton.entry(d).or_insert_with(|| [0u32; 7]);
             row[0] += 1;
             let mut ne = core_model::normal_equations(&p, &s.input);
-            if std::env::var_os("SYM").is_some() {
+            if let Some(sym) = std::env::var_os("SYM") {
+                let avg = sym == "avg";
                 for i in 0..6 {
                     for j in i + 1..6 {
-                        ne.a[i][j] = ne.a[j][i];
+                        let v = if avg {
+                            core_model::round_half_up(ne.a[i][j] + ne.a[j][i], 1)
+                        } else {
+                            ne.a[j][i]
+                        };
+                        ne.a[i][j] = v;
+                        ne.a[j][i] = v;
                     }
                 }
             }
