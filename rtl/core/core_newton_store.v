@@ -6,12 +6,13 @@
 // rank proof's seed pass) and b = 0, whose DXS gives dx_j = -(P~ A v)_j in
 // P_fx's units; this module forms w_j = 2 v_j + dx_j as each dx_j is
 // written and stores it, for the rows j >= c, as word tri(c, j) of the
-// upper triangle (P_fx's order). The step is usable (o_ok) unless a dx
+// upper triangle (P_fx's order). The step is usable unless a dx
 // saturated (i_dx_sat) or some stored |w_j| reached beyond 2^(u + 1),
 // u = E_max - 126 + 8 q_P (max|P_fx| < 2^u; the certificate's margin then
 // holds for P' at u + 1): w outside [-2^(u + 1), 2^(u + 1)). The verdict
-// is kept in the sequencer's register (i_bad_q, its rank-test flag, unused
-// before the certificate); this module only forms it (o_bad).
+// is kept in the sequencer's register (null_bad, its rank-test flag,
+// unused until the certificate's verdict); this module only forms each
+// cycle's part of it (o_bad).
 // (harness/model/src/model/core_model/newton.rs, `newton_inverse`.)
 //
 // Storage: 21 words of 48 bits in distributed RAM (one write port, three

@@ -111,7 +111,7 @@ module core_sequencer #(
     reg           flag_sing, flag_ovf, flag_ill, flag_cert, flag_uncert;
     reg           null_q;          // the rank proof's passes (the seed, then the test: null_t)
     reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
-    reg           null_bad;        // the test pass's lane c saturated negative; before CERT: the Newton step is unusable
+    reg           null_bad;        // the test pass's lane c saturated negative; from the Newton step to CERT's verdict: the step is unusable
     reg           newt;            // the Newton step's passes (its column: ck)
     reg           x_clear;         // x = 0 (the rank proof's end, UNCERT)
     reg           conv_check;      // RES's first cycle: stop if the step converged
@@ -133,18 +133,17 @@ module core_sequencer #(
     assign o_g_we      = g_phase && i_arr_valid;
     assign o_ab_we     = (state == S_P2) && i_arr_valid && !g_phase;
     // from pass ITERS - 1 on a pass may end the run (its x + dx is
-    // converted speculatively in DXS); pass ITERS_MAX - 1 ends it (UMAX -
-    // 1 after UNCERT: final_pass)
+    // converted speculatively in DXS); the pass limit's last pass ends it
+    // (final_pass, below)
     assign o_spec_out = !null_q && (pass + 8'd1 >= ITERS[7:0]);
     wire g_we       = o_g_we;
     wire ab_we      = o_ab_we;
     wire may_stop   = o_spec_out;
-    // (after UNCERT the rank proof's two passes count against the limit:
-    // max(ITERS, ITERS_MAX - 2) passes, so that with ITERS <= ITERS_MAX -
-    // 2 no run is longer than a certified one at the pass limit)
     // after the Newton step (every run with CERT) its passes count against
     // the limit too: max(ITERS, ITERS_MAX - NEWTON_PASSES), and after
-    // UNCERT two fewer (UNCERT comes only with CERT)
+    // UNCERT two fewer, the rank proof's two passes (UNCERT comes only
+    // with CERT; with ITERS <= ITERS_MAX - NEWTON_PASSES - 2 no UNCERT run
+    // is longer than a certified one at its limit)
     localparam integer NMAX_I  = (ITERS_MAX - NEWTON_PASSES > ITERS) ? ITERS_MAX - NEWTON_PASSES : ITERS;
     localparam integer NUMAX_I = (ITERS_MAX - NEWTON_PASSES - 2 > ITERS) ? ITERS_MAX - NEWTON_PASSES - 2 : ITERS;
     localparam [7:0]   NMAX    = NMAX_I[7:0];

@@ -116,7 +116,7 @@ fn cond_sweep_1e0_to_1e12_through_the_rtl() {
                 "{what}: CYCLES"
             );
         }
-        // the longest run of the build (core_model::max_latency: every
+        // the longest run of the build (core_model::worst_over_nominal: every
         // pass to the limit, the last refused; with CERT the Newton step
         // and the certificate, and the pass limit given back for them)
         let limit = full + core_model::worst_over_nominal(&params, got.flags.cert);

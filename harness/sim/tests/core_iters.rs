@@ -5,7 +5,7 @@
 //! docs/numerics.md over the passes applied, on bench-top samples and on
 //! every case family; the small limit makes ill-conditioned images end at
 //! it (ILL_COND with the last iterate), a path the default build (ITERS =
-//! 3, ITERS_MAX = 23, tested by `core_datapath.rs` and `core_proptest.rs`)
+//! 3, ITERS_MAX = 20, tested by `core_datapath.rs` and `core_proptest.rs`)
 //! reaches only rarely.
 
 use ivisnav_model::benchtop;

@@ -169,3 +169,46 @@ fn the_guard_refuses_growth_and_slows_a_step_that_did_not_halve() {
     assert!(!step_refused(floor - 1, floor, x) && !step_slow(p2, floor, x));
     assert!(step_refused(floor, floor + 1, x) && step_slow(p2, floor + 1, x));
 }
+
+/// The longest-run bound is what the latency model gives the longest runs
+/// of each kind: a certified run and an UNCERT one with a step refused on
+/// their last pass, on the default build and on one whose pass limits
+/// collapse to ITERS (ITERS = 2, ITERS_MAX = 4), where the UNCERT run is
+/// the longer.
+#[test]
+fn the_longest_run_bound_covers_certified_and_uncert_runs() {
+    let full = CoreInput {
+        h: vec![[0; 6]; 6],
+        w: vec![vec![1; 6]; 6],
+        y: vec![0; 6],
+    };
+    for p in [
+        CoreParams::default(),
+        CoreParams {
+            iters: 2,
+            max_iters: 4,
+            ..CoreParams::default()
+        },
+    ] {
+        let inv_len = crate::fpe::programs().expect("programs")[0].len();
+        let nominal = nominal_latency(&p, inv_len);
+        let mut longest = 0;
+        for uncertified in [false, true] {
+            let flags = CoreFlags {
+                cert: true,
+                uncertified,
+                ill_conditioned: true,
+                ..CoreFlags::default()
+            };
+            // a step refused on the last pass: one pass fewer applied
+            let out = CoreOutput {
+                x: [0; 6],
+                p: [0; 21],
+                flags,
+                passes: pass_limit(&p, &flags) - 1,
+            };
+            longest = longest.max(latency(&p, &full, &out, inv_len));
+        }
+        assert_eq!(longest, nominal + worst_over_nominal(&p, true), "{p:?}");
+    }
+}

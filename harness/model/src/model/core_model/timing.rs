@@ -93,27 +93,38 @@ pub const CERT_CYCLES: u64 = 5 * 10 + 9 + 9;
 pub const PC_WAIT: u64 = 7;
 
 /// How much longer than the nominal run (CONFIG2, a full W) a build's
-/// longest run is: `(limit - ITERS) 23 + 7` (every pass to the limit, the
-/// last one refused: its residual and DXS, then OUT's ten cycles against
-/// three), and with CERT the Newton step and the certificate, less the 4
-/// cycles pass 0 saves after CERT (MV at once). The limit is ITERS_MAX, or
-/// with CERT `max(ITERS, ITERS_MAX - NEWTON_PASSES)` (after UNCERT two
-/// passes fewer: the rank proof's two passes take their place, 44 cycles
-/// against 46).
+/// longest run is, without CERT or with it (`cert`): `(limit - ITERS) 23 +
+/// 7` (every pass to the limit, the last one refused: its residual and
+/// DXS, then OUT's ten cycles against three), and with CERT the Newton
+/// step and the certificate, less the 4 cycles pass 0 saves after CERT (MV
+/// at once): the larger of a certified run (limit `max(ITERS, ITERS_MAX -
+/// NEWTON_PASSES)`) and an UNCERT one (the rank proof's 44 cycles more,
+/// and a limit two passes lower: [`super::pass_limit`]). With ITERS <=
+/// ITERS_MAX - NEWTON_PASSES - 2 (the default build) the certified run is
+/// the longer, by 2 cycles; with a larger ITERS both limits are ITERS, and
+/// the UNCERT run is 44 cycles longer.
 pub fn worst_over_nominal(p: &CoreParams, cert: bool) -> u64 {
-    let limit = if cert {
-        p.max_iters
-            .saturating_sub(super::NEWTON_PASSES)
-            .max(p.iters)
-    } else {
-        p.max_iters.max(p.iters)
+    let over = |uncertified: bool| {
+        let flags = CoreFlags {
+            cert,
+            uncertified,
+            ..CoreFlags::default()
+        };
+        let limit = super::pass_limit(p, &flags);
+        let steps = if uncertified {
+            super::NEWTON_CYCLES + CERT_CYCLES - 4 + RANK_CYCLES
+        } else if cert {
+            super::NEWTON_CYCLES + CERT_CYCLES - 4
+        } else {
+            0
+        };
+        23 * (limit - p.iters) as u64 + 7 + steps
     };
-    let extra = if cert {
-        super::NEWTON_CYCLES + CERT_CYCLES - 4
+    if cert {
+        over(false).max(over(true))
     } else {
-        0
-    };
-    23 * (limit - p.iters) as u64 + 7 + extra
+        over(false)
+    }
 }
 
 /// Cycles of the rank proof after a failed certificate (its verdict to the
