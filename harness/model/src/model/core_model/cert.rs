@@ -60,6 +60,13 @@ pub fn cert_k(p: &CoreParams, shift: u32) -> u64 {
     18 + ((36 * n) << shift).div_ceil(1 << sh)
 }
 
+/// `u = E_max - 126 + 8 q_P`, the bound `max|P_fx| < 2^u` of a block
+/// fixed-point P whose largest binary32 exponent is `e_max` (39..46 for
+/// the binary32 P; a Newton step's P' is held to `u + 1`).
+pub fn p_bound(e_max: i32, q_p: i32) -> i32 {
+    e_max - 126 + 8 * q_p
+}
+
 /// The certificate: true when `|I - P~ A_img|_1 < 1` is shown by the
 /// core's bound (above). `ne` gives A at the run's A shift, `q_p` and
 /// `pfx` P's block fixed point ([`super::p_fixed`]) and `e_max` the
@@ -90,7 +97,7 @@ pub fn column_bounds(
     if s < CERT_LSB as i32 || s > CERT_S_MAX {
         return None;
     }
-    let u = e_max - 126 + 8 * q_p;
+    let u = p_bound(e_max, q_p);
     // 39..46 for the binary32 P, one more for a Newton step's P
     debug_assert!((39..=47).contains(&u), "u = {u}");
     let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32);

@@ -52,7 +52,7 @@ mod rank;
 mod timing;
 
 pub use crate::fpe::Verdict;
-pub use cert::{cert_k, certified, CERT_LSB, CERT_S_MAX};
+pub use cert::{cert_k, certified, p_bound, CERT_LSB, CERT_S_MAX};
 pub use ldl::{
     inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
     LdlFactors,
@@ -539,7 +539,6 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
         return (singular(flags), false);
     };
-    let mut limits = *p;
     let mut used = false;
     // a failed pivot or variance test: the Newton step (P' replaces P~
     // when usable; the pass limit gives its cycles back either way), then
@@ -548,8 +547,7 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     if verdict.singular {
         flags.cert = true;
         let mut e_max = p_e_max(&pm);
-        let u = e_max - 126 + 8 * q_p;
-        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, u) {
+        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, p_bound(e_max, q_p)) {
             (pfx, e_max, used) = (p2, e_max + 1, true);
         }
         if !certified(p, &ne, q_p, &pfx, e_max) {
@@ -562,7 +560,10 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     let mut x = [0i128; 6];
     // the Newton step's cycles, and after UNCERT the rank proof's two
     // passes, count against the limit
-    limits.max_iters = pass_limit(p, &flags);
+    let limits = CoreParams {
+        max_iters: pass_limit(p, &flags),
+        ..*p
+    };
     let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {

@@ -33,8 +33,10 @@ use super::{correction, residual, residual_block, tri_index, CoreParams, NormalE
 /// and NCP writes P' over P_fx in 7 (3 words a cycle).
 pub const NEWTON_CYCLES: u64 = (super::PC_WAIT - 2) + 6 * super::RANK_CYCLES + 7;
 
-/// The passes a run with the step gives back to stay within the longest
-/// run without it: `ceil(NEWTON_CYCLES / 23)`, 23 cycles a later pass.
+/// The passes a run with the step gives back for its cycles:
+/// `ceil(NEWTON_CYCLES / 23)`, 23 cycles a later pass, so that the longest
+/// run stays within the paper's 710 cycles ([`super::worst_over_nominal`]:
+/// 699 at N = 6).
 pub const NEWTON_PASSES: usize = NEWTON_CYCLES.div_ceil(23) as usize;
 
 /// The step on P~ = `(q_p, pfx)` with `u` its bound (`max|P_fx| < 2^u`):
@@ -126,7 +128,7 @@ mod tests {
                 let Some((q, pf)) = p_fixed(&pm, p.x_fmt()) else {
                     continue;
                 };
-                let u = p_e_max(&pm) - 126 + 8 * q;
+                let u = super::super::p_bound(p_e_max(&pm), q);
                 let Some(p2) = newton_inverse(&p, &ne, q, &pf, u) else {
                     continue;
                 };
