@@ -65,7 +65,7 @@ module core_sequencer #(
     output wire              o_spec_out,     // this pass may be the last: convert x + dx in DXS
     output wire [2:0]        o_q_r,          // the residual's block exponent (BLK)
     output wire signed [11:0] o_dx_shift,    // DXS's sh + 48
-    output wire              o_singular,     // SINGULAR (this run)
+    output wire              o_zero,         // x and P zero this run: SINGULAR, or a breakdown (UNCERT without CERT)
     output wire              o_mv_load,      // RES of pass 0: r = b << X_FRAC
     output wire              o_mv_start,     // start RES's or MV's terms
     output wire              o_null,         // the rank proof's passes: b = 0
@@ -108,7 +108,8 @@ module core_sequencer #(
     reg           g_phase;         // the first N sums of a run are G's rows
     reg  [2:0]    q_r;
     reg  signed [11:0] dxs_u;      // sh + 48
-    reg           flag_sing, flag_ovf, flag_ill, flag_cert, flag_uncert;
+    reg           flag_zero;       // x and P zero: SINGULAR (with CERT) or a breakdown (UNCERT without CERT)
+    reg           flag_ovf, flag_ill, flag_cert, flag_uncert;
     reg           null_q;          // the rank proof's passes (the seed, then the test: null_t)
     reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
     reg           null_bad;        // the test pass's lane c saturated negative; from the Newton step to CERT's verdict: the step is unusable
@@ -125,7 +126,7 @@ module core_sequencer #(
     assign o_w_diag   = w_diag;
     assign o_q_r      = q_r;
     assign o_dx_shift = dxs_u;
-    assign o_singular = flag_sing;
+    assign o_zero     = flag_zero;
 
     // P2 issues right after P1's last term, so G's last rows come out of
     // the array while P2 runs: the first N sums of a run are G's rows
@@ -237,7 +238,7 @@ module core_sequencer #(
                 w_diag    <= i_w_is_diag;
                 g_phase   <= 1'b1;
                 pass      <= 8'd0;
-                flag_sing <= 1'b0;
+                flag_zero <= 1'b0;
                 flag_ovf  <= 1'b0;
                 flag_ill  <= 1'b0;
                 flag_cert <= 1'b0;
@@ -292,9 +293,12 @@ module core_sequencer #(
             // the loads of the last rows go on meanwhile (u_aload)
             S_INV: if (i_e_done) begin
                 // a pivot or q_j not positive, or a non-finite P entry
-                // (E_max = 255, which cannot be scaled): SINGULAR
+                // (E_max = 255, which cannot be scaled): binary32 broke
+                // down, which proves nothing of A's rank: UNCERT without
+                // CERT, x and P zero
                 if (i_e_nonpos || i_p_nonfinite) begin
-                    flag_sing <= 1'b1;
+                    flag_zero   <= 1'b1;
+                    flag_uncert <= 1'b1;
                     state     <= S_OUT;
                     running   <= 1'b1;
                     ci <= 0; cr <= 0;
@@ -466,7 +470,7 @@ module core_sequencer #(
                     null_q <= 1'b0;
                     pass   <= 8'd0;
                     if (rank_proved) begin
-                        flag_sing <= 1'b1;
+                        flag_zero <= 1'b1;
                         state     <= S_OUT;
                     end else begin
                         flag_uncert <= 1'b1;
@@ -498,9 +502,9 @@ module core_sequencer #(
             // are already in flight (u_xout): wait for them (3 cycles after
             // UPD: 3 in OUT after the final pass, 2 after a converged step,
             // whose verdict took RES's first cycle).
-            // Otherwise (SINGULAR, a i_refused step) 6 conversions of x, also
-            // when SINGULAR (10 cycles). P was collected during INV; zeros
-            // if SINGULAR
+            // Otherwise (no answer, a i_refused step) 6 conversions of x, also
+            // with no answer (10 cycles). P was collected during INV; zeros
+            // with no answer (SINGULAR, or UNCERT without CERT)
             S_OUT: begin
                 // the pass limit reached without convergence: ILL_COND,
                 // x the last iterate
@@ -513,7 +517,7 @@ module core_sequencer #(
                 // DONE with the edge that writes the last x (every path
                 // into OUT has its six conversions in flight or to issue)
                 if (!running && ci >= C6 && i_x_last) begin
-                    o_flags  <= {flag_cert, flag_ill, flag_ovf, flag_sing, flag_uncert};
+                    o_flags  <= {flag_cert, flag_ill, flag_ovf, flag_zero && flag_cert, flag_uncert};
                     o_passes <= pass;
                     o_done   <= 1'b1;
                     o_busy   <= 1'b0;

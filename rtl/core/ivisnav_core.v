@@ -12,8 +12,9 @@
 //                                   row at a fixed cadence, while INV runs
 //   INV  P = A^-1 (LDL^T)           fpe, program INV (started with the first
 //                                   load, during P2); a pivot or q_j not
-//                                   positive -> SINGULAR; P collected as it
-//                                   is written
+//                                   positive, or P not finite -> UNCERT
+//                                   without CERT (binary32 broke down: no
+//                                   answer); P collected as it is written
 //   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
 //                                   behind pass 0's RES and BLK, or CERT)
 //   CERT |I - P~ A_img|_1 < 1       only when a pivot or variance test
@@ -41,7 +42,8 @@
 //                                   from pass ITERS - 1 on, the convergence
 //                                   test (the next cycle) may end the run;
 //                                   the pass limit without it -> ILL_COND
-//   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR
+//   OUT  x -> binary32              fix2fp; x and P zero if SINGULAR or
+//                                   UNCERT without CERT
 // o_done pulses with the results; they stay valid until the next start.
 // This file is the wiring: core_sequencer steps through the states above,
 // and each stage is a core_* module of its own (docs/architecture.md,
@@ -114,7 +116,7 @@ module ivisnav_core #(
     wire          running;         // issuing terms / conversions this phase
     wire          g_we, ab_we;     // the array's sums are G's / [A | b]'s row cr
     wire          spec_out;
-    wire          flag_sing;       // SINGULAR (this run)
+    wire          flag_zero;       // x and P zero this run: SINGULAR, or a breakdown (UNCERT without CERT)
     wire          rank_null;       // the rank proof's passes (b = 0)
     wire          rank_seed;       // ... its seed's load (r = e_c)
     wire          rank_test;       // ... its test pass
@@ -274,7 +276,7 @@ module ivisnav_core #(
     core_x_out #(.X_FRAC(X_FRAC)) u_xout (.i_clk(i_clk), .i_reset(i_reset),
         .i_spec_start((state == S_DXS) && running && (ci == 8'd2) && spec_out),
         .i_x_new_flat(x_new_flat), .i_issue((state == S_OUT) && running), .i_idx(ci[2:0]),
-        .i_x_flat(x_flat), .i_zero(flag_sing), .o_x_flat(o_x_flat), .o_last(x_last));
+        .i_x_flat(x_flat), .i_zero(flag_zero), .o_x_flat(o_x_flat), .o_last(x_last));
 
     // ==================================================================
     // Engine
@@ -320,7 +322,7 @@ module ivisnav_core #(
         .i_wm_en(e_wm_en), .i_wm_addr(e_wm_addr), .i_wm_data(e_wm_data),
         .i_wn_en(e_wn_en), .i_wn_addr(e_wn_addr), .i_wn_data(e_wn_data),
         .i_wo_en(e_wo_en), .i_wo_addr(e_wo_addr), .i_wo_data(e_wo_data),
-        .i_inv_done((state == S_INV) && e_done && !e_nonpos), .i_zero((state == S_OUT) && flag_sing),
+        .i_inv_done((state == S_INV) && e_done && !e_nonpos), .i_zero((state == S_OUT) && flag_zero),
         .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_e_max_lo(e_max_lo),
         .o_e_max(e_max), .o_wb(pc_wb),
         .o_wb_step(pc_wb_step), .o_wb_flat(pc_wb_flat), .o_ready(pc_ready),
@@ -428,7 +430,7 @@ module ivisnav_core #(
         .i_len_m(len_m),
         .o_state(state), .o_row(ci), .o_term(ck), .o_result(cr), .o_pass(pass),
         .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
-        .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_singular(flag_sing),
+        .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_zero(flag_zero),
         .o_mv_load(mv_load), .o_mv_start(mv_start), .o_null(rank_null), .o_seed(rank_seed),
         .o_rank_test(rank_test), .o_x_clear(x_clear), .o_newt(newt), .o_newt_ok(newt_ok),
         .i_newt_bad(newt_bad), .o_busy(o_busy), .o_done(o_done),

@@ -10,7 +10,7 @@
 //!    generator problems (well spread, ill-conditioned with cond 1e1..1e8,
 //!    near-concurrent, rank-deficient, full scale) through the driver's
 //!    scaling, and raw register images whose x overflows the x format
-//!    (OVERFLOW, refused refinement steps); plus a directed singular image
+//!    (OVERFLOW, refused refinement steps); plus a directed breakdown image
 //!    (H = 0);
 //! 3. AXI and control corner cases: a read of every word address and of
 //!    unaligned ones (DECERR for holes), writes to every read-only, mirror

@@ -13,7 +13,8 @@ pub enum Exit {
     /// output.
     Error,
     /// 2: `solve` estimated every sample, and some came back flagged
-    /// (`singular`, `overflow`); every row is written all the same.
+    /// (`singular`, `overflow`, `breakdown`); every row is written all the
+    /// same.
     Flagged,
     /// 3: the core disagreed with the bit-true model, or a campaign or
     /// regression found a failure (saved for replay where the command saves

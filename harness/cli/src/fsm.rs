@@ -76,7 +76,7 @@ pub const SEQUENCER: Fsm = Fsm {
         arc(
             3,
             9,
-            "INV done, a pivot or q_j not positive, or P not finite: SINGULAR",
+            "INV done, a pivot or q_j not positive, or P not finite: UNCERT without CERT (a breakdown)",
         ),
         arc(
             3,

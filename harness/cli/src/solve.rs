@@ -9,7 +9,8 @@
 //! (`ivisnav_model::driver`, "processor-side fallback"; `--no-fallback`
 //! turns it off), and in how many core runs (`core_runs`: more than 1 when
 //! the driver refined on the core; `cycles` is their sum). A sample that comes back `singular` (rank deficient in
-//! float64 too) or, with the fallback off, `overflow` gets a row of NaN
+//! float64 too) or, with the fallback off, `overflow` or `breakdown` (UNCERT
+//! without CERT: binary32 broke down) gets a row of NaN
 //! with its status, and the command exits 2 once every row is
 //! written; a sample that cannot be estimated at all (bad measurements, not
 //! quantizable) stops it with exit 1.
@@ -108,6 +109,10 @@ pub fn command(opts: &SolveOptions) -> ExitCode {
             Err(DriverError::Overflow { cycles }) => {
                 flagged = true;
                 (nan, "overflow", refused_by, cycles, nan)
+            }
+            Err(DriverError::Breakdown { cycles }) => {
+                flagged = true;
+                (nan, "breakdown", refused_by, cycles, nan)
             }
             Err(DriverError::Quantize(e)) => {
                 return fail(format!("{}: sample {id}: {e}", input.display()))

@@ -125,9 +125,9 @@ pub struct WaveReport {
     pub n: usize,
     /// The Verilated top.
     pub top: &'static str,
-    /// `ok`, `ill_conditioned`, `singular` or `overflow` (as `solve`).
+    /// The core's status ([`ivisnav_model::core_model::CoreFlags::status`]).
     pub status: &'static str,
-    /// The estimate (not for singular or overflow).
+    /// The estimate (not for singular, breakdown or overflow).
     pub x: Option<Vector6<f64>>,
     /// Its standard deviations.
     pub sigma: Option<Vector6<f64>>,
@@ -284,7 +284,7 @@ pub fn run(opts: &WaveOptions) -> Result<WaveReport, WaveError> {
 
     let f = raw.out.flags;
     let status = f.status();
-    let (x, sigma) = if f.singular || f.overflow {
+    let (x, sigma) = if f.no_answer() || f.overflow {
         (None, None)
     } else {
         let (x, p) = quantize::unscale(&s, &raw.out);

@@ -242,7 +242,8 @@ fn full_rank_beyond_binary32_is_solved_on_the_ps() {
     let f: Vec<&str> = row.split(',').collect();
     assert_eq!(f[8], "core", "{row}");
     assert!(
-        (f[7] == "singular" && code == Some(2)) || (f[7] == "ill_conditioned" && code == Some(0)),
+        (matches!(f[7], "singular" | "breakdown") && code == Some(2))
+            || (f[7] == "ill_conditioned" && code == Some(0)),
         "{row}"
     );
 }

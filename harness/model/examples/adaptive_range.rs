@@ -67,7 +67,7 @@ fn main() {
                 + u64::from(core_model::START_TO_PULSE);
             e.max_cycles = e.max_cycles.max(cycles);
             let f = out.flags;
-            if f.singular {
+            if f.no_answer() {
                 e.singular += 1;
                 continue;
             }

@@ -124,7 +124,7 @@ fn main() {
             let e = &mut t[d];
             e.cases += 1;
             let out = core_model::run(&p, &s.input);
-            if out.flags.singular {
+            if out.flags.no_answer() {
                 e.singular += 1;
             } else if out.flags.ill_conditioned || out.flags.overflow || out.flags.uncertified {
                 e.ill += 1;

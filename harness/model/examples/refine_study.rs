@@ -37,7 +37,7 @@ fn main() {
             }
             let out = core_model::run(&p, &s.input);
             let f = out.flags;
-            let class = if f.singular {
+            let class = if f.no_answer() {
                 3
             } else if f.ill_conditioned || f.overflow {
                 1

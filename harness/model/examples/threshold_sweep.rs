@@ -75,7 +75,7 @@ fn main() {
             {
                 Ok(Outcome::Solved { .. }) => 0,
                 Ok(Outcome::IllConditioned) => 1,
-                Ok(Outcome::Singular) => 2,
+                Ok(Outcome::Singular | Outcome::Breakdown) => 2,
                 Ok(Outcome::Overflow) => 3,
                 Ok(_) => {
                     // unflagged beyond the bound's reach: measure the error

@@ -113,7 +113,7 @@ fn main() {
         let Some((alt, alt_flag)) = run_x0_engine(&params, &s.input) else {
             continue;
         };
-        if today.flags.singular {
+        if today.flags.no_answer() {
             continue;
         }
         let today_flag = today.flags.ill_conditioned || today.flags.overflow;

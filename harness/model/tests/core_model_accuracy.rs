@@ -36,7 +36,7 @@ struct Case {
     e_orig: f64,
     kappa: f64,
     flagged: bool,
-    singular: bool,
+    no_answer: bool,
 }
 
 fn measure(g: &Generated, params: &CoreParams) -> Option<Case> {
@@ -61,8 +61,8 @@ fn measure(g: &Generated, params: &CoreParams) -> Option<Case> {
         e_quant: num_q / den,
         e_orig: num_o / den,
         kappa: rq.cond,
-        flagged: out.flags.ill_conditioned || out.flags.singular || out.flags.overflow,
-        singular: out.flags.singular,
+        flagged: out.flags.ill_conditioned || out.flags.no_answer() || out.flags.overflow,
+        no_answer: out.flags.no_answer(),
     })
 }
 
@@ -98,7 +98,7 @@ fn model_meets_error_bounds() {
             // and the campaigns): only the flag logic applies
             continue;
         }
-        if c.singular && c.kappa >= 2f64.powi(20) {
+        if c.no_answer && c.kappa >= 2f64.powi(20) {
             // the pivot test d_k <= 2^-21 a_kk may fire once cond(A') nears
             // 2^21 (it cannot below: d_k / a_kk >= 1 / cond(A'))
             continue;

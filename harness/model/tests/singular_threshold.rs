@@ -81,7 +81,10 @@ fn kappa_below_1e6_is_solved_and_above_2_26_is_flagged() {
             // contractive (|I - P~ A|_1 < 1), so its refinement converges
             let flag = matches!(
                 res,
-                Outcome::Singular | Outcome::IllConditioned | Outcome::Overflow
+                Outcome::Singular
+                    | Outcome::Breakdown
+                    | Outcome::IllConditioned
+                    | Outcome::Overflow
             );
             assert!(
                 flag || out.flags.cert,

@@ -112,7 +112,7 @@ fn random_problems_match_model_n6_and_n8() {
                 full += 1;
             }
             done += 1;
-            flagged += usize::from(got.flags.singular || got.flags.ill_conditioned);
+            flagged += usize::from(got.flags.no_answer() || got.flags.ill_conditioned);
         }
         eprintln!(
             "core datapath {top}: {done} random problems bit-exact ({flagged} flagged; W diagonal {diag}, full {full})"

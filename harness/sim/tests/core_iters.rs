@@ -97,14 +97,16 @@ fn two_pass_build_matches_the_model() {
     }
     eprintln!("core ITERS = 2: outcomes {counts:?}");
     // not vacuous: the bound was applied to a good share of the 300 cases
-    // (139 measured), and the singular path ran
+    // (139 measured), and the no-answer path ran (SINGULAR or a breakdown)
     assert!(
         counts.get("solved").copied().unwrap_or(0) >= 100,
         "too few bounded cases: {counts:?}"
     );
     assert!(
-        counts.get("singular").copied().unwrap_or(0) > 0,
-        "no singular case: {counts:?}"
+        counts.get("singular").copied().unwrap_or(0)
+            + counts.get("breakdown").copied().unwrap_or(0)
+            > 0,
+        "no singular or breakdown case: {counts:?}"
     );
     assert!(
         counts.get("ill: pass limit").copied().unwrap_or(0) > 0,

@@ -179,6 +179,7 @@ fn rank_deficient_detection() {
     let samples = cov.samples(PROBLEM).unwrap_or(0);
     let flagged: u64 = [
         "singular",
+        "breakdown",
         "overflow",
         "ill_conditioned",
         "uncertified",

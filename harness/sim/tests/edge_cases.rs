@@ -64,6 +64,7 @@ fn record(inp: &CoreInput, out: &CoreOutput) -> u64 {
         Outcome::Uncertified => "uncertified",
         Outcome::Overflow => "overflow",
         Outcome::Singular => "singular",
+        Outcome::Breakdown => "breakdown",
     };
     s.outcome = Some(name.to_string());
     s.passes = Some(out.passes);
@@ -97,10 +98,10 @@ fn run_checked(est: &mut Est, inp: &CoreInput, what: &str) -> CoreOutput {
         !out.x.iter().any(|v| is_nan(*v)) && !out.p.iter().any(|v| is_nan(*v)),
         "{what}: NaN in the outputs: {out:?}"
     );
-    if out.flags.singular {
+    if out.flags.no_answer() {
         assert!(
             out.x == [0; 6] && out.p == [0; 21],
-            "{what}: SINGULAR but outputs not zero: {out:?}"
+            "{what}: SINGULAR or a breakdown, but outputs not zero: {out:?}"
         );
     }
     record(inp, &out);
@@ -123,11 +124,14 @@ enum Outcome {
     Uncertified,
     Overflow,
     Singular,
+    Breakdown,
 }
 
 fn outcome(f: &CoreFlags) -> Outcome {
     if f.singular {
         Outcome::Singular
+    } else if f.breakdown() {
+        Outcome::Breakdown
     } else if f.overflow {
         Outcome::Overflow
     } else if f.ill_conditioned {
@@ -204,13 +208,22 @@ fn rates() -> Vector6<f64> {
     Vector6::new(0.3, -0.2, 0.5, 0.05, -0.1, 0.2)
 }
 
+/// An exactly rank-deficient problem: no answer from the core, SINGULAR
+/// (proved) or a breakdown (UNCERT without CERT), and the driver's error
+/// names which.
 fn expect_singular(est: &mut Est, p: &Problem, what: &str) {
     let s = quantize::quantize(p, params(est).n).expect("quantize");
     let out = run_checked(est, &s.input, what);
-    assert!(out.flags.singular, "{what}: not flagged SINGULAR: {out:?}");
-    match est.estimate_scaled(&s) {
-        Err(DriverError::Singular { cycles }) => assert!(cycles > 0 && cycles <= 710),
-        other => panic!("{what}: driver returned {other:?}"),
+    assert!(
+        out.flags.no_answer(),
+        "{what}: neither SINGULAR nor a breakdown: {out:?}"
+    );
+    match (out.flags.singular, est.estimate_scaled(&s)) {
+        (true, Err(DriverError::Singular { cycles }))
+        | (false, Err(DriverError::Breakdown { cycles })) => {
+            assert!(cycles > 0 && cycles <= 710)
+        }
+        (_, other) => panic!("{what}: driver returned {other:?}"),
     }
     // rank deficient in float64 as well: the fallback refuses it too
     match est.estimate_problem(p) {
@@ -346,7 +359,7 @@ fn near_singular_sweep_around_the_threshold() {
     let mut r = rng(603);
     // target raw conditions from 1e3 to 1e10 in half decades; kappa is
     // measured on the register image, which the driver has equilibrated
-    let mut bins: std::collections::BTreeMap<i32, [u32; 6]> = Default::default();
+    let mut bins: std::collections::BTreeMap<i32, [u32; 7]> = Default::default();
     for step in 6..=20 {
         let target = 10f64.powf(0.5 * step as f64);
         let mut done = 0;
@@ -366,6 +379,7 @@ fn near_singular_sweep_around_the_threshold() {
             // the driver's mapping of the flags
             match (o, est.estimate_scaled(&s)) {
                 (Outcome::Singular, Err(DriverError::Singular { .. })) => {}
+                (Outcome::Breakdown, Err(DriverError::Breakdown { .. })) => {}
                 (Outcome::Overflow, Err(DriverError::Overflow { .. })) => {}
                 (Outcome::IllConditioned, Ok(e)) => assert!(!e.warnings.is_empty()),
                 (Outcome::Uncertified, Ok(e)) => {
@@ -388,7 +402,7 @@ fn near_singular_sweep_around_the_threshold() {
                     assert_eq!(e.solver, Solver::Ps);
                     assert_eq!((e.x, e.p), (r.x, r.p));
                     assert!(e.warnings.is_empty());
-                    bins.entry(decade).or_default()[5] += 1;
+                    bins.entry(decade).or_default()[6] += 1;
                 }
                 (true, Err(_), Err(DriverError::Singular { .. })) => {}
                 (_, r, e) => panic!("outcome {o:?}, reference {r:?}, driver {e:?}"),
@@ -397,7 +411,7 @@ fn near_singular_sweep_around_the_threshold() {
         }
     }
     println!(
-        "kappa decade: solved / ill-conditioned / uncertified / overflow / singular / solved on the PS"
+        "kappa decade: solved / ill-conditioned / uncertified / overflow / singular / breakdown / solved on the PS"
     );
     for (d, c) in &bins {
         println!("1e{d}: {c:?}");
@@ -461,7 +475,7 @@ fn full_scale_register_images() {
     assert!(a.iter().flatten().all(|v| *v == -n2), "A = -N^2 exactly");
     assert!(b.iter().all(|v| *v == -n2), "b = -N^2 exactly");
     let out = run_checked(&mut est, &all, "all words -1");
-    assert!(out.flags.singular);
+    assert!(out.flags.breakdown(), "{:?}", out.flags);
     // W = +max everywhere: A = +N^2 (1 - 2^-31) J, rank one, positive
     let pos = CoreInput {
         w: vec![vec![i32::MAX; 6]; 6],
@@ -470,11 +484,9 @@ fn full_scale_register_images() {
     let a = core_model::normal_equations(&p, &pos).a;
     let top = a[0][0];
     assert!(top > 0 && a.iter().flatten().all(|v| *v == top));
-    assert!(
-        run_checked(&mut est, &pos, "rank-one full scale")
-            .flags
-            .singular
-    );
+    assert!(run_checked(&mut est, &pos, "rank-one full scale")
+        .flags
+        .no_answer());
     // random images at full scale: H and y words drawn from the extremes and
     // from anywhere, W diagonally dominant with the largest diagonal
     let mut r = rng(604);
@@ -483,7 +495,7 @@ fn full_scale_register_images() {
         1 => i32::MAX,
         _ => r.gen(),
     };
-    let mut outcomes = [0u32; 5];
+    let mut outcomes = [0u32; 6];
     for t in 0..60 {
         let inp = CoreInput {
             h: (0..6)
@@ -507,7 +519,9 @@ fn full_scale_register_images() {
         let (o, _) = check_by_kappa(&mut est, &inp, &format!("random full scale #{t}"));
         outcomes[o as usize] += 1;
     }
-    println!("random full-scale images: solved/ill/uncert/overflow/singular {outcomes:?}");
+    println!(
+        "random full-scale images: solved/ill/uncert/overflow/singular/breakdown {outcomes:?}"
+    );
 }
 
 /// Every A shift s (docs/numerics.md, "Operation order", step 2: the
@@ -569,7 +583,7 @@ fn every_a_shift_through_the_rtl() {
             }
             let (o, _) =
                 check_by_kappa(&mut est, &inp, &format!("{top}: A shift {sh} (trial {t})"));
-            if o != Outcome::Singular {
+            if o != Outcome::Singular && o != Outcome::Breakdown {
                 seen[sh] += 1;
             }
         }

@@ -397,7 +397,7 @@ pub(super) fn run_regression(
         b.stats.benchtop += 1;
     }
 
-    // 2. random cases, and the directed singular and refused-step images
+    // 2. random cases, and the directed breakdown and refused-step images
     let mut normal: Vec<CoreInput> = Vec::new();
     for i in 0..opts.cases {
         let family = i % FAMILIES.len();
@@ -430,13 +430,13 @@ pub(super) fn run_regression(
     let Some(clean) = normal.first().cloned() else {
         return Err(sim("no clean random image for the corner cases".into()));
     };
-    b.check("directed singular image (H = 0)", |b| {
+    b.check("directed breakdown image (H = 0)", |b| {
         let mut inp = pattern_image(COVERAGE_N, 0x51);
         for row in inp.h.iter_mut() {
             *row = [0; 6];
         }
-        if !b.expected(&inp).0.flags.singular {
-            return Err("the model does not call H = 0 singular".into());
+        if !b.expected(&inp).0.flags.breakdown() {
+            return Err("the model does not call H = 0 a breakdown".into());
         }
         b.run_image("H = 0", &inp)
     });
@@ -460,7 +460,7 @@ pub(super) fn run_regression(
     let certified = (0..4000u64).find_map(|k| {
         let inp = case_image(case_seed(0xCE27, k), 1)?;
         let f = core_model::run(&params, &inp).flags;
-        (f.cert && !f.singular).then_some(inp)
+        (f.cert && !f.singular && !f.uncertified).then_some(inp)
     });
     b.check(
         "directed certified image (CERT, no flag)",

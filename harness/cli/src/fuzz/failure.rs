@@ -8,18 +8,8 @@ use super::*;
 
 /// What `ivisnav solve` prints for a run: status and x.
 pub(super) fn solve_view(s: &Scaled, out: &CoreOutput) -> (String, [String; 6]) {
-    let status = if out.flags.singular {
-        "singular"
-    } else if out.flags.overflow {
-        "overflow"
-    } else if out.flags.ill_conditioned {
-        "ill_conditioned"
-    } else if out.flags.uncertified {
-        "uncertified"
-    } else {
-        "ok"
-    };
-    if out.flags.singular || out.flags.overflow {
+    let status = out.flags.status();
+    if out.flags.no_answer() || out.flags.overflow {
         return (
             status.into(),
             std::array::from_fn(|_| csvio::fmt_f64(f64::NAN)),

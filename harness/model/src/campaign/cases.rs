@@ -291,8 +291,11 @@ pub enum Outcome {
     /// Solved with no flag; kappa beyond refinement's reach or no f64
     /// reference, so only the bits and flags were checked.
     Unbounded,
-    /// SINGULAR, outputs zero.
+    /// SINGULAR (proved numerically rank deficient), outputs zero.
     Singular,
+    /// UNCERT without CERT (binary32's factorization broke down), outputs
+    /// zero.
+    Breakdown,
     /// OVERFLOW raised.
     Overflow,
     /// ILL_CONDITIONED raised (a refinement step refused).
@@ -312,6 +315,7 @@ impl Outcome {
             Outcome::Solved { .. } => "solved",
             Outcome::Unbounded => "unbounded",
             Outcome::Singular => "singular",
+            Outcome::Breakdown => "breakdown",
             Outcome::Overflow => "overflow",
             Outcome::IllConditioned => "ill_conditioned",
             Outcome::Uncertified => "uncertified",
@@ -353,8 +357,8 @@ pub enum CheckFailure {
         /// ITERS_MAX.
         max: usize,
     },
-    /// SINGULAR with nonzero x or P.
-    #[error("SINGULAR but x or P not zero")]
+    /// SINGULAR, or UNCERT without CERT, with nonzero x or P.
+    #[error("SINGULAR or UNCERT without CERT, but x or P not zero")]
     SingularNotZero,
     /// A rank-deficient case solved without a flag.
     #[error("rank-deficient case solved without a flag (cond of the quantized image {cond:.3e})")]
@@ -460,11 +464,15 @@ pub fn check(
             max,
         });
     }
-    if got.flags.singular {
+    if got.flags.no_answer() {
         if got.x != [0; 6] || got.p != [0; 21] {
             return Err(CheckFailure::SingularNotZero);
         }
-        return Ok(Outcome::Singular);
+        return Ok(if got.flags.singular {
+            Outcome::Singular
+        } else {
+            Outcome::Breakdown
+        });
     }
     if family == CaseFamily::RankDeficient {
         // rank deficient before quantization: unless the quantized register

@@ -16,9 +16,11 @@
 //! (docs/numerics.md, "Refinement on the core").
 //!
 //! # The processor-side fallback
-//! When the core raises a run flag (SINGULAR, ILL_COND or OVERFLOW), the
-//! problem may still have full rank: the core refuses what binary32 cannot
-//! factor or refine, or what its fixed-point x format cannot hold
+//! When the core raises a run flag (SINGULAR, ILL_COND, OVERFLOW or
+//! UNCERT), the problem may still have full rank in float64's sense (the
+//! core's SINGULAR proves cond_2 >= 2^33 of the register image, float64
+//! solves to 1e14): the core flags what binary32 cannot factor or refine,
+//! or what its fixed-point x format cannot hold
 //! (docs/numerics.md, "Edge cases"). [`Estimator::estimate_problem`] then solves
 //! the same, unquantized problem in float64 on the processor side
 //! ([`crate::reference::solve`]: Cholesky of H^T W H cross-checked against
@@ -56,9 +58,19 @@ pub enum DriverError<E: std::error::Error> {
     /// The problem cannot be put into the core's registers.
     #[error("cannot quantize: {0}")]
     Quantize(#[from] QuantizeError),
-    /// The normal matrix is singular to working precision.
-    #[error("the core reports SINGULAR (a pivot at or below 2^-21 of its diagonal, or a variance inflation P_jj a_jj of 2^21 or more) after {cycles} cycles")]
+    /// The normal matrix is numerically rank deficient: proved by the
+    /// core's rank proof (SINGULAR), or found by float64 on the processor
+    /// side (the fallback).
+    #[error("the normal matrix is numerically rank deficient (the core's SINGULAR: lambda_min <= 2^-33 of a diagonal entry, proved; or float64's condition number above 1e14) after {cycles} cycles")]
     Singular {
+        /// START to DONE cycles.
+        cycles: u32,
+    },
+    /// UNCERT without CERT, with the fallback off: binary32's factorization
+    /// broke down (a pivot or `q_j` not positive, or P not finite), which
+    /// says nothing of the rank; the core has no estimate.
+    #[error("the core reports UNCERT without CERT (binary32's factorization broke down; no estimate, rank not decided) after {cycles} cycles")]
+    Breakdown {
         /// START to DONE cycles.
         cycles: u32,
     },
@@ -569,12 +581,12 @@ impl<B: RegisterBus> Estimator<B> {
             let raw = self.run_image(&input)?;
             est.core_runs += 1;
             est.cycles = est.cycles.saturating_add(raw.cycles);
-            // SINGULAR and OVERFLOW leave no correction; an ILL_COND run's
+            // SINGULAR, a breakdown and OVERFLOW leave no correction; an ILL_COND run's
             // x is the core's best correction, outside its own bound. Either
             // way a step is kept only when it lowers the bound (the test is
             // the driver's own, so no flag decides it)
             let f = raw.out.flags;
-            if f.singular || f.overflow {
+            if f.no_answer() || f.overflow {
                 break;
             }
             let mut x_next = x_reg;
@@ -657,6 +669,9 @@ impl<B: RegisterBus> Estimator<B> {
     fn from_core(s: &Scaled, raw: RawRun) -> Result<Estimate, DriverError<B::Error>> {
         if raw.out.flags.singular {
             return Err(DriverError::Singular { cycles: raw.cycles });
+        }
+        if raw.out.flags.breakdown() {
+            return Err(DriverError::Breakdown { cycles: raw.cycles });
         }
         if raw.out.flags.overflow {
             return Err(DriverError::Overflow { cycles: raw.cycles });

@@ -176,7 +176,7 @@ mod tests {
     }
 
     #[test]
-    fn start_with_no_data_is_singular() {
+    fn start_with_no_data_breaks_down() {
         let mut e = Estimator::new(ModelDevice::new(CoreParams::default())).expect("driver");
         let zero = CoreInput {
             h: vec![[0; 6]; 6],
@@ -184,7 +184,9 @@ mod tests {
             y: vec![0; 6],
         };
         let raw = e.run_image(&zero).expect("run");
-        assert!(raw.out.flags.singular);
+        // A = 0: the first pivot is not positive, binary32 breaks down
+        // (UNCERT without CERT), and float64 finds the problem singular
+        assert!(raw.out.flags.breakdown(), "{:?}", raw.out.flags);
         assert_eq!(raw.out.x, [0; 6]);
         let p = crate::sensor::Problem::from_rows(&[[0.0; 6]; 6], &[0.0; 6], &[1.0; 6])
             .expect("problem");

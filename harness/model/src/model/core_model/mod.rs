@@ -161,10 +161,9 @@ impl CoreParams {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CoreFlags {
     /// The register image's normal matrix is numerically rank deficient,
-    /// proved after a failed certificate (with [`CoreFlags::cert`]:
-    /// `lambda_min(A_img) <= 2^-RANK_T A_img,cc`, [`rank_deficient`]), or
-    /// binary32's factorization broke down (without CERT: a pivot or `q_j`
-    /// that is not positive, or a non-finite P entry); x and P are zero.
+    /// proved after a failed certificate (always with [`CoreFlags::cert`]:
+    /// `lambda_min(A_img) <= 2^-RANK_T A_img,cc`, [`rank_deficient`]); x
+    /// and P are zero.
     pub singular: bool,
     /// x or a correction saturated its fixed-point format.
     pub overflow: bool,
@@ -181,24 +180,44 @@ pub struct CoreFlags {
     /// image's normal matrix nonsingular and the run refined as any other
     /// ([`certified`]). Not an error flag.
     pub cert: bool,
-    /// UNCERT, beyond the core's precision: the certificate failed and the
-    /// rank proof did not show rank deficiency. The run refined as any
-    /// other, from P; x and P are the core's best answer, held to no bound.
+    /// UNCERT, beyond the core's precision, one of two runs:
+    /// - with CERT: the certificate failed and the rank proof did not show
+    ///   rank deficiency. The run refined as any other, from P; x and P are
+    ///   the core's best answer, held to no bound;
+    /// - without CERT: binary32's factorization broke down (a pivot or
+    ///   `q_j` that is not positive, or a non-finite P entry; never for
+    ///   cond(A') < 2^21): no answer, x and P are zero
+    ///   ([`CoreFlags::breakdown`]).
     pub uncertified: bool,
 }
 
 impl CoreFlags {
+    /// UNCERT without CERT: binary32's factorization broke down, and the
+    /// run has no answer (x and P zero, no pass).
+    pub fn breakdown(&self) -> bool {
+        self.uncertified && !self.cert
+    }
+
+    /// The run has no answer: SINGULAR (proved rank deficient) or a
+    /// breakdown ([`CoreFlags::breakdown`]); x and P are zero.
+    pub fn no_answer(&self) -> bool {
+        self.singular || self.breakdown()
+    }
+
     /// Any run flag raised.
     pub fn any(&self) -> bool {
         self.singular || self.overflow || self.ill_conditioned || self.uncertified
     }
 
     /// The run's outcome as the lower-case status name of `ivisnav solve`
-    /// (`ok`, `uncertified`, `ill_conditioned`, `overflow`, `singular`;
-    /// SINGULAR first, UNCERT after ILL_COND).
+    /// (`ok`, `uncertified`, `ill_conditioned`, `overflow`, `breakdown`,
+    /// `singular`; SINGULAR first, then a breakdown ([`Self::breakdown`]),
+    /// UNCERT after ILL_COND).
     pub fn status(&self) -> &'static str {
         if self.singular {
             "singular"
+        } else if self.breakdown() {
+            "breakdown"
         } else if self.overflow {
             "overflow"
         } else if self.ill_conditioned {
@@ -523,21 +542,29 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     let af = a_binary32(&ne.a_eng, p.a_fmt());
     let (pm, verdict) = ldl_inverse_with(&af, tiny);
     let mut flags = CoreFlags::default();
-    let singular = |flags: CoreFlags| CoreOutput {
+    let no_answer = |flags: CoreFlags| CoreOutput {
         x: [0; 6],
         p: [0; 21],
-        flags: CoreFlags {
-            singular: true,
-            ..flags
-        },
+        flags,
         passes: 0,
     };
-    // a pivot or q_j not positive, or P not finite: no certificate
+    let singular = |flags: CoreFlags| {
+        no_answer(CoreFlags {
+            singular: true,
+            ..flags
+        })
+    };
+    // a pivot or q_j not positive, or P not finite: binary32 broke down,
+    // which proves nothing about A's rank (UNCERT without CERT)
+    let breakdown = CoreFlags {
+        uncertified: true,
+        ..flags
+    };
     if verdict.nonpositive {
-        return (singular(flags), false);
+        return (no_answer(breakdown), false);
     }
     let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
-        return (singular(flags), false);
+        return (no_answer(breakdown), false);
     };
     let mut used = false;
     // a failed pivot or variance test: the Newton step (P' replaces P~

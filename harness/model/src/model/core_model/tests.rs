@@ -129,7 +129,7 @@ fn identity_problem_solves_exactly() {
 }
 
 #[test]
-fn zero_column_is_singular_with_zero_outputs() {
+fn zero_column_breaks_down_with_zero_outputs() {
     let params = CoreParams::default();
     let mut h = vec![[1 << 29; 6]; 6];
     for (i, row) in h.iter_mut().enumerate() {
@@ -147,7 +147,13 @@ fn zero_column_is_singular_with_zero_outputs() {
             y: vec![1 << 28; 6],
         },
     );
-    assert!(out.flags.singular);
+    // a zero column: the last pivot is 0, binary32 breaks down (UNCERT
+    // without CERT; a breakdown proves nothing of the rank)
+    assert!(
+        out.flags.breakdown() && !out.flags.singular,
+        "{:?}",
+        out.flags
+    );
     assert_eq!(out.x, [0; 6]);
     assert_eq!(out.p, [0; 21]);
 }

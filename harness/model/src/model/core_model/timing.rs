@@ -27,7 +27,8 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// conversions, 3 cycles of conversion latency and the engine write), and
 /// the engine starts with the first load, 35 cycles before the last
 /// ([`crate::fpe::load_edge`]`(5, 5)`); INV's program takes INV + 3 cycles
-/// from there. Then, unless SINGULAR:
+/// from there. Then, unless the run has no answer (SINGULAR, or UNCERT
+/// without CERT: [`CoreFlags::no_answer`]):
 /// - pass 0: `6 + 10 + 8 + 1`: PC converts P's 21 entries, three per
 ///   cycle from INV's last cycle on, and MV starts once its first three
 ///   steps are written (3 + 3; the rest is written while MV reads the
@@ -44,7 +45,7 @@ pub fn w_is_diagonal(inp: &CoreInput) -> bool {
 /// and finally the output stage: 3 cycles after an applied last pass (the
 /// converged one, or the pass limit's; from pass ITERS - 1 on, each pass's
 /// 6 x conversions start in DXS, 2 cycles in, before UPD's verdict), 10
-/// after SINGULAR or a refused step (6 conversions + 3 + 1); DONE comes
+/// with no answer or after a refused step (6 conversions + 3 + 1); DONE comes
 /// with the edge that writes the last x. INV is the
 /// engine program length of [`crate::fpe::programs`].
 ///
@@ -66,7 +67,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
             c += RANK_CYCLES;
         }
     }
-    if !out.flags.singular {
+    if !out.flags.no_answer() {
         let passes = out.passes as u64;
         // pass 0 is always applied; after CERT, P_fx is written
         c += if out.flags.cert { 2 } else { 6 } + 10 + 8 + 1;
@@ -75,7 +76,7 @@ pub fn latency(p: &CoreParams, inp: &CoreInput, out: &CoreOutput, inv_len: usize
             c += 3 + 1 + 10 + 8 + 1;
         }
     }
-    let applied_last = !out.flags.singular && !refused(p, out);
+    let applied_last = !out.flags.no_answer() && !refused(p, out);
     c + if applied_last { 3 } else { 10 }
 }
 

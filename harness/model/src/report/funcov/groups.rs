@@ -51,10 +51,11 @@ pub const EDGE_FAMILY: &str = "edge_case";
 
 /// Outcomes, as `cases::Outcome::name` spells them, and `failed` for a case
 /// that failed a check (informational: a campaign does not aim at it).
-pub const OUTCOMES: [&str; 9] = [
+pub const OUTCOMES: [&str; 10] = [
     "solved",
     "unbounded",
     "singular",
+    "breakdown",
     "overflow",
     "ill_conditioned",
     "uncertified",
