@@ -311,7 +311,7 @@ module ivisnav_core #(
     wire [2:0] mv_term = mv_start ? 3'd0 : mv_term_q;
     always @(posedge i_clk)
         if (mv_av && mv_term != 3'd7) mv_term_q <= mv_term + 3'd1;
-    wire              p_nonfinite;   // E_max = 255: SINGULAR
+    wire              p_nonfinite;   // E_max = 255: a breakdown (UNCERT without CERT)
     wire signed [9:0] q_p;
     wire [2:0]        e_max_lo;      // E_max's low bits (CERT's margin)
     wire [7:0]        e_max;         // E_max (the rank proof's seed)

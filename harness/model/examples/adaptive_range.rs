@@ -105,7 +105,7 @@ fn main() {
                 e.worst_own = e.worst_own.max(normwise(&x, &xs));
             }
         }
-        println!("{fam}: kappa  cases  solved  ill_cond  singular  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image");
+        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;

@@ -726,7 +726,7 @@ fn all_zero_y_gives_exactly_zero() {
         let e = est.estimate_scaled(&s).expect("estimate");
         assert!(e.x.iter().all(|v| *v == 0.0) && e.warnings.is_empty());
     }
-    // y = 0 on a singular geometry: SINGULAR, still zeros
+    // y = 0 on a singular geometry: no answer (SINGULAR or a breakdown), still zeros
     let g: Vec<_> = generators::random_geometry(&mut r, 6)
         .into_iter()
         .map(|(rhat, _)| (rhat, Vector3::zeros()))

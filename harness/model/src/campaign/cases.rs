@@ -212,15 +212,19 @@ impl StudyImage {
     }
 }
 
-/// The range studies' command line, `[CASES [N]]`: the draws per family
-/// (`default_cases` when absent or not a number) and the core's parameters
-/// for an N-beacon build (N = 6 when absent).
+/// The range studies' command line, `[CASES [N [ITERS_MAX]]]`: the draws
+/// per family (`default_cases` when absent or not a number) and the core's
+/// parameters for an N-beacon build (N = 6 when absent; ITERS_MAX the
+/// default's when absent: a larger one models a cheaper Newton step, whose
+/// runs get `ITERS_MAX - NEWTON_PASSES` passes).
 pub fn study_args(default_cases: u64) -> (u64, CoreParams) {
     let arg = |i: usize| std::env::args().nth(i).and_then(|s| s.parse::<u64>().ok());
     let n = arg(2).map_or(6, |v| v as usize);
+    let d = CoreParams::default();
     let p = CoreParams {
         n,
-        ..CoreParams::default()
+        max_iters: arg(3).map_or(d.max_iters, |v| v as usize),
+        ..d
     };
     (arg(1).unwrap_or(default_cases), p)
 }
@@ -360,6 +364,13 @@ pub enum CheckFailure {
     /// SINGULAR, or UNCERT without CERT, with nonzero x or P.
     #[error("SINGULAR or UNCERT without CERT, but x or P not zero")]
     SingularNotZero,
+    /// SINGULAR on an image that float64 finds better conditioned than the
+    /// rank proof allows (`cond_2 >= 2^RANK_T`): an unsound proof.
+    #[error("SINGULAR, but float64's cond_2 of the quantized image is {cond:.3e}, below the rank proof's bound 2^RANK_T (core_model::RANK_T)")]
+    FalseSingular {
+        /// float64's cond_2 of the quantized image's normal matrix.
+        cond: f64,
+    },
     /// A rank-deficient case solved without a flag.
     #[error("rank-deficient case solved without a flag (cond of the quantized image {cond:.3e})")]
     Unflagged {
@@ -387,6 +398,7 @@ impl CheckFailure {
             CheckFailure::NaN => "nan",
             CheckFailure::Passes { .. } => "passes",
             CheckFailure::SingularNotZero => "singular_not_zero",
+            CheckFailure::FalseSingular { .. } => "false_singular",
             CheckFailure::Unflagged { .. } => "unflagged",
             CheckFailure::Bound { .. } => "bound",
         }
@@ -468,11 +480,19 @@ pub fn check(
         if got.x != [0; 6] || got.p != [0; 21] {
             return Err(CheckFailure::SingularNotZero);
         }
-        return Ok(if got.flags.singular {
-            Outcome::Singular
-        } else {
-            Outcome::Breakdown
-        });
+        if !got.flags.singular {
+            return Ok(Outcome::Breakdown);
+        }
+        // the proof: lambda_min <= 2^-RANK_T A_cc <= 2^-RANK_T lambda_max,
+        // so cond_2 >= 2^RANK_T; float64's cond_2 of an image that close
+        // to singular is off by about cond 2^-52 relative (1 % is margin)
+        let cond = reference::condition(&quantized_problem(input))
+            .map(|c| c.raw)
+            .unwrap_or(f64::INFINITY);
+        if cond < 0.99 * 2f64.powi(core_model::RANK_T) {
+            return Err(CheckFailure::FalseSingular { cond });
+        }
+        return Ok(Outcome::Singular);
     }
     if family == CaseFamily::RankDeficient {
         // rank deficient before quantization: unless the quantized register

@@ -87,11 +87,13 @@ pub mod status {
     /// P2), so input writes are accepted for the next run (0 in every
     /// other state, where they are accepted anyway).
     pub const INPUTS_FREE_BIT: u32 = 2;
-    /// Run flag: UNCERT (of the last run; cleared at START): the
-    /// certificate failed and the rank proof did not show rank deficiency;
-    /// x and P are the core's best, held to no bound.
+    /// Run flag: UNCERT (of the last run; cleared at START): with CERT,
+    /// the certificate failed and the rank proof did not show rank
+    /// deficiency (x and P are the core's best, held to no bound); without
+    /// CERT, binary32's factorization broke down (x and P zero).
     pub const UNCERT_BIT: u32 = 3;
-    /// Run flag: SINGULAR (of the last run; cleared at START).
+    /// Run flag: SINGULAR (of the last run; cleared at START): proved
+    /// numerically rank deficient by the rank proof (always with CERT).
     pub const SINGULAR_BIT: u32 = 4;
     /// Run flag: OVERFLOW (of the last run; cleared at START).
     pub const OVERFLOW_BIT: u32 = 5;

@@ -16,7 +16,8 @@
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
 //!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
-//!    `q_j` not positive, or P not finite, is SINGULAR; a failed test
+//!    `q_j` not positive, or P not finite, is a breakdown (UNCERT without
+//!    CERT, no answer); a failed test
 //!    alone takes the Newton step on P ([`newton_inverse`], `newton.rs`),
 //!    then the certificate ([`certified`], `cert.rs`), which gives
 //!    the passes below or, failed, the rank proof ([`rank_deficient`],
@@ -625,7 +626,7 @@ pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
 
 /// Steps 3 to 5's inverse for the refinement: binary32's LDL^T inverse of
 /// the engine's A and its block fixed point (q_P, P_fx), or None when a
-/// pivot or q_j is not above +0 or P is not finite (SINGULAR without CERT).
+/// pivot or q_j is not above +0 or P is not finite (a breakdown: UNCERT without CERT).
 /// The pivot and variance compares' verdict is not applied.
 pub fn block_inverse(p: &CoreParams, ne: &NormalEquations) -> Option<(i32, [i128; 21])> {
     let (pm, verdict) = ldl_inverse(&a_binary32(&ne.a_eng, p.a_fmt()));
