@@ -3,15 +3,20 @@
 //! docs/numerics.md, "The core"), measured on the bit-true model: per
 //! family and decade of kappa = cond(A') of the register image, how many
 //! images are solved with no flag, refused or stopped at the pass limit
-//! (ILL_CONDITIONED), or SINGULAR; the largest and mean passes; the largest
+//! (ILL_CONDITIONED), or without an answer (SINGULAR, or a breakdown: UNCERT
+//! without CERT); the largest and mean passes; the largest
 //! cycle count; and the worst normwise error of a clean run against two
 //! references: the float64 solution of the register image, and that of the
 //! core's own fixed-point normal equations (A, b as the core formed them:
 //! what the refinement converges to); then how often each A shift s
-//! (docs/numerics.md, "Operation order", step 2) was taken.
+//! (docs/numerics.md, "Operation order", step 2) was taken. The last two
+//! columns split the flagged runs with an answer: ILL_COND at the pass
+//! limit or on a refused step, and UNCERT with CERT (a failed certificate,
+//! whatever else is set).
 //!
-//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N]]`
-//! (default 2000 per family, N = 6).
+//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N [ITERS_MAX]]]`
+//! (default 2000 per family, N = 6, ITERS_MAX 20; a larger ITERS_MAX models
+//! a cheaper Newton step: its runs get ITERS_MAX - NEWTON_PASSES passes).
 
 use ivisnav_model::cases;
 use ivisnav_model::core_model;
@@ -33,6 +38,9 @@ struct Decade {
     max_cycles: u64,
     worst_image: f64,
     worst_own: f64,
+    ill_limit: u32,
+    ill_refused: u32,
+    uncert_any: u32,
 }
 
 /// max_j |x_j - r_j| / max_j |r_j|.
@@ -71,6 +79,17 @@ fn main() {
                 e.singular += 1;
                 continue;
             }
+            // what stops the flagged runs: the pass limit or a refused
+            // step (ILL_COND), and a failed certificate (UNCERT, with or
+            // without ILL_COND or OVERFLOW)
+            e.uncert_any += u32::from(f.uncertified);
+            if f.ill_conditioned {
+                if out.passes >= core_model::pass_limit(&p, &f) {
+                    e.ill_limit += 1;
+                } else {
+                    e.ill_refused += 1;
+                }
+            }
             if f.overflow {
                 e.overflow += 1;
                 continue;
@@ -105,13 +124,13 @@ fn main() {
                 e.worst_own = e.worst_own.max(normwise(&x, &xs));
             }
         }
-        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image");
+        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit/refused  UNCERT (any)");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;
             }
             println!(
-                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e}",
+                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e} {:>13}/{:<6} {:>12}",
                 e.cases,
                 e.solved,
                 e.ill,
@@ -123,7 +142,10 @@ fn main() {
                 e.worst_image,
                 e.worst_own,
                 e.uncert,
-                e.worst_uncert
+                e.worst_uncert,
+                e.ill_limit,
+                e.ill_refused,
+                e.uncert_any
             );
         }
         println!("  A shift s = 0..{}: {shifts:?}", core_model::A_SHIFT_MAX);
