@@ -18,7 +18,8 @@
 //! - [`device`]: [`regs`] (the register map), [`bus`] (the
 //!   [`bus::RegisterBus`] trait), [`quantize`] (the driver's power-of-two
 //!   scaling and Q1.31 quantization), [`driver`] (the ARM-side driver,
-//!   [`driver::Estimator`]) and [`model_device`] (the bit-true core behind
+//!   [`driver::Estimator`]), [`precision`] (its float64 precision tests and
+//!   covariance refinement) and [`model_device`] (the bit-true core behind
 //!   the register bus);
 //! - [`data`]: [`csvio`] (the documented CSV formats) and [`benchtop`] (the
 //!   bench-top geometry, manoeuvre and data-set generator);
@@ -50,7 +51,7 @@ pub mod rtl_gen;
 pub use arith::{fixed, fp32, softfloat_ref, tri};
 pub use campaign::{cases, fpvec, generators};
 pub use data::{benchtop, csvio};
-pub use device::{bus, driver, model_device, quantize, regs};
+pub use device::{bus, driver, model_device, precision, quantize, regs};
 pub use engine::fpe;
 pub use model::core_model;
 pub use problem::{reference, sensor};

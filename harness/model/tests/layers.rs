@@ -13,7 +13,14 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("problem", &["sensor", "reference"]),
     (
         "device",
-        &["regs", "bus", "quantize", "driver", "model_device"],
+        &[
+            "regs",
+            "bus",
+            "quantize",
+            "precision",
+            "driver",
+            "model_device",
+        ],
     ),
     ("data", &["csvio", "benchtop"]),
     ("campaign", &["generators", "cases", "fpvec"]),
