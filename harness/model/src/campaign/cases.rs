@@ -364,6 +364,16 @@ pub enum CheckFailure {
     /// SINGULAR, or UNCERT without CERT, with nonzero x or P.
     #[error("SINGULAR or UNCERT without CERT, but x or P not zero")]
     SingularNotZero,
+    /// A run with no answer whose flag word or PASSES break the documented
+    /// combinations: SINGULAR only with CERT and without UNCERT, and
+    /// neither SINGULAR nor a breakdown with OVERFLOW, ILL_COND or a pass.
+    #[error("no answer, but the flags or PASSES are not a documented combination: {flags:?}, PASSES {passes}")]
+    NoAnswerFlags {
+        /// The run's flags.
+        flags: core_model::CoreFlags,
+        /// Its PASSES.
+        passes: usize,
+    },
     /// SINGULAR on an image that float64 finds better conditioned than the
     /// rank proof allows (`cond_2 >= 2^RANK_T`): an unsound proof.
     #[error("SINGULAR, but float64's cond_2 of the quantized image is {cond:.3e}, below the rank proof's bound 2^RANK_T (core_model::RANK_T)")]
@@ -399,6 +409,7 @@ impl CheckFailure {
             CheckFailure::Passes { .. } => "passes",
             CheckFailure::SingularNotZero => "singular_not_zero",
             CheckFailure::FalseSingular { .. } => "false_singular",
+            CheckFailure::NoAnswerFlags { .. } => "no_answer_flags",
             CheckFailure::Unflagged { .. } => "unflagged",
             CheckFailure::Bound { .. } => "bound",
         }
@@ -479,6 +490,17 @@ pub fn check(
     if got.flags.no_answer() {
         if got.x != [0; 6] || got.p != [0; 21] {
             return Err(CheckFailure::SingularNotZero);
+        }
+        let f = got.flags;
+        if got.passes != 0
+            || f.overflow
+            || f.ill_conditioned
+            || (f.singular && (!f.cert || f.uncertified))
+        {
+            return Err(CheckFailure::NoAnswerFlags {
+                flags: f,
+                passes: got.passes,
+            });
         }
         if !got.flags.singular {
             return Ok(Outcome::Breakdown);
@@ -643,6 +665,61 @@ mod tests {
         let want = core_model::run(&params, &s.input);
         let out = check(&params, CaseFamily::WellSpread, &s.input, &want, &want);
         assert!(matches!(out, Ok(Outcome::Solved { .. })), "{out:?}");
+    }
+
+    #[test]
+    fn a_breakdown_is_checked_for_zeros_and_its_flag_word() {
+        let params = CoreParams::default();
+        // H = 0: A = 0, the first pivot is not positive
+        let inp = CoreInput {
+            h: vec![[0; 6]; 6],
+            w: (0..6)
+                .map(|i| (0..6).map(|j| if i == j { 1 << 30 } else { 0 }).collect())
+                .collect(),
+            y: vec![1 << 20; 6],
+        };
+        let want = core_model::run(&params, &inp);
+        assert!(want.flags.breakdown(), "{:?}", want.flags);
+        let fam = CaseFamily::RankDeficient;
+        assert_eq!(
+            check(&params, fam, &inp, &want, &want),
+            Ok(Outcome::Breakdown)
+        );
+        // each broken invariant is caught (got = want, so only the rule speaks)
+        let mut bad = want.clone();
+        bad.passes = 1;
+        assert!(matches!(
+            check(&params, fam, &inp, &bad, &bad),
+            Err(CheckFailure::NoAnswerFlags { .. })
+        ));
+        let mut bad = want.clone();
+        bad.flags.singular = true;
+        assert!(matches!(
+            check(&params, fam, &inp, &bad, &bad),
+            Err(CheckFailure::NoAnswerFlags { .. })
+        ));
+        let mut bad = want.clone();
+        bad.x[0] = 1;
+        assert_eq!(
+            check(&params, fam, &inp, &bad, &bad),
+            Err(CheckFailure::SingularNotZero)
+        );
+        // SINGULAR with CERT on a well-conditioned image: an unsound proof
+        let g = generate(3, CaseFamily::WellSpread, 6);
+        let s = quantize::quantize(&g.problem, 6).expect("quantize");
+        let mut bad = core_model::run(&params, &s.input);
+        bad.x = [0; 6];
+        bad.p = [0; 21];
+        bad.passes = 0;
+        bad.flags = core_model::CoreFlags {
+            singular: true,
+            cert: true,
+            ..Default::default()
+        };
+        assert!(matches!(
+            check(&params, CaseFamily::WellSpread, &s.input, &bad, &bad),
+            Err(CheckFailure::FalseSingular { .. })
+        ));
     }
 
     #[test]
