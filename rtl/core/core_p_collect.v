@@ -33,8 +33,8 @@ module core_p_collect #(
     input  wire               i_wo_en,     // engine write port o
     input  wire [5:0]         i_wo_addr,
     input  wire [31:0]        i_wo_data,
-    input  wire               i_inv_done,  // INV's last cycle, P regular (not SINGULAR)
-    input  wire               i_zero,      // clear P (a SINGULAR run's outputs)
+    input  wire               i_inv_done,  // INV's last cycle, P regular (not a breakdown)
+    input  wire               i_zero,      // clear P (a run with no answer: SINGULAR or a breakdown)
     output reg  [21*32-1:0]   o_p_flat,    // P (binary32), entry k at [k*32 +: 32]
     output wire               o_nonfinite, // E_max = 255: P cannot be scaled
     output reg  signed [9:0]  o_q_p,       // q_P (valid from the cycle after i_inv_done)

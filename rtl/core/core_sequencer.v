@@ -1,7 +1,9 @@
 // core_sequencer.v: the datapath's sequencer: its state, its row, term
 // and result counters, the pass count and the run flags.
 //
-// Purpose: steps the core through IDLE, P1, P2, INV, when INV's pivot or
+// Purpose: steps the core through IDLE, P1, P2, INV (a pivot or q_j not
+// positive, or P not finite: a breakdown, UNCERT without CERT, straight
+// to OUT with x and P zero), when INV's pivot or
 // variance tests failed the Newton step on P (six columns of a seed pass
 // and a pass with b = 0, then NCP, which writes P' over P_fx when it is
 // usable) and CERT (and, when the certificate fails, the rank proof's two
@@ -142,9 +144,10 @@ module core_sequencer #(
     wire may_stop   = o_spec_out;
     // after the Newton step (every run with CERT) its passes count against
     // the limit too: max(ITERS, ITERS_MAX - NEWTON_PASSES), and after
-    // UNCERT two fewer, the rank proof's two passes (UNCERT comes only
-    // with CERT; with ITERS <= ITERS_MAX - NEWTON_PASSES - 2 no UNCERT run
-    // is longer than a certified one at its limit)
+    // UNCERT two fewer, the rank proof's two passes (UNCERT with CERT: a
+    // breakdown, UNCERT without CERT, makes no pass; with ITERS <=
+    // ITERS_MAX - NEWTON_PASSES - 2 no UNCERT run is longer than a
+    // certified one at its limit)
     localparam integer NMAX_I  = (ITERS_MAX - NEWTON_PASSES > ITERS) ? ITERS_MAX - NEWTON_PASSES : ITERS;
     localparam integer NUMAX_I = (ITERS_MAX - NEWTON_PASSES - 2 > ITERS) ? ITERS_MAX - NEWTON_PASSES - 2 : ITERS;
     localparam [7:0]   NMAX    = NMAX_I[7:0];

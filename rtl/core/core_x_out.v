@@ -2,11 +2,11 @@
 //
 // Purpose: converts the six channels of x (the x format, X_FRAC fraction
 // bits) on one fix2fp and writes o_x_flat as the results come back (+0.0
-// while i_zero: a SINGULAR run). Two sources: the speculative conversions
+// while i_zero: a run with no answer, SINGULAR or a breakdown). Two sources: the speculative conversions
 // of x_new of every pass that may end the run (from pass ITERS - 1 on;
 // i_spec_start: channels 0..5 on six consecutive cycles, as DXS writes
 // dx; a later pass's overwrite an earlier's), and the six conversions of x that OUT issues
-// (i_issue, channel i_idx) after a refused step or SINGULAR; OUT's come
+// (i_issue, channel i_idx) after a refused step or with no answer; OUT's come
 // later and overwrite the speculative ones. o_last marks the result of
 // channel 5.
 `default_nettype none
@@ -21,7 +21,7 @@ module core_x_out #(
     input  wire             i_issue,       // convert x_j, j = i_idx, this cycle
     input  wire [2:0]       i_idx,         // j
     input  wire [6*48-1:0]  i_x_flat,      // x_j at [j*48 +: 48]
-    input  wire             i_zero,        // write +0.0 instead (SINGULAR)
+    input  wire             i_zero,        // write +0.0 instead (no answer: SINGULAR or a breakdown)
     output reg  [6*32-1:0]  o_x_flat,      // x_j (binary32) at [j*32 +: 32]
     output wire             o_last         // channel 5's result is written this cycle
 );

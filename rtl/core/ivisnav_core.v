@@ -269,7 +269,7 @@ module ivisnav_core #(
     // the step is applied and ends the run, OUT only waits for these
     // results. When the run goes on, the next such pass overwrites them; a
     // refused step takes OUT's full path, whose results come later and
-    // overwrite them (SINGULAR never gets here); the core's outputs are
+    // overwrite them (a run with no answer never gets here); the core's outputs are
     // only sampled with o_done.
     // ==================================================================
     wire x_last;                   // x_5's result is written this cycle

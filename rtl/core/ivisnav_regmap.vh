@@ -24,12 +24,12 @@
     localparam integer  CTRL_IRQ_EN_BIT            = 2;             // RW: interrupt enable
     localparam integer  CTRL_CLEAR_BIT             = 3;             // W1: DONE -> IDLE, clear sticky errors (reads 0)
     localparam integer  STATUS_STATE_LSB           = 0;             // [1:0] FSM state
-    localparam integer  STATUS_SINGULAR_BIT        = 4;             // run flag: SINGULAR
+    localparam integer  STATUS_SINGULAR_BIT        = 4;             // run flag: SINGULAR (proved rank deficient, always with CERT)
     localparam integer  STATUS_INPUTS_FREE_BIT     = 2;             // COMPUTE, inputs read: input writes accepted
     localparam integer  STATUS_OVERFLOW_BIT        = 5;             // run flag: OVERFLOW
     localparam integer  STATUS_ILL_COND_BIT        = 6;             // run flag: ILL_COND
     localparam integer  STATUS_CERT_BIT            = 7;             // run information: the certificate step ran
-    localparam integer  STATUS_UNCERT_BIT          = 3;             // run flag: UNCERT (certificate failed, no rank proof)
+    localparam integer  STATUS_UNCERT_BIT          = 3;             // run flag: UNCERT (with CERT: certificate failed, no rank proof; without: a breakdown)
     localparam integer  STATUS_ERR_WRITE_BUSY_BIT  = 8;             // sticky: input write refused during COMPUTE
     localparam integer  STATUS_ERR_START_BUSY_BIT  = 9;             // sticky: START during COMPUTE
     localparam [1:0]    ST_IDLE                    = 2'd0;          // state: reset, or CLEAR from DONE

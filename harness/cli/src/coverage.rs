@@ -10,8 +10,9 @@
 //!    generator problems (well spread, ill-conditioned with cond 1e1..1e8,
 //!    near-concurrent, rank-deficient, full scale) through the driver's
 //!    scaling, and raw register images whose x overflows the x format
-//!    (OVERFLOW, refused refinement steps); plus a directed breakdown image
-//!    (H = 0);
+//!    (OVERFLOW, refused refinement steps); plus directed images: a
+//!    breakdown (H = 0), a refused step, a certified inverse (CERT, no
+//!    flag) and a proved rank deficiency (SINGULAR);
 //! 3. AXI and control corner cases: a read of every word address and of
 //!    unaligned ones (DECERR for holes), writes to every read-only, mirror
 //!    and unmapped address (SLVERR/DECERR, nothing changes), partial

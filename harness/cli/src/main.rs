@@ -12,7 +12,7 @@
 //! register file's AXI4-Lite rules by default).
 //!
 //! Exit codes: 0 success; 1 bad input or environment (the message names
-//! file, line and column); 2 a sample was flagged singular or overflow (all
+//! file, line and column); 2 a sample was flagged singular, breakdown or overflow (all
 //! rows are still written); 3 the RTL and the bit-true model disagree
 //! (`coverage`: or a corner-case check failed); 4 `synth --check-only` found
 //! a latch or a combinational loop; 5 `formal` found a failing property or
@@ -177,9 +177,10 @@ enum Cmd {
         /// Which core to run.
         #[arg(long, value_enum, default_value = "rtl")]
         backend: Backend,
-        /// Report the core's run flags (SINGULAR, ILL_COND, OVERFLOW) as
-        /// they are, without the processor-side float64 fallback (solver
-        /// column always `core`).
+        /// Report the core's run flags (SINGULAR, ILL_COND, OVERFLOW,
+        /// UNCERT, and a breakdown: UNCERT without CERT) as they are,
+        /// without the processor-side float64 fallback (solver column
+        /// always `core`).
         #[arg(long)]
         no_fallback: bool,
     },

@@ -9,7 +9,7 @@
 //! (`ivisnav_model::driver`, "processor-side fallback"; `--no-fallback`
 //! turns it off), and in how many core runs (`core_runs`: more than 1 when
 //! the driver refined on the core; `cycles` is their sum). A sample that comes back `singular` (rank deficient in
-//! float64 too) or, with the fallback off, `overflow` or `breakdown` (UNCERT
+//! float64 too with the fallback; the core's rank proof without it) or, with the fallback off, `overflow` or `breakdown` (UNCERT
 //! without CERT: binary32 broke down) gets a row of NaN
 //! with its status, and the command exits 2 once every row is
 //! written; a sample that cannot be estimated at all (bad measurements, not

@@ -241,9 +241,10 @@ fn full_rank_beyond_binary32_is_solved_on_the_ps() {
     let (code, row) = run(&["--no-fallback"]);
     let f: Vec<&str> = row.split(',').collect();
     assert_eq!(f[8], "core", "{row}");
+    // (cond_eq 1.6e9 is below the rank proof's 2^33: never `singular`)
     assert!(
-        (matches!(f[7], "singular" | "breakdown") && code == Some(2))
-            || (f[7] == "ill_conditioned" && code == Some(0)),
+        (f[7] == "breakdown" && code == Some(2))
+            || (matches!(f[7], "ill_conditioned" | "uncertified") && code == Some(0)),
         "{row}"
     );
 }

@@ -49,13 +49,17 @@ fn a_small_regression_writes_lcov_and_a_full_summary() {
         stdout.contains("core vs bit-true model and corner-case checks: 0 failures"),
         "{stdout}"
     );
-    // clean runs, the directed SINGULAR one and the directed refused step
-    // (ILL_COND, which comes with OVERFLOW for these images)
+    // clean runs, the directed breakdown (H = 0) and proved SINGULAR ones,
+    // and the directed refused step (ILL_COND, which comes with OVERFLOW
+    // for these images)
     let runs = stdout
         .lines()
         .find(|l| l.starts_with("datapath runs:"))
         .unwrap_or_else(|| panic!("no run line: {stdout}"));
-    assert!(runs.contains("ok ") && runs.contains("singular "), "{runs}");
+    assert!(
+        runs.contains("ok ") && runs.contains("breakdown ") && runs.contains("singular "),
+        "{runs}"
+    );
     assert!(
         runs.contains("overflow ") || runs.contains("ill_conditioned "),
         "{runs}"

@@ -11,9 +11,9 @@
 //! what the refinement converges to); then how often each A shift s
 //! (docs/numerics.md, "Operation order", step 2) was taken. The last two
 //! columns split the flagged runs with an answer: ILL_COND at the pass
-//! limit or on a refused step (in parentheses the refused runs whose
-//! certificate passed), and UNCERT with CERT (a failed certificate,
-//! whatever else is set).
+//! limit (in parentheses those with CERT: the Newton step ran) or on a
+//! refused step (in parentheses those whose certificate passed), and
+//! UNCERT with CERT (a failed certificate, whatever else is set).
 //!
 //! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N [ITERS_MAX]]]`
 //! (default 2000 per family, N = 6, ITERS_MAX 20; a larger ITERS_MAX models
@@ -40,6 +40,7 @@ struct Decade {
     worst_image: f64,
     worst_own: f64,
     ill_limit: u32,
+    limit_cert: u32,
     ill_refused: u32,
     refused_certified: u32,
     uncert_any: u32,
@@ -88,6 +89,7 @@ fn main() {
             if f.ill_conditioned {
                 if out.passes >= core_model::pass_limit(&p, &f) {
                     e.ill_limit += 1;
+                    e.limit_cert += u32::from(f.cert);
                 } else {
                     e.ill_refused += 1;
                     e.refused_certified += u32::from(f.cert && !f.uncertified);
@@ -127,13 +129,13 @@ fn main() {
                 e.worst_own = e.worst_own.max(normwise(&x, &xs));
             }
         }
-        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit/refused (certified)  UNCERT (any)");
+        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit (CERT)/refused (certified)  UNCERT (any)");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;
             }
             println!(
-                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e} {:>13}/{}({}) {:>12}",
+                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e} {:>9}({})/{}({}) {:>12}",
                 e.cases,
                 e.solved,
                 e.ill,
@@ -147,6 +149,7 @@ fn main() {
                 e.uncert,
                 e.worst_uncert,
                 e.ill_limit,
+                e.limit_cert,
                 e.ill_refused,
                 e.refused_certified,
                 e.uncert_any

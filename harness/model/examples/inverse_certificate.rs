@@ -16,7 +16,7 @@
 //!
 //! Printed per family and decade of kappa = cond(A') of the register image
 //! (the ill-conditioned, paper-like and weight-spread families, N = 6):
-//! the cases, the shipped core's outcome (solved / ILL_COND / SINGULAR),
+//! the cases, the shipped core's outcome (solved / ILL_COND or UNCERT / no answer: SINGULAR or a breakdown),
 //! how many took the certificate step and passed it, and how many have
 //! `|I - P A|_F` below 1, 1/2 and 1/4 (with P from a factorization whose
 //! pivot threshold is lowered to 2^-40, so that the binary32
@@ -147,7 +147,7 @@ fn main() {
                 }
             }
         }
-        println!("{fam}: kappa  cases  solved/ILL_COND/SINGULAR  CERT run/passed  binary32 fails  |I-PA|_F < 1  < 1/2  < 1/4");
+        println!("{fam}: kappa  cases  solved/flagged/no_answer  CERT run/passed  binary32 fails  |I-PA|_F < 1  < 1/2  < 1/4");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;

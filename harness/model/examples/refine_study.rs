@@ -1,6 +1,6 @@
 //! The full-rank runs of the model's families from kappa 1e5 on, per
 //! decade of kappa = cond(A') of the register image and outcome (solved,
-//! ILL_COND or OVERFLOW, UNCERT alone, SINGULAR; images the float64
+//! ILL_COND or OVERFLOW, UNCERT alone, no answer: SINGULAR or a breakdown; images the float64
 //! reference finds rank deficient are left out), classified by the spectral radius
 //! rho of the refinement's iteration matrix `I - P~ A` (P~ = P_fx
 //! 2^(-8 q_P) the block fixed-point inverse, A the core's own A at the run's
@@ -105,14 +105,14 @@ fn main() {
             }
         }
         println!(
-            "{fam}: rows solved/ill (or overflow)/uncert/singular; cols rho<0.5, <0.9, <1, >=1, no finite P"
+            "{fam}: rows solved/ill (or overflow)/uncert/no answer (SINGULAR or a breakdown); cols rho<0.5, <0.9, <1, >=1, no finite P"
         );
         for (d, e) in t.iter().enumerate() {
             if e.iter().all(|r| r.iter().all(|&v| v == 0)) {
                 continue;
             }
             println!(
-                "  1e{d}: solved {:?} ill {:?} uncert {:?} singular {:?}",
+                "  1e{d}: solved {:?} ill {:?} uncert {:?} no_answer {:?}",
                 e[0], e[1], e[2], e[3]
             );
         }

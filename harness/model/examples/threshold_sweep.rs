@@ -5,7 +5,7 @@
 //! 1e8), and prints, per threshold, how many rank-deficient cases escape
 //! the flag, and per decade of kappa how many are solved within the error
 //! bound, refused or stopped at the pass limit (ILL_CONDITIONED), flagged
-//! SINGULAR, or solved outside the bound (a failure). The threshold's
+//! without an answer (SINGULAR or a breakdown), or solved outside the bound (a failure). The threshold's
 //! choice on a larger sample, with the pivot and variance thresholds
 //! apart: `examples/rank_escape.rs`.
 //!
@@ -52,7 +52,7 @@ fn main() {
         println!("  threshold 2^-{tau}: {} unflagged", escaped[t]);
     }
     // ill-conditioned: outcome per decade of kappa
-    // [tau][decade 4..8][solved, ill, singular, overflow, unbounded, failed]
+    // [tau][decade 4..8][solved, ill, no answer (SINGULAR or a breakdown), overflow, unbounded, failed]
     let mut tally = [[[0u32; 6]; 5]; 5];
     let mut worst_unbounded = [(0f64, 0f64); 5];
     for k in 0..cases_n {
@@ -103,7 +103,7 @@ fn main() {
             tally[t][d][slot] += 1;
         }
     }
-    println!("ill-conditioned, per decade of kappa: solved / ill_cond / singular / overflow / unbounded / FAILED");
+    println!("ill-conditioned, per decade of kappa: solved / ill_cond / no answer / overflow / unbounded / FAILED");
     for (t, &tau) in taus.iter().enumerate() {
         let row: Vec<String> = (0..5)
             .map(|d| {

@@ -393,7 +393,7 @@ pub fn regmap() -> String {
         (
             "STATUS_SINGULAR_BIT",
             status::SINGULAR_BIT,
-            "run flag: SINGULAR",
+            "run flag: SINGULAR (proved rank deficient, always with CERT)",
         ),
         (
             "STATUS_INPUTS_FREE_BIT",
@@ -418,7 +418,7 @@ pub fn regmap() -> String {
         (
             "STATUS_UNCERT_BIT",
             status::UNCERT_BIT,
-            "run flag: UNCERT (certificate failed, no rank proof)",
+            "run flag: UNCERT (with CERT: certificate failed, no rank proof; without: a breakdown)",
         ),
         (
             "STATUS_ERR_WRITE_BUSY_BIT",

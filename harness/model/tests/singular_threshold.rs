@@ -3,8 +3,8 @@
 //! and the sweeps (`cargo run --release -p ivisnav-model --example
 //! rank_escape`, `--example adaptive_range`) promise, on the bit-true
 //! model:
-//! - every rank-deficient problem raises a flag (SINGULAR in every case
-//!   measured);
+//! - every rank-deficient problem raises a flag (SINGULAR, a breakdown,
+//!   or UNCERT);
 //! - every ill-conditioned problem with kappa = cond(A') < 1e6 (the
 //!   register image's) is solved, with no flag, within the error bound;
 //! - between 1e6 and 2^26 either outcome, an unflagged one within the
@@ -85,6 +85,7 @@ fn kappa_below_1e6_is_solved_and_above_2_26_is_flagged() {
                     | Outcome::Breakdown
                     | Outcome::IllConditioned
                     | Outcome::Overflow
+                    | Outcome::Uncertified
             );
             assert!(
                 flag || out.flags.cert,

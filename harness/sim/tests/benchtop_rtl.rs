@@ -293,7 +293,7 @@ fn run_images_survives_a_slow_bus() {
 /// The next image during the run (docs/registers.md, STATUS INPUTS_FREE):
 /// `Estimator::run_images` writes image k + 1 while run k computes. Every
 /// run equals the bit-true model's (bits and CYCLES), on a mix of the
-/// bench-top images (diagonal W) and the case families (full W, SINGULAR,
+/// bench-top images (diagonal W) and the case families (full W, breakdowns and SINGULAR,
 /// many passes, ILL_COND among them), and the same images run one at a
 /// time take more bus cycles per solve (the measured gain is printed).
 #[test]

@@ -4,7 +4,8 @@
 //! Every run is checked the two ways of the project: the register image the
 //! RTL returns equals the bit-true model's, and the outcome is the one
 //! docs/numerics.md ("Edge cases") documents:
-//! - the outputs are clean: never NaN; all zero when SINGULAR;
+//! - the outputs are clean: never NaN; all zero when SINGULAR or a
+//!   breakdown (UNCERT without CERT);
 //! - by the condition number kappa = cond(A') of the register image (the
 //!   matrix the core actually sees, after the driver's equilibration):
 //!   kappa <= 2^16 must be solved, unflagged, within the error bound of
@@ -531,7 +532,7 @@ fn full_scale_register_images() {
 /// or with correlated off-diagonal weights, and, for the smallest shifts
 /// (|A| near N^2), one column of H near the all -1 vector under weights
 /// near the all-ones matrix (the other columns random), until each of s =
-/// 0..6 has a run that refines (not SINGULAR: the engine and P do not
+/// 0..6 has a run that refines (not SINGULAR or a breakdown: the engine and P do not
 /// depend on s, the passes and the certificate do); each run bit-exact
 /// against the model and checked by its condition number
 /// (`check_by_kappa`).

@@ -397,7 +397,8 @@ pub(super) fn run_regression(
         b.stats.benchtop += 1;
     }
 
-    // 2. random cases, and the directed breakdown and refused-step images
+    // 2. random cases, and the directed breakdown, refused-step, certified
+    // and proved-singular images
     let mut normal: Vec<CoreInput> = Vec::new();
     for i in 0..opts.cases {
         let family = i % FAMILIES.len();
@@ -467,6 +468,19 @@ pub(super) fn run_regression(
         |b| match &certified {
             Some(inp) => b.run_image("certified", inp),
             None => Err("no certified ill-conditioned image in 4000 draws".into()),
+        },
+    );
+    // an image the rank proof shows rank deficient (SINGULAR, with CERT):
+    // the first rank-deficient one the model proves
+    let proved = (0..4000u64).find_map(|k| {
+        let inp = case_image(case_seed(0x5106, k), 3)?;
+        core_model::run(&params, &inp).flags.singular.then_some(inp)
+    });
+    b.check(
+        "directed proved rank deficiency (SINGULAR, CERT)",
+        |b| match &proved {
+            Some(inp) => b.run_image("proved singular", inp),
+            None => Err("no rank-deficient image proved in 4000 draws".into()),
         },
     );
 

@@ -222,9 +222,9 @@ pub(super) fn digest(out: &CoreOutput, cycles: u32) -> u64 {
     };
     out.x.iter().for_each(|&w| eat(w));
     out.p.iter().for_each(|&w| eat(w));
-    eat(u32::from(out.flags.singular)
-        | u32::from(out.flags.overflow) << 1
-        | u32::from(out.flags.ill_conditioned) << 2);
+    // every run bit (SINGULAR, OVERFLOW, ILL_COND, CERT, UNCERT), as
+    // STATUS holds them
+    eat(ivisnav_model::regs::status::run_bits(&out.flags));
     eat(out.passes as u32);
     eat(cycles);
     h

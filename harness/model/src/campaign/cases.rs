@@ -9,7 +9,9 @@
 //!   `(S, i)` only;
 //! - the error bound of docs/numerics.md ("Error bounds"), [`error_bound`];
 //! - [`check`]: RTL register image against the bit-true model (bit for bit),
-//!   no NaN, clean outputs when SINGULAR, a flag on rank-deficient cases, and
+//!   no NaN, zero outputs and a documented flag word when there is no
+//!   answer (SINGULAR, checked against float64's cond_2, or a breakdown), a
+//!   flag on rank-deficient cases, and
 //!   the estimate against the f64 reference of the quantized register image
 //!   within the bound. It returns what happened ([`Outcome`]) or why the case
 //!   failed ([`CheckFailure`]).
@@ -31,8 +33,8 @@ pub enum CaseFamily {
     /// [`generators::random_rank_deficient`]: must raise a flag.
     RankDeficient,
     /// Full scale and overflowing: cond 1e8 and a large rate in the weak
-    /// direction (y times 1e3). (In practice nearly always SINGULAR: cond
-    /// 1e8 is far beyond the 2^21 threshold.)
+    /// direction (y times 1e3). (In practice nearly always flagged, ILL_COND
+    /// or a breakdown: cond 1e8 is far beyond the 2^21 threshold.)
     FullScale,
     /// [`generators::weight_spread`]: weights spread over 2 to 8 decades,
     /// the precise beacons nearly blind to one state component. Held to the
@@ -374,6 +376,15 @@ pub enum CheckFailure {
         /// Its PASSES.
         passes: usize,
     },
+    /// A breakdown on an image whose equilibrated condition number float64
+    /// puts below 2^21, where docs/numerics.md says binary32's
+    /// factorization does not break down.
+    #[error("a breakdown (UNCERT without CERT), but float64's equilibrated cond_2 of the quantized image is {cond:.3e}, below 2^21")]
+    EarlyBreakdown {
+        /// float64's cond_2 of the quantized image's Jacobi-equilibrated
+        /// normal matrix.
+        cond: f64,
+    },
     /// SINGULAR on an image that float64 finds better conditioned than the
     /// rank proof allows (`cond_2 >= 2^RANK_T`): an unsound proof.
     #[error("SINGULAR, but float64's cond_2 of the quantized image is {cond:.3e}, below the rank proof's bound 2^RANK_T (core_model::RANK_T)")]
@@ -410,6 +421,7 @@ impl CheckFailure {
             CheckFailure::SingularNotZero => "singular_not_zero",
             CheckFailure::FalseSingular { .. } => "false_singular",
             CheckFailure::NoAnswerFlags { .. } => "no_answer_flags",
+            CheckFailure::EarlyBreakdown { .. } => "early_breakdown",
             CheckFailure::Unflagged { .. } => "unflagged",
             CheckFailure::Bound { .. } => "bound",
         }
@@ -503,6 +515,16 @@ pub fn check(
             });
         }
         if !got.flags.singular {
+            // the pivots: d_k / a_kk >= 1 / cond_2 of the equilibrated
+            // matrix, so a pivot test cannot fail, nor a pivot reach zero,
+            // below 2^21 (docs/numerics.md, "The core"; 1 % is margin for
+            // A's rounding to 48 bits and binary32)
+            let cond = reference::condition(&quantized_problem(input))
+                .map(|c| c.equilibrated)
+                .unwrap_or(f64::INFINITY);
+            if cond < 0.99 * 2f64.powi(21) {
+                return Err(CheckFailure::EarlyBreakdown { cond });
+            }
             return Ok(Outcome::Breakdown);
         }
         // the proof: lambda_min <= 2^-RANK_T A_cc <= 2^-RANK_T lambda_max,

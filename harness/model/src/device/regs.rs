@@ -99,9 +99,11 @@ pub mod status {
     pub const OVERFLOW_BIT: u32 = 5;
     /// Run flag: ILL_COND (of the last run; cleared at START).
     pub const ILL_COND_BIT: u32 = 6;
-    /// Run information, not an error: CERT, the certificate step ran (the
-    /// pivot or variance tests flagged A; with SINGULAR it failed, without
-    /// it proved the image full rank). Of the last run; cleared at START.
+    /// Run information, not an error: CERT, the Newton step and the
+    /// certificate step ran (the pivot or variance tests flagged A). With
+    /// neither SINGULAR nor UNCERT the certificate proved the image of full
+    /// rank; with SINGULAR the rank proof showed it rank deficient; with
+    /// UNCERT neither was shown. Of the last run; cleared at START.
     pub const CERT_BIT: u32 = 7;
     /// Sticky: an input write was refused during COMPUTE.
     pub const ERR_WRITE_BUSY_BIT: u32 = 8;

@@ -192,7 +192,8 @@ const ZERO_SRC: Src = Src::Reg(layout::ZERO);
 /// register [`layout::TINY`], generated into `fpe_layout.vh` as
 /// `FPE_PIVOT_REL`): a pivot d_k <= 2^-21 a_kk (8 times binary32's 2^-24:
 /// the rounding noise of an equilibrated matrix), or a variance
-/// `P_jj a_jj >= 2^21`, is SINGULAR; no matrix with cond(A) < 2^21 can trip
+/// `P_jj a_jj >= 2^21`, takes the Newton step and the certificate (a
+/// pivot or q_j not above +0 is a breakdown); no matrix with cond(A) < 2^21 can trip
 /// either (docs/numerics.md, "The core"). 2^-22 lets rank-deficient images
 /// through unflagged (8 of 300,000; 0 at 2^-21: `cargo run --release -p
 /// ivisnav-model --example rank_escape -- 300000`).

@@ -384,7 +384,8 @@ pub fn residual(a: &[[i128; 6]; 6], b: &[i128; 6], x: &[i128; 6], xfmt: FixForma
 /// format on `P 2^(8 q_P - X_FRAC)`, an exact exponent change; entries
 /// whose adjusted exponent would be <= 0 are 0, which is what rounding
 /// gives) has `2^38 <= max |P_fx| < 2^46`. `None` when an entry is not
-/// finite (`E_max = 255`): the core then reports SINGULAR.
+/// finite (`E_max = 255`): the core then reports a breakdown (UNCERT
+/// without CERT).
 pub fn p_fixed(p: &[u32; 21], xfmt: FixFormat) -> Option<(i32, [i128; 21])> {
     let e_max = p_e_max(p);
     if e_max == 0xFF {

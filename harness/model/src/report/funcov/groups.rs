@@ -114,7 +114,7 @@ fn cross(name: &str, a: &str, b: &str, goal: u64) -> Cross {
     Cross::new(name, a, b, goal)
 }
 
-/// The `passes` bins and their goals: 0 (SINGULAR), 1 and 2 (a refused
+/// The `passes` bins and their goals: 0 (SINGULAR or a breakdown), 1 and 2 (a refused
 /// step), 3 (ITERS: every well-conditioned problem), then the adaptive
 /// passes of ill-conditioned ones, and 20 (ITERS_MAX, the limit:
 /// `core_model::MAX_ITERS`, which a unit test holds them to).
@@ -149,12 +149,13 @@ pub fn pass_bin(p: usize) -> Option<&'static str> {
 /// coverage"):
 /// - `overflow`: through the driver, x' beyond 2^X_INT needs cond(A') above
 ///   about 2^24 (the scaled y' is below 1, H' at full scale), where a flag
-///   (SINGULAR, or ILL_COND after the certificate) nearly always comes
+///   (a breakdown, or ILL_COND after the certificate) nearly always comes
 ///   first; only the directed register images of `edge_cases` reach
 ///   it, and that test asserts the hit;
 /// - `unbounded`: a clean run with kappa 2^-24 > 4, beyond the error
-///   bound's reach, which only a certified inverse gives (CERT; 325 in a
-///   100,000-case campaign; `edge_cases` asserts a flag or CERT on its own);
+///   bound's reach, which only a certified inverse gives (CERT; 1,334 in
+///   the 100,000-case campaign of docs/verification.md; `edge_cases`
+///   asserts a flag or CERT on its own);
 /// - `passes` 1 and 2 (which only a refused step gives) and 20 (the pass
 ///   limit): a refused step or a run that does not converge needs cond(A')
 ///   near 1e7, and is rare there (`ill_conditioned`, their sum, is a goal);
