@@ -611,9 +611,11 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
 /// ITERS_MAX, or with CERT (the Newton step ran) `ITERS_MAX -
 /// NEWTON_PASSES`, and after UNCERT two fewer again (the rank proof's two
 /// passes count against it), so that with ITERS <= L - 2 no run is longer
-/// than a certified one at the pass limit ([`worst_over_nominal`]).
+/// than a certified one at the pass limit ([`worst_over_nominal`]). As in
+/// the sequencer, UNCERT alone selects the last limit; a breakdown (UNCERT
+/// without CERT) makes no pass, so its limit is never used.
 pub fn pass_limit(p: &CoreParams, flags: &CoreFlags) -> usize {
-    let l = if flags.cert {
+    let l = if flags.cert || flags.uncertified {
         p.max_iters.saturating_sub(NEWTON_PASSES)
     } else {
         p.max_iters
