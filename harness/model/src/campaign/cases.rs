@@ -742,6 +742,15 @@ mod tests {
             check(&params, CaseFamily::WellSpread, &s.input, &bad, &bad),
             Err(CheckFailure::FalseSingular { .. })
         ));
+        // a breakdown of the same well-conditioned image: below 2^21
+        bad.flags = core_model::CoreFlags {
+            uncertified: true,
+            ..Default::default()
+        };
+        assert!(matches!(
+            check(&params, CaseFamily::WellSpread, &s.input, &bad, &bad),
+            Err(CheckFailure::EarlyBreakdown { .. })
+        ));
     }
 
     #[test]
