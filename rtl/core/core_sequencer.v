@@ -144,10 +144,10 @@ module core_sequencer #(
     wire may_stop   = o_spec_out;
     // after the Newton step (every run with CERT) its passes count against
     // the limit too: max(ITERS, ITERS_MAX - NEWTON_PASSES), and after
-    // UNCERT two fewer, the rank proof's two passes (UNCERT with CERT: a
-    // breakdown, UNCERT without CERT, makes no pass; with ITERS <=
-    // ITERS_MAX - NEWTON_PASSES - 2 no UNCERT run is longer than a
-    // certified one at its limit)
+    // UNCERT two fewer, the rank proof's two passes (only UNCERT with CERT
+    // meets this limit: a breakdown, UNCERT without CERT, makes no pass;
+    // with ITERS <= ITERS_MAX - NEWTON_PASSES - 2 no UNCERT run is longer
+    // than a certified one at its limit)
     localparam integer NMAX_I  = (ITERS_MAX - NEWTON_PASSES > ITERS) ? ITERS_MAX - NEWTON_PASSES : ITERS;
     localparam integer NUMAX_I = (ITERS_MAX - NEWTON_PASSES - 2 > ITERS) ? ITERS_MAX - NEWTON_PASSES - 2 : ITERS;
     localparam [7:0]   NMAX    = NMAX_I[7:0];
@@ -302,8 +302,8 @@ module core_sequencer #(
                 if (i_e_nonpos || i_p_nonfinite) begin
                     flag_zero   <= 1'b1;
                     flag_uncert <= 1'b1;
-                    state     <= S_OUT;
-                    running   <= 1'b1;
+                    state       <= S_OUT;
+                    running     <= 1'b1;
                     ci <= 0; cr <= 0;
                 end else if (i_e_sing) begin
                     // a failed pivot or variance test: the Newton step,

@@ -18,7 +18,7 @@
 //! (default 3000 per family, N = 6).
 
 use ivisnav_model::cases::{self, CaseFamily};
-use ivisnav_model::core_model::{self, CoreFlags, CoreParams};
+use ivisnav_model::core_model::{self, CoreParams};
 use ivisnav_model::fpe;
 use ivisnav_model::reference;
 
@@ -35,7 +35,9 @@ struct Tally {
     uncert: u32,
 }
 
-/// The boosted run of one breakdown image; updates `t`.
+/// The boosted run of one breakdown image, through the shipped core's
+/// path after a failed compare (`core_model::run_from_inverse` with the
+/// boosted inverse and a failed-compare verdict); updates `t`.
 fn boosted(p: &CoreParams, inp: &core_model::CoreInput, t: &mut Tally) {
     let ne = core_model::normal_equations(p, inp);
     let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
@@ -44,53 +46,36 @@ fn boosted(p: &CoreParams, inp: &core_model::CoreInput, t: &mut Tally) {
         return;
     };
     let (pm, _) = core_model::inverse_from_factors(&f);
-    let Some((q_p, mut pfx)) = core_model::p_fixed(&pm, p.x_fmt()) else {
-        t.not_finite += 1;
-        return;
+    // a boosted pivot fails its compare (it equals its threshold), so the
+    // run takes the Newton step and the certificate
+    let verdict = core_model::Verdict {
+        singular: true,
+        nonpositive: false,
     };
-    let mut e_max = core_model::p_e_max(&pm);
-    if let Some(p2) = core_model::newton_inverse(p, &ne, q_p, &pfx, core_model::p_bound(e_max, q_p))
-    {
-        (pfx, e_max) = (p2, e_max + 1);
-    }
-    if core_model::certified(p, &ne, q_p, &pfx, e_max) {
+    let (out, _) = core_model::run_from_inverse(p, &ne, &pm, verdict);
+    let image = cases::quantized_problem(inp);
+    let f = out.flags;
+    if f.breakdown() {
+        t.not_finite += 1;
+    } else if f.singular {
+        t.proved += 1;
+        // the proof says cond_2(A_img) >= 2^RANK_T: float64 must agree
+        let c = reference::condition(&image).map_or(f64::INFINITY, |c| c.raw);
+        if c < 0.99 * 2f64.powi(core_model::RANK_T) {
+            t.proved_below_2_33 += 1;
+        }
+    } else if f.uncertified {
+        t.uncert += 1;
+    } else {
         t.certified += 1;
-        let mut flags = CoreFlags {
-            cert: true,
-            ..CoreFlags::default()
-        };
-        let limits = CoreParams {
-            max_iters: core_model::pass_limit(p, &flags),
-            ..*p
-        };
-        let mut x = [0i128; 6];
-        core_model::refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
-        let xo: Vec<f64> = x
-            .iter()
-            .map(|&v| {
-                f64::from(f32::from_bits(
-                    ivisnav_model::fixed::fix_to_f32(v, p.x_fmt()).0,
-                ))
-            })
-            .collect();
-        let image = cases::quantized_problem(inp);
-        if let (false, Ok(r)) = (flags.any(), reference::solve(&image)) {
+        let x = out.x.map(|b| f64::from(f32::from_bits(b)));
+        if let (false, Ok(r)) = (f.any(), reference::solve(&image)) {
             let den = r.x.amax();
-            let num = (0..6).fold(0f64, |m, j| m.max((xo[j] - r.x[j]).abs()));
+            let num = (0..6).fold(0f64, |m, j| m.max((x[j] - r.x[j]).abs()));
             if den > 0.0 && num / den <= 1e-6 {
                 t.clean += 1;
             }
         }
-    } else if core_model::rank_deficient(p, &ne, &pm, &pfx) {
-        t.proved += 1;
-        // the proof says cond_2(A_img) >= 2^RANK_T: float64 must agree
-        let c =
-            reference::condition(&cases::quantized_problem(inp)).map_or(f64::INFINITY, |c| c.raw);
-        if c < 0.99 * 2f64.powi(core_model::RANK_T) {
-            t.proved_below_2_33 += 1;
-        }
-    } else {
-        t.uncert += 1;
     }
 }
 

@@ -365,7 +365,7 @@ pub enum CheckFailure {
     },
     /// SINGULAR, or UNCERT without CERT, with nonzero x or P.
     #[error("SINGULAR or UNCERT without CERT, but x or P not zero")]
-    SingularNotZero,
+    NoAnswerNotZero,
     /// A run with no answer whose flag word or PASSES break the documented
     /// combinations: SINGULAR only with CERT and without UNCERT, and
     /// neither SINGULAR nor a breakdown with OVERFLOW, ILL_COND or a pass.
@@ -418,7 +418,7 @@ impl CheckFailure {
             CheckFailure::Cycles { .. } => "cycles",
             CheckFailure::NaN => "nan",
             CheckFailure::Passes { .. } => "passes",
-            CheckFailure::SingularNotZero => "singular_not_zero",
+            CheckFailure::NoAnswerNotZero => "no_answer_not_zero",
             CheckFailure::FalseSingular { .. } => "false_singular",
             CheckFailure::NoAnswerFlags { .. } => "no_answer_flags",
             CheckFailure::EarlyBreakdown { .. } => "early_breakdown",
@@ -501,7 +501,7 @@ pub fn check(
     }
     if got.flags.no_answer() {
         if got.x != [0; 6] || got.p != [0; 21] {
-            return Err(CheckFailure::SingularNotZero);
+            return Err(CheckFailure::NoAnswerNotZero);
         }
         let f = got.flags;
         if got.passes != 0
@@ -514,27 +514,25 @@ pub fn check(
                 passes: got.passes,
             });
         }
-        if !got.flags.singular {
+        let cond = reference::condition(&quantized_problem(input));
+        if !f.singular {
             // the pivots: d_k / a_kk >= 1 / cond_2 of the equilibrated
-            // matrix, so a pivot test cannot fail, nor a pivot reach zero,
-            // below 2^21 (docs/numerics.md, "The core"; 1 % is margin for
-            // A's rounding to 48 bits and binary32)
-            let cond = reference::condition(&quantized_problem(input))
-                .map(|c| c.equilibrated)
-                .unwrap_or(f64::INFINITY);
-            if cond < 0.99 * 2f64.powi(21) {
-                return Err(CheckFailure::EarlyBreakdown { cond });
+            // matrix in exact arithmetic, so no pivot reaches zero below
+            // 2^21 (docs/numerics.md, "The core"). That is the documented
+            // claim this tests; binary32's rounding is not bounded here,
+            // the 1 % is a margin, not derived
+            let eq = cond.as_ref().map_or(f64::INFINITY, |c| c.equilibrated);
+            if eq < 0.99 * 2f64.powi(21) {
+                return Err(CheckFailure::EarlyBreakdown { cond: eq });
             }
             return Ok(Outcome::Breakdown);
         }
         // the proof: lambda_min <= 2^-RANK_T A_cc <= 2^-RANK_T lambda_max,
         // so cond_2 >= 2^RANK_T; float64's cond_2 of an image that close
         // to singular is off by about cond 2^-52 relative (1 % is margin)
-        let cond = reference::condition(&quantized_problem(input))
-            .map(|c| c.raw)
-            .unwrap_or(f64::INFINITY);
-        if cond < 0.99 * 2f64.powi(core_model::RANK_T) {
-            return Err(CheckFailure::FalseSingular { cond });
+        let raw = cond.as_ref().map_or(f64::INFINITY, |c| c.raw);
+        if raw < 0.99 * 2f64.powi(core_model::RANK_T) {
+            return Err(CheckFailure::FalseSingular { cond: raw });
         }
         return Ok(Outcome::Singular);
     }
@@ -724,7 +722,7 @@ mod tests {
         bad.x[0] = 1;
         assert_eq!(
             check(&params, fam, &inp, &bad, &bad),
-            Err(CheckFailure::SingularNotZero)
+            Err(CheckFailure::NoAnswerNotZero)
         );
         // SINGULAR with CERT on a well-conditioned image: an unsound proof
         let g = generate(3, CaseFamily::WellSpread, 6);

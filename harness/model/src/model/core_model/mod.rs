@@ -540,21 +540,30 @@ pub fn run_with(p: &CoreParams, inp: &CoreInput, tiny: u32) -> CoreOutput {
 /// ([`newton_inverse`]).
 pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, bool) {
     let ne = normal_equations(p, inp);
-    let xfmt = p.x_fmt();
     let af = a_binary32(&ne.a_eng, p.a_fmt());
     let (pm, verdict) = ldl_inverse_with(&af, tiny);
+    run_from_inverse(p, &ne, &pm, verdict)
+}
+
+/// The run from step 5 on, given the normal equations `ne`, binary32's
+/// inverse `pm` and the compares' `verdict` (step 4): the breakdown, the
+/// Newton step, the certificate and the rank proof after a failed compare,
+/// and the refinement. [`run_steps`] calls it with the engine's inverse;
+/// a study may give it another (`examples/boost_study.rs`: boosted
+/// pivots). Returns the output and whether P' was used.
+pub fn run_from_inverse(
+    p: &CoreParams,
+    ne: &NormalEquations,
+    pm: &[u32; 21],
+    verdict: Verdict,
+) -> (CoreOutput, bool) {
+    let xfmt = p.x_fmt();
     let mut flags = CoreFlags::default();
     let no_answer = |flags: CoreFlags| CoreOutput {
         x: [0; 6],
         p: [0; 21],
         flags,
         passes: 0,
-    };
-    let singular = |flags: CoreFlags| {
-        no_answer(CoreFlags {
-            singular: true,
-            ..flags
-        })
     };
     // a pivot or q_j not positive, or P not finite: binary32 broke down,
     // which proves nothing about A's rank (UNCERT without CERT)
@@ -565,7 +574,7 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     if verdict.nonpositive {
         return (no_answer(breakdown), false);
     }
-    let Some((q_p, mut pfx)) = p_fixed(&pm, xfmt) else {
+    let Some((q_p, mut pfx)) = p_fixed(pm, xfmt) else {
         return (no_answer(breakdown), false);
     };
     let mut used = false;
@@ -575,13 +584,17 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
     // UNCERT and the passes as any run
     if verdict.singular {
         flags.cert = true;
-        let mut e_max = p_e_max(&pm);
-        if let Some(p2) = newton_inverse(p, &ne, q_p, &pfx, p_bound(e_max, q_p)) {
+        let mut e_max = p_e_max(pm);
+        if let Some(p2) = newton_inverse(p, ne, q_p, &pfx, p_bound(e_max, q_p)) {
             (pfx, e_max, used) = (p2, e_max + 1, true);
         }
-        if !certified(p, &ne, q_p, &pfx, e_max) {
-            if rank_deficient(p, &ne, &pm, &pfx) {
-                return (singular(flags), used);
+        if !certified(p, ne, q_p, &pfx, e_max) {
+            if rank_deficient(p, ne, pm, &pfx) {
+                let proved = CoreFlags {
+                    singular: true,
+                    ..flags
+                };
+                return (no_answer(proved), used);
             }
             flags.uncertified = true;
         }
@@ -593,14 +606,14 @@ pub fn run_steps(p: &CoreParams, inp: &CoreInput, tiny: u32) -> (CoreOutput, boo
         max_iters: pass_limit(p, &flags),
         ..*p
     };
-    let passes = refine(&limits, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
+    let passes = refine(&limits, ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
     let mut xo = [0u32; 6];
     for j in 0..6 {
         xo[j] = fixed::fix_to_f32(x[j], xfmt).0;
     }
     let out = CoreOutput {
         x: xo,
-        p: pm,
+        p: *pm,
         flags,
         passes,
     };
