@@ -1,6 +1,8 @@
 // ivisnav_core.v: the iVisNav weighted least-squares datapath.
 //
-// Purpose: from H (N x 6), W (N x N, symmetric) and y (N), all Q1.31,
+// Purpose: from H (N x 6), W (N x N, symmetric) and y (N), all Q1.31 and
+// read through a read port in P1 and P2 (row i, term k: H's row k, W[i][k]
+// and y[k] in the same cycle; regs_input_bank in the full core),
 // computes x = (H^T W H)^-1 H^T W y and P = (H^T W H)^-1 as binary32, with
 // the arithmetic of docs/numerics.md ("The core"), bit for bit equal to
 // harness/model/src/model/core_model/:
@@ -59,9 +61,12 @@ module ivisnav_core #(
     input  wire               i_clk,      // clock
     input  wire               i_reset,    // synchronous, active high
     input  wire               i_start,    // one-cycle pulse: start a run
-    input  wire [N*6*32-1:0]  i_h_flat,   // H[i][j] at [(6*i+j)*32 +: 32]
-    input  wire [N*N*32-1:0]  i_w_flat,   // W[i][j] at [(N*i+j)*32 +: 32], symmetric
-    input  wire [N*32-1:0]    i_y_flat,   // y[i] at [i*32 +: 32]
+    output wire [7:0]         o_in_row,   // the read of H, W and y: row i ...
+    output wire [7:0]         o_in_term,  // ... and term k (the words come back in this cycle)
+    input  wire [6*32-1:0]    i_in_h,     // H[k][j] at [j*32 +: 32]
+    input  wire [31:0]        i_in_w,     // W[i][k] (W symmetric)
+    input  wire [31:0]        i_in_y,     // y[k]
+    input  wire               i_in_w_diag,// every word of W above the diagonal is zero
     output wire               o_busy,     // a run is in progress
     output wire               o_done,     // one-cycle pulse: results valid
     output wire               o_inputs_free, // H, W, y read for this run: from P2's end to o_done
@@ -142,7 +147,6 @@ module ivisnav_core #(
 
     genvar gi;
     wire w_diag;                   // W is diagonal this run (latched at START)
-    wire w_is_diag;
 
     // ==================================================================
     // MAC array
@@ -221,11 +225,11 @@ module ivisnav_core #(
     // y][ck]; a diagonal W: ck = ci only); P2 row ci, term ck (a =
     // H[ck][ci], b = G[ck])
     // ------------------------------------------------------------------
-    core_p1p2_terms #(.N(N), .NC(NC), .CW(CW)) u_terms (.i_h_flat(i_h_flat),
-        .i_w_flat(i_w_flat), .i_y_flat(i_y_flat), .i_g_flat(g_flat),
+    core_p1p2_terms #(.N(N), .NC(NC), .CW(CW)) u_terms (.o_in_row(o_in_row),
+        .o_in_term(o_in_term), .i_in_h(i_in_h), .i_in_w(i_in_w), .i_in_y(i_in_y), .i_g_flat(g_flat),
         .i_p1(state == S_P1), .i_p2((state == S_P2) && running), .i_w_diag(w_diag),
         .i_row(ci), .i_term(ck), .o_valid(m_valid), .o_first(m_first), .o_last(m_last),
-        .o_a(m_a), .o_b(m_b), .o_w_is_diag(w_is_diag));
+        .o_a(m_a), .o_b(m_b));
 
     // DXS's result: with dxs_v2 it writes dx[dxs_tag2] = dxs_r at this
     // cycle's edge
@@ -420,7 +424,7 @@ module ivisnav_core #(
         .RANK_T(RANK_T), .RANK_EMIN(RANK_E_MIN[(N - 6) * 40 +: 40]),
         .NEWTON_PASSES(NEWTON_PASSES), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),
-        .i_w_is_diag(w_is_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
+        .i_w_is_diag(i_in_w_diag), .i_e_done(e_done), .i_e_sing(e_sing), .i_e_nonpos(e_nonpos),
         .i_cert_done(cert_done), .i_cert_fail(cert_fail),
         .i_p_nonfinite(p_nonfinite), .i_pc_ready(pc_ready), .i_q_p(q_p), .i_a_shift(a_shift),
         .i_mv_done(mv_done),

@@ -38,8 +38,9 @@
 //     a stale i_core_done at Es + 1 is ignored, the state being IDLE.
 //
 // Formal properties: the section under `ifdef FORMAL at the end (the AXI
-// handshake rules, the request/response bookkeeping, the FSM, and the
-// stability of the inputs and results), proved by `ivisnav formal`.
+// handshake rules, the request/response bookkeeping, the FSM, no input
+// stored while the datapath reads them, and the results' stability),
+// proved by `ivisnav formal`.
 //
 // Parameters: N is checked (6..16) and NMAX must be 16 (the W row stride of
 // the address map); a bad value stops elaboration at a missing module whose
@@ -84,9 +85,12 @@ module ivisnav_regs #(
     // ------------------------------------------------------------------
     // To and from the datapath
     // ------------------------------------------------------------------
-    output wire [N*6*32-1:0]   o_h_flat,       // H[i][j] at [(6*i+j)*32 +: 32]
-    output wire [N*N*32-1:0]   o_w_flat,       // W[i][j] at [(N*i+j)*32 +: 32], full symmetric
-    output wire [N*32-1:0]     o_y_flat,       // y[i] at [i*32 +: 32]
+    input  wire [7:0]          i_in_row,       // the datapath reads the inputs: row i ...
+    input  wire [7:0]          i_in_term,      // ... and term k (combinational read)
+    output wire [6*32-1:0]     o_in_h,         // H[k][j] at [j*32 +: 32] (0 for k >= N)
+    output wire [31:0]         o_in_w,         // W[i][k], symmetric (0 for i or k >= N)
+    output wire [31:0]         o_in_y,         // y[k] (0 for k >= N)
+    output wire                o_in_w_diag,    // every stored W word above the diagonal is zero
     output reg                 o_core_start,   // one-cycle pulse: START accepted
     output wire                o_core_reset,   // datapath reset: ARESETN low, or the cycle after SOFT_RESET
     input  wire                i_core_done,    // one-cycle pulse: run finished, results valid
@@ -126,16 +130,17 @@ module ivisnav_regs #(
     // Read slots (ivisnav_regs_slots.vh) and the address decoder
     // ==================================================================
     `include "ivisnav_regs_slots.vh"
-    localparam integer SLOT_BITS = $clog2(NSLOT);         // width of a slot number
-    localparam integer NSLOT_PAD = 1 << SLOT_BITS;        // slots of the padded mux
 
     wire [9:0]           wr_word;         // address of the write performed
     wire [9:0]           rd_word;         // address of the read performed
     wire [2:0]           wr_kind, rd_kind;
-    wire [SLOT_BITS-1:0] wr_slot, rd_slot;
-    regs_addr_decode #(.N(N), .NMAX(NMAX), .SLOT_BITS(SLOT_BITS)) u_decode (
-        .i_wr_word(wr_word), .o_wr_kind(wr_kind), .o_wr_slot(wr_slot),
-        .i_rd_word(rd_word), .o_rd_kind(rd_kind), .o_rd_slot(rd_slot));
+    wire [3:0]           wr_mem, rd_mem;  // the input bank's memory of the word (8: none)
+    wire [7:0]           wr_addr_m, rd_addr_m; // ... and its address there
+    wire [5:0]           rd_res;          // a read's index among the other words
+    regs_addr_decode #(.N(N), .NMAX(NMAX)) u_decode (
+        .i_wr_word(wr_word), .o_wr_kind(wr_kind), .o_wr_mem(wr_mem), .o_wr_addr(wr_addr_m),
+        .i_rd_word(rd_word), .o_rd_kind(rd_kind), .o_rd_mem(rd_mem), .o_rd_addr(rd_addr_m),
+        .o_rd_res(rd_res));
 
     // ==================================================================
     // AXI-Lite signalling: write channels (regs_write_channel)
@@ -191,43 +196,23 @@ module ivisnav_regs #(
     end
 
     // ==================================================================
-    // Input registers: H, W (upper triangle, mirrored), y (regs_input_bank)
+    // Input words: H, W (upper triangle), y (regs_input_bank)
     // ==================================================================
-    // The input words (H, then W's upper triangle, then y) occupy the
-    // contiguous slots SLOT_H .. SLOT_H + NIN - 1. A stored word is written
-    // when wr_store (region H, W upper or y) and the slot is its own (the W
-    // mirror shares the slot but not the region). Each word also drives its
-    // slot of the read multiplexer: rd_words is a word array, not one flat
-    // vector (a flat vector assembled from 100+ slices costs a simulator a
-    // 4 kbit concatenation on every evaluation; the hardware is the same).
-    localparam integer NIN = SLOT_X - SLOT_H;             // input words
-    wire [NIN*32-1:0] in_flat;
-    wire [31:0] rd_words [0:NSLOT_PAD-1];
-    regs_input_bank #(.NWORDS(NIN), .BASE(SLOT_H), .SLOT_BITS(SLOT_BITS)) u_inputs (
-        .i_clk(S_AXI_ACLK), .i_clr(clr), .i_we(wr_store), .i_slot(wr_slot),
-        .i_strb(wr_strb), .i_data(wr_data), .o_words(in_flat));
-
-    genvar gi, gj;
-    generate
-        for (gi = 0; gi < NIN; gi = gi + 1) begin : g_rd_in
-            assign rd_words[SLOT_H + gi] = in_flat[gi*32 +: 32];
-        end
-        for (gi = 0; gi < N * H_COLS; gi = gi + 1) begin : g_h
-            assign o_h_flat[gi*32 +: 32] = in_flat[gi*32 +: 32];  // H[i][j], 6i + j
-        end
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_w_row
-            for (gj = gi; gj < N; gj = gj + 1) begin : g_w_col
-                localparam integer K = w_slot(gi, gj) - SLOT_H;  // input word
-                assign o_w_flat[(N*gi+gj)*32 +: 32] = in_flat[K*32 +: 32];
-                if (gj != gi) begin : g_mirror
-                    assign o_w_flat[(N*gj+gi)*32 +: 32] = in_flat[K*32 +: 32];
-                end
-            end
-        end
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_y
-            assign o_y_flat[gi*32 +: 32] = in_flat[(SLOT_Y - SLOT_H + gi)*32 +: 32];
-        end
-    endgenerate
+    // The input words (H, then W's upper triangle, then y: the slots
+    // SLOT_H .. SLOT_X - 1) live in the bank at the place the decoder gives
+    // (a W mirror address names the stored word). A word is written when
+    // wr_store (region H, W upper or y). The bank has a read port for the
+    // bus (in_rd, the word of the read's place) and one for the datapath
+    // (row i, term k: H's row k, W[i][k] and y[k]).
+    wire [31:0] in_rd;
+    regs_input_bank #(.N(N), .CW(8)) u_inputs (
+        .i_clk(S_AXI_ACLK), .i_clr(clr), .i_we(wr_store), .i_mem(wr_mem), .i_addr(wr_addr_m),
+        .i_strb(wr_strb), .i_data(wr_data), .i_rd_mem(rd_mem), .i_rd_addr(rd_addr_m),
+        .o_rd_word(in_rd),
+        .i_row(i_in_row), .i_term(i_in_term), .o_h(o_in_h), .o_w(o_in_w), .o_y(o_in_y),
+        .o_w_diag(o_in_w_diag));
+    wire        rd_input = (rd_kind == K_H) || (rd_kind == K_WU) || (rd_kind == K_WL)
+                           || (rd_kind == K_Y);
 
     // ==================================================================
     // Control: FSM, start pulse, run flags, sticky errors, IRQ_EN
@@ -363,30 +348,41 @@ module ivisnav_regs #(
         status_word[STATUS_ERR_START_BUSY_BIT] = err_sbusy;
     end
 
-    assign rd_words[0] = 32'd0;
-    assign rd_words[SLOT_CSR + ADDR_ID / 4]      = ID_VALUE;
-    assign rd_words[SLOT_CSR + ADDR_CONFIG0 / 4] =
+    // the other words: the hole, the CSRs, x and P, at their index from
+    // the decoder (slot 0 .. SLOT_H - 1, then SLOT_X .. NSLOT - 1 from
+    // SLOT_H on), so that the multiplexer has one input per word and none
+    // for the input slots, which the bank reads
+    localparam integer NRES   = SLOT_H + NSLOT - SLOT_X;  // hole, CSRs, x, P
+    localparam integer NRES_P = 64;                       // rd_res's range
+    localparam integer RX     = SLOT_H;                   // x's first index
+    localparam integer RP     = SLOT_H + NX;              // P's first index
+    wire [31:0] res_words [0:NRES_P-1];
+
+    assign res_words[0] = 32'd0;
+    assign res_words[SLOT_CSR + ADDR_ID / 4]      = ID_VALUE;
+    assign res_words[SLOT_CSR + ADDR_CONFIG0 / 4] =
         {X_FRAC[7:0], IN_FRAC[7:0], ITERS[7:0], N[7:0]};
-    assign rd_words[SLOT_CSR + ADDR_CONFIG1 / 4] =
+    assign res_words[SLOT_CSR + ADDR_CONFIG1 / 4] =
         {ITERS_MAX[7:0], A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
-    assign rd_words[SLOT_CSR + ADDR_CONFIG2 / 4] = LAT_NOMINAL[31:0];
-    assign rd_words[SLOT_CSR + ADDR_CTRL / 4]    = ctrl_word;
-    assign rd_words[SLOT_CSR + ADDR_STATUS / 4]  = status_word;
-    assign rd_words[SLOT_CSR + ADDR_CYCLES / 4]  = cycles_q;
-    assign rd_words[SLOT_CSR + ADDR_PASSES / 4]  = {24'd0, passes_q};
+    assign res_words[SLOT_CSR + ADDR_CONFIG2 / 4] = LAT_NOMINAL[31:0];
+    assign res_words[SLOT_CSR + ADDR_CTRL / 4]    = ctrl_word;
+    assign res_words[SLOT_CSR + ADDR_STATUS / 4]  = status_word;
+    assign res_words[SLOT_CSR + ADDR_CYCLES / 4]  = cycles_q;
+    assign res_words[SLOT_CSR + ADDR_PASSES / 4]  = {24'd0, passes_q};
+    genvar gi;
     generate
         for (gi = 0; gi < NX; gi = gi + 1) begin : g_rd_x
-            assign rd_words[SLOT_X + gi] = x_q[gi*32 +: 32];
+            assign res_words[RX + gi] = x_q[gi*32 +: 32];
         end
         for (gi = 0; gi < NP; gi = gi + 1) begin : g_rd_p
-            assign rd_words[SLOT_P + gi] = p_q[gi*32 +: 32];
+            assign res_words[RP + gi] = p_q[gi*32 +: 32];
         end
-        for (gi = NSLOT; gi < NSLOT_PAD; gi = gi + 1) begin : g_pad
-            assign rd_words[gi] = 32'd0;
+        for (gi = NRES; gi < NRES_P; gi = gi + 1) begin : g_pad
+            assign res_words[gi] = 32'd0;
         end
     endgenerate
 
-    assign rd_data = rd_words[rd_slot];
+    assign rd_data = rd_input ? in_rd : res_words[rd_res];
 
     // ==================================================================
     // Unused inputs: the protection types and the byte offset of the
@@ -547,13 +543,6 @@ module ivisnav_regs #(
                 assert($past(start_go));
             if (state == ST_DONE && $past(state) != ST_DONE)
                 assert($past(state) == ST_COMPUTE && $past(i_core_done));
-            // the datapath's inputs hold still while it runs, until it
-            // says it has read them (i_inputs_free)
-            if ($past(in_lock) && busy) begin
-                assert(o_h_flat == $past(o_h_flat));
-                assert(o_w_flat == $past(o_w_flat));
-                assert(o_y_flat == $past(o_y_flat));
-            end
             // the results change only when a run ends (or on a reset)
             if (!$past(done_go) && !$past(soft_go)) begin
                 assert(x_q == $past(x_q));
@@ -565,7 +554,14 @@ module ivisnav_regs #(
     always @(*)
         if (f_past_valid && S_AXI_ARESETN) begin
             // INPUTS_FREE only in COMPUTE; an input write in COMPUTE is
-            // stored only once the inputs are free
+            // stored only once the inputs are free. The input bank changes
+            // only through wr_store and clr (regs_input_bank: a memory
+            // written through its one port, and valid bits), so this is
+            // what keeps the datapath's inputs still while it runs; the
+            // bank's reads themselves are its Icarus bench's
+            // (harness/sim/icarus/regs_input_bank_tb.v). (A property on the
+            // read port at a free address held too, but took the proof
+            // from 5 s to 76 s of pdr.)
             if (status_word[STATUS_INPUTS_FREE_BIT])
                 assert(state == ST_COMPUTE);
             if (wr_store)
@@ -575,9 +571,6 @@ module ivisnav_regs #(
                 assert(state == ST_COMPUTE);
             // the interrupt is DONE, masked
             assert(o_irq == (state == ST_DONE && irq_en));
-            // W is symmetric as the datapath sees it
-            assert(o_w_flat[(N*0+1)*32 +: 32] == o_w_flat[(N*1+0)*32 +: 32]);
-            assert(o_w_flat[(N*2+(N-1))*32 +: 32] == o_w_flat[(N*(N-1)+2)*32 +: 32]);
         end
 
     // ------------------------------------------------------------------

@@ -70,9 +70,10 @@ module ivisnav_top #(
     // ==================================================================
     // Register block and datapath
     // ==================================================================
-    wire [N*6*32-1:0] h_flat;
-    wire [N*N*32-1:0] w_flat;
-    wire [N*32-1:0]   y_flat;
+    wire [7:0]        in_row, in_term;   // the datapath's read of the inputs
+    wire [6*32-1:0]   in_h;
+    wire [31:0]       in_w, in_y;
+    wire              in_w_diag;
     wire              core_start, core_reset, core_done, core_free;
     wire [6*32-1:0]   x_flat;
     wire [21*32-1:0]  p_flat;
@@ -94,7 +95,8 @@ module ivisnav_top #(
         .S_AXI_ARVALID(S_AXI_ARVALID), .S_AXI_ARREADY(S_AXI_ARREADY),
         .S_AXI_RDATA(S_AXI_RDATA), .S_AXI_RRESP(S_AXI_RRESP),
         .S_AXI_RVALID(S_AXI_RVALID), .S_AXI_RREADY(S_AXI_RREADY),
-        .o_h_flat(h_flat), .o_w_flat(w_flat), .o_y_flat(y_flat),
+        .i_in_row(in_row), .i_in_term(in_term), .o_in_h(in_h), .o_in_w(in_w), .o_in_y(in_y),
+        .o_in_w_diag(in_w_diag),
         .o_core_start(core_start), .o_core_reset(core_reset),
         .i_core_done(core_done), .i_inputs_free(core_free), .i_x_flat(x_flat), .i_p_flat(p_flat),
         .i_flags(flags), .i_passes(passes), .o_irq(o_irq),
@@ -103,7 +105,8 @@ module ivisnav_top #(
     /* verilator lint_off PINCONNECTEMPTY */
     ivisnav_core #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .X_INT(X_INT)) u_core (
         .i_clk(S_AXI_ACLK), .i_reset(core_reset), .i_start(core_start),
-        .i_h_flat(h_flat), .i_w_flat(w_flat), .i_y_flat(y_flat),
+        .o_in_row(in_row), .o_in_term(in_term), .i_in_h(in_h), .i_in_w(in_w), .i_in_y(in_y),
+        .i_in_w_diag(in_w_diag),
         .o_busy(), .o_done(core_done), .o_inputs_free(core_free), .o_x_flat(x_flat), .o_p_flat(p_flat),
         .o_flags(flags), .o_passes(passes), .o_state(o_state));
     /* verilator lint_on PINCONNECTEMPTY */

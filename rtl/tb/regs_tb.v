@@ -14,20 +14,27 @@
 //   * while it runs and fake_free is high, and in its done cycle, it says
 //     it has read its inputs (ivisnav_regs' i_inputs_free), so the next
 //     image may be written during the run;
+//   * it reads its inputs through the register file's read port at row
+//     tb_row and term k = tb_term (the bench's inputs; their read is also
+//     brought out, tb_h, tb_w, tb_y, tb_w_diag, for the tests to compare
+//     with their shadow of the register file at any address);
 //   * in the done cycle it presents results that are a fixed function of
-//     the inputs it read, those of the START edge (snapped then):
-//         x[j]   = H[0][j] ^ y[j]                       (j = 0..5)
-//         P[k]   = W[0][k % N] + k                      (k = 0..20, mod 2^32)
-//         flags  = y[0][4:0]                            ({CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT})
-//         passes = y[1][7:0] ^ 8'h03
+//     the words it read at the START edge (snapped then): with h = H's row
+//     k, w = W[tb_row][k] and y = y[k] (0 where the row or k is N or more)
+//         x[j]   = h[j] ^ y                             (j = 0..5)
+//         P[m]   = w + m                                (m = 0..20, mod 2^32)
+//         flags  = y[4:0]                               ({CERT, ILL_COND, OVERFLOW, SINGULAR, UNCERT})
+//         passes = y[15:8] ^ 8'h03
 //     and, in every other cycle, garbage (x[j] = 32'hBAD0_0000 + j,
 //     P[k] = 32'hBAD1_0000 + k, flags = 5'b11111, passes = 8'hEE), so a
 //     register block that latched at the wrong time would be caught.
 //
 // Checkers (sticky in tb_errors, cleared only by ARESETN):
-//   [0] H, W or y changed while the fake datapath was running and had
-//       not yet said it had read them
-//   [1] o_w_flat not symmetric (checked every cycle)
+//   [0] the words read at (tb_row, tb_term) changed while the fake
+//       datapath was running and had not yet said it had read them (the
+//       address held)
+//   [1] W read asymmetric: W[k][i] differs from the W[i][k] of the cycle
+//       before, with no input write or reset between
 //   [2] o_core_start while the fake datapath was running
 //   [3] o_core_start high for two cycles in a row
 //
@@ -71,17 +78,18 @@ module regs_tb #(
     output reg  [15:0] start_count,    // o_core_start pulses since ARESETN
     output reg  [15:0] done_count,     // i_core_done pulses since ARESETN
     output reg  [31:0] run_latency,    // edges from start seen to done sampled, last run
+    input  wire [7:0]  tb_row,         // the fake datapath's read: row i ...
+    input  wire [7:0]  tb_term,        // ... and term k
+    output wire [6*32-1:0] tb_h,       // its words: H[k][j] at [j*32 +: 32]
+    output wire [31:0] tb_w,           // W[i][k]
+    output wire [31:0] tb_y,           // y[k]
+    output wire        tb_w_diag,      // no stored W word above the diagonal is nonzero
     output reg  [3:0]  tb_errors       // sticky checker flags (see header)
 );
-
-    localparam integer NIN = (6 * N + N * N + N) * 32;  // bits of {H, W, y}
 
     // ==================================================================
     // Device under test
     // ==================================================================
-    wire [N*6*32-1:0] h_flat;
-    wire [N*N*32-1:0] w_flat;
-    wire [N*32-1:0]   y_flat;
     wire              core_start;
     wire              core_done;
     wire              core_free;
@@ -114,9 +122,12 @@ module regs_tb #(
         .S_AXI_RRESP  (S_AXI_RRESP),
         .S_AXI_RVALID (S_AXI_RVALID),
         .S_AXI_RREADY (S_AXI_RREADY),
-        .o_h_flat     (h_flat),
-        .o_w_flat     (w_flat),
-        .o_y_flat     (y_flat),
+        .i_in_row     (tb_row),
+        .i_in_term    (tb_term),
+        .o_in_h       (tb_h),
+        .o_in_w       (tb_w),
+        .o_in_y       (tb_y),
+        .o_in_w_diag  (tb_w_diag),
         .o_core_start (core_start),
         .o_core_reset (core_reset),
         .i_core_done  (core_done),
@@ -165,27 +176,28 @@ module regs_tb #(
     // once said, it holds until done (ivisnav_regs' contract)
     assign core_free = (fk_busy && (fake_free || fk_freed)) || fk_done;
 
-    // the inputs of the START edge (snap, below)
+    // the words of the START edge (snap, below)
+    localparam integer NIN = 8 * 32;      // bits of {h, w, y}
     reg  [NIN-1:0]    snap;
-    // (only what the results read: H's row 0, W's row 0, y_0 .. y_5)
-    wire [6*32-1:0]   h_s = snap[N*32 + N*N*32 +: 6*32];
-    wire [N*32-1:0]   w_s = snap[N*32 +: N*32];
-    wire [6*32-1:0]   y_s = snap[0 +: 6*32];
+    wire [NIN-1:0]    inputs = {tb_h, tb_w, tb_y};
+    wire [6*32-1:0]   h_s = snap[64 +: 6*32];
+    wire [31:0]       w_s = snap[32 +: 32];
+    wire [31:0]       y_s = snap[0 +: 32];
 
     genvar gj, gk;
     generate
         for (gj = 0; gj < 6; gj = gj + 1) begin : g_x
-            assign x_flat[gj*32 +: 32] = fk_done ? (h_s[gj*32 +: 32] ^ y_s[gj*32 +: 32])
+            assign x_flat[gj*32 +: 32] = fk_done ? (h_s[gj*32 +: 32] ^ y_s)
                                                  : (32'hBAD0_0000 + gj);
         end
         for (gk = 0; gk < 21; gk = gk + 1) begin : g_p
-            assign p_flat[gk*32 +: 32] = fk_done ? (w_s[(gk % N)*32 +: 32] + gk)
+            assign p_flat[gk*32 +: 32] = fk_done ? (w_s + gk)
                                                  : (32'hBAD1_0000 + gk);
         end
     endgenerate
 
     assign flags  = fk_done ? y_s[4:0] : 5'b11111;
-    assign passes = fk_done ? (y_s[39:32] ^ 8'h03) : 8'hEE;
+    assign passes = fk_done ? (y_s[15:8] ^ 8'h03) : 8'hEE;
 
     // ==================================================================
     // Observation counters
@@ -215,21 +227,26 @@ module regs_tb #(
     // Checkers
     // ==================================================================
     reg            start_q;               // core_start one cycle ago
-    wire [NIN-1:0] inputs = {h_flat, w_flat, y_flat};
-
-    wire [N*N-1:0] asym;
-    genvar gi;
-    generate
-        for (gi = 0; gi < N; gi = gi + 1) begin : g_sym_row
-            for (gk = 0; gk < N; gk = gk + 1) begin : g_sym_col
-                assign asym[N*gi+gk] = (w_flat[(N*gi+gk)*32 +: 32] != w_flat[(N*gk+gi)*32 +: 32]);
-            end
-        end
-    endgenerate
+    reg  [7:0]     row_q, term_q;         // the read address one cycle ago
+    reg  [31:0]    w_q;                   // ... and its W word
+    reg            wr_q;                  // an input stored, or a clear, at the last edge
+    reg  [7:0]     snap_row, snap_term;   // the address of the snap
 
     always @(posedge S_AXI_ACLK)
-        if (core_start)
-            snap <= inputs;
+        if (core_start) begin
+            snap      <= inputs;
+            snap_row  <= tb_row;
+            snap_term <= tb_term;
+        end
+
+    always @(posedge S_AXI_ACLK) begin
+        row_q  <= tb_row;
+        term_q <= tb_term;
+        w_q    <= tb_w;
+        // (the register file's clear, and its bank's store: a write is stored
+        // at the edge after the one that performs it)
+        wr_q   <= u_regs.clr || u_regs.u_inputs.st_we;
+    end
 
     always @(posedge S_AXI_ACLK)
         if (!S_AXI_ARESETN) begin
@@ -237,9 +254,10 @@ module regs_tb #(
             start_q   <= 1'b0;
         end else begin
             start_q <= core_start;
-            if (fk_busy && !core_free && !core_reset && inputs != snap)
+            if (fk_busy && !core_free && !core_reset && tb_row == snap_row
+                && tb_term == snap_term && inputs != snap)
                 tb_errors[0] <= 1'b1;
-            if (|asym)
+            if (!wr_q && tb_row == term_q && tb_term == row_q && tb_w != w_q)
                 tb_errors[1] <= 1'b1;
             if (core_start && fk_busy)
                 tb_errors[2] <= 1'b1;

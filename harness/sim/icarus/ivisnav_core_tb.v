@@ -28,7 +28,7 @@ module ivisnav_core_tb;
     wire [3:0]          state;
     reg  [31:0]         vec [0:CASES*PER-1];
 
-    ivisnav_core #(.N(N)) dut (
+    ivisnav_core_flat #(.N(N)) dut (
         .i_clk(clk), .i_reset(rst), .i_start(start), .i_h_flat(h), .i_w_flat(w),
         .i_y_flat(y), .o_busy(busy), .o_done(done), .o_x_flat(x), .o_p_flat(p),
         .o_flags(flags), .o_passes(passes), .o_state(state));

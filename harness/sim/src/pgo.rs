@@ -6,7 +6,7 @@
 //! that run ([`train`]): for the full tops (`ivisnav_top`, at their N) the
 //! driver runs [`TRAIN_IMAGES`] register images through the AXI4-Lite
 //! master back to back and [`TRAIN_SINGLE`] of them one at a time; for the
-//! datapath tops (`ivisnav_core`) the same images on the wide ports. The
+//! datapath tops (`ivisnav_core_flat`) the same images on the wide ports. The
 //! images are the first bench-top samples and an equal number of the six
 //! case families (flagged runs, long refinements and full W among them),
 //! so every path a campaign takes is in the profile.
@@ -42,7 +42,7 @@ pub const WORKLOAD: &str = "pgo-v1: 150 bench-top images and 150 of the six case
 
 /// Whether `top` has a training workload (the full and the datapath tops).
 pub fn has_workload(top: &Top) -> bool {
-    matches!(top.module, "ivisnav_top" | "ivisnav_core")
+    matches!(top.module, "ivisnav_top" | "ivisnav_core_flat")
 }
 
 fn sim_err(top: &Top, msg: impl std::fmt::Display) -> SimError {
@@ -110,7 +110,7 @@ pub(crate) fn train(top: &Top, lib: &Path) -> Result<(), SimError> {
                 est.run_image(img).map_err(|e| sim_err(top, e))?;
             }
         }
-        "ivisnav_core" => {
+        "ivisnav_core_flat" => {
             let opts = ModelOptions {
                 clock: "i_clk".into(),
                 ..ModelOptions::default()

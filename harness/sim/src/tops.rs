@@ -73,15 +73,15 @@ pub const TOPS: &[Top] = &[
     top("fpe", "fpe", "rtl/core/fpe.v", &[], &[]),
     top(
         "ivisnav_core",
-        "ivisnav_core",
-        "rtl/core/ivisnav_core.v",
+        "ivisnav_core_flat",
+        "rtl/tb/ivisnav_core_flat.v",
         &[],
         &[],
     ),
     top(
         "ivisnav_core_n8",
-        "ivisnav_core",
-        "rtl/core/ivisnav_core.v",
+        "ivisnav_core_flat",
+        "rtl/tb/ivisnav_core_flat.v",
         &[("N", "8")],
         &[],
     ),
@@ -91,8 +91,8 @@ pub const TOPS: &[Top] = &[
     // so that ill-conditioned images reach it
     top(
         "ivisnav_core_i2",
-        "ivisnav_core",
-        "rtl/core/ivisnav_core.v",
+        "ivisnav_core_flat",
+        "rtl/tb/ivisnav_core_flat.v",
         &[("ITERS", "2"), ("ITERS_MAX", "4")],
         &[],
     ),

@@ -230,7 +230,7 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64, Coverage
                 );
                 done += 1;
             }
-            810..=889 => {
+            810..=885 => {
                 let mut d: u32 = rng.gen::<u32>() & !0xF; // reserved bits: ignored
                 if rng.gen_bool(0.6) {
                     d |= ctrl::START;
@@ -252,11 +252,33 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64, Coverage
                     random_strb(&mut rng)
                 };
                 tb.set_delay(rng.gen_range(0..16));
+                // the fake datapath's read address for a START (a row or
+                // term of N or more reads 0)
+                let at = (rng.gen_range(0..n + 2), rng.gen_range(0..n + 2));
+                tb.set_read(at.0, at.1);
+                sh.read_at = at;
                 let got =
                     tb.m.write32_resp(regs::CTRL, d, s)
                         .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));
                 assert_eq!(got, sh.write(regs::CTRL, d, s), "{}", ctx("CTRL"));
                 done += 1;
+            }
+            886..=889 => {
+                // the datapath's read port at every address against the
+                // shadow (combinational: no cycle passes)
+                for row in 0..n + 2 {
+                    for term in 0..n + 2 {
+                        tb.set_read(row, term);
+                        assert_eq!(
+                            tb.port_read(),
+                            sh.port(row, term),
+                            "{}",
+                            ctx(&format!("read port at ({row}, {term})"))
+                        );
+                    }
+                }
+                let at = sh.read_at;
+                tb.set_read(at.0, at.1);
             }
             890..=897 => {
                 // the datapath has read its inputs: the next image may

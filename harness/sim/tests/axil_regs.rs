@@ -262,16 +262,13 @@ fn fsm_and_fake_datapath_round_trip() {
                 (st & status::FLAGS_MASK) >> status::FLAGS_SHIFT,
                 run as u32 % 8
             );
-            assert_eq!(tb.rd(regs::PASSES), (y_val(1) & 0xFF) ^ 3);
+            // the fake read row 0, term 0: H's row 0, W[0][0] and y_0
+            assert_eq!(tb.rd(regs::PASSES), ((y0 >> 8) & 0xFF) ^ 3);
             for j in 0..regs::NX {
-                assert_eq!(
-                    tb.rd(regs::x_addr(j)),
-                    h_val(0, j) ^ if j == 0 { y0 } else { y_val(j) }
-                );
+                assert_eq!(tb.rd(regs::x_addr(j)), h_val(0, j) ^ y0);
             }
             for k in 0..regs::NP {
-                let c = k % n;
-                assert_eq!(tb.rd(regs::p_addr(k)), w_val(0, c).wrapping_add(k as u32));
+                assert_eq!(tb.rd(regs::p_addr(k)), w_val(0, 0).wrapping_add(k as u32));
             }
             // DONE -> CLEAR -> IDLE, results stay
             match run % 3 {
@@ -389,8 +386,8 @@ fn inputs_free_takes_the_next_image_during_compute() {
     let st = tb.status();
     assert_eq!(State::from_status(st), State::Compute);
     assert_eq!(st & status::INPUTS_FREE, 0, "locked at START");
-    // locked: refused as before
-    match tb.m.write32(regs::y_addr(1), 0x1234_5678) {
+    // locked: refused as before (y_0: a word the fake datapath reads)
+    match tb.m.write32(regs::y_addr(0), 0x1234_5678) {
         Err(AxiError::WriteResponse {
             resp: Resp::SlvErr, ..
         }) => {}
@@ -428,9 +425,10 @@ fn inputs_free_takes_the_next_image_during_compute() {
     let st = tb.status();
     assert_eq!(State::from_status(st), State::Done);
     assert_eq!(st & status::INPUTS_FREE, 0, "only in COMPUTE");
-    // this run's results: the image of its START
+    // this run's results: the image of its START (the fake reads H's row
+    // 0 and y_0)
     for j in 0..6 {
-        assert_eq!(tb.rd(regs::x_addr(j)), h_val(0, j) ^ y_val(j), "x[{j}]");
+        assert_eq!(tb.rd(regs::x_addr(j)), h_val(0, j) ^ y_val(0), "x[{j}]");
     }
     // the next run, from DONE: the new image
     tb.wr(regs::CTRL, ctrl::START);
@@ -438,7 +436,7 @@ fn inputs_free_takes_the_next_image_during_compute() {
     for j in 0..6 {
         assert_eq!(
             tb.rd(regs::x_addr(j)),
-            (0x0F0F_0000 + j as u32) ^ (0x00F0_0000 + j as u32),
+            (0x0F0F_0000 + j as u32) ^ 0x00F0_0000,
             "x[{j}] of the second run"
         );
     }
@@ -498,7 +496,7 @@ fn busy_writes_and_start_while_busy_are_rejected() {
     assert_eq!(State::from_status(st), State::Done);
     assert_ne!(st & status::ERR_WRITE_BUSY, 0);
     assert_ne!(st & status::ERR_START_BUSY, 0);
-    assert_eq!(tb.rd(regs::x_addr(1)), h_val(0, 1) ^ y_val(1));
+    assert_eq!(tb.rd(regs::x_addr(1)), h_val(0, 1) ^ y_val(0));
     tb.wr(regs::CTRL, ctrl::CLEAR);
     assert_eq!(
         tb.status(),

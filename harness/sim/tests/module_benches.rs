@@ -1,7 +1,7 @@
 //! Module test benches under Icarus Verilog (`iverilog -g2012`), each run
 //! across parameter sets: the self-checking benches in `harness/sim/icarus/`
 //! for the datapath stages that are not covered on their own by a Verilated
-//! top (`transpose`, `matvec_mac` on `mac_array`, the array's element
+//! top (the register file's input words `regs_input_bank`, `matvec_mac` on `mac_array`, the array's element
 //! `mac_pe`, the correction's scaling `core_dx_scale`, the iterate and
 //! step guard `core_x_update`, the certificate's check `core_cert_check`,
 //! [A | b]'s roundings and the A shift `core_row_store`, the rank proof's
@@ -74,28 +74,29 @@ fn run_bench(tb: &str, params: &[(&str, i64)]) -> String {
 }
 
 #[test]
-fn transpose_across_parameter_sets() {
+fn regs_input_bank_across_parameter_sets() {
     if !have_iverilog() {
         return;
     }
-    // the core's H (N = 6, 8), a non-square odd shape, a single row, and
-    // shapes whose index ranges are not powers of two
-    for (rows, cols, w, seed) in [
-        (6, 6, 32, 1),
-        (8, 6, 32, 2),
-        (16, 6, 32, 3),
-        (3, 5, 7, 4),
-        (1, 4, 16, 5),
-        (5, 1, 9, 6),
+    // the register file's N = 6 and 8 builds, N = 16 (the largest, W's
+    // 136 words at the 8-bit address; fewer cycles, its sweeps being 7
+    // times as long), and N = 7 (H's and y's depth 8 with one address
+    // never written, W's 28 words in 32)
+    for (n, seed, ops) in [
+        (6, 1, 4000),
+        (8, 2, 4000),
+        (16, 3, 1000),
+        (7, 4, 4000),
+        (6, 5, 4000),
     ] {
         let log = run_bench(
-            "transpose_tb",
-            &[("ROWS", rows), ("COLS", cols), ("W", w), ("SEED", seed)],
+            "regs_input_bank_tb",
+            &[("N", n), ("SEED", seed), ("OPS", ops)],
         );
-        eprintln!("transpose ROWS={rows} COLS={cols} W={w}: {}", log.trim());
+        eprintln!("regs_input_bank N={n} SEED={seed}: {}", log.trim());
         assert!(
             log.contains("PASS "),
-            "transpose_tb {rows}x{cols}x{w}:\n{log}"
+            "regs_input_bank_tb N={n} SEED={seed}:\n{log}"
         );
     }
 }

@@ -88,7 +88,6 @@ pub const DEFAULT_FILES: &[&str] = &[
     "rtl/core/regs_input_bank.v",
     "rtl/core/regs_read_channel.v",
     "rtl/core/regs_write_channel.v",
-    "rtl/core/transpose.v",
     "rtl/fp/fix2fp.v",
     "rtl/fp/fp2fix.v",
     "rtl/fp/fp32_add.v",
@@ -229,7 +228,7 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("lzc", "module_benches", "lzc"),
     ("mac_pe", "module_benches", "mac_pe"),
     ("matvec_mac", "module_benches", "matvec_mac"),
-    ("transpose", "module_benches", "transpose"),
+    ("regs_input_bank", "module_benches", "regs_input_bank"),
     ("fpe", "fpe", ""),
     // (random problems through the datapath top, every other one with a
     // full W: the fuzz campaign's problems all have a diagonal W)
@@ -246,7 +245,6 @@ pub const TARGETED: &[(&str, &str, &str)] = &[
     ("ivisnav_core", "core_datapath", "random_problems"),
     ("mac_pe", "core_datapath", "random_problems"),
     ("matvec_mac", "core_datapath", "random_problems"),
-    ("transpose", "core_datapath", "random_problems"),
     // (OVERFLOW: an estimate beyond the x format, which no fuzz family
     // produces)
     ("core_dx_scale", "edge_cases", "beyond_the_x_format"),

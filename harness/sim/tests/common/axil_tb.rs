@@ -32,7 +32,18 @@ pub struct Tb {
     pub done_count: Port,
     pub run_latency: Port,
     pub tb_errors: Port,
+    /// The fake datapath's read of the inputs (row, term) and its words.
+    pub tb_row: Port,
+    pub tb_term: Port,
+    pub tb_h: Port,
+    pub tb_w: Port,
+    pub tb_y: Port,
+    pub tb_w_diag: Port,
 }
+
+/// What the register file's read port gives for one (row, term): H's row
+/// `term`, `W[row][term]`, `y[term]` and the diagonal-W bit.
+pub type PortRead = ([u32; 6], u32, u32, bool);
 
 impl Tb {
     pub fn open(top: &str, n: usize, cfg: AxiConfig) -> Tb {
@@ -47,6 +58,12 @@ impl Tb {
         let done_count = md.port("done_count").expect("done_count");
         let run_latency = md.port("run_latency").expect("run_latency");
         let tb_errors = md.port("tb_errors").expect("tb_errors");
+        let tb_row = md.input("tb_row").expect("tb_row");
+        let tb_term = md.input("tb_term").expect("tb_term");
+        let tb_h = md.port("tb_h").expect("tb_h");
+        let tb_w = md.port("tb_w").expect("tb_w");
+        let tb_y = md.port("tb_y").expect("tb_y");
+        let tb_w_diag = md.port("tb_w_diag").expect("tb_w_diag");
         let mut tb = Tb {
             m,
             n,
@@ -59,6 +76,12 @@ impl Tb {
             done_count,
             run_latency,
             tb_errors,
+            tb_row,
+            tb_term,
+            tb_h,
+            tb_w,
+            tb_y,
+            tb_w_diag,
         };
         tb.m.reset(2).expect("reset");
         tb
@@ -131,6 +154,28 @@ impl Tb {
     pub fn errors(&self) -> u64 {
         self.get(self.tb_errors)
     }
+
+    /// Sets the fake datapath's read address (row, term), and evaluates.
+    pub fn set_read(&mut self, row: usize, term: usize) {
+        let (r, t) = (self.tb_row, self.tb_term);
+        self.m.model_mut().set(r, row as u64);
+        self.m.model_mut().set(t, term as u64);
+        self.m.model_mut().eval().expect("eval");
+    }
+
+    /// The read port's words at the address last set.
+    pub fn port_read(&self) -> PortRead {
+        let md = self.m.model();
+        let hw = md.get_wide(self.tb_h);
+        let mut h = [0u32; 6];
+        h.copy_from_slice(&hw[..6]);
+        (
+            h,
+            md.get(self.tb_w) as u32,
+            md.get(self.tb_y) as u32,
+            md.get(self.tb_w_diag) != 0,
+        )
+    }
 }
 
 /// The values written to the inputs by `fill_inputs`.
@@ -181,9 +226,10 @@ pub struct Shadow {
     /// In COMPUTE, the fake datapath has said it read its inputs
     /// (`Tb::free_inputs`): input writes are accepted for the next run.
     pub freed: bool,
-    /// What the fake datapath's results read, as of the START edge: H's
-    /// row 0, W's row 0 and y_0..y_5.
-    pub snap: ([u32; regs::H_COLS], [u32; regs::NMAX], [u32; 6]),
+    /// The fake datapath's read address (row, term), as `Tb::set_read`.
+    pub read_at: (usize, usize),
+    /// What the fake datapath's results read, as of the START edge.
+    pub snap: PortRead,
 }
 
 pub fn merge(old: u32, data: u32, strb: u8) -> u32 {
@@ -215,19 +261,39 @@ impl Shadow {
             err_s: false,
             starts: 0,
             freed: false,
-            snap: ([0; regs::H_COLS], [0; regs::NMAX], [0; 6]),
+            read_at: (0, 0),
+            snap: ([0; 6], 0, 0, true),
         }
     }
 
+    /// ARESETN (the bench's read address is an input of the bench: it stays).
     pub fn reset(&mut self) {
+        let read_at = self.read_at;
         *self = Shadow::new(self.n);
+        self.read_at = read_at;
     }
 
     pub fn soft_reset(&mut self) {
-        let (irq_en, starts) = (self.irq_en, self.starts);
+        let (irq_en, starts, read_at) = (self.irq_en, self.starts, self.read_at);
         self.reset();
         self.irq_en = irq_en;
         self.starts = starts;
+        self.read_at = read_at;
+    }
+
+    /// The register file's read port at (row, term): 0 for a row or term
+    /// of N or more; W read from its upper triangle.
+    pub fn port(&self, row: usize, term: usize) -> PortRead {
+        let n = self.n;
+        let h = if term < n { self.h[term] } else { [0; 6] };
+        let w = if row < n && term < n {
+            self.w_full(row, term)
+        } else {
+            0
+        };
+        let y = if term < n { self.y[term] } else { 0 };
+        let diag = (0..n).all(|i| (i + 1..n).all(|j| self.w[i][j] == 0));
+        (h, w, y, diag)
     }
 
     pub fn w_full(&self, i: usize, j: usize) -> u32 {
@@ -335,13 +401,7 @@ impl Shadow {
                 self.flags = 0;
                 self.starts = self.starts.wrapping_add(1);
                 self.freed = false;
-                let mut w0 = [0; regs::NMAX];
-                for (k, v) in w0.iter_mut().enumerate().take(self.n) {
-                    *v = self.w_full(0, k);
-                }
-                let mut y6 = [0; 6];
-                y6.copy_from_slice(&self.y[..6]);
-                self.snap = (self.h[0], w0, y6);
+                self.snap = self.port(self.read_at.0, self.read_at.1);
             }
         }
     }
@@ -349,15 +409,15 @@ impl Shadow {
     /// The fake datapath finished a run that took `cycles` (CYCLES).
     pub fn finish(&mut self, cycles: u32) {
         assert_eq!(self.state, State::Compute);
-        let (h0, w0, y6) = self.snap;
-        for j in 0..regs::NX {
-            self.x[j] = h0[j] ^ y6[j];
+        let (h, w, y, _) = self.snap;
+        for (xj, hj) in self.x.iter_mut().zip(h) {
+            *xj = hj ^ y;
         }
-        for k in 0..regs::NP {
-            self.p[k] = w0[k % self.n].wrapping_add(k as u32);
+        for (k, pk) in self.p.iter_mut().enumerate() {
+            *pk = w.wrapping_add(k as u32);
         }
-        self.flags = y6[0] & 0x1F;
-        self.passes = (y6[1] & 0xFF) ^ 3;
+        self.flags = y & 0x1F;
+        self.passes = ((y >> 8) & 0xFF) ^ 3;
         self.cycles = cycles;
         self.state = State::Done;
     }
