@@ -14,8 +14,8 @@
 // Parts (rtl/core/):
 //   regs_write_channel  AW, W and B: holding registers, the write performed
 //   regs_read_channel   AR and R: holding register, the read performed
-//   regs_addr_decode    word address -> {region, read slot}, one table
-//   regs_input_bank     the stored H, W (upper triangle) and y words
+//   regs_addr_decode    word address -> {region, place}, one table
+//   regs_input_bank     the stored H, W (upper triangle) and y words (LUT RAM)
 //   this file           write rules and responses, the control FSM, the
 //                       results, the read multiplexer, formal properties
 // No READY depends combinationally on any input; AW and W are fully
@@ -203,7 +203,8 @@ module ivisnav_regs #(
     // (a W mirror address names the stored word). A word is written when
     // wr_store (region H, W upper or y). The bank has a read port for the
     // bus (in_rd, the word of the read's place) and one for the datapath
-    // (row i, term k: H's row k, W[i][k] and y[k]).
+    // (row i, term k: H's row k, W[i][k] and y[k]); these are its logical
+    // ports: each of its memories has three physical read ports.
     wire [31:0] in_rd;
     regs_input_bank #(.N(N), .CW(8)) u_inputs (
         .i_clk(S_AXI_ACLK), .i_clr(clr), .i_we(wr_store), .i_mem(wr_mem), .i_addr(wr_addr_m),
@@ -328,8 +329,9 @@ module ivisnav_regs #(
         .i_rd_resp((rd_kind == K_HOLE) ? RESP_DECERR : RESP_OKAY), .o_ar_full(ar_full));
 
     // ------------------------------------------------------------------
-    // read multiplexer: one input per slot (the input registers drive
-    // theirs above); slot 0 and the padding read 0
+    // read multiplexer: the input bank's word (in_rd, above) for an input
+    // address, else one input per other word at the decoder's index; the
+    // hole and the padding read 0
     // ------------------------------------------------------------------
     reg  [31:0] ctrl_word, status_word;
     always @(*) begin
@@ -406,7 +408,8 @@ module ivisnav_regs #(
     // busy) are caught. Listed in docs/registers.md. The
     // environment is any AXI4-Lite master that obeys the handshake rules
     // (AMBA AXI and ACE spec, IHI 0022, A3.1.2 reset and A3.2.1 handshake)
-    // and any datapath (i_core_done, i_x_flat, ... are unconstrained).
+    // and any datapath (i_core_done, i_x_flat, ... are unconstrained, but
+    // for i_inputs_free, which holds until done once raised, as documented).
     reg f_past_valid;                     // not the first cycle
     initial f_past_valid = 1'b0;
     always @(posedge S_AXI_ACLK)
@@ -446,6 +449,19 @@ module ivisnav_regs #(
                 assume(S_AXI_ARPROT == $past(S_AXI_ARPROT));
             end
         end
+
+    // The datapath's contract (docs/registers.md, "Datapath interface"):
+    // once it says it has read its inputs, it holds that until done
+    always @(posedge S_AXI_ACLK)
+        if (f_past_valid && $past(S_AXI_ARESETN) && S_AXI_ARESETN
+            && $past(busy && i_inputs_free && !i_core_done) && busy)
+            assume(i_inputs_free);
+
+    // the input bank's write stage: the write it stores at this cycle's
+    // edge (regs_input_bank: st_we = the last edge's write, unless cleared)
+    reg f_st;
+    always @(posedge S_AXI_ACLK)
+        f_st <= wr_store && !clr;
 
     // ------------------------------------------------------------------
     // Slave: responses
@@ -554,17 +570,20 @@ module ivisnav_regs #(
     always @(*)
         if (f_past_valid && S_AXI_ARESETN) begin
             // INPUTS_FREE only in COMPUTE; an input write in COMPUTE is
-            // stored only once the inputs are free. The input bank changes
-            // only through wr_store and clr (regs_input_bank: a memory
-            // written through its one port, and valid bits), so this is
-            // what keeps the datapath's inputs still while it runs; the
-            // bank's reads themselves are its Icarus bench's
-            // (harness/sim/icarus/regs_input_bank_tb.v). (A property on the
-            // read port at a free address held too, but took the proof
-            // from 5 s to 76 s of pdr.)
+            // accepted only once the inputs are free, and the bank stores
+            // it (f_st, its write stage: the edge after) while they still
+            // are. The input bank changes only through that store and clr
+            // (regs_input_bank: memories written through one port, and
+            // valid bits), so this is what keeps the datapath's inputs
+            // still while it runs; the bank's reads themselves are its
+            // Icarus bench's (harness/sim/icarus/regs_input_bank_tb.v). (A
+            // property on the read port at a free address held too, but
+            // took the N = 6 proof from 5 s to 76 s of pdr.)
             if (status_word[STATUS_INPUTS_FREE_BIT])
                 assert(state == ST_COMPUTE);
             if (wr_store)
+                assert(!in_lock);
+            if (f_st)
                 assert(!in_lock);
             // the start pulse comes with COMPUTE
             if (o_core_start)

@@ -3,8 +3,9 @@
 //
 // Every distinct readable word has a slot number, in the order hole (slot
 // 0, reads 0 with DECERR), CSRs, H, W upper triangle, y, x, P. A lower-
-// triangle W address reads the slot of its mirror, so the read multiplexer
-// has one input per distinct word. Needs N (the includer's parameter) and
+// triangle W address reads the slot of its mirror, so each distinct word
+// has one place (regs_addr_decode: in the input bank, or in the read
+// multiplexer). Needs N (the includer's parameter) and
 // H_COLS, NX, NP (ivisnav_regmap.vh, included first).
     // (each includer reads some of these: unused ones are not a finding)
     /* verilator lint_off UNUSEDPARAM */

@@ -1,6 +1,6 @@
 // regs_input_bank.v: the register file's stored input words (H, W's upper
-// triangle, y) in distributed RAM, with one read port for the bus and one
-// for the datapath.
+// triangle, y) in distributed RAM, with one (logical) read port for the bus
+// and one for the datapath.
 //
 // Purpose: the words of read slots SLOT_H .. SLOT_X - 1 (ivisnav_regs_slots.vh),
 // each at its place {memory, address} (regs_addr_decode, which derives

@@ -244,7 +244,9 @@ module regs_tb #(
         term_q <= tb_term;
         w_q    <= tb_w;
         // (the register file's clear, and its bank's store: a write is stored
-        // at the edge after the one that performs it)
+        // at the edge after the one that performs it; a cross-module
+        // reference into the block's internals, which Verilator and Icarus
+        // both accept: its ports do not show when the bank changes)
         wr_q   <= u_regs.clr || u_regs.u_inputs.st_we;
     end
 

@@ -10,7 +10,8 @@
 //!    so on the profile-guided build (`ModelOptions::pgo`);
 //! 2. the same number of clock cycles of the same top with an idle bus, i.e.
 //!    Verilator's evaluation alone, and its share of (1);
-//! 3. the datapath-only top `ivisnav_core` driven on its wide ports (no
+//! 3. the datapath-only top `ivisnav_core` driven on its wide ports
+//!    (`ivisnav_core_flat`; no
 //!    register traffic), for comparison;
 //! 4. the driver with the bit-true model (`ModelDevice`, no Verilator);
 //! 5. the driver over a bus that answers at once (the driver's own cost).

@@ -1,8 +1,9 @@
 // ivisnav_core_tb.v: self-checking Icarus Verilog testbench (second simulator).
 //
 // Purpose: runs register images exported by the harness
-// (harness/sim/tests/icarus_smoke.rs) through ivisnav_core and compares x,
-// P, the flags and the pass count with the bit-true model's, bit for bit.
+// (harness/sim/tests/icarus_smoke.rs) through the datapath
+// (ivisnav_core_flat: ivisnav_core with its inputs on wide ports) and
+// compares x, P, the flags and the pass count with the bit-true model's, bit for bit.
 // Vector file (hex, one 32-bit word per line), per case: 6N words of H,
 // N*N words of W (full symmetric), N words of y, then the expected 6 x,
 // 21 P, flags, passes. Prints "PASS <cases>" or "FAIL ..." and finishes.

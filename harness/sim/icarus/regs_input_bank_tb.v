@@ -145,8 +145,10 @@ module regs_input_bank_tb;
         clr = 1'b0;
         for (t = 0; t < OPS; t = t + 1) begin
             // this cycle's operation
+            // (a clear and a write at one edge now and then: the clear
+            // wins, and drops the write)
             k    = {$random(seed)} % 100;
-            clr  = (k < 2);
+            clr  = (k < 3);
             we   = (k >= 2 && k < 70);
             // an input slot mostly; any slot (CSR, x, P, padding) at times
             if ({$random(seed)} % 8 == 0)

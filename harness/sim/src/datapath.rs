@@ -1,5 +1,6 @@
 //! The datapath-only tops `ivisnav_core` (N = 6) and `ivisnav_core_n8`
-//! (N = 8) driven on their wide ports, without the register file and the
+//! (N = 8) driven on their wide ports (`rtl/tb/ivisnav_core_flat.v`:
+//! `ivisnav_core` with its inputs' read port served from them), without the register file and the
 //! bus: load a register image on `i_h_flat`, `i_w_flat` and `i_y_flat`,
 //! pulse `i_start`, wait for `o_done`, read `o_x_flat`, `o_p_flat`,
 //! `o_flags` and `o_passes` back, counting the cycles spent in each

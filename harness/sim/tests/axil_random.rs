@@ -252,11 +252,15 @@ fn randomized(top: &str, n: usize, seed: u64, count: u64) -> (u64, f64, Coverage
                     random_strb(&mut rng)
                 };
                 tb.set_delay(rng.gen_range(0..16));
-                // the fake datapath's read address for a START (a row or
-                // term of N or more reads 0)
+                // the fake datapath's read address for a START that will
+                // be accepted (a row or term of N or more reads 0); during
+                // a run it stays, so that the bench's checker of the
+                // locked inputs watches the snap's words
                 let at = (rng.gen_range(0..n + 2), rng.gen_range(0..n + 2));
-                tb.set_read(at.0, at.1);
-                sh.read_at = at;
+                if sh.state != State::Compute {
+                    tb.set_read(at.0, at.1);
+                    sh.read_at = at;
+                }
                 let got =
                     tb.m.write32_resp(regs::CTRL, d, s)
                         .unwrap_or_else(|e| panic!("{}", ctx(&e.to_string())));

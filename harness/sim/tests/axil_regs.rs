@@ -312,6 +312,47 @@ fn start_with_no_data_is_accepted() {
     assert_eq!(tb.get(tb.start_count), 1);
 }
 
+/// The input bank stores a write at the edge after the one that performs
+/// it: a START performed at the very next edge (a write burst, one
+/// transaction a cycle) still runs on that word. The fake datapath reads
+/// W[0][1], H's row 1 and y_1 at START; the run's P and x show them.
+#[test]
+fn a_start_right_after_an_input_write_sees_it() {
+    let mut tb = Tb::n6();
+    tb.set_delay(2);
+    tb.set_read(0, 1);
+    for (k, (w01, h13, y1)) in [
+        (0x1234_5601u32, 0xA5A5_0001u32, 0x0000_0300u32),
+        (0x0BAD_F00D, 0x5A5A_0002, 0x0000_0700),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let items = [
+            (regs::h_addr(1, 3), h13, 0xFu8),
+            (regs::y_addr(1), y1, 0xF),
+            (regs::w_addr(0, 1), w01, 0xF),
+            (regs::CTRL, ctrl::START, 0xF),
+        ];
+        let resps = tb.m.write_burst(&items).expect("burst");
+        assert!(resps.iter().all(|r| *r == Resp::Okay), "run {k}: {resps:?}");
+        tb.wait_done(50);
+        assert_eq!(tb.state(), State::Done, "run {k}");
+        for m in 0..regs::NP {
+            assert_eq!(
+                tb.rd(regs::p_addr(m)),
+                w01.wrapping_add(m as u32),
+                "run {k}: P[{m}]"
+            );
+        }
+        assert_eq!(tb.rd(regs::x_addr(3)), h13 ^ y1, "run {k}: x[3]");
+        assert_eq!(tb.rd(regs::PASSES), ((y1 >> 8) & 0xFF) ^ 3, "run {k}");
+        // W is not diagonal now, as the read port says
+        assert!(!tb.port_read().3, "run {k}: diagonal-W bit");
+    }
+    assert_eq!(tb.errors(), 0, "tb checkers");
+}
+
 #[test]
 fn interrupt_is_a_level_of_done_and_irq_en() {
     let mut tb = Tb::n6();

@@ -9,7 +9,8 @@ pub enum TopKind {
     /// The full core behind AXI4-Lite (`ivisnav_top`, `ivisnav_top_n8`),
     /// driven through the register map by the driver.
     Full,
-    /// The datapath alone on wide ports (`ivisnav_core`, `ivisnav_core_n8`).
+    /// The datapath alone on wide ports (`ivisnav_core`, `ivisnav_core_n8`:
+    /// `rtl/tb/ivisnav_core_flat.v`).
     Datapath,
 }
 

@@ -31,13 +31,15 @@
 //! the core does, through the register file, the AXI4-Lite slave under the
 //! protocol monitor, STATUS/CYCLES/PASSES and the driver, and a saved
 //! failure replays on exactly that path with `ivisnav solve`. `datapath`
-//! drives `ivisnav_core`/`ivisnav_core_n8` on their wide ports (CYCLES then
+//! drives the datapath tops `ivisnav_core`/`ivisnav_core_n8` on their wide
+//! ports (`rtl/tb/ivisnav_core_flat.v`; CYCLES then
 //! counts one less): measured here, 1173 against 282 cases per second on one
 //! thread (`cargo bench -p ivisnav --bench solves`: 2274 against 303 solves
-//! per second for the RTL alone). Most of that gap is one simulation cost
-//! of the full top, the register file's 4096-bit read vector `rd_words`,
-//! which Verilator rebuilds by wide concatenations on every clock edge; the
-//! two tops agree case by case (`harness/cli/tests/fuzz.rs`).
+//! per second for the RTL alone, measured before the input words moved to
+//! LUT RAM). Most of that gap was one simulation cost of the full top, the
+//! register file's read multiplexer over every word, which Verilator rebuilt
+//! by wide concatenations on every clock edge; the two tops agree case by
+//! case (`harness/cli/tests/fuzz.rs`).
 //!
 //! # Determinism
 //! A case's result depends only on `(S, i)`: each case starts with an
