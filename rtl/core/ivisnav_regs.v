@@ -354,10 +354,7 @@ module ivisnav_regs #(
     // the decoder (slot 0 .. SLOT_H - 1, then SLOT_X .. NSLOT - 1 from
     // SLOT_H on), so that the multiplexer has one input per word and none
     // for the input slots, which the bank reads
-    localparam integer NRES   = SLOT_H + NSLOT - SLOT_X;  // hole, CSRs, x, P
     localparam integer NRES_P = 64;                       // rd_res's range
-    localparam integer RX     = SLOT_H;                   // x's first index
-    localparam integer RP     = SLOT_H + NX;              // P's first index
     wire [31:0] res_words [0:NRES_P-1];
 
     assign res_words[0] = 32'd0;
@@ -374,10 +371,10 @@ module ivisnav_regs #(
     genvar gi;
     generate
         for (gi = 0; gi < NX; gi = gi + 1) begin : g_rd_x
-            assign res_words[RX + gi] = x_q[gi*32 +: 32];
+            assign res_words[RES_X + gi] = x_q[gi*32 +: 32];
         end
         for (gi = 0; gi < NP; gi = gi + 1) begin : g_rd_p
-            assign res_words[RP + gi] = p_q[gi*32 +: 32];
+            assign res_words[RES_P + gi] = p_q[gi*32 +: 32];
         end
         for (gi = NRES; gi < NRES_P; gi = gi + 1) begin : g_pad
             assign res_words[gi] = 32'd0;

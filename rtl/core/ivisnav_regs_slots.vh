@@ -18,6 +18,16 @@
     localparam integer SLOT_X    = SLOT_Y + N;            // first x slot
     localparam integer SLOT_P    = SLOT_X + NX;           // first P slot
     localparam integer NSLOT     = SLOT_P + NP;           // slots, hole included
+    // a word's place (regs_addr_decode): in the input bank, memory 0..5
+    // (H's column c) or ...
+    localparam [3:0]   MEM_W     = 4'd6;                  // ... W's upper triangle
+    localparam [3:0]   MEM_Y     = 4'd7;                  // ... y
+    localparam [3:0]   MEM_NONE  = 4'd8;                  // not an input word
+    // ... or, for the other readable words, an index in the register
+    // file's read multiplexer: the hole and the CSRs at their slot, then
+    localparam integer RES_X     = SLOT_H;                // x
+    localparam integer RES_P     = RES_X + NX;            // P
+    localparam integer NRES      = RES_P + NP;            // indices used
     /* verilator lint_on UNUSEDPARAM */
 
     // region codes of the address decoder

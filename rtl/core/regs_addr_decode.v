@@ -42,7 +42,7 @@ module regs_addr_decode #(
     `include "ivisnav_regs_slots.vh"
 
     generate
-        if (NW_UP > 256 || SLOT_H + NSLOT - SLOT_X > 64) begin : g_bad_widths
+        if (NW_UP > 256 || NRES > 64) begin : g_bad_widths
             regs_addr_decode_fields_too_narrow u_bad ();
         end
     endgenerate
@@ -60,16 +60,16 @@ module regs_addr_decode #(
         integer m, a;
         /* verilator lint_on UNUSEDSIGNAL */
         begin
-            m = 8;
+            m = {28'd0, MEM_NONE};
             a = 0;
             if (sl >= SLOT_H && sl < SLOT_W) begin
                 m = (sl - SLOT_H) % H_COLS;
                 a = (sl - SLOT_H) / H_COLS;
             end else if (sl >= SLOT_W && sl < SLOT_Y) begin
-                m = 6;
+                m = {28'd0, MEM_W};
                 a = sl - SLOT_W;
             end else if (sl >= SLOT_Y && sl < SLOT_X) begin
-                m = 7;
+                m = {28'd0, MEM_Y};
                 a = sl - SLOT_Y;
             end
             place = {m[3:0], a[7:0]};
@@ -88,7 +88,7 @@ module regs_addr_decode #(
             if (sl < SLOT_H)
                 ix = sl;
             else if (sl >= SLOT_X && sl < NSLOT)
-                ix = sl - SLOT_X + SLOT_H;
+                ix = sl - SLOT_X + RES_X;
             res = ix[5:0];
         end
     endfunction

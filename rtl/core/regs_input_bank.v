@@ -139,7 +139,7 @@ module regs_input_bank #(
     reg [3:0]    st_strb;                // its byte lanes
     reg [31:0]   st_data;                // its data
     always @(posedge i_clk) begin
-        st_we   <= i_we && !i_clr && (i_mem != 4'd8);
+        st_we   <= i_we && !i_clr && (i_mem != MEM_NONE);
         st_mem  <= i_mem;
         st_addr <= i_addr[TW-1:0];
         st_strb <= i_strb;
@@ -168,14 +168,14 @@ module regs_input_bank #(
     reg             wr_valid;            // the written word was valid
     always @(*)
         case (wr_mem)
-            4'd6:    wr_valid = w_v[wr_addr];
-            4'd7:    wr_valid = y_v[wr_addr[AW-1:0]];
+            MEM_W:   wr_valid = w_v[wr_addr];
+            MEM_Y:   wr_valid = y_v[wr_addr[AW-1:0]];
             default: wr_valid = h_v[wr_mem[2:0] * D + {{(32-AW){1'b0}}, wr_addr[AW-1:0]}];
         endcase
     wire [3:0]  lane_en   = st_strb | {4{!wr_valid}};
     wire [31:0] lane_data = st_data & {{8{st_strb[3]}}, {8{st_strb[2]}}, {8{st_strb[1]}}, {8{st_strb[0]}}};
-    wire        we_w      = st_we && (wr_mem == 4'd6);
-    wire        we_y      = st_we && (wr_mem == 4'd7);
+    wire        we_w      = st_we && (wr_mem == MEM_W);
+    wire        we_y      = st_we && (wr_mem == MEM_Y);
 
     // the bits a write sets, and W's lanes it rewrites: decoders of the
     // write's {memory, address} (a compare per bit, not a shifter)
@@ -275,7 +275,7 @@ module regs_input_bank #(
             4'd0, 4'd1: rd_word = h_rd[0];
             4'd2, 4'd3: rd_word = h_rd[1];
             4'd4, 4'd5: rd_word = h_rd[2];
-            4'd6, 4'd7: rd_word = wy_rv ? wy_mem[wy_ra] : 32'd0;
+            MEM_W, MEM_Y: rd_word = wy_rv ? wy_mem[wy_ra] : 32'd0;
             default:    rd_word = 32'd0;
         endcase
     assign o_rd_word = rd_word;

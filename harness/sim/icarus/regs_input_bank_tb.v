@@ -41,16 +41,16 @@ module regs_input_bank_tb;
     function [11:0] place(input integer sl);
         integer m, a;
         begin
-            m = 8;
+            m = MEM_NONE;
             a = 0;
             if (sl >= SLOT_H && sl < SLOT_W) begin
                 m = (sl - SLOT_H) % 6;
                 a = (sl - SLOT_H) / 6;
             end else if (sl >= SLOT_W && sl < SLOT_Y) begin
-                m = 6;
+                m = MEM_W;
                 a = sl - SLOT_W;
             end else if (sl >= SLOT_Y && sl < SLOT_X) begin
-                m = 7;
+                m = MEM_Y;
                 a = sl - SLOT_Y;
             end
             place = {m[3:0], a[7:0]};
