@@ -4,7 +4,7 @@
     localparam integer  CERT_LSB                   = 36;            // granularity of the bounds of |r_jc| (bits)
     localparam integer  CERT_S_MAX                 = 96;            // the largest S = 8 q_P + A_FRAC + s certified
     localparam integer  RANK_T                     = 33;            // the rank proof's tolerance: lambda_min <= 2^-RANK_T A_cc
-    localparam integer  NEWTON_PASSES              = 12;            // passes a run with the Newton step gives back (its cycles)
+    localparam integer  NEWTON_PASSES              = 7;             // passes a run with the Newton step gives back (its cycles)
     // the rank proof's E_MIN(s) (core_model::rank_e_min), for N = 6..16 and
     // A shift s = 0..7, 5 bits each: entry (N, s) at [((N - 6) * 8 + s) * 5 +: 5]
     localparam [439:0] RANK_E_MIN = {

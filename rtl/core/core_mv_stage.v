@@ -11,7 +11,9 @@
 // symmetric only up to G's rounding, so its column, not its row) and the
 // base 2^S on lane c (S from the one-hots i_cert_s_hi, i_cert_s_lo), the sign flipped. The rank proof's
 // passes after a failed certificate (i_null): RES with b = 0, and its seed
-// pass's load (i_seed) r = e_c (1 on lane i_seed_col). All run on
+// pass's load (i_seed) r = e_c (1 on lane i_seed_col). The Newton step's
+// passes (i_newt): RES with b = 0 and P_fx's column i_newt_col as the
+// vector (P~'s column c, word tri(min(l, c), max(l, c)) for term l). All run on
 // matvec_mac, whose sums stay on o_r_flat until the next product replaces
 // them.
 //
@@ -44,6 +46,8 @@ module core_mv_stage #(
     input  wire               i_null,        // the rank proof's passes: b = 0 (RES: r = -A x_new)
     input  wire               i_seed,        // ... its seed pass's load: r = e_c instead
     input  wire [2:0]         i_seed_col,    // ... c
+    input  wire               i_newt,        // the Newton step: RES's vector is P_fx's column ...
+    input  wire [2:0]         i_newt_col,    // ... c (with i_null: b = 0)
     input  wire [21*48-1:0]   i_pfx_flat,    // P_fx, upper triangle row-major
     input  wire [6*NC*48-1:0] i_ab_flat,     // [A | b][j][l] at word NC j + l
     input  wire [6*48-1:0]    i_r_blk_flat,  // r_blk_j at [j*48 +: 48]
@@ -87,8 +91,10 @@ module core_mv_stage #(
         cert_q  <= i_cert;
         gate_q  <= use_p || i_null;
     end
-    // CERT's vector: A's column c (a word multiplexer per term)
+    // CERT's vector: A's column c (a word multiplexer per term); the
+    // Newton step's: P_fx's column c
     wire [6*48-1:0]   a_col [0:7];
+    wire [6*48-1:0]   p_col [0:7];
     // 2^S from the one-hots of its byte and bit (one AND a bit: S's
     // decode is registered in core_cert_check)
     wire [RW-1:0]     one_s;
@@ -100,10 +106,14 @@ module core_mv_stage #(
         for (sc = 0; sc < 8; sc = sc + 1) begin : g_acol
             if (sc < 6) begin : g_v
                 for (sr = 0; sr < 6; sr = sr + 1) begin : g_w
+                    localparam integer TC = (sr <= sc) ? (sr * 6 - (sr * (sr - 1)) / 2 + (sc - sr))
+                                                       : (sc * 6 - (sc * (sc - 1)) / 2 + (sr - sc));
                     assign a_col[sc][sr*48 +: 48] = i_ab_flat[(sr*NC + sc)*48 +: 48];
+                    assign p_col[sc][sr*48 +: 48] = i_pfx_flat[TC*48 +: 48];
                 end
             end else begin : g_z
                 assign a_col[sc] = {6*48{1'b0}};
+                assign p_col[sc] = {6*48{1'b0}};
             end
         end
         for (sr = 0; sr < 6; sr = sr + 1) begin : g_row
@@ -116,6 +126,7 @@ module core_mv_stage #(
             end
             assign v_flat[sr*48 +: 48]    = i_corr ? i_r_blk_flat[sr*48 +: 48]
                                           : i_cert ? a_col[i_cert_col][sr*48 +: 48]
+                                          : i_newt ? p_col[i_newt_col][sr*48 +: 48]
                                                    : i_x_new_flat[sr*48 +: 48];
             // (b_j's words placed by a concatenation: a simulator copies
             // two words instead of shifting four)

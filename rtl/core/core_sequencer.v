@@ -4,9 +4,9 @@
 // Purpose: steps the core through IDLE, P1, P2, INV (a pivot or q_j not
 // positive, or P not finite: a breakdown, UNCERT without CERT, straight
 // to OUT with x and P zero), when INV's pivot or
-// variance tests failed the Newton step on P (six columns of a seed pass
-// and a pass with b = 0, then NCP, which writes P' over P_fx when it is
-// usable) and CERT (and, when the certificate fails, the rank proof's two
+// variance tests failed the Newton step on P (six columns, each a pass
+// with b = 0 whose residual's vector is P_fx's column, then NCP, which
+// writes P' over P_fx when it is usable) and CERT (and, when the certificate fails, the rank proof's two
 // passes: SINGULAR, or UNCERT and the passes below), then
 // passes of RES, BLK, MV, DXS, UPD
 // (at least ITERS; from pass ITERS - 1 on, until one passes the
@@ -75,6 +75,7 @@ module core_sequencer #(
     output wire              o_rank_test,    // ... the test pass (its step is not applied)
     output wire              o_x_clear,      // x = 0 after the rank proof (UNCERT) or a Newton column
     output wire              o_newt,         // the Newton step's passes (column o_term[2:0])
+    output wire [2:0]        o_newt_rcol,    // ... the column whose residual is on the array
     output wire              o_newt_ok,      // the Newton step is usable (from its passes to CERT's verdict)
     input  wire              i_newt_bad,     // this cycle's dx makes the Newton step unusable
     output reg               o_busy,         // a run is in progress
@@ -116,6 +117,8 @@ module core_sequencer #(
     reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
     reg           null_bad;        // the test pass's lane c saturated negative; from the Newton step to CERT's verdict: the step is unusable
     reg           newt;            // the Newton step's passes (its column: ck)
+    reg           newt_go;         // ... column 0's residual not started yet (it waits for PC)
+    reg  [2:0]    newt_rc;         // ... the column of the residual on the array
     reg           x_clear;         // x = 0 (the rank proof's end, UNCERT)
     reg           conv_check;      // RES's first cycle: stop if the step converged
     reg           lim_check;       // OUT's first cycle: the pass limit, flag unless converged
@@ -198,6 +201,7 @@ module core_sequencer #(
     assign o_rank_test = null_test;
     assign o_x_clear   = x_clear;
     assign o_newt      = newt;
+    assign o_newt_rcol = newt_rc;
     assign o_newt_ok   = !null_bad;
 
     // ==================================================================
@@ -213,6 +217,7 @@ module core_sequencer #(
             o_passes <= 8'd0;
             null_q   <= 1'b0;
             newt     <= 1'b0;
+            newt_go  <= 1'b0;
             x_clear  <= 1'b0;
             g_phase  <= 1'b0;
             conv_check <= 1'b0;
@@ -307,15 +312,18 @@ module core_sequencer #(
                     ci <= 0; cr <= 0;
                 end else if (i_e_sing) begin
                     // a failed pivot or variance test: the Newton step,
-                    // column 0's seed pass (u_pcol takes q_P and issues
-                    // PC's step 0 now; MV waits for it), then CERT
+                    // column 0's b = 0 pass (u_pcol takes q_P and issues
+                    // PC's step 0 now; the residual, whose vector is P_fx's
+                    // column 0, waits for it), then CERT
                     flag_cert <= 1'b1;
                     state     <= S_RES;
                     running   <= 1'b1;
                     ci <= 0; ck <= 0; cr <= 0;
                     newt      <= 1'b1;
+                    newt_go   <= 1'b1;
+                    newt_rc   <= 3'd0;
                     null_q    <= 1'b1;
-                    null_t    <= 1'b0;
+                    null_t    <= 1'b1;
                     null_bad  <= 1'b0;
                 end else begin
                     state   <= S_RES;
@@ -371,9 +379,12 @@ module core_sequencer #(
             // in OUT, unread; they come 3 cycles in, never in this cycle)
             S_RES: begin
                 // pass 0: mv_load (r = b << XF) this cycle; later passes:
-                // the residual started in DXS; wait for its sums
+                // the residual started in DXS; wait for its sums. The
+                // Newton step's column 0: its residual starts here once PC
+                // has written P_fx's first steps (newt_go)
                 running    <= 1'b0;
                 conv_check <= 1'b0;
+                if (i_pc_ready) newt_go <= 1'b0;
                 if (conv_check && i_converged) begin
                     ci    <= C6;
                     state <= S_OUT;
@@ -386,6 +397,10 @@ module core_sequencer #(
             // to r_blk at q_r as it reads it
             S_BLK: begin
                 q_r     <= i_q_r_next;
+                // the Newton step: this column's residual is in, so the
+                // vector's column moves on to the next one, whose residual
+                // starts in this column's DXS (its term 0 is read then)
+                if (newt) newt_rc <= ck[2:0] + 3'd1;
                 state   <= S_MV;
                 running <= 1'b1;
             end
@@ -453,15 +468,15 @@ module core_sequencer #(
                 // in front of pass, not a compare)
                 if (null_test && newt) begin
                     // a Newton column's b = 0 pass: its P' words are
-                    // written (u_newt), its step is not applied; x = 0
-                    // and the next column's seed pass, or after the last
-                    // NCP
+                    // written (u_newt), its step is not applied (x stays
+                    // 0); the next column's pass, whose residual started
+                    // in DXS, or after the last NCP
                     pass    <= 8'd0;
-                    null_t  <= 1'b0;
                     x_clear <= 1'b1;
                     if (ck == C5) begin
                         newt    <= 1'b0;
                         null_q  <= 1'b0;
+                        null_t  <= 1'b0;
                         state   <= S_NCP;
                         running <= 1'b0;
                     end else begin
@@ -560,9 +575,10 @@ module core_sequencer #(
     // unless this is the final pass; MV starts the correction once PC has
     // written the columns of P_fx it reads first (pc_ready), and so does
     // CERT its first column
-    assign o_mv_load  = (state == S_RES) && (pass == 8'd0);
+    assign o_mv_load  = (state == S_RES) && (pass == 8'd0) && !newt;
     assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2)
-                         && (null_q ? null_seed : !final_pass))
+                         && (null_q ? (null_seed || (newt && ck != C5)) : !final_pass))
+                   || ((state == S_RES) && newt_go && i_pc_ready)
                    || ((state == S_MV) && running && i_pc_ready)
                    || ((state == S_CERT) && running && (ci != 8'd0 || i_pc_ready));
 

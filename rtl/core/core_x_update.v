@@ -30,7 +30,6 @@ module core_x_update (
     input  wire           i_first_pass,  // this is pass 0
     output wire [6*48-1:0] o_x_flat,     // x_j at [j*48 +: 48]
     output wire [6*48-1:0] o_x_new_flat, // x_j + dx_j, saturated
-    output wire [47:0]    o_x_tag,       // x_j for j = i_dx_tag (the Newton step's w_j = 2 x_j + dx_j)
     output wire [5:0]     o_x_new_sat,   // channel j saturated
     output wire [5:0]     o_len_m,       // the bit length of the last applied step's max |dx|
     output wire           o_refused,     // the guard refuses this step
@@ -92,7 +91,6 @@ module core_x_update (
     // ==================================================================
     wire [47:0] x_t   = x[i_dx_tag];
     wire [47:0] x_abs = x_t[47] ? (~x_t + 48'd1) : x_t;
-    assign o_x_tag = x_t;
     integer j;
     always @(posedge i_clk) begin
         if (i_dxs_begin) begin

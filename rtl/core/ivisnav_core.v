@@ -127,6 +127,7 @@ module ivisnav_core #(
     wire          rank_test;       // ... its test pass
     wire          x_clear;         // x = 0 after the rank proof or a Newton column
     wire          newt;            // the Newton step's passes (column ck[2:0])
+    wire [2:0]    newt_rcol;       // ... the column of the residual on the array
     wire          newt_ok;         // ... its P' is usable
     wire          newt_bad;        // ... this cycle's dx makes it unusable
     wire [3*48-1:0] newt_step_flat;// ... P' words 3 ci .. 3 ci + 2 (NCP)
@@ -142,7 +143,6 @@ module ivisnav_core #(
     wire [6*48-1:0] x_flat;        // x (core_x_update)
     wire [6*48-1:0] x_new_flat;    // x + dx, saturated
     wire [5:0]      x_new_sat;
-    wire [47:0]     x_tag;         // x_j for DXS's tag j (core_x_update)
     wire [RW-1:0]   r [0:5];       // the residual, held by matvec_mac
 
     genvar gi;
@@ -255,7 +255,8 @@ module ivisnav_core #(
     core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
         .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
         .i_cert_col(ci[2:0]), .i_cert_s_hi(cert_s_hi), .i_cert_s_lo(cert_s_lo), .i_start(mv_start), .i_load(mv_load),
-        .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(newt ? ck[2:0] : rank_c),
+        .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(rank_c),
+        .i_newt(newt), .i_newt_col(newt_rcol),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_ab_flat(ab_flat), .i_r_blk_flat(r_blk_flat),
         .i_x_new_flat(x_new_flat), .o_arr_valid(mv_av), .o_arr_first(mv_af),
         .o_arr_last(mv_al), .o_arr_a(mv_a), .o_arr_b(mv_b), .i_arr_valid(m_ovalid),
@@ -330,7 +331,8 @@ module ivisnav_core #(
         .o_p_flat(o_p_flat), .o_nonfinite(p_nonfinite), .o_q_p(q_p), .o_e_max_lo(e_max_lo),
         .o_e_max(e_max), .o_wb(pc_wb),
         .o_wb_step(pc_wb_step), .o_wb_flat(pc_wb_flat), .o_ready(pc_ready),
-        .i_mv_read((state == S_MV || state == S_CERT) && mv_av), .i_mv_term(mv_term));
+        .i_mv_read((state == S_MV || state == S_CERT || (state == S_RES && newt)) && mv_av),
+        .i_mv_term(mv_term));
 
     // ==================================================================
     // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
@@ -366,12 +368,18 @@ module ivisnav_core #(
     // ==================================================================
     // The Newton step (after a failed pivot or variance test, before
     // CERT): P' = 2 P~ - P~ A P~, column ck of it from each b = 0 pass's
-    // DXS (w_j = 2 x_j + dx_j, x = P~'s column from the seed pass),
+    // DXS (w_j = 2 v_j + dx_j, v = P~'s column, the residual's vector),
     // written over P_fx in NCP when usable
     // ==================================================================
+    // DXS's issue tag a cycle later: in the cycle before dx_j is written
+    // it is j (DXS issues j = 0..5 in order, LATENCY = 2), the store's
+    // early read of v_j
+    reg  [2:0] dxs_tag1;
+    always @(posedge i_clk)
+        dxs_tag1 <= ci[2:0];
     core_newton_store u_newt (.i_clk(i_clk), .i_test(newt && rank_test), .i_col(ck[2:0]),
         .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2), .i_dx(dxs_r), .i_dx_sat(dxs_ovf),
-        .i_x_tag(x_tag), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),
+        .i_pfx_flat(g_flat[21*48-1:0]), .i_v_tag(dxs_tag1), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),
         .o_step_flat(newt_step_flat));
 
     // ==================================================================
@@ -403,7 +411,7 @@ module ivisnav_core #(
         .i_dxs_begin((state == S_MV) && mv_done), .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2),
         .i_dx(dxs_r), .i_dx_abs(dxs_abs), .i_apply((state == S_UPD) && !refused && !rank_test),
         .i_first_pass(pass == 8'd0), .o_x_flat(x_flat), .o_x_new_flat(x_new_flat),
-        .o_x_new_sat(x_new_sat), .o_x_tag(x_tag), .o_len_m(len_m), .o_refused(refused),
+        .o_x_new_sat(x_new_sat), .o_len_m(len_m), .o_refused(refused),
         .o_converged(converged));
 
     // ==================================================================
@@ -436,7 +444,8 @@ module ivisnav_core #(
         .o_running(running), .o_w_diag(w_diag), .o_g_we(g_we), .o_ab_we(ab_we),
         .o_spec_out(spec_out), .o_q_r(q_r), .o_dx_shift(dxs_u), .o_zero(flag_zero),
         .o_mv_load(mv_load), .o_mv_start(mv_start), .o_null(rank_null), .o_seed(rank_seed),
-        .o_rank_test(rank_test), .o_x_clear(x_clear), .o_newt(newt), .o_newt_ok(newt_ok),
+        .o_rank_test(rank_test), .o_x_clear(x_clear), .o_newt(newt), .o_newt_rcol(newt_rcol),
+        .o_newt_ok(newt_ok),
         .i_newt_bad(newt_bad), .o_busy(o_busy), .o_done(o_done),
         .o_flags(o_flags), .o_passes(o_passes));
 

@@ -4,13 +4,15 @@
 // Purpose: checks the stored words and the usability verdict against the
 // bench's own reading of the documented step (docs/numerics.md, "The
 // Newton step"): for column c and each dx_j written with i_test high, w_j
-// = 2 x_j + dx_j (exact, 50 bits; x_j comes with the write, i_x_tag, as
-// core_x_update gives it); for j >= c, word tri(c, j) = 6 c - c (c
-// - 1) / 2 + (j - c) holds w_j's low 48 bits; o_bad is high in that cycle
+// = 2 v_j + dx_j (exact, 50 bits; v_j = P_fx[j][c], word tri(c, j) of
+// the P_fx triangle on i_pfx_flat, which holds for the whole step, read
+// at i_v_tag, the j of the next cycle's write, as DXS's order gives it); for
+// j >= c, word tri(c, j) = 6 c - c (c - 1) / 2 + (j - c) holds w_j's low
+// 48 bits; o_bad is high in that cycle
 // when dx_j saturated, or j >= c and w_j lies outside [-2^(u + 1), 2^(u +
 // 1)) with u + 1 = 47 - ((4 - E_max) mod 8); with i_test low nothing is
-// written and o_bad stays low. Each trial draws E_max's low bits and, per
-// column, x and the six dx (most in range, some placed exactly on either
+// written and o_bad stays low. Each trial draws E_max's low bits and P_fx,
+// and per column the six dx (most in range, some placed exactly on either
 // bound or one past it, some saturated), writes them in a shuffled lane
 // order as DXS does (one a cycle, tags in any order), with stray writes
 // while i_test is low between columns, then reads the 21 words through
@@ -29,15 +31,15 @@ module core_newton_store_tb;
     reg  [2:0]       dx_tag = 3'd0;
     reg  [47:0]      dx = 48'd0;
     reg              dx_sat = 1'b0;
-    reg  [6*48-1:0]  x_flat = {6*48{1'b0}};   // the column's x (the bench's)
-    reg  [47:0]      x_tag = 48'd0;           // x_j for the lane written
+    reg  [21*48-1:0] pfx_flat = {21*48{1'b0}}; // P_fx (the trial's)
+    reg  [2:0]       v_tag = 3'd0;            // the next cycle's dx_tag
     reg  [2:0]       e_lo = 3'd0;
     reg  [2:0]       step = 3'd0;
     wire             o_bad;
     wire [3*48-1:0]  o_step_flat;
 
     core_newton_store dut (.i_clk(clk), .i_test(test), .i_col(col), .i_dx_valid(dx_valid),
-        .i_dx_tag(dx_tag), .i_dx(dx), .i_dx_sat(dx_sat), .i_x_tag(x_tag),
+        .i_dx_tag(dx_tag), .i_dx(dx), .i_dx_sat(dx_sat), .i_pfx_flat(pfx_flat), .i_v_tag(v_tag),
         .i_e_max_lo(e_lo), .o_bad(o_bad), .i_step(step), .o_step_flat(o_step_flat));
 
     always #5 clk = ~clk;
@@ -69,12 +71,12 @@ module core_newton_store_tb;
             e_lo = $random(seed);
             u1 = 47 - ((4 - e_lo) & 7);
             lim = 50'sd1 <<< u1;
+            // P_fx's words, up to 2^(u1 - 1)
+            for (j = 0; j < 21; j = j + 1) begin
+                xv = rnd_mag(u1 - 1);
+                pfx_flat[j*48 +: 48] = xv[47:0];
+            end
             for (c = 0; c < 6; c = c + 1) begin
-                // x: P~'s column, up to 2^(u1 - 1)
-                for (j = 0; j < 6; j = j + 1) begin
-                    xv = rnd_mag(u1 - 1);
-                    x_flat[j*48 +: 48] = xv[47:0];
-                end
                 // a shuffled lane order
                 for (j = 0; j < 6; j = j + 1) order[j] = j;
                 for (j = 5; j > 0; j = j - 1) begin
@@ -84,6 +86,7 @@ module core_newton_store_tb;
                 // a stray write while i_test is low
                 @(negedge clk);
                 test = 1'b0; col = c; dx_valid = 1'b1; dx_tag = order[0];
+                v_tag = order[0];
                 dx = 48'h7fff_ffff_ffff; dx_sat = 1'b1;
                 #1 checks = checks + 1;
                 if (o_bad !== 1'b0) begin
@@ -92,7 +95,9 @@ module core_newton_store_tb;
                 end
                 for (l = 0; l < 6; l = l + 1) begin
                     j = order[l];
-                    xv = $signed(x_flat[j*48 +: 48]);
+                    // v_j = P_fx[j][c] (word tri(c, j) for j >= c; the
+                    // rows above are neither stored nor range-tested)
+                    xv = (j >= c) ? $signed(pfx_flat[tri_of(c, j)*48 +: 48]) : 50'sd0;
                     k = {$random(seed)} % 10;
                     // dx: w = 2 x + dx placed by kind
                     if (k == 0)      dv = lim - 1 - 2 * xv;        // on the upper bound, in
@@ -103,7 +108,7 @@ module core_newton_store_tb;
                     // (dx fits 48 bits signed: |2 x| < 2^u1 and lim <= 2^47)
                     @(negedge clk);
                     test = 1'b1; col = c; dx_valid = 1'b1; dx_tag = j; dx = dv[47:0];
-                    x_tag = x_flat[j*48 +: 48];
+                    v_tag = (l < 5) ? order[l + 1] : 3'd0;
                     dx_sat = ({$random(seed)} % 16 == 0);
                     w = 2 * xv + $signed(dx);
                     want_bad = dx_sat || (j >= c && (w >= lim || w < -lim));

@@ -116,8 +116,8 @@ impl Default for CoreParams {
 /// The default pass limit: a pass after the first costs 23 cycles, so at
 /// N = 6 the longest run without CERT (a full W, a step refused on the last
 /// of 20 passes) is CONFIG2 + 17 x 23 + 7 = 635 cycles, and with CERT (the
-/// Newton step and the certificate, the limit 20 - NEWTON_PASSES = 8)
-/// CONFIG2 + 5 x 23 + 7 + (NEWTON_CYCLES + CERT_CYCLES - 4) = 699, within
+/// Newton step and the certificate, the limit 20 - NEWTON_PASSES = 13)
+/// CONFIG2 + 10 x 23 + 7 + (NEWTON_CYCLES + CERT_CYCLES - 4) = 697, within
 /// the paper's 710 ([`worst_over_nominal`]; docs/architecture.md, "Latency").
 pub const MAX_ITERS: usize = 20;
 

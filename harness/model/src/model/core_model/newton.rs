@@ -4,9 +4,9 @@
 //!
 //! The step: `P' = 2 P~ - P~ A P~`, formed column by column on the
 //! refinement's own arithmetic, as the array, BLK and DXS form it:
-//! - the seed `v = P_fx e_c` (P~'s column c, exact: the rank proof's seed
-//!   pass, [`super::rank_terms`]) as x;
-//! - a pass with b = 0: `r = -A v` exact ([`super::residual`]), its block
+//! - `v = P_fx e_c`, P~'s column c (its words, read as they are stored);
+//! - a pass with b = 0 and v as the residual's vector: `r = -A v` exact
+//!   ([`super::residual`]), its block
 //!   ([`super::residual_block`]), `dx = sat(rhu(P_fx r_blk 2^-sh))` at the
 //!   correction's shift `sh = F + 8 (q_P - q_r)` ([`super::correction`]):
 //!   dx is `-P~ A v` in P_fx's units (x's units are v's);
@@ -27,16 +27,18 @@
 use super::{correction, residual, residual_block, tri_index, CoreParams, NormalEquations};
 
 /// Cycles of the step, from INV's end to CERT's first cycle: column 0's
-/// seed pass waits for PC's first columns of P_fx (`PC_WAIT`, less its RES
-/// and BLK cycles, which run meanwhile), each column is the rank proof's
-/// two passes ([`super::RANK_CYCLES`]: the seed pass and the b = 0 pass),
-/// and NCP writes P' over P_fx in 7 (3 words a cycle).
-pub const NEWTON_CYCLES: u64 = (super::PC_WAIT - 2) + 6 * super::RANK_CYCLES + 7;
+/// residual (its vector P_fx's column 0) starts once PC has written P_fx's
+/// first steps (`PC_WAIT`), then takes its 10 cycles (6 terms, the sums 3
+/// later, and BLK's cycle after them; `matvec_mac`), MV 10, DXS 8 and UPD
+/// 1; each later column is a pass of 23 as the refinement's (its residual
+/// starts in the previous column's DXS: the vector does not depend on
+/// it), and NCP writes P' over P_fx in 7 (3 words a cycle).
+pub const NEWTON_CYCLES: u64 = super::PC_WAIT + (10 + 1 + 10 + 8 + 1) + 5 * 23 + 7;
 
 /// The passes a run with the step gives back for its cycles:
 /// `ceil(NEWTON_CYCLES / 23)`, 23 cycles a later pass, so that the longest
 /// run stays within the paper's 710 cycles ([`super::worst_over_nominal`]:
-/// 699 at N = 6).
+/// 697 at N = 6).
 pub const NEWTON_PASSES: usize = NEWTON_CYCLES.div_ceil(23) as usize;
 
 /// The step on P~ = `(q_p, pfx)` with `u` its bound (`max|P_fx| < 2^u`):

@@ -131,8 +131,7 @@ pub fn worst_over_nominal(p: &CoreParams, cert: bool) -> u64 {
 /// Cycles of the rank proof after a failed certificate (its verdict to the
 /// proof's): the seed pass `2 + 10 + 8 + 1` (RES loads r = e_c, BLK, MV at
 /// once, DXS, UPD) and the test pass `3 + 1 + 10 + 8 + 1` (its residual
-/// started in the seed's DXS, as any later pass's). A Newton column is the
-/// same two passes.
+/// started in the seed's DXS, as any later pass's).
 pub const RANK_CYCLES: u64 = (2 + 10 + 8 + 1) + (3 + 1 + 10 + 8 + 1);
 
 /// The run ended on a refused step: ILL_CONDITIONED with fewer than
