@@ -23,8 +23,8 @@
 // 100-bit subtract. That is exact because every product's sums arrive at
 // least one cycle after its state was entered and before it is left: MV's
 // and CERT's products run inside their states (10 cycles each), and RES's
-// product, started in DXS, ends in RES, with i_corr and i_cert low in
-// DXS, UPD and RES alike (i_null is a register of the sequencer's,
+// product, started in DXS (or, the Newton step's column 0, in RES), ends
+// in RES, with i_corr and i_cert low in DXS, UPD and RES alike (i_null is a register of the sequencer's,
 // constant over a pass). A load (i_load, RES of pass 0) takes its value,
 // base_load, from the controls of its own cycle.
 `default_nettype none
@@ -78,7 +78,7 @@ module core_mv_stage #(
     // Operands
     // ==================================================================
     wire [6*6*48-1:0] m_flat;     // M[j][l]: A (RES) or P_fx (MV)
-    wire [6*48-1:0]   v_flat;     // v_l: x_new (RES) or r_blk (MV)
+    wire [6*48-1:0]   v_flat;     // v_l: x_new (RES), P_fx's column (the Newton step's RES), r_blk (MV) or A's column (CERT)
     wire [6*RW-1:0]   base_sub;   // the subtract's: b_j << X_FRAC (RES), 0 (MV, the rank proof's RES), 2^S on lane c (CERT)
     wire [6*RW-1:0]   base_load;  // a load's: b_j << X_FRAC (pass 0), e_c (the rank proof's seed)
     wire              use_p = i_corr || i_cert;

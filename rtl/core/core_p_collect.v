@@ -44,7 +44,8 @@ module core_p_collect #(
     output wire [2:0]         o_wb_step,   // which step
     output wire [LANES*48-1:0] o_wb_flat,  // its entries, lane l at [l*48 +: 48]
     output wire               o_ready,     // the first K steps are back (MV may start)
-    // simulation check only: MV reads column i_mv_term of P_fx
+    // simulation check only: MV (or the Newton step's first residual,
+    // which reads a word of that column) reads column i_mv_term of P_fx
     input  wire               i_mv_read,
     input  wire [2:0]         i_mv_term
 );
@@ -231,6 +232,8 @@ module core_p_collect #(
 `ifndef SYNTHESIS
     // ==================================================================
     // Simulation check: MV's term l reads column l of P_fx after PC wrote it
+    // (the Newton step's first residual, term l of which reads word l,
+    // one of those, is checked as MV: stricter than it needs)
     // ==================================================================
     always @(posedge i_clk) begin
         if (!i_reset && i_mv_read && i_mv_term < 3'd6

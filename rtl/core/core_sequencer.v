@@ -23,7 +23,7 @@ module core_sequencer #(
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
     parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
     parameter integer RANK_T = 33,   // the rank proof's tolerance (core_cert.vh)
-    parameter integer NEWTON_PASSES = 12, // passes a run with the Newton step gives back (core_cert.vh)
+    parameter integer NEWTON_PASSES = 7, // passes a run with the Newton step gives back (core_cert.vh)
     parameter [39:0]  RANK_EMIN = {5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4}, // E_MIN(s) at [5 s +: 5], s = 0..7 (core_cert.vh's RANK_E_MIN for this N)
     parameter integer CW     = 8     // counter width
 ) (
@@ -113,8 +113,8 @@ module core_sequencer #(
     reg  signed [11:0] dxs_u;      // sh + 48
     reg           flag_zero;       // x and P zero: SINGULAR (with CERT) or a breakdown (UNCERT without CERT)
     reg           flag_ovf, flag_ill, flag_cert, flag_uncert;
-    reg           null_q;          // the rank proof's passes (the seed, then the test: null_t)
-    reg           null_t;          // ... the test pass (pass 1; a register of its own, off the guard's path)
+    reg           null_q;          // b = 0 passes: the rank proof's (the seed, then the test: null_t) and the Newton step's
+    reg           null_t;          // ... a test pass: the rank proof's second, or a Newton column's (a register of its own, off the guard's path)
     reg           null_bad;        // the test pass's lane c saturated negative; from the Newton step to CERT's verdict: the step is unusable
     reg           newt;            // the Newton step's passes (its column: ck)
     reg           newt_go;         // ... column 0's residual not started yet (it waits for PC)
@@ -568,13 +568,16 @@ module core_sequencer #(
     end
 `endif
 
-    // matrix-vector stage control: RES loads r = b (pass 0); DXS starts
-    // the next pass's residual in its 3rd cycle (term l reads x_new[l] in
-    // DXS cycle 2 + l, the cycle whose closing edge writes dx_l: x_new
-    // takes it from DXS's last stage),
-    // unless this is the final pass; MV starts the correction once PC has
-    // written the columns of P_fx it reads first (pc_ready), and so does
-    // CERT its first column
+    // matrix-vector stage control: RES loads r = b (pass 0, not in the
+    // Newton step); DXS starts the next pass's residual in its 3rd cycle
+    // (term l reads x_new[l] in DXS cycle 2 + l, the cycle whose closing
+    // edge writes dx_l: x_new takes it from DXS's last stage), unless this
+    // is the final pass, and in the Newton step the next column's (its
+    // vector is P_fx's column newt_rc, which does not wait for dx); the
+    // Newton step's column 0 starts its residual in RES once PC has
+    // written P_fx's first steps (newt_go, pc_ready); MV starts the
+    // correction once PC has written the columns of P_fx it reads first
+    // (pc_ready), and so does CERT its first column
     assign o_mv_load  = (state == S_RES) && (pass == 8'd0) && !newt;
     assign o_mv_start = ((state == S_DXS) && running && (ci == 8'd2)
                          && (null_q ? (null_seed || (newt && ck != C5)) : !final_pass))

@@ -377,6 +377,19 @@ module ivisnav_core #(
     reg  [2:0] dxs_tag1;
     always @(posedge i_clk)
         dxs_tag1 <= ci[2:0];
+`ifndef SYNTHESIS
+    // (simulation check: every dx DXS writes in the Newton step has the
+    // tag dxs_tag1 had in the cycle before, the store's early read)
+    reg  [2:0] dxs_tag1_d;
+    always @(posedge i_clk) begin
+        dxs_tag1_d <= dxs_tag1;
+        if (!i_reset && newt && dxs_v2 && dxs_tag2 != dxs_tag1_d) begin
+            $display("ivisnav_core: DXS wrote tag %0d, the store read v for %0d", dxs_tag2,
+                     dxs_tag1_d);
+            $stop;
+        end
+    end
+`endif
     core_newton_store u_newt (.i_clk(i_clk), .i_test(newt && rank_test), .i_col(ck[2:0]),
         .i_dx_valid(dxs_v2), .i_dx_tag(dxs_tag2), .i_dx(dxs_r), .i_dx_sat(dxs_ovf),
         .i_pfx_flat(g_flat[21*48-1:0]), .i_v_tag(dxs_tag1), .i_e_max_lo(e_max_lo), .o_bad(newt_bad), .i_step(ci[2:0]),

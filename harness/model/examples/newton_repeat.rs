@@ -5,7 +5,9 @@
 //! failed last round takes the rank proof (SINGULAR, or UNCERT and two
 //! passes fewer). Each round is charged STEP + CERT_CYCLES cycles, and the
 //! refinement after it gets the passes that keep the longest run of the
-//! built core (one 276-cycle step, 8 passes after it, 23 cycles a pass).
+//! core before the step's columns read P_fx (one 276-cycle step, 8
+//! passes after it, 23 cycles a pass; within 2 cycles of the longest run
+//! as built).
 //! Per family and decade of kappa: images, clean (no flag and within 1e-6
 //! of the register image's float64 solution), failed certificates,
 //! ILL_COND or OVERFLOW, no answer, runs with more than one round. With K

@@ -6,7 +6,9 @@
 // Newton step"): for column c and each dx_j written with i_test high, w_j
 // = 2 v_j + dx_j (exact, 50 bits; v_j = P_fx[j][c], word tri(c, j) of
 // the P_fx triangle on i_pfx_flat, which holds for the whole step, read
-// at i_v_tag, the j of the next cycle's write, as DXS's order gives it); for
+// at i_v_tag, the j of the next cycle's write, as DXS's order gives it;
+// the bench changes that word in the write's own cycle, so a read in that
+// cycle would show); for
 // j >= c, word tri(c, j) = 6 c - c (c - 1) / 2 + (j - c) holds w_j's low
 // 48 bits; o_bad is high in that cycle
 // when dx_j saturated, or j >= c and w_j lies outside [-2^(u + 1), 2^(u +
@@ -99,16 +101,22 @@ module core_newton_store_tb;
                     // rows above are neither stored nor range-tested)
                     xv = (j >= c) ? $signed(pfx_flat[tri_of(c, j)*48 +: 48]) : 50'sd0;
                     k = {$random(seed)} % 10;
-                    // dx: w = 2 x + dx placed by kind
+                    // dx: w = 2 v + dx placed by kind (xv holds v_j)
                     if (k == 0)      dv = lim - 1 - 2 * xv;        // on the upper bound, in
                     else if (k == 1) dv = lim - 2 * xv;            // one past it
                     else if (k == 2) dv = -lim - 2 * xv;           // on the lower bound, in
                     else if (k == 3) dv = -lim - 1 - 2 * xv;       // one past it
                     else             dv = rnd_mag(u1 - 2);
-                    // (dx fits 48 bits signed: |2 x| < 2^u1 and lim <= 2^47)
+                    // (dx fits 48 bits signed: |2 v| < 2^u1 and lim <= 2^47)
                     @(negedge clk);
                     test = 1'b1; col = c; dx_valid = 1'b1; dx_tag = j; dx = dv[47:0];
                     v_tag = (l < 5) ? order[l + 1] : 3'd0;
+                    // v_j was read a cycle ahead: its word may change in
+                    // the write's own cycle without changing w (a store
+                    // that read it in this cycle would fail); the trial
+                    // reads each word once
+                    if (j >= c)
+                        pfx_flat[tri_of(c, j)*48 +: 48] = ~pfx_flat[tri_of(c, j)*48 +: 48];
                     dx_sat = ({$random(seed)} % 16 == 0);
                     w = 2 * xv + $signed(dx);
                     want_bad = dx_sat || (j >= c && (w >= lim || w < -lim));

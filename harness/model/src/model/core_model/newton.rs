@@ -28,9 +28,9 @@ use super::{correction, residual, residual_block, tri_index, CoreParams, NormalE
 
 /// Cycles of the step, from INV's end to CERT's first cycle: column 0's
 /// residual (its vector P_fx's column 0) starts once PC has written P_fx's
-/// first steps (`PC_WAIT`), then takes its 10 cycles (6 terms, the sums 3
-/// later, and BLK's cycle after them; `matvec_mac`), MV 10, DXS 8 and UPD
-/// 1; each later column is a pass of 23 as the refinement's (its residual
+/// first steps (`PC_WAIT`), then takes its 10 cycles (6 terms and the sums
+/// 3 later, in the cycle after which BLK comes; `matvec_mac`), BLK 1, MV
+/// 10, DXS 8 and UPD 1; each later column is a pass of 23 as the refinement's (its residual
 /// starts in the previous column's DXS: the vector does not depend on
 /// it), and NCP writes P' over P_fx in 7 (3 words a cycle).
 pub const NEWTON_CYCLES: u64 = super::PC_WAIT + (10 + 1 + 10 + 8 + 1) + 5 * 23 + 7;

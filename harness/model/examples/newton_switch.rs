@@ -1,0 +1,109 @@
+//! A switch to the Newton step for runs whose compares passed (a study,
+//! not the RTL): a run with no failed pivot or variance compare refines
+//! with binary32's P~ for at most KN passes; when it has not converged by
+//! then, or a step is refused, it takes the Newton step and the
+//! certificate as a failed compare does (`core_model::run_from_inverse`'s
+//! path: P', CERT, the rank proof), and refines again from x = 0 with the
+//! passes left of the built CERT run's limit (`13 - passes used`, at
+//! least ITERS), so that it is no longer than the longest run built.
+//! Per family and decade of kappa: images, clean as built, clean with the
+//! switch (no flag, within 1e-6 of the register image's float64 solution),
+//! runs switched.
+//!
+//! `cargo run --release -p ivisnav-model --example newton_switch [-- CASES
+//! [N [ITERS_MAX [KN]]]]` (default 3000 per family, N = 6, 20, KN = 6).
+use ivisnav_model::cases;
+use ivisnav_model::core_model::{self, CoreFlags, CoreParams};
+use ivisnav_model::reference;
+use nalgebra::Vector6;
+
+fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
+    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
+}
+
+fn clean(
+    p: &CoreParams,
+    x: &[i128; 6],
+    flags: &CoreFlags,
+    image: &ivisnav_model::sensor::Problem,
+) -> bool {
+    if flags.any() {
+        return false;
+    }
+    let xf = x.map(|v| {
+        f64::from(f32::from_bits(
+            ivisnav_model::fixed::fix_to_f32(v, p.x_fmt()).0,
+        ))
+    });
+    reference::solve(image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
+}
+
+fn main() {
+    let arg = |i: usize, d: usize| {
+        std::env::args()
+            .nth(i)
+            .and_then(|s| s.parse::<usize>().ok())
+            .unwrap_or(d)
+    };
+    let (cases_n, p) = cases::study_args(3000);
+    let kn = arg(4, 6);
+    let nmax = p.max_iters.saturating_sub(core_model::NEWTON_PASSES);
+    println!("N = {}, KN = {kn}, limit after the Newton step {nmax}", p.n);
+    for fam in cases::STUDY_FAMILIES {
+        let mut t = [[0u32; 4]; 14];
+        for im in cases::study_images(fam, p.n, cases_n) {
+            let d = im.decade();
+            t[d][0] += 1;
+            let built = core_model::run(&p, &im.input);
+            let built_clean = !built.flags.any() && {
+                let xf = built.x.map(|b| f64::from(f32::from_bits(b)));
+                reference::solve(&im.image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
+            };
+            t[d][1] += u32::from(built_clean);
+            let ne = core_model::normal_equations(&p, &im.input);
+            let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
+            let (pm, verdict) = core_model::ldl_inverse(&af);
+            if verdict.nonpositive || verdict.singular {
+                t[d][2] += u32::from(built_clean);
+                continue;
+            }
+            let Some((q_p, pfx)) = core_model::p_fixed(&pm, p.x_fmt()) else {
+                continue;
+            };
+            let mut flags = CoreFlags::default();
+            let mut x = [0i128; 6];
+            let first = CoreParams { max_iters: kn, ..p };
+            let used = core_model::refine(&first, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
+            if !flags.ill_conditioned {
+                t[d][2] += u32::from(clean(&p, &x, &flags, &im.image));
+                continue;
+            }
+            // the switch: the Newton step, the certificate, the rank proof
+            t[d][3] += 1;
+            let refused = used < kn;
+            let left = nmax
+                .saturating_sub(used + usize::from(refused))
+                .max(p.iters);
+            let verdict = core_model::Verdict {
+                singular: true,
+                nonpositive: false,
+            };
+            let lp = CoreParams {
+                max_iters: left + core_model::NEWTON_PASSES,
+                ..p
+            };
+            let (out, _) = core_model::run_from_inverse(&lp, &ne, &pm, verdict);
+            let ok = !out.flags.any() && {
+                let xf = out.x.map(|b| f64::from(f32::from_bits(b)));
+                reference::solve(&im.image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
+            };
+            t[d][2] += u32::from(ok);
+        }
+        println!("{fam}: decade [cases, clean as built, clean with the switch, switched]");
+        for (d, e) in t.iter().enumerate() {
+            if e[0] > 0 {
+                println!("  1e{d} {e:?}");
+            }
+        }
+    }
+}
