@@ -6,6 +6,9 @@
 //! path: P', CERT, the rank proof), and refines again from x = 0 with the
 //! passes left of the built CERT run's limit (`13 - passes used`, at
 //! least ITERS), so that it is no longer than the longest run built.
+//! With KN = ITERS_MAX only a refused step switches, and only one early
+//! enough that ITERS passes are left after the step (`used + 1 + ITERS <=
+//! 13`).
 //! Per family and decade of kappa: images, clean as built, clean with the
 //! switch (no flag, within 1e-6 of the register image's float64 solution),
 //! runs switched.
@@ -74,13 +77,16 @@ fn main() {
             let mut x = [0i128; 6];
             let first = CoreParams { max_iters: kn, ..p };
             let used = core_model::refine(&first, &ne, (q_p, &pfx), &mut x, 0, 0, &mut flags);
-            if !flags.ill_conditioned {
+            let refused = used < kn;
+            // (KN = ITERS_MAX: only a refused step switches, and only one
+            // early enough that ITERS passes are left after the step)
+            let late = kn >= p.max_iters && (!refused || used + 1 + p.iters > nmax);
+            if !flags.ill_conditioned || late {
                 t[d][2] += u32::from(clean(&p, &x, &flags, &im.image));
                 continue;
             }
             // the switch: the Newton step, the certificate, the rank proof
             t[d][3] += 1;
-            let refused = used < kn;
             let left = nmax
                 .saturating_sub(used + usize::from(refused))
                 .max(p.iters);
