@@ -24,20 +24,13 @@ fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
     (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
 }
 
-fn clean(
-    p: &CoreParams,
-    x: &[i128; 6],
-    flags: &CoreFlags,
-    image: &ivisnav_model::sensor::Problem,
-) -> bool {
+/// No flag, and x (binary32 words) within 1e-6 of the register image's
+/// float64 solution.
+fn clean(x: &[u32; 6], flags: &CoreFlags, image: &ivisnav_model::sensor::Problem) -> bool {
     if flags.any() {
         return false;
     }
-    let xf = x.map(|v| {
-        f64::from(f32::from_bits(
-            ivisnav_model::fixed::fix_to_f32(v, p.x_fmt()).0,
-        ))
-    });
+    let xf = x.map(|b| f64::from(f32::from_bits(b)));
     reference::solve(image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
 }
 
@@ -58,10 +51,7 @@ fn main() {
             let d = im.decade();
             t[d][0] += 1;
             let built = core_model::run(&p, &im.input);
-            let built_clean = !built.flags.any() && {
-                let xf = built.x.map(|b| f64::from(f32::from_bits(b)));
-                reference::solve(&im.image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
-            };
+            let built_clean = clean(&built.x, &built.flags, &im.image);
             t[d][1] += u32::from(built_clean);
             let ne = core_model::normal_equations(&p, &im.input);
             let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
@@ -82,7 +72,8 @@ fn main() {
             // early enough that ITERS passes are left after the step)
             let late = kn >= p.max_iters && (!refused || used + 1 + p.iters > nmax);
             if !flags.ill_conditioned || late {
-                t[d][2] += u32::from(clean(&p, &x, &flags, &im.image));
+                let xo = x.map(|v| ivisnav_model::fixed::fix_to_f32(v, p.x_fmt()).0);
+                t[d][2] += u32::from(clean(&xo, &flags, &im.image));
                 continue;
             }
             // the switch: the Newton step, the certificate, the rank proof
@@ -99,10 +90,7 @@ fn main() {
                 ..p
             };
             let (out, _) = core_model::run_from_inverse(&lp, &ne, &pm, verdict);
-            let ok = !out.flags.any() && {
-                let xf = out.x.map(|b| f64::from(f32::from_bits(b)));
-                reference::solve(&im.image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
-            };
+            let ok = clean(&out.x, &out.flags, &im.image);
             t[d][2] += u32::from(ok);
         }
         println!("{fam}: decade [cases, clean as built, clean with the switch, switched]");
