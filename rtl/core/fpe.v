@@ -19,7 +19,7 @@
 // after it is fetched.
 //
 // Registers 0, 1 and 2 are the read-only constants +0.0, 1.0 and
-// FPE_PIVOT_REL = 2^-21 (the relative pivot threshold of docs/numerics.md,
+// FPE_PIVOT_REL = 2^-19 (the relative pivot threshold of docs/numerics.md,
 // generated into fpe_layout.vh).
 // i_wr_* loads registers at any time, through the second fused
 // multiply-add's bank: while a program runs, only on the edges its schedule
@@ -226,7 +226,7 @@ module fpe #(
         case (addr)
             6'd0:    rd = 32'h0000_0000;  // +0.0
             6'd1:    rd = 32'h3F80_0000;  // 1.0
-            6'd2:    rd = FPE_PIVOT_REL;  // 2^-21
+            6'd2:    rd = FPE_PIVOT_REL;  // 2^-19
             default: rd = in_m[addr] ? bank_m[addr] : in_n[addr] ? bank_n[addr] : bank_o[addr];
         endcase
     endfunction

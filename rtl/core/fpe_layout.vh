@@ -5,7 +5,7 @@
     localparam [5:0]    FPE_REG_A                  = 6'd36;         // engine register of A's entry 0 (21, lower triangle)
     localparam [8:0]    FPE_INV_START              = 9'd0;          // INV's start address in fpe_rom.v
     localparam integer  FPE_INV_LEN                = 107;           // INV's length in slots
-    localparam [31:0]   FPE_PIVOT_REL              = 32'h3500_0000; // constant register 2: the relative pivot threshold (binary32)
+    localparam [31:0]   FPE_PIVOT_REL              = 32'h3600_0000; // constant register 2: the relative pivot threshold (binary32)
     localparam [7:0]    FPE_LOAD_ROW_PERIOD        = 8'd6;          // A's row i is loaded from edge PERIOD i of INV
     localparam integer  FPE_RCP_BPS                = 4;             // reciprocal (fp32_div, radix 4): quotient bits per stage
     localparam integer  FPE_LMUL                   = 3;             // fp32_mul latency

@@ -99,8 +99,9 @@ fn model_meets_error_bounds() {
             continue;
         }
         if c.no_answer && c.kappa >= 2f64.powi(20) {
-            // the pivot test d_k <= 2^-21 a_kk may fire once cond(A') nears
-            // 2^21 (it cannot below: d_k / a_kk >= 1 / cond(A'))
+            // no answer (a breakdown, or SINGULAR after a failed
+            // certificate) is possible once cond(A') nears 2^21
+            // (docs/numerics.md, "The core")
             continue;
         }
         checked += 1;

@@ -1,4 +1,4 @@
-//! The shipped relative pivot threshold, 2^-21, and the adaptive
+//! The shipped relative pivot threshold, 2^-19, and the adaptive
 //! refinement (docs/numerics.md, "The core"), held to what their analysis
 //! and the sweeps (`cargo run --release -p ivisnav-model --example
 //! rank_escape`, `--example adaptive_range`) promise, on the bit-true

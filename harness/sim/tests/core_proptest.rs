@@ -151,7 +151,7 @@ fn run_build(top: &str, n: usize) {
 
 /// Exactly rank-deficient geometries only: each must raise a flag. (The
 /// pivot test alone missed some: a rounding-noise pivot stays well above
-/// 2^-21 a_kk when the null vector is small on the last pivot's coordinate;
+/// 2^-19 a_kk when the null vector is small on the last pivot's coordinate;
 /// the variance-inflation test on P catches them.)
 #[test]
 fn rank_deficient_detection() {

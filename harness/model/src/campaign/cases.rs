@@ -34,7 +34,7 @@ pub enum CaseFamily {
     RankDeficient,
     /// Full scale and overflowing: cond 1e8 and a large rate in the weak
     /// direction (y times 1e3). (In practice nearly always flagged, ILL_COND
-    /// or a breakdown: cond 1e8 is far beyond the 2^21 threshold.)
+    /// or a breakdown: cond 1e8 is far beyond the 2^19 threshold.)
     FullScale,
     /// [`generators::weight_spread`]: weights spread over 2 to 8 decades,
     /// the precise beacons nearly blind to one state component. Held to the

@@ -213,7 +213,7 @@ pub fn quantize(p: &Problem, n: usize) -> Result<Scaled, QuantizeError> {
     // holds) every column whose diagonal entry exceeds the smallest by 4x or
     // more, by whole factors of 2 per factor of 4. With A's diagonal within a
     // factor 4, binary32 rounding noise in a pivot is ~n 2^-24 of its
-    // diagonal, which the core's 2^-21 relative pivot test separates from
+    // diagonal, which the core's 2^-19 relative pivot test separates from
     // genuine pivots (docs/numerics.md).
     let diag: Vec<f64> = (0..6)
         .map(|j| {

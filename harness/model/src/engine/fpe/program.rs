@@ -188,16 +188,21 @@ impl Program {
 
 const ZERO_SRC: Src = Src::Reg(layout::ZERO);
 
-/// binary32 2^-21, the relative pivot threshold (the engine's constant
+/// binary32 2^-19, the relative pivot threshold (the engine's constant
 /// register [`layout::TINY`], generated into `fpe_layout.vh` as
-/// `FPE_PIVOT_REL`): a pivot d_k <= 2^-21 a_kk (8 times binary32's 2^-24:
-/// the rounding noise of an equilibrated matrix), or a variance
-/// `P_jj a_jj >= 2^21`, takes the Newton step and the certificate (a
-/// pivot or q_j not above +0 is a breakdown); no matrix with cond(A) < 2^21 can trip
-/// either (docs/numerics.md, "The core"). 2^-22 lets rank-deficient images
-/// through unflagged (8 of 300,000; 0 at 2^-21: `cargo run --release -p
-/// ivisnav-model --example rank_escape -- 300000`).
-pub const PIVOT_REL: u32 = 0x3500_0000;
+/// `FPE_PIVOT_REL`): a pivot d_k <= 2^-19 a_kk (32 times binary32's
+/// 2^-24, the rounding noise of an equilibrated matrix), or a variance
+/// `P_jj a_jj >= 2^19`, takes the Newton step and the certificate (a
+/// pivot or q_j not above +0 is a breakdown); no matrix with cond(A) <
+/// 2^19 can trip either (docs/numerics.md, "The core"). It was 2^-21
+/// until the runs whose compares passed there but whose binary32 inverse
+/// contracted too slowly were measured (`cargo run --release -p
+/// ivisnav-model --example soft_trigger -- 30000 6 20 19`: every one of
+/// the 1e6 decade's 10,719 solved, 3 flagged at 2^-21). 2^-22 lets
+/// rank-deficient images through unflagged (8 of 300,000; 0 at 2^-21:
+/// `cargo run --release -p ivisnav-model --example rank_escape --
+/// 300000`), so the threshold stays at or above 2^-21.
+pub const PIVOT_REL: u32 = 0x3600_0000;
 
 /// Cycles between the loads of consecutive rows of A: `ivisnav_core` issues
 /// the conversion of A[i][j] (j <= i) at a fixed cadence, so that it is

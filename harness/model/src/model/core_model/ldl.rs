@@ -14,7 +14,7 @@ use crate::fpe::Verdict;
 /// Operation order (each line is one rounded binary32 operation; `fma(x,
 /// y, z)` is `x y + z` rounded once, `fp32::fma`):
 /// - for k = 0..6 (factorization, right-looking):
-///   `t_k = a0_kk * 2^-21`; pivot test `d_k > t_k` where `d_k = a_kk`;
+///   `t_k = a0_kk * 2^-19`; pivot test `d_k > t_k` where `d_k = a_kk`;
 ///   `inv_k = 1 / d_k`; for i = k+1..6: `l_ik = a_ik * inv_k`;
 ///   for j = k+1..6, i = j..6: `a_ij = fma(-l_ik, a_jk, a_ij)`
 ///   (`a_jk` the value before this step's scaling, i.e. unchanged), except
@@ -32,11 +32,11 @@ use crate::fpe::Verdict;
 ///   k = 5: `s = fma(m_5i * m_5j, inv_5, s)` (the product formed before
 ///   `inv_5` is ready); `P_ij = s`;
 /// - for j = 0..6 (variance inflation): `q_j = 1 / t_j` (the pivot test's
-///   `t_j = a0_jj 2^-21`); the variance test `q_j > P_jj`. The scaling by
-///   2^-21 is exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^21`
+///   `t_j = a0_jj 2^-19`); the variance test `q_j > P_jj`. The scaling by
+///   2^-19 is exact (a0_jj >= 2^-41 or 0), so this is `P_jj a0_jj >= 2^19`
 ///   with one rounding (of q_j, formed long before P_jj, so that only the
 ///   compare follows P). A pivot test alone misses rank deficiency whose
-///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^21
+///   null vector is small on the last pivots' coordinates; P_jj a_jj >= 2^19
 ///   means binary32 cannot resolve coordinate j (it is at most cond(A)).
 pub fn ldl_inverse(a_in: &[[u32; 6]; 6]) -> ([u32; 21], Verdict) {
     ldl_inverse_with(a_in, PIVOT_REL)

@@ -15,7 +15,7 @@
 //!    [`NormalEquations`]);
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
-//!    `d_k > 2^-21 * a_kk` and the variance-inflation test: a pivot or
+//!    `d_k > 2^-19 * a_kk` and the variance-inflation test: a pivot or
 //!    `q_j` not positive, or P not finite, is a breakdown (UNCERT without
 //!    CERT, no answer); a failed test
 //!    alone takes the Newton step on P ([`newton_inverse`], `newton.rs`),
@@ -175,8 +175,8 @@ pub struct CoreFlags {
     /// last iterate and P the binary32
     /// inverse: the core's best answer, outside its error bound.
     pub ill_conditioned: bool,
-    /// The certificate step ran: a pivot failed `d_k > 2^-21 a_kk` or a
-    /// variance test `P_jj a_jj < 2^21` (A is near rank deficiency at
+    /// The certificate step ran: a pivot failed `d_k > 2^-19 a_kk` or a
+    /// variance test `P_jj a_jj < 2^19` (A is near rank deficiency at
     /// binary32's resolution). Without SINGULAR or UNCERT, it proved the
     /// image's normal matrix nonsingular and the run refined as any other
     /// ([`certified`]). Not an error flag.
