@@ -15,9 +15,10 @@
 //! refused step (in parentheses those whose certificate passed), and
 //! UNCERT with CERT (a failed certificate, whatever else is set).
 //!
-//! `cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N [ITERS_MAX]]]`
+//! `[TINY=T] cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N [ITERS_MAX]]]`
 //! (default 2000 per family, N = 6, ITERS_MAX 20; a larger ITERS_MAX models
-//! a cheaper Newton step: its runs get ITERS_MAX - NEWTON_PASSES passes).
+//! a cheaper Newton step: its runs get ITERS_MAX - NEWTON_PASSES passes;
+//! `TINY=T` models a core built with the pivot threshold 2^-T).
 
 use ivisnav_model::cases;
 use ivisnav_model::core_model;
@@ -54,6 +55,12 @@ fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
 
 fn main() {
     let (cases_n, p) = cases::study_args(2000);
+    // TINY=T: the pivot threshold 2^-T in place of the built one (a core
+    // built with another FPE_PIVOT_REL)
+    let tiny = std::env::var("TINY")
+        .ok()
+        .and_then(|v| v.parse::<i32>().ok())
+        .map_or(fpe::PIVOT_REL, |t| (2f32).powi(-t).to_bits());
     let n = p.n;
     let inv_len = fpe::programs()
         .ok()
@@ -63,7 +70,7 @@ fn main() {
         "N = {n}, ITERS = {}, ITERS_MAX = {}, pivot threshold {:e}",
         p.iters,
         p.max_iters,
-        f32::from_bits(fpe::PIVOT_REL)
+        f32::from_bits(tiny)
     );
     for fam in cases::STUDY_FAMILIES {
         let mut t = [Decade::default(); 14];
@@ -73,7 +80,7 @@ fn main() {
             let e = &mut t[d];
             e.cases += 1;
             shifts[core_model::normal_equations(&p, &s.input).shift as usize] += 1;
-            let out = core_model::run(&p, &s.input);
+            let out = core_model::run_with(&p, &s.input, tiny);
             let cycles = core_model::latency(&p, &s.input, &out, inv_len)
                 + u64::from(core_model::START_TO_PULSE);
             e.max_cycles = e.max_cycles.max(cycles);

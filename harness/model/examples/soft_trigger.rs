@@ -1,8 +1,13 @@
-//! A second, lower threshold for the Newton step (a study, not the RTL):
-//! a run whose compares pass at the built 2^-21 but fail at 2^-T takes the
+//! Another screen threshold for the Newton step (a study): a run whose
+//! compares pass at the built threshold (`core_model::PIVOT_REL`, 2^-19;
+//! it was 2^-21 when this study chose it) but fail at 2^-T takes the
 //! Newton step and the certificate as a failed compare does
 //! (`core_model::run_from_inverse` with a `singular` verdict), so that its
-//! refinement contracts by rho(E)^2 a pass. Per family and decade of
+//! refinement contracts by rho(E)^2 a pass (so T < 19, a threshold above
+//! the built one, triggers runs; `adaptive_range` with `TINY=T` models a
+//! core built at 2^-T outright, lower thresholds included). `SOFT=nocert`: the
+//! certificate's verdict on such a run is ignored (no flag; not built, it
+//! would need a STATUS bit to tell the run's path). Per family and decade of
 //! kappa: images, clean as built, clean with the trigger, runs triggered,
 //! runs clean as built and not with it, the largest CYCLES as built and
 //! with it, and the mean CYCLES as built and with it.
