@@ -53,7 +53,7 @@ mod rank;
 mod timing;
 
 pub use crate::fpe::Verdict;
-pub use cert::{cert_k, certified, p_bound, CERT_LSB, CERT_S_MAX};
+pub use cert::{cert_k, certified, column_bounds, p_bound, CERT_LSB, CERT_S_MAX};
 pub use ldl::{
     inverse_from_factors, ldl_factors, ldl_factors_boosted, ldl_inverse, ldl_inverse_with,
     LdlFactors,
