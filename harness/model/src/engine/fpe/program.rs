@@ -101,7 +101,7 @@ pub mod layout {
     pub const ZERO: usize = 0;
     /// Read-only constant 1.0.
     pub const ONE: usize = 1;
-    /// Read-only constant 2^-21 (pivot threshold factor).
+    /// Read-only constant 2^-19 (pivot threshold factor, [`PIVOT_REL`]).
     pub const TINY: usize = 2;
     /// P (21 entries, upper triangle row-major), written by INV.
     pub const P: usize = 3;
@@ -349,8 +349,8 @@ pub fn inv_program() -> Program {
             }
         }
     }
-    // variance-inflation test: it fails if P_jj >= 1 / (a0_jj 2^-21), i.e.
-    // the binary32 inverse amplifies coordinate j by 2^21 or more (t_j is
+    // variance-inflation test: it fails if P_jj >= 1 / (a0_jj 2^-19), i.e.
+    // the binary32 inverse amplifies coordinate j by 2^19 or more (t_j is
     // the pivot test's threshold; its reciprocal is formed off the chain, so
     // that only a compare follows P_jj)
     for j in 0..6 {
@@ -369,7 +369,7 @@ pub fn inv_program() -> Program {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Verdict {
     /// A compare `a > b` failed: a pivot at or below its threshold
-    /// (`d_k <= a0_kk 2^-21`), or a variance inflation (`q_j <= P_jj`).
+    /// (`d_k <= a0_kk 2^-19`), or a variance inflation (`q_j <= P_jj`).
     pub singular: bool,
     /// A compare's first operand was not above +0 (zero, negative or
     /// NaN): a pivot `d_k`, or a `q_j` (negative when `a0_jj` is).
