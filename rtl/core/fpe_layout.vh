@@ -2,7 +2,8 @@
     // (each includer reads some of these: unused ones are not a finding)
     /* verilator lint_off UNUSEDPARAM */
     localparam [5:0]    FPE_REG_P                  = 6'd3;          // engine register of P's entry 0 (21, upper triangle)
-    localparam [5:0]    FPE_REG_A                  = 6'd36;         // engine register of A's entry 0 (21, lower triangle)
+    localparam [5:0]    FPE_REG_M                  = 6'd24;         // engine register of M = L^-1's entry m_10 (15, strictly lower, row-major; rows 1 to 4 and m_54 negated), kept after INV
+    localparam [5:0]    FPE_REG_A                  = 6'd39;         // engine register of A's entry 0 (21, lower triangle)
     localparam [8:0]    FPE_INV_START              = 9'd0;          // INV's start address in fpe_rom.v
     localparam integer  FPE_INV_LEN                = 107;           // INV's length in slots
     localparam [31:0]   FPE_PIVOT_REL              = 32'h3600_0000; // constant register 2: the relative pivot threshold (binary32)

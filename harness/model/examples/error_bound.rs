@@ -47,14 +47,19 @@ fn main() {
                 continue;
             };
             let mut e_max = core_model::p_e_max(&pm);
-            if let Some(p2) = core_model::newton_inverse(&p, &ne, q_p, &pfx, core_model::p_bound(e_max, q_p)) {
+            if let Some(p2) =
+                core_model::newton_inverse(&p, &ne, q_p, &pfx, core_model::p_bound(e_max, q_p))
+            {
                 pfx = p2;
                 e_max += 1;
             }
             let Some((sums, limit)) = core_model::column_bounds(&p, &ne, q_p, &pfx, e_max) else {
                 continue;
             };
-            let eta = sums.iter().map(|&v| v as f64 / limit as f64).fold(0f64, f64::max);
+            let eta = sums
+                .iter()
+                .map(|&v| v as f64 / limit as f64)
+                .fold(0f64, f64::max);
             let f_a = ne.fmt(&p).frac;
             let p1 = (0..6)
                 .map(|c| {

@@ -163,6 +163,13 @@ pub fn fpe_layout(progs: &[Schedule]) -> String {
     param(
         &mut out,
         "[5:0]",
+        "FPE_REG_M",
+        &format!("6'd{}", fpe::layout::M),
+        "engine register of M = L^-1's entry m_10 (15, strictly lower, row-major; rows 1 to 4 and m_54 negated), kept after INV",
+    );
+    param(
+        &mut out,
+        "[5:0]",
         "FPE_REG_A",
         &format!("6'd{}", fpe::layout::A),
         "engine register of A's entry 0 (21, lower triangle)",

@@ -2,7 +2,8 @@
 //! bit-true model: the LDL^T inverse of
 //! `ivisnav_model::core_model`, bit for bit, on random symmetric matrices
 //! (well conditioned, ill conditioned up to cond ~1e9, indefinite, singular),
-//! plus the run length in cycles.
+//! plus the run length in cycles, and the factor M = L^-1 that INV keeps in
+//! its registers.
 
 // Index loops below mirror the matrix formulas.
 #![allow(clippy::needless_range_loop)]
@@ -162,6 +163,19 @@ fn engine_matches_model() {
                 got, *want,
                 "case {case}: P[{k}] rtl {got:08x} model {want:08x}"
             );
+        }
+        // M = L^-1, kept in its registers to INV's end (fpe::m_reg), in
+        // the program's sign (fpe::m_negated)
+        let fac = core_model::ldl_factors(&a, fpe::PIVOT_REL);
+        for i in 1..6 {
+            for j in 0..i {
+                let want = fac.m[i][j] ^ if fpe::m_negated(i, j) { 0x8000_0000 } else { 0 };
+                let got = f.read(fpe::m_reg(i, j));
+                assert_eq!(
+                    got, want,
+                    "case {case}: m_{i}{j} rtl {got:08x} model {want:08x}"
+                );
+            }
         }
     }
     eprintln!(

@@ -44,8 +44,8 @@ mod schedule;
 mod tests;
 
 pub use program::{
-    execute, inv_program, layout, load_edge, Kind, Op, Program, Src, Unit, Verdict,
-    LOAD_ROW_PERIOD, PIVOT_REL, RCP_BITS_PER_STAGE,
+    execute, inv_program, layout, load_edge, m_index, m_negated, m_reg, Kind, Op, Program, Src,
+    Unit, Verdict, LOAD_ROW_PERIOD, PIVOT_REL, RCP_BITS_PER_STAGE,
 };
 pub use rom::{
     emit_rom, encode, rom_fields, unit_fields, RomField, UnitFields, ROM_FWD_BITS, ROM_REG_BITS,

@@ -105,10 +105,15 @@ pub mod layout {
     pub const TINY: usize = 2;
     /// P (21 entries, upper triangle row-major), written by INV.
     pub const P: usize = 3;
+    /// M = L^-1 (15 entries, strictly lower, row-major: m_10, m_20, m_21,
+    /// m_30, ..., m_54 at [`m_index`](super::m_index)), written by INV and
+    /// kept to its end, each in the sign [`m_negated`](super::m_negated)
+    /// gives: the program's own (rows 1 to 4 and m_54 negated).
+    pub const M: usize = 24;
     /// A lower triangle (21, index tri_index(j, i) for i >= j), loaded before INV.
-    pub const A: usize = 36;
+    pub const A: usize = 39;
     /// First register never pinned.
-    pub const FREE: usize = 57;
+    pub const FREE: usize = 60;
 }
 
 /// An operand: a constant register, a pinned input register, or a value.
@@ -224,6 +229,24 @@ pub fn load_edge(i: usize, j: usize) -> usize {
     LOAD_ROW_PERIOD * i + j
 }
 
+/// The place of `m_ij` (i > j) among M's 15 registers from [`layout::M`]:
+/// row-major over the strict lower triangle.
+pub fn m_index(i: usize, j: usize) -> usize {
+    assert!(j < i && i < 6, "m_{i}{j} is not below the diagonal");
+    i * (i - 1) / 2 + j
+}
+
+/// The register of `m_ij` (i > j) after INV: [`layout::M`] + [`m_index`].
+pub fn m_reg(i: usize, j: usize) -> usize {
+    layout::M + m_index(i, j)
+}
+
+/// Whether INV keeps `m_ij` negated (the program carries M's rows 1 to 4
+/// and m_54 with their sign flipped; m_5j, j < 4, in their own sign).
+pub fn m_negated(i: usize, j: usize) -> bool {
+    i < 5 || j == 4
+}
+
 /// The LDL^T inverse program (order of `docs/numerics.md`).
 pub fn inv_program() -> Program {
     use layout::*;
@@ -289,6 +312,16 @@ pub fn inv_program() -> Program {
         }
         m5[j] = s;
     }
+    // M kept to INV's end (for a second factorization on M A M^T)
+    for i in 1..5 {
+        for j in 0..i {
+            p.pin(mn[i][j], m_reg(i, j));
+        }
+    }
+    for (j, &v) in m5.iter().enumerate() {
+        p.pin(v, m_reg(5, j));
+    }
+    p.pin(l[5][4], m_reg(5, 4));
     let mut wn = [[ZERO_SRC; 6]; 6];
     for j in 0..6 {
         for k in j + 1..5 {

@@ -106,7 +106,34 @@ fn inv_program_follows_the_documented_order() {
         for k in 0..21 {
             assert_eq!(regs[layout::P + k], p_model[k], "P[{k}] seed {seed}");
         }
+        assert_m_kept(&regs, &a, &format!("program, seed {seed}"));
     }
+}
+
+/// M = L^-1 is in its 15 registers after INV, each word the model's
+/// `ldl_factors` m_ij with the sign `m_negated` gives (a negation is a
+/// sign-bit flip, zeros included).
+fn assert_m_kept(regs: &[u32; layout::NREG], a: &[[u32; 6]; 6], what: &str) {
+    let f = core_model::ldl_factors(a, PIVOT_REL);
+    for i in 1..6 {
+        for j in 0..i {
+            let want = f.m[i][j] ^ if m_negated(i, j) { 0x8000_0000 } else { 0 };
+            let got = regs[m_reg(i, j)];
+            assert_eq!(got, want, "{what}: m_{i}{j} {got:08x}, model {want:08x}");
+        }
+    }
+}
+
+#[test]
+fn m_registers_are_distinct_and_outside_p_and_a() {
+    let regs: std::collections::BTreeSet<usize> = (1..6)
+        .flat_map(|i| (0..i).map(move |j| m_reg(i, j)))
+        .collect();
+    assert_eq!(regs.len(), 15);
+    for &r in &regs {
+        assert!(r >= layout::P + 21 && r < layout::A, "m register {r}");
+    }
+    assert!(layout::A + 21 <= layout::FREE && layout::FREE <= layout::NREG);
 }
 
 /// Sparse matrices of small integers, whose eliminations cancel
@@ -157,6 +184,8 @@ fn signed_zeros_match_the_model() {
                 "schedule P[{k}] case {case}"
             );
         }
+        assert_m_kept(&regs, &a, &format!("program, case {case}"));
+        assert_m_kept(&sched, &a, &format!("schedule, case {case}"));
     }
     assert!(neg_zeros > 100, "the set must exercise -0 ({neg_zeros})");
 }
