@@ -131,9 +131,9 @@ fn m_registers_are_distinct_and_outside_p_and_a() {
         .collect();
     assert_eq!(regs.len(), 15);
     for &r in &regs {
-        assert!(r >= layout::P + 21 && r < layout::A, "m register {r}");
+        assert!((layout::P + 21..layout::A).contains(&r), "m register {r}");
     }
-    assert!(layout::A + 21 <= layout::FREE && layout::FREE <= layout::NREG);
+    const { assert!(layout::A + 21 <= layout::FREE && layout::FREE <= layout::NREG) };
 }
 
 /// Sparse matrices of small integers, whose eliminations cancel
