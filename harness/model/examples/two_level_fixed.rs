@@ -35,6 +35,13 @@
 //! passes of a clean run, the worst certificate sum, and the worst error of
 //! a clean run against the image.
 //!
+//! `HWMARGIN=1`: the certificate's margin from two scalars, as hardware
+//! would form it (`alpha (t_err_c + a_err R_c) + beta b_err`, alpha and
+//! beta dot products of |Q|'s column sums with |M|'s row sums and with 1,
+//! rounded up to powers of two); `HWMARGIN=2`: a cruder one, `36 max|Q|
+//! (R t_err + b_err + R^2 a_err)` with `R = |M|_inf`. `CAP=c`: runs with `max_j X_jj a_jj >=
+//! 2^c` are flagged (a lower bound of cond(A') within a factor N^2).
+//!
 //! `[RANKDEF=K] cargo run --release -p ivisnav-model --example
 //! two_level_fixed [-- CASES [N [LIMIT]]]` (RANKDEF: K rank-deficient
 //! images instead, every one with a positive factorization given the
@@ -141,6 +148,35 @@ fn build(p: &CoreParams, ne: &NormalEquations) -> Option<TwoLevel> {
     // 5. the certificate: C = Q_fx B_fx (value 2^(-8 q_Q - K)), and the
     // margin |Q| |dB| with dB from t's rounding through M and B's rounding
     let qv_ = |j: usize, l: usize| val(qfx[tri_index(j.min(l), j.max(l))], -8 * q_q);
+    // HWMARGIN=1: the margin from two scalars, as hardware would form it:
+    // with R_l = sum_k |M_lk| and q_l = sum_j |Q_jl|, the column sum of
+    // |Q| dB is exactly alpha (t_err_c + a_err R_c) + beta b_err, alpha =
+    // sum_l q_l R_l, beta = sum_l q_l; alpha, beta and R_c rounded up to
+    // a power of two (at most twice the exact margin).
+    // HWMARGIN=2: cruder, 36 max|Q| (R t_err + b_err + R^2 a_err) with R
+    // = |M|_inf, powers of two.
+    let hw = std::env::var("HWMARGIN")
+        .ok()
+        .and_then(|v| v.parse::<u32>().ok())
+        .unwrap_or(0);
+    let pow2_up = |v: f64| {
+        if v > 0.0 {
+            2f64.powi(v.log2().ceil() as i32)
+        } else {
+            0.0
+        }
+    };
+    let r_row: [f64; 6] =
+        std::array::from_fn(|l| (0..6).map(|kk| val(m[l][kk], -sm).abs()).sum::<f64>());
+    let q_col: [f64; 6] = std::array::from_fn(|l| (0..6).map(|j| qv_(j, l).abs()).sum::<f64>());
+    let alpha = pow2_up((0..6).map(|l| q_col[l] * r_row[l]).sum::<f64>());
+    let beta = pow2_up(q_col.iter().sum::<f64>());
+    let r_inf = pow2_up(r_row.iter().copied().fold(0f64, f64::max));
+    let q_max = pow2_up(
+        qfx.iter()
+            .map(|&v| val(v, -8 * q_q).abs())
+            .fold(0f64, f64::max),
+    );
     let mut worst = 0f64;
     for c in 0..6 {
         let t_err = if q_t[c] > 0 {
@@ -160,7 +196,11 @@ fn build(p: &CoreParams, ne: &NormalEquations) -> Option<TwoLevel> {
         let a_err = delta * 2f64.powi(-f_a);
         let db: [f64; 6] =
             std::array::from_fn(|l| row1(l) * t_err + b_err + row1(l) * a_err * row1(c));
-        let mut sum = 0f64;
+        let hw_margin = match hw {
+            1 => alpha * (t_err + a_err * pow2_up(r_row[c])) + beta * b_err,
+            _ => 36.0 * q_max * (r_inf * t_err + b_err + r_inf * r_inf * a_err),
+        };
+        let mut sum = if hw > 0 { hw_margin } else { 0.0 };
         for j in 0..6 {
             let cjc: i128 = (0..6)
                 .map(|l| qfx[tri_index(j.min(l), j.max(l))] * b_fx[l][c])
@@ -168,7 +208,7 @@ fn build(p: &CoreParams, ne: &NormalEquations) -> Option<TwoLevel> {
             let cv = val(cjc, -8 * q_q - k);
             let delta = if j == c { 1.0 } else { 0.0 };
             let margin: f64 = (0..6).map(|l| qv_(j, l).abs() * db[l]).sum();
-            sum += (delta - cv).abs() + margin * (1.0 + 1e-9);
+            sum += (delta - cv).abs() + if hw > 0 { 0.0 } else { margin * (1.0 + 1e-9) };
         }
         worst = worst.max(sum);
     }
@@ -261,7 +301,10 @@ fn main() {
         max_iters: CoreParams::default().max_iters,
         ..p
     };
-    println!("N = {}, pass limit {limit}", p.n);
+    let cap = std::env::var("CAP")
+        .ok()
+        .and_then(|v| v.parse::<i32>().ok());
+    println!("N = {}, pass limit {limit}, cap {cap:?}", p.n);
     // soundness: RANKDEF=K rank-deficient images (N = 6 and 8 builds, as
     // `inverse_certificate` draws them); none may be certified
     if let Some(kk) = std::env::var("RANKDEF")
@@ -306,7 +349,7 @@ fn main() {
         return;
     }
     for fam in cases::STUDY_FAMILIES {
-        let mut t = [[0u32; 6]; 14];
+        let mut t = [[0u32; 8]; 14];
         let mut worst_cert = [0f64; 14];
         let mut worst_err = [0f64; 14];
         for im in cases::study_images(fam, p.n, cases_n) {
@@ -336,13 +379,19 @@ fn main() {
             let (x, flagged, passes) = refine(&p, &ne, &tl, limit);
             let xf = x.map(|v| p.x_fmt().to_f64(v));
             let e = normwise(&xf, &rq.x);
-            if !flagged && e <= 1e-6 {
+            // CAP=c: a run with max_j X_jj a_jj >= 2^c is flagged (the
+            // conditioning the core calls clean), counted apart: capped,
+            // and certified, uncapped, converged but beyond 1e-6
+            let capped = cap.is_some_and(|c| vmax(&p, &ne, &tl) >= 2f64.powi(c));
+            t[d][6] += u32::from(capped);
+            t[d][7] += u32::from(!capped && !flagged && e > 1e-6);
+            if !flagged && !capped && e <= 1e-6 {
                 t[d][4] += 1;
                 t[d][5] = t[d][5].max(passes as u32);
                 worst_err[d] = worst_err[d].max(e);
             }
         }
-        println!("{fam}: decade [images, failed compare, clean as built, certified, clean, max passes]  worst certificate sum  worst clean error");
+        println!("{fam}: decade [images, failed compare, clean as built, certified, clean, max passes, capped, beyond 1e-6 unflagged]  worst certificate sum  worst clean error");
         for (d, e) in t.iter().enumerate() {
             if e[0] > 0 {
                 println!("  1e{d} {e:?} {:.2e} {:.2e}", worst_cert[d], worst_err[d]);
