@@ -13,7 +13,8 @@
 //! columns split the flagged runs with an answer: ILL_COND at the pass
 //! limit (in parentheses those with CERT: the Newton step ran) or on a
 //! refused step (in parentheses those whose certificate passed), and
-//! UNCERT with CERT (a failed certificate, whatever else is set).
+//! UNCERT with CERT (a failed certificate, whatever else is set); the
+//! last, the clean runs more than 1e-6 from the image's solution.
 //!
 //! `[TINY=T] cargo run --release -p ivisnav-model --example adaptive_range [-- CASES [N [ITERS_MAX]]]`
 //! (default 2000 per family, N = 6, ITERS_MAX 20; a larger ITERS_MAX models
@@ -45,6 +46,7 @@ struct Decade {
     ill_refused: u32,
     refused_certified: u32,
     uncert_any: u32,
+    beyond: u32,
 }
 
 /// max_j |x_j - r_j| / max_j |r_j|.
@@ -124,7 +126,9 @@ fn main() {
             e.sum_passes += out.passes;
             let x = out.x.map(|b| f64::from(f32::from_bits(b)));
             if let Ok(rq) = reference::solve(qp) {
-                e.worst_image = e.worst_image.max(normwise(&x, &rq.x));
+                let err = normwise(&x, &rq.x);
+                e.worst_image = e.worst_image.max(err);
+                e.beyond += u32::from(err > 1e-6);
             }
             // the core's own normal equations, in register units (x' = x
             // raw 2^-X_FRAC: A raw x_raw = b raw 2^X_FRAC)
@@ -136,13 +140,13 @@ fn main() {
                 e.worst_own = e.worst_own.max(normwise(&x, &xs));
             }
         }
-        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit (CERT)/refused (certified)  UNCERT (any)");
+        println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit (CERT)/refused (certified)  UNCERT (any)  clean beyond 1e-6 of the image");
         for (d, e) in t.iter().enumerate() {
             if e.cases == 0 {
                 continue;
             }
             println!(
-                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e} {:>9}({})/{}({}) {:>12}",
+                "  1e{d:<3} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8.1} {:>11} {:>25.2e} {:>21.2e} {:>7} {:>12.2e} {:>9}({})/{}({}) {:>12} {:>6}",
                 e.cases,
                 e.solved,
                 e.ill,
@@ -159,7 +163,8 @@ fn main() {
                 e.limit_cert,
                 e.ill_refused,
                 e.refused_certified,
-                e.uncert_any
+                e.uncert_any,
+                e.beyond
             );
         }
         println!("  A shift s = 0..{}: {shifts:?}", core_model::A_SHIFT_MAX);
