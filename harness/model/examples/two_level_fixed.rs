@@ -42,6 +42,10 @@
 //! (R t_err + b_err + R^2 a_err)` with `R = |M|_inf`. `CAP=c`: runs with `max_j X_jj a_jj >=
 //! 2^c` are flagged (a lower bound of cond(A') within a factor N^2).
 //!
+//! `BOOST=1`: the breakdowns instead (no P~ today), each with the boosted
+//! factorization's M (`core_model::ldl_factors_boosted`); with RANKDEF the
+//! rank-deficient images likewise.
+//!
 //! `[RANKDEF=K] cargo run --release -p ivisnav-model --example
 //! two_level_fixed [-- CASES [N [LIMIT]]]` (RANKDEF: K rank-deficient
 //! images instead, every one with a positive factorization given the
@@ -85,8 +89,15 @@ struct TwoLevel {
 fn build(p: &CoreParams, ne: &NormalEquations) -> Option<TwoLevel> {
     let f_a = ne.fmt(p).frac;
     let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
-    let f = core_model::ldl_factors(&af, core_model::PIVOT_REL);
-    if f.verdict.nonpositive {
+    // BOOST=1: a breakdown's factorization with its non-positive pivots
+    // replaced by their thresholds (`ldl_factors_boosted`), so that it has
+    // an M too
+    let f = if std::env::var("BOOST").is_ok_and(|v| v == "1") {
+        core_model::ldl_factors_boosted(&af, core_model::PIVOT_REL)?.0
+    } else {
+        core_model::ldl_factors(&af, core_model::PIVOT_REL)
+    };
+    if f.verdict.nonpositive && std::env::var("BOOST").map_or(true, |v| v != "1") {
         return None;
     }
     // 1. M's lower triangle (unit diagonal), transposed into a triangle for
@@ -358,7 +369,14 @@ fn main() {
             let ne = core_model::normal_equations(&p, &im.input);
             let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
             let (pm, verdict) = core_model::ldl_inverse(&af);
-            if verdict.nonpositive || !verdict.singular || core_model::p_e_max(&pm) == 0xFF {
+            // BOOST=1: the breakdowns only (a pivot or q_j not positive, or
+            // P not finite), each given a boosted factorization's M
+            let breakdown = verdict.nonpositive || core_model::p_e_max(&pm) == 0xFF;
+            if std::env::var("BOOST").is_ok_and(|v| v == "1") {
+                if !breakdown {
+                    continue;
+                }
+            } else if breakdown || !verdict.singular {
                 continue;
             }
             t[d][1] += 1;
