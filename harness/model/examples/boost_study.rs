@@ -2,7 +2,8 @@
 //! the RTL): every image the shipped core leaves without an answer because
 //! binary32's factorization broke down (UNCERT without CERT) is factored
 //! again with each pivot not above +0 replaced by its threshold `t_k = a0_kk
-//! 2^-21` (`core_model::ldl_factors_boosted`, a modified Cholesky), and
+//! 2^-19` (the built screen's; `core_model::ldl_factors_boosted`, a
+//! modified Cholesky), and
 //! then taken through the shipped core's path for a failed compare: the
 //! Newton step, the certificate, and after a failed certificate the rank
 //! proof (SINGULAR) or UNCERT and the refinement. Per family it counts the
