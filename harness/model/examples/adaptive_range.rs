@@ -49,12 +49,6 @@ struct Decade {
     beyond: u32,
 }
 
-/// max_j |x_j - r_j| / max_j |r_j|.
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    let den = r.amax();
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / den
-}
-
 fn main() {
     let (cases_n, p) = cases::study_args(2000);
     // TINY=T: the pivot threshold 2^-T in place of the built one (a core
@@ -117,7 +111,7 @@ fn main() {
                 e.uncert += 1;
                 let x = out.x.map(|b| f64::from(f32::from_bits(b)));
                 if let Ok(rq) = reference::solve(qp) {
-                    e.worst_uncert = e.worst_uncert.max(normwise(&x, &rq.x));
+                    e.worst_uncert = e.worst_uncert.max(cases::normwise(&x, &rq.x));
                 }
                 continue;
             }
@@ -126,7 +120,7 @@ fn main() {
             e.sum_passes += out.passes;
             let x = out.x.map(|b| f64::from(f32::from_bits(b)));
             if let Ok(rq) = reference::solve(qp) {
-                let err = normwise(&x, &rq.x);
+                let err = cases::normwise(&x, &rq.x);
                 e.worst_image = e.worst_image.max(err);
                 e.beyond += u32::from(err > 1e-6);
             }
@@ -137,7 +131,7 @@ fn main() {
             let am = Matrix6::from_fn(|i, j| a[i][j] as f64);
             let bv = Vector6::from_fn(|i, _| b[i] as f64);
             if let Some(xs) = am.lu().solve(&bv) {
-                e.worst_own = e.worst_own.max(normwise(&x, &xs));
+                e.worst_own = e.worst_own.max(cases::normwise(&x, &xs));
             }
         }
         println!("{fam}: kappa  cases  solved  ill_cond  no_answer  overflow  passes (max, mean)  max CYCLES  worst error vs the image  vs the core's (A, b)  uncert  its worst error vs the image  ill: limit (CERT)/refused (certified)  UNCERT (any)  clean beyond 1e-6 of the image");

@@ -18,11 +18,6 @@ use ivisnav_model::cases;
 use ivisnav_model::core_model;
 use ivisnav_model::reference;
 use ivisnav_model::tri::tri_index;
-use nalgebra::Vector6;
-
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
 
 fn main() {
     let (cases_n, p) = cases::study_args(3000);
@@ -75,7 +70,7 @@ fn main() {
             let xi = x.iter().fold(0f64, |m, v| m.max(v.abs()));
             let abs1 = p1 / (1.0 - eta) * 6.0 * delta * 2f64.powi(-f_a) * (x1 + 1.0);
             let bound = abs1 / xi;
-            let e = normwise(&x, &rq.x);
+            let e = cases::normwise(&x, &rq.x);
             t[d][0] += 1;
             t[d][1] += u32::from(bound > 1e-6);
             t[d][2] += u32::from(e > 1e-6 && bound > 1e-6);

@@ -21,11 +21,6 @@
 use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreFlags, CoreParams};
 use ivisnav_model::reference;
-use nalgebra::Vector6;
-
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
 
 fn main() {
     let arg = |i: usize, d: i64| {
@@ -113,7 +108,7 @@ fn main() {
             let out_x = x.map(|v| ivisnav_model::fixed::fix_to_f32(v, p.x_fmt()).0);
             let xf = out_x.map(|b| f64::from(f32::from_bits(b)));
             if let Ok(rq) = reference::solve(&im.image) {
-                if normwise(&xf, &rq.x) <= 1e-6 {
+                if cases::normwise(&xf, &rq.x) <= 1e-6 {
                     t[d][1] += 1;
                 }
             }

@@ -18,11 +18,6 @@
 use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreFlags, CoreParams};
 use ivisnav_model::reference;
-use nalgebra::Vector6;
-
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
 
 /// No flag, and x (binary32 words) within 1e-6 of the register image's
 /// float64 solution.
@@ -31,18 +26,12 @@ fn clean(x: &[u32; 6], flags: &CoreFlags, image: &ivisnav_model::sensor::Problem
         return false;
     }
     let xf = x.map(|b| f64::from(f32::from_bits(b)));
-    reference::solve(image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
+    reference::solve(image).is_ok_and(|rq| cases::normwise(&xf, &rq.x) <= 1e-6)
 }
 
 fn main() {
-    let arg = |i: usize, d: usize| {
-        std::env::args()
-            .nth(i)
-            .and_then(|s| s.parse::<usize>().ok())
-            .unwrap_or(d)
-    };
     let (cases_n, p) = cases::study_args(3000);
-    let kn = arg(4, 6);
+    let kn = cases::study_arg(4, 6);
     let nmax = p.max_iters.saturating_sub(core_model::NEWTON_PASSES);
     println!("N = {}, KN = {kn}, limit after the Newton step {nmax}", p.n);
     for fam in cases::STUDY_FAMILIES {

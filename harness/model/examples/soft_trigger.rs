@@ -18,11 +18,6 @@ use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreFlags, CoreOutput};
 use ivisnav_model::fpe;
 use ivisnav_model::reference;
-use nalgebra::Vector6;
-
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
 
 /// No flag, and x within 1e-6 of the register image's float64 solution.
 fn clean(out: &CoreOutput, image: &ivisnav_model::sensor::Problem) -> bool {
@@ -30,7 +25,7 @@ fn clean(out: &CoreOutput, image: &ivisnav_model::sensor::Problem) -> bool {
         return false;
     }
     let xf = out.x.map(|b| f64::from(f32::from_bits(b)));
-    reference::solve(image).is_ok_and(|rq| normwise(&xf, &rq.x) <= 1e-6)
+    reference::solve(image).is_ok_and(|rq| cases::normwise(&xf, &rq.x) <= 1e-6)
 }
 
 /// The triggered run with the certificate's verdict ignored: P' when the
@@ -65,14 +60,8 @@ fn soft_no_cert(
 }
 
 fn main() {
-    let arg = |i: usize, d: usize| {
-        std::env::args()
-            .nth(i)
-            .and_then(|s| s.parse::<usize>().ok())
-            .unwrap_or(d)
-    };
     let (cases_n, p) = cases::study_args(3000);
-    let t_exp = arg(4, 18) as i32;
+    let t_exp = cases::study_arg(4, 18) as i32;
     // SOFT=nocert: a failed certificate of a triggered run raises no flag
     // (its compares passed) and its refinement uses P' when usable
     let ignore_cert = std::env::var("SOFT").is_ok_and(|v| v == "nocert");

@@ -56,11 +56,6 @@ use ivisnav_model::core_model::{self, CoreParams, NormalEquations};
 use ivisnav_model::fixed::{self, FixFormat};
 use ivisnav_model::reference;
 use ivisnav_model::tri::tri_index;
-use nalgebra::Vector6;
-
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
 
 /// `v 2^e` as float64 (v up to about 2^100).
 fn val(v: i128, e: i32) -> f64 {
@@ -385,7 +380,7 @@ fn main() {
             };
             let built = core_model::run(&p, &im.input);
             let bx = built.x.map(|b| f64::from(f32::from_bits(b)));
-            t[d][2] += u32::from(!built.flags.any() && normwise(&bx, &rq.x) <= 1e-6);
+            t[d][2] += u32::from(!built.flags.any() && cases::normwise(&bx, &rq.x) <= 1e-6);
             let Some(tl) = build(&p, &ne) else {
                 continue;
             };
@@ -396,7 +391,7 @@ fn main() {
             worst_cert[d] = worst_cert[d].max(tl.cert);
             let (x, flagged, passes) = refine(&p, &ne, &tl, limit);
             let xf = x.map(|v| p.x_fmt().to_f64(v));
-            let e = normwise(&xf, &rq.x);
+            let e = cases::normwise(&xf, &rq.x);
             // CAP=c: a run with max_j X_jj a_jj >= 2^c is flagged (the
             // conditioning the core calls clean), counted apart: capped,
             // and certified, uncapped, converged but beyond 1e-6

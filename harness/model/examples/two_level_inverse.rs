@@ -31,10 +31,6 @@ use ivisnav_model::reference;
 use ivisnav_model::tri::tri_index;
 use nalgebra::{Matrix6, Vector6};
 
-fn normwise(x: &[f64; 6], r: &Vector6<f64>) -> f64 {
-    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
-}
-
 fn sym(p: &[u32; 21]) -> Matrix6<f64> {
     Matrix6::from_fn(|i, j| f64::from(f32::from_bits(p[tri_index(i.min(j), i.max(j))])))
 }
@@ -66,7 +62,7 @@ fn main() {
                 continue;
             };
             let bx = built.x.map(|b| f64::from(f32::from_bits(b)));
-            t[d][2] += u32::from(!built.flags.any() && normwise(&bx, &rq.x) <= 1e-6);
+            t[d][2] += u32::from(!built.flags.any() && cases::normwise(&bx, &rq.x) <= 1e-6);
             let afrac = ne.fmt(&p).frac;
             let a = Matrix6::from_fn(|i, j| ne.a[i][j] as f64 * 2f64.powi(-afrac));
             let f = core_model::ldl_factors(&af, core_model::PIVOT_REL);
@@ -117,10 +113,10 @@ fn main() {
                 }
                 let xf = x.map(|v| xfmt.to_f64(v));
                 if pass >= 1 {
-                    t[d][4 + pass] += u32::from(normwise(&xf, &rq.x) <= 1e-6);
+                    t[d][4 + pass] += u32::from(cases::normwise(&xf, &rq.x) <= 1e-6);
                 }
                 if pass == 3 {
-                    t[d][8] += u32::from(own.is_some_and(|o| normwise(&xf, &o) <= 1e-6));
+                    t[d][8] += u32::from(own.is_some_and(|o| cases::normwise(&xf, &o) <= 1e-6));
                 }
             }
         }

@@ -14,7 +14,9 @@
 //!   flag on rank-deficient cases, and
 //!   the estimate against the f64 reference of the quantized register image
 //!   within the bound. It returns what happened ([`Outcome`]) or why the case
-//!   failed ([`CheckFailure`]).
+//!   failed ([`CheckFailure`]);
+//! - the range studies' draws and measures (`examples/`): [`study_images`],
+//!   [`study_args`], [`study_arg`], [`normwise`].
 
 use crate::core_model::{self, CoreInput, CoreOutput, CoreParams};
 use crate::fp32;
@@ -229,6 +231,23 @@ pub fn study_args(default_cases: u64) -> (u64, CoreParams) {
         ..d
     };
     (arg(1).unwrap_or(default_cases), p)
+}
+
+/// The range studies' argument `i` past `[CASES [N [ITERS_MAX]]]` (i = 4,
+/// 5, ...: what each example documents), or `default` when it is absent or
+/// not a number.
+pub fn study_arg(i: usize, default: usize) -> usize {
+    std::env::args()
+        .nth(i)
+        .and_then(|s| s.parse::<usize>().ok())
+        .unwrap_or(default)
+}
+
+/// The range studies' error measure, normwise: `max_j |x_j - r_j| / max_j
+/// |r_j|` of an estimate x against a reference solution r (the register
+/// image's float64 solution, or that of the core's own (A, b)).
+pub fn normwise(x: &[f64; 6], r: &nalgebra::Vector6<f64>) -> f64 {
+    (0..6).fold(0f64, |m, j| m.max((x[j] - r[j]).abs())) / r.amax()
 }
 
 /// The first `count` draws of `family` (seeds `case_seed(STUDY_SEED, k)`)
