@@ -14,7 +14,7 @@ module core_a_loader #(
     parameter integer N      = 6,      // rows of H (P2 takes N cycles a row)
     parameter integer NC     = 7,      // words per row of [A | b] (o_word_idx = NC i + j)
     parameter integer A_FRAC = 41,     // fraction bits of A's words
-    parameter [5:0]   REG_A  = 6'd36,  // engine register of A's first entry
+    parameter [5:0]   REG_A  = 6'd39,  // engine register of A's first entry (FPE_REG_A)
     parameter [8:0]   PROG   = 9'd0,   // the INV program's start address
     parameter [7:0]   PERIOD = 8'd6    // load cadence, fpe::LOAD_ROW_PERIOD
 ) (

@@ -1,4 +1,4 @@
-//! The in-core range of the shipped core (pivot threshold 2^-21, at least
+//! The in-core range of the shipped core (pivot threshold 2^-19, at least
 //! ITERS passes, then until the convergence test holds, at most ITERS_MAX;
 //! docs/numerics.md, "The core"), measured on the bit-true model: per
 //! family and decade of kappa = cond(A') of the register image, how many

@@ -1,5 +1,5 @@
-//! How the pivot threshold 2^-21 was chosen (docs/numerics.md, "The
-//! core"): runs the bit-true model's factorization with a pivot threshold
+//! How the screen's lower limit 2^-21 was found (docs/numerics.md, "The
+//! core"; the built 2^-19 is set by the refinement's rate: `soft_trigger`): runs the bit-true model's factorization with a pivot threshold
 //! 2^-piv and a variance-inflation threshold 2^var (the shipped core uses
 //! one constant for both), then its adaptive refinement, over
 //! rank-deficient problems (N = 6 and 8 builds), and prints for each pair

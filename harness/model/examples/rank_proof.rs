@@ -142,6 +142,9 @@ fn seed_from(
 /// The engine's factorization with boosted pivots
 /// (`core_model::ldl_factors_boosted`), and its inverse.
 fn boosted_inverse(af: &[[u32; 6]; 6]) -> Option<([u32; 21], bool)> {
+    // the boost's threshold 2^-21: the screen's when this study was run and
+    // quoted (docs/design-log.md, "A rank proof from P's column"); the
+    // built screen is now fpe::PIVOT_REL, 2^-19
     let (f, boosted) = core_model::ldl_factors_boosted(af, (2f32).powi(-21).to_bits())?;
     let (pm, _) = core_model::inverse_from_factors(&f);
     Some((pm, boosted))

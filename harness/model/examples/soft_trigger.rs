@@ -80,7 +80,10 @@ fn main() {
             let d = im.decade();
             t[d][0] += 1;
             let built = core_model::run(&p, &im.input);
-            let cyc = |o: &CoreOutput| core_model::latency(&p, &im.input, o, inv_len) + 1;
+            let cyc = |o: &CoreOutput| {
+                core_model::latency(&p, &im.input, o, inv_len)
+                    + u64::from(core_model::START_TO_PULSE)
+            };
             let built_clean = clean(&built, &im.image);
             t[d][1] += u64::from(built_clean);
             t[d][5] = t[d][5].max(cyc(&built));

@@ -1,4 +1,4 @@
-//! The clean runs that end beyond 1e-6 of the core's own (A, b) solution
+//! The clean runs that end beyond 9e-7 of the core's own (A, b) solution
 //! (a study): for each, its family, kappa, passes, and per pass the bit
 //! lengths the convergence test reads (Lm, Lp, Lx) and which of its three
 //! criteria held on the last one.
@@ -37,15 +37,16 @@ fn main() {
             let Some((q_p, mut pfx)) = core_model::p_fixed(&pm, p.x_fmt()) else {
                 continue;
             };
+            let mut e_max = core_model::p_e_max(&pm);
             if verdict.singular {
-                let e_max = core_model::p_e_max(&pm);
                 if let Some(p2) =
                     core_model::newton_inverse(&p, &ne, q_p, &pfx, core_model::p_bound(e_max, q_p))
                 {
+                    // P' is held to one bit more (run_from_inverse)
                     pfx = p2;
+                    e_max += 1;
                 }
             }
-            let e_max = core_model::p_e_max(&pm) + i32::from(verdict.singular);
             if let Some((sums, limit)) = core_model::column_bounds(&p, &ne, q_p, &pfx, e_max) {
                 let eta = sums
                     .iter()

@@ -81,18 +81,23 @@ struct TwoLevel {
     cert: f64,
 }
 
+/// `BOOST=1` (see the header).
+fn boost() -> bool {
+    std::env::var("BOOST").is_ok_and(|v| v == "1")
+}
+
 fn build(p: &CoreParams, ne: &NormalEquations) -> Option<TwoLevel> {
     let f_a = ne.fmt(p).frac;
     let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
     // BOOST=1: a breakdown's factorization with its non-positive pivots
     // replaced by their thresholds (`ldl_factors_boosted`), so that it has
     // an M too
-    let f = if std::env::var("BOOST").is_ok_and(|v| v == "1") {
+    let f = if boost() {
         core_model::ldl_factors_boosted(&af, core_model::PIVOT_REL)?.0
     } else {
         core_model::ldl_factors(&af, core_model::PIVOT_REL)
     };
-    if f.verdict.nonpositive && std::env::var("BOOST").map_or(true, |v| v != "1") {
+    if f.verdict.nonpositive && !boost() {
         return None;
     }
     // 1. M's lower triangle (unit diagonal), transposed into a triangle for
@@ -299,10 +304,8 @@ fn refine(
 
 fn main() {
     let (cases_n, p) = cases::study_args(3000);
-    let limit = std::env::args()
-        .nth(3)
-        .and_then(|s| s.parse::<usize>().ok())
-        .unwrap_or(7);
+    // argument 3 is this study's pass limit, not ITERS_MAX
+    let limit = cases::study_arg(3, 7);
     let p = CoreParams {
         max_iters: CoreParams::default().max_iters,
         ..p
@@ -367,7 +370,7 @@ fn main() {
             // BOOST=1: the breakdowns only (a pivot or q_j not positive, or
             // P not finite), each given a boosted factorization's M
             let breakdown = verdict.nonpositive || core_model::p_e_max(&pm) == 0xFF;
-            if std::env::var("BOOST").is_ok_and(|v| v == "1") {
+            if boost() {
                 if !breakdown {
                     continue;
                 }

@@ -99,9 +99,9 @@ fn model_meets_error_bounds() {
             continue;
         }
         if c.no_answer && c.kappa >= 2f64.powi(20) {
-            // no answer (a breakdown, or SINGULAR after a failed
-            // certificate) is possible once cond(A') nears 2^21
-            // (docs/numerics.md, "The core")
+            // no answer (a breakdown: SINGULAR needs cond_2 >= 2^33) is
+            // possible once cond(A') nears 2^21 (docs/numerics.md, "The
+            // core")
             continue;
         }
         checked += 1;

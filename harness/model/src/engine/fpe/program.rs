@@ -202,8 +202,8 @@ const ZERO_SRC: Src = Src::Reg(layout::ZERO);
 /// 2^19 can trip either (docs/numerics.md, "The core"). It was 2^-21
 /// until the runs whose compares passed there but whose binary32 inverse
 /// contracted too slowly were measured (`cargo run --release -p
-/// ivisnav-model --example soft_trigger -- 30000 6 20 19`: every one of
-/// the 1e6 decade's 10,719 solved, 3 flagged at 2^-21). 2^-22 lets
+/// ivisnav-model --example adaptive_range -- 30000`: every one of the 1e6
+/// decade's 10,719 solved, 3 flagged with `TINY=21`). 2^-22 lets
 /// rank-deficient images through unflagged (8 of 300,000; 0 at 2^-21:
 /// `cargo run --release -p ivisnav-model --example rank_escape --
 /// 300000`), so the threshold stays at or above 2^-21.
