@@ -7,12 +7,14 @@
 //! the built one, triggers runs; `adaptive_range` with `TINY=T` models a
 //! core built at 2^-T outright, lower thresholds included). `SOFT=nocert`: the
 //! certificate's verdict on such a run is ignored (no flag; not built, it
-//! would need a STATUS bit to tell the run's path). Per family and decade of
+//! would need a STATUS bit to tell the run's path). `BASE=B`: the core
+//! compared against is built at 2^-B (`BASE=21`: the core before the
+//! screen moved, the comparison that chose 2^-19). Per family and decade of
 //! kappa: images, clean as built, clean with the trigger, runs triggered,
 //! runs clean as built and not with it, the largest CYCLES as built and
 //! with it, and the mean CYCLES as built and with it.
 //!
-//! `cargo run --release -p ivisnav-model --example soft_trigger [-- CASES
+//! `[BASE=B] cargo run --release -p ivisnav-model --example soft_trigger [-- CASES
 //! [N [ITERS_MAX [T]]]]` (default 3000 per family, N = 6, 20, T = 18).
 use ivisnav_model::cases;
 use ivisnav_model::core_model::{self, CoreFlags, CoreOutput};
@@ -66,6 +68,12 @@ fn main() {
     // (its compares passed) and its refinement uses P' when usable
     let ignore_cert = std::env::var("SOFT").is_ok_and(|v| v == "nocert");
     let tiny = (2f32).powi(-t_exp).to_bits();
+    // BASE=B: the core compared against is built at 2^-B instead of
+    // PIVOT_REL (BASE=21 reproduces the study that chose 2^-19)
+    let base = std::env::var("BASE")
+        .ok()
+        .and_then(|v| v.parse::<i32>().ok())
+        .map_or(core_model::PIVOT_REL, |b| (2f32).powi(-b).to_bits());
     let inv_len = fpe::programs()
         .ok()
         .and_then(|v| v.iter().find(|s| s.name == "inv").map(|s| s.len()))
@@ -79,7 +87,7 @@ fn main() {
         for im in cases::study_images(fam, p.n, cases_n) {
             let d = im.decade();
             t[d][0] += 1;
-            let built = core_model::run(&p, &im.input);
+            let built = core_model::run_with(&p, &im.input, base);
             let cyc = |o: &CoreOutput| {
                 core_model::latency(&p, &im.input, o, inv_len)
                     + u64::from(core_model::START_TO_PULSE)
@@ -90,7 +98,7 @@ fn main() {
             t[d][7] += cyc(&built);
             let ne = core_model::normal_equations(&p, &im.input);
             let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
-            let (pm, hard) = core_model::ldl_inverse(&af);
+            let (pm, hard) = core_model::ldl_inverse_with(&af, base);
             let (_, soft) = core_model::ldl_inverse_with(&af, tiny);
             let out = if !hard.nonpositive && !hard.singular && soft.singular {
                 t[d][3] += 1;
