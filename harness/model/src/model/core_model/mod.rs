@@ -36,7 +36,10 @@
 //! (the binary32 inverse: [`ldl_inverse`] and its factors), `cert.rs` (the
 //! certificate: [`certified`]), `rank.rs` (the rank proof after a failed
 //! certificate: [`rank_deficient`]), `newton.rs` (the Newton step on P
-//! after a failed compare: [`newton_inverse`]), `timing.rs`
+//! after a failed compare: [`newton_inverse`]), `two_level.rs` (the
+//! second factorization on `B = M A M^T`, the next build's method in place
+//! of the Newton step, modelled for it and not yet in the RTL:
+//! [`two_level::run_two_level`]), `timing.rs`
 //! (the cycle count: [`latency`], [`nominal_latency`]) and `tests.rs` (the
 //! unit tests).
 
@@ -51,6 +54,7 @@ mod ldl;
 mod newton;
 mod rank;
 mod timing;
+pub mod two_level;
 
 pub use crate::fpe::Verdict;
 pub use cert::{cert_k, certified, column_bounds, p_bound, CERT_LSB, CERT_S_MAX};
