@@ -16,7 +16,8 @@
 //! the image: the certificate's d2 = 1), the method's runs only;
 //! `EXACTG=2` likewise with A and b at 16 more fraction bits (words beyond
 //! 48 bits: what a residual against the exact image would give);
-//! `EXACTG=3` the same 16 bits with G rounded as built. `BOUND=1`: per
+//! `EXACTG=3` the same 16 bits with G rounded as built (`EXTRA=k`: k bits
+//! instead of 16). `BOUND=1`: per
 //! decade, the clean and the beyond-1e-6 runs per decade of the normwise
 //! a-posteriori bound `|X|_inf 6 delta 2^-F (|x| + 1/6) / |x| / (1 - eta)`
 //! (|X| from `|M^T| |Q| |M|`). `SHOW=1`: each unflagged run beyond 1e-6,
@@ -121,7 +122,11 @@ fn main() {
                 |x: &[u32; 6]| cases::normwise(&x.map(|b| f64::from(f32::from_bits(b))), &rq.x);
             let built = core_model::run(&p, &im.input);
             let (out, path) = if exactg {
-                let ne = exact_g(&p, &im.input, if exact2 { 16 } else { 0 }, exact3);
+                let extra = std::env::var("EXTRA")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(16);
+                let ne = exact_g(&p, &im.input, if exact2 { extra } else { 0 }, exact3);
                 let af = core_model::a_binary32(&ne.a_eng, p.a_fmt());
                 let f = core_model::ldl_factors(&af, core_model::PIVOT_REL);
                 let (pm, verdict) = core_model::inverse_from_factors(&f);

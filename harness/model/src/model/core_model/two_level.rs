@@ -20,12 +20,13 @@
 //! 2. `T = -A M^T` ([`b_columns`]): column c is RES with b = 0 and M_fx's
 //!    row c as its vector, `t = -A m_c` exact, then its block `(q_t[c],
 //!    t_blk)` (`residual_block`);
-//! 3. `-B = M T`, column c: `u_j = sum_{l <= j} M_fx[j][l] t_blk[l]` exact
-//!    (MV with M_fx as a lower-triangular matrix), then its block `(q_b[c],
-//!    b_blk[.][c])`: column c of -B is `b_blk 2^e_c`, `e_c = 8 (q_b[c] +
-//!    q_t[c]) - F - 2 Sm` (F = A_FRAC + s, the run's A fraction);
+//! 3. `B = -M T`, column c: `u_j = -sum_{l <= j} M_fx[j][l] t_blk[l]`
+//!    exact (MV with M_fx as a lower-triangular matrix, its sign not
+//!    flipped: `0 - M t`), then its block `(q_b[c], b_blk[.][c])`: column c
+//!    of B is `b_blk 2^e_c`, `e_c = 8 (q_b[c] + q_t[c]) - F - 2 Sm` (F =
+//!    A_FRAC + s, the run's A fraction);
 //! 4. B to binary32 ([`b_binary32`]): word (i, j), j <= i, from column j,
-//!    `-b_blk[i][j] 2^e_j` rounded to nearest even (fix2fp, then the
+//!    `b_blk[i][j] 2^e_j` rounded to nearest even (fix2fp, then the
 //!    column's exponent; an adjusted exponent <= 0 is a zero of the sign,
 //!    one >= 255 makes the method unusable), the engine's input for INV;
 //! 5. `Q` = INV on that B ([`super::ldl_inverse`]; its compares' verdict is
@@ -64,9 +65,9 @@ pub struct TwoLevel {
     pub m: [[i128; 6]; 6],
     /// The block exponents of T's columns.
     pub q_t: [i32; 6],
-    /// The block exponents of -B's columns.
+    /// The block exponents of B's columns.
     pub q_b: [i32; 6],
-    /// `b_blk[j][c]`: column c of -B is `b_blk[.][c] 2^e[c]`.
+    /// `b_blk[j][c]`: column c of B is `b_blk[.][c] 2^e[c]`.
     pub b: [[i128; 6]; 6],
     /// The columns' exponents `e_c`.
     pub e: [i32; 6],
@@ -101,8 +102,8 @@ pub fn m_fixed(f: &LdlFactors, xfmt: FixFormat) -> Option<(i32, [[i128; 6]; 6])>
     Some((q_m, m))
 }
 
-/// Steps 2 and 3: T's and -B's columns and their block exponents. Returns
-/// `(q_t, q_b, b_blk)` with `b_blk[j][c]` column c of -B at its block.
+/// Steps 2 and 3: T's and B's columns and their block exponents. Returns
+/// `(q_t, q_b, b_blk)` with `b_blk[j][c]` column c of B at its block.
 pub fn b_columns(
     ne: &NormalEquations,
     m: &[[i128; 6]; 6],
@@ -114,8 +115,10 @@ pub fn b_columns(
         // RES with b = 0 and M_fx's row c as the vector: t = -A m_c
         let t = residual(&ne.a, &[0; 6], &m[c], xfmt);
         let (qt, t_blk) = residual_block(&t);
-        // MV with M_fx lower triangular: u_j = sum_{l <= j} M_jl t_l
-        let u: [i128; 6] = std::array::from_fn(|j| (0..=j).map(|l| m[j][l] * t_blk[l]).sum());
+        // MV with M_fx lower triangular, the sign not flipped: u_j = 0 -
+        // sum_{l <= j} M_jl t_l
+        let u: [i128; 6] =
+            std::array::from_fn(|j| -(0..=j).map(|l| m[j][l] * t_blk[l]).sum::<i128>());
         let (qb, b_blk) = residual_block(&u);
         q_t[c] = qt;
         q_b[c] = qb;
@@ -126,20 +129,20 @@ pub fn b_columns(
     (q_t, q_b, b)
 }
 
-/// Column c's exponent: column c of -B is `b_blk[.][c] 2^e_c`.
+/// Column c's exponent: column c of B is `b_blk[.][c] 2^e_c`.
 pub fn b_exponent(p: &CoreParams, ne: &NormalEquations, sm: i32, q_t: i32, q_b: i32) -> i32 {
     8 * (q_b + q_t) - ne.fmt(p).frac - 2 * sm
 }
 
-/// Step 4: B's lower triangle in binary32 from -B's columns, word (i, j)
-/// (j <= i) from column j: `-b_blk[i][j] 2^e_j` rounded to nearest even,
+/// Step 4: B's lower triangle in binary32 from B's columns, word (i, j)
+/// (j <= i) from column j: `b_blk[i][j] 2^e_j` rounded to nearest even,
 /// a zero (of its sign) below binary32's normal range; None when a word
 /// overflows it.
 pub fn b_binary32(b: &[[i128; 6]; 6], e: &[i32; 6]) -> Option<[[u32; 6]; 6]> {
     let mut bf = [[0u32; 6]; 6];
     for i in 0..6 {
         for j in 0..=i {
-            let (v, _) = fixed::fix_to_f32(-b[i][j], FixFormat::new(48, -e[j]));
+            let (v, _) = fixed::fix_to_f32(b[i][j], FixFormat::new(48, -e[j]));
             if (v >> 23) & 0xFF == 0xFF {
                 return None;
             }
@@ -210,14 +213,14 @@ fn lsb_units(coef: u128, exp: i32) -> u128 {
 
 /// Step 6, the certificate `|I - Q~ B_img|_1 < 1` with `Q~ = Q_fx
 /// 2^(-8 q_Q)`: per column c, `S_c = 8 q_Q - e_c` (2^S_c is 1 in the units
-/// of `C_jc = sum_l Q_fx[j][l] b_blk[l][c]`, exact, so `C = -Q~ B 2^S_c`),
-/// `r_jc = C_jc + (j == c ? 2^S_c : 0)` and, as the built certificate
+/// of `C_jc = sum_l Q_fx[j][l] b_blk[l][c]`, exact, so `C = Q~ B 2^S_c`),
+/// `r_jc = C_jc - (j == c ? 2^S_c : 0)` and, as the built certificate
 /// bounds them, `e_jc = (h ^ sign) + 1`, `h = r_jc >> CERT_LSB`; the margin
 /// for `B - B_img`, in units of `2^CERT_LSB`, rounded up, is the sum of
 /// - T's rounding through M: `2^(ka - 1 - 8 q_b[c])`,
 /// - A's distance from the image through M on both sides: `d2 2^(ka + kr_c
 ///   - 1 - 8 (q_b[c] + q_t[c]))`,
-/// - -B's rounding: `2^(kb - 1)` (when `q_b[c] > 0`; T's when `q_t[c] > 0`),
+/// - B's rounding: `2^(kb - 1)` (when `q_b[c] > 0`; T's when `q_t[c] > 0`),
 ///
 /// with `q_l = sum_j |Q_fx[j][l]|`, `R_l = sum_k |M_fx[l][k]|`, `2^ka >=
 /// sum_l q_l R_l`, `2^kb >= sum_l q_l`, `2^kr_c >= R_c` the least such
@@ -271,7 +274,7 @@ pub fn column_bounds_with(
             let cjc: i128 = (0..6)
                 .map(|l| tl.qfx[tri_index(j.min(l), j.max(l))] * tl.b[l][c])
                 .sum();
-            let r = if j == c { cjc + (1i128 << s) } else { cjc };
+            let r = if j == c { cjc - (1i128 << s) } else { cjc };
             let h = r >> CERT_LSB;
             acc += ((h ^ (h >> 127)) + 1) as u128;
         }
