@@ -42,7 +42,7 @@ module core_block_scale #(
     function [3*128-1:0] q_table(input integer rw);
         integer z, l;
         /* verilator lint_off UNUSEDSIGNAL */
-        integer q;                        // 0..7 for RW <= 100: bits 2..0 kept
+        integer q;                        // 0..7 for L <= 102, which every sum the core blocks is: bits 2..0 kept
         /* verilator lint_on UNUSEDSIGNAL */
         begin
             q_table = {(3*128){1'b0}};

@@ -2,16 +2,17 @@
 // whose pivot or variance tests flagged A (CERT; docs/numerics.md, "The
 // certificate (CERT)").
 //
-// Purpose: from the six columns of r = P_fx A - 2^S I (matvec_mac's sums,
+// Purpose: from the six columns of r = 2^S I - A P_fx (matvec_mac's sums,
 // one column c at a time, lane j holding r_jc), decides whether
-// |I - P~ A_img|_1 < 1: per column, m + sum_j e_jc < 2^(S - CERT_LSB),
+// |I - A_img P~|_1 < 1: per column, m + sum_j e_jc < 2^(S - CERT_LSB),
 // with e_jc = (h ^ sign(h)) + 1, h = r_jc >>> CERT_LSB (a bound of
-// |r_jc| / 2^CERT_LSB from above), the margin m = CERT_K 2^(u - CERT_LSB),
-// u = E_max - 126 + 8 q_P = 46 - ((172 - E_max) mod 8), and S = 8 q_P +
-// A_FRAC + s (s the run's A shift: A's fraction is A_FRAC + s), which
-// must lie in [CERT_LSB, S_MAX]. CERT_K = CERT_KA + ceil(CERT_KG 2^s /
-// 2^CERT_KG_SH) = ceil(36 delta), delta the LSBs of A's error (its own
-// rounding, and G's, which counts 2^s times more LSBs at a finer A).
+// |r_jc| / 2^CERT_LSB from above), the margin m = CERT_K 2^(u - CERT_LSB
+// + A_EXT), u = E_max - 126 + 8 q_P = 46 - ((172 - E_max) mod 8), and S =
+// 8 q_P + A_FRAC + s (s the run's A shift: A's fraction is A_FRAC + s,
+// A_FRAC counting the refinement's A_EXT bits), which must lie in
+// [CERT_LSB, S_MAX]. CERT_K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH)
+// >= 36 delta 2^-A_EXT, delta the LSBs of A's error (its own rounding,
+// and G's, which counts 2^s times more LSBs at a finer A).
 // o_fail is the verdict: set when a column's sum is 1 or more, or S is
 // out of range.
 //
@@ -24,11 +25,12 @@
 `default_nettype none
 
 module core_cert_check #(
-    parameter integer RW       = 100,  // width of the sums r_jc (signed)
-    parameter integer A_FRAC   = 41,   // fraction bits of A at s = 0 (S = 8 q_P + A_FRAC + s)
-    parameter integer CERT_LSB = 36,   // granularity of the bounds e_jc
-    parameter integer S_MAX    = 96,   // the largest S accepted (2^S and r fit RW bits)
-    parameter integer CERT_KA  = 18,   // the margin's factor: A's own rounding, 36 x 1/2
+    parameter integer RW       = 104,  // width of the sums r_jc (signed)
+    parameter integer A_FRAC   = 45,   // fraction bits of A at s = 0 (S = 8 q_P + A_FRAC + s)
+    parameter integer A_EXT    = 4,    // the margin's unit: 2^A_EXT of CERT_LSB's
+    parameter integer CERT_LSB = 40,   // granularity of the bounds e_jc
+    parameter integer S_MAX    = 100,  // the largest S accepted (2^S and r fit RW bits)
+    parameter integer CERT_KA  = 2,    // the margin's factor: A's own rounding, ceil(36 x 1/2 / 2^A_EXT)
     parameter integer CERT_KG  = 216,  // ... G's, 36 N, times 2^(s - CERT_KG_SH), rounded up
     parameter integer CERT_KG_SH = 4   // A_INT - G_INT + 1
 ) (
@@ -54,9 +56,9 @@ module core_cert_check #(
     // ==================================================================
     localparam integer HW = RW - CERT_LSB;          // width of h (signed)
     localparam integer AW = HW + 3;                 // six bounds and the margin
-    // u - CERT_LSB = U_TOP - rem: max|P_fx| < 2^46 (q_P's choice), so u <= 46
-    // (one more for the Newton step's P': i_u_inc)
-    localparam integer U_TOP = 46 - CERT_LSB;
+    // u - CERT_LSB + A_EXT = U_TOP - rem: max|P_fx| < 2^46 (q_P's choice),
+    // so u <= 46 (one more for the Newton step's P': i_u_inc)
+    localparam integer U_TOP = 46 - CERT_LSB + A_EXT;
     localparam integer MSW   = $clog2(U_TOP + 2);   // m_sh's width
     localparam integer K_TOP = CERT_KA + ((CERT_KG << 7) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
     generate
@@ -73,7 +75,7 @@ module core_cert_check #(
     wire signed [12:0] q8     = {i_q_p, 3'b000};
     wire signed [12:0] s_full = q8 + $signed(A_FRAC[12:0]) + $signed({10'd0, i_shift});
     reg                s_ok_q;      // CERT_LSB <= S <= S_MAX
-    reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB)
+    reg  [AW-1:0]      margin_q;    // CERT_K 2^(u - CERT_LSB + A_EXT)
     // CERT_K at s: constants, one per s
     reg  [11:0]        cert_k;
     integer ks;
@@ -88,8 +90,8 @@ module core_cert_check #(
         end
     end
     wire [2:0]         rem   = 3'd4 - i_e_max_lo;    // (172 - E_max) mod 8
-    // u - CERT_LSB, U_TOP - 7 .. U_TOP + 1, in as few bits as hold it (4
-    // at CERT_LSB = 36: the shifted margin's top bits are then constant
+    // u - CERT_LSB + A_EXT, U_TOP - 7 .. U_TOP + 1, in as few bits as hold
+    // it (4 at U_TOP = 10: the shifted margin's top bits are then constant
     // zeros, and synthesis drops their flip-flops)
     wire [MSW-1:0]     m_sh  = U_TOP[MSW-1:0] - {{(MSW-3){1'b0}}, rem}
                              + {{(MSW-1){1'b0}}, i_u_inc};

@@ -6,16 +6,17 @@
 //
 // Pipeline: LATENCY = 2 (an input sampled at edge k gives o_valid after
 // edge k + 2), one input per cycle.
-//   A  a window of 150 bits, T = acc << 49, t = T >>> (sh + 48) keeps one
-//      fraction bit (floor(acc 2^(1 - sh))); only t's low 50 bits are kept,
-//      with a flag that the rest is its sign (t in [-2^49, 2^49)). sh + 48
-//      is clamped to 149 (the result is 0 there: |acc| < 2^95); below 0
-//      the result saturates unless acc = 0 (|acc 2^-sh| >= 2^49).
+//   A  a window of DW = RW + 50 bits, T = acc << 49, t = T >>> (sh + 48)
+//      keeps one fraction bit (floor(acc 2^(1 - sh))); only t's low 50 bits
+//      are kept, with a flag that the rest is its sign (t in [-2^49,
+//      2^49)). sh + 48 is clamped to DW - 1 (T's sign alone: the result is
+//      0 there, |acc| < 2^(RW - 1)); below 0 the result saturates unless acc
+//      = 0 (|acc 2^-sh| >= 2^49).
 //   B  dx = (t + 1) >>> 1, saturated to 48 bits.
 `default_nettype none
 
 module core_dx_scale #(
-    parameter integer RW    = 100,  // accumulator width (two's complement, <= 100)
+    parameter integer RW    = 104,  // accumulator width (two's complement, <= 200)
     parameter integer TAG_W = 3     // width of the tag that travels with each input
 ) (
     input  wire              i_clk,     // clock
@@ -34,7 +35,7 @@ module core_dx_scale #(
     // ==================================================================
     // Declarations
     // ==================================================================
-    localparam integer DW = 150;    // shifter window
+    localparam integer DW = RW + 50; // shifter window
     reg              a_valid;
     reg  [TAG_W-1:0] a_tag;
     reg  [49:0]      a_t;
@@ -44,7 +45,8 @@ module core_dx_scale #(
     // A: the shift
     // ==================================================================
     wire [DW-1:0]        big_t   = {{(DW-RW-49){i_acc[RW-1]}}, i_acc, 49'd0};
-    wire [7:0]           u_clamp = (i_shift > 12'sd149) ? 8'd149 : i_shift[7:0];
+    localparam integer   UMAX    = DW - 1;
+    wire [7:0]           u_clamp = (i_shift > $signed(UMAX[11:0])) ? UMAX[7:0] : i_shift[7:0];
     wire signed [DW-1:0] shr     = $signed(big_t) >>> u_clamp;   // own signed context
     wire                 hi_sign = (&shr[DW-1:49]) || !(|shr[DW-1:49]);
     wire                 neg_u   = (i_shift < 12'sd0);

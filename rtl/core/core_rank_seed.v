@@ -12,12 +12,14 @@
 // PC and NORM are done when the certificate's verdict comes).
 `default_nettype none
 
-module core_rank_seed (
+module core_rank_seed #(
+    parameter integer WA = 52            // width of A's words (a bit length fits 6 bits: WA <= 63)
+) (
     input  wire               i_clk,      // clock
     input  wire               i_take,     // the certificate's verdict: take c now
     input  wire [21*32-1:0]   i_p_flat,   // P (binary32), entry k at [k*32 +: 32]
     input  wire [7:0]         i_e_max,    // E_max, the largest biased exponent of P
-    input  wire [6*48-1:0]    i_diag_flat,// A[j][j] at the run's A shift, at [j*48 +: 48]
+    input  wire [6*WA-1:0]    i_diag_flat,// A[j][j] at the run's A shift, at [j*WA +: WA]
     output reg  [2:0]         o_c,        // the seed's coordinate (from the cycle after i_take)
     output reg  [5:0]         o_len       // the bit length of A[c][c], 0 unless positive (one cycle later)
 );
@@ -54,21 +56,22 @@ module core_rank_seed (
     // ==================================================================
     // A[c][c]'s bit length (a word multiplexer, then a leading-zero count)
     // ==================================================================
-    wire [47:0] diag [0:7];
+    wire [WA-1:0] diag [0:7];
     genvar gd;
     generate
         for (gd = 0; gd < 8; gd = gd + 1) begin : g_diag
             if (gd < 6) begin : g_w
-                assign diag[gd] = i_diag_flat[gd*48 +: 48];
+                assign diag[gd] = i_diag_flat[gd*WA +: WA];
             end else begin : g_z
-                assign diag[gd] = 48'd0;
+                assign diag[gd] = {WA{1'b0}};
             end
         end
     endgenerate
-    wire [47:0] a_cc = diag[o_c];
+    wire [WA-1:0] a_cc = diag[o_c];
     wire [5:0]  lz;
-    lzc #(.WIDTH(48)) u_lz (.i_data(a_cc), .o_count(lz));
-    wire        pos = !a_cc[47] && (|a_cc);
+    lzc #(.WIDTH(WA)) u_lz (.i_data(a_cc), .o_count(lz));
+    wire        pos = !a_cc[WA-1] && (|a_cc);
+    localparam [5:0] WA6 = WA[5:0];
 
     // ==================================================================
     // Register logic
@@ -77,7 +80,7 @@ module core_rank_seed (
     always @(posedge i_clk) begin
         take_d <= i_take;
         if (i_take) o_c <= c_next;
-        if (take_d) o_len <= pos ? (6'd48 - lz) : 6'd0;
+        if (take_d) o_len <= pos ? (WA6 - lz) : 6'd0;
     end
 
 endmodule

@@ -1,19 +1,20 @@
 // core_row_store.v: the rows of G (P1) and [A | b] (P2) as the MAC array
 // finishes them, rounded half up to 48-bit words; [A | b] rounded again,
-// finer, at the run's A shift (NORM); G's first 21 words double as P_fx
-// once G is dead.
+// finer, at the run's A shift and A_EXT more bits, to 48 + A_EXT-bit words
+// (NORM); G's first 21 words double as P_fx once G is dead.
 //
 // Purpose: sums of a run come out of the array a row at a time, one word
 // per column: G[i][c] = rhu(sum, G_SH) for the first N rows (i_g_we), then
 // [A | b][j][c] = rhu(sum, A_SH) for the next 6 (i_ab_we), row i_row,
-// each with the sum's next SH_MAX + 1 bits below it (d). From i_norm on
-// (after the engine's loads have read the A-format words), NORM rewrites
-// [A | b] a word a cycle (6 NC + 1 cycles: each word is read, registered,
-// then rounded and written) as rhu(sum, A_SH - s), s = min(SH_MAX, max(0, 46 -
-// L)) with L the largest bit length of the A-format words (docs/numerics.md,
-// "Operation order", step 2): from the word {R, d} alone, since {R, d} -
-// 2^SH_MAX is floor(sum / 2^(A_SH - SH_MAX - 1)) and rounding half up that
-// floor at a coarser position rounds the sum itself. After P2, PC writes P
+// each with the sum's next D = SH_MAX + 1 + A_EXT bits below it (d). From
+// i_norm on (after the engine's loads have read the A-format words), NORM
+// rewrites [A | b] a word a cycle (6 NC + 1 cycles: each word is read,
+// registered, then rounded and written) as rhu(sum, A_SH - s - A_EXT), s =
+// min(SH_MAX, max(0, 46 - L)) with L the largest bit length of the A-format
+// words (docs/numerics.md, "Operation order", step 2), a word of WA = 48 +
+// A_EXT bits: from the word {R, d} alone, since {R, d} - 2^(D-1) is
+// floor(sum / 2^(A_SH - D)) and rounding half up that floor at a coarser
+// position rounds the sum itself. After P2, PC writes P
 // in block fixed point (P_fx) into G's words 0..20, LANES words a step
 // (step m: words LANES m .. LANES m + LANES - 1). Every word has one
 // source and a row enable: plain registers.
@@ -26,6 +27,7 @@ module core_row_store #(
     parameter integer G_SH  = 18,   // rounding shift of G's sums
     parameter integer A_SH  = 34,   // rounding shift of A's and b's sums (A format)
     parameter integer SH_MAX = 6,   // the largest A shift s (o_shift's range, 1..7)
+    parameter integer A_EXT = 4,    // fraction bits of the refined words beyond A_FRAC + s
     parameter integer LANES = 3     // P_fx words written per PC step
 ) (
     input  wire                  i_clk,      // clock
@@ -39,10 +41,10 @@ module core_row_store #(
     input  wire                  i_reset,    // synchronous, active high (NORM's walk)
     input  wire                  i_norm,     // NORM starts: s is taken, words 0..6 NC - 1 follow
     output wire [5:0]            o_norm_idx, // the word NORM reads (while o_norm_busy) ...
-    input  wire [48+SH_MAX:0]    i_norm_word,// ... that word of o_ab_wide, selected outside
+    input  wire [48+SH_MAX+A_EXT:0] i_norm_word,// ... that word of o_ab_wide, selected outside
     output wire [N*NC*48-1:0]    o_g_flat,   // G[i][c] (P_fx[k] for k < 21) at word NC i + c
-    output wire [6*NC*48-1:0]    o_ab_flat,  // [A | b][j][l] at word NC j + l (l = 6 is b)
-    output wire [6*NC*(49+SH_MAX)-1:0] o_ab_wide, // the stored words {R, d} (R the A format until NORM)
+    output wire [6*NC*(48+A_EXT)-1:0] o_ab_flat, // [A | b][j][l] at word NC j + l (l = 6 is b), after NORM
+    output wire [6*NC*(49+SH_MAX+A_EXT)-1:0] o_ab_wide, // the stored words {R, d} (R the A format until NORM)
     output wire [2:0]            o_shift,    // s (valid from NORM's first row to the next run's)
     output wire                  o_norm_busy // NORM is rewriting [A | b]
 );
@@ -50,10 +52,12 @@ module core_row_store #(
     // ==================================================================
     // Parameter check (elaboration stops at a missing module)
     // ==================================================================
-    localparam integer D   = SH_MAX + 1;     // bits kept below A's LSB
+    localparam integer D   = SH_MAX + 1 + A_EXT; // bits kept below A's LSB
     localparam integer ABW = 48 + D;         // [A | b]'s stored word {R, d}
+    localparam integer WA  = 48 + A_EXT;     // a refined word (after NORM)
+    localparam integer DN  = D - A_EXT;      // NORM's shift at s = 0 (D - A_EXT - s at s)
     generate
-        if (SH_MAX < 1 || SH_MAX > 7 || A_SH < D + 1 || A_SH + 48 > RW) begin : g_bad
+        if (SH_MAX < 1 || SH_MAX > 7 || A_EXT < 0 || A_SH < D + 1 || A_SH + 48 > RW) begin : g_bad
             core_row_store_needs_consistent_widths u_bad ();
         end
     endgenerate
@@ -143,7 +147,7 @@ module core_row_store #(
     // or NORM's one rounding unit: an adder and a shifter behind a word
     // multiplexer) and a word enable.
     // ==================================================================
-    // k = D - s in [1, D]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1).
+    // k = DN - s in [1, DN]: rhu(t, k) = (t + 2^(k-1)) >>> k, t = {R, d} - 2^(D-1).
     // The addend and the shift are tables of s_q (constants per s: no
     // arithmetic on s_q in front of the adder and the shifter)
     reg  [ABW-1:0] n_add;
@@ -152,7 +156,7 @@ module core_row_store #(
         n_add = {ABW{1'b0}};
         for (ka = 0; ka <= SH_MAX; ka = ka + 1)
             if ({29'd0, s_q} == ka)
-                n_add = ({{(ABW-1){1'b0}}, 1'b1} << (D - 1 - ka)) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
+                n_add = ({{(ABW-1){1'b0}}, 1'b1} << (DN - 1 - ka)) - ({{(ABW-1){1'b0}}, 1'b1} << (D - 1));
     end
     // word nw of [A | b] comes from outside (the multiplexer the engine's
     // loads read through, idle by then), registered (stage A)
@@ -164,14 +168,14 @@ module core_row_store #(
     endfunction
     wire [ABW-1:0] n_sum = n_word + n_add;
     /* verilator lint_off UNUSEDSIGNAL */
-    reg  [ABW-1:0] n_t;          // n_sum >>> (D - s): its top D bits are the sign
+    reg  [ABW-1:0] n_t;          // n_sum >>> (DN - s): its top DN bits are the sign
     /* verilator lint_on UNUSEDSIGNAL */
     always @(*) begin
         n_t = n_sum;
         for (kb = 0; kb <= SH_MAX; kb = kb + 1)
-            if ({29'd0, s_q} == kb) n_t = $signed(n_sum) >>> (D - kb);
+            if ({29'd0, s_q} == kb) n_t = $signed(n_sum) >>> (DN - kb);
     end
-    wire [ABW-1:0] n_ren = {n_t[47:0], {D{1'b0}}};
+    wire [ABW-1:0] n_ren = {n_t[WA-1:0], {DN{1'b0}}};
     // the column buses (structural, so that every row shares them)
     genvar gb;
     generate
@@ -202,7 +206,7 @@ module core_row_store #(
     genvar gc;
     generate
         for (gc = 0; gc < 6 * NC; gc = gc + 1) begin : g_ab
-            assign o_ab_flat[gc*48 +: 48] = ab_q[gc*ABW + D +: 48];
+            assign o_ab_flat[gc*WA +: WA] = ab_q[gc*ABW + DN +: WA];
         end
     endgenerate
 

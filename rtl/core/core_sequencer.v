@@ -21,7 +21,7 @@ module core_sequencer #(
     parameter integer N      = 6,    // beacons (rows of H)
     parameter integer ITERS  = 3,    // solve passes always made (>= 1)
     parameter integer ITERS_MAX = 20, // the pass limit (>= ITERS, <= 255)
-    parameter integer A_FRAC = 41,   // fraction bits of A at A shift 0 (DXS's shift: A_FRAC + s)
+    parameter integer A_FRAC = 45,   // fraction bits of the refinement's A at A shift 0 (DXS's shift: A_FRAC + s)
     parameter integer RANK_T = 33,   // the rank proof's tolerance (core_cert.vh)
     parameter integer NEWTON_PASSES = 7, // passes a run with the Newton step gives back (core_cert.vh)
     parameter [39:0]  RANK_EMIN = {5'd10, 5'd9, 5'd8, 5'd7, 5'd6, 5'd5, 5'd5, 5'd4}, // E_MIN(s) at [5 s +: 5], s = 0..7 (core_cert.vh's RANK_E_MIN for this N)

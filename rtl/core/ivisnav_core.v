@@ -77,20 +77,6 @@ module ivisnav_core #(
     output wire [3:0]         o_state     // sequencer state (debug, coverage)
 );
 
-    // ==================================================================
-    // Formats (docs/numerics.md): 48-bit G, A/b and x words
-    // ==================================================================
-    localparam integer G_INT  = $clog2(N + 1);          // |G| <= N
-    localparam integer A_INT  = $clog2(N * N + 1);      // |A|, |b| <= N^2
-    localparam integer G_FRAC = 47 - G_INT;
-    localparam integer A_FRAC = 47 - A_INT;
-    localparam integer X_FRAC = 47 - X_INT;
-    localparam integer RW     = 100;                    // residual / accumulator width
-    localparam integer G_SH   = 62 - G_FRAC;            // W*M products carry 62 fraction bits
-    localparam integer A_SH   = 31 + G_FRAC - A_FRAC;   // H*G products carry 31+G_FRAC
-    localparam integer NC     = 7;                      // array columns: [H | y]
-    localparam integer CW     = 8;                      // counter width
-
     // the engine's register layout, INV's start address and its load
     // cadence: generated from harness/model/src/engine/fpe/ with the ROM
     `include "fpe_layout.vh"
@@ -99,9 +85,26 @@ module ivisnav_core #(
     // core_model::SEQUENCER_STATES
     `include "core_states.vh"
 
-    // the certificate's granularity and range (CERT_LSB, CERT_S_MAX),
-    // generated from core_model
+    // the refinement's A format (A_EXT) and the sums' width (RES_W), the
+    // certificate's margin, granularity and range (CERT_KA, CERT_LSB,
+    // CERT_S_MAX), generated from core_model
     `include "core_cert.vh"
+
+    // ==================================================================
+    // Formats (docs/numerics.md): 48-bit G and x words; A and b 48-bit for
+    // the engine, 48 + A_EXT bits for the refinement
+    // ==================================================================
+    localparam integer G_INT  = $clog2(N + 1);          // |G| <= N
+    localparam integer A_INT  = $clog2(N * N + 1);      // |A|, |b| <= N^2
+    localparam integer G_FRAC = 47 - G_INT;
+    localparam integer A_FRAC = 47 - A_INT;
+    localparam integer X_FRAC = 47 - X_INT;
+    localparam integer WA     = 48 + A_EXT;             // the refinement's A and b words
+    localparam integer RW     = RES_W;                  // residual / accumulator width
+    localparam integer G_SH   = 62 - G_FRAC;            // W*M products carry 62 fraction bits
+    localparam integer A_SH   = 31 + G_FRAC - A_FRAC;   // H*G products carry 31+G_FRAC
+    localparam integer NC     = 7;                      // array columns: [H | y]
+    localparam integer CW     = 8;                      // counter width
 
     // ==================================================================
     // Parameter check (elaboration stops at a missing module): N within
@@ -139,7 +142,7 @@ module ivisnav_core #(
     // Words shared by the stages
     // ------------------------------------------------------------------
     wire [N*NC*48-1:0] g_flat;     // G[i][c] at word NC i + c; P_fx in words 0..20
-    wire [6*NC*48-1:0] ab_flat;    // [A | b][j][l] at word NC j + l (l = 6 is b)
+    wire [6*NC*WA-1:0] ab_flat;    // [A | b][j][l] at word NC j + l (l = 6 is b), after NORM
     wire [6*48-1:0] x_flat;        // x (core_x_update)
     wire [6*48-1:0] x_new_flat;    // x + dx, saturated
     wire [5:0]      x_new_sat;
@@ -156,7 +159,8 @@ module ivisnav_core #(
     // networks)
     wire           m_valid, m_first, m_last;
     wire [47:0]    m_a;
-    wire [NC*48-1:0] m_b;
+    wire [NC*48-1:0] m_b;          // (48-bit words: sign-extended to the array's WA)
+    wire [NC*WA-1:0] m_b_w;
     wire           m_ovalid;
     wire [NC*RW-1:0] m_acc;
 
@@ -164,14 +168,22 @@ module ivisnav_core #(
     // stage (RES: mv_*), never at once
     wire             mv_av, mv_af, mv_al;
     wire [47:0]      mv_a;
-    wire [NC*48-1:0] mv_b;
+    wire [NC*WA-1:0] mv_b;
     wire             arr_valid = m_valid || mv_av;
     wire             arr_first = mv_av ? mv_af : m_first;
     wire             arr_last  = mv_av ? mv_al : m_last;
     wire [47:0]      arr_a     = mv_av ? mv_a  : m_a;
-    wire [NC*48-1:0] arr_b     = mv_av ? mv_b  : m_b;
+    wire [NC*WA-1:0] arr_b     = mv_av ? mv_b  : m_b_w;
+    genvar gw;
+    generate
+        for (gw = 0; gw < NC; gw = gw + 1) begin : g_mbw
+            assign m_b_w[gw*WA +: WA] = {{(WA-48){m_b[gw*48+47]}}, m_b[gw*48 +: 48]};
+        end
+    endgenerate
 
-    mac_array #(.COLS(NC), .AW(48), .BW(48), .ACCW(RW)) u_array (
+    // (the b port's 52 bits are three 17-bit pieces, as 48 are: the same
+    // DSP48E1s per element)
+    mac_array #(.COLS(NC), .AW(48), .BW(WA), .ACCW(RW)) u_array (
         .i_clk(i_clk), .i_reset(i_reset), .i_valid(arr_valid), .i_first(arr_first),
         .i_last(arr_last), .i_a(arr_a), .i_b(arr_b), .o_valid(m_ovalid), .o_acc(m_acc));
 
@@ -196,7 +208,7 @@ module ivisnav_core #(
     // word multiplexer, ab_x[ab_idx]: the loads until their last read, NORM
     // from the cycle after)
     localparam integer SH_MAX = 6;             // the largest A shift (core_model::A_SHIFT_MAX)
-    localparam integer ABW    = 49 + SH_MAX;   // a stored word {R, d}
+    localparam integer ABW    = 49 + SH_MAX + A_EXT; // a stored word {R, d}
     wire       a_walk_done;
     wire [2:0] a_shift;
     wire       norm_busy;
@@ -207,7 +219,7 @@ module ivisnav_core #(
     wire [5:0]          ab_idx = norm_busy ? norm_idx : qa_idx;
     wire [ABW-1:0]      ab_sel = ab_x[ab_idx];
     core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(SH_MAX),
-        .LANES(PC_LANES)) u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we),
+        .A_EXT(A_EXT), .LANES(PC_LANES)) u_rows (.i_clk(i_clk), .i_acc(m_acc), .i_g_we(g_we), .i_ab_we(ab_we),
         .i_row(cr), .i_pfx_we(pc_wb || ((state == S_NCP) && newt_ok)),
         .i_pfx_step((state == S_NCP) ? ci[2:0] : pc_wb_step),
         .i_pfx((state == S_NCP) ? newt_step_flat : pc_wb_flat),
@@ -252,7 +264,7 @@ module ivisnav_core #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire [6:0]        cert_s;      // S itself (the module bench reads it)
     /* verilator lint_on UNUSEDSIGNAL */
-    core_mv_stage #(.NC(NC), .RW(RW), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
+    core_mv_stage #(.NC(NC), .RW(RW), .WA(WA), .X_FRAC(X_FRAC)) u_mv (.i_clk(i_clk),
         .i_reset(i_reset), .i_corr(state == S_MV), .i_cert(state == S_CERT),
         .i_cert_col(ci[2:0]), .i_cert_s_hi(cert_s_hi), .i_cert_s_lo(cert_s_lo), .i_start(mv_start), .i_load(mv_load),
         .i_null(rank_null), .i_seed(rank_seed), .i_seed_col(rank_c),
@@ -337,13 +349,14 @@ module ivisnav_core #(
     // ==================================================================
     // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
     // ==================================================================
-    // the margin's factor ceil(36 delta), delta = 1/2 + N 2^(A_FRAC + s -
-    // G_FRAC - 1) LSB of A at the run's A shift s (docs/numerics.md, "The
-    // certificate (CERT)"): 18 + ceil(36 N 2^s / 2^CERT_SH)
+    // the margin's factor CERT_K >= 36 delta 2^-A_EXT, delta = 1/2 + N
+    // 2^(A_FRAC + s + A_EXT - G_FRAC - 1) LSB of A at the run's A shift s
+    // (docs/numerics.md, "The certificate (CERT)"): CERT_KA + ceil(36 N 2^s
+    // / 2^CERT_SH)
     localparam integer CERT_SH = A_INT - G_INT + 1;
     wire cert_done, cert_fail;
-    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(CERT_S_MAX),
-        .CERT_KA(18), .CERT_KG(36 * N), .CERT_KG_SH(CERT_SH)) u_cert (.i_clk(i_clk),
+    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC + A_EXT), .A_EXT(A_EXT), .CERT_LSB(CERT_LSB),
+        .S_MAX(CERT_S_MAX), .CERT_KA(CERT_KA), .CERT_KG(36 * N), .CERT_KG_SH(CERT_SH)) u_cert (.i_clk(i_clk),
         .i_reset(i_reset),
         .i_clear((state == S_IDLE) && i_start), .i_col_done((state == S_CERT) && mv_done),
         .i_r_flat(mv_r), .i_q_p(q_p), .i_e_max_lo(e_max_lo), .i_u_inc(newt_ok), .i_shift(a_shift),
@@ -355,13 +368,13 @@ module ivisnav_core #(
     // The rank proof after a failed certificate: its seed's coordinate c
     // and A[c][c]'s bit length, taken at the certificate's verdict
     // ==================================================================
-    wire [6*48-1:0] a_diag;        // A[j][j] at the run's A shift
+    wire [6*WA-1:0] a_diag;        // A[j][j] at the run's A shift
     generate
         for (gi = 0; gi < 6; gi = gi + 1) begin : g_adiag
-            assign a_diag[gi*48 +: 48] = ab_flat[(gi*NC + gi)*48 +: 48];
+            assign a_diag[gi*WA +: WA] = ab_flat[(gi*NC + gi)*WA +: WA];
         end
     endgenerate
-    core_rank_seed u_rank (.i_clk(i_clk),
+    core_rank_seed #(.WA(WA)) u_rank (.i_clk(i_clk),
         .i_take((state == S_CERT) && cert_done), .i_p_flat(o_p_flat), .i_e_max(e_max),
         .i_diag_flat(a_diag), .o_c(rank_c), .o_len(rank_len));
 
@@ -441,7 +454,7 @@ module ivisnav_core #(
     // ==================================================================
     // Sequencer: the state, the counters and the run flags
     // ==================================================================
-    core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC),
+    core_sequencer #(.N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .A_FRAC(A_FRAC + A_EXT),
         .RANK_T(RANK_T), .RANK_EMIN(RANK_E_MIN[(N - 6) * 40 +: 40]),
         .NEWTON_PASSES(NEWTON_PASSES), .CW(CW)) u_seq (
         .i_clk(i_clk), .i_reset(i_reset), .i_start(i_start), .i_arr_valid(m_ovalid),

@@ -56,6 +56,7 @@ module ivisnav_regs #(
     parameter integer X_FRAC      = 35,  // fraction bits of the internal x format (CONFIG0 readback)
     parameter integer G_FRAC      = 44,  // fraction bits of G = W [H | y] (CONFIG1 readback)
     parameter integer A_FRAC      = 41,  // fraction bits of A = H^T G_H (CONFIG1 readback)
+    parameter integer A_EXT       = 4,   // the refinement's A: fraction bits beyond A_FRAC + s (CONFIG1's RES_FRAC)
     parameter integer LAT_NOMINAL = 0    // nominal START -> DONE cycles (CONFIG2 readback only)
 ) (
     // ------------------------------------------------------------------
@@ -362,7 +363,7 @@ module ivisnav_regs #(
     assign res_words[SLOT_CSR + ADDR_CONFIG0 / 4] =
         {X_FRAC[7:0], IN_FRAC[7:0], ITERS[7:0], N[7:0]};
     assign res_words[SLOT_CSR + ADDR_CONFIG1 / 4] =
-        {ITERS_MAX[7:0], A_FRAC[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
+        {ITERS_MAX[7:0], A_FRAC[7:0] + A_EXT[7:0] + X_FRAC[7:0], A_FRAC[7:0], G_FRAC[7:0]};
     assign res_words[SLOT_CSR + ADDR_CONFIG2 / 4] = LAT_NOMINAL[31:0];
     assign res_words[SLOT_CSR + ADDR_CTRL / 4]    = ctrl_word;
     assign res_words[SLOT_CSR + ADDR_STATUS / 4]  = status_word;

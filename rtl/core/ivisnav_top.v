@@ -57,6 +57,10 @@ module ivisnav_top #(
     // INV's length in slots (FPE_INV_LEN), generated with the ROM
     `include "fpe_layout.vh"
 
+    // the refinement's A format (A_EXT, CONFIG1's RES_FRAC), generated
+    // from core_model
+    `include "core_cert.vh"
+
     // The CYCLES count of a clean run that converges in ITERS passes (every
     // cond(A') below 1e4 measured) with a full W: the datapath's START-pulse-to-DONE-pulse
     // latency (core_model::latency) plus the cycle from the accepted START
@@ -82,7 +86,7 @@ module ivisnav_top #(
 
     ivisnav_regs #(
         .N(N), .ITERS(ITERS), .ITERS_MAX(ITERS_MAX), .IN_FRAC(31), .X_FRAC(X_FRAC), .G_FRAC(G_FRAC),
-        .A_FRAC(A_FRAC), .LAT_NOMINAL(LAT)
+        .A_FRAC(A_FRAC), .A_EXT(A_EXT), .LAT_NOMINAL(LAT)
     ) u_regs (
         .S_AXI_ACLK(S_AXI_ACLK), .S_AXI_ARESETN(S_AXI_ARESETN),
         .S_AXI_AWADDR(S_AXI_AWADDR), .S_AXI_AWPROT(S_AXI_AWPROT),

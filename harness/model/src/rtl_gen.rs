@@ -12,7 +12,9 @@
 //!   and `ivisnav_top.v`;
 //! - `rtl/core/core_states.vh`: the datapath sequencer's state codes
 //!   ([`crate::core_model::SEQUENCER_STATES`]), included by `ivisnav_core.v`;
-//! - `rtl/core/core_cert.vh`: the certificate's granularity and range
+//! - `rtl/core/core_cert.vh`: the refinement's A format and the sums'
+//!   width ([`crate::core_model::A_EXT`], [`crate::core_model::RES_W`]),
+//!   the certificate's granularity and range
 //!   ([`crate::core_model::CERT_LSB`], [`crate::core_model::CERT_S_MAX`])
 //!   and the rank proof's tolerance ([`crate::core_model::RANK_T`]),
 //!   included by `ivisnav_core.v`;
@@ -254,6 +256,27 @@ pub fn core_cert() -> String {
     param(
         &mut out,
         "integer",
+        "A_EXT",
+        &crate::core_model::A_EXT.to_string(),
+        "the refinement's A and b: fraction bits beyond A_FRAC + s",
+    );
+    param(
+        &mut out,
+        "integer",
+        "RES_W",
+        &crate::core_model::RES_W.to_string(),
+        "width of the array's sums and the residual",
+    );
+    param(
+        &mut out,
+        "integer",
+        "CERT_KA",
+        &18u64.div_ceil(1 << crate::core_model::A_EXT).to_string(),
+        "the certificate margin's term for A's own rounding, ceil(18 / 2^A_EXT)",
+    );
+    param(
+        &mut out,
+        "integer",
         "CERT_LSB",
         &crate::core_model::CERT_LSB.to_string(),
         "granularity of the bounds of |r_jc| (bits)",
@@ -263,7 +286,7 @@ pub fn core_cert() -> String {
         "integer",
         "CERT_S_MAX",
         &crate::core_model::CERT_S_MAX.to_string(),
-        "the largest S = 8 q_P + A_FRAC + s certified",
+        "the largest S = 8 q_P + A_FRAC + s + A_EXT certified",
     );
     param(
         &mut out,

@@ -6,7 +6,7 @@
 // in exact 256-bit arithmetic: S = 8 q_P + A_FRAC + s (s the A shift);
 // not certified unless CERT_LSB <= S <= S_MAX; per column c, m + sum_j
 // e_jc < 2^(S - CERT_LSB) with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0)
-// or -h (h < 0), m = K 2^(46 - CERT_LSB - rem + i_u_inc), rem = (172 -
+// or -h (h < 0), m = K 2^(46 + A_EXT - CERT_LSB - rem + i_u_inc), rem = (172 -
 // E_max) mod 8 (i_u_inc: P_fx holds the Newton step's P', u one more),
 // K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH). Each trial draws s, q_P
 // (S in range, and on both sides of it), E_max's low bits, i_u_inc and
@@ -23,11 +23,12 @@
 `default_nettype none
 
 module core_cert_check_tb;
-    parameter integer RW       = 100;   // width of the sums
-    parameter integer A_FRAC   = 41;    // S = 8 q_P + A_FRAC
-    parameter integer CERT_LSB = 36;    // the bounds' granularity
-    parameter integer S_MAX    = 96;    // the largest S accepted
-    parameter integer CERT_KA  = 18;    // the margin's factor: A's part
+    parameter integer RW       = 104;   // width of the sums
+    parameter integer A_FRAC   = 45;    // S = 8 q_P + A_FRAC
+    parameter integer A_EXT    = 4;     // the margin's unit, 2^A_EXT of CERT_LSB's
+    parameter integer CERT_LSB = 40;    // the bounds' granularity
+    parameter integer S_MAX    = 100;   // the largest S accepted
+    parameter integer CERT_KA  = 2;     // the margin's factor: A's part
     parameter integer CERT_KG  = 216;   // ... G's, times 2^(s - CERT_KG_SH) rounded up
     parameter integer CERT_KG_SH = 4;
     parameter integer SEED     = 1;     // $random seed
@@ -49,7 +50,7 @@ module core_cert_check_tb;
     wire [7:0]         o_s_lo;
     wire               o_fail, o_done;
 
-    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .CERT_LSB(CERT_LSB), .S_MAX(S_MAX),
+    core_cert_check #(.RW(RW), .A_FRAC(A_FRAC), .A_EXT(A_EXT), .CERT_LSB(CERT_LSB), .S_MAX(S_MAX),
         .CERT_KA(CERT_KA), .CERT_KG(CERT_KG), .CERT_KG_SH(CERT_KG_SH)) dut (.i_clk(clk),
         .i_reset(reset), .i_clear(clear), .i_shift(a_sh),
         .i_col_done(col_done), .i_r_flat(r_flat), .i_q_p(q_p), .i_e_max_lo(e_lo),
@@ -127,7 +128,7 @@ module core_cert_check_tb;
             st = s - CERT_LSB;
             lim = 256'sd1 <<< (st < 0 ? 0 : st);
             kf = CERT_KA + ((CERT_KG << sh) + (1 << CERT_KG_SH) - 1) / (1 << CERT_KG_SH);
-            m = kf * (256'sd1 <<< (46 - CERT_LSB - rem + u_inc));
+            m = kf * (256'sd1 <<< (46 + A_EXT - CERT_LSB - rem + u_inc));
             want_fail = (s < CERT_LSB) || (s > S_MAX);
             if (want_fail) out_lo = out_lo + (s < CERT_LSB);
             if (want_fail) out_hi = out_hi + (s > S_MAX);

@@ -10,7 +10,7 @@
 // |acc 2^-sh| >= 2^49 there). o_dx_abs is |o_dx|. Inputs: seeded
 // random accumulators of every bit length up to RW (so that both small and
 // saturating results occur), rounding ties made on purpose, shifts from
-// below 0 to beyond the clamp at 149, and random gaps in i_valid. Run
+// below 0 to beyond the clamp at RW + 49, and random gaps in i_valid. Run
 // across parameter sets by harness/sim/tests/module_benches.rs. Prints
 // "PASS <checks>" or "FAIL ..." and finishes.
 `timescale 1ns / 1ps

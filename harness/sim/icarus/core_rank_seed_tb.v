@@ -24,6 +24,7 @@
 module core_rank_seed_tb;
     parameter integer SEED  = 1;     // $random seed
     parameter integer CASES = 3000;  // draws
+    parameter integer WA    = 52;    // width of A's words
 
     // ==================================================================
     // Declarations: the device and the bench's state
@@ -32,11 +33,11 @@ module core_rank_seed_tb;
     reg              take = 1'b0;
     reg  [21*32-1:0] p_flat = {21*32{1'b0}};
     reg  [7:0]       e_max = 8'd0;
-    reg  [6*48-1:0]  diag_flat = {6*48{1'b0}};
+    reg  [6*WA-1:0]  diag_flat = {6*WA{1'b0}};
     wire [2:0]       c;
     wire [5:0]       len;
 
-    core_rank_seed dut (.i_clk(clk), .i_take(take), .i_p_flat(p_flat), .i_e_max(e_max),
+    core_rank_seed #(.WA(WA)) dut (.i_clk(clk), .i_take(take), .i_p_flat(p_flat), .i_e_max(e_max),
         .i_diag_flat(diag_flat), .o_c(c), .o_len(len));
 
     always #5 clk = !clk;
@@ -44,7 +45,7 @@ module core_rank_seed_tb;
     integer seed_v, n, k, i, checks, fails, hits, want_c, want_len, first;
     integer rows_seen [0:5];
     integer saw_zero, saw_neg;
-    reg [47:0] w;
+    reg [WA-1:0] w;
     reg [7:0]  e;
 
     // the row of upper-triangle entry k
@@ -61,12 +62,12 @@ module core_rank_seed_tb;
     endfunction
 
     // the bit length of a positive word, 0 otherwise
-    function integer len_of(input [47:0] v);
+    function integer len_of(input [WA-1:0] v);
         integer b;
         begin
             len_of = 0;
-            if (!v[47])
-                for (b = 0; b < 47; b = b + 1)
+            if (!v[WA-1])
+                for (b = 0; b < WA - 1; b = b + 1)
                     if (v[b]) len_of = b + 1;
         end
     endfunction
@@ -105,25 +106,25 @@ module core_rank_seed_tb;
             // the diagonal
             for (i = 0; i < 6; i = i + 1) begin
                 case ($unsigned($random(seed_v)) % 8)
-                    0: w = 48'd0;
-                    1: w = {1'b1, 47'd0} | {$random(seed_v), $random(seed_v)};
-                    2: w = 48'd1;
-                    3: w = {1'b0, {47{1'b1}}};
-                    4: w = 48'd1 << ($unsigned($random(seed_v)) % 47);
-                    default: w = {1'b0, 15'd0, $random(seed_v)} >> ($unsigned($random(seed_v)) % 32)
-                               | ({$random(seed_v), $random(seed_v)} & {1'b0, {47{1'b1}}}) >> ($unsigned($random(seed_v)) % 47);
+                    0: w = {WA{1'b0}};
+                    1: w = {1'b1, {(WA-1){1'b0}}} | {$random(seed_v), $random(seed_v)};
+                    2: w = {{(WA-1){1'b0}}, 1'b1};
+                    3: w = {1'b0, {(WA-1){1'b1}}};
+                    4: w = {{(WA-1){1'b0}}, 1'b1} << ($unsigned($random(seed_v)) % (WA - 1));
+                    default: w = {1'b0, {(WA-33){1'b0}}, $random(seed_v)} >> ($unsigned($random(seed_v)) % 32)
+                               | ({$random(seed_v), $random(seed_v)} & {1'b0, {(WA-1){1'b1}}}) >> ($unsigned($random(seed_v)) % (WA - 1));
                 endcase
-                diag_flat[i*48 +: 48] = w;
+                diag_flat[i*WA +: WA] = w;
             end
             // the bench's reading
             want_c = -1;
             for (k = 20; k >= 0; k = k - 1)
                 if (p_flat[k*32 + 23 +: 8] == e_max) want_c = row_of(k);
             first = want_c;
-            want_len = len_of(diag_flat[first*48 +: 48]);
+            want_len = len_of(diag_flat[first*WA +: WA]);
             rows_seen[first] = rows_seen[first] + 1;
-            if (diag_flat[first*48 +: 48] == 48'd0) saw_zero = saw_zero + 1;
-            if (diag_flat[first*48 + 47]) saw_neg = saw_neg + 1;
+            if (diag_flat[first*WA +: WA] == {WA{1'b0}}) saw_zero = saw_zero + 1;
+            if (diag_flat[first*WA + WA - 1]) saw_neg = saw_neg + 1;
             // the device: take, then c, then the length; both hold
             take = 1'b1;
             @(negedge clk);

@@ -8,11 +8,12 @@
 // NC = 7 sums, some of them placed on a rounding tie at every position
 // A_SH - s can take, and captures them as P2 does (i_ab_we, rows 0..5, one
 // a cycle apart at random); it checks every word rhu(sum, A_SH) (the A
-// format, before NORM), pulses i_norm, serves i_norm_word from o_ab_wide
+// format, before NORM: the top 48 bits of o_ab_wide's word, which the
+// engine's loads read), pulses i_norm, serves i_norm_word from o_ab_wide
 // as the core's word multiplexer does, and checks, once NORM is done
 // (o_norm_busy falls 6 NC + 1 cycles later), o_shift = min(SH_MAX, max(0, 46
 // - L)), L the largest bit length of the A-format words (of !v for v < 0),
-// and every word rhu(sum, A_SH - s). G's rows (i_g_we, rhu(sum, G_SH)) are
+// and every word of o_ab_flat rhu(sum, A_SH - s - A_EXT), 48 + A_EXT bits. G's rows (i_g_we, rhu(sum, G_SH)) are
 // captured and checked too, with P2's rows between them. The bench fails
 // when its trials miss a value of s. Run across parameter sets by
 // harness/sim/tests/module_benches.rs. Prints "PASS <checks>" or
@@ -26,11 +27,13 @@ module core_row_store_tb;
     parameter integer G_SH   = 18;    // G's rounding shift
     parameter integer A_SH   = 34;    // A's rounding shift (A format)
     parameter integer SH_MAX = 6;     // the largest A shift
+    parameter integer A_EXT  = 4;     // the refined words' fraction bits beyond A_FRAC + s
     parameter integer SEED   = 1;     // $random seed
     parameter integer TRIALS = 300;   // runs
 
     localparam integer NC  = 7;
-    localparam integer ABW = 49 + SH_MAX;
+    localparam integer ABW = 49 + SH_MAX + A_EXT;
+    localparam integer WA  = 48 + A_EXT;
 
     reg                 clk = 1'b0;
     reg                 reset = 1'b1;
@@ -38,7 +41,7 @@ module core_row_store_tb;
     reg                 g_we = 1'b0, ab_we = 1'b0, norm = 1'b0;
     reg  [7:0]          row = 8'd0;
     wire [N*NC*48-1:0]  g_flat;
-    wire [6*NC*48-1:0]  ab_flat;
+    wire [6*NC*WA-1:0]  ab_flat;
     wire [6*NC*ABW-1:0] ab_wide;
     wire [5:0]          norm_idx;
     wire [2:0]          shift;
@@ -46,7 +49,7 @@ module core_row_store_tb;
     wire [ABW-1:0]      norm_word = ab_wide[norm_idx*ABW +: ABW];
 
     core_row_store #(.N(N), .NC(NC), .RW(RW), .G_SH(G_SH), .A_SH(A_SH), .SH_MAX(SH_MAX),
-        .LANES(3)) dut (.i_clk(clk), .i_acc(acc), .i_g_we(g_we), .i_ab_we(ab_we), .i_row(row),
+        .A_EXT(A_EXT), .LANES(3)) dut (.i_clk(clk), .i_acc(acc), .i_g_we(g_we), .i_ab_we(ab_we), .i_row(row),
         .i_pfx_we(1'b0), .i_pfx_step(3'd0), .i_pfx({3*48{1'b0}}), .i_reset(reset),
         .i_norm(norm), .o_norm_idx(norm_idx), .i_norm_word(norm_word), .o_g_flat(g_flat),
         .o_ab_flat(ab_flat), .o_ab_wide(ab_wide), .o_shift(shift), .o_norm_busy(norm_busy));
@@ -103,10 +106,12 @@ module core_row_store_tb;
             if (target > 47) target = 47;
             for (k = 0; k < 6 * NC; k = k + 1) begin
                 sums[k] = draw(target - ({$random(seed)} % 3));
-                // a tie at a position NORM may round at (A_SH - s', s'
-                // in 0..SH_MAX): floor(sum / 2^p) 2^p + 2^(p-1)
+                // a tie at a position NORM may round at (A_SH - s' -
+                // A_EXT, s' in 0..SH_MAX), or at P2's A_SH:
+                // floor(sum / 2^p) 2^p + 2^(p-1)
                 if (({$random(seed)} % 3) == 0) begin
-                    gap = A_SH - ({$random(seed)} % (SH_MAX + 1));
+                    gap = A_SH - A_EXT - ({$random(seed)} % (SH_MAX + 1));
+                    if (({$random(seed)} % 4) == 0) gap = A_SH;
                     sums[k] = ((sums[k] >>> gap) <<< gap) + (256'sd1 <<< (gap - 1));
                 end
             end
@@ -138,10 +143,10 @@ module core_row_store_tb;
                 len = blen(want);
                 if (len > lmax) lmax = len;
                 checks = checks + 1;
-                if (ab_flat[k*48 +: 48] !== want[47:0]) begin
+                if (ab_wide[k*ABW + ABW - 48 +: 48] !== want[47:0]) begin
                     errors = errors + 1;
                     if (errors < 8) $display("FAIL trial %0d word %0d before NORM: %h, want %h", t, k,
-                                             ab_flat[k*48 +: 48], want[47:0]);
+                                             ab_wide[k*ABW + ABW - 48 +: 48], want[47:0]);
                 end
             end
             for (k = 0; k < N * NC; k = k + 1) begin
@@ -172,16 +177,16 @@ module core_row_store_tb;
                                          t, cyc, 6 * NC + 1, shift, s_want);
             end
             for (k = 0; k < 6 * NC; k = k + 1) begin
-                want = rhu(sums[k], A_SH - s_want);
+                want = rhu(sums[k], A_SH - s_want - A_EXT);
                 checks = checks + 1;
-                if (want >= (256'sd1 <<< 47) || want < -(256'sd1 <<< 47)) begin
+                if (want >= (256'sd1 <<< (WA - 1)) || want < -(256'sd1 <<< (WA - 1))) begin
                     errors = errors + 1;
                     $display("FAIL the bench: trial %0d word %0d does not fit at s %0d", t, k, s_want);
                 end
-                if (ab_flat[k*48 +: 48] !== want[47:0]) begin
+                if (ab_flat[k*WA +: WA] !== want[WA-1:0]) begin
                     errors = errors + 1;
                     if (errors < 8) $display("FAIL trial %0d word %0d at s %0d: %h, want %h", t, k,
-                                             s_want, ab_flat[k*48 +: 48], want[47:0]);
+                                             s_want, ab_flat[k*WA +: WA], want[WA-1:0]);
                 end
             end
         end

@@ -472,7 +472,7 @@ fn full_scale_register_images() {
         ne.shift, 0,
         "full-scale words leave no room for the A shift"
     );
-    let n2 = 36i128 << p.a_fmt().frac;
+    let n2 = 36i128 << ne.fmt(&p).frac;
     assert!(a.iter().flatten().all(|v| *v == -n2), "A = -N^2 exactly");
     assert!(b.iter().all(|v| *v == -n2), "b = -N^2 exactly");
     let out = run_checked(&mut est, &all, "all words -1");

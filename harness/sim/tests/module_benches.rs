@@ -107,13 +107,15 @@ fn matvec_mac_across_parameter_sets() {
         return;
     }
     // (ROWS, TERMS, LANES, MW, VW, ACCW): the core's residual (6 x 6 on the
-    // 7-lane array, 48-bit words, 100-bit sums), a square 8 x 8 on 8 lanes
+    // 7-lane array, 52-bit words on the lanes and a 48-bit vector, 104-bit
+    // sums), the 48-bit words before A_EXT, a square 8 x 8 on 8 lanes
     // with narrow words, and small odd shapes; ACCW holds TERMS products
     // plus the base (MW + VW + ceil(log2 TERMS) + 2 bits at least); the
     // core's combinational array port, and the registered one (OPT_ARR_REG)
     for (rows, terms, lanes, mw, vw, accw, seed, opt_reg) in [
-        (6, 6, 7, 48, 48, 100, 1, 0),
-        (6, 6, 7, 48, 48, 100, 5, 1),
+        (6, 6, 7, 52, 48, 104, 1, 0),
+        (6, 6, 7, 52, 48, 104, 5, 1),
+        (6, 6, 7, 48, 48, 100, 6, 0),
         (8, 8, 8, 32, 24, 70, 2, 0),
         (3, 5, 4, 17, 13, 40, 3, 1),
         (2, 2, 2, 16, 16, 40, 4, 0),
@@ -175,8 +177,9 @@ fn mac_pe_across_parameter_sets() {
     if !have_iverilog() {
         return;
     }
-    // (AW, BW, ACCW, MAXT, A_PIECE, B_PIECE): the core's element (48 x 48
-    // into 100 bits, 2 x 3 partial products), an asymmetric one, the
+    // (AW, BW, ACCW, MAXT, A_PIECE, B_PIECE): the core's element (48 x 52
+    // into 104 bits, 2 x 3 partial products, the top piece of b 18 bits),
+    // 48 x 48 into 100 bits, an asymmetric one, the
     // DSP48E1's native 25 x 18 (pieces of 24 and 17 bits and a top piece
     // of one bit each), a single-term sum whose accumulator is exactly the
     // product's width (the most negative squared is the largest product,
@@ -184,7 +187,8 @@ fn mac_pe_across_parameter_sets() {
     // bits) against an odd accumulator split; ACCW holds MAXT such
     // products: AW + BW + ceil(log2 MAXT) bits
     for (aw, bw, accw, maxt, pa, pb, seed) in [
-        (48, 48, 100, 8, 24, 17, 1),
+        (48, 52, 104, 8, 24, 17, 1),
+        (48, 48, 100, 8, 24, 17, 6),
         (32, 48, 83, 8, 24, 17, 2),
         (25, 18, 46, 8, 24, 17, 3),
         (8, 5, 13, 1, 24, 17, 4),
@@ -218,9 +222,10 @@ fn core_dx_scale_against_the_documented_rounding() {
     if !have_iverilog() {
         return;
     }
-    // the core's accumulator (100 bits), and narrower ones (the bench's
-    // ties need RW >= 35)
-    for (rw, seed) in [(100, 1), (100, 2), (64, 3), (40, 4)] {
+    // the core's accumulator (RES_W = 104 bits), and narrower ones (the
+    // bench's ties need RW >= 35)
+    let core = i64::from(ivisnav_model::core_model::RES_W);
+    for (rw, seed) in [(core, 1), (core, 2), (100, 5), (64, 3), (40, 4)] {
         let log = run_bench("core_dx_scale_tb", &[("RW", rw), ("SEED", seed)]);
         eprintln!("core_dx_scale RW={rw}: {}", log.trim());
         assert!(log.contains("PASS "), "core_dx_scale_tb RW={rw}:\n{log}");
@@ -260,7 +265,9 @@ fn core_cert_check_against_the_documented_test() {
             n,
             ..Default::default()
         };
-        let (ka, kg, sh) = (18u64, 36 * n as u64, p.a_int() - p.g_int() + 1);
+        let ext = ivisnav_model::core_model::A_EXT;
+        let ka = 18u64.div_ceil(1 << ext);
+        let (kg, sh) = (36 * n as u64, p.a_int() - p.g_int() + 1);
         for s in 0..=ivisnav_model::core_model::A_SHIFT_MAX {
             assert_eq!(
                 ka + (kg << s).div_ceil(1 << sh),
@@ -269,7 +276,11 @@ fn core_cert_check_against_the_documented_test() {
             );
         }
         vec![
-            ("A_FRAC", i64::from(p.a_fmt().frac)),
+            ("RW", i64::from(ivisnav_model::core_model::RES_W)),
+            ("A_FRAC", i64::from(p.a_fmt().frac) + i64::from(ext)),
+            ("A_EXT", i64::from(ext)),
+            ("CERT_LSB", i64::from(ivisnav_model::core_model::CERT_LSB)),
+            ("S_MAX", i64::from(ivisnav_model::core_model::CERT_S_MAX)),
             ("CERT_KA", ka as i64),
             ("CERT_KG", kg as i64),
             ("CERT_KG_SH", i64::from(sh)),
@@ -284,7 +295,15 @@ fn core_cert_check_against_the_documented_test() {
         ("N = 8", with_seed(build(8), 2)),
         (
             "RW = 80",
-            vec![("RW", 80), ("CERT_LSB", 30), ("S_MAX", 76), ("SEED", 3)],
+            vec![
+                ("RW", 80),
+                ("A_FRAC", 41),
+                ("A_EXT", 0),
+                ("CERT_LSB", 30),
+                ("S_MAX", 76),
+                ("CERT_KA", 18),
+                ("SEED", 3),
+            ],
         ),
     ] {
         let log = run_bench("core_cert_check_tb", &params);
@@ -315,14 +334,16 @@ fn core_rank_seed_against_the_documented_rule() {
     if !have_iverilog() {
         return;
     }
-    // the module has no parameters: two seeds (the bench fails itself when
-    // its draws miss a seed row, or a zero or negative diagonal)
-    for seed in [1i64, 2] {
-        let log = run_bench("core_rank_seed_tb", &[("SEED", seed)]);
-        eprintln!("core_rank_seed SEED={seed}: {}", log.trim());
+    // the core's word width (48 + A_EXT) and a 48-bit one, with two seeds
+    // (the bench fails itself when its draws miss a seed row, or a zero or
+    // negative diagonal)
+    let wa = 48 + i64::from(ivisnav_model::core_model::A_EXT);
+    for (seed, width) in [(1i64, wa), (2, wa), (3, 48)] {
+        let log = run_bench("core_rank_seed_tb", &[("SEED", seed), ("WA", width)]);
+        eprintln!("core_rank_seed SEED={seed} WA={width}: {}", log.trim());
         assert!(
             log.contains("PASS "),
-            "core_rank_seed_tb SEED={seed}:\n{log}"
+            "core_rank_seed_tb SEED={seed} WA={width}:\n{log}"
         );
     }
 }
@@ -347,14 +368,21 @@ fn core_row_store_against_the_documented_roundings() {
             ("G_SH", i64::from(62 - g)),
             ("A_SH", i64::from(31 + g - a)),
             ("SH_MAX", i64::from(ivisnav_model::core_model::A_SHIFT_MAX)),
+            ("A_EXT", i64::from(ivisnav_model::core_model::A_EXT)),
         ]
     };
     for (set, mut params, seed) in [
         ("N = 6", build(6), 1),
         ("N = 8", build(8), 2),
         (
-            "RW = 80, SH_MAX = 3",
-            vec![("RW", 80), ("G_SH", 12), ("A_SH", 24), ("SH_MAX", 3)],
+            "RW = 80, SH_MAX = 3, A_EXT = 0",
+            vec![
+                ("RW", 80),
+                ("G_SH", 12),
+                ("A_SH", 24),
+                ("SH_MAX", 3),
+                ("A_EXT", 0),
+            ],
             3,
         ),
     ] {

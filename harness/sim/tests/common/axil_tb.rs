@@ -332,7 +332,7 @@ impl Shadow {
             Reg::Config1 => Config1 {
                 g_frac: 44,
                 a_frac: 41,
-                res_frac: 76,
+                res_frac: (41 + ivisnav_model::core_model::A_EXT + 35) as u8,
                 iters_max: ivisnav_model::core_model::MAX_ITERS as u8,
             }
             .to_word(),

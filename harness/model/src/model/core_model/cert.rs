@@ -3,61 +3,64 @@
 //! ([`certified`]), the rank test of a run whose pivot or variance tests
 //! flagged A.
 //!
-//! The test is `|I - P~ A_img|_1 < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
+//! The test is `|I - A_img P~|_1 < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
 //! block fixed-point inverse the refinement uses and `A_img = H^T W H` the
-//! exact normal matrix of the register image. When it holds, `P~ A_img` is
+//! exact normal matrix of the register image. When it holds, `A_img P~` is
 //! invertible, so `A_img` is: the register image has full rank, whatever
-//! binary32 did. For a singular `A_img` no matrix passes (`P~ A_img` has
-//! the eigenvalue 0, so `I - P~ A_img` has the eigenvalue 1, and every
-//! induced norm is at least 1).
+//! binary32 did. For a singular `A_img` no matrix passes (`A_img P~` has
+//! the eigenvalue 0, so `I - A_img P~` has the eigenvalue 1, and every
+//! induced norm is at least 1). As `A_img` and `P~` are symmetric, it is
+//! also `|I - P~ A_img|_inf < 1`, the refinement's contraction in the
+//! infinity norm.
 //!
 //! What the core forms (docs/numerics.md, "The certificate (CERT)"): with `A`
-//! its 48-bit normal matrix at the run's A shift s (fraction A_FRAC + s,
-//! within `delta` LSB of `A_img` per entry, from the roundings of G and
-//! A), `S = 8 q_P + A_FRAC + s` and, per column c, the
-//! exact `C_jc = sum_l P_fx[j][l] A[l][c]` (the correction's
-//! matrix-vector product on the array with A's column c as the vector) and
-//! `r_jc = C_jc - (j == c ? 2^S : 0)` (`-(I - P~ A)_jc 2^S`):
+//! its normal matrix at the run's A shift s (fraction `F = A_FRAC + s +
+//! A_EXT`, within `delta` LSB of `A_img` per entry, from the roundings of G
+//! and A), `S = 8 q_P + F` and, per column c, the exact `C_jc = sum_l
+//! A[j][l] P_fx[l][c]` (the residual's product on the array with P_fx's
+//! column c as the vector, A's words on the lanes) and `r_jc = (j == c ?
+//! 2^S : 0) - C_jc` (`(I - A P~)_jc 2^S`):
 //! - each `|r_jc|` bounded from above at a granularity of `2^CERT_LSB`:
 //!   `h = r_jc >> CERT_LSB` (arithmetic), `e_jc = (h ^ sign) + 1` (h + 1
 //!   for r >= 0, -h for r < 0), so `|r_jc| <= e_jc 2^CERT_LSB`;
-//! - the margin for `A_img - A`: `|P~ (A_img - A)|_1 <= |P~|_1 6 delta
-//!   2^-(A_FRAC + s)`,
-//!   with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <= 2^u`, `u =
-//!   E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB)`, `CERT_K
-//!   = ceil(36 delta)` ([`cert_k`]);
-//! - certified when `CERT_LSB <= S <= 96` and every column has `m + sum_j
-//!   e_jc < 2^(S - CERT_LSB)`.
+//! - the margin for `A_img - A`: `|(A_img - A) P~|_1 <= 6 delta 2^-F
+//!   |P~|_1`, with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <=
+//!   2^u`, `u = E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB
+//!   + A_EXT)`, `CERT_K >= 36 delta 2^-A_EXT` ([`cert_k`]);
+//! - certified when `CERT_LSB <= S <= CERT_S_MAX` and every column has `m +
+//!   sum_j e_jc < 2^(S - CERT_LSB)`.
 //!
 //! Every step rounds towards a larger norm, so the test is sound: a pass
 //! implies `|I - P~ A_img|_1 < 1`.
 
-use super::{tri_index, CoreParams, NormalEquations, A_SHIFT_MAX};
+use super::{tri_index, CoreParams, NormalEquations, A_EXT, A_SHIFT_MAX};
 
 /// The granularity of the certificate's column sums: each `|r_jc|` is
 /// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1),
 /// which adds at most `6 2^(CERT_LSB - S)` to the norm: below 3e-6 for
-/// every certified run measured (S >= 60, `examples/inverse_certificate`).
-pub const CERT_LSB: u32 = 36;
+/// every certified run measured (S >= 64, `examples/inverse_certificate`).
+pub const CERT_LSB: u32 = 36 + A_EXT;
 
 /// The largest `S` the certificate accepts: `2^S` and every `C_jc`
-/// (`|C_jc| < 6 2^46 2^47`) fit the 100-bit sums with their sign.
-pub const CERT_S_MAX: i32 = 96;
+/// (`|C_jc| < 6 2^(46.2 + A_EXT) 2^47`) fit the sums' `RES_W` bits with
+/// their sign.
+pub const CERT_S_MAX: i32 = 96 + A_EXT as i32;
 
-/// `CERT_K = ceil(36 delta)`, the margin's factor at A shift `shift`:
-/// `delta = 1/2 + N 2^(A_FRAC + s - G_FRAC - 1)` LSB of A (of fraction
-/// `A_FRAC + s`) bounds `|A_ij - (H^T W H)_ij|` (A's own rounding, half an
-/// LSB, and H^T times G's, N terms of `|H| <= 1` times half an LSB of G),
-/// and `|P~ (A_img - A)|_1 <= (6 max|P_fx| 2^(-8 q_P)) (6 delta 2^-F)`
-/// with `F = A_FRAC + s`. At s = 0: 32 at N = 6, 36 at N = 8. G's term
-/// doubles with each step of s (the same absolute error in a finer LSB);
-/// A's own stays 18.
+/// `CERT_K`, the margin's factor at A shift `shift`, in units of
+/// `2^A_EXT`: `delta = 1/2 + N 2^(A_FRAC + s + A_EXT - G_FRAC - 1)` LSB of
+/// A (of fraction `F = A_FRAC + s + A_EXT`) bounds `|A_ij - (H^T W
+/// H)_ij|` (A's own rounding, half an LSB, and H^T times G's, N terms of
+/// `|H| <= 1` times half an LSB of G), and `|(A_img - A) P~|_1 <= (6 delta
+/// 2^-F) (6 max|P_fx| 2^(-8 q_P))`; `CERT_K = ceil(18 / 2^A_EXT) + ceil(36
+/// N 2^s / 2^(A_INT - G_INT + 1)) >= 36 delta 2^-A_EXT`. At s = 0: 16 at
+/// N = 6, 20 at N = 8 (A_EXT = 4). G's term doubles with each step of s
+/// (the same absolute error in a finer LSB); A's own is 2.
 pub fn cert_k(p: &CoreParams, shift: u32) -> u64 {
     assert!(shift <= A_SHIFT_MAX, "A shift {shift} above {A_SHIFT_MAX}");
     let n = p.n as u64;
     // A_FRAC - G_FRAC - 1 = G_INT - A_INT - 1 < 0: 36 N 2^s 2^-(A_INT - G_INT + 1)
     let sh = p.a_int() - p.g_int() + 1;
-    18 + ((36 * n) << shift).div_ceil(1 << sh)
+    18u64.div_ceil(1 << A_EXT) + ((36 * n) << shift).div_ceil(1 << sh)
 }
 
 /// `u = E_max - 126 + 8 q_P`, the bound `max|P_fx| < 2^u` of a block
@@ -100,12 +103,12 @@ pub fn column_bounds(
     let u = p_bound(e_max, q_p);
     // 39..46 for the binary32 P, one more for a Newton step's P
     debug_assert!((39..=47).contains(&u), "u = {u}");
-    let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32);
+    let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32 + A_EXT as i32);
     let mut sums = [margin; 6];
     for (c, acc) in sums.iter_mut().enumerate() {
         for j in 0..6 {
-            let cjc: i128 = (0..6).map(|l| pfx[tri_index(j, l)] * a[l][c]).sum();
-            let r = if j == c { cjc - (1i128 << s) } else { cjc };
+            let cjc: i128 = (0..6).map(|l| a[j][l] * pfx[tri_index(l, c)]).sum();
+            let r = if j == c { (1i128 << s) - cjc } else { -cjc };
             let h = r >> CERT_LSB;
             *acc += ((h ^ (h >> 127)) + 1) as u128;
         }
@@ -122,7 +125,7 @@ mod tests {
     };
     use crate::quantize;
 
-    /// `|I - P~ A_img|_1` in f64, with `A_img = H^T W H` of the register
+    /// `|I - A_img P~|_1` in f64, with `A_img = H^T W H` of the register
     /// words formed exactly (i128, in units of 2^-93) and `P~` exact, and
     /// the evaluation's error bound (64 eps times the largest column sum
     /// of `|P~| |A_img|`).
@@ -144,7 +147,7 @@ mod tests {
         for c in 0..6 {
             let (mut col, mut col_mag) = (0f64, 0f64);
             for j in 0..6 {
-                let terms = (0..6).map(|l| pfx[tri_index(j, l)] as f64 * a[l][c] as f64);
+                let terms = (0..6).map(|l| a[j][l] as f64 * pfx[tri_index(l, c)] as f64);
                 let pa: f64 = terms.clone().sum::<f64>() * scale;
                 col += (f64::from(u8::from(j == c)) - pa).abs();
                 col_mag += terms.map(f64::abs).sum::<f64>() * scale;
@@ -156,22 +159,24 @@ mod tests {
     }
 
     /// The margin's factor at the two builds, as docs/numerics.md states it
-    /// (`ceil(36 delta)`, delta = 0.875 and 1 LSB at s = 0, G's part
-    /// doubling with each step of the A shift s).
+    /// (at least `36 delta 2^-A_EXT` and less than 2 above it; delta =
+    /// 0.5 + 6 and 0.5 + 8 LSB at s = 0 and A_EXT = 4, G's part doubling
+    /// with each step of the A shift s).
     #[test]
-    fn the_margin_factor_is_ceil_36_delta() {
-        for (n, delta_a, delta_g, k0) in [(6, 0.5, 0.375, 32), (8, 0.5, 0.5, 36)] {
+    fn the_margin_factor_bounds_36_delta() {
+        for (n, delta_g, k0) in [(6, 0.375, 16), (8, 0.5, 20)] {
             let p = CoreParams {
                 n,
                 ..CoreParams::default()
             };
             assert_eq!(cert_k(&p, 0), k0, "N = {n}");
             for s in 0..=A_SHIFT_MAX {
-                let delta = delta_a + delta_g * f64::from(1u32 << s);
-                assert_eq!(
-                    cert_k(&p, s),
-                    (36.0 * delta).ceil() as u64,
-                    "N = {n}, s = {s}"
+                let delta = 0.5 + delta_g * f64::from(1u32 << (s + A_EXT));
+                let k = cert_k(&p, s) as f64;
+                let want = 36.0 * delta / f64::from(1u32 << A_EXT);
+                assert!(
+                    k >= want && k < want + 2.0,
+                    "N = {n}, s = {s}: {k} for {want}"
                 );
             }
         }

@@ -73,6 +73,16 @@ pub use timing::{
 pub const IN_FRAC: i32 = 31;
 /// Width of the G, A, b and x words.
 pub const WORD48: u32 = 48;
+/// The refinement's A and b carry `A_EXT` more fraction bits than the
+/// engine's A format and the run's A shift give (words of `WORD48 +
+/// A_EXT` bits): A's rounding, not G's, is what limits the core's own
+/// solution beyond cond 1e7 (docs/numerics.md, "Formats"). 52-bit words
+/// still take three 17-bit pieces on the MAC element's b port.
+pub const A_EXT: u32 = 4;
+/// Width of the array's sums and of the residual (signed): `|A x| < 6
+/// 2^(46.2 + A_EXT) 2^47` and the certificate's `|A P'_fx| < 6 2^(46.2 +
+/// A_EXT) 2^47` with `2^S`, `S <= CERT_S_MAX`, fit with their sign.
+pub const RES_W: u32 = 104;
 // shared with the engine's programs (defined where the engine (fpe) can use them
 // without importing this module)
 pub use crate::fp32::{gt as fp32_gt, ONE};
@@ -156,8 +166,8 @@ impl CoreParams {
     /// Residual format at A shift 0: exact `b - A x`, fraction a_frac +
     /// x_frac (a run's is s more: CONFIG1's RES_FRAC is this one).
     pub fn r_fmt(&self) -> FixFormat {
-        // |A x| <= 6 * 2^47 * 2^47, plus |b| << x_frac: 96 + 3 + 1 bits
-        FixFormat::new(2 * WORD48 + 4, self.a_fmt().frac + self.x_fmt().frac)
+        // |A x| < 6 2^(46.2 + A_EXT) 2^47, plus |b| << x_frac ([`RES_W`])
+        FixFormat::new(RES_W, self.a_fmt().frac + A_EXT as i32 + self.x_fmt().frac)
     }
 }
 
@@ -286,18 +296,18 @@ pub struct NormalEquations {
     /// `!v` for v < 0): the most fraction bits that still leave every word
     /// within 48 bits with a bit to spare.
     pub shift: u32,
-    /// A rounded half up at fraction A_FRAC + s: the residual's and the
-    /// certificate's A.
+    /// A rounded half up at fraction A_FRAC + s + A_EXT ([`A_EXT`]): the
+    /// residual's and the certificate's A.
     pub a: [[i128; 6]; 6],
     /// b rounded half up at fraction A_FRAC + s.
     pub b: [i128; 6],
 }
 
 impl NormalEquations {
-    /// The format of [`Self::a`] and [`Self::b`]: 48 bits, fraction
-    /// A_FRAC + s.
+    /// The format of [`Self::a`] and [`Self::b`]: 48 + A_EXT bits,
+    /// fraction A_FRAC + s + A_EXT.
     pub fn fmt(&self, p: &CoreParams) -> FixFormat {
-        FixFormat::new(WORD48, p.a_fmt().frac + self.shift as i32)
+        FixFormat::new(WORD48 + A_EXT, p.a_fmt().frac + (self.shift + A_EXT) as i32)
     }
 }
 
@@ -357,7 +367,7 @@ pub fn normal_equations(p: &CoreParams, inp: &CoreInput) -> NormalEquations {
         .max()
         .unwrap_or(0);
     let shift = 46u32.saturating_sub(len).min(A_SHIFT_MAX);
-    let fine = |v: i128| round_half_up(v, a_shift - shift);
+    let fine = |v: i128| round_half_up(v, a_shift - shift - A_EXT);
     NormalEquations {
         a_eng: words.map(|row| [row[0], row[1], row[2], row[3], row[4], row[5]]),
         shift,
@@ -457,9 +467,9 @@ pub fn correction(
 /// DXS's scaling of one sum: `sat(round_half_up(acc 2^-sh))` in the x
 /// format (an exact left shift when `sh <= 0`), and whether it saturated.
 pub fn scale_dx(acc: i128, sh: i32, xfmt: FixFormat) -> (i128, bool) {
-    // |acc| < 2^95: a right shift of 97 or more rounds to 0
+    // |acc| < 2^(RES_W - 1): a right shift of RES_W or more rounds to 0
     let v = if sh >= 1 {
-        if sh >= 100 {
+        if sh >= RES_W as i32 {
             0
         } else {
             round_half_up(acc, sh as u32)

@@ -43,7 +43,7 @@
 //! 54,904 of the 59,437 that fail the certificate are proved (with the
 //! Newton step's P').
 
-use super::{residual, residual_block, scale_dx, tri_index, CoreParams, NormalEquations};
+use super::{residual, residual_block, scale_dx, tri_index, CoreParams, NormalEquations, A_EXT};
 
 /// The rank proof's tolerance: SINGULAR after a failed certificate means
 /// `lambda_min(A_img) <= 2^-RANK_T A_img,cc` for the seed's coordinate c.
@@ -70,11 +70,12 @@ pub fn seed_row(pm: &[u32; 21]) -> usize {
 }
 
 /// The smallest `E` with `7 delta <= 2^(E - 1)` at A shift `shift`:
-/// `delta = 1/2 + N 2^(shift - SH)`, `SH = A_INT - G_INT + 1`, so the
-/// condition is `7 (2^SH + 2 N 2^shift) <= 2^(E + SH)` in integers.
+/// `delta = 1/2 + N 2^(shift + A_EXT - SH)` LSB of A (fraction A_FRAC + s
+/// + A_EXT), `SH = A_INT - G_INT + 1`, so the condition is `7 (2^SH + 2 N
+/// 2^(shift + A_EXT)) <= 2^(E + SH)` in integers.
 pub fn rank_e_min(p: &CoreParams, shift: u32) -> i32 {
     let sh = p.a_int() - p.g_int() + 1;
-    let need = 7 * ((1u64 << sh) + ((2 * p.n as u64) << shift));
+    let need = 7 * ((1u64 << sh) + ((2 * p.n as u64) << (shift + A_EXT)));
     let mut e = 0i32;
     while (1u64 << (e as u32 + sh)) < need {
         e += 1;
@@ -176,7 +177,7 @@ mod tests {
                 let e = rank_e_min(&p, s);
                 // delta = 1/2 + N 2^(s - SH) in f64 (exact: small powers of two)
                 let sh = (p.a_int() - p.g_int() + 1) as i32;
-                let delta = 0.5 + n as f64 * (2f64).powi(s as i32 - sh);
+                let delta = 0.5 + n as f64 * (2f64).powi((s + A_EXT) as i32 - sh);
                 assert!(7.0 * delta <= (2f64).powi(e - 1), "n {n} s {s} e {e}");
                 assert!(7.0 * delta > (2f64).powi(e - 2), "n {n} s {s} e {e}");
             }

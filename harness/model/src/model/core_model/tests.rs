@@ -94,7 +94,7 @@ fn formats_for_n6() {
     assert_eq!(p.g_fmt().frac, 44);
     assert_eq!(p.a_fmt().frac, 41);
     assert_eq!(p.x_fmt().frac, 35);
-    assert_eq!(p.r_fmt().frac, 76);
+    assert_eq!(p.r_fmt().frac, 80);
 }
 
 #[test]

@@ -225,7 +225,7 @@ fn lsb_units(coef: u128, exp: i32) -> u128 {
 /// with `q_l = sum_j |Q_fx[j][l]|`, `R_l = sum_k |M_fx[l][k]|`, `2^ka >=
 /// sum_l q_l R_l`, `2^kb >= sum_l q_l`, `2^kr_c >= R_c` the least such
 /// powers of two and `d2 = 1 + ceil(N 2^s / 2^(A_INT - G_INT))` (>= 2 delta,
-/// `delta` the built certificate's bound on `|A - A_img|` in LSB of A).
+/// `delta` the built certificate's bound on `|A - A_img|` in LSB of A, [`a_err_d2`]).
 /// Returns the six sums `m_c + sum_j e_jc` and their limits `2^(S_c -
 /// CERT_LSB)`, or None when some `S_c` is outside `CERT_LSB..=CERT_S_MAX`.
 pub fn column_bounds(
@@ -236,11 +236,12 @@ pub fn column_bounds(
     column_bounds_with(p, ne, tl, a_err_d2(p, ne.shift))
 }
 
-/// `d2 = 1 + ceil(N 2^s / 2^(A_INT - G_INT))` at A shift `s`: twice the
-/// built certificate's `delta`, rounded up (`cert_k`).
+/// `d2 = 1 + ceil(N 2^(s + A_EXT) / 2^(A_INT - G_INT))` at A shift `s`:
+/// twice the built certificate's `delta` (LSB of A at fraction A_FRAC + s
+/// + A_EXT), rounded up (`cert_k`).
 pub fn a_err_d2(p: &CoreParams, shift: u32) -> u128 {
     let sh = p.a_int() - p.g_int();
-    1 + ((p.n as u128) << shift).div_ceil(1u128 << sh)
+    1 + ((p.n as u128) << (shift + super::A_EXT)).div_ceil(1u128 << sh)
 }
 
 /// [`column_bounds`] with the bound `d2 / 2` LSB of A on `|A - A_img|` given
@@ -449,8 +450,8 @@ mod tests {
     use crate::cases;
     use crate::reference;
 
-    /// `cert_k`'s delta and this module's d2 are the same bound:
-    /// `ceil(36 delta) <= 18 d2` (d2 >= 2 delta, an integer).
+    /// `cert_k`'s delta and this module's d2 are the same bound: d2 is 2
+    /// delta rounded up, and `cert_k 2^A_EXT >= 36 delta`.
     #[test]
     fn d2_bounds_twice_delta() {
         for n in [6usize, 8, 16] {
@@ -460,10 +461,13 @@ mod tests {
             };
             for s in 0..=super::super::A_SHIFT_MAX {
                 let sh = p.a_int() - p.g_int();
-                let d2 = 1 + ((n as u64) << s).div_ceil(1 << sh);
-                let delta = 0.5 + n as f64 * 2f64.powi(s as i32 - sh as i32 - 1);
-                assert!(d2 as f64 >= 2.0 * delta && (d2 as f64) < 2.0 * delta + 1.0);
-                assert!(cert_k(&p, s) <= 18 * d2, "n {n} s {s}");
+                let d2 = a_err_d2(&p, s) as f64;
+                let e = (s + super::super::A_EXT) as i32;
+                let delta = 0.5 + n as f64 * 2f64.powi(e - sh as i32 - 1);
+                assert!(d2 >= 2.0 * delta && d2 < 2.0 * delta + 1.0);
+                // the built certificate's factor bounds the same delta
+                let k = cert_k(&p, s) as f64 * f64::from(1u32 << super::super::A_EXT);
+                assert!(k >= 36.0 * delta, "n {n} s {s}");
             }
         }
     }
