@@ -4,7 +4,8 @@
 //
 // Purpose: from the six columns of r = 2^S I - A P_fx (matvec_mac's sums,
 // one column c at a time, lane j holding r_jc), decides whether
-// |I - A_img P~|_1 < 1: per column, m + sum_j e_jc < 2^(S - CERT_LSB),
+// |I - A_img P~|_inf < 1: per row j (lane j, summed over the columns), m
+// + sum_c e_jc < 2^(S - CERT_LSB),
 // with e_jc = (h ^ sign(h)) + 1, h = r_jc >>> CERT_LSB (a bound of
 // |r_jc| / 2^CERT_LSB from above), the margin m = CERT_K 2^(u - CERT_LSB
 // + A_EXT), u = E_max - 126 + 8 q_P = 46 - ((172 - E_max) mod 8), and S =
@@ -13,15 +14,17 @@
 // [CERT_LSB, S_MAX]. CERT_K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH)
 // >= 36 delta 2^-A_EXT, delta the LSBs of A's error (its own rounding,
 // and G's, which counts 2^s times more LSBs at a finer A).
-// o_fail is the verdict: set when a column's sum is 1 or more, or S is
+// o_fail is the verdict: set when a row's sum is 1 or more, or S is
 // out of range.
 //
 // Timing: i_col_done is matvec_mac's o_done cycle of column c (its sums
 // are on i_r_flat from the next cycle until the next column's replace
 // them, at least 10 cycles on). Lane j is read in cycle j + 1 after it
-// (stage A: the bound's operand), added in cycle j + 2 (stage B), and the
-// column's sum compared in cycle 8 (stage C), whose edge writes o_fail;
-// after the sixth column o_done pulses in the cycle after that edge.
+// (stage A: the bound's operand), added to row j's sum in cycle j + 2
+// (stage B: six sums, one adder), and in the sixth column row j's sum is
+// compared in cycle j + 3 (stage C), whose edge writes o_fail; o_done
+// pulses in the cycle after row 5's, 9 cycles after the sixth column's
+// i_col_done.
 `default_nettype none
 
 module core_cert_check #(
@@ -125,14 +128,20 @@ module core_cert_check #(
     /* verilator lint_on UNUSEDSIGNAL */
 
     reg  [HW-1:0] x_a;              // h ^ sign(h): h >= 0 gives h, h < 0 gives -h - 1
-    reg           v_a, first_a, last_a;
+    reg  [2:0]    lane_a;           // its lane (row)
+    reg           v_a;
 
     // ==================================================================
-    // Stage B: the column's sum, m + sum_j (x_j + 1)
+    // Stage B: row j's sum, m + sum_c (x_jc + 1), one row a cycle
     // ==================================================================
-    reg  [AW-1:0] acc;
-    reg           v_b;              // acc holds a whole column's sum
-    reg           col_last_b;       // ... of the sixth column
+    reg  [AW-1:0] row_acc [0:5];    // the rows' sums so far
+    reg  [AW-1:0] acc;              // the sum stage B formed last
+    reg           v_b;              // acc holds a row's whole sum (the sixth column)
+    reg           done_b;           // ... row 5's
+    wire          first_col = (col == 3'd0);
+    wire          last_col  = (col == 3'd5);
+    wire [AW-1:0] row_sum   = (first_col ? margin_q : row_acc[lane_a]) + {3'b000, x_a}
+                            + {{(AW-1){1'b0}}, 1'b1};
 
     // ==================================================================
     // Stage C: acc >= 2^(S - CERT_LSB): a bit at or above S - CERT_LSB
@@ -159,8 +168,7 @@ module core_cert_check #(
             o_done <= 1'b0;
             // stage A
             v_a     <= rd;
-            first_a <= (lane == 3'd0);
-            last_a  <= (lane == 3'd5);
+            lane_a  <= lane;
             x_a     <= h ^ {HW{h[HW-1]}};
             if (i_col_done) begin
                 rd   <= 1'b1;
@@ -170,17 +178,18 @@ module core_cert_check #(
                 if (lane == 3'd5) rd <= 1'b0;
             end
             // stage B
-            v_b <= v_a && last_a;
-            if (v_a)
-                acc <= (first_a ? margin_q : acc) + {3'b000, x_a} + {{(AW-1){1'b0}}, 1'b1};
-            if (v_a && last_a) begin
-                col_last_b <= (col == 3'd5);
-                col        <= col + 3'd1;
+            v_b    <= v_a && last_col;
+            done_b <= v_a && last_col && (lane_a == 3'd5);
+            if (v_a) begin
+                row_acc[lane_a] <= row_sum;
+                acc             <= row_sum;
             end
+            if (v_a && lane_a == 3'd5)
+                col <= col + 3'd1;
             // stage C
             if (v_b) begin
                 if (over || !s_ok_q) o_fail <= 1'b1;
-                o_done <= col_last_b;
+                o_done <= done_b;
             end
             if (i_clear) begin
                 o_fail <= 1'b0;

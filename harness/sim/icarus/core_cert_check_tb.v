@@ -4,15 +4,16 @@
 // Purpose: checks o_fail, o_done and o_s against the bench's own reading
 // of the documented test (docs/numerics.md, "The certificate (CERT)"),
 // in exact 256-bit arithmetic: S = 8 q_P + A_FRAC + s (s the A shift);
-// not certified unless CERT_LSB <= S <= S_MAX; per column c, m + sum_j
+// not certified unless CERT_LSB <= S <= S_MAX; per row j, m + sum_c
 // e_jc < 2^(S - CERT_LSB) with h = r_jc >>> CERT_LSB, e = h + 1 (h >= 0)
-// or -h (h < 0), m = K 2^(46 + A_EXT - CERT_LSB - rem + i_u_inc), rem = (172 -
+// or -h (h < 0), summed per row j (lane j over the six columns), m = K
+// 2^(46 + A_EXT - CERT_LSB - rem + i_u_inc), rem = (172 -
 // E_max) mod 8 (i_u_inc: P_fx holds the Newton step's P', u one more),
 // K = CERT_KA + ceil(CERT_KG 2^s / 2^CERT_KG_SH). Each trial draws s, q_P
 // (S in range, and on both sides of it), E_max's low bits, i_u_inc and
-// six columns of six lanes; in most columns the last lane is chosen so
-// that the column's sum lands exactly on 2^(S - CERT_LSB) - 1 (certified)
-// or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
+// six columns of six lanes; in most trials the last column's lanes are
+// chosen so that each row's sum lands exactly on 2^(S - CERT_LSB) - 1
+// (certified) or on 2^(S - CERT_LSB) (not), the rest are random magnitudes of either
 // sign with random low bits. The columns come as the core presents them:
 // i_col_done, then the sums held on i_r_flat for 10 cycles. o_done must
 // pulse 9 cycles after the sixth column's i_col_done, and only then; a
@@ -59,8 +60,9 @@ module core_cert_check_tb;
     always #5 clk = ~clk;
 
     integer seed, t, c, j, b, s, st, rem, errors, checks, fails, passes, edges, dones;
-    integer out_lo, out_hi, kind, fail_col, kf, shifts, sh, incs;
-    reg signed [255:0] lim, m, sum, e, h, r, low, rnd;
+    integer out_lo, out_hi, kind, fail_col, kf, shifts, sh, incs;   // (fail_col: the failing row)
+    reg signed [255:0] lim, m, e, h, r, low, rnd;
+    reg signed [255:0] rsum [0:5];     // the rows' sums
     reg want_fail;
 
     // the bound e of one lane's r (the bench's reading of the module's)
@@ -117,8 +119,8 @@ module core_cert_check_tb;
             shifts = shifts | (1 << sh);
             q_p = (s - A_FRAC - sh) / 8;
             s = 8 * q_p + A_FRAC + sh;
-            // kind 2: one column on 2^(S - CERT_LSB) exactly; 3: random
-            // sums; else every column just below it
+            // kind 2: one row on 2^(S - CERT_LSB) exactly; 3: random
+            // sums; else every row just below it
             kind = {$random(seed)} % 6;
             fail_col = {$random(seed)} % 6;
             e_lo = $random(seed);
@@ -136,8 +138,8 @@ module core_cert_check_tb;
             @(negedge clk) clear = 1'b1;
             @(negedge clk) clear = 1'b0;
             repeat (2) @(negedge clk);
+            for (j = 0; j < 6; j = j + 1) rsum[j] = m;
             for (c = 0; c < 6; c = c + 1) begin
-                sum = m;
                 for (j = 0; j < 6; j = j + 1) begin
                     // random magnitudes up to about lim / 8 (or tiny)
                     rnd = {$random(seed)};
@@ -145,11 +147,11 @@ module core_cert_check_tb;
                     rnd = (rnd << 32) | {$random(seed)};
                     e = 1 + (rnd % ((lim >>> 3) + 1));
                     if (({$random(seed)} % 4) == 0) e = 1 + ({$random(seed)} % 4);
-                    // the last lane: the column's sum on the boundary, just
-                    // below it except in the failing column of a failing
+                    // the last column: each row's sum on the boundary, just
+                    // below it except in the failing row of a failing
                     // trial (kind 2), and random in kind 3
-                    if (j == 5 && kind != 3 && !want_fail) begin
-                        e = lim - sum - ((kind == 2 && c == fail_col) ? 0 : 1);
+                    if (c == 5 && kind != 3 && !want_fail) begin
+                        e = lim - rsum[j] - ((kind == 2 && j == fail_col) ? 0 : 1);
                         if (e < 1) e = 1;
                     end
                     // keep r within RW bits: |h| < 2^(HW - 2)
@@ -160,15 +162,17 @@ module core_cert_check_tb;
                         errors = errors + 1;
                         $display("FAIL the bench's own bound: %0d for %0d", h, e);
                     end
-                    sum = sum + e;
+                    rsum[j] = rsum[j] + e;
                     r_flat[j*RW +: RW] = r[RW-1:0];
                 end
-                if (sum >= lim) want_fail = 1'b1;
-                edges = edges + (sum == lim || sum == lim - 1);
                 col_done = 1'b1;
                 @(negedge clk) col_done = 1'b0;
                 // the sums stay 10 cycles, as the next column's product takes
                 repeat (9) @(negedge clk);
+            end
+            for (j = 0; j < 6; j = j + 1) begin
+                if (rsum[j] >= lim) want_fail = 1'b1;
+                edges = edges + (rsum[j] == lim || rsum[j] == lim - 1);
             end
             // o_done 9 cycles after the sixth column's col_done: 10 negedges
             // have passed since (the loop's), so it came one cycle ago
@@ -214,11 +218,11 @@ module core_cert_check_tb;
         if (fails == 0 || passes == 0 || edges < TRIALS || out_lo == 0 || out_hi == 0
             || shifts != 255 || incs == 0 || incs == TRIALS) begin
             errors = errors + 1;
-            $display("FAIL the stimulus: %0d certified, %0d not, %0d columns on the boundary, S out of range %0d below / %0d above, shifts %b, u + 1 in %0d",
+            $display("FAIL the stimulus: %0d certified, %0d not, %0d rows on the boundary, S out of range %0d below / %0d above, shifts %b, u + 1 in %0d",
                      passes, fails, edges, out_lo, out_hi, shifts, incs);
         end
         if (errors == 0)
-            $display("PASS %0d (%0d certified, %0d not, %0d columns on the boundary)", checks,
+            $display("PASS %0d (%0d certified, %0d not, %0d rows on the boundary)", checks,
                      passes, fails, edges);
         $finish;
     end

@@ -3,15 +3,16 @@
 //! ([`certified`]), the rank test of a run whose pivot or variance tests
 //! flagged A.
 //!
-//! The test is `|I - A_img P~|_1 < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
+//! The test is `|I - A_img P~|_inf < 1`, where `P~ = P_fx 2^(-8 q_P)` is the
 //! block fixed-point inverse the refinement uses and `A_img = H^T W H` the
 //! exact normal matrix of the register image. When it holds, `A_img P~` is
 //! invertible, so `A_img` is: the register image has full rank, whatever
 //! binary32 did. For a singular `A_img` no matrix passes (`A_img P~` has
 //! the eigenvalue 0, so `I - A_img P~` has the eigenvalue 1, and every
 //! induced norm is at least 1). As `A_img` and `P~` are symmetric, it is
-//! also `|I - P~ A_img|_inf < 1`, the refinement's contraction in the
-//! infinity norm.
+//! also `|I - P~ A_img|_1 < 1`, the refinement's contraction in the 1-norm
+//! (the certificate's form before A and b had A_EXT more bits, when A's
+//! words could be the array's broadcast operand).
 //!
 //! What the core forms (docs/numerics.md, "The certificate (CERT)"): with `A`
 //! its normal matrix at the run's A shift s (fraction `F = A_FRAC + s +
@@ -19,16 +20,17 @@
 //! and A), `S = 8 q_P + F` and, per column c, the exact `C_jc = sum_l
 //! A[j][l] P_fx[l][c]` (the residual's product on the array with P_fx's
 //! column c as the vector, A's words on the lanes) and `r_jc = (j == c ?
-//! 2^S : 0) - C_jc` (`(I - A P~)_jc 2^S`):
+//! 2^S : 0) - C_jc` (`(I - A P~)_jc 2^S`), summed per row j (the array's
+//! lane j, over the six products):
 //! - each `|r_jc|` bounded from above at a granularity of `2^CERT_LSB`:
 //!   `h = r_jc >> CERT_LSB` (arithmetic), `e_jc = (h ^ sign) + 1` (h + 1
 //!   for r >= 0, -h for r < 0), so `|r_jc| <= e_jc 2^CERT_LSB`;
-//! - the margin for `A_img - A`: `|(A_img - A) P~|_1 <= 6 delta 2^-F
-//!   |P~|_1`, with `|P~|_1 <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <=
+//! - the margin for `A_img - A`: `|(A_img - A) P~|_inf <= 6 delta 2^-F
+//!   |P~|_inf`, with `|P~|_inf <= 6 max|P_fx| 2^(-8 q_P)` and `max|P_fx| <=
 //!   2^u`, `u = E_max - 126 + 8 q_P` (39..46): `m = CERT_K 2^(u - CERT_LSB
 //!   + A_EXT)`, `CERT_K >= 36 delta 2^-A_EXT` ([`cert_k`]);
-//! - certified when `CERT_LSB <= S <= CERT_S_MAX` and every column has `m +
-//!   sum_j e_jc < 2^(S - CERT_LSB)`.
+//! - certified when `CERT_LSB <= S <= CERT_S_MAX` and every row has `m +
+//!   sum_c e_jc < 2^(S - CERT_LSB)`.
 //!
 //! Every step rounds towards a larger norm, so the test is sound: a pass
 //! implies `|I - P~ A_img|_1 < 1`.
@@ -50,7 +52,7 @@ pub const CERT_S_MAX: i32 = 96 + A_EXT as i32;
 /// `2^A_EXT`: `delta = 1/2 + N 2^(A_FRAC + s + A_EXT - G_FRAC - 1)` LSB of
 /// A (of fraction `F = A_FRAC + s + A_EXT`) bounds `|A_ij - (H^T W
 /// H)_ij|` (A's own rounding, half an LSB, and H^T times G's, N terms of
-/// `|H| <= 1` times half an LSB of G), and `|(A_img - A) P~|_1 <= (6 delta
+/// `|H| <= 1` times half an LSB of G), and `|(A_img - A) P~|_inf <= (6 delta
 /// 2^-F) (6 max|P_fx| 2^(-8 q_P))`; `CERT_K = ceil(18 / 2^A_EXT) + ceil(36
 /// N 2^s / 2^(A_INT - G_INT + 1)) >= 36 delta 2^-A_EXT`. At s = 0: 16 at
 /// N = 6, 20 at N = 8 (A_EXT = 4). G's term doubles with each step of s
@@ -85,9 +87,10 @@ pub fn certified(
         .is_some_and(|(sums, limit)| sums.iter().all(|&v| v < limit))
 }
 
-/// The certificate's six column sums `m + sum_j e_jc` and their limit
-/// `2^(S - CERT_LSB)` (so `sums[c] / limit` bounds the norm of column c of
-/// `I - P~ A_img` from above), or None when S is out of range.
+/// The certificate's six sums `m + sum_c e_jc`, one per row j of `2^S I -
+/// A P_fx` (the array's lane j over CERT's six columns), and their limit
+/// `2^(S - CERT_LSB)` (so `sums[j] / limit` bounds the absolute sum of row j
+/// of `I - A_img P~` from above), or None when S is out of range.
 pub fn column_bounds(
     p: &CoreParams,
     ne: &NormalEquations,
@@ -104,9 +107,11 @@ pub fn column_bounds(
     // 39..46 for the binary32 P, one more for a Newton step's P
     debug_assert!((39..=47).contains(&u), "u = {u}");
     let margin = u128::from(cert_k(p, ne.shift)) << (u - CERT_LSB as i32 + A_EXT as i32);
+    // row j's sum over the columns c of r = 2^S I - A P_fx (the array's
+    // lane j across CERT's six products)
     let mut sums = [margin; 6];
-    for (c, acc) in sums.iter_mut().enumerate() {
-        for j in 0..6 {
+    for (j, acc) in sums.iter_mut().enumerate() {
+        for c in 0..6 {
             let cjc: i128 = (0..6).map(|l| a[j][l] * pfx[tri_index(l, c)]).sum();
             let r = if j == c { (1i128 << s) - cjc } else { -cjc };
             let h = r >> CERT_LSB;
@@ -125,7 +130,7 @@ mod tests {
     };
     use crate::quantize;
 
-    /// `|I - A_img P~|_1` in f64, with `A_img = H^T W H` of the register
+    /// `|I - A_img P~|_inf` in f64, with `A_img = H^T W H` of the register
     /// words formed exactly (i128, in units of 2^-93) and `P~` exact, and
     /// the evaluation's error bound (64 eps times the largest column sum
     /// of `|P~| |A_img|`).
@@ -144,9 +149,9 @@ mod tests {
         }
         let scale = 2f64.powi(-8 * q_p - 93);
         let (mut norm, mut mag) = (0f64, 0f64);
-        for c in 0..6 {
+        for j in 0..6 {
             let (mut col, mut col_mag) = (0f64, 0f64);
-            for j in 0..6 {
+            for c in 0..6 {
                 let terms = (0..6).map(|l| a[j][l] as f64 * pfx[tri_index(l, c)] as f64);
                 let pa: f64 = terms.clone().sum::<f64>() * scale;
                 col += (f64::from(u8::from(j == c)) - pa).abs();
