@@ -134,13 +134,26 @@ module core_cert_check #(
     // ==================================================================
     // Stage B: row j's sum, m + sum_c (x_jc + 1), one row a cycle
     // ==================================================================
-    reg  [AW-1:0] row_acc [0:5];    // the rows' sums so far
+    // (six plain registers and a word multiplexer: an array here would be
+    // inferred as LUT RAM, whose read-after-write emulation closes a loop
+    // through the adder)
+    reg  [6*AW-1:0] row_acc;        // the rows' sums so far, row j at [j*AW +: AW]
     reg  [AW-1:0] acc;              // the sum stage B formed last
     reg           v_b;              // acc holds a row's whole sum (the sixth column)
     reg           done_b;           // ... row 5's
     wire          first_col = (col == 3'd0);
     wire          last_col  = (col == 3'd5);
-    wire [AW-1:0] row_sum   = (first_col ? margin_q : row_acc[lane_a]) + {3'b000, x_a}
+    wire [AW-1:0] row_w [0:7];
+    generate
+        for (gi = 0; gi < 8; gi = gi + 1) begin : g_row
+            if (gi < 6) begin : g_v
+                assign row_w[gi] = row_acc[gi*AW +: AW];
+            end else begin : g_z
+                assign row_w[gi] = {AW{1'b0}};
+            end
+        end
+    endgenerate
+    wire [AW-1:0] row_sum   = (first_col ? margin_q : row_w[lane_a]) + {3'b000, x_a}
                             + {{(AW-1){1'b0}}, 1'b1};
 
     // ==================================================================
@@ -156,6 +169,7 @@ module core_cert_check #(
     endgenerate
     wire over = |at_or_above;
 
+    integer rj;
     always @(posedge i_clk) begin
         if (i_reset) begin
             rd     <= 1'b0;
@@ -181,8 +195,9 @@ module core_cert_check #(
             v_b    <= v_a && last_col;
             done_b <= v_a && last_col && (lane_a == 3'd5);
             if (v_a) begin
-                row_acc[lane_a] <= row_sum;
-                acc             <= row_sum;
+                for (rj = 0; rj < 6; rj = rj + 1)
+                    if (lane_a == rj[2:0]) row_acc[rj*AW +: AW] <= row_sum;
+                acc <= row_sum;
             end
             if (v_a && lane_a == 3'd5)
                 col <= col + 3'd1;

@@ -20,7 +20,7 @@
 // Timing: the subtract's base and sign (base_sub, corr_q) come from
 // controls registered a cycle before the sums' edge (i_corr, CERT, the b
 // gate), so that the sequencer's state decode does not lie in front of the
-// 100-bit subtract. That is exact because every product's sums arrive at
+// 104-bit subtract. That is exact because every product's sums arrive at
 // least one cycle after its state was entered and before it is left: MV's
 // and CERT's products run inside their states (10 cycles each), and RES's
 // product, started in DXS (or, the Newton step's column 0, in RES), ends

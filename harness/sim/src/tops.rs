@@ -71,6 +71,9 @@ pub const TOPS: &[Top] = &[
         &[],
     ),
     top("fpe", "fpe", "rtl/core/fpe.v", &[], &[]),
+    // the engine with core_m_fixed (MC) reading its M after INV
+    // (tests/fpe.rs)
+    top("fpe_mc_tb", "fpe_mc_tb", "rtl/tb/fpe_mc_tb.v", &[], &[]),
     top(
         "ivisnav_core",
         "ivisnav_core_flat",

@@ -3,7 +3,9 @@
 //! `ivisnav_model::core_model`, bit for bit, on random symmetric matrices
 //! (well conditioned, ill conditioned up to cond ~1e9, indefinite, singular),
 //! plus the run length in cycles, and the factor M = L^-1 that INV keeps in
-//! its registers.
+//! its registers; and, on the `fpe_mc_tb` top, core_m_fixed's M_fx (M's
+//! block fixed point read from those registers) against
+//! `core_model::two_level::m_fixed`.
 
 // Index loops below mirror the matrix formulas.
 #![allow(clippy::needless_range_loop)]
@@ -31,12 +33,18 @@ struct Fpe {
 
 impl Fpe {
     fn new() -> Fpe {
+        Fpe::on("fpe")
+    }
+
+    /// The engine's ports on the top `top` (`fpe`, or `fpe_mc_tb`, which
+    /// passes them through).
+    fn on(top: &str) -> Fpe {
         let opts = ModelOptions {
             clock: "i_clk".into(),
             waves: std::env::var_os("IVISNAV_WAVES").map(Into::into),
             ..ModelOptions::default()
         };
-        let m = Model::with_options("fpe", &opts).expect("fpe model");
+        let m = Model::with_options(top, &opts).expect("engine model");
         let p = |n: &str| m.port(n).expect(n);
         let mut f = Fpe {
             start: p("i_start"),
@@ -184,4 +192,85 @@ fn engine_matches_model() {
     );
     assert!(singulars > 0 && singulars < cases, "flag coverage");
     assert!(nonpos > 0 && nonpos < singulars, "o_nonpos coverage");
+}
+
+/// core_m_fixed (MC) after INV, on `fpe_mc_tb`: M_fx and q_M equal
+/// `two_level::m_fixed` of the model's factors, word for word (M^T's upper
+/// triangle, the diagonal 2^(8 q_M)), or the non-finite flag where the
+/// model has no M_fx (A = 0 among them); and MC takes 15 + 21 reads and
+/// fp2fix's 3 cycles.
+#[test]
+fn m_fixed_matches_model() {
+    use ivisnav_model::core_model::two_level;
+    let mut f = Fpe::on("fpe_mc_tb");
+    let p = |n: &str| f.m.port(n).expect(n);
+    let (go, done, flat, q_m, nonfinite) = (
+        p("i_mc_go"),
+        p("o_mc_done"),
+        p("o_mfx_flat"),
+        p("o_q_m"),
+        p("o_m_nonfinite"),
+    );
+    let xfmt = core_model::CoreParams::default().x_fmt();
+    let mut rng = ChaCha8Rng::seed_from_u64(0x0F9E);
+    let (cases, mut checked, mut unusable) = (301, 0, 0);
+    for case in 0..cases {
+        // the last case: A = 0, whose first pivot's reciprocal is
+        // infinite, so M is not finite
+        let a = if case + 1 == cases {
+            [[0u32; 6]; 6]
+        } else {
+            random_symmetric(&mut rng, case % 5)
+        };
+        for i in 0..6 {
+            for j in 0..=i {
+                f.write(layout::A + tri_index(j, i), a[i][j]);
+            }
+        }
+        f.run(0);
+        f.m.set(go, 1);
+        f.m.tick().expect("tick");
+        f.m.set(go, 0);
+        let mut n = 1;
+        while f.m.get(done) == 0 {
+            f.m.tick().expect("tick");
+            n += 1;
+            assert!(n < 100, "case {case}: MC never finished");
+        }
+        assert_eq!(
+            n,
+            15 + 21 + 3 + 1,
+            "case {case}: MC's cycles (go to done, inclusive)"
+        );
+        let fac = core_model::ldl_factors(&a, fpe::PIVOT_REL);
+        match two_level::m_fixed(&fac, xfmt) {
+            None => {
+                assert_eq!(f.m.get(nonfinite), 1, "case {case}: M not finite");
+                unusable += 1;
+            }
+            Some((q, m)) => {
+                assert_eq!(f.m.get(nonfinite), 0, "case {case}: M finite");
+                let got_q = (f.m.get(q_m) as i64) << 54 >> 54;
+                assert_eq!(got_q, i64::from(q), "case {case}: q_M");
+                let words = f.m.get_wide(flat);
+                for i in 0..6 {
+                    for j in 0..=i {
+                        let k = tri_index(j, i);
+                        let lo = 48 * k;
+                        let mut v: u64 = 0;
+                        for b in 0..48 {
+                            let bit = (words[(lo + b) / 32] >> ((lo + b) % 32)) & 1;
+                            v |= u64::from(bit) << b;
+                        }
+                        let got = i128::from(((v << 16) as i64) >> 16);
+                        assert_eq!(got, m[i][j], "case {case}: M_fx[{i}][{j}] (word {k})");
+                    }
+                }
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("core_m_fixed: {checked} of {cases} M_fx checked, {unusable} with M not finite");
+    assert!(checked > 200, "only {checked} checked");
+    assert!(unusable >= 1, "the non-finite flag never raised");
 }

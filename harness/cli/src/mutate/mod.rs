@@ -69,6 +69,7 @@ pub const DEFAULT_FILES: &[&str] = &[
     "rtl/core/core_block_scale.v",
     "rtl/core/core_cert_check.v",
     "rtl/core/core_dx_scale.v",
+    "rtl/core/core_m_fixed.v",
     "rtl/core/core_mv_stage.v",
     "rtl/core/core_newton_store.v",
     "rtl/core/core_p1p2_terms.v",
