@@ -38,7 +38,7 @@ module core_mv_stage #(
     input  wire               i_clk,         // clock
     input  wire               i_reset,       // synchronous, active high
     input  wire               i_corr,        // MV (P_fx r_blk) rather than RES
-    input  wire               i_cert,        // CERT (P_fx A_c - 2^S e_c) rather than RES
+    input  wire               i_cert,        // CERT (2^S e_c - A P_fx's column c) rather than RES
     input  wire [2:0]         i_cert_col,    // CERT's column c
     input  wire [(RW+7)/8-1:0] i_cert_s_hi,  // CERT's S (< RW - 1): one-hot of S >> 3 ...
     input  wire [7:0]         i_cert_s_lo,   // ... and of S & 7

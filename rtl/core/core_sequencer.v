@@ -346,7 +346,7 @@ module core_sequencer #(
                 end
             end
             // ----------------------------------------------------------
-            // CERT: column ci of P_fx A - 2^S I on the array (u_mv; column
+            // CERT: column ci of 2^S I - A P_fx on the array (u_mv; column
             // 0 once PC has written the columns of P_fx it reads first, as
             // MV), each started in the cycle after the last one's sums
             // came; u_cert reads each column's sums in the next 6 cycles

@@ -19,10 +19,12 @@
 //                                   answer); P collected as it is written
 //   PC   P -> block fixed point     fp2fix, byte-granular scale q_P (runs
 //                                   behind pass 0's RES and BLK, or CERT)
-//   CERT |I - P~ A_img|_1 < 1       only when a pivot or variance test
-//                                   failed: P_fx A - 2^S I column by column
-//                                   (matvec_mac on mac_array, exact), each
-//                                   column's bounded sum (core_cert_check);
+//   CERT |I - A_img P~|_inf < 1     only when a pivot or variance test
+//                                   failed: 2^S I - A P_fx column by column
+//                                   (matvec_mac on mac_array, exact, A on
+//                                   the lanes, P_fx's column the vector),
+//                                   each row's bounded sum over the
+//                                   columns (core_cert_check);
 //                                   not certified -> the rank proof:
 //                                   two passes below (a seed x = P_fx
 //                                   e_c, then r = -A x and lane c of
@@ -259,7 +261,7 @@ module ivisnav_core #(
     /* verilator lint_off UNUSEDSIGNAL */
     wire              mv_busy;     // only the simulation checks read it
     /* verilator lint_on UNUSEDSIGNAL */
-    wire [(RW+7)/8-1:0] cert_s_hi; // CERT's S = 8 q_P + A_FRAC + s as one-hots of
+    wire [(RW+7)/8-1:0] cert_s_hi; // CERT's S = 8 q_P + A_FRAC + A_EXT + s as one-hots of
     wire [7:0]        cert_s_lo;   // S >> 3 and S & 7 (u_cert)
     /* verilator lint_off UNUSEDSIGNAL */
     wire [6:0]        cert_s;      // S itself (the module bench reads it)
@@ -347,7 +349,7 @@ module ivisnav_core #(
         .i_mv_term(mv_term));
 
     // ==================================================================
-    // CERT: the inverse's certificate, from the columns of P_fx A - 2^S I
+    // CERT: the inverse's certificate, from the columns of 2^S I - A P_fx
     // ==================================================================
     // the margin's factor CERT_K >= 36 delta 2^-A_EXT, delta = 1/2 + N
     // 2^(A_FRAC + s + A_EXT - G_FRAC - 1) LSB of A at the run's A shift s
@@ -417,7 +419,7 @@ module ivisnav_core #(
         .o_blk_flat(r_blk_flat));
 
     // ==================================================================
-    // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + s + 8 (q_P - q_r)
+    // DXS: dx_j = sat(round_half_up(acc_j 2^-sh)), sh = A_FRAC + A_EXT + s + 8 (q_P - q_r)
     // ==================================================================
     // the sequencer issues acc_j (held by matvec_mac) in DXS cycle j; the
     // result (dxs_v2, dxs_tag2, dxs_r) comes LATENCY = 2 cycles later

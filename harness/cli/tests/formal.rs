@@ -290,15 +290,16 @@ fn mac_params(set: (usize, usize, usize, usize, usize)) -> [(&'static str, usize
 }
 
 /// The tree's count equals a scan from the MSB for every input: at the
-/// widths the units instantiate (27 in `fp32_add`, 48 in `fix2fp`, 76 in
-/// `fp32_fma`, 100 in the core's block scale) and at the edges of the padding (1, 2, 5, 32,
-/// 64: a power of two pads a whole level).
+/// widths the units instantiate (27 in `fp32_add`, 48 in `fix2fp`, 52 in
+/// the rank seed, 76 in `fp32_fma`, 104 in the core's block scale; 100
+/// before A_EXT) and at the edges of the padding (1, 2, 5, 32, 64: a power
+/// of two pads a whole level).
 #[test]
 fn lzc_counts_as_a_scan_at_every_width() {
     if !have_tools() {
         return;
     }
-    for w in [1, 2, 5, 27, 32, 48, 64, 76, 100] {
+    for w in [1, 2, 5, 27, 32, 48, 52, 64, 76, 100, 104] {
         assert_eq!(
             prove_unit(LZC, &[("WIDTH", w)]),
             Verdict::Proved,

@@ -151,7 +151,8 @@ fn lzc_across_widths() {
     }
     // the adder's normalizer (27), the converters' widths (fix2fp of A and
     // x: 48), the fused multiply-add's normalizer (76), the block scale of
-    // the residual (BLK: 100), the smallest
+    // the residual (BLK: 104, 100 before A_EXT), the rank seed's A word
+    // (52), the smallest
     // widths, and widths one past and one short of a power of two (where
     // the tree's padding changes)
     for (width, seed) in [
@@ -165,6 +166,8 @@ fn lzc_across_widths() {
         (48, 8),
         (76, 10),
         (100, 9),
+        (52, 11),
+        (104, 12),
     ] {
         let log = run_bench("lzc_tb", &[("WIDTH", width), ("SEED", seed)]);
         eprintln!("lzc WIDTH={width}: {}", log.trim());

@@ -224,7 +224,7 @@ pub struct Config1 {
     pub g_frac: u8,
     /// Fraction bits of A.
     pub a_frac: u8,
-    /// Fraction bits of the residual, `A_FRAC + X_FRAC`.
+    /// Fraction bits of the residual, `A_FRAC + A_EXT + X_FRAC`.
     pub res_frac: u8,
     /// The pass limit of a run (`CoreParams::max_iters`).
     pub iters_max: u8,

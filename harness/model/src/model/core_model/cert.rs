@@ -33,11 +33,11 @@
 //!   sum_c e_jc < 2^(S - CERT_LSB)`.
 //!
 //! Every step rounds towards a larger norm, so the test is sound: a pass
-//! implies `|I - P~ A_img|_1 < 1`.
+//! implies `|I - A_img P~|_inf < 1`.
 
 use super::{tri_index, CoreParams, NormalEquations, A_EXT, A_SHIFT_MAX};
 
-/// The granularity of the certificate's column sums: each `|r_jc|` is
+/// The granularity of the certificate's row sums: each `|r_jc|` is
 /// bounded by a multiple of `2^CERT_LSB` (in `C`'s units, `2^-S` of 1),
 /// which adds at most `6 2^(CERT_LSB - S)` to the norm: below 3e-6 for
 /// every certified run measured (S >= 64, `examples/inverse_certificate`).
@@ -72,7 +72,7 @@ pub fn p_bound(e_max: i32, q_p: i32) -> i32 {
     e_max - 126 + 8 * q_p
 }
 
-/// The certificate: true when `|I - P~ A_img|_1 < 1` is shown by the
+/// The certificate: true when `|I - A_img P~|_inf < 1` is shown by the
 /// core's bound (above). `ne` gives A at the run's A shift, `q_p` and
 /// `pfx` P's block fixed point ([`super::p_fixed`]) and `e_max` the
 /// largest biased exponent of P's 21 binary32 entries.
@@ -189,7 +189,7 @@ mod tests {
 
     /// The bound is conservative: on every image whose inverse the core
     /// could scale, the certificate's bounded norm is at least the
-    /// image's own `|I - P~ A_img|_1` (up to the f64 evaluation's error),
+    /// image's own `|I - A_img P~|_inf` (up to the f64 evaluation's error),
     /// so a pass means a norm below 1; and the test passes on many.
     #[test]
     fn the_bound_is_above_the_images_norm() {

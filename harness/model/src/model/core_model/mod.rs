@@ -11,7 +11,7 @@
 //!    48-bit G format;
 //! 2. `A = H^T G_H`, `b = H^T g_y`, exact, rounded half-up to the 48-bit A
 //!    format (the engine's A) and, at the run's A shift s, to fraction
-//!    A_FRAC + s (the refinement's and the certificate's A and b:
+//!    A_FRAC + s + A_EXT (the refinement's and the certificate's A and b:
 //!    [`NormalEquations`]);
 //! 3. `A` to binary32, then an LDL^T factorization and inverse in binary32
 //!    (operation order given in [`ldl_inverse`]), with the pivot test
@@ -164,7 +164,7 @@ impl CoreParams {
         FixFormat::new(WORD48, 47 - self.x_int as i32)
     }
     /// Residual format at A shift 0: exact `b - A x`, fraction a_frac +
-    /// x_frac (a run's is s more: CONFIG1's RES_FRAC is this one).
+    /// A_EXT + x_frac (a run's is s more: CONFIG1's RES_FRAC is this one).
     pub fn r_fmt(&self) -> FixFormat {
         // |A x| < 6 2^(46.2 + A_EXT) 2^47, plus |b| << x_frac ([`RES_W`])
         FixFormat::new(RES_W, self.a_fmt().frac + A_EXT as i32 + self.x_fmt().frac)
@@ -299,7 +299,7 @@ pub struct NormalEquations {
     /// A rounded half up at fraction A_FRAC + s + A_EXT ([`A_EXT`]): the
     /// residual's and the certificate's A.
     pub a: [[i128; 6]; 6],
-    /// b rounded half up at fraction A_FRAC + s.
+    /// b rounded half up at fraction A_FRAC + s + A_EXT.
     pub b: [i128; 6],
 }
 
@@ -439,7 +439,7 @@ pub fn residual_block(r: &[i128; 6]) -> (i32, [i128; 6]) {
 /// Step 5c: the correction `dx = P r` on the array, in the x format:
 /// `acc_j = sum_l P_fx[j][l] r_blk_l` (exact), then
 /// `dx_j = sat(round_half_up(acc_j 2^-sh))` with
-/// `sh = F + 8 (q_P - q_r)`, F the fraction of A and b (`afmt`: A_FRAC + s,
+/// `sh = F + 8 (q_P - q_r)`, F the fraction of A and b (`afmt`: A_FRAC + s + A_EXT,
 /// [`NormalEquations::fmt`]); a left shift, exact, when `sh <= 0`.
 /// Returns dx and whether any channel saturated.
 pub fn correction(

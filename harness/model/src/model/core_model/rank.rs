@@ -40,7 +40,7 @@
 //! The statement holds whatever binary32 did: no image with a positive
 //! semidefinite W and `cond_2(A_img) < 2^RANK_T` can pass. Measured
 //! (`examples/inverse_certificate`) on 300,000 rank-deficient images:
-//! 54,904 of the 59,437 that fail the certificate are proved (with the
+//! 54,913 of the 59,437 that fail the certificate are proved (with the
 //! Newton step's P').
 
 use super::{residual, residual_block, scale_dx, tri_index, CoreParams, NormalEquations, A_EXT};

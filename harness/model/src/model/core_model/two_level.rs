@@ -1,5 +1,5 @@
-//! The second factorization on `B = M A M^T` (docs/numerics.md, "The
-//! second factorization (modelled, not yet built)"): the next build's
+//! The second factorization on `B = M A M^T` (docs/design-log.md, "The
+//! second factorization as the next build computes it"): the next build's
 //! method for a run whose pivot or variance compare failed, in the core's
 //! own number formats, rounding for rounding, so that the RTL stages can be
 //! checked against it one at a time as they are built. The RTL does not
@@ -24,7 +24,7 @@
 //!    exact (MV with M_fx as a lower-triangular matrix, its sign not
 //!    flipped: `0 - M t`), then its block `(q_b[c], b_blk[.][c])`: column c
 //!    of B is `b_blk 2^e_c`, `e_c = 8 (q_b[c] + q_t[c]) - F - 2 Sm` (F =
-//!    A_FRAC + s, the run's A fraction);
+//!    A_FRAC + s + A_EXT, the run's A fraction);
 //! 4. B to binary32 ([`b_binary32`]): word (i, j), j <= i, from column j,
 //!    `b_blk[i][j] 2^e_j` rounded to nearest even (fix2fp, then the
 //!    column's exponent; an adjusted exponent <= 0 is a zero of the sign,
