@@ -543,8 +543,8 @@ mod tests {
             let (out, _) = run_two_level(&p, &s.input, true);
             assert!(out.flags.any(), "case {k} unflagged");
         }
-        // (a floor on what the draw exercises: 20,000 draws give about 3900
-        // usable second factorizations)
+        // (a floor on what the draw exercises: 3000 of these draws gave 584
+        // usable second factorizations, the floor is that rate with room)
         assert!(n >= 19_000 && tried >= 3000, "{n} images, {tried} tried");
     }
 
